@@ -1,0 +1,77 @@
+# boomdyn: `make` builds build/libboomdyn.a and build/boomdyn.
+# `make demo` / `make check` first install missing Debian packages (scripts/deps.sh).
+# `make check SAN=1` builds with AddressSanitizer + UndefinedBehaviorSanitizer
+# into build-san/ and runs the unit tests there.
+
+CC      ?= cc
+OPT     ?= -O2
+CFLAGS  ?= $(OPT) -g
+WARN     = -std=c11 -Wall -Wextra -Wpedantic
+CPPFLAGS = -D_XOPEN_SOURCE=700 -Iinclude -I/usr/include/suitesparse
+
+ifeq ($(SAN),1)
+BUILD   ?= build-san
+CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+LDFLAGS += -fsanitize=address,undefined
+else
+BUILD   ?= build
+endif
+
+CHECK_LIBS := $(shell pkg-config --libs check 2>/dev/null || echo -lcheck -lsubunit -lrt -lm -lpthread)
+LIBS = -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
+       -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
+       -lsundials_sunlinsolklu -lsundials_sunmatrixsparse -lklu -lyaml -lm
+
+LIB_SRC  = $(filter-out src/main.c,$(wildcard src/*.c))
+LIB_OBJ  = $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))
+TEST_SRC = $(wildcard tests/test_*.c)
+TEST_BIN = $(patsubst tests/%.c,$(BUILD)/%,$(TEST_SRC))
+BENCH_SRC = $(wildcard bench/*.c)
+
+.PHONY: all deps demo check unit regress bench clean
+all: $(BUILD)/boomdyn $(BUILD)/libboomdyn.a
+
+$(BUILD)/obj/%.o: src/%.c include/boomdyn.h $(wildcard src/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc -c $< -o $@
+
+$(BUILD)/libboomdyn.a: $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/boomdyn: src/main.c $(BUILD)/libboomdyn.a
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -o $@
+
+$(BUILD)/test_%: tests/test_%.c tests/testutil.h $(BUILD)/libboomdyn.a
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc -Itests $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) $(CHECK_LIBS) -o $@
+
+deps:
+	./scripts/deps.sh
+
+demo: deps
+	$(MAKE) all
+	./scripts/demo.sh $(BUILD)
+
+# Unit tests (Check), then the CTest regression suite; under SAN=1 the unit tests only.
+check: deps
+	$(MAKE) unit
+ifneq ($(SAN),1)
+	$(MAKE) regress
+endif
+
+unit: all $(TEST_BIN)
+	@set -e; for t in $(TEST_BIN); do echo "== $$t"; BD_BIN=$(BUILD)/boomdyn $$t; done
+
+regress: all
+	cd tests && BD_BIN=$(abspath $(BUILD)/boomdyn) ctest --output-on-failure
+
+bench: all
+	$(MAKE) $(BUILD)/bench_rhs
+	$(BUILD)/bench_rhs
+
+$(BUILD)/bench_%: bench/bench_%.c $(BUILD)/libboomdyn.a
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -o $@
+
+clean:
+	rm -rf build build-san

@@ -1,0 +1,228 @@
+/* boomdyn: order-n dynamics of a beam extruded from / retracted into a base in
+ * prescribed motion (A. K. Banerjee, JGCD 1991).  Public API.
+ *
+ * Conventions (../shared/DESIGN.md section 1):
+ *   bodies k = 1 (tip) ... N (root), stored at index k-1; body N is hinged to the
+ *   base B at the anchor A.  State y = [q_1..q_N, u_1..u_N].  All vectors of a body
+ *   are in its own basis; matrices are row-major 3x3 (C[3*r + c]).
+ *   C_ik = C0_k * R(lambda_k, q_k) maps k-components to i-components (Eq. 3).
+ *   SI units throughout.
+ *
+ * Layout follows MuJoCo's split: an immutable compiled model (bd_model) built
+ * once from a case specification (bd_spec), plain functions over it, and a
+ * workspace (bd_work, bd_dense) preallocated for the largest chain the run can
+ * reach.  No global mutable state.
+ */
+#ifndef BOOMDYN_H
+#define BOOMDYN_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#define BD_VERSION "0.1.0"
+#define BD_MAXHINGE 3 /* DOF of one multi-DOF hinge in a general chain */
+
+/* ------------------------------------------------------------------ spec --- */
+/* What a case file says, before compilation.  caseio.c fills it; tests and
+ * programs may fill it directly.  bd_spec_init() sets every default. */
+
+typedef enum { BD_CHAIN = 0, BD_BEAM_PLANAR = 1, BD_BEAM_SPATIAL = 2 } bd_kind;
+
+typedef struct bd_body_spec {
+  double mass;           /* kg, >= 0 */
+  double inertia[9];     /* central inertia, body basis, kg m^2 */
+  double r1[3];          /* inboard mass centre i* -> hinge, inboard basis (root: A -> hinge, B basis) */
+  double r2[3];          /* own mass centre k* -> hinge, own basis */
+  double C0[9];          /* constant part of C_ik (applied at the inboard-most hinge) */
+  int ndof;              /* 1..BD_MAXHINGE one-DOF hinges in series, inboard first */
+  double axis[BD_MAXHINGE][3];      /* unit axes, body basis at zero angles */
+  double stiffness[BD_MAXHINGE];    /* N m/rad */
+  double damping[BD_MAXHINGE];      /* N m s/rad */
+  double rest[BD_MAXHINGE];         /* spring rest angle, rad */
+  double force[3], torque[3];       /* constant, body-fixed, at k*, body basis */
+} bd_body_spec;
+
+typedef enum { BD_SECTION_NONE = 0, BD_SECTION_TUBE, BD_SECTION_SOLID } bd_section_kind;
+
+typedef struct bd_beam_spec {
+  int links;             /* n, links out (fixed-length runs; deployment start) */
+  double L;              /* segment length, m */
+  double rho;            /* mass per length, kg/m */
+  double EI;             /* flexural rigidity, N m^2 (0 = tether); < 0: from E and section */
+  double E;              /* Young's modulus, Pa (used when EI < 0) */
+  bd_section_kind section;
+  double diameter, wall; /* section: outer diameter, wall thickness (tube), m */
+  double kappa, G, area; /* shear (Eq. 18): shape factor, shear modulus, area (0: from section) */
+  double damping;        /* hinge damping per DOF, N m s/rad */
+  double tip_mass;       /* extra mass at particle 1, kg */
+  double tip_inertia[3]; /* its central principal inertia (b1, b2, b3 of link 1), kg m^2 */
+} bd_beam_spec;
+
+typedef enum {
+  BD_ROT_NONE = 0, BD_ROT_CONSTANT, BD_ROT_SPINUP, BD_ROT_EQ26, BD_ROT_TABLE
+} bd_rot_kind;
+
+typedef struct bd_rot_spec {
+  bd_rot_kind kind;
+  double omega[3];       /* constant: w_B; spinup/eq26: unit axis (b3 default) */
+  double omega0, omega1; /* spinup: start and final rate, rad/s; eq26: omega1 final */
+  double t0, t1;         /* spinup: ramp start and end; eq26: t1 = duration (600 s) */
+  double bias[3];        /* eq26: constant part (0.001 b1 in the paper) */
+  int ntab;              /* table: samples */
+  double *tab_t;         /* ntab times, strictly increasing */
+  double *tab_w;         /* 3*ntab angular velocities, B basis */
+} bd_rot_spec;
+
+typedef enum { BD_TRANS_NONE = 0, BD_TRANS_SINE } bd_trans_kind;
+
+typedef struct bd_trans_spec {
+  bd_trans_kind kind;
+  double direction[3];   /* unit, B basis */
+  double amplitude;      /* m: displacement A sin(2 pi f t + phase) */
+  double frequency;      /* Hz */
+  double phase;          /* rad */
+} bd_trans_spec;
+
+typedef struct bd_spec {
+  char name[128];
+  bd_kind kind;
+  int nbody;             /* chain: number of body specs */
+  bd_body_spec *body;    /* chain: tip first (body 1 .. N) */
+  bd_beam_spec beam;
+  bd_rot_spec rot;
+  bd_trans_spec trans;
+  double anchor_dir[3];  /* e, unit, B basis (default b1) */
+  double anchor_d;       /* d = |OA| for fixed-length runs (beam: 0 <= d <= L) */
+  double gravity[3];     /* uniform field, N basis, m/s^2 */
+  double C_NB0[9];       /* attitude of B in N at t = 0 (maps B to N components) */
+  int nq0, nu0;          /* initial state given (0 = zero) */
+  double *q0, *u0;       /* N values each when given */
+} bd_spec;
+
+void bd_spec_init(bd_spec *s);
+void bd_spec_free(bd_spec *s);
+
+/* ----------------------------------------------------------------- model --- */
+/* The compiled chain: every one-DOF hinge is a body (massless intermediates for
+ * multi-DOF hinges), arrays of length nmax, index k-1 for body k. */
+
+typedef struct bd_model {
+  bd_kind kind;
+  int nmax;              /* bodies in the largest chain */
+  int nlinks;            /* beams: links in that chain; chain: 0 */
+  int dpj;               /* DOF per beam joint: 1 planar, 2 spatial; chain: 0 */
+  double *mass;          /* [nmax] */
+  double *inertia;       /* [9 nmax] */
+  double *r1, *r2;       /* [3 nmax] */
+  double *axis;          /* [3 nmax] */
+  double *C0;            /* [9 nmax] */
+  unsigned char *c0_identity; /* [nmax] C0 == I */
+  double *stiff, *damp, *rest; /* [nmax] */
+  double *force, *torque;      /* [3 nmax] */
+  int *joint;            /* [nmax] beam joint (link) number of each body, 1-based; chain: hinge group */
+  /* beam */
+  double L, rho, EI, k1, shear_flex; /* shear_flex = 1/(kappa A G), 0 without shear */
+  /* base */
+  bd_rot_spec rot;       /* copy; table arrays owned by the model */
+  bd_trans_spec trans;
+  double anchor_dir[3], anchor_d;
+  double gravity[3], C_NB0[9];
+  int gravity_on;
+  int rot_fixed_axis;    /* w_B keeps one direction in B: attitude in closed form */
+  double rot_axis[3];
+  char name[128];
+} bd_model;
+
+/* Compile a spec; returns NULL with a message in err on failure. */
+bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen);
+void bd_model_free(bd_model *m);
+
+/* Beam stiffness (DESIGN.md section 1, Eqs. 2 and 18 with the derived k2). */
+double bd_beam_k2(const bd_model *m, int n);
+double bd_beam_root_stiffness(const bd_model *m, int n, double d);
+
+/* ------------------------------------------------------------- the instant --- */
+/* Everything the right-hand side needs about time t besides the state. */
+
+typedef struct bd_instant {
+  double t;
+  int n;                 /* beam links out (chain: 0) */
+  int N;                 /* bodies in the chain now */
+  double d, dd, ddd;     /* anchor distance OA and its rates */
+  double w[3], alpha[3]; /* w_B, alpha_B, B basis */
+  double aA[3];          /* acceleration of A in N, B basis (DESIGN.md 1) */
+  double aO[3], vO[3];   /* acceleration, velocity of O, B basis */
+  double g[3];           /* gravity, B basis */
+  double kroot;          /* stiffness of the root joint's hinges (beams) */
+} bd_instant;
+
+/* Base motion at t (Eq. 19 generalised). */
+void bd_base_motion(const bd_model *m, double t, double w[3], double alpha[3]);
+/* Attitude of B in N at t (C_NB maps B to N components); 0 on success, -1 if
+ * w_B does not keep a fixed direction (no closed form). */
+int bd_base_attitude(const bd_model *m, double t, double C_NB[9]);
+/* Fill an instant for time t with n links out, d and its rates given. */
+void bd_instant_fill(const bd_model *m, double t, int n, double d, double dd,
+                     double ddd, bd_instant *in);
+/* The fixed configuration of a non-deploying model at time t. */
+void bd_instant_fixed(const bd_model *m, double t, bd_instant *in);
+
+/* ------------------------------------------------------------- order-n ----- */
+
+typedef struct bd_work {
+  int nmax;
+  double *C;       /* [9] C_ik of each body */
+  double *w;       /* [3] angular velocity, own basis */
+  double *at;      /* [3] remainder acceleration of k* (Eq. 8) */
+  double *alt;     /* [3] remainder angular acceleration (Eq. 7) */
+  double *g;       /* [3] gravity, own basis */
+  double *rik;     /* [3] r^{i*k*}, own basis (Eq. 13) */
+  double *Y;       /* [6] partial velocities (Eq. 10c) */
+  double *Z;       /* [6] Eq. 11a */
+  double *mkk;     /* [1] Eq. 11b */
+  double *f;       /* [1] Eq. 11c */
+  double *A;       /* [6] joint-acceleration part of (a, alpha), Eq. 16a */
+} bd_work;
+
+bd_work *bd_work_alloc(int nmax);
+void bd_work_free(bd_work *w);
+
+/* Order-n accelerations udot[0..N-1] for state q, u (length N) at instant in.
+ * armature: NULL, or [N] extra diagonal joint inertia (preconditioner, DESIGN 4).
+ * Allocates nothing; O(N).  Returns 0, or -1 if a pivot m_kk is not positive. */
+int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in,
+                    const double *q, const double *u, const double *armature,
+                    double *udot);
+
+/* Hinge torque applied by i on k (DESIGN.md 1): -k (q - rest) - c u. */
+double bd_hinge_torque(const bd_model *m, const bd_instant *in, int k,
+                       double q, double u);
+
+/* -------------------------------------------------------------- dense ------ */
+/* Independent conventional formulation: mass matrix and remainder, dense
+ * Cholesky.  Used by tests and `--method dense`. */
+
+typedef struct bd_dense bd_dense;
+bd_dense *bd_dense_alloc(int nmax);
+void bd_dense_free(bd_dense *d);
+/* M (N x N, row-major) and generalised force rhs so that M udot = rhs. */
+int bd_dense_system(const bd_model *m, bd_dense *dw, const bd_instant *in,
+                    const double *q, const double *u, double *M, double *rhs);
+int bd_dense_accel(const bd_model *m, bd_dense *dw, const bd_instant *in,
+                   const double *q, const double *u, double *udot);
+
+/* ---------------------------------------------------------- kinematics ----- */
+/* Positions in B (from O) of every body's mass centre and of every hinge:
+ * pos[3N] mass centres, hinge[3N] hinge points, C_Bk[9N] orientations (each
+ * may be NULL).  O(N), allocates nothing. */
+void bd_chain_positions(const bd_model *m, const bd_instant *in, const double *q,
+                        double *pos, double *hinge, double *C_Bk);
+
+/* ------------------------------------------------------------- case io ----- */
+/* Read a YAML case.  Returns 0, or 2 with a message "file:line:col: key: ..."
+ * in err (bad input: exit status 2). */
+int bd_case_read(const char *path, bd_spec *s, char *err, size_t errlen);
+/* Print the compiled model (bodies, DOF, stiffness) for `boomdyn check`. */
+void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out);
+
+#endif

@@ -1,0 +1,26 @@
+/* Positions and orientations of the chain in the base frame B (outputs,
+ * remap, tests).  O(N), no allocation. */
+#include "boomdyn.h"
+#include "linalg.h"
+
+void bd_chain_positions(const bd_model *m, const bd_instant *in, const double *q, double *pos,
+                        double *hinge, double *C_Bk) {
+  double Ci[9], Ck[9], R[9], Cik[9], pi[3], h[3], t[3];
+  m3_identity(Ci); /* C_B,i for the root's inboard body, B itself */
+  for (int j = 0; j < 3; j++) pi[j] = in->d * m->anchor_dir[j]; /* A */
+  for (int k = in->N - 1; k >= 0; k--) {
+    /* hinge k = i* + C_Bi r1 (root: A + r1, r1 in B) */
+    m3_mulv(t, Ci, &m->r1[3 * k]);
+    for (int j = 0; j < 3; j++) h[j] = pi[j] + t[j];
+    m3_rot(R, &m->axis[3 * k], q[k]);
+    m3_mul(Cik, &m->C0[9 * k], R);
+    m3_mul(Ck, Ci, Cik);
+    /* k* = hinge k - C_Bk r2 */
+    m3_mulv(t, Ck, &m->r2[3 * k]);
+    for (int j = 0; j < 3; j++) pi[j] = h[j] - t[j];
+    if (hinge) v3_copy(&hinge[3 * k], h);
+    if (pos) v3_copy(&pos[3 * k], pi);
+    if (C_Bk) for (int j = 0; j < 9; j++) C_Bk[9 * k + j] = Ck[j];
+    for (int j = 0; j < 9; j++) Ci[j] = Ck[j];
+  }
+}

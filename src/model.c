@@ -1,0 +1,272 @@
+/* The compiled model: spec defaults, compilation of a general chain or a
+ * discretized beam into one-DOF bodies, beam stiffness (DESIGN.md 1, Eqs. 2, 18). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "boomdyn.h"
+#include "linalg.h"
+
+void bd_spec_init(bd_spec *s) {
+  memset(s, 0, sizeof *s);
+  s->kind = BD_CHAIN;
+  s->beam.EI = -1.0; /* not given */
+  s->rot.omega[2] = 1.0;
+  s->anchor_dir[0] = 1.0;
+  m3_identity(s->C_NB0);
+}
+
+void bd_spec_free(bd_spec *s) {
+  free(s->body);
+  free(s->q0);
+  free(s->u0);
+  free(s->rot.tab_t);
+  free(s->rot.tab_w);
+  s->body = NULL;
+  s->q0 = s->u0 = NULL;
+  s->rot.tab_t = s->rot.tab_w = NULL;
+}
+
+static void *xcalloc(size_t n, size_t sz) { return calloc(n ? n : 1, sz); }
+
+static int model_alloc(bd_model *m, int nmax) {
+  m->nmax = nmax;
+  m->mass = xcalloc((size_t)nmax, sizeof(double));
+  m->inertia = xcalloc(9 * (size_t)nmax, sizeof(double));
+  m->r1 = xcalloc(3 * (size_t)nmax, sizeof(double));
+  m->r2 = xcalloc(3 * (size_t)nmax, sizeof(double));
+  m->axis = xcalloc(3 * (size_t)nmax, sizeof(double));
+  m->C0 = xcalloc(9 * (size_t)nmax, sizeof(double));
+  m->c0_identity = xcalloc((size_t)nmax, 1);
+  m->stiff = xcalloc((size_t)nmax, sizeof(double));
+  m->damp = xcalloc((size_t)nmax, sizeof(double));
+  m->rest = xcalloc((size_t)nmax, sizeof(double));
+  m->force = xcalloc(3 * (size_t)nmax, sizeof(double));
+  m->torque = xcalloc(3 * (size_t)nmax, sizeof(double));
+  m->joint = xcalloc((size_t)nmax, sizeof(int));
+  return m->mass && m->inertia && m->r1 && m->r2 && m->axis && m->C0 && m->c0_identity &&
+         m->stiff && m->damp && m->rest && m->force && m->torque && m->joint;
+}
+
+void bd_model_free(bd_model *m) {
+  if (!m) return;
+  free(m->mass); free(m->inertia); free(m->r1); free(m->r2); free(m->axis);
+  free(m->C0); free(m->c0_identity); free(m->stiff); free(m->damp); free(m->rest);
+  free(m->force); free(m->torque); free(m->joint);
+  free(m->rot.tab_t); free(m->rot.tab_w);
+  free(m);
+}
+
+static int is_identity(const double *C) {
+  for (int i = 0; i < 9; i++)
+    if (C[i] != ((i % 4 == 0) ? 1.0 : 0.0)) return 0;
+  return 1;
+}
+
+/* Section properties: I = pi/64 (D^4 - (D-2t)^4), A = pi/4 (D^2 - (D-2t)^2). */
+static void section_props(const bd_beam_spec *b, double *I, double *A) {
+  double D = b->diameter, Di = b->section == BD_SECTION_TUBE ? D - 2 * b->wall : 0.0;
+  *I = M_PI / 64.0 * (D * D * D * D - Di * Di * Di * Di);
+  *A = M_PI / 4.0 * (D * D - Di * Di);
+}
+
+/* k2 from the tip-load criterion (DESIGN.md 1): Eq. (18b); without shear it is
+ * 6 n EI / ((3n - 1) L), not the printed Eq. (2b). */
+double bd_beam_k2(const bd_model *m, int n) {
+  if (m->EI <= 0.0) return 0.0;
+  double L = m->L;
+  return n * L / (L * L * (3.0 * n - 1.0) / (6.0 * m->EI) + m->shear_flex);
+}
+
+/* Eq. (2d): the root spring interpolated in d. */
+double bd_beam_root_stiffness(const bd_model *m, int n, double d) {
+  double k2 = bd_beam_k2(m, n);
+  return k2 + (m->k1 - k2) * d / m->L;
+}
+
+static int compile_chain(const bd_spec *s, bd_model *m, char *err, size_t errlen) {
+  int N = 0;
+  for (int b = 0; b < s->nbody; b++) {
+    if (s->body[b].ndof < 1 || s->body[b].ndof > BD_MAXHINGE) {
+      snprintf(err, errlen, "body %d: hinge DOF %d outside 1..%d", b + 1, s->body[b].ndof, BD_MAXHINGE);
+      return -1;
+    }
+    N += s->body[b].ndof;
+  }
+  if (N < 1) { snprintf(err, errlen, "chain has no bodies"); return -1; }
+  if (!model_alloc(m, N)) { snprintf(err, errlen, "out of memory"); return -1; }
+  /* Body specs are tip first; within a spec the hinges are inboard first, so the
+   * spec's last hinge carries the body and gets the lowest index. */
+  int k = 0;
+  for (int b = 0; b < s->nbody; b++) {
+    const bd_body_spec *bs = &s->body[b];
+    for (int h = bs->ndof - 1; h >= 0; h--, k++) {
+      double *ax = &m->axis[3 * k];
+      v3_copy(ax, bs->axis[h]);
+      double nrm = v3_norm(ax);
+      if (!(nrm > 0)) { snprintf(err, errlen, "body %d: zero hinge axis", b + 1); return -1; }
+      for (int i = 0; i < 3; i++) ax[i] /= nrm;
+      m->stiff[k] = bs->stiffness[h];
+      m->damp[k] = bs->damping[h];
+      m->rest[k] = bs->rest[h];
+      m->joint[k] = b + 1;
+      if (h == bs->ndof - 1) { /* the body itself */
+        m->mass[k] = bs->mass;
+        memcpy(&m->inertia[9 * k], bs->inertia, sizeof bs->inertia);
+        v3_copy(&m->r2[3 * k], bs->r2);
+        v3_copy(&m->force[3 * k], bs->force);
+        v3_copy(&m->torque[3 * k], bs->torque);
+      }
+      if (h == 0) { /* inboard-most hinge: offset and constant orientation */
+        v3_copy(&m->r1[3 * k], bs->r1);
+        memcpy(&m->C0[9 * k], bs->C0, sizeof bs->C0);
+      } else {
+        m3_identity(&m->C0[9 * k]);
+      }
+    }
+  }
+  return 0;
+}
+
+static int compile_beam(const bd_spec *s, bd_model *m, char *err, size_t errlen) {
+  const bd_beam_spec *b = &s->beam;
+  int n = b->links;
+  if (n < 1 || !(b->L > 0) || !(b->rho > 0)) {
+    snprintf(err, errlen, "beam needs links >= 1, segment_length > 0, rho > 0");
+    return -1;
+  }
+  double I = 0, A = 0;
+  if (b->section != BD_SECTION_NONE) section_props(b, &I, &A);
+  m->L = b->L;
+  m->rho = b->rho;
+  m->EI = b->EI >= 0 ? b->EI : b->E * I;
+  m->k1 = m->EI / b->L; /* Eq. (2a) */
+  if (b->kappa > 0 && b->G > 0) {
+    double area = b->area > 0 ? b->area : A;
+    if (!(area > 0)) { snprintf(err, errlen, "beam shear needs an area or a section"); return -1; }
+    m->shear_flex = 1.0 / (b->kappa * area * b->G);
+  }
+  m->dpj = s->kind == BD_BEAM_SPATIAL ? 2 : 1;
+  m->nlinks = n;
+  int N = n * m->dpj;
+  if (!model_alloc(m, N)) { snprintf(err, errlen, "out of memory"); return -1; }
+  for (int k = 0; k < N; k++) {
+    int j = k / m->dpj + 1;                 /* joint / link number */
+    int link = (m->dpj == 1) || (k % 2 == 0); /* spatial: body 2j-1 (index 2j-2) is link j */
+    m->joint[k] = j;
+    m3_identity(&m->C0[9 * k]);
+    m->stiff[k] = m->k1; /* Eq. (2c); the root joint takes bd_instant.kroot */
+    m->damp[k] = b->damping;
+    if (link) {
+      m->mass[k] = b->rho * b->L; /* Eq. (1): particle at the outer end */
+      v3_set(&m->r2[3 * k], -b->L, 0, 0);
+      if (m->dpj == 1) v3_set(&m->axis[3 * k], 0, 0, 1);
+      else v3_set(&m->axis[3 * k], 0, 1, 0); /* out-of-plane: +q turns b1 toward -b3 */
+    } else {
+      v3_set(&m->axis[3 * k], 0, 0, 1); /* massless intermediate, in-plane hinge */
+    }
+  }
+  m->mass[0] += b->tip_mass;
+  for (int i = 0; i < 3; i++) m->inertia[4 * i] = b->tip_inertia[i];
+  return 0;
+}
+
+/* Does w_B keep one direction in B?  Then the attitude has a closed form. */
+static int rotation_axis(const bd_rot_spec *r, double ax[3]) {
+  v3_set(ax, 0, 0, 1);
+  switch (r->kind) {
+  case BD_ROT_NONE: return 1;
+  case BD_ROT_CONSTANT: {
+    double n = v3_norm(r->omega);
+    if (n > 0) for (int i = 0; i < 3; i++) ax[i] = r->omega[i] / n;
+    return 1;
+  }
+  case BD_ROT_SPINUP: v3_copy(ax, r->omega); return 1;
+  case BD_ROT_EQ26: {
+    double c[3];
+    v3_cross(c, r->bias, r->omega);
+    v3_copy(ax, r->omega);
+    return v3_norm(c) == 0.0;
+  }
+  case BD_ROT_TABLE: {
+    int found = 0;
+    for (int i = 0; i < r->ntab; i++) {
+      const double *w = &r->tab_w[3 * i];
+      double n = v3_norm(w);
+      if (n == 0) continue;
+      if (!found) { for (int j = 0; j < 3; j++) ax[j] = w[j] / n; found = 1; continue; }
+      double c[3];
+      v3_cross(c, ax, w);
+      if (v3_norm(c) > 1e-12 * n) return 0;
+    }
+    return 1;
+  }
+  }
+  return 0;
+}
+
+bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
+  bd_model *m = calloc(1, sizeof *m);
+  if (!m) { snprintf(err, errlen, "out of memory"); return NULL; }
+  m->kind = s->kind;
+  snprintf(m->name, sizeof m->name, "%s", s->name);
+  int rc = s->kind == BD_CHAIN ? compile_chain(s, m, err, errlen) : compile_beam(s, m, err, errlen);
+  if (rc) { bd_model_free(m); return NULL; }
+  for (int k = 0; k < m->nmax; k++) m->c0_identity[k] = (unsigned char)is_identity(&m->C0[9 * k]);
+  m->rot = s->rot;
+  m->rot.tab_t = m->rot.tab_w = NULL;
+  if (s->rot.kind == BD_ROT_TABLE) {
+    if (s->rot.ntab < 2) { snprintf(err, errlen, "rotation table needs >= 2 samples"); bd_model_free(m); return NULL; }
+    m->rot.tab_t = malloc((size_t)s->rot.ntab * sizeof(double));
+    m->rot.tab_w = malloc(3 * (size_t)s->rot.ntab * sizeof(double));
+    if (!m->rot.tab_t || !m->rot.tab_w) { snprintf(err, errlen, "out of memory"); bd_model_free(m); return NULL; }
+    memcpy(m->rot.tab_t, s->rot.tab_t, (size_t)s->rot.ntab * sizeof(double));
+    memcpy(m->rot.tab_w, s->rot.tab_w, 3 * (size_t)s->rot.ntab * sizeof(double));
+  }
+  m->trans = s->trans;
+  v3_copy(m->anchor_dir, s->anchor_dir);
+  double en = v3_norm(m->anchor_dir);
+  if (!(en > 0)) { snprintf(err, errlen, "anchor direction is zero"); bd_model_free(m); return NULL; }
+  for (int i = 0; i < 3; i++) m->anchor_dir[i] /= en;
+  m->anchor_d = s->anchor_d;
+  v3_copy(m->gravity, s->gravity);
+  memcpy(m->C_NB0, s->C_NB0, sizeof m->C_NB0);
+  m->gravity_on = v3_norm(s->gravity) > 0;
+  m->rot_fixed_axis = rotation_axis(&s->rot, m->rot_axis);
+  if (m->gravity_on && !m->rot_fixed_axis) {
+    snprintf(err, errlen, "gravity needs a base rotation about a fixed axis (the attitude of B is then in closed form)");
+    bd_model_free(m);
+    return NULL;
+  }
+  return m;
+}
+
+double bd_hinge_torque(const bd_model *m, const bd_instant *in, int k, double q, double u) {
+  double kk = (m->dpj && m->joint[k] == in->n) ? in->kroot : m->stiff[k];
+  return -kk * (q - m->rest[k]) - m->damp[k] * u;
+}
+
+void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {
+  static const char *kinds[] = {"chain", "planar beam", "spatial beam"};
+  double mt = 0;
+  for (int k = 0; k < in->N; k++) mt += m->mass[k];
+  fprintf(out, "model: %s\nkind: %s\n", m->name, kinds[m->kind]);
+  if (m->dpj) {
+    fprintf(out, "links n: %d\nsegment length L: %.9g m\nmass per length: %.9g kg/m\nEI: %.9g N m^2\n",
+            in->n, m->L, m->rho, m->EI);
+    fprintf(out, "k1 = EI/L: %.9g N m/rad\nk2 (derived, Eq. 18b): %.9g N m/rad\n", m->k1, bd_beam_k2(m, in->n));
+    if (m->shear_flex > 0) fprintf(out, "shear flexibility 1/(kappa A G): %.9g 1/N\n", m->shear_flex);
+    fprintf(out, "d: %.9g m  d': %.9g m/s  d'': %.9g m/s^2\nroot stiffness k_n (Eq. 2d): %.9g N m/rad\n",
+            in->d, in->dd, in->ddd, in->kroot);
+    fprintf(out, "length: %.9g m\n", in->n * m->L + in->d);
+  }
+  fprintf(out, "bodies N (DOF): %d\ntotal mass: %.9g kg\n", in->N, mt);
+  fprintf(out, "%5s %5s %12s %24s %14s %12s\n", "body", "joint", "mass", "axis", "stiffness", "damping");
+  for (int k = 0; k < in->N; k++) {
+    const double *a = &m->axis[3 * k];
+    double kk = (m->dpj && m->joint[k] == in->n) ? in->kroot : m->stiff[k];
+    fprintf(out, "%5d %5d %12.6g  [%6.3f %6.3f %6.3f] %14.6g %12.6g\n", k + 1, m->joint[k], m->mass[k],
+            a[0], a[1], a[2], kk, m->damp[k]);
+  }
+}

@@ -1,0 +1,192 @@
+/* The order-n right-hand side: Rosenthal's recursion as corrected in the paper
+ * ("Order-n Algorithm") and in DESIGN.md section 2.  Three passes over the
+ * chain, O(N), no allocation: kinematics root -> tip, articulated inertia and
+ * bias tip -> root, accelerations root -> tip.  Everything in body bases. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "boomdyn.h"
+#include "linalg.h"
+
+bd_work *bd_work_alloc(int nmax) {
+  bd_work *w = calloc(1, sizeof *w);
+  if (!w) return NULL;
+  size_t n = (size_t)(nmax > 0 ? nmax : 1);
+  w->nmax = nmax;
+  w->C = malloc(9 * n * sizeof(double));
+  w->w = malloc(3 * n * sizeof(double));
+  w->at = malloc(3 * n * sizeof(double));
+  w->alt = malloc(3 * n * sizeof(double));
+  w->g = malloc(3 * n * sizeof(double));
+  w->rik = malloc(3 * n * sizeof(double));
+  w->Y = malloc(6 * n * sizeof(double));
+  w->Z = malloc(6 * n * sizeof(double));
+  w->mkk = malloc(n * sizeof(double));
+  w->f = malloc(n * sizeof(double));
+  w->A = malloc(6 * n * sizeof(double));
+  if (!w->C || !w->w || !w->at || !w->alt || !w->g || !w->rik || !w->Y || !w->Z || !w->mkk ||
+      !w->f || !w->A) {
+    bd_work_free(w);
+    return NULL;
+  }
+  return w;
+}
+
+void bd_work_free(bd_work *w) {
+  if (!w) return;
+  free(w->C); free(w->w); free(w->at); free(w->alt); free(w->g); free(w->rik);
+  free(w->Y); free(w->Z); free(w->mkk); free(w->f); free(w->A);
+  free(w);
+}
+
+/* P <- W^T P W for the 6x6 symmetric articulated inertia P = [[A, B], [B^T, D]]
+ * (Eq. 14a), W of Eq. (13): shift from k* to i* by r = r^{i*k*} in the k basis,
+ * then rotate to the i basis with C = C_ik.  Blocks are 3x3 row-major. */
+static void shift_inertia(double *A, double *B, double *D, const double *r, const double *C) {
+  /* T^T P T with T = [[E, -r~], [0, E]]:
+   *   A' = A,  B' = B - A r~,  D' = D + r~ B - B^T r~ - r~ A r~ */
+  double rx[9] = {0, -r[2], r[1], r[2], 0, -r[0], -r[1], r[0], 0};
+  double Ar[9], Bn[9], rB[9], Dn[9], rAr[9];
+  m3_mul(Ar, A, rx);
+  for (int i = 0; i < 9; i++) Bn[i] = B[i] - Ar[i];
+  m3_mul(rB, rx, B);
+  m3_mul(rAr, rx, Ar);
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      Dn[3 * i + j] = D[3 * i + j] + rB[3 * i + j] + rB[3 * j + i] - rAr[3 * i + j];
+  /* rotate: X'' = C X' C^T */
+  double T1[9];
+  double Ct[9] = {C[0], C[3], C[6], C[1], C[4], C[7], C[2], C[5], C[8]};
+  m3_mul(T1, C, A); m3_mul(A, T1, Ct);
+  m3_mul(T1, C, Bn); m3_mul(B, T1, Ct);
+  m3_mul(T1, C, Dn); m3_mul(D, T1, Ct);
+}
+
+int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q,
+                    const double *u, const double *armature, double *udot) {
+  const int N = in->N;
+
+  /* ---- Forward pass (kinematics), root N -> tip 1 -------------------------- */
+  /* Inboard quantities of the root are those of B at A: w_B, alpha_B, a_A. */
+  const double *wi = in->w, *alti = in->alpha, *ati = in->aA, *gi = in->g;
+  for (int k = N - 1; k >= 0; k--) {
+    double *C = &ws->C[9 * k], *wk = &ws->w[3 * k], *at = &ws->at[3 * k];
+    double *alt = &ws->alt[3 * k], *g = &ws->g[3 * k], *Y = &ws->Y[6 * k];
+    const double *lam = &m->axis[3 * k], *r1 = &m->r1[3 * k], *r2 = &m->r2[3 * k];
+    /* Eq. (3): C_ik = C0 R(lambda, q) */
+    if (m->c0_identity[k]) m3_rot(C, lam, q[k]);
+    else { double R[9]; m3_rot(R, lam, q[k]); m3_mul(C, &m->C0[9 * k], R); }
+    double ul[3] = {u[k] * lam[0], u[k] * lam[1], u[k] * lam[2]};
+    /* Eq. (4): w^k = C_ik^T w^i + u_k lambda_k */
+    m3_tmulv(wk, C, wi);
+    for (int j = 0; j < 3; j++) wk[j] += ul[j];
+    /* Eq. (7c), root included (correction a): alpha_t^k = C^T alpha_t^i + w^k x u_k lambda_k */
+    m3_tmulv(alt, C, alti);
+    v3_addcross(alt, wk, ul);
+    /* Eq. (8c), root included (corrections b, c): a_t^{k*} = C^T [a_t^{i*} + alpha_t^i x r1
+     *   + w^i x (w^i x r1)] - alpha_t^k x r2 - w^k x (w^k x r2) */
+    double p[3], t1[3];
+    v3_copy(p, ati);
+    v3_addcross(p, alti, r1);
+    v3_cross(t1, wi, r1);
+    v3_addcross(p, wi, t1);
+    m3_tmulv(at, C, p);
+    v3_subcross(at, alt, r2);
+    v3_cross(t1, wk, r2);
+    v3_subcross(at, wk, t1);
+    /* gravity in the k basis: g^k = C_ik^T g^i */
+    m3_tmulv(g, C, gi);
+    /* Eq. (13): r^{i*k*} = C_ik^T r1 - r2 (k basis) */
+    double *rik = &ws->rik[3 * k];
+    m3_tmulv(rik, C, r1);
+    for (int j = 0; j < 3; j++) rik[j] -= r2[j];
+    /* Eqs. (5), (6), (10c): Y_k = [-lambda x r2 ; lambda] */
+    v3_cross(Y, r2, lam);
+    v3_copy(Y + 3, lam);
+    wi = wk; alti = alt; ati = at; gi = g;
+  }
+
+  /* ---- Backward pass (articulated inertia and bias), tip 1 -> root N ------- */
+  double PA[9] = {0}, PB[9] = {0}, PD[9] = {0}, X[6] = {0}; /* shifted from outboard */
+  for (int k = 0; k < N; k++) {
+    const double mk = m->mass[k], *Ik = &m->inertia[9 * k], *wk = &ws->w[3 * k];
+    /* Eq. (10a): M = M_k + (shifted outboard, Eq. 14a) */
+    PA[0] += mk; PA[4] += mk; PA[8] += mk;
+    for (int j = 0; j < 9; j++) PD[j] += Ik[j];
+    /* Eq. (9): F_t* = m a_t - F, T_t* = I alpha_t + w x I w - T; Eq. (14b) adds them */
+    double Iw[3], Ia[3];
+    m3_mulv(Iw, Ik, wk);
+    m3_mulv(Ia, Ik, &ws->alt[3 * k]);
+    const double *at = &ws->at[3 * k], *g = &ws->g[3 * k], *F = &m->force[3 * k], *T = &m->torque[3 * k];
+    for (int j = 0; j < 3; j++) {
+      X[j] += mk * (at[j] - g[j]) - F[j];
+      X[3 + j] += Ia[j] - T[j];
+    }
+    v3_addcross(X + 3, wk, Iw);
+    /* Eq. (11a): Z = M Y */
+    const double *Y = &ws->Y[6 * k];
+    double *Z = &ws->Z[6 * k];
+    for (int i = 0; i < 3; i++) {
+      Z[i] = PA[3 * i] * Y[0] + PA[3 * i + 1] * Y[1] + PA[3 * i + 2] * Y[2] +
+             PB[3 * i] * Y[3] + PB[3 * i + 1] * Y[4] + PB[3 * i + 2] * Y[5];
+      Z[3 + i] = PB[i] * Y[0] + PB[3 + i] * Y[1] + PB[6 + i] * Y[2] +
+                 PD[3 * i] * Y[3] + PD[3 * i + 1] * Y[4] + PD[3 * i + 2] * Y[5];
+    }
+    /* Eq. (11b), plus joint armature if asked (preconditioner, DESIGN.md 4) */
+    double mkk = 0, yx = 0;
+    for (int j = 0; j < 6; j++) { mkk += Y[j] * Z[j]; yx += Y[j] * X[j]; }
+    if (armature) mkk += armature[k];
+    if (!(mkk > 0)) return -1;
+    /* Eq. (11c) with correction (d): f_k = Y^T X - tau_k, tau_k applied by i on k */
+    double fk = yx - bd_hinge_torque(m, in, k, q[k], u[k]);
+    ws->mkk[k] = mkk;
+    ws->f[k] = fk;
+    if (k == N - 1) break;
+    /* Eq. (12): M -= Z Z^T / m_kk, X -= Z f_k / m_kk */
+    double s = 1.0 / mkk;
+    for (int i = 0; i < 3; i++) {
+      for (int j = 0; j < 3; j++) {
+        PA[3 * i + j] -= Z[i] * Z[j] * s;
+        PB[3 * i + j] -= Z[i] * Z[3 + j] * s;
+        PD[3 * i + j] -= Z[3 + i] * Z[3 + j] * s;
+      }
+    }
+    for (int j = 0; j < 6; j++) X[j] -= Z[j] * fk * s;
+    /* Eq. (14): shift to the inboard body with W (correction f) */
+    const double *C = &ws->C[9 * k], *r = &ws->rik[3 * k];
+    shift_inertia(PA, PB, PD, r, C);
+    /* W^T X: force F at k* -> at i*: (F, T + r x F), then rotate to the i basis */
+    double Tn[3];
+    v3_copy(Tn, X + 3);
+    v3_addcross(Tn, r, X);
+    m3_mulv(X + 3, C, Tn);
+    double Fk[3] = {X[0], X[1], X[2]};
+    m3_mulv(X, C, Fk);
+  }
+
+  /* ---- Forward pass (accelerations), root N -> tip 1 ----------------------- */
+  /* Eq. (15): u'_N = -f_N / m_NN; then Eq. (16) with correction (e). */
+  const double *Ai = NULL;
+  for (int k = N - 1; k >= 0; k--) {
+    double *Ak = &ws->A[6 * k];
+    const double *Z = &ws->Z[6 * k], *Y = &ws->Y[6 * k];
+    if (Ai) {
+      /* Eq. (16a): (a, alpha)^ = W (a_0^i, alpha_0^i): a = C^T a_i + (C^T alpha_i) x r */
+      const double *C = &ws->C[9 * k], *r = &ws->rik[3 * k];
+      m3_tmulv(Ak + 3, C, Ai + 3);
+      m3_tmulv(Ak, C, Ai);
+      v3_addcross(Ak, Ak + 3, r);
+    } else {
+      memset(Ak, 0, 6 * sizeof(double));
+    }
+    /* Eq. (16b) */
+    double za = 0;
+    for (int j = 0; j < 6; j++) za += Z[j] * Ak[j];
+    double ud = -(za + ws->f[k]) / ws->mkk[k];
+    udot[k] = ud;
+    /* correction (e): pass W A_i + Y_k u'_k outward */
+    for (int j = 0; j < 6; j++) Ak[j] += Y[j] * ud;
+    Ai = Ak;
+  }
+  return 0;
+}

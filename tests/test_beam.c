@@ -1,0 +1,170 @@
+/* The discretized beam against beam theory: static tip-load deflection at every
+ * joint (Bernoulli-Euler and Timoshenko), stiffness table, and independence of
+ * two models in one process. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "boomdyn.h"
+#include "testutil.h"
+
+static bd_model *make_beam(int n, double L, double EI, double P, double kappa, double G, double area) {
+  bd_spec s;
+  bd_spec_init(&s);
+  s.kind = BD_BEAM_PLANAR;
+  s.beam.links = n;
+  s.beam.L = L;
+  s.beam.rho = 0.7;
+  s.beam.EI = EI;
+  s.beam.kappa = kappa;
+  s.beam.G = G;
+  s.beam.area = area;
+  char err[256];
+  bd_model *m = bd_model_compile(&s, err, sizeof err);
+  ck_assert_msg(m != NULL, "%s", err);
+  m->force[1] = P; /* transverse tip load on particle 1, along link 1's b2 */
+  bd_spec_free(&s);
+  return m;
+}
+
+/* Static equilibrium through the order-n engine: Newton on u'(q, u = 0) = 0,
+ * Jacobian by central differences of the engine itself. */
+static void equilibrium(const bd_model *m, const bd_instant *in, double *q) {
+  int N = in->N;
+  bd_work *ws = bd_work_alloc(N);
+  double *u = calloc((size_t)N, sizeof *u), *r = calloc((size_t)N, sizeof *r);
+  double *J = calloc((size_t)N * N, sizeof *J), *rp = calloc((size_t)N, sizeof *rp),
+         *rm = calloc((size_t)N, sizeof *rm);
+  memset(q, 0, (size_t)N * sizeof *q);
+  for (int it = 0; it < 20; it++) {
+    ck_assert_int_eq(bd_ordern_accel(m, ws, in, q, u, NULL, r), 0);
+    for (int j = 0; j < N; j++) {
+      double h = 1e-6, q0 = q[j];
+      q[j] = q0 + h; bd_ordern_accel(m, ws, in, q, u, NULL, rp);
+      q[j] = q0 - h; bd_ordern_accel(m, ws, in, q, u, NULL, rm);
+      q[j] = q0;
+      for (int i = 0; i < N; i++) J[i * N + j] = (rp[i] - rm[i]) / (2 * h);
+    }
+    /* Gaussian elimination with partial pivoting: J dq = -r */
+    for (int i = 0; i < N; i++) r[i] = -r[i];
+    for (int c = 0; c < N; c++) {
+      int p = c;
+      for (int i = c + 1; i < N; i++) if (fabs(J[i * N + c]) > fabs(J[p * N + c])) p = i;
+      for (int j = 0; j < N; j++) { double t = J[c * N + j]; J[c * N + j] = J[p * N + j]; J[p * N + j] = t; }
+      double t = r[c]; r[c] = r[p]; r[p] = t;
+      for (int i = c + 1; i < N; i++) {
+        double f = J[i * N + c] / J[c * N + c];
+        for (int j = c; j < N; j++) J[i * N + j] -= f * J[c * N + j];
+        r[i] -= f * r[c];
+      }
+    }
+    double dmax = 0, qmax = 0;
+    for (int i = N - 1; i >= 0; i--) {
+      double s = r[i];
+      for (int j = i + 1; j < N; j++) s -= J[i * N + j] * r[j];
+      r[i] = s / J[i * N + i];
+      q[i] += r[i];
+      if (fabs(r[i]) > dmax) dmax = fabs(r[i]);
+      if (fabs(q[i]) > qmax) qmax = fabs(q[i]);
+    }
+    if (dmax <= 1e-15 * qmax) break;
+  }
+  free(u); free(r); free(J); free(rp); free(rm);
+  bd_work_free(ws);
+}
+
+/* Deflection of every particle against y(x) = P x^2 (3l - x) / (6 EI) + P x / (kappa A G). */
+static double static_error(int n, double kappa, double G, double area) {
+  const double L = 0.8, EI = 250.0, l = n * L;
+  const double P = 1e-5 * 3 * EI / (l * l); /* tip deflection ~ 1e-5 l: nonlinearity ~ 1e-10 */
+  bd_model *m = make_beam(n, L, EI, P, kappa, G, area);
+  bd_instant in;
+  bd_instant_fixed(m, 0.0, &in); /* d = 0: root spring k2 */
+  double *q = calloc((size_t)n, sizeof *q), *pos = calloc(3 * (size_t)n, sizeof *pos);
+  equilibrium(m, &in, q);
+  bd_chain_positions(m, &in, q, pos, NULL, NULL);
+  double worst = 0, sflex = kappa > 0 ? 1.0 / (kappa * area * G) : 0.0;
+  for (int k = 0; k < n; k++) {
+    double x = (n - k) * L; /* particle k+1 sits (n-k) L from the root */
+    double yb = P * x * x * (3 * l - x) / (6 * EI) + P * x * sflex;
+    double e = fabs(pos[3 * k + 1] - yb) / fabs(yb);
+    if (e > worst) worst = e;
+  }
+  free(q); free(pos);
+  bd_model_free(m);
+  return worst;
+}
+
+START_TEST(static_bernoulli_euler) {
+  static const int ns[] = {1, 2, 5, 30};
+  for (size_t i = 0; i < sizeof ns / sizeof ns[0]; i++) {
+    double e = static_error(ns[i], 0, 0, 0);
+    printf("static Bernoulli-Euler n = %2d: max relative deflection error %.2e\n", ns[i], e);
+    ck_assert_msg(e < 1e-6, "n = %d: max relative deflection error %.3g", ns[i], e);
+  }
+}
+END_TEST
+
+START_TEST(static_timoshenko) {
+  static const int ns[] = {1, 2, 5, 30};
+  for (size_t i = 0; i < sizeof ns / sizeof ns[0]; i++) {
+    /* shear flexibility comparable to bending: kappa A G l^2 / EI ~ 3 */
+    double l = ns[i] * 0.8, kAG = 3 * 250.0 / (l * l);
+    double e = static_error(ns[i], 0.5, kAG / (0.5 * 1e-3), 1e-3);
+    printf("static Timoshenko n = %2d: max relative deflection error %.2e\n", ns[i], e);
+    ck_assert_msg(e < 1e-6, "n = %d: max relative deflection error %.3g", ns[i], e);
+  }
+}
+END_TEST
+
+/* The printed Eq. (2b) misses the tip-load match; the derived k2 must not. */
+START_TEST(k2_values) {
+  bd_model *m = make_beam(4, 2.0, 10.0, 0, 0, 0, 0);
+  ck_assert_double_eq_tol(bd_beam_k2(m, 1), 3 * 10.0 / 2.0, 1e-12);           /* n = 1: 3EI/L */
+  ck_assert_double_eq_tol(bd_beam_k2(m, 2), 12 * 10.0 / (5 * 2.0), 1e-12);    /* 6nEI/((3n-1)L) */
+  ck_assert_double_eq_tol(bd_beam_root_stiffness(m, 3, 0.0), bd_beam_k2(m, 3), 1e-12);
+  ck_assert_double_eq_tol(bd_beam_root_stiffness(m, 3, 2.0), 10.0 / 2.0, 1e-12); /* d = L: k1 */
+  ck_assert_double_eq_tol(bd_beam_root_stiffness(m, 3, 1.0), 0.5 * (bd_beam_k2(m, 3) + 5.0), 1e-12);
+  bd_model_free(m);
+}
+END_TEST
+
+/* Two models and workspaces used alternately give what each gives alone. */
+START_TEST(no_shared_state) {
+  bd_model *a = make_beam(7, 1.0, 50.0, 0.3, 0, 0, 0), *b = make_beam(3, 2.0, 5.0, -1.0, 0, 0, 0);
+  bd_instant ia, ib;
+  bd_instant_fixed(a, 0, &ia);
+  bd_instant_fixed(b, 0, &ib);
+  bd_work *wa = bd_work_alloc(7), *wb = bd_work_alloc(3);
+  double qa[7], ua[7], qb[3], ub[3], ra1[7], ra2[7], rb1[3], rb2[3];
+  tu_rng r = {11};
+  for (int k = 0; k < 7; k++) { qa[k] = tu_range(&r, -1, 1); ua[k] = tu_range(&r, -1, 1); }
+  for (int k = 0; k < 3; k++) { qb[k] = tu_range(&r, -1, 1); ub[k] = tu_range(&r, -1, 1); }
+  bd_ordern_accel(a, wa, &ia, qa, ua, NULL, ra1);
+  bd_ordern_accel(b, wb, &ib, qb, ub, NULL, rb1);
+  bd_ordern_accel(a, wa, &ia, qa, ua, NULL, ra2);
+  bd_ordern_accel(b, wb, &ib, qb, ub, NULL, rb2);
+  ck_assert(memcmp(ra1, ra2, sizeof ra1) == 0);
+  ck_assert(memcmp(rb1, rb2, sizeof rb1) == 0);
+  bd_work_free(wa); bd_work_free(wb);
+  bd_model_free(a); bd_model_free(b);
+}
+END_TEST
+
+int main(void) {
+  Suite *s = suite_create("beam");
+  TCase *tc = tcase_create("statics");
+  tcase_set_timeout(tc, 60);
+  tcase_add_test(tc, static_bernoulli_euler);
+  tcase_add_test(tc, static_timoshenko);
+  tcase_add_test(tc, k2_values);
+  tcase_add_test(tc, no_shared_state);
+  suite_add_tcase(s, tc);
+  SRunner *sr = srunner_create(s);
+  srunner_run_all(sr, CK_NORMAL);
+  int nf = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return nf != 0;
+}
