@@ -20,7 +20,7 @@ static int parse_time(const char *s, double *t) {
   char *end;
   errno = 0;
   *t = strtod(s, &end);
-  return !(end == s || *end || errno || !isfinite(*t));
+  return (end == s || *end || errno || !isfinite(*t)) ? 1 : 0;
 }
 
 typedef struct {

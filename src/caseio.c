@@ -1,0 +1,1053 @@
+/* caseio.c: YAML case files -> bd_spec (the schema: docs/case-format.md).
+ *
+ * The file is loaded with libyaml into a yaml_document_t and the node tree is
+ * walked with small per-mapping tables (struct fld): each table lists the keys
+ * a mapping allows, the handler that parses each value and where it goes in
+ * the spec.  Everything is validated; a bad value gives one line
+ *
+ *     FILE:LINE:COL: KEY: expected WHAT[, got 'VALUE']
+ *
+ * with KEY the full dotted path (beam.segment_length, chain.bodies[3].axis)
+ * and LINE:COL (1-based) the mark of the offending node: the value for a bad
+ * value, the key for an unknown or duplicate key, the enclosing mapping for a
+ * missing key.
+ *
+ * Loading (bd_case_load), building the spec from a loaded document
+ * (bd_case_from_doc) and finding a node by dotted path (bd_case_find) are
+ * separate so that a later `--set a.b.c=value` can edit the document between
+ * the first two.  They are not in boomdyn.h yet; their prototypes are below.
+ *
+ * Adding a key: one line in the mapping's table (a plain number, vector,
+ * direction or rotation matrix needs no new code), plus a default in
+ * bd_spec_init() or the parent handler, plus a row in docs/case-format.md.
+ */
+#include "boomdyn.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <yaml.h>
+
+/* Candidates for boomdyn.h (with `struct yaml_document_s;` forward-declared). */
+int bd_case_load(const char *path, yaml_document_t *doc, char *err, size_t errlen);
+int bd_case_from_doc(yaml_document_t *doc, const char *path, bd_spec *s, char *err,
+                     size_t errlen);
+yaml_node_t *bd_case_find(yaml_document_t *doc, const char *dotted);
+
+#define PATHMAX 256      /* a dotted key path */
+#define MAXF 24          /* keys in one mapping table */
+#define MAXLINKS 1000000 /* beam.links upper bound */
+#define ROT_TOL 1e-9     /* C0 / attitude: orthonormality and det */
+#define INERTIA_TOL 1e-9 /* relative: symmetry and PSD of an inertia matrix */
+#define PI 3.14159265358979323846
+
+/* ------------------------------------------------------------ context --- */
+
+typedef struct cx {
+  const char *file;
+  yaml_document_t *doc;
+  bd_spec *s;
+  char *err;
+  size_t errlen;
+} cx;
+
+static int fail_mark(cx *c, const yaml_mark_t *m, const char *path, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+static int fail_mark(cx *c, const yaml_mark_t *m, const char *path, const char *fmt, ...) {
+  char msg[512], where[64] = "";
+  va_list ap;
+  if (!c->err || c->errlen == 0) return 2;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  if (m) snprintf(where, sizeof where, ":%zu:%zu", m->line + 1, m->column + 1);
+  if (path && *path)
+    snprintf(c->err, c->errlen, "%s%s: %s: %s", c->file, where, path, msg);
+  else
+    snprintf(c->err, c->errlen, "%s%s: %s", c->file, where, msg);
+  return 2;
+}
+
+#define fail(c, n, path, ...) fail_mark((c), (n) ? &(n)->start_mark : NULL, (path), __VA_ARGS__)
+
+/* ------------------------------------------------------- node helpers --- */
+
+static yaml_node_t *nodeid(const cx *c, int id) { return yaml_document_get_node(c->doc, id); }
+static const char *sval(const yaml_node_t *n) { return (const char *)n->data.scalar.value; }
+static int is_scalar(const yaml_node_t *n) { return n && n->type == YAML_SCALAR_NODE; }
+static int is_seq(const yaml_node_t *n) { return n && n->type == YAML_SEQUENCE_NODE; }
+static int is_map(const yaml_node_t *n) { return n && n->type == YAML_MAPPING_NODE; }
+static size_t seqlen(const yaml_node_t *n) {
+  return (size_t)(n->data.sequence.items.top - n->data.sequence.items.start);
+}
+static yaml_node_t *seqitem(const cx *c, const yaml_node_t *n, size_t i) {
+  return nodeid(c, n->data.sequence.items.start[i]);
+}
+static int key_is(const yaml_node_t *k, const char *name, size_t len) {
+  return is_scalar(k) && k->data.scalar.length == len && memcmp(k->data.scalar.value, name, len) == 0;
+}
+/* First value of key `name` in mapping n (NULL: absent). */
+static yaml_node_t *map_lookup(const cx *c, const yaml_node_t *n, const char *name) {
+  for (yaml_node_pair_t *p = n->data.mapping.pairs.start; p < n->data.mapping.pairs.top; p++)
+    if (key_is(nodeid(c, p->key), name, strlen(name))) return nodeid(c, p->value);
+  return NULL;
+}
+
+/* Dotted paths: parent.key and parent[i] (silently cut at PATHMAX - 1). */
+static void path_cat(char *out, size_t *j, const char *t) {
+  while (*t && *j + 1 < PATHMAX) out[(*j)++] = *t++;
+  out[*j] = 0;
+}
+static void path_key(char *out, const char *parent, const char *key) {
+  size_t j = 0;
+  out[0] = 0;
+  if (parent && *parent) {
+    path_cat(out, &j, parent);
+    path_cat(out, &j, ".");
+  }
+  path_cat(out, &j, key);
+}
+static void path_idx(char *out, const char *parent, size_t i) {
+  char t[32];
+  size_t j = 0;
+  out[0] = 0;
+  snprintf(t, sizeof t, "[%zu]", i);
+  path_cat(out, &j, parent);
+  path_cat(out, &j, t);
+}
+
+/* A scalar's text, printable, one line, at most 40 characters shown. */
+static void scalar_text(const yaml_node_t *n, char *buf, size_t len) {
+  size_t j = 0, L = n->data.scalar.length;
+  const unsigned char *v = n->data.scalar.value;
+  for (size_t i = 0; i < L && j + 4 < len; i++) {
+    if (i == 40) {
+      memcpy(buf + j, "...", 3);
+      j += 3;
+      break;
+    }
+    buf[j++] = (v[i] < 0x20 || v[i] == 0x7f) ? '?' : (char)v[i];
+  }
+  buf[j] = 0;
+}
+
+/* "what we got", for the end of a message. */
+static const char *got(const yaml_node_t *n, char *buf, size_t len) {
+  char t[64];
+  if (!n) {
+    snprintf(buf, len, "nothing");
+  } else if (n->type == YAML_SCALAR_NODE) {
+    scalar_text(n, t, sizeof t);
+    if (n->data.scalar.style == YAML_PLAIN_SCALAR_STYLE)
+      snprintf(buf, len, "'%s'", t);
+    else
+      snprintf(buf, len, "a quoted string '%s'", t);
+  } else if (n->type == YAML_SEQUENCE_NODE) {
+    size_t k = seqlen(n);
+    snprintf(buf, len, "a list of %zu item%s", k, k == 1 ? "" : "s");
+  } else if (n->type == YAML_MAPPING_NODE) {
+    snprintf(buf, len, "a mapping");
+  } else {
+    snprintf(buf, len, "nothing");
+  }
+  return buf;
+}
+
+/* ---------------------------------------------------- value helpers --- */
+
+enum { CN_ANY = 0, CN_NONNEG, CN_POS };
+static const char *const cons_text[] = {"", " >= 0", " > 0"};
+static int cons_ok(double x, int cons) {
+  return cons == CN_ANY || (cons == CN_NONNEG ? x >= 0 : x > 0);
+}
+
+/* A plain scalar in decimal notation (1, -2.5, 1e10, .5), finite. */
+static int parse_number(const yaml_node_t *n, double *x) {
+  if (!is_scalar(n) || n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) return -1;
+  const char *v = sval(n);
+  size_t len = n->data.scalar.length;
+  if (len == 0 || strlen(v) != len) return -1;
+  for (size_t i = 0; i < len; i++)
+    if (!strchr("0123456789+-.eE", v[i])) return -1; /* no hex, inf, nan */
+  char *end;
+  double d = strtod(v, &end);
+  if (end != v + len || !isfinite(d)) return -1;
+  *x = d;
+  return 0;
+}
+
+static int get_number(cx *c, const yaml_node_t *n, const char *path, int cons, double *x) {
+  double d;
+  char g[96];
+  if (parse_number(n, &d) || !cons_ok(d, cons))
+    return fail(c, n, path, "expected a number%s, got %s", cons_text[cons], got(n, g, sizeof g));
+  *x = d;
+  return 0;
+}
+
+static int get_int(cx *c, const yaml_node_t *n, const char *path, int lo, int hi, int *x) {
+  double d;
+  char g[96];
+  if (parse_number(n, &d) || d != floor(d) || d < lo || d > hi)
+    return fail(c, n, path, "expected an integer from %d to %d, got %s", lo, hi, got(n, g, sizeof g));
+  *x = (int)d;
+  return 0;
+}
+
+static int get_vecn(cx *c, const yaml_node_t *n, const char *path, size_t k, int cons, double *out) {
+  char g[96], p[PATHMAX];
+  if (!is_seq(n) || seqlen(n) != k)
+    return fail(c, n, path, "expected a list of %zu numbers%s, got %s", k, cons_text[cons],
+                got(n, g, sizeof g));
+  for (size_t i = 0; i < k; i++) {
+    path_idx(p, path, i);
+    if (get_number(c, seqitem(c, n, i), p, cons, &out[i])) return 2;
+  }
+  return 0;
+}
+
+/* A nonzero vector, normalised. */
+static int get_dir3(cx *c, const yaml_node_t *n, const char *path, double out[3]) {
+  double v[3], m = 0, r = 0;
+  if (get_vecn(c, n, path, 3, CN_ANY, v)) return 2;
+  for (int i = 0; i < 3; i++) m = fmax(m, fabs(v[i]));
+  if (m == 0) return fail(c, n, path, "expected a nonzero direction vector, got [0, 0, 0]");
+  for (int i = 0; i < 3; i++) r += (v[i] / m) * (v[i] / m);
+  r = sqrt(r);
+  for (int i = 0; i < 3; i++) out[i] = v[i] / m / r;
+  return 0;
+}
+
+/* A 3x3 nested list, row-major into m[9]. */
+static int get_mat3(cx *c, const yaml_node_t *n, const char *path, double m[9]) {
+  char g[96], p[PATHMAX];
+  if (!is_seq(n) || seqlen(n) != 3)
+    return fail(c, n, path, "expected a 3x3 matrix (a list of 3 rows of 3 numbers), got %s",
+                got(n, g, sizeof g));
+  for (size_t r = 0; r < 3; r++) {
+    path_idx(p, path, r);
+    yaml_node_t *row = seqitem(c, n, r);
+    if (!is_seq(row) || seqlen(row) != 3)
+      return fail(c, row, p, "expected a matrix row of 3 numbers, got %s", got(row, g, sizeof g));
+    if (get_vecn(c, row, p, 3, CN_ANY, m + 3 * r)) return 2;
+  }
+  return 0;
+}
+
+static double det3(const double a[9]) {
+  return a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6]) +
+         a[2] * (a[3] * a[7] - a[4] * a[6]);
+}
+
+/* A proper rotation matrix: C C^T = I and det C = +1 within ROT_TOL. */
+static int get_rot3(cx *c, const yaml_node_t *n, const char *path, double out[9]) {
+  double m[9], e = 0;
+  if (get_mat3(c, n, path, m)) return 2;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      double d = (i == j) ? -1.0 : 0.0;
+      for (int k = 0; k < 3; k++) d += m[3 * i + k] * m[3 * j + k];
+      e = fmax(e, fabs(d));
+    }
+  double det = det3(m);
+  if (e > ROT_TOL || fabs(det - 1) > ROT_TOL)
+    return fail(c, n, path,
+                "expected a rotation matrix (orthonormal, det +1, within %g), "
+                "got max|C C^T - I| = %.3g, det = %.9g",
+                ROT_TOL, e, det);
+  memcpy(out, m, sizeof m);
+  return 0;
+}
+
+/* Smallest eigenvalue of a symmetric 3x3 matrix (closed form). */
+static double eig_min_sym3(const double a[9]) {
+  double p1 = a[1] * a[1] + a[2] * a[2] + a[5] * a[5];
+  if (p1 == 0) return fmin(a[0], fmin(a[4], a[8]));
+  double q = (a[0] + a[4] + a[8]) / 3;
+  double p2 = (a[0] - q) * (a[0] - q) + (a[4] - q) * (a[4] - q) + (a[8] - q) * (a[8] - q) + 2 * p1;
+  double p = sqrt(p2 / 6), b[9];
+  for (int i = 0; i < 9; i++) b[i] = (a[i] - (i % 4 == 0 ? q : 0)) / p;
+  double r = det3(b) / 2;
+  double phi = r <= -1 ? PI / 3 : r >= 1 ? 0 : acos(r) / 3;
+  return q + 2 * p * cos(phi + 2 * PI / 3);
+}
+
+/* Central inertia: principal [I1, I2, I3] (each >= 0) or a symmetric positive
+ * semidefinite 3x3 nested list. */
+static int get_inertia(cx *c, const yaml_node_t *n, const char *path, double I[9]) {
+  char g[96];
+  if (is_seq(n) && seqlen(n) == 3 && !is_seq(seqitem(c, n, 0))) {
+    double d[3];
+    if (get_vecn(c, n, path, 3, CN_NONNEG, d)) return 2;
+    memset(I, 0, 9 * sizeof *I);
+    I[0] = d[0], I[4] = d[1], I[8] = d[2];
+    return 0;
+  }
+  if (!is_seq(n) || seqlen(n) != 3)
+    return fail(c, n, path, "expected principal moments [I1, I2, I3] or a 3x3 matrix, got %s",
+                got(n, g, sizeof g));
+  double m[9], s = 0;
+  if (get_mat3(c, n, path, m)) return 2;
+  for (int i = 0; i < 9; i++) s = fmax(s, fabs(m[i]));
+  for (int i = 0; i < 3; i++)
+    for (int j = i + 1; j < 3; j++)
+      if (fabs(m[3 * i + j] - m[3 * j + i]) > INERTIA_TOL * s)
+        return fail(c, n, path, "expected a symmetric matrix, got [%d][%d] = %g but [%d][%d] = %g",
+                    i, j, m[3 * i + j], j, i, m[3 * j + i]);
+  for (int i = 0; i < 3; i++)
+    for (int j = i + 1; j < 3; j++) m[3 * i + j] = m[3 * j + i] = 0.5 * (m[3 * i + j] + m[3 * j + i]);
+  double lmin = eig_min_sym3(m);
+  if (lmin < -INERTIA_TOL * s)
+    return fail(c, n, path, "expected a positive semidefinite matrix, got smallest eigenvalue %g", lmin);
+  memcpy(I, m, sizeof m);
+  return 0;
+}
+
+/* A string from a closed set; *idx its index. */
+static int get_enum(cx *c, const yaml_node_t *n, const char *path, const char *const *names, int nn,
+                    int *idx) {
+  char g[96], list[256] = "";
+  if (is_scalar(n))
+    for (int i = 0; i < nn; i++)
+      if (key_is(n, names[i], strlen(names[i]))) {
+        *idx = i;
+        return 0;
+      }
+  for (int i = 0; i < nn; i++) {
+    size_t l = strlen(list);
+    snprintf(list + l, sizeof list - l, "%s%s", i == 0 ? "" : i == nn - 1 ? " or " : ", ", names[i]);
+  }
+  return fail(c, n, path, "expected %s, got %s", list, got(n, g, sizeof g));
+}
+
+/* ------------------------------------------------------ the walker --- */
+/* A mapping is described by a table of keys.  `applies` and `req` are bit
+ * masks of "variants" (the value of a `type` / `shape` key, bit 1u << index;
+ * mappings without variants use variant 1): a key outside `applies` is an
+ * error ("does not apply to type X"), a key in `req` must be present.  The
+ * handler gets the value node, its path and the base pointer of the struct
+ * the table's offsets refer to; fn == NULL: the parent handles that key. */
+
+typedef struct fld fld;
+typedef int (*fld_fn)(cx *c, yaml_node_t *v, const char *path, void *base, const fld *f);
+struct fld {
+  const char *key;
+  fld_fn fn;
+  size_t off;      /* into the base struct */
+  int cons;        /* CN_* for numbers */
+  unsigned applies; /* 0: every variant */
+  unsigned req;     /* variants where required */
+  const fld *sub;   /* h_map: the nested table */
+  int nsub;
+};
+#define ALWAYS (~0u)
+#define V(k) (1u << (k))
+#define NF(tab) ((int)(sizeof(tab) / sizeof((tab)[0])))
+#define AT(base, f) ((void *)((char *)(base) + (f)->off))
+
+typedef struct seen {
+  yaml_node_t *key[MAXF], *val[MAXF];
+} seen;
+
+static int applies(const fld *f, unsigned variant) { return f->applies == 0 || (f->applies & variant); }
+
+/* Phase 1: the keys (unknown, duplicate, not applicable, missing). */
+static int map_collect(cx *c, yaml_node_t *map, const char *path, const fld *tab, int nf,
+                       unsigned variant, const char *vname, seen *sn) {
+  char g[96], p[PATHMAX], kt[64];
+  memset(sn, 0, sizeof *sn);
+  if (!is_map(map)) return fail(c, map, path, "expected a mapping, got %s", got(map, g, sizeof g));
+  for (yaml_node_pair_t *pr = map->data.mapping.pairs.start; pr < map->data.mapping.pairs.top; pr++) {
+    yaml_node_t *k = nodeid(c, pr->key), *v = nodeid(c, pr->value);
+    if (!is_scalar(k)) return fail(c, k, path, "expected a string key, got %s", got(k, g, sizeof g));
+    int i;
+    for (i = 0; i < nf; i++)
+      if (key_is(k, tab[i].key, strlen(tab[i].key))) break;
+    scalar_text(k, kt, sizeof kt);
+    path_key(p, path, kt);
+    if (i == nf) {
+      char list[512] = "";
+      for (int j = 0; j < nf; j++)
+        if (applies(&tab[j], variant)) {
+          size_t l = strlen(list);
+          snprintf(list + l, sizeof list - l, "%s%s", l ? ", " : "", tab[j].key);
+        }
+      return fail(c, k, p, "unknown key '%s' (expected one of: %s)", kt, list);
+    }
+    if (sn->key[i])
+      return fail(c, k, p, "duplicate key '%s' (first given at line %zu)", kt,
+                  sn->key[i]->start_mark.line + 1);
+    if (!applies(&tab[i], variant))
+      return fail(c, k, p, "key '%s' does not apply to %s", p, vname ? vname : "this case");
+    sn->key[i] = k;
+    sn->val[i] = v;
+  }
+  for (int i = 0; i < nf; i++)
+    if ((tab[i].req & variant) && !sn->val[i]) {
+      path_key(p, path, tab[i].key);
+      if (vname && tab[i].req != ALWAYS)
+        return fail(c, map, p, "missing required key (required with %s)", vname);
+      return fail(c, map, p, "missing required key");
+    }
+  return 0;
+}
+
+/* Phase 2: the values, in table order (so a handler may use earlier keys). */
+static int map_apply(cx *c, const char *path, const fld *tab, int nf, void *base, const seen *sn) {
+  char p[PATHMAX];
+  for (int i = 0; i < nf; i++)
+    if (sn->val[i] && tab[i].fn) {
+      path_key(p, path, tab[i].key);
+      if (tab[i].fn(c, sn->val[i], p, base, &tab[i])) return 2;
+    }
+  return 0;
+}
+
+static int walk_map(cx *c, yaml_node_t *map, const char *path, const fld *tab, int nf,
+                    unsigned variant, const char *vname, void *base, seen *sn) {
+  if (map_collect(c, map, path, tab, nf, variant, vname, sn)) return 2;
+  return map_apply(c, path, tab, nf, base, sn);
+}
+
+static yaml_node_t *seen_val(const seen *sn, const fld *tab, int nf, const char *key) {
+  for (int i = 0; i < nf; i++)
+    if (!strcmp(tab[i].key, key)) return sn->val[i];
+  return NULL;
+}
+static yaml_node_t *seen_key(const seen *sn, const fld *tab, int nf, const char *key) {
+  for (int i = 0; i < nf; i++)
+    if (!strcmp(tab[i].key, key)) return sn->key[i];
+  return NULL;
+}
+
+/* The variant of a mapping from its selector key (type, shape); def < 0: required. */
+static int pick_variant(cx *c, yaml_node_t *map, const char *path, const char *key,
+                        const char *const *names, int nn, int def, int *idx) {
+  char g[96], p[PATHMAX];
+  if (!is_map(map)) return fail(c, map, path, "expected a mapping, got %s", got(map, g, sizeof g));
+  path_key(p, path, key);
+  yaml_node_t *v = map_lookup(c, map, key);
+  if (!v) {
+    if (def < 0) return fail(c, map, p, "missing required key");
+    *idx = def;
+    return 0;
+  }
+  return get_enum(c, v, p, names, nn, idx);
+}
+
+/* ----------------------------------------------------- plain handlers --- */
+
+#define UNUSED(x) (void)(x)
+
+static int h_num(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  return get_number(c, v, p, f->cons, (double *)AT(b, f));
+}
+static int h_vec3(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  return get_vecn(c, v, p, 3, f->cons, (double *)AT(b, f));
+}
+static int h_dir3(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  return get_dir3(c, v, p, (double *)AT(b, f));
+}
+static int h_rot3(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  return get_rot3(c, v, p, (double *)AT(b, f));
+}
+static int h_inertia(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  return get_inertia(c, v, p, (double *)AT(b, f));
+}
+/* A scalar for all three, or a list of 3 (f->cons applies to each). */
+static int h_diag3(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  double *d = AT(b, f);
+  if (is_scalar(v)) {
+    double x;
+    char g[96];
+    if (parse_number(v, &x) || !cons_ok(x, f->cons))
+      return fail(c, v, p, "expected a number%s or a list of 3, got %s", cons_text[f->cons],
+                  got(v, g, sizeof g));
+    d[0] = d[1] = d[2] = x;
+    return 0;
+  }
+  return get_vecn(c, v, p, 3, f->cons, d);
+}
+/* A nested mapping described entirely by f->sub (same base pointer). */
+static int h_map(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  seen sn;
+  return walk_map(c, v, p, f->sub, f->nsub, 1u, NULL, AT(b, f), &sn);
+}
+
+/* ---------------------------------------------------------- top level --- */
+
+static int h_name(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  char *name = AT(b, f), g[96];
+  size_t cap = sizeof c->s->name - 1;
+  if (!is_scalar(v) || v->data.scalar.length == 0 || v->data.scalar.length > cap ||
+      strlen(sval(v)) != v->data.scalar.length)
+    return fail(c, v, p, "expected a string of 1 to %zu characters, got %s", cap, got(v, g, sizeof g));
+  for (const char *q = sval(v); *q; q++)
+    if ((unsigned char)*q < 0x20 || *q == 0x7f || *q == '/')
+      return fail(c, v, p, "expected a name without '/' or control characters, got %s",
+                  got(v, g, sizeof g));
+  memcpy(name, sval(v), v->data.scalar.length + 1);
+  return 0;
+}
+
+/* ---------------------------------------------------------------- chain --- */
+
+static int h_axis(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_body_spec *B = b;
+  UNUSED(f);
+  if (get_dir3(c, v, p, B->axis[0])) return 2;
+  B->ndof = 1;
+  return 0;
+}
+
+static int h_axes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_body_spec *B = b;
+  char g[96], pi[PATHMAX];
+  UNUSED(f);
+  if (!is_seq(v) || seqlen(v) < 1 || seqlen(v) > BD_MAXHINGE)
+    return fail(c, v, p, "expected a list of 1 to %d axis vectors, got %s", BD_MAXHINGE,
+                got(v, g, sizeof g));
+  for (size_t i = 0; i < seqlen(v); i++) {
+    path_idx(pi, p, i);
+    if (get_dir3(c, seqitem(c, v, i), pi, B->axis[i])) return 2;
+  }
+  B->ndof = (int)seqlen(v);
+  return 0;
+}
+
+/* stiffness, damping, rest: a scalar for every axis, or one per axis. */
+static int h_peraxis(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_body_spec *B = b;
+  double *d = AT(b, f), x;
+  char g[96];
+  if (is_seq(v) && seqlen(v) == (size_t)B->ndof) return get_vecn(c, v, p, seqlen(v), f->cons, d);
+  if (is_scalar(v) && !parse_number(v, &x) && cons_ok(x, f->cons)) {
+    for (int i = 0; i < B->ndof; i++) d[i] = x;
+    return 0;
+  }
+  return fail(c, v, p, "expected a number%s or a list of %d (one per axis), got %s",
+              cons_text[f->cons], B->ndof, got(v, g, sizeof g));
+}
+
+#define BF(key, fn, member, cons) {key, fn, offsetof(bd_body_spec, member), cons, 0, 0, NULL, 0}
+static const fld body_tab[] = {
+    BF("mass", h_num, mass, CN_NONNEG),
+    BF("inertia", h_inertia, inertia, CN_ANY),
+    BF("r1", h_vec3, r1, CN_ANY),
+    BF("r2", h_vec3, r2, CN_ANY),
+    BF("C0", h_rot3, C0, CN_ANY),
+    BF("axis", h_axis, axis, CN_ANY),
+    BF("axes", h_axes, axis, CN_ANY),
+    BF("stiffness", h_peraxis, stiffness, CN_NONNEG),
+    BF("damping", h_peraxis, damping, CN_NONNEG),
+    BF("rest", h_peraxis, rest, CN_ANY),
+    BF("force", h_vec3, force, CN_ANY),
+    BF("torque", h_vec3, torque, CN_ANY),
+};
+
+static void body_defaults(bd_body_spec *B) {
+  memset(B, 0, sizeof *B);
+  B->C0[0] = B->C0[4] = B->C0[8] = 1;
+  B->ndof = 1;
+  B->axis[0][2] = 1;
+}
+
+static int h_bodies(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_spec *s = c->s;
+  char g[96], pi[PATHMAX];
+  UNUSED(b), UNUSED(f);
+  if (!is_seq(v) || seqlen(v) < 1)
+    return fail(c, v, p, "expected a non-empty list of bodies, got %s", got(v, g, sizeof g));
+  size_t n = seqlen(v);
+  s->body = calloc(n, sizeof *s->body);
+  if (!s->body) return fail_mark(c, NULL, NULL, "out of memory");
+  s->nbody = (int)n;
+  s->kind = BD_CHAIN;
+  for (size_t i = 0; i < n; i++) {
+    bd_body_spec *B = &s->body[i];
+    yaml_node_t *bn = seqitem(c, v, i);
+    seen sn;
+    body_defaults(B);
+    path_idx(pi, p, i);
+    if (map_collect(c, bn, pi, body_tab, NF(body_tab), 1u, NULL, &sn)) return 2;
+    if (seen_val(&sn, body_tab, NF(body_tab), "axis") && seen_val(&sn, body_tab, NF(body_tab), "axes")) {
+      char pk[PATHMAX];
+      path_key(pk, pi, "axes");
+      return fail(c, seen_key(&sn, body_tab, NF(body_tab), "axes"), pk,
+                  "expected either 'axis' or 'axes', not both");
+    }
+    if (map_apply(c, pi, body_tab, NF(body_tab), B, &sn)) return 2;
+  }
+  return 0;
+}
+
+static const fld chain_tab[] = {
+    {"bodies", h_bodies, 0, CN_ANY, 0, ALWAYS, NULL, 0},
+};
+
+/* ----------------------------------------------------------------- beam --- */
+
+static const char *const model_names[] = {"planar", "spatial"};
+static const char *const shape_names[] = {"tube", "solid"};
+
+static int h_model(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  int k;
+  UNUSED(b), UNUSED(f);
+  if (get_enum(c, v, p, model_names, 2, &k)) return 2;
+  c->s->kind = k == 0 ? BD_BEAM_PLANAR : BD_BEAM_SPATIAL;
+  return 0;
+}
+
+static int h_links(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  return get_int(c, v, p, 1, MAXLINKS, (int *)AT(b, f));
+}
+
+enum { SH_TUBE = 0, SH_SOLID = 1 };
+#define BEAMF(key, fn, member, cons, app, req) \
+  {key, fn, offsetof(bd_beam_spec, member), cons, app, req, NULL, 0}
+static const fld section_tab[] = {
+    {"shape", NULL, 0, CN_ANY, 0, ALWAYS, NULL, 0},
+    BEAMF("diameter", h_num, diameter, CN_POS, 0, ALWAYS),
+    BEAMF("wall", h_num, wall, CN_POS, V(SH_TUBE), V(SH_TUBE)),
+};
+
+static int h_section(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_beam_spec *bm = b;
+  char vname[32], pw[PATHMAX], g[96];
+  int k;
+  seen sn;
+  UNUSED(f);
+  if (pick_variant(c, v, p, "shape", shape_names, 2, -1, &k)) return 2;
+  snprintf(vname, sizeof vname, "shape %s", shape_names[k]);
+  bm->section = k == SH_TUBE ? BD_SECTION_TUBE : BD_SECTION_SOLID;
+  if (walk_map(c, v, p, section_tab, NF(section_tab), V(k), vname, bm, &sn)) return 2;
+  if (k == SH_TUBE && bm->wall > bm->diameter / 2) {
+    yaml_node_t *w = seen_val(&sn, section_tab, NF(section_tab), "wall");
+    path_key(pw, p, "wall");
+    return fail(c, w, pw, "expected a number > 0 and <= diameter/2 (= %g), got %s", bm->diameter / 2,
+                got(w, g, sizeof g));
+  }
+  return 0;
+}
+
+static const fld shear_tab[] = {
+    BEAMF("kappa", h_num, kappa, CN_POS, 0, ALWAYS),
+    BEAMF("G", h_num, G, CN_POS, 0, ALWAYS),
+    BEAMF("area", h_num, area, CN_POS, 0, 0),
+};
+
+static int h_shear(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_beam_spec *bm = b;
+  seen sn;
+  UNUSED(f);
+  if (map_collect(c, v, p, shear_tab, NF(shear_tab), 1u, NULL, &sn)) return 2;
+  if (!seen_val(&sn, shear_tab, NF(shear_tab), "area") && bm->section == BD_SECTION_NONE) {
+    char pa[PATHMAX];
+    path_key(pa, p, "area");
+    return fail(c, v, pa, "missing required key (required without beam.section)");
+  }
+  return map_apply(c, p, shear_tab, NF(shear_tab), bm, &sn);
+}
+
+static const fld tip_tab[] = {
+    BEAMF("mass", h_num, tip_mass, CN_NONNEG, 0, 0),
+    BEAMF("inertia", h_diag3, tip_inertia, CN_NONNEG, 0, 0),
+};
+
+static const fld beam_tab[] = {
+    {"model", h_model, 0, CN_ANY, 0, 0, NULL, 0},
+    BEAMF("links", h_links, links, CN_ANY, 0, ALWAYS),
+    BEAMF("segment_length", h_num, L, CN_POS, 0, ALWAYS),
+    BEAMF("rho", h_num, rho, CN_POS, 0, ALWAYS),
+    BEAMF("EI", h_num, EI, CN_NONNEG, 0, 0),
+    BEAMF("E", h_num, E, CN_POS, 0, 0),
+    {"section", h_section, 0, CN_ANY, 0, 0, NULL, 0}, /* before shear: it needs to know */
+    {"shear", h_shear, 0, CN_ANY, 0, 0, NULL, 0},
+    BEAMF("damping", h_num, damping, CN_NONNEG, 0, 0),
+    {"tip", h_map, 0, CN_ANY, 0, 0, tip_tab, NF(tip_tab)},
+};
+
+static int h_beam(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_beam_spec *bm = AT(b, f);
+  char pk[PATHMAX];
+  seen sn;
+  const int nf = NF(beam_tab);
+  c->s->kind = BD_BEAM_PLANAR;
+  if (map_collect(c, v, p, beam_tab, nf, 1u, NULL, &sn)) return 2;
+  yaml_node_t *kei = seen_key(&sn, beam_tab, nf, "EI"), *ke = seen_key(&sn, beam_tab, nf, "E");
+  if (kei && ke) {
+    yaml_node_t *later = ke->start_mark.index > kei->start_mark.index ? ke : kei;
+    path_key(pk, p, later == ke ? "E" : "EI");
+    return fail(c, later, pk, "expected either 'EI' or 'E' (with 'section'), not both");
+  }
+  if (!kei && !ke) {
+    path_key(pk, p, "EI");
+    return fail(c, v, pk, "missing required key (give 'EI', or 'E' with 'section')");
+  }
+  if (ke && !seen_val(&sn, beam_tab, nf, "section")) {
+    path_key(pk, p, "section");
+    return fail(c, v, pk, "missing required key (required with 'E')");
+  }
+  if (map_apply(c, p, beam_tab, nf, bm, &sn)) return 2;
+  if (!kei) bm->EI = -1;
+  return 0;
+}
+
+/* ----------------------------------------------------------------- base --- */
+
+static const char *const rot_names[] = {"none", "constant", "spinup", "eq26", "table"};
+static const bd_rot_kind rot_kinds[] = {BD_ROT_NONE, BD_ROT_CONSTANT, BD_ROT_SPINUP, BD_ROT_EQ26,
+                                        BD_ROT_TABLE};
+enum { RT_NONE = 0, RT_CONSTANT, RT_SPINUP, RT_EQ26, RT_TABLE };
+
+static int h_times(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_rot_spec *r = b;
+  char g[96], pi[PATHMAX];
+  UNUSED(f);
+  if (!is_seq(v) || seqlen(v) < 2)
+    return fail(c, v, p, "expected a list of at least 2 times, got %s", got(v, g, sizeof g));
+  size_t n = seqlen(v);
+  r->tab_t = calloc(n, sizeof *r->tab_t);
+  if (!r->tab_t) return fail_mark(c, NULL, NULL, "out of memory");
+  r->ntab = (int)n;
+  for (size_t i = 0; i < n; i++) {
+    yaml_node_t *it = seqitem(c, v, i);
+    path_idx(pi, p, i);
+    if (get_number(c, it, pi, CN_ANY, &r->tab_t[i])) return 2;
+    if (i > 0 && !(r->tab_t[i] > r->tab_t[i - 1]))
+      return fail(c, it, pi, "expected a time > %g (strictly increasing), got %s", r->tab_t[i - 1],
+                  got(it, g, sizeof g));
+  }
+  return 0;
+}
+
+static int h_omegas(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_rot_spec *r = b;
+  char g[96], pi[PATHMAX];
+  UNUSED(f);
+  if (!is_seq(v) || seqlen(v) != (size_t)r->ntab)
+    return fail(c, v, p, "expected a list of %d vectors (one per time), got %s", r->ntab,
+                got(v, g, sizeof g));
+  r->tab_w = calloc(3 * (size_t)r->ntab, sizeof *r->tab_w);
+  if (!r->tab_w) return fail_mark(c, NULL, NULL, "out of memory");
+  for (size_t i = 0; i < seqlen(v); i++) {
+    path_idx(pi, p, i);
+    if (get_vecn(c, seqitem(c, v, i), pi, 3, CN_ANY, r->tab_w + 3 * i)) return 2;
+  }
+  return 0;
+}
+
+#define ROTF(key, fn, member, cons, app, req) \
+  {key, fn, offsetof(bd_rot_spec, member), cons, app, req, NULL, 0}
+static const fld rot_tab[] = {
+    {"type", NULL, 0, CN_ANY, 0, 0, NULL, 0},
+    ROTF("omega", h_vec3, omega, CN_ANY, V(RT_CONSTANT), V(RT_CONSTANT)),
+    ROTF("axis", h_dir3, omega, CN_ANY, V(RT_SPINUP) | V(RT_EQ26), 0),
+    ROTF("omega0", h_num, omega0, CN_ANY, V(RT_SPINUP), 0),
+    ROTF("omega1", h_num, omega1, CN_ANY, V(RT_SPINUP) | V(RT_EQ26), V(RT_SPINUP)),
+    ROTF("t0", h_num, t0, CN_ANY, V(RT_SPINUP), 0),
+    ROTF("t1", h_num, t1, CN_ANY, V(RT_SPINUP) | V(RT_EQ26), V(RT_SPINUP)),
+    ROTF("bias", h_vec3, bias, CN_ANY, V(RT_EQ26), 0),
+    ROTF("times", h_times, tab_t, CN_ANY, V(RT_TABLE), V(RT_TABLE)),
+    ROTF("omegas", h_omegas, tab_w, CN_ANY, V(RT_TABLE), V(RT_TABLE)), /* after times */
+};
+
+static int h_rotation(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_rot_spec *r = &c->s->rot;
+  char vname[32], pk[PATHMAX], g[96];
+  int k;
+  seen sn;
+  UNUSED(b), UNUSED(f);
+  if (pick_variant(c, v, p, "type", rot_names, NF(rot_names), RT_NONE, &k)) return 2;
+  snprintf(vname, sizeof vname, "type %s", rot_names[k]);
+  r->kind = rot_kinds[k];
+  if (k == RT_SPINUP || k == RT_EQ26) {
+    r->omega[0] = r->omega[1] = 0, r->omega[2] = 1; /* axis b3 */
+  }
+  if (k == RT_EQ26) {
+    r->omega1 = 0.0174533;
+    r->t1 = 600;
+    r->bias[0] = 0.001, r->bias[1] = r->bias[2] = 0;
+  }
+  if (walk_map(c, v, p, rot_tab, NF(rot_tab), V(k), vname, r, &sn)) return 2;
+  yaml_node_t *t1 = seen_val(&sn, rot_tab, NF(rot_tab), "t1");
+  path_key(pk, p, "t1");
+  if (k == RT_SPINUP && !(r->t1 > r->t0))
+    return fail(c, t1, pk, "expected a number > t0 (= %g), got %s", r->t0, got(t1, g, sizeof g));
+  if (k == RT_EQ26 && !(r->t1 > 0))
+    return fail(c, t1, pk, "expected a number > 0, got %s", got(t1, g, sizeof g));
+  return 0;
+}
+
+static const char *const trans_names[] = {"none", "sine"};
+enum { TT_NONE = 0, TT_SINE };
+#define TRF(key, fn, member, cons, req) \
+  {key, fn, offsetof(bd_trans_spec, member), cons, V(TT_SINE), req, NULL, 0}
+static const fld trans_tab[] = {
+    {"type", NULL, 0, CN_ANY, 0, 0, NULL, 0},
+    TRF("direction", h_dir3, direction, CN_ANY, V(TT_SINE)),
+    TRF("amplitude", h_num, amplitude, CN_NONNEG, V(TT_SINE)),
+    TRF("frequency", h_num, frequency, CN_POS, V(TT_SINE)),
+    TRF("phase", h_num, phase, CN_ANY, 0),
+};
+
+static int h_translation(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_trans_spec *t = &c->s->trans;
+  char vname[32];
+  int k;
+  seen sn;
+  UNUSED(b), UNUSED(f);
+  if (pick_variant(c, v, p, "type", trans_names, NF(trans_names), TT_NONE, &k)) return 2;
+  snprintf(vname, sizeof vname, "type %s", trans_names[k]);
+  t->kind = k == TT_SINE ? BD_TRANS_SINE : BD_TRANS_NONE;
+  return walk_map(c, v, p, trans_tab, NF(trans_tab), V(k), vname, t, &sn);
+}
+
+#define SF(key, fn, member, cons) {key, fn, offsetof(bd_spec, member), cons, 0, 0, NULL, 0}
+static const fld anchor_tab[] = {
+    SF("direction", h_dir3, anchor_dir, CN_ANY),
+    SF("d", h_num, anchor_d, CN_NONNEG),
+};
+
+static const fld base_tab[] = {
+    {"rotation", h_rotation, 0, CN_ANY, 0, 0, NULL, 0},
+    {"translation", h_translation, 0, CN_ANY, 0, 0, NULL, 0},
+    {"anchor", h_map, 0, CN_ANY, 0, 0, anchor_tab, NF(anchor_tab)},
+    SF("attitude", h_rot3, C_NB0, CN_ANY),
+};
+
+/* -------------------------------------------------------------- initial --- */
+
+/* Total hinge DOF of the spec (the length of q). */
+static int spec_ndof(const bd_spec *s) {
+  int n = 0;
+  if (s->kind == BD_CHAIN)
+    for (int i = 0; i < s->nbody; i++) n += s->body[i].ndof;
+  else
+    n = s->beam.links * (s->kind == BD_BEAM_SPATIAL ? 2 : 1);
+  return n;
+}
+
+static int get_state(cx *c, yaml_node_t *v, const char *p, double **x, int *nx) {
+  int n = spec_ndof(c->s);
+  char g[96];
+  if (!is_seq(v) || seqlen(v) != (size_t)n)
+    return fail(c, v, p, "expected a list of %d numbers (one per hinge DOF), got %s", n,
+                got(v, g, sizeof g));
+  *x = calloc((size_t)n, sizeof **x);
+  if (!*x) return fail_mark(c, NULL, NULL, "out of memory");
+  *nx = n;
+  return get_vecn(c, v, p, (size_t)n, CN_ANY, *x);
+}
+static int h_q(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  UNUSED(b), UNUSED(f);
+  return get_state(c, v, p, &c->s->q0, &c->s->nq0);
+}
+static int h_u(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  UNUSED(b), UNUSED(f);
+  return get_state(c, v, p, &c->s->u0, &c->s->nu0);
+}
+static const fld initial_tab[] = {
+    {"q", h_q, 0, CN_ANY, 0, 0, NULL, 0},
+    {"u", h_u, 0, CN_ANY, 0, 0, NULL, 0},
+};
+
+/* ------------------------------------------------------------ the case --- */
+
+static const fld top_tab[] = {
+    SF("name", h_name, name, CN_ANY),
+    {"chain", h_map, 0, CN_ANY, 0, 0, chain_tab, NF(chain_tab)},
+    SF("beam", h_beam, beam, CN_ANY),
+    {"base", h_map, 0, CN_ANY, 0, 0, base_tab, NF(base_tab)},
+    SF("gravity", h_vec3, gravity, CN_ANY),
+    {"initial", h_map, 0, CN_ANY, 0, 0, initial_tab, NF(initial_tab)}, /* last: needs the DOF */
+};
+
+/* Default name: the file's basename without .yaml / .yml. */
+static void default_name(const char *path, char *name, size_t cap) {
+  const char *b = strrchr(path, '/');
+  b = b ? b + 1 : path;
+  size_t n = strlen(b);
+  if (n > 5 && !strcmp(b + n - 5, ".yaml"))
+    n -= 5;
+  else if (n > 4 && !strcmp(b + n - 4, ".yml"))
+    n -= 4;
+  if (n == 0) b = "case", n = 4;
+  if (n > cap - 1) n = cap - 1;
+  memcpy(name, b, n);
+  name[n] = 0;
+}
+
+static int case_build(cx *c) {
+  bd_spec *s = c->s;
+  yaml_node_t *root = yaml_document_get_root_node(c->doc);
+  char g[96];
+  seen sn;
+  const int nf = NF(top_tab);
+  if (!root || (is_scalar(root) && root->data.scalar.length == 0)) {
+    yaml_mark_t m = {0, 0, 0};
+    return fail_mark(c, &m, NULL, "expected a YAML mapping at top level");
+  }
+  if (!is_map(root))
+    return fail(c, root, NULL, "expected a YAML mapping at top level, got %s", got(root, g, sizeof g));
+  default_name(c->file, s->name, sizeof s->name);
+  if (map_collect(c, root, "", top_tab, nf, 1u, NULL, &sn)) return 2;
+  yaml_node_t *kc = seen_key(&sn, top_tab, nf, "chain"), *kb = seen_key(&sn, top_tab, nf, "beam");
+  if (kc && kb) {
+    yaml_node_t *later = kb->start_mark.index > kc->start_mark.index ? kb : kc;
+    return fail(c, later, later == kb ? "beam" : "chain",
+                "expected exactly one of 'chain' or 'beam', got both");
+  }
+  if (!kc && !kb)
+    return fail(c, root, "chain", "missing required key (give exactly one of 'chain' or 'beam')");
+  if (map_apply(c, "", top_tab, nf, s, &sn)) return 2;
+  /* cross-section checks */
+  if (s->kind != BD_CHAIN && s->anchor_d > s->beam.L) {
+    yaml_node_t *d = bd_case_find(c->doc, "base.anchor.d");
+    return fail(c, d, "base.anchor.d", "expected a number <= beam.segment_length (= %g), got %s",
+                s->beam.L, got(d, g, sizeof g));
+  }
+  return 0;
+}
+
+/* ------------------------------------------------------------ public --- */
+
+/* The node at a dotted path ("base.rotation.omega", "chain.bodies[2].mass",
+ * "initial.q[0]") of a loaded case document, or NULL.  The first of
+ * duplicate keys wins (the reader rejects duplicates anyway). */
+yaml_node_t *bd_case_find(yaml_document_t *doc, const char *dotted) {
+  yaml_node_t *n = yaml_document_get_root_node(doc);
+  const char *p = dotted;
+  if (!p || !*p) return n;
+  while (n && *p) {
+    if (*p == '[') {
+      char *end;
+      if (p[1] < '0' || p[1] > '9') return NULL;
+      unsigned long i = strtoul(p + 1, &end, 10);
+      if (*end != ']' || !is_seq(n) || i >= seqlen(n)) return NULL;
+      n = yaml_document_get_node(doc, n->data.sequence.items.start[i]);
+      p = end + 1;
+    } else {
+      size_t k = strcspn(p, ".[");
+      if (k == 0 || !is_map(n)) return NULL;
+      yaml_node_t *hit = NULL;
+      for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top && !hit;
+           pr++)
+        if (key_is(yaml_document_get_node(doc, pr->key), p, k))
+          hit = yaml_document_get_node(doc, pr->value);
+      n = hit;
+      p += k;
+    }
+    if (*p == '.') {
+      p++;
+      if (!*p || *p == '.' || *p == '[') return NULL;
+    } else if (*p && *p != '[') {
+      return NULL;
+    }
+  }
+  return n;
+}
+
+/* Line and column (0-based) of a byte offset in the file, for reader errors. */
+static void offset_mark(FILE *f, size_t off, yaml_mark_t *m) {
+  m->index = off, m->line = 0, m->column = 0;
+  rewind(f);
+  for (size_t i = 0; i < off; i++) {
+    int ch = getc(f);
+    if (ch == EOF) break;
+    if (ch == '\n')
+      m->line++, m->column = 0;
+    else
+      m->column++;
+  }
+}
+
+static int yaml_fail(cx *c, yaml_parser_t *ps, FILE *f) {
+  switch (ps->error) {
+  case YAML_MEMORY_ERROR:
+    return fail_mark(c, NULL, NULL, "out of memory reading YAML");
+  case YAML_READER_ERROR: {
+    yaml_mark_t m;
+    offset_mark(f, ps->problem_offset, &m);
+    return fail_mark(c, &m, NULL, "malformed YAML: %s", ps->problem ? ps->problem : "read error");
+  }
+  default:
+    if (ps->context)
+      return fail_mark(c, &ps->problem_mark, NULL, "malformed YAML: %s (%s at line %zu, column %zu)",
+                       ps->problem ? ps->problem : "error", ps->context, ps->context_mark.line + 1,
+                       ps->context_mark.column + 1);
+    return fail_mark(c, &ps->problem_mark, NULL, "malformed YAML: %s",
+                     ps->problem ? ps->problem : "error");
+  }
+}
+
+/* Load the (single) YAML document of a case file.  0, or 2 with err set;
+ * on success the caller owns *doc (yaml_document_delete). */
+int bd_case_load(const char *path, yaml_document_t *doc, char *err, size_t errlen) {
+  cx c = {path, doc, NULL, err, errlen};
+  struct stat st;
+  FILE *f = fopen(path, "rb");
+  if (!f) return fail_mark(&c, NULL, NULL, "cannot open: %s", strerror(errno));
+  if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+    fclose(f);
+    return fail_mark(&c, NULL, NULL, "cannot open: %s", strerror(EISDIR));
+  }
+  yaml_parser_t ps;
+  if (!yaml_parser_initialize(&ps)) {
+    fclose(f);
+    return fail_mark(&c, NULL, NULL, "out of memory reading YAML");
+  }
+  yaml_parser_set_input_file(&ps, f);
+  int rc = 0;
+  if (!yaml_parser_load(&ps, doc)) {
+    rc = yaml_fail(&c, &ps, f); /* libyaml has already emptied doc */
+  } else {
+    yaml_document_t more;
+    if (!yaml_parser_load(&ps, &more)) {
+      rc = yaml_fail(&c, &ps, f);
+      yaml_document_delete(doc);
+    } else {
+      yaml_node_t *r2 = yaml_document_get_root_node(&more);
+      if (r2 && yaml_document_get_root_node(doc)) {
+        rc = fail(&c, r2, NULL, "expected a single YAML document, got a second one");
+        yaml_document_delete(doc);
+      }
+      yaml_document_delete(&more);
+    }
+  }
+  yaml_parser_delete(&ps);
+  fclose(f);
+  return rc;
+}
+
+/* Build a spec from a loaded document (path: for messages and the default
+ * name).  Calls bd_spec_init(s); on failure s is freed and re-initialised. */
+int bd_case_from_doc(yaml_document_t *doc, const char *path, bd_spec *s, char *err, size_t errlen) {
+  cx c = {path, doc, s, err, errlen};
+  bd_spec_init(s);
+  if (case_build(&c)) {
+    bd_spec_free(s);
+    bd_spec_init(s);
+    return 2;
+  }
+  return 0;
+}
+
+int bd_case_read(const char *path, bd_spec *s, char *err, size_t errlen) {
+  yaml_document_t doc;
+  if (err && errlen) err[0] = 0;
+  bd_spec_init(s);
+  if (bd_case_load(path, &doc, err, errlen)) return 2;
+  int rc = bd_case_from_doc(&doc, path, s, err, errlen);
+  yaml_document_delete(&doc);
+  return rc;
+}

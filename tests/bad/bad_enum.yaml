@@ -1,0 +1,6 @@
+beam:
+  model: curved
+  links: 3
+  segment_length: 1
+  rho: 0.1
+  EI: 10

@@ -1,0 +1,8 @@
+chain:
+  bodies:
+    - mass: 1
+beam:
+  links: 3
+  segment_length: 1
+  rho: 0.1
+  EI: 10

@@ -1,0 +1,2 @@
+name: nothing
+gravity: [0, 0, -9.81]

@@ -1,0 +1,3 @@
+chain:
+  bodies:
+    - mass: "1.0"

@@ -1,0 +1,4 @@
+chain:
+  bodies:
+    - mass: 1
+gravity: 9.81

@@ -1,0 +1,7 @@
+chain:
+  bodies:
+    - mass: 1
+base:
+  rotation:
+    type: spinup
+    t1: 10

@@ -1,0 +1,5 @@
+chain:
+  bodies:
+    - mass: 1
+    - mass: 2
+      foo: 3

@@ -1,0 +1,4 @@
+chain:
+  bodies:
+    - mass: 1
+      r2: [1, 0]

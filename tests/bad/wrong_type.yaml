@@ -1,0 +1,4 @@
+chain:
+  bodies:
+    - mass: heavy
+      r2: [-1, 0, 0]

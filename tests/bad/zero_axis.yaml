@@ -1,0 +1,4 @@
+chain:
+  bodies:
+    - mass: 1
+      axis: [0, 0, 0]

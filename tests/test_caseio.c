@@ -1,0 +1,483 @@
+/* Case files: the bad fixtures in tests/bad/ give status 2 with
+ * "FILE:LINE:COL: KEY: ..." (LINE:COL hard-coded from the fixtures), the
+ * shipped cases parse to the right values, and `$BD_BIN check` exits 2 / 0.
+ * Run from the repository root (make unit). */
+#include "boomdyn.h"
+#include "testutil.h"
+
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml.h>
+
+/* From caseio.c, not (yet) in boomdyn.h. */
+int bd_case_load(const char *path, yaml_document_t *doc, char *err, size_t errlen);
+yaml_node_t *bd_case_find(yaml_document_t *doc, const char *dotted);
+
+#define ERRLEN 512
+#define EPS 1e-15
+
+/* ------------------------------------------------------ bad fixtures --- */
+
+typedef struct {
+  const char *file; /* tests/bad/<file> */
+  const char *where; /* "LINE:COL" or NULL (no mark: missing file) */
+  const char *key;   /* dotted key, or NULL (top-level / YAML errors) */
+  const char *msg;   /* a fragment of the message */
+} bad_case;
+
+static const bad_case bad[] = {
+    {"missing_key.yaml", "3:3", "beam.rho", "missing required key"},
+    {"wrong_type.yaml", "3:13", "chain.bodies[0].mass", "expected a number >= 0, got 'heavy'"},
+    {"negative_length.yaml", "3:19", "beam.segment_length", "expected a number > 0, got '-1.0'"},
+    {"unknown_key.yaml", "5:7", "chain.bodies[1].foo", "unknown key 'foo' (expected one of: mass,"},
+    {"duplicate_key.yaml", "5:7", "chain.bodies[0].mass", "duplicate key 'mass'"},
+    {"malformed.yaml", "5:8", NULL, "malformed YAML: did not find expected ',' or ']'"},
+    {"empty.yaml", "1:1", NULL, "expected a YAML mapping at top level"},
+    {"empty_doc.yaml", "1:1", NULL, "expected a YAML mapping at top level"},
+    {"wrong_length.yaml", "4:11", "chain.bodies[0].r2", "expected a list of 3 numbers, got a list of 2"},
+    {"non_orthogonal.yaml", "5:11", "chain.bodies[0].C0", "expected a rotation matrix"},
+    {"both_ei_e.yaml", "6:3", "beam.E", "not both"},
+    {"does_not_exist.yaml", NULL, NULL, "cannot open: No such file or directory"},
+    {"scalar_for_list.yaml", "4:10", "gravity", "expected a list of 3 numbers, got '9.81'"},
+    {"zero_axis.yaml", "4:13", "chain.bodies[0].axis", "expected a nonzero direction vector"},
+    {"rot_type_mismatch.yaml", "9:5", "base.rotation.omega",
+     "key 'base.rotation.omega' does not apply to type spinup"},
+    {"initial_count.yaml", "8:6", "initial.q", "expected a list of 6 numbers"},
+    {"chain_and_beam.yaml", "4:1", "beam", "exactly one of 'chain' or 'beam'"},
+    {"neither.yaml", "1:1", "chain", "missing required key"},
+    {"anchor_too_far.yaml", "8:8", "base.anchor.d", "<= beam.segment_length (= 1), got '1.5'"},
+    {"links_not_integer.yaml", "2:10", "beam.links", "expected an integer"},
+    {"solid_with_wall.yaml", "9:5", "beam.section.wall", "does not apply to shape solid"},
+    {"wall_too_thick.yaml", "9:11", "beam.section.wall", "<= diameter/2"},
+    {"missing_section.yaml", "2:3", "beam.section", "missing required key (required with 'E')"},
+    {"shear_no_area.yaml", "7:5", "beam.shear.area", "missing required key"},
+    {"not_psd.yaml", "4:16", "chain.bodies[0].inertia", "positive semidefinite"},
+    {"times_not_increasing.yaml", "7:20", "base.rotation.times[2]", "strictly increasing"},
+    {"top_level_list.yaml", "1:1", NULL, "expected a YAML mapping at top level, got a list"},
+    {"two_documents.yaml", "5:1", NULL, "expected a single YAML document"},
+    {"quoted_number.yaml", "3:13", "chain.bodies[0].mass", "got a quoted string '1.0'"},
+    {"axis_and_axes.yaml", "5:7", "chain.bodies[0].axes", "either 'axis' or 'axes'"},
+    {"peraxis_length.yaml", "5:18", "chain.bodies[0].stiffness", "a list of 2 (one per axis)"},
+    {"bad_enum.yaml", "2:10", "beam.model", "expected planar or spatial, got 'curved'"},
+    {"spinup_missing.yaml", "6:5", "base.rotation.omega1", "missing required key"},
+};
+#define NBAD ((int)(sizeof bad / sizeof bad[0]))
+
+START_TEST(test_bad_fixture) {
+  const bad_case *b = &bad[_i];
+  char path[256], want[512], err[ERRLEN];
+  bd_spec s;
+  snprintf(path, sizeof path, "tests/bad/%s", b->file);
+  memset(err, 0, sizeof err);
+  int rc = bd_case_read(path, &s, err, sizeof err);
+  ck_assert_msg(rc == 2, "%s: status %d (err '%s')", path, rc, err);
+  /* the prefix FILE[:LINE:COL]: [KEY: ] */
+  snprintf(want, sizeof want, "%s%s%s: %s%s", path, b->where ? ":" : "", b->where ? b->where : "",
+           b->key ? b->key : "", b->key ? ": " : "");
+  ck_assert_msg(strncmp(err, want, strlen(want)) == 0, "%s: got '%s', want prefix '%s'", path, err, want);
+  ck_assert_msg(strstr(err, b->msg) != NULL, "%s: got '%s', want '%s' in it", path, err, b->msg);
+  ck_assert_msg(strchr(err, '\n') == NULL, "%s: message is not one line", path);
+  /* a failed read leaves the spec initialised, nothing allocated */
+  ck_assert_ptr_null(s.body);
+  ck_assert_ptr_null(s.q0);
+  ck_assert_ptr_null(s.rot.tab_t);
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_small_err_buffer) {
+  bd_spec s;
+  char err[12];
+  ck_assert_int_eq(bd_case_read("tests/bad/unknown_key.yaml", &s, err, sizeof err), 2);
+  ck_assert_uint_eq(strlen(err), sizeof err - 1);
+  ck_assert_int_eq(bd_case_read("tests/bad/unknown_key.yaml", &s, NULL, 0), 2);
+  bd_spec_free(&s);
+}
+END_TEST
+
+/* ----------------------------------------------------- shipped cases --- */
+
+static void read_ok(const char *path, bd_spec *s) {
+  char err[ERRLEN] = "";
+  int rc = bd_case_read(path, s, err, sizeof err);
+  ck_assert_msg(rc == 0, "%s: status %d: %s", path, rc, err);
+}
+
+#define ck_close(a, b) ck_assert_msg(fabs((a) - (b)) <= EPS * (1 + fabs(b)), "%s = %.17g, want %.17g", #a, (double)(a), (double)(b))
+
+START_TEST(test_pendulum_spin) {
+  bd_spec s;
+  read_ok("cases/pendulum_spin.yaml", &s);
+  ck_assert_str_eq(s.name, "pendulum_spin");
+  ck_assert_int_eq(s.kind, BD_CHAIN);
+  ck_assert_int_eq(s.nbody, 1);
+  const bd_body_spec *b = &s.body[0];
+  ck_close(b->mass, 1.0);
+  for (int i = 0; i < 9; i++) ck_close(b->inertia[i], 0.0);
+  ck_close(b->r2[0], -1.0);
+  ck_close(b->r2[1], 0.0);
+  ck_close(b->r1[0], 0.0);
+  ck_assert_int_eq(b->ndof, 1);
+  ck_close(b->axis[0][2], 1.0);
+  ck_close(b->C0[0], 1.0);
+  ck_close(b->C0[4], 1.0);
+  ck_close(b->C0[1], 0.0);
+  ck_assert_int_eq(s.rot.kind, BD_ROT_CONSTANT);
+  ck_close(s.rot.omega[0], 0.0);
+  ck_close(s.rot.omega[2], 1.0);
+  ck_close(s.anchor_d, 1.0);
+  ck_close(s.anchor_dir[0], 1.0);
+  ck_assert_int_eq(s.trans.kind, BD_TRANS_NONE);
+  ck_assert_int_eq(s.nq0, 1);
+  ck_assert_int_eq(s.nu0, 1);
+  ck_close(s.q0[0], 0.1);
+  ck_close(s.u0[0], 0.0);
+  ck_close(s.gravity[2], 0.0);
+  ck_close(s.C_NB0[8], 1.0);
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_chain_random) {
+  bd_spec s;
+  read_ok("cases/chain_random.yaml", &s);
+  ck_assert_str_eq(s.name, "chain_random");
+  ck_assert_int_eq(s.kind, BD_CHAIN);
+  ck_assert_int_eq(s.nbody, 3);
+  /* body 1: scalar stiffness, normalised axis */
+  const bd_body_spec *b = &s.body[0];
+  ck_close(b->mass, 0.7);
+  ck_close(b->inertia[0], 0.02);
+  ck_close(b->inertia[4], 0.03);
+  ck_close(b->inertia[8], 0.04);
+  ck_close(b->inertia[1], 0.0);
+  ck_assert_int_eq(b->ndof, 1);
+  ck_close(b->axis[0][0], 0.0);
+  ck_close(b->axis[0][1], sqrt(0.5));
+  ck_close(b->axis[0][2], sqrt(0.5));
+  ck_close(b->stiffness[0], 2.0);
+  ck_close(b->damping[0], 0.05);
+  ck_close(b->force[1], 0.1);
+  ck_close(b->r1[1], 0.1);
+  ck_close(b->r2[2], 0.02);
+  /* body 2: the two-DOF hinge */
+  b = &s.body[1];
+  ck_assert_int_eq(b->ndof, 2);
+  ck_close(b->axis[0][2], 1.0);
+  ck_close(b->axis[1][1], 1.0);
+  ck_close(b->axis[1][2], 0.0);
+  ck_close(b->stiffness[0], 5.0);
+  ck_close(b->stiffness[1], 3.0);
+  ck_close(b->damping[0], 0.1);
+  ck_close(b->damping[1], 0.1);
+  ck_close(b->rest[0], 0.05);
+  ck_close(b->rest[1], -0.02);
+  ck_close(b->inertia[1], 0.001);
+  ck_close(b->inertia[3], 0.001);
+  ck_close(b->inertia[5], 0.002);
+  ck_close(b->inertia[8], 0.07);
+  ck_close(b->C0[0], 0.6);
+  ck_close(b->C0[1], -0.8);
+  ck_close(b->C0[3], 0.8);
+  ck_close(b->C0[8], 1.0);
+  /* body 3, the root */
+  b = &s.body[2];
+  double n = sqrt(1.01);
+  ck_close(b->axis[0][0], 0.1 / n);
+  ck_close(b->axis[0][2], 1.0 / n);
+  ck_close(b->torque[2], 0.01);
+  ck_close(b->r1[0], 0.2);
+  ck_close(s.gravity[2], -9.81);
+  ck_assert_int_eq(s.rot.kind, BD_ROT_SPINUP);
+  ck_close(s.rot.omega[2], 1.0);
+  ck_close(s.rot.omega0, 0.0);
+  ck_close(s.rot.omega1, 0.5);
+  ck_close(s.rot.t0, 0.0);
+  ck_close(s.rot.t1, 10.0);
+  ck_close(s.anchor_d, 0.3);
+  ck_close(s.anchor_dir[0], 1.0);
+  ck_assert_int_eq(s.nq0, 4);
+  ck_assert_int_eq(s.nu0, 4);
+  ck_close(s.q0[1], -0.2);
+  ck_close(s.q0[3], 0.05);
+  ck_close(s.u0[3], -0.1);
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_beam_static) {
+  bd_spec s;
+  read_ok("cases/beam_static.yaml", &s);
+  ck_assert_str_eq(s.name, "beam_static");
+  ck_assert_int_eq(s.kind, BD_BEAM_PLANAR);
+  ck_assert_int_eq(s.beam.links, 5);
+  ck_close(s.beam.L, 1.0);
+  ck_close(s.beam.rho, 0.1);
+  ck_close(s.beam.EI, 100.0);
+  ck_assert_int_eq(s.beam.section, BD_SECTION_NONE);
+  ck_close(s.beam.kappa, 0.0);
+  ck_close(s.beam.tip_mass, 0.0);
+  ck_assert_int_eq(s.rot.kind, BD_ROT_NONE);
+  ck_assert_int_eq(s.trans.kind, BD_TRANS_NONE);
+  ck_close(s.anchor_d, 0.0);
+  ck_assert_int_eq(s.nq0, 0);
+  ck_assert_ptr_null(s.q0);
+  ck_assert_int_eq(s.nbody, 0);
+  bd_spec_free(&s);
+}
+END_TEST
+
+/* ------------------------------------------------- generated cases --- */
+
+/* A scratch directory made by main() (shared by the forked tests), removed at the end. */
+static char tmpdir[64];
+static const char *const tmpnames[] = {"wisp_case.yaml", "table.yaml", "spin.yml", "num.yaml"};
+
+static void write_case(const char *name, const char *text, char *path, size_t len) {
+  ck_assert_msg(tmpdir[0], "no scratch directory");
+  snprintf(path, len, "%s/%s", tmpdir, name);
+  FILE *f = fopen(path, "w");
+  ck_assert_ptr_nonnull(f);
+  fputs(text, f);
+  fclose(f);
+}
+
+START_TEST(test_wisp_like) {
+  static const char text[] =
+      "beam:\n"
+      "  model: spatial\n"
+      "  links: 30\n"
+      "  segment_length: 5\n"
+      "  rho: 0.3644\n"
+      "  E: 1.96491e10\n"
+      "  section: {shape: tube, diameter: 0.0635, wall: 0.00254}\n"
+      "  shear: {kappa: 0.5, G: 7.6e9}\n"
+      "  damping: .5\n"
+      "  tip: {mass: 2, inertia: 0.25}\n"
+      "base:\n"
+      "  rotation: {type: eq26}\n"
+      "  translation:\n"
+      "    type: sine\n"
+      "    direction: [0, 2, 0]\n"
+      "    amplitude: 0.00127\n"
+      "    frequency: 1.0\n"
+      "  anchor: {direction: [0, 0, -3], d: 2.5E0}\n"
+      "  attitude: [[0, -1, 0], [1, 0, 0], [0, 0, 1]]\n"
+      "gravity: [+1, -2.5, 1e10]\n";
+  char path[512];
+  bd_spec s;
+  write_case("wisp_case.yaml", text, path, sizeof path);
+  read_ok(path, &s);
+  ck_assert_str_eq(s.name, "wisp_case"); /* basename without .yaml */
+  ck_assert_int_eq(s.kind, BD_BEAM_SPATIAL);
+  ck_assert_int_eq(s.beam.links, 30);
+  ck_close(s.beam.L, 5.0);
+  ck_close(s.beam.EI, -1.0);
+  ck_close(s.beam.E, 1.96491e10);
+  ck_assert_int_eq(s.beam.section, BD_SECTION_TUBE);
+  ck_close(s.beam.diameter, 0.0635);
+  ck_close(s.beam.wall, 0.00254);
+  ck_close(s.beam.kappa, 0.5);
+  ck_close(s.beam.G, 7.6e9);
+  ck_close(s.beam.area, 0.0); /* from the section */
+  ck_close(s.beam.damping, 0.5);
+  ck_close(s.beam.tip_mass, 2.0);
+  for (int i = 0; i < 3; i++) ck_close(s.beam.tip_inertia[i], 0.25);
+  ck_assert_int_eq(s.rot.kind, BD_ROT_EQ26);
+  ck_close(s.rot.omega[2], 1.0);
+  ck_close(s.rot.omega1, 0.0174533);
+  ck_close(s.rot.t1, 600.0);
+  ck_close(s.rot.bias[0], 0.001);
+  ck_close(s.rot.bias[1], 0.0);
+  ck_assert_int_eq(s.trans.kind, BD_TRANS_SINE);
+  ck_close(s.trans.direction[1], 1.0);
+  ck_close(s.trans.amplitude, 0.00127);
+  ck_close(s.trans.frequency, 1.0);
+  ck_close(s.trans.phase, 0.0);
+  ck_close(s.anchor_dir[2], -1.0);
+  ck_close(s.anchor_d, 2.5);
+  ck_close(s.C_NB0[1], -1.0);
+  ck_close(s.C_NB0[3], 1.0);
+  ck_close(s.gravity[0], 1.0);
+  ck_close(s.gravity[1], -2.5);
+  ck_close(s.gravity[2], 1e10);
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_table_and_spinup_defaults) {
+  static const char table[] =
+      "name: tab\n"
+      "chain: {bodies: [{mass: 1, inertia: [1, 2, 3]}, {axes: [[1, 0, 0]], stiffness: [4]}]}\n"
+      "base:\n"
+      "  rotation:\n"
+      "    type: table\n"
+      "    times: [0, 10, 20]\n"
+      "    omegas: [[0, 0, 0], [0, 0, 0.01], [0.5, 0, 0.01]]\n"
+      "initial: {u: [1, 2]}\n";
+  static const char spin[] =
+      "beam: {links: 4, segment_length: 2, rho: 1, EI: 0}\n"
+      "base: {rotation: {type: spinup, omega1: 0.2, t1: 5}, anchor: {d: 2}}\n";
+  char path[512];
+  bd_spec s;
+  write_case("table.yaml", table, path, sizeof path);
+  read_ok(path, &s);
+  ck_assert_str_eq(s.name, "tab");
+  ck_assert_int_eq(s.nbody, 2);
+  ck_close(s.body[0].inertia[4], 2.0);
+  ck_close(s.body[1].mass, 0.0);
+  ck_assert_int_eq(s.body[1].ndof, 1);
+  ck_close(s.body[1].axis[0][0], 1.0);
+  ck_close(s.body[1].stiffness[0], 4.0);
+  ck_assert_int_eq(s.rot.kind, BD_ROT_TABLE);
+  ck_assert_int_eq(s.rot.ntab, 3);
+  ck_close(s.rot.tab_t[2], 20.0);
+  ck_close(s.rot.tab_w[5], 0.01);
+  ck_close(s.rot.tab_w[6], 0.5);
+  ck_assert_int_eq(s.nq0, 0);
+  ck_assert_int_eq(s.nu0, 2);
+  ck_close(s.u0[1], 2.0);
+  bd_spec_free(&s);
+
+  write_case("spin.yml", spin, path, sizeof path);
+  read_ok(path, &s);
+  ck_assert_str_eq(s.name, "spin");
+  ck_assert_int_eq(s.kind, BD_BEAM_PLANAR);
+  ck_close(s.beam.EI, 0.0); /* a tether */
+  ck_assert_int_eq(s.rot.kind, BD_ROT_SPINUP);
+  ck_close(s.rot.omega[2], 1.0);
+  ck_close(s.rot.omega0, 0.0);
+  ck_close(s.rot.t0, 0.0);
+  ck_close(s.rot.omega1, 0.2);
+  ck_close(s.rot.t1, 5.0);
+  ck_close(s.anchor_d, 2.0); /* d = L is allowed */
+  bd_spec_free(&s);
+}
+END_TEST
+
+/* Number syntax: accepted forms parse like strtod, the rest give an error
+ * at the value (line 3, column 13 of the template). */
+static const char *const num_ok[] = {"1", "-0", "0.0", "1e10", "1.96491e10", "2.5E-3", ".5", "+3", "7."};
+static const char *const num_bad[] = {".inf", "inf", "nan", "0x10", "1_000", "1.0abc", "1e", "--1",
+                                      "1:30", "~", "null", "'1'", "\"2\"", "[1]", "{a: 1}", "1e999"};
+
+START_TEST(test_number_ok) {
+  char text[256], path[512], err[ERRLEN];
+  bd_spec s;
+  snprintf(text, sizeof text, "chain:\n  bodies:\n    - mass: %s\n", num_ok[_i]);
+  write_case("num.yaml", text, path, sizeof path);
+  ck_assert_msg(bd_case_read(path, &s, err, sizeof err) == 0, "%s: %s", num_ok[_i], err);
+  ck_close(s.body[0].mass, strtod(num_ok[_i], NULL));
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_number_bad) {
+  char text[256], path[512], err[ERRLEN], want[600];
+  bd_spec s;
+  snprintf(text, sizeof text, "chain:\n  bodies:\n    - mass: %s\n", num_bad[_i]);
+  write_case("num.yaml", text, path, sizeof path);
+  ck_assert_msg(bd_case_read(path, &s, err, sizeof err) == 2, "%s accepted", num_bad[_i]);
+  snprintf(want, sizeof want, "%s:3:13: chain.bodies[0].mass: expected a number >= 0, got ", path);
+  ck_assert_msg(strncmp(err, want, strlen(want)) == 0, "%s: got '%s'", num_bad[_i], err);
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_find) {
+  yaml_document_t doc;
+  char err[ERRLEN];
+  ck_assert_int_eq(bd_case_load("cases/chain_random.yaml", &doc, err, sizeof err), 0);
+  yaml_node_t *n = bd_case_find(&doc, "chain.bodies[1].mass");
+  ck_assert_ptr_nonnull(n);
+  ck_assert_int_eq(n->type, YAML_SCALAR_NODE);
+  ck_assert_str_eq((const char *)n->data.scalar.value, "1.3");
+  n = bd_case_find(&doc, "base.rotation.type");
+  ck_assert_ptr_nonnull(n);
+  ck_assert_str_eq((const char *)n->data.scalar.value, "spinup");
+  n = bd_case_find(&doc, "initial.q[3]");
+  ck_assert_ptr_nonnull(n);
+  ck_assert_str_eq((const char *)n->data.scalar.value, "0.05");
+  n = bd_case_find(&doc, "chain.bodies[1].axes[1][1]");
+  ck_assert_ptr_nonnull(n);
+  ck_assert_str_eq((const char *)n->data.scalar.value, "1");
+  ck_assert_ptr_nonnull(bd_case_find(&doc, "chain.bodies"));
+  ck_assert_ptr_null(bd_case_find(&doc, "chain.bodies[3]"));
+  ck_assert_ptr_null(bd_case_find(&doc, "chain.bodies[x]"));
+  ck_assert_ptr_null(bd_case_find(&doc, "chain..bodies"));
+  ck_assert_ptr_null(bd_case_find(&doc, "chain.bodies."));
+  ck_assert_ptr_null(bd_case_find(&doc, "chain.bodies[0]mass"));
+  ck_assert_ptr_null(bd_case_find(&doc, "nope"));
+  ck_assert_ptr_null(bd_case_find(&doc, "gravity.x"));
+  yaml_document_delete(&doc);
+}
+END_TEST
+
+/* --------------------------------------------------- the program --- */
+
+static int run_check(const char *bin, const char *file) {
+  char cmd[1024];
+  snprintf(cmd, sizeof cmd, "'%s' check '%s' >/dev/null 2>&1", bin, file);
+  int st = system(cmd);
+  return (st != -1 && WIFEXITED(st)) ? WEXITSTATUS(st) : -1;
+}
+
+START_TEST(test_exit_codes) {
+  const char *bin = getenv("BD_BIN");
+  if (!bin || !*bin || access(bin, X_OK) != 0) {
+    fprintf(stderr, "test_caseio: BD_BIN not set or not executable: exit codes not tested\n");
+    return;
+  }
+  ck_assert_int_eq(run_check(bin, "tests/bad/missing_key.yaml"), 2);
+  ck_assert_int_eq(run_check(bin, "tests/bad/malformed.yaml"), 2);
+  ck_assert_int_eq(run_check(bin, "tests/bad/does_not_exist.yaml"), 2);
+  ck_assert_int_eq(run_check(bin, "cases/beam_static.yaml"), 0);
+  ck_assert_int_eq(run_check(bin, "cases/pendulum_spin.yaml"), 0);
+}
+END_TEST
+
+static Suite *caseio_suite(void) {
+  Suite *su = suite_create("caseio");
+  TCase *tc = tcase_create("bad");
+  tcase_add_loop_test(tc, test_bad_fixture, 0, NBAD);
+  tcase_add_test(tc, test_small_err_buffer);
+  tcase_add_loop_test(tc, test_number_bad, 0, (int)(sizeof num_bad / sizeof num_bad[0]));
+  suite_add_tcase(su, tc);
+  tc = tcase_create("good");
+  tcase_add_test(tc, test_pendulum_spin);
+  tcase_add_test(tc, test_chain_random);
+  tcase_add_test(tc, test_beam_static);
+  tcase_add_test(tc, test_wisp_like);
+  tcase_add_test(tc, test_table_and_spinup_defaults);
+  tcase_add_loop_test(tc, test_number_ok, 0, (int)(sizeof num_ok / sizeof num_ok[0]));
+  tcase_add_test(tc, test_find);
+  suite_add_tcase(su, tc);
+  tc = tcase_create("program");
+  tcase_add_test(tc, test_exit_codes);
+  tcase_set_timeout(tc, 60);
+  suite_add_tcase(su, tc);
+  return su;
+}
+
+int main(void) {
+  char p[128];
+  snprintf(tmpdir, sizeof tmpdir, "%s", "/tmp/bd_caseio_XXXXXX");
+  if (!mkdtemp(tmpdir)) tmpdir[0] = 0;
+  SRunner *sr = srunner_create(caseio_suite());
+  srunner_run_all(sr, CK_NORMAL);
+  int nf = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  if (tmpdir[0]) {
+    for (size_t i = 0; i < sizeof tmpnames / sizeof tmpnames[0]; i++) {
+      snprintf(p, sizeof p, "%s/%s", tmpdir, tmpnames[i]);
+      unlink(p);
+    }
+    rmdir(tmpdir);
+  }
+  return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}
