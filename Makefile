@@ -43,8 +43,8 @@ $(BUILD)/libboomdyn.a: $(LIB_OBJ)
 $(BUILD)/boomdyn: src/main.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -o $@
 
-$(BUILD)/test_%: tests/test_%.c tests/testutil.h $(BUILD)/libboomdyn.a
-	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc -Itests $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) $(CHECK_LIBS) -o $@
+$(BUILD)/test_%: tests/test_%.c $(wildcard tests/*.h) src/dense.c $(BUILD)/libboomdyn.a
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc -Itests $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) $(CHECK_LIBS) -lquadmath -o $@
 
 deps:
 	./scripts/deps.sh

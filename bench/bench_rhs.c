@@ -40,7 +40,7 @@ static int call_ordern(const bd_model *m, void *w, const bd_instant *in, const d
   return bd_ordern_accel(m, w, in, q, u, NULL, ud);
 }
 static int call_dense(const bd_model *m, void *w, const bd_instant *in, const double *q, const double *u, double *ud) {
-  return bd_dense_accel(m, w, in, q, u, ud);
+  return bd_dense64_accel(m, w, in, q, u, ud);
 }
 
 /* ns per call: repeat until at least min_time seconds, best of 3 batches */
@@ -105,9 +105,9 @@ static void sweep(int spatial) {
     xo[no] = N; yo[no++] = to;
     double td = -1;
     if (dense_on) {
-      bd_dense *dw = bd_dense_alloc(N);
+      bd_dense64 *dw = bd_dense64_alloc(N);
       td = time_call(call_dense, m, dw, &in, y, ud, 0.05);
-      bd_dense_free(dw);
+      bd_dense64_free(dw);
       xd[nd] = N; yd[nd++] = td;
       if (td > 0.25e9) dense_on = 0; /* next size would take well over a second */
     }
@@ -153,13 +153,13 @@ static void paper_case(void) {
   double *y = malloc(2 * (size_t)N * sizeof *y), *ud = malloc((size_t)N * sizeof *ud);
   random_state(y, N);
   bd_work *w = bd_work_alloc(N);
-  bd_dense *dw = bd_dense_alloc(N);
+  bd_dense64 *dw = bd_dense64_alloc(N);
   double to = time_call(call_ordern, m, w, &in, y, ud, 0.2);
   double td = time_call(call_dense, m, dw, &in, y, ud, 0.2);
   printf("\npaper's case: 20 bodies with two-DOF hinges (N = %d): order-n %.0f ns, dense %.0f ns, "
          "order-n %.1f times faster (paper: 8)\n", N, to, td, td / to);
   bd_work_free(w);
-  bd_dense_free(dw);
+  bd_dense64_free(dw);
   free(y); free(ud);
   bd_model_free(m);
 }

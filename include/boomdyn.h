@@ -83,6 +83,45 @@ typedef struct bd_trans_spec {
   double phase;          /* rad */
 } bd_trans_spec;
 
+typedef enum {
+  BD_DEPLOY_NONE = 0, BD_DEPLOY_EQ20, BD_DEPLOY_EQ21, BD_DEPLOY_CONSTANT, BD_DEPLOY_TABLE
+} bd_deploy_law;
+
+/* Prescribed deployment (DESIGN.md 3): the deployed length l(t) = n L + d moves
+ * monotonically from start_length toward final_length, then holds.  Speeds are
+ * magnitudes; `retract` gives the sense. */
+typedef struct bd_deploy_spec {
+  bd_deploy_law law;
+  int retract;           /* 0: extrusion (l grows), 1: retraction */
+  double start_length;   /* l at the start of the run, m (>= L) */
+  double final_length;   /* l where the motion stops and holds, m (>= L) */
+  double v_max, t_max;   /* eq20 / eq21 (paper's Eqs. 20, 21), m/s and s */
+  int has_clock_zero;    /* eq20/21: the law's clock t = 0 is when l was ... */
+  double clock_zero_length; /* ... this length (the run starts later, when l = start) */
+  double speed;          /* constant: |l'|, m/s */
+  int ntab;              /* table: |l'| piecewise-linear in t */
+  double *tab_t, *tab_v; /* times (strictly increasing, s) and speeds (>= 0, m/s) */
+} bd_deploy_spec;
+
+typedef enum {
+  BD_SOLVER_BDF_DENSE = 0, BD_SOLVER_BDF_GMRES, BD_SOLVER_BDF_PGMRES, BD_SOLVER_ADAMS
+} bd_solver_kind;
+
+#define BD_MAXPROBE 16
+
+/* How to run: solver, tolerances, outputs. */
+typedef struct bd_run_spec {
+  double t_end;          /* end time, s; < 0: the end of deployment + hold */
+  double hold;           /* s held at the final length when t_end < 0 */
+  double output_interval;/* s between history rows (exact sample times) */
+  bd_solver_kind solver;
+  double rtol, atol;     /* CVODE tolerances */
+  double max_step;       /* s, 0: no limit */
+  long max_steps;        /* per output interval, CVodeSetMaxNumSteps */
+  int nprobe;
+  double probe[BD_MAXPROBE]; /* material points, m from the tip (p50_y for 50 m) */
+} bd_run_spec;
+
 typedef struct bd_spec {
   char name[128];
   bd_kind kind;
@@ -97,6 +136,8 @@ typedef struct bd_spec {
   double C_NB0[9];       /* attitude of B in N at t = 0 (maps B to N components) */
   int nq0, nu0;          /* initial state given (0 = zero) */
   double *q0, *u0;       /* N values each when given */
+  bd_deploy_spec deploy; /* beams only */
+  bd_run_spec run;
 } bd_spec;
 
 void bd_spec_init(bd_spec *s);
@@ -130,6 +171,16 @@ typedef struct bd_model {
   int gravity_on;
   int rot_fixed_axis;    /* w_B keeps one direction in B: attitude in closed form */
   double rot_axis[3];
+  /* deployment and run (copies; tables owned by the model) */
+  bd_deploy_spec dep;
+  int deploying;         /* beam with a deployment law */
+  double sigma;          /* +1 extrusion, -1 retraction */
+  double t_start, t_stop;/* run start; instant the deployment motion ends */
+  double l_stop;         /* length held after t_stop */
+  bd_run_spec run;
+  double t_end;          /* resolved end time */
+  double *q0, *u0;       /* [nmax] initial state (zeros unless given) */
+  double I_section, c_section; /* second moment of area, outer fibre distance (0: none) */
   char name[128];
 } bd_model;
 
@@ -161,6 +212,19 @@ void bd_base_motion(const bd_model *m, double t, double w[3], double alpha[3]);
 /* Attitude of B in N at t (C_NB maps B to N components); 0 on success, -1 if
  * w_B does not keep a fixed direction (no closed form). */
 int bd_base_attitude(const bd_model *m, double t, double C_NB[9]);
+/* Deployed length l(t) and its first two derivatives (exact, closed form). */
+void bd_deploy_length(const bd_model *m, double t, double *l, double *ld, double *ldd);
+/* Links out at the start of the run (DESIGN.md 3: extrusion from l = kL starts
+ * with k links and d = 0, retraction with k - 1 links and d = L). */
+int bd_deploy_initial_links(const bd_model *m);
+/* Instant at time t with n links out (d from l(t)); fixed models ignore n. */
+void bd_instant_at(const bd_model *m, double t, int n, bd_instant *in);
+/* Links out at time t as the run's events give them (for accel/check --t). */
+int bd_deploy_links_at(const bd_model *m, double t);
+/* Times in (t0, t1] where the prescribed motion is not smooth (rate-law ends,
+ * table knots, spin-up ends, Eq. 26 end); sorted, at most cap, returns count. */
+int bd_motion_breakpoints(const bd_model *m, double t0, double t1, double *bp, int cap);
+
 /* Fill an instant for time t with n links out, d and its rates given. */
 void bd_instant_fill(const bd_model *m, double t, int n, double d, double dd,
                      double ddd, bd_instant *in);
@@ -200,7 +264,7 @@ double bd_hinge_torque(const bd_model *m, const bd_instant *in, int k,
 
 /* -------------------------------------------------------------- dense ------ */
 /* Independent conventional formulation: mass matrix and remainder, dense
- * Cholesky.  Used by tests and `--method dense`. */
+ * Cholesky, in long double.  Used by tests and `--method dense`. */
 
 typedef struct bd_dense bd_dense;
 bd_dense *bd_dense_alloc(int nmax);
@@ -210,6 +274,16 @@ int bd_dense_system(const bd_model *m, bd_dense *dw, const bd_instant *in,
                     const double *q, const double *u, double *M, double *rhs);
 int bd_dense_accel(const bd_model *m, bd_dense *dw, const bd_instant *in,
                    const double *q, const double *u, double *udot);
+/* The same formulation in double precision (the benchmark's conventional
+ * baseline); bd_dense_* work in long double, as a judge must carry more digits
+ * than the code it judges (cond(M) reaches 1e8..1e12 for long chains). */
+typedef struct bd_dense64 bd_dense64;
+bd_dense64 *bd_dense64_alloc(int nmax);
+void bd_dense64_free(bd_dense64 *d);
+int bd_dense64_system(const bd_model *m, bd_dense64 *dw, const bd_instant *in,
+                      const double *q, const double *u, double *M, double *rhs);
+int bd_dense64_accel(const bd_model *m, bd_dense64 *dw, const bd_instant *in,
+                     const double *q, const double *u, double *udot);
 
 /* ---------------------------------------------------------- kinematics ----- */
 /* Positions in B (from O) of every body's mass centre and of every hinge:

@@ -15,6 +15,12 @@ void bd_spec_init(bd_spec *s) {
   s->rot.omega[2] = 1.0;
   s->anchor_dir[0] = 1.0;
   m3_identity(s->C_NB0);
+  s->run.t_end = -1.0; /* required without deployment */
+  s->run.output_interval = 1.0;
+  s->run.solver = BD_SOLVER_BDF_DENSE;
+  s->run.rtol = 1e-8;
+  s->run.atol = 1e-10;
+  s->run.max_steps = 100000;
 }
 
 void bd_spec_free(bd_spec *s) {
@@ -23,6 +29,9 @@ void bd_spec_free(bd_spec *s) {
   free(s->u0);
   free(s->rot.tab_t);
   free(s->rot.tab_w);
+  free(s->deploy.tab_t);
+  free(s->deploy.tab_v);
+  s->deploy.tab_t = s->deploy.tab_v = NULL;
   s->body = NULL;
   s->q0 = s->u0 = NULL;
   s->rot.tab_t = s->rot.tab_w = NULL;

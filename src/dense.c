@@ -1,0 +1,317 @@
+/* The independent "conventional" O(N^3) reference formulation (DESIGN.md 2).
+ *
+ * Kane's equations written directly in the base basis B with explicit partial
+ * velocities: no articulated inertias, shift matrices or remainder recursions.
+ *   M_jl  = sum_k m_k v_kj . v_kl + w_kj . J_k w_kl
+ *   rhs_j = sum_k v_kj . (F_k - m_k a_t,k) + w_kj . (T_k - J_k alpha_t,k
+ *           - omega_k x J_k omega_k) + tau_j
+ * with v_kj = h_j x (p_k - H_j), w_kj = h_j for j >= k (else 0), the remainder
+ * accelerations (u' = 0) from the transport theorem in B, and M solved by a
+ * dense Cholesky factorisation.  Body k is stored at index k-1 (tip first);
+ * "j >= k" (j inboard of or equal to k) is index j >= index k. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "boomdyn.h"
+
+/* The judge computes in extended precision by default: forming M in double
+ * limits its own accuracy to ~eps cond(M) (3e8 for a 100-link planar beam), so
+ * the reference must carry more digits than the code it judges.  dense64.c
+ * builds the same source in double as the benchmark's conventional baseline. */
+#ifndef DREAL
+#define DREAL long double
+#define DNAME(x) bd_dense_##x
+#define DTYPE bd_dense
+#define DSQRT sqrtl
+#define DSIN sinl
+#define DCOS cosl
+#endif
+typedef DREAL dreal;
+void DNAME(free)(DTYPE *d);
+
+struct DTYPE {
+  int nmax;
+  dreal *CB;   /* [9] C_Bk: k components -> B components */
+  dreal *h;    /* [3] hinge axis, B basis */
+  dreal *H;    /* [3] hinge point from O, B basis */
+  dreal *p;    /* [3] mass centre from O */
+  dreal *S;    /* [3] sum_{j>=k} u_j h_j: angular velocity of k relative to B */
+  dreal *vH;   /* [3] velocity of hinge point relative to B */
+  dreal *vp;   /* [3] velocity of mass centre relative to B */
+  dreal *J;    /* [9] central inertia, B basis */
+  dreal *Fp;   /* [3] F_k - m_k a_t,k */
+  dreal *Gp;   /* [3] T_k - J_k alpha_t,k - omega_k x J_k omega_k */
+  dreal *vl;   /* [3] scratch: v_kl for one l */
+  dreal *Jh;   /* [3] scratch: J_k h_l for one l */
+  dreal *M;    /* [nmax^2] mass matrix, then its Cholesky factor */
+  dreal *rhs;  /* [nmax] */
+};
+
+/* ---- small private vector helpers (kept local: the judge stands alone) --- */
+static dreal dot3(const dreal *a, const dreal *b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+static void cross3(dreal *c, const dreal *a, const dreal *b) {
+  dreal x = a[1] * b[2] - a[2] * b[1];
+  dreal y = a[2] * b[0] - a[0] * b[2];
+  dreal z = a[0] * b[1] - a[1] * b[0];
+  c[0] = x; c[1] = y; c[2] = z;
+}
+static void sub3(dreal *c, const dreal *a, const dreal *b) {
+  c[0] = a[0] - b[0]; c[1] = a[1] - b[1]; c[2] = a[2] - b[2];
+}
+/* y = A x */
+static void mulv(dreal *y, const dreal *A, const dreal *x) {
+  dreal r[3];
+  for (int i = 0; i < 3; i++) r[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
+  memcpy(y, r, sizeof r);
+}
+/* C = A B */
+static void mul33(dreal *C, const dreal *A, const dreal *B) {
+  dreal r[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      r[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+  memcpy(C, r, sizeof r);
+}
+/* Right-handed rotation by q about unit a (Rodrigues):
+ * R = cos q I + sin q [a]x + (1 - cos q) a a^T. */
+static void rodrigues(dreal *R, const dreal *a, dreal q) {
+  dreal c = DCOS(q), s = DSIN(q), v = 1.0 - c;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) R[3 * i + j] = v * a[i] * a[j] + (i == j ? c : 0.0);
+  R[1] -= s * a[2]; R[2] += s * a[1];
+  R[3] += s * a[2]; R[5] -= s * a[0];
+  R[6] -= s * a[1]; R[7] += s * a[0];
+}
+
+DTYPE *DNAME(alloc)(int nmax) {
+  if (nmax < 1) return NULL;
+  DTYPE *d = calloc(1, sizeof *d);
+  if (!d) return NULL;
+  size_t n = (size_t)nmax;
+  d->nmax = nmax;
+  d->CB = malloc(9 * n * sizeof(dreal));
+  d->h = malloc(3 * n * sizeof(dreal));
+  d->H = malloc(3 * n * sizeof(dreal));
+  d->p = malloc(3 * n * sizeof(dreal));
+  d->S = malloc(3 * n * sizeof(dreal));
+  d->vH = malloc(3 * n * sizeof(dreal));
+  d->vp = malloc(3 * n * sizeof(dreal));
+  d->J = malloc(9 * n * sizeof(dreal));
+  d->Fp = malloc(3 * n * sizeof(dreal));
+  d->Gp = malloc(3 * n * sizeof(dreal));
+  d->vl = malloc(3 * n * sizeof(dreal));
+  d->Jh = malloc(3 * n * sizeof(dreal));
+  d->M = malloc(n * n * sizeof(dreal));
+  d->rhs = malloc(n * sizeof(dreal));
+  if (!d->CB || !d->h || !d->H || !d->p || !d->S || !d->vH || !d->vp || !d->J ||
+      !d->Fp || !d->Gp || !d->vl || !d->Jh || !d->M || !d->rhs) {
+    DNAME(free)(d);
+    return NULL;
+  }
+  return d;
+}
+
+void DNAME(free)(DTYPE *d) {
+  if (!d) return;
+  free(d->CB); free(d->h); free(d->H); free(d->p); free(d->S);
+  free(d->vH); free(d->vp); free(d->J); free(d->Fp); free(d->Gp);
+  free(d->vl); free(d->Jh); free(d->M); free(d->rhs);
+  free(d);
+}
+
+/* widen model data (double) to the working precision */
+static void ld(dreal *d, const double *s, int n) {
+  for (int i = 0; i < n; i++) d[i] = s[i];
+}
+
+static int system_r(const bd_model *m, DTYPE *dw, const bd_instant *in, const double *q,
+                    const double *u, dreal *M, dreal *rhs) {
+  if (!m || !dw || !in || !q || !u || !M || !rhs) return -1;
+  const int N = in->N;
+  if (N < 1 || N > dw->nmax || N > m->nmax) return -1;
+  dreal e[3], w[3], al[3], ax[3], C0[9], r1[3], r2[3], Ib[9], fb[3], tb[3];
+  ld(e, m->anchor_dir, 3);
+  ld(w, in->w, 3);
+  ld(al, in->alpha, 3);
+
+  /* Orientation, axes, hinge points and mass centres, root (N-1) to tip (0). */
+  for (int k = N - 1; k >= 0; k--) {
+    dreal Cik[9], R[9], x[3];
+    dreal *CB = dw->CB + 9 * k, *Hk = dw->H + 3 * k, *pk = dw->p + 3 * k;
+    ld(ax, m->axis + 3 * k, 3);
+    ld(C0, m->C0 + 9 * k, 9);
+    ld(r1, m->r1 + 3 * k, 3);
+    ld(r2, m->r2 + 3 * k, 3);
+    rodrigues(R, ax, q[k]);
+    mul33(Cik, C0, R);
+    if (k == N - 1) {           /* inboard body is B: C_BB = I, hinge at A + r1 */
+      memcpy(CB, Cik, sizeof Cik);
+      for (int c = 0; c < 3; c++) Hk[c] = in->d * e[c] + r1[c];
+    } else {                    /* inboard body i = index k+1 */
+      const dreal *CBi = dw->CB + 9 * (k + 1);
+      mul33(CB, CBi, Cik);
+      mulv(x, CBi, r1);
+      for (int c = 0; c < 3; c++) Hk[c] = dw->p[3 * (k + 1) + c] + x[c];
+    }
+    mulv(dw->h + 3 * k, CB, ax);
+    mulv(x, CB, r2);
+    sub3(pk, Hk, x);
+    for (int c = 0; c < 3; c++)
+      dw->S[3 * k + c] = u[k] * dw->h[3 * k + c] + (k == N - 1 ? 0.0 : dw->S[3 * (k + 1) + c]);
+  }
+
+  /* Velocities relative to B: d' e plus the hinge rotations inboard of the point. */
+  for (int k = 0; k < N; k++) {
+    dreal *vH = dw->vH + 3 * k, *vp = dw->vp + 3 * k, r[3], x[3];
+    for (int c = 0; c < 3; c++) vH[c] = vp[c] = in->dd * e[c];
+    for (int j = k; j < N; j++) {
+      const dreal *hj = dw->h + 3 * j, *Hj = dw->H + 3 * j;
+      if (j > k) {              /* hinge k is fixed in body k+1 */
+        sub3(r, dw->H + 3 * k, Hj);
+        cross3(x, hj, r);
+        for (int c = 0; c < 3; c++) vH[c] += u[j] * x[c];
+      }
+      sub3(r, dw->p + 3 * k, Hj);
+      cross3(x, hj, r);
+      for (int c = 0; c < 3; c++) vp[c] += u[j] * x[c];
+    }
+  }
+
+  /* Remainder accelerations (u' = 0) and the net applied-minus-inertia forces. */
+  for (int k = 0; k < N; k++) {
+    const dreal *pk = dw->p + 3 * k, *vp = dw->vp + 3 * k, *CB = dw->CB + 9 * k;
+    dreal rel[3], at[3], alt[3], om[3], r[3], x[3], y[3], Om[3], Omj[3];
+    /* rho_rel'' = d'' e + sum_j u_j [(Om_j x h_j) x (p_k - H_j) + h_j x (vp_k - vH_j)] */
+    for (int c = 0; c < 3; c++) { rel[c] = in->ddd * e[c]; alt[c] = al[c]; }
+    for (int j = k; j < N; j++) {
+      const dreal *hj = dw->h + 3 * j, *Hj = dw->H + 3 * j;
+      for (int c = 0; c < 3; c++) Omj[c] = (j == N - 1) ? 0.0 : dw->S[3 * (j + 1) + c];
+      cross3(y, Omj, hj);
+      sub3(r, pk, Hj);
+      cross3(x, y, r);
+      for (int c = 0; c < 3; c++) rel[c] += u[j] * x[c];
+      sub3(r, vp, dw->vH + 3 * j);
+      cross3(x, hj, r);
+      for (int c = 0; c < 3; c++) rel[c] += u[j] * x[c];
+      /* alpha_t += u_j omega_{j+1} x h_j, omega_{j+1} = w + Om_j */
+      for (int c = 0; c < 3; c++) Om[c] = w[c] + Omj[c];
+      cross3(x, Om, hj);
+      for (int c = 0; c < 3; c++) alt[c] += u[j] * x[c];
+    }
+    /* a_t = a_O + alpha x rho + w x (w x rho) + 2 w x rho_rel' + rho_rel'' */
+    cross3(x, al, pk);
+    cross3(y, w, pk);
+    cross3(y, w, y);
+    cross3(r, w, vp);
+    for (int c = 0; c < 3; c++) at[c] = in->aO[c] + x[c] + y[c] + 2.0 * r[c] + rel[c];
+
+    /* J_k = C_Bk I_k C_Bk^T */
+    dreal *J = dw->J + 9 * k, T[9];
+    const dreal *I = Ib;
+    ld(Ib, m->inertia + 9 * k, 9);
+    ld(fb, m->force + 3 * k, 3);
+    ld(tb, m->torque + 3 * k, 3);
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) {
+        dreal s = 0;
+        for (int c = 0; c < 3; c++) s += I[3 * a + c] * CB[3 * b + c];
+        T[3 * a + b] = s;       /* I C^T */
+      }
+    mul33(J, CB, T);
+
+    const dreal mk = m->mass[k];
+    dreal *Fp = dw->Fp + 3 * k, *Gp = dw->Gp + 3 * k;
+    mulv(x, CB, fb);
+    for (int c = 0; c < 3; c++) Fp[c] = mk * in->g[c] + x[c] - mk * at[c];
+    for (int c = 0; c < 3; c++) om[c] = w[c] + dw->S[3 * k + c];
+    mulv(Gp, CB, tb);
+    mulv(x, J, alt);
+    mulv(y, J, om);
+    cross3(r, om, y);
+    for (int c = 0; c < 3; c++) Gp[c] -= x[c] + r[c];
+  }
+
+  /* Mass matrix: column l, rows j >= l, bodies k <= l (outboard of both). */
+  for (int l = 0; l < N; l++) {
+    const dreal *hl = dw->h + 3 * l, *Hl = dw->H + 3 * l;
+    dreal r[3];
+    for (int k = 0; k <= l; k++) {
+      sub3(r, dw->p + 3 * k, Hl);
+      cross3(dw->vl + 3 * k, hl, r);
+      mulv(dw->Jh + 3 * k, dw->J + 9 * k, hl);
+    }
+    for (int j = l; j < N; j++) {
+      const dreal *hj = dw->h + 3 * j, *Hj = dw->H + 3 * j;
+      dreal s = 0, v[3];
+      for (int k = 0; k <= l; k++) {
+        sub3(r, dw->p + 3 * k, Hj);
+        cross3(v, hj, r);
+        s += m->mass[k] * dot3(v, dw->vl + 3 * k) + dot3(hj, dw->Jh + 3 * k);
+      }
+      M[(size_t)j * N + l] = M[(size_t)l * N + j] = s;
+    }
+  }
+
+  /* Generalised forces. */
+  for (int j = 0; j < N; j++) {
+    const dreal *hj = dw->h + 3 * j, *Hj = dw->H + 3 * j;
+    dreal s = bd_hinge_torque(m, in, j, q[j], u[j]), r[3], v[3];
+    for (int k = 0; k <= j; k++) {
+      sub3(r, dw->p + 3 * k, Hj);
+      cross3(v, hj, r);
+      s += dot3(v, dw->Fp + 3 * k) + dot3(hj, dw->Gp + 3 * k);
+    }
+    rhs[j] = s;
+  }
+  return 0;
+}
+
+int DNAME(system)(const bd_model *m, DTYPE *dw, const bd_instant *in, const double *q,
+                  const double *u, double *M, double *rhs) {
+  if (!M || !rhs || !dw) return -1;
+  if (system_r(m, dw, in, q, u, dw->M, dw->rhs) != 0) return -1;
+  const int N = in->N;
+  for (size_t i = 0; i < (size_t)N * N; i++) M[i] = (double)dw->M[i];
+  for (int i = 0; i < N; i++) rhs[i] = (double)dw->rhs[i];
+  return 0;
+}
+
+int DNAME(accel)(const bd_model *m, DTYPE *dw, const bd_instant *in, const double *q,
+                 const double *u, double *udot) {
+  if (!udot || !dw) return -1;
+  if (system_r(m, dw, in, q, u, dw->M, dw->rhs) != 0) return -1;
+  const int N = in->N;
+  dreal *A = dw->M, *b = dw->rhs;
+  /* In-place Cholesky, lower triangle: A = L L^T. */
+  for (int j = 0; j < N; j++) {
+    dreal *Aj = A + (size_t)j * N;
+    dreal s = Aj[j];
+    for (int c = 0; c < j; c++) s -= Aj[c] * Aj[c];
+    if (!(s > 0.0)) return -1;
+    dreal ljj = DSQRT(s);
+    Aj[j] = ljj;
+    for (int i = j + 1; i < N; i++) {
+      dreal *Ai = A + (size_t)i * N;
+      dreal t = Ai[j];
+      for (int c = 0; c < j; c++) t -= Ai[c] * Aj[c];
+      Ai[j] = t / ljj;
+    }
+  }
+  /* L y = b, then L^T x = y. */
+  for (int i = 0; i < N; i++) {
+    const dreal *Ai = A + (size_t)i * N;
+    dreal t = b[i];
+    for (int c = 0; c < i; c++) t -= Ai[c] * b[c];
+    b[i] = t / Ai[i];
+  }
+  for (int i = N - 1; i >= 0; i--) {
+    dreal t = b[i];
+    for (int r = i + 1; r < N; r++) t -= A[(size_t)r * N + i] * b[r];
+    b[i] = t / A[(size_t)i * N + i];
+  }
+  for (int i = 0; i < N; i++) udot[i] = (double)b[i];
+  return 0;
+}
