@@ -158,6 +158,9 @@ typedef struct bd_model {
   double *axis;          /* [3 nmax] */
   double *C0;            /* [9 nmax] */
   unsigned char *c0_identity; /* [nmax] C0 == I */
+  signed char *axcode;   /* [nmax] c when C0 == I and axis == +b_c (c = 0, 1, 2), else -1 */
+  unsigned char *inert;  /* [nmax] body has no mass, inertia, force or torque */
+  unsigned char *noshift;/* [nmax] r1 = r2 = 0: mass centres coincide, W is a pure rotation */
   double *stiff, *damp, *rest; /* [nmax] */
   double *force, *torque;      /* [3 nmax] */
   int *joint;            /* [nmax] beam joint (link) number of each body, 1-based; chain: hinge group */
@@ -246,6 +249,8 @@ typedef struct bd_work {
   double *mkk;     /* [1] Eq. 11b */
   double *f;       /* [1] Eq. 11c */
   double *A;       /* [6] joint-acceleration part of (a, alpha), Eq. 16a */
+  double *cs;      /* [2] cos q, sin q */
+  double root_force[3], root_moment[3]; /* wrench B applies on body N at hinge N, B basis */
 } bd_work;
 
 bd_work *bd_work_alloc(int nmax);

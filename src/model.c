@@ -48,6 +48,9 @@ static int model_alloc(bd_model *m, int nmax) {
   m->axis = xcalloc(3 * (size_t)nmax, sizeof(double));
   m->C0 = xcalloc(9 * (size_t)nmax, sizeof(double));
   m->c0_identity = xcalloc((size_t)nmax, 1);
+  m->axcode = xcalloc((size_t)nmax, 1);
+  m->inert = xcalloc((size_t)nmax, 1);
+  m->noshift = xcalloc((size_t)nmax, 1);
   m->stiff = xcalloc((size_t)nmax, sizeof(double));
   m->damp = xcalloc((size_t)nmax, sizeof(double));
   m->rest = xcalloc((size_t)nmax, sizeof(double));
@@ -55,13 +58,14 @@ static int model_alloc(bd_model *m, int nmax) {
   m->torque = xcalloc(3 * (size_t)nmax, sizeof(double));
   m->joint = xcalloc((size_t)nmax, sizeof(int));
   return m->mass && m->inertia && m->r1 && m->r2 && m->axis && m->C0 && m->c0_identity &&
+         m->axcode && m->inert && m->noshift &&
          m->stiff && m->damp && m->rest && m->force && m->torque && m->joint;
 }
 
 void bd_model_free(bd_model *m) {
   if (!m) return;
   free(m->mass); free(m->inertia); free(m->r1); free(m->r2); free(m->axis);
-  free(m->C0); free(m->c0_identity); free(m->stiff); free(m->damp); free(m->rest);
+  free(m->C0); free(m->c0_identity); free(m->axcode); free(m->inert); free(m->noshift); free(m->stiff); free(m->damp); free(m->rest);
   free(m->force); free(m->torque); free(m->joint);
   free(m->rot.tab_t); free(m->rot.tab_w);
   free(m);
@@ -222,7 +226,20 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
   snprintf(m->name, sizeof m->name, "%s", s->name);
   int rc = s->kind == BD_CHAIN ? compile_chain(s, m, err, errlen) : compile_beam(s, m, err, errlen);
   if (rc) { bd_model_free(m); return NULL; }
-  for (int k = 0; k < m->nmax; k++) m->c0_identity[k] = (unsigned char)is_identity(&m->C0[9 * k]);
+  for (int k = 0; k < m->nmax; k++) {
+    const double *a = &m->axis[3 * k];
+    m->c0_identity[k] = (unsigned char)is_identity(&m->C0[9 * k]);
+    m->axcode[k] = -1;
+    for (int c = 0; c < 3 && m->c0_identity[k]; c++)
+      if (a[c] == 1.0 && a[(c + 1) % 3] == 0.0 && a[(c + 2) % 3] == 0.0) m->axcode[k] = (signed char)c;
+    int inert = m->mass[k] == 0.0;
+    for (int i = 0; i < 9; i++) inert &= m->inertia[9 * k + i] == 0.0;
+    for (int i = 0; i < 3; i++) inert &= m->force[3 * k + i] == 0.0 && m->torque[3 * k + i] == 0.0;
+    m->inert[k] = (unsigned char)inert;
+    int ns = 1;
+    for (int i = 0; i < 3; i++) ns &= m->r1[3 * k + i] == 0.0 && m->r2[3 * k + i] == 0.0;
+    m->noshift[k] = (unsigned char)ns;
+  }
   m->rot = s->rot;
   m->rot.tab_t = m->rot.tab_w = NULL;
   if (s->rot.kind == BD_ROT_TABLE) {

@@ -2,6 +2,7 @@
  * ("Order-n Algorithm") and in DESIGN.md section 2.  Three passes over the
  * chain, O(N), no allocation: kinematics root -> tip, articulated inertia and
  * bias tip -> root, accelerations root -> tip.  Everything in body bases. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -24,8 +25,9 @@ bd_work *bd_work_alloc(int nmax) {
   w->mkk = malloc(n * sizeof(double));
   w->f = malloc(n * sizeof(double));
   w->A = malloc(6 * n * sizeof(double));
+  w->cs = malloc(2 * n * sizeof(double));
   if (!w->C || !w->w || !w->at || !w->alt || !w->g || !w->rik || !w->Y || !w->Z || !w->mkk ||
-      !w->f || !w->A) {
+      !w->f || !w->A || !w->cs) {
     bd_work_free(w);
     return NULL;
   }
@@ -35,31 +37,58 @@ bd_work *bd_work_alloc(int nmax) {
 void bd_work_free(bd_work *w) {
   if (!w) return;
   free(w->C); free(w->w); free(w->at); free(w->alt); free(w->g); free(w->rik);
-  free(w->Y); free(w->Z); free(w->mkk); free(w->f); free(w->A);
+  free(w->Y); free(w->Z); free(w->mkk); free(w->f); free(w->A); free(w->cs);
   free(w);
+}
+
+/* Rotations about a body axis b_a (C0 = I): C mixes the plane (i, j) =
+ * (a+1, a+2) mod 3 with C[i][i] = C[j][j] = c, C[i][j] = -s, C[j][i] = s. */
+static inline void crot(double *v, int a, double c, double s) { /* v <- C v */
+  int i = (a + 1) % 3, j = (a + 2) % 3;
+  double vi = v[i], vj = v[j];
+  v[i] = c * vi - s * vj;
+  v[j] = s * vi + c * vj;
+}
+static inline void crot_t(double *v, int a, double c, double s) { /* v <- C^T v */
+  crot(v, a, c, -s);
+}
+static inline void csim(double *X, int a, double c, double s) { /* X <- C X C^T */
+  int i = (a + 1) % 3, j = (a + 2) % 3;
+  for (int k = 0; k < 3; k++) { /* rows */
+    double xi = X[3 * i + k], xj = X[3 * j + k];
+    X[3 * i + k] = c * xi - s * xj;
+    X[3 * j + k] = s * xi + c * xj;
+  }
+  for (int k = 0; k < 3; k++) { /* columns */
+    double xi = X[3 * k + i], xj = X[3 * k + j];
+    X[3 * k + i] = c * xi - s * xj;
+    X[3 * k + j] = s * xi + c * xj;
+  }
+}
+static inline void gsim(double *X, const double *C) { /* X <- C X C^T, general */
+  double T[9], Ct[9] = {C[0], C[3], C[6], C[1], C[4], C[7], C[2], C[5], C[8]};
+  m3_mul(T, C, X);
+  m3_mul(X, T, Ct);
 }
 
 /* P <- W^T P W for the 6x6 symmetric articulated inertia P = [[A, B], [B^T, D]]
  * (Eq. 14a), W of Eq. (13): shift from k* to i* by r = r^{i*k*} in the k basis,
  * then rotate to the i basis with C = C_ik.  Blocks are 3x3 row-major. */
-static void shift_inertia(double *A, double *B, double *D, const double *r, const double *C) {
+static void shift_inertia(double *A, double *B, double *D, const double *r, int noshift) {
+  if (noshift) return;
   /* T^T P T with T = [[E, -r~], [0, E]]:
    *   A' = A,  B' = B - A r~,  D' = D + r~ B - B^T r~ - r~ A r~ */
   double rx[9] = {0, -r[2], r[1], r[2], 0, -r[0], -r[1], r[0], 0};
-  double Ar[9], Bn[9], rB[9], Dn[9], rAr[9];
+  double Ar[9], rB[9], rAr[9];
   m3_mul(Ar, A, rx);
-  for (int i = 0; i < 9; i++) Bn[i] = B[i] - Ar[i];
   m3_mul(rB, rx, B);
   m3_mul(rAr, rx, Ar);
   for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++)
-      Dn[3 * i + j] = D[3 * i + j] + rB[3 * i + j] + rB[3 * j + i] - rAr[3 * i + j];
-  /* rotate: X'' = C X' C^T */
-  double T1[9];
-  double Ct[9] = {C[0], C[3], C[6], C[1], C[4], C[7], C[2], C[5], C[8]};
-  m3_mul(T1, C, A); m3_mul(A, T1, Ct);
-  m3_mul(T1, C, Bn); m3_mul(B, T1, Ct);
-  m3_mul(T1, C, Dn); m3_mul(D, T1, Ct);
+    for (int j = i; j < 3; j++) {
+      double v = D[3 * i + j] + rB[3 * i + j] + rB[3 * j + i] - rAr[3 * i + j];
+      D[3 * i + j] = D[3 * j + i] = v;
+    }
+  for (int i = 0; i < 9; i++) B[i] -= Ar[i];
 }
 
 int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q,
@@ -74,8 +103,22 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     double *alt = &ws->alt[3 * k], *g = &ws->g[3 * k], *Y = &ws->Y[6 * k];
     const double *lam = &m->axis[3 * k], *r1 = &m->r1[3 * k], *r2 = &m->r2[3 * k];
     /* Eq. (3): C_ik = C0 R(lambda, q) */
-    if (m->c0_identity[k]) m3_rot(C, lam, q[k]);
-    else { double R[9]; m3_rot(R, lam, q[k]); m3_mul(C, &m->C0[9 * k], R); }
+    double cq = cos(q[k]), sq = sin(q[k]);
+    ws->cs[2 * k] = cq;
+    ws->cs[2 * k + 1] = sq;
+    if (m->axcode[k] >= 0) {
+      int a = m->axcode[k], i = (a + 1) % 3, j = (a + 2) % 3;
+      m3_identity(C);
+      C[4 * i] = C[4 * j] = cq;
+      C[3 * i + j] = -sq;
+      C[3 * j + i] = sq;
+    } else if (m->c0_identity[k]) {
+      m3_rot(C, lam, q[k]);
+    } else {
+      double R[9];
+      m3_rot(R, lam, q[k]);
+      m3_mul(C, &m->C0[9 * k], R);
+    }
     double ul[3] = {u[k] * lam[0], u[k] * lam[1], u[k] * lam[2]};
     /* Eq. (4): w^k = C_ik^T w^i + u_k lambda_k */
     m3_tmulv(wk, C, wi);
@@ -109,20 +152,22 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
   /* ---- Backward pass (articulated inertia and bias), tip 1 -> root N ------- */
   double PA[9] = {0}, PB[9] = {0}, PD[9] = {0}, X[6] = {0}; /* shifted from outboard */
   for (int k = 0; k < N; k++) {
-    const double mk = m->mass[k], *Ik = &m->inertia[9 * k], *wk = &ws->w[3 * k];
-    /* Eq. (10a): M = M_k + (shifted outboard, Eq. 14a) */
-    PA[0] += mk; PA[4] += mk; PA[8] += mk;
-    for (int j = 0; j < 9; j++) PD[j] += Ik[j];
-    /* Eq. (9): F_t* = m a_t - F, T_t* = I alpha_t + w x I w - T; Eq. (14b) adds them */
-    double Iw[3], Ia[3];
-    m3_mulv(Iw, Ik, wk);
-    m3_mulv(Ia, Ik, &ws->alt[3 * k]);
-    const double *at = &ws->at[3 * k], *g = &ws->g[3 * k], *F = &m->force[3 * k], *T = &m->torque[3 * k];
-    for (int j = 0; j < 3; j++) {
-      X[j] += mk * (at[j] - g[j]) - F[j];
-      X[3 + j] += Ia[j] - T[j];
+    if (!m->inert[k]) { /* massless intermediate bodies add nothing */
+      const double mk = m->mass[k], *Ik = &m->inertia[9 * k], *wk = &ws->w[3 * k];
+      /* Eq. (10a): M = M_k + (shifted outboard, Eq. 14a) */
+      PA[0] += mk; PA[4] += mk; PA[8] += mk;
+      for (int j = 0; j < 9; j++) PD[j] += Ik[j];
+      /* Eq. (9): F_t* = m a_t - F, T_t* = I alpha_t + w x I w - T; Eq. (14b) adds them */
+      double Iw[3], Ia[3];
+      m3_mulv(Iw, Ik, wk);
+      m3_mulv(Ia, Ik, &ws->alt[3 * k]);
+      const double *at = &ws->at[3 * k], *g = &ws->g[3 * k], *F = &m->force[3 * k], *T = &m->torque[3 * k];
+      for (int j = 0; j < 3; j++) {
+        X[j] += mk * (at[j] - g[j]) - F[j];
+        X[3 + j] += Ia[j] - T[j];
+      }
+      v3_addcross(X + 3, wk, Iw);
     }
-    v3_addcross(X + 3, wk, Iw);
     /* Eq. (11a): Z = M Y */
     const double *Y = &ws->Y[6 * k];
     double *Z = &ws->Z[6 * k];
@@ -154,14 +199,20 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     for (int j = 0; j < 6; j++) X[j] -= Z[j] * fk * s;
     /* Eq. (14): shift to the inboard body with W (correction f) */
     const double *C = &ws->C[9 * k], *r = &ws->rik[3 * k];
-    shift_inertia(PA, PB, PD, r, C);
+    shift_inertia(PA, PB, PD, r, m->noshift[k]);
     /* W^T X: force F at k* -> at i*: (F, T + r x F), then rotate to the i basis */
-    double Tn[3];
-    v3_copy(Tn, X + 3);
-    v3_addcross(Tn, r, X);
-    m3_mulv(X + 3, C, Tn);
-    double Fk[3] = {X[0], X[1], X[2]};
-    m3_mulv(X, C, Fk);
+    if (!m->noshift[k]) v3_addcross(X + 3, r, X);
+    if (m->axcode[k] >= 0) {
+      int a = m->axcode[k];
+      double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
+      csim(PA, a, c, sn); csim(PB, a, c, sn); csim(PD, a, c, sn);
+      crot(X, a, c, sn); crot(X + 3, a, c, sn);
+    } else {
+      gsim(PA, C); gsim(PB, C); gsim(PD, C);
+      double t[3];
+      v3_copy(t, X); m3_mulv(X, C, t);
+      v3_copy(t, X + 3); m3_mulv(X + 3, C, t);
+    }
   }
 
   /* ---- Forward pass (accelerations), root N -> tip 1 ----------------------- */
@@ -173,9 +224,17 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     if (Ai) {
       /* Eq. (16a): (a, alpha)^ = W (a_0^i, alpha_0^i): a = C^T a_i + (C^T alpha_i) x r */
       const double *C = &ws->C[9 * k], *r = &ws->rik[3 * k];
-      m3_tmulv(Ak + 3, C, Ai + 3);
-      m3_tmulv(Ak, C, Ai);
-      v3_addcross(Ak, Ak + 3, r);
+      if (m->axcode[k] >= 0) {
+        int a = m->axcode[k];
+        double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
+        memcpy(Ak, Ai, 6 * sizeof(double));
+        crot_t(Ak, a, c, sn);
+        crot_t(Ak + 3, a, c, sn);
+      } else {
+        m3_tmulv(Ak + 3, C, Ai + 3);
+        m3_tmulv(Ak, C, Ai);
+      }
+      if (!m->noshift[k]) v3_addcross(Ak, Ak + 3, r);
     } else {
       memset(Ak, 0, 6 * sizeof(double));
     }
