@@ -41,7 +41,9 @@ yaml_node_t *bd_case_find(yaml_document_t *doc, const char *dotted);
 
 #define PATHMAX 256      /* a dotted key path */
 #define MAXF 24          /* keys in one mapping table */
-#define MAXLINKS 1000000 /* beam.links upper bound */
+#define MAXLINKS 1000000 /* beam.links upper bound (also the longest deployment, in links) */
+#define MAXSTEPS 2000000000L /* run.max_steps upper bound (fits a 32-bit long) */
+#define SNAP_TOL 1e-9    /* relative: a deployment length this close to a multiple of L is one */
 #define ROT_TOL 1e-9     /* C0 / attitude: orthonormality and det */
 #define INERTIA_TOL 1e-9 /* relative: symmetry and PSD of an inertia matrix */
 #define PI 3.14159265358979323846
@@ -54,6 +56,7 @@ typedef struct cx {
   bd_spec *s;
   char *err;
   size_t errlen;
+  int has_deploy; /* the case has a top-level `deployment` (set before the values are read) */
 } cx;
 
 static int fail_mark(cx *c, const yaml_mark_t *m, const char *path, const char *fmt, ...)
@@ -665,7 +668,7 @@ static const fld tip_tab[] = {
 
 static const fld beam_tab[] = {
     {"model", h_model, 0, CN_ANY, 0, 0, NULL, 0},
-    BEAMF("links", h_links, links, CN_ANY, 0, ALWAYS),
+    BEAMF("links", h_links, links, CN_ANY, 0, 0), /* required without a deployment: h_beam */
     BEAMF("segment_length", h_num, L, CN_POS, 0, ALWAYS),
     BEAMF("rho", h_num, rho, CN_POS, 0, ALWAYS),
     BEAMF("EI", h_num, EI, CN_NONNEG, 0, 0),
@@ -683,6 +686,14 @@ static int h_beam(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   const int nf = NF(beam_tab);
   c->s->kind = BD_BEAM_PLANAR;
   if (map_collect(c, v, p, beam_tab, nf, 1u, NULL, &sn)) return 2;
+  yaml_node_t *kl = seen_key(&sn, beam_tab, nf, "links");
+  path_key(pk, p, "links");
+  if (kl && c->has_deploy)
+    return fail(c, kl, pk,
+                "key '%s' does not apply with a deployment (n follows from deployment.start_length)",
+                pk);
+  if (!kl && !c->has_deploy)
+    return fail(c, v, pk, "missing required key (required without a deployment)");
   yaml_node_t *kei = seen_key(&sn, beam_tab, nf, "EI"), *ke = seen_key(&sn, beam_tab, nf, "E");
   if (kei && ke) {
     yaml_node_t *later = ke->start_mark.index > kei->start_mark.index ? ke : kei;
@@ -709,25 +720,32 @@ static const bd_rot_kind rot_kinds[] = {BD_ROT_NONE, BD_ROT_CONSTANT, BD_ROT_SPI
                                         BD_ROT_TABLE};
 enum { RT_NONE = 0, RT_CONSTANT, RT_SPINUP, RT_EQ26, RT_TABLE };
 
-static int h_times(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
-  bd_rot_spec *r = b;
+/* A list of at least 2 strictly increasing times into a new array *t (*n of
+ * them); nonneg_first: the first must be >= 0.  The error names the first
+ * element out of order. */
+static int get_times(cx *c, yaml_node_t *v, const char *p, int nonneg_first, double **t, int *n) {
   char g[96], pi[PATHMAX];
-  UNUSED(f);
   if (!is_seq(v) || seqlen(v) < 2)
     return fail(c, v, p, "expected a list of at least 2 times, got %s", got(v, g, sizeof g));
-  size_t n = seqlen(v);
-  r->tab_t = calloc(n, sizeof *r->tab_t);
-  if (!r->tab_t) return fail_mark(c, NULL, NULL, "out of memory");
-  r->ntab = (int)n;
-  for (size_t i = 0; i < n; i++) {
+  size_t k = seqlen(v);
+  *t = malloc(k * sizeof **t);
+  if (!*t) return fail_mark(c, NULL, NULL, "out of memory");
+  *n = (int)k;
+  for (size_t i = 0; i < k; i++) {
     yaml_node_t *it = seqitem(c, v, i);
     path_idx(pi, p, i);
-    if (get_number(c, it, pi, CN_ANY, &r->tab_t[i])) return 2;
-    if (i > 0 && !(r->tab_t[i] > r->tab_t[i - 1]))
-      return fail(c, it, pi, "expected a time > %g (strictly increasing), got %s", r->tab_t[i - 1],
+    if (get_number(c, it, pi, i == 0 && nonneg_first ? CN_NONNEG : CN_ANY, &(*t)[i])) return 2;
+    if (i > 0 && !((*t)[i] > (*t)[i - 1]))
+      return fail(c, it, pi, "expected a time > %g (strictly increasing), got %s", (*t)[i - 1],
                   got(it, g, sizeof g));
   }
   return 0;
+}
+
+static int h_times(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_rot_spec *r = b;
+  UNUSED(f);
+  return get_times(c, v, p, 0, &r->tab_t, &r->ntab);
 }
 
 static int h_omegas(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
@@ -818,12 +836,254 @@ static const fld anchor_tab[] = {
     SF("d", h_num, anchor_d, CN_NONNEG),
 };
 
+/* base.anchor: d does not apply with a deployment (it follows from start_length). */
+static int h_anchor(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  seen sn;
+  UNUSED(f);
+  if (map_collect(c, v, p, anchor_tab, NF(anchor_tab), 1u, NULL, &sn)) return 2;
+  yaml_node_t *kd = seen_key(&sn, anchor_tab, NF(anchor_tab), "d");
+  if (kd && c->has_deploy) {
+    char pk[PATHMAX];
+    path_key(pk, p, "d");
+    return fail(c, kd, pk,
+                "key '%s' does not apply with a deployment (d follows from deployment.start_length)",
+                pk);
+  }
+  return map_apply(c, p, anchor_tab, NF(anchor_tab), b, &sn);
+}
+
 static const fld base_tab[] = {
     {"rotation", h_rotation, 0, CN_ANY, 0, 0, NULL, 0},
     {"translation", h_translation, 0, CN_ANY, 0, 0, NULL, 0},
-    {"anchor", h_map, 0, CN_ANY, 0, 0, anchor_tab, NF(anchor_tab)},
+    {"anchor", h_anchor, 0, CN_ANY, 0, 0, NULL, 0},
     SF("attitude", h_rot3, C_NB0, CN_ANY),
 };
+
+/* ----------------------------------------------------------- deployment --- */
+
+static const char *const law_names[] = {"eq20", "eq21", "constant", "table"};
+static const bd_deploy_law law_kinds[] = {BD_DEPLOY_EQ20, BD_DEPLOY_EQ21, BD_DEPLOY_CONSTANT,
+                                          BD_DEPLOY_TABLE};
+enum { DL_EQ20 = 0, DL_EQ21, DL_CONSTANT, DL_TABLE };
+static const char *const mode_names[] = {"extrude", "retract"};
+
+static int h_mode(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  int k;
+  UNUSED(f);
+  if (get_enum(c, v, p, mode_names, NF(mode_names), &k)) return 2;
+  ((bd_deploy_spec *)b)->retract = k;
+  return 0;
+}
+
+static int h_clock_zero(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_deploy_spec *d = b;
+  if (get_number(c, v, p, f->cons, &d->clock_zero_length)) return 2;
+  d->has_clock_zero = 1;
+  return 0;
+}
+
+static int h_dtimes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_deploy_spec *d = b;
+  UNUSED(f);
+  return get_times(c, v, p, 1, &d->tab_t, &d->ntab);
+}
+
+/* One speed >= 0 per time (after times), not all zero. */
+static int h_speeds(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_deploy_spec *d = b;
+  char g[96];
+  if (!is_seq(v) || seqlen(v) != (size_t)d->ntab)
+    return fail(c, v, p, "expected a list of %d numbers%s (one per time), got %s", d->ntab,
+                cons_text[f->cons], got(v, g, sizeof g));
+  d->tab_v = malloc((size_t)d->ntab * sizeof *d->tab_v);
+  if (!d->tab_v) return fail_mark(c, NULL, NULL, "out of memory");
+  if (get_vecn(c, v, p, seqlen(v), f->cons, d->tab_v)) return 2;
+  double vmax = 0;
+  for (int i = 0; i < d->ntab; i++) vmax = fmax(vmax, d->tab_v[i]);
+  if (!(vmax > 0)) return fail(c, v, p, "expected at least one speed > 0, got all zero");
+  return 0;
+}
+
+#define DF(key, fn, member, cons, app, req) \
+  {key, fn, offsetof(bd_deploy_spec, member), cons, app, req, NULL, 0}
+#define DL_EQ (V(DL_EQ20) | V(DL_EQ21))
+static const fld deploy_tab[] = {
+    {"law", NULL, 0, CN_ANY, 0, 0, NULL, 0}, /* required: pick_variant */
+    DF("mode", h_mode, retract, CN_ANY, 0, V(DL_CONSTANT) | V(DL_TABLE)),
+    DF("start_length", h_num, start_length, CN_POS, 0, ALWAYS),
+    DF("final_length", h_num, final_length, CN_POS, 0, ALWAYS),
+    DF("v_max", h_num, v_max, CN_POS, DL_EQ, DL_EQ),
+    DF("t_max", h_num, t_max, CN_POS, DL_EQ, DL_EQ),
+    DF("clock_zero_length", h_clock_zero, clock_zero_length, CN_NONNEG, DL_EQ, 0),
+    DF("speed", h_num, speed, CN_POS, V(DL_CONSTANT), V(DL_CONSTANT)),
+    DF("times", h_dtimes, tab_t, CN_ANY, V(DL_TABLE), V(DL_TABLE)),
+    DF("speeds", h_speeds, tab_v, CN_NONNEG, V(DL_TABLE), V(DL_TABLE)), /* after times */
+};
+
+/* The chain at the start: l = n L + d with d in [0, L) for an extrusion (a new
+ * link enters when d reaches L) and d in (0, L] for a retraction (a link goes
+ * in when d reaches 0).  A length within SNAP_TOL of a multiple of L is one. */
+static void deploy_start(bd_spec *s) {
+  const bd_deploy_spec *d = &s->deploy;
+  double L = s->beam.L, l = d->start_length, r = l / L, k = nearbyint(r), dd;
+  int n;
+  if (fabs(r - k) <= SNAP_TOL * r) {
+    n = d->retract ? (int)k - 1 : (int)k;
+    dd = d->retract ? L : 0;
+  } else {
+    n = (int)floor(r);
+    dd = fmin(fmax(l - n * L, 0), L);
+  }
+  if (n < 1) n = 1, dd = fmin(fmax(l - L, 0), L); /* a retraction from just above L */
+  s->beam.links = n;
+  s->anchor_d = dd;
+}
+
+static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_spec *s = c->s;
+  bd_deploy_spec *d = &s->deploy;
+  char vname[32], pk[PATHMAX], g[96];
+  int k;
+  seen sn;
+  const int nf = NF(deploy_tab);
+  UNUSED(b), UNUSED(f);
+  if (s->kind == BD_CHAIN) /* case_build catches this first */
+    return fail(c, v, p, "key 'deployment' does not apply to a chain (deployment needs a beam)");
+  if (pick_variant(c, v, p, "law", law_names, NF(law_names), -1, &k)) return 2;
+  snprintf(vname, sizeof vname, "law %s", law_names[k]);
+  d->law = law_kinds[k];
+  d->retract = k == DL_EQ21; /* eq20: extrude, eq21: retract unless `mode` says otherwise */
+  if (walk_map(c, v, p, deploy_tab, nf, V(k), vname, d, &sn)) return 2;
+  const double L = s->beam.L, lmax = (double)MAXLINKS * L;
+  const char *mode = mode_names[d->retract];
+  yaml_node_t *ns = seen_val(&sn, deploy_tab, nf, "start_length");
+  yaml_node_t *nl = seen_val(&sn, deploy_tab, nf, "final_length");
+  path_key(pk, p, "start_length");
+  if (!(d->start_length >= L))
+    return fail(c, ns, pk, "expected a number >= beam.segment_length (= %g: at least one link out), got %s",
+                L, got(ns, g, sizeof g));
+  if (d->start_length > lmax)
+    return fail(c, ns, pk, "expected a number <= %g (%d links of beam.segment_length), got %s", lmax,
+                MAXLINKS, got(ns, g, sizeof g));
+  path_key(pk, p, "final_length");
+  if (!d->retract && !(d->final_length > d->start_length))
+    return fail(c, nl, pk, "expected a number > start_length (= %g) for mode %s, got %s",
+                d->start_length, mode, got(nl, g, sizeof g));
+  if (d->retract && !(d->final_length >= L))
+    return fail(c, nl, pk, "expected a number >= beam.segment_length (= %g: at least one link out), got %s",
+                L, got(nl, g, sizeof g));
+  if (d->retract && !(d->final_length < d->start_length))
+    return fail(c, nl, pk, "expected a number < start_length (= %g) for mode %s, got %s",
+                d->start_length, mode, got(nl, g, sizeof g));
+  if (d->final_length > lmax)
+    return fail(c, nl, pk, "expected a number <= %g (%d links of beam.segment_length), got %s", lmax,
+                MAXLINKS, got(nl, g, sizeof g));
+  if (d->has_clock_zero) {
+    yaml_node_t *nz = seen_val(&sn, deploy_tab, nf, "clock_zero_length");
+    path_key(pk, p, "clock_zero_length");
+    if (!d->retract && d->clock_zero_length > d->start_length)
+      return fail(c, nz, pk, "expected a number from 0 to start_length (= %g) for mode %s, got %s",
+                  d->start_length, mode, got(nz, g, sizeof g));
+    if (d->retract && d->clock_zero_length < d->start_length)
+      return fail(c, nz, pk, "expected a number >= start_length (= %g) for mode %s, got %s",
+                  d->start_length, mode, got(nz, g, sizeof g));
+    /* Eq. (20)'s rate falls to 0 at t_max, after it has moved 3/4 v_max t_max:
+     * a clock zero farther than that from start_length never reaches it. */
+    double reach = 0.75 * d->v_max * d->t_max;
+    if (k == DL_EQ20 && !(fabs(d->start_length - d->clock_zero_length) < reach))
+      return fail(c, nz, pk,
+                  "expected a number less than 0.75 v_max t_max (= %g, the farthest law eq20 "
+                  "moves) from start_length (= %g), got %s",
+                  reach, d->start_length, got(nz, g, sizeof g));
+  }
+  deploy_start(s);
+  return 0;
+}
+
+/* ------------------------------------------------------------------ run --- */
+
+static const char *const solver_names[] = {"bdf-dense", "bdf-gmres", "bdf-pgmres", "adams"};
+static const bd_solver_kind solver_kinds[] = {BD_SOLVER_BDF_DENSE, BD_SOLVER_BDF_GMRES,
+                                              BD_SOLVER_BDF_PGMRES, BD_SOLVER_ADAMS};
+/* Variants of `run`: what the case is. */
+enum { RV_CHAIN = 0, RV_BEAM, RV_DEPLOY };
+static const char *const run_vnames[] = {"a chain", "a case without a deployment", "a deployment"};
+
+static int h_solver(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  int k;
+  UNUSED(f);
+  if (get_enum(c, v, p, solver_names, NF(solver_names), &k)) return 2;
+  ((bd_run_spec *)b)->solver = solver_kinds[k];
+  return 0;
+}
+
+static int h_max_steps(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  double x;
+  char g[96];
+  UNUSED(f);
+  if (parse_number(v, &x) || x != floor(x) || x < 1 || x > (double)MAXSTEPS)
+    return fail(c, v, p, "expected an integer from 1 to %ld, got %s", MAXSTEPS, got(v, g, sizeof g));
+  ((bd_run_spec *)b)->max_steps = (long)x;
+  return 0;
+}
+
+/* The longest the beam gets, l = n L + d (after `deployment`). */
+static double beam_lmax(const bd_spec *s) {
+  if (s->deploy.law != BD_DEPLOY_NONE) return fmax(s->deploy.start_length, s->deploy.final_length);
+  return s->beam.links * s->beam.L + s->anchor_d;
+}
+
+static int h_probes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_run_spec *r = b;
+  char g[96], pi[PATHMAX];
+  double lmax = beam_lmax(c->s);
+  UNUSED(f);
+  if (!is_seq(v) || seqlen(v) > BD_MAXPROBE)
+    return fail(c, v, p, "expected a list of at most %d numbers >= 0 (m from the tip), got %s",
+                BD_MAXPROBE, got(v, g, sizeof g));
+  for (size_t i = 0; i < seqlen(v); i++) {
+    yaml_node_t *it = seqitem(c, v, i);
+    path_idx(pi, p, i);
+    if (get_number(c, it, pi, CN_NONNEG, &r->probe[i])) return 2;
+    if (r->probe[i] > lmax)
+      return fail(c, it, pi, "expected a number from 0 to %g (the longest the beam gets), got %s",
+                  lmax, got(it, g, sizeof g));
+  }
+  r->nprobe = (int)seqlen(v);
+  return 0;
+}
+
+#define RF(key, fn, member, cons, app) \
+  {key, fn, offsetof(bd_run_spec, member), cons, app, 0, NULL, 0}
+static const fld run_tab[] = {
+    RF("t_end", h_num, t_end, CN_POS, 0),
+    RF("hold", h_num, hold, CN_NONNEG, V(RV_DEPLOY)),
+    RF("output_interval", h_num, output_interval, CN_POS, 0),
+    RF("solver", h_solver, solver, CN_ANY, 0),
+    RF("rtol", h_num, rtol, CN_POS, 0),
+    RF("atol", h_num, atol, CN_POS, 0),
+    RF("max_step", h_num, max_step, CN_NONNEG, 0),
+    RF("max_steps", h_max_steps, max_steps, CN_ANY, 0),
+    RF("probes", h_probes, probe, CN_ANY, V(RV_BEAM) | V(RV_DEPLOY)),
+};
+
+/* run: everything optional; t_end stays -1 when absent (the `run` command
+ * checks that a case without a deployment has one). */
+static int h_run(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_run_spec *r = AT(b, f);
+  const int nf = NF(run_tab);
+  int k = c->s->kind == BD_CHAIN ? RV_CHAIN : c->has_deploy ? RV_DEPLOY : RV_BEAM;
+  seen sn;
+  if (map_collect(c, v, p, run_tab, nf, V(k), run_vnames[k], &sn)) return 2;
+  yaml_node_t *kt = seen_key(&sn, run_tab, nf, "t_end"), *kh = seen_key(&sn, run_tab, nf, "hold");
+  if (kt && kh) {
+    char pk[PATHMAX];
+    yaml_node_t *later = kh->start_mark.index > kt->start_mark.index ? kh : kt;
+    path_key(pk, p, later == kh ? "hold" : "t_end");
+    return fail(c, later, pk, "expected either 't_end' or 'hold', not both");
+  }
+  return map_apply(c, p, run_tab, nf, r, &sn);
+}
 
 /* -------------------------------------------------------------- initial --- */
 
@@ -869,6 +1129,8 @@ static const fld top_tab[] = {
     SF("beam", h_beam, beam, CN_ANY),
     {"base", h_map, 0, CN_ANY, 0, 0, base_tab, NF(base_tab)},
     SF("gravity", h_vec3, gravity, CN_ANY),
+    SF("deployment", h_deployment, deploy, CN_ANY), /* after beam: needs L */
+    SF("run", h_run, run, CN_ANY),                  /* after deployment: probes need the length */
     {"initial", h_map, 0, CN_ANY, 0, 0, initial_tab, NF(initial_tab)}, /* last: needs the DOF */
 };
 
@@ -909,9 +1171,14 @@ static int case_build(cx *c) {
   }
   if (!kc && !kb)
     return fail(c, root, "chain", "missing required key (give exactly one of 'chain' or 'beam')");
+  yaml_node_t *kd = seen_key(&sn, top_tab, nf, "deployment");
+  if (kd && kc)
+    return fail(c, kd, "deployment",
+                "key 'deployment' does not apply to a chain (deployment needs a beam)");
+  c->has_deploy = kd != NULL;
   if (map_apply(c, "", top_tab, nf, s, &sn)) return 2;
   /* cross-section checks */
-  if (s->kind != BD_CHAIN && s->anchor_d > s->beam.L) {
+  if (s->kind != BD_CHAIN && !c->has_deploy && s->anchor_d > s->beam.L) {
     yaml_node_t *d = bd_case_find(c->doc, "base.anchor.d");
     return fail(c, d, "base.anchor.d", "expected a number <= beam.segment_length (= %g), got %s",
                 s->beam.L, got(d, g, sizeof g));
@@ -993,7 +1260,7 @@ static int yaml_fail(cx *c, yaml_parser_t *ps, FILE *f) {
 /* Load the (single) YAML document of a case file.  0, or 2 with err set;
  * on success the caller owns *doc (yaml_document_delete). */
 int bd_case_load(const char *path, yaml_document_t *doc, char *err, size_t errlen) {
-  cx c = {path, doc, NULL, err, errlen};
+  cx c = {path, doc, NULL, err, errlen, 0};
   struct stat st;
   FILE *f = fopen(path, "rb");
   if (!f) return fail_mark(&c, NULL, NULL, "cannot open: %s", strerror(errno));
@@ -1032,7 +1299,7 @@ int bd_case_load(const char *path, yaml_document_t *doc, char *err, size_t errle
 /* Build a spec from a loaded document (path: for messages and the default
  * name).  Calls bd_spec_init(s); on failure s is freed and re-initialised. */
 int bd_case_from_doc(yaml_document_t *doc, const char *path, bd_spec *s, char *err, size_t errlen) {
-  cx c = {path, doc, s, err, errlen};
+  cx c = {path, doc, s, err, errlen, 0};
   bd_spec_init(s);
   if (case_build(&c)) {
     bd_spec_free(s);

@@ -65,6 +65,43 @@ static const bad_case bad[] = {
     {"peraxis_length.yaml", "5:18", "chain.bodies[0].stiffness", "a list of 2 (one per axis)"},
     {"bad_enum.yaml", "2:10", "beam.model", "expected planar or spatial, got 'curved'"},
     {"spinup_missing.yaml", "6:5", "base.rotation.omega1", "missing required key"},
+    /* deployment */
+    {"deploy_final_below_start.yaml", "8:17", "deployment.final_length",
+     "expected a number > start_length (= 50) for mode extrude, got '20'"},
+    {"deploy_final_above_start.yaml", "8:17", "deployment.final_length",
+     "expected a number < start_length (= 100) for mode retract, got '150'"},
+    {"deploy_start_short.yaml", "8:17", "deployment.start_length",
+     "expected a number >= beam.segment_length (= 5: at least one link out), got '3'"},
+    {"deploy_table_not_monotone.yaml", "10:19", "deployment.times[2]",
+     "expected a time > 100 (strictly increasing), got '50'"},
+    {"deploy_speeds_count.yaml", "11:11", "deployment.speeds",
+     "expected a list of 3 numbers >= 0 (one per time), got a list of 2 items"},
+    {"deploy_negative_speed.yaml", "11:15", "deployment.speeds[1]", "expected a number >= 0, got '-0.2'"},
+    {"deploy_unknown_law.yaml", "6:8", "deployment.law",
+     "expected eq20, eq21, constant or table, got 'eq22'"},
+    {"deploy_vmax_missing.yaml", "6:3", "deployment.v_max", "missing required key (required with law eq20)"},
+    {"deploy_speed_eq20.yaml", "11:3", "deployment.speed",
+     "key 'deployment.speed' does not apply to law eq20"},
+    {"deploy_mode_missing.yaml", "6:3", "deployment.mode",
+     "missing required key (required with law constant)"},
+    {"deploy_clock_zero.yaml", "11:22", "deployment.clock_zero_length",
+     "expected a number from 0 to start_length (= 5) for mode extrude, got '10'"},
+    {"deploy_chain.yaml", "4:1", "deployment", "deployment needs a beam"},
+    {"deploy_with_links.yaml", "2:3", "beam.links",
+     "key 'beam.links' does not apply with a deployment (n follows from deployment.start_length)"},
+    {"deploy_anchor_d.yaml", "6:34", "base.anchor.d",
+     "key 'base.anchor.d' does not apply with a deployment"},
+    /* run */
+    {"run_hold_no_deploy.yaml", "8:3", "run.hold",
+     "key 'run.hold' does not apply to a case without a deployment"},
+    {"run_hold_and_t_end.yaml", "13:3", "run.hold", "expected either 't_end' or 'hold', not both"},
+    {"run_max_steps_fraction.yaml", "4:14", "run.max_steps", "expected an integer from 1 to 2000000000, got '1000.5'"},
+    {"run_unknown_solver.yaml", "4:11", "run.solver",
+     "expected bdf-dense, bdf-gmres, bdf-pgmres or adams, got 'bdf-klu'"},
+    {"run_too_many_probes.yaml", "4:11", "run.probes",
+     "expected a list of at most 16 numbers >= 0 (m from the tip), got a list of 17 items"},
+    {"run_probe_beyond_tip.yaml", "4:21", "run.probes[2]",
+     "expected a number from 0 to 150 (the longest the beam gets), got '155'"},
 };
 #define NBAD ((int)(sizeof bad / sizeof bad[0]))
 
@@ -86,6 +123,8 @@ START_TEST(test_bad_fixture) {
   ck_assert_ptr_null(s.body);
   ck_assert_ptr_null(s.q0);
   ck_assert_ptr_null(s.rot.tab_t);
+  ck_assert_ptr_null(s.deploy.tab_t);
+  ck_assert_ptr_null(s.deploy.tab_v);
   bd_spec_free(&s);
 }
 END_TEST
@@ -106,6 +145,18 @@ static void read_ok(const char *path, bd_spec *s) {
   char err[ERRLEN] = "";
   int rc = bd_case_read(path, s, err, sizeof err);
   ck_assert_msg(rc == 0, "%s: status %d: %s", path, rc, err);
+}
+
+/* bd_spec_init's run defaults: a case without a `run` section. */
+static void check_run_defaults(const bd_run_spec *r) {
+  ck_assert_msg(r->t_end == -1.0, "t_end = %g", r->t_end);
+  ck_assert_msg(r->hold == 0.0, "hold = %g", r->hold);
+  ck_assert_msg(r->output_interval == 1.0, "output_interval = %g", r->output_interval);
+  ck_assert_int_eq(r->solver, BD_SOLVER_BDF_DENSE);
+  ck_assert_msg(r->rtol == 1e-8 && r->atol == 1e-10, "rtol %g atol %g", r->rtol, r->atol);
+  ck_assert_msg(r->max_step == 0.0, "max_step = %g", r->max_step);
+  ck_assert_int_eq(r->max_steps, 100000);
+  ck_assert_int_eq(r->nprobe, 0);
 }
 
 #define ck_close(a, b) ck_assert_msg(fabs((a) - (b)) <= EPS * (1 + fabs(b)), "%s = %.17g, want %.17g", #a, (double)(a), (double)(b))
@@ -139,6 +190,8 @@ START_TEST(test_pendulum_spin) {
   ck_close(s.u0[0], 0.0);
   ck_close(s.gravity[2], 0.0);
   ck_close(s.C_NB0[8], 1.0);
+  check_run_defaults(&s.run);
+  ck_assert_int_eq(s.deploy.law, BD_DEPLOY_NONE);
   bd_spec_free(&s);
 }
 END_TEST
@@ -206,6 +259,7 @@ START_TEST(test_chain_random) {
   ck_close(s.q0[1], -0.2);
   ck_close(s.q0[3], 0.05);
   ck_close(s.u0[3], -0.1);
+  check_run_defaults(&s.run);
   bd_spec_free(&s);
 }
 END_TEST
@@ -228,6 +282,8 @@ START_TEST(test_beam_static) {
   ck_assert_int_eq(s.nq0, 0);
   ck_assert_ptr_null(s.q0);
   ck_assert_int_eq(s.nbody, 0);
+  check_run_defaults(&s.run);
+  ck_assert_int_eq(s.deploy.law, BD_DEPLOY_NONE);
   bd_spec_free(&s);
 }
 END_TEST
@@ -236,7 +292,8 @@ END_TEST
 
 /* A scratch directory made by main() (shared by the forked tests), removed at the end. */
 static char tmpdir[64];
-static const char *const tmpnames[] = {"wisp_case.yaml", "table.yaml", "spin.yml", "num.yaml"};
+static const char *const tmpnames[] = {"wisp_case.yaml", "table.yaml", "spin.yml", "num.yaml",
+                                       "dep.yaml", "bad.yaml"};
 
 static void write_case(const char *name, const char *text, char *path, size_t len) {
   ck_assert_msg(tmpdir[0], "no scratch directory");
@@ -360,6 +417,281 @@ START_TEST(test_table_and_spinup_defaults) {
 }
 END_TEST
 
+/* ------------------------------------------------ deployment and run --- */
+
+#define BEAM5 "beam: {segment_length: 5, rho: 0.3644, EI: 1000}\n"
+
+static void read_text(const char *text, bd_spec *s) {
+  char path[512];
+  write_case("dep.yaml", text, path, sizeof path);
+  read_ok(path, s);
+}
+
+START_TEST(test_deploy_eq20_wisp) {
+  static const char text[] =
+      "beam:\n"
+      "  model: spatial\n"
+      "  segment_length: 5\n"
+      "  rho: 0.3644\n"
+      "  E: 1.96491e10\n"
+      "  section: {shape: tube, diameter: 0.0635, wall: 0.00254}\n"
+      "base:\n"
+      "  rotation: {type: constant, omega: [0, 0, 0.0174533]}\n"
+      "  anchor: {direction: [1, 0, 0]}\n"
+      "deployment:\n"
+      "  law: eq20\n"
+      "  start_length: 5.0\n"
+      "  final_length: 150.0\n"
+      "  v_max: 0.26666\n"
+      "  t_max: 750\n"
+      "  clock_zero_length: 0\n"
+      "run:\n"
+      "  hold: 20\n"
+      "  output_interval: 0.5\n"
+      "  solver: bdf-pgmres\n"
+      "  rtol: 1.0e-6\n"
+      "  atol: 1e-9\n"
+      "  max_step: 2\n"
+      "  max_steps: 5000\n"
+      "  probes: [50, 0]\n";
+  bd_spec s;
+  read_text(text, &s);
+  ck_assert_int_eq(s.kind, BD_BEAM_SPATIAL);
+  ck_assert_int_eq(s.deploy.law, BD_DEPLOY_EQ20);
+  ck_assert_int_eq(s.deploy.retract, 0); /* eq20 default: extrude */
+  ck_close(s.deploy.start_length, 5.0);
+  ck_close(s.deploy.final_length, 150.0);
+  ck_close(s.deploy.v_max, 0.26666);
+  ck_close(s.deploy.t_max, 750.0);
+  ck_assert_int_eq(s.deploy.has_clock_zero, 1);
+  ck_close(s.deploy.clock_zero_length, 0.0);
+  ck_assert_int_eq(s.deploy.ntab, 0);
+  ck_assert_ptr_null(s.deploy.tab_t);
+  /* the chain at the start: one link out, d = 0 */
+  ck_assert_int_eq(s.beam.links, 1);
+  ck_close(s.anchor_d, 0.0);
+  ck_close(s.run.t_end, -1.0);
+  ck_close(s.run.hold, 20.0);
+  ck_close(s.run.output_interval, 0.5);
+  ck_assert_int_eq(s.run.solver, BD_SOLVER_BDF_PGMRES);
+  ck_close(s.run.rtol, 1e-6);
+  ck_close(s.run.atol, 1e-9);
+  ck_close(s.run.max_step, 2.0);
+  ck_assert_int_eq(s.run.max_steps, 5000);
+  ck_assert_int_eq(s.run.nprobe, 2);
+  ck_close(s.run.probe[0], 50.0);
+  ck_close(s.run.probe[1], 0.0);
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_deploy_eq21_defaults) {
+  /* eq21 retracts by default; no run section: every run default */
+  static const char text[] = BEAM5
+      "deployment: {law: eq21, start_length: 150, final_length: 5, v_max: 0.26666, t_max: 750}\n";
+  bd_spec s;
+  read_text(text, &s);
+  ck_assert_int_eq(s.deploy.law, BD_DEPLOY_EQ21);
+  ck_assert_int_eq(s.deploy.retract, 1);
+  ck_assert_int_eq(s.deploy.has_clock_zero, 0);
+  /* 150 = 29 L + L: retraction keeps d in (0, L] */
+  ck_assert_int_eq(s.beam.links, 29);
+  ck_close(s.anchor_d, 5.0);
+  check_run_defaults(&s.run);
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_deploy_mode_override) {
+  static const char eq20r[] = BEAM5
+      "deployment: {law: eq20, mode: retract, start_length: 100, final_length: 10, v_max: 0.2,\n"
+      "             t_max: 600, clock_zero_length: 120}\n"
+      "run: {t_end: 800}\n";
+  static const char eq21e[] = BEAM5
+      "deployment: {law: eq21, mode: extrude, start_length: 12, final_length: 60, v_max: 0.1,\n"
+      "             t_max: 100}\n";
+  bd_spec s;
+  read_text(eq20r, &s);
+  ck_assert_int_eq(s.deploy.law, BD_DEPLOY_EQ20);
+  ck_assert_int_eq(s.deploy.retract, 1);
+  ck_assert_int_eq(s.deploy.has_clock_zero, 1);
+  ck_close(s.deploy.clock_zero_length, 120.0);
+  ck_assert_int_eq(s.beam.links, 19); /* 100 = 19 L + L */
+  ck_close(s.anchor_d, 5.0);
+  ck_close(s.run.t_end, 800.0);
+  ck_close(s.run.hold, 0.0);
+  bd_spec_free(&s);
+  read_text(eq21e, &s);
+  ck_assert_int_eq(s.deploy.law, BD_DEPLOY_EQ21);
+  ck_assert_int_eq(s.deploy.retract, 0);
+  ck_assert_int_eq(s.beam.links, 2); /* 12 = 2 L + 2 */
+  ck_close(s.anchor_d, 2.0);
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_deploy_constant) {
+  static const char text[] =
+      "beam: {segment_length: 5, rho: 0.3644, EI: 1000}\n"
+      "deployment:\n"
+      "  law: constant\n"
+      "  mode: retract\n"
+      "  start_length: 12.5\n"
+      "  final_length: 5\n"
+      "  speed: 0.1\n"
+      "initial: {q: [0.01, 0.02]}\n"; /* n = 2 at the start */
+  bd_spec s;
+  read_text(text, &s);
+  ck_assert_int_eq(s.deploy.law, BD_DEPLOY_CONSTANT);
+  ck_assert_int_eq(s.deploy.retract, 1);
+  ck_close(s.deploy.speed, 0.1);
+  ck_close(s.deploy.v_max, 0.0);
+  ck_assert_int_eq(s.beam.links, 2);
+  ck_close(s.anchor_d, 2.5);
+  ck_assert_int_eq(s.nq0, 2);
+  ck_close(s.q0[1], 0.02);
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_deploy_table) {
+  static const char text[] =
+      "beam: {segment_length: 0.1, rho: 1, EI: 1}\n"
+      "deployment:\n"
+      "  law: table\n"
+      "  mode: extrude\n"
+      "  start_length: 0.3\n" /* 0.3 / 0.1 is not exactly 3 in binary: snapped */
+      "  final_length: 2\n"
+      "  times: [0, 100, 200]\n"
+      "  speeds: [0, 0.2, 0.2]\n"
+      "run: {t_end: 300, probes: [1.5]}\n";
+  bd_spec s;
+  read_text(text, &s);
+  ck_assert_int_eq(s.deploy.law, BD_DEPLOY_TABLE);
+  ck_assert_int_eq(s.deploy.retract, 0);
+  ck_assert_int_eq(s.deploy.ntab, 3);
+  ck_assert_ptr_nonnull(s.deploy.tab_t);
+  ck_assert_ptr_nonnull(s.deploy.tab_v);
+  ck_close(s.deploy.tab_t[0], 0.0);
+  ck_close(s.deploy.tab_t[1], 100.0);
+  ck_close(s.deploy.tab_t[2], 200.0);
+  ck_close(s.deploy.tab_v[0], 0.0);
+  ck_close(s.deploy.tab_v[1], 0.2);
+  ck_close(s.deploy.tab_v[2], 0.2);
+  ck_assert_int_eq(s.beam.links, 3);
+  ck_close(s.anchor_d, 0.0);
+  ck_close(s.run.t_end, 300.0);
+  ck_assert_int_eq(s.run.nprobe, 1);
+  ck_close(s.run.probe[0], 1.5);
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_run_without_deployment) {
+  static const char chain[] =
+      "chain: {bodies: [{mass: 1, r2: [-1, 0, 0]}]}\n"
+      "run: {t_end: 10, solver: adams, max_steps: 1e3, output_interval: 0.01}\n";
+  static const char beam[] =
+      "beam: {links: 4, segment_length: 5, rho: 0.3644, EI: 1000}\n"
+      "base: {anchor: {d: 1}}\n"
+      "run: {solver: bdf-gmres, probes: [0, 10, 21]}\n"; /* no t_end: the reader allows it */
+  bd_spec s;
+  read_text(chain, &s);
+  ck_assert_int_eq(s.kind, BD_CHAIN);
+  ck_close(s.run.t_end, 10.0);
+  ck_assert_int_eq(s.run.solver, BD_SOLVER_ADAMS);
+  ck_assert_int_eq(s.run.max_steps, 1000);
+  ck_close(s.run.output_interval, 0.01);
+  ck_close(s.run.rtol, 1e-8);
+  ck_assert_int_eq(s.deploy.law, BD_DEPLOY_NONE);
+  bd_spec_free(&s);
+  read_text(beam, &s);
+  ck_assert_int_eq(s.beam.links, 4);
+  ck_close(s.anchor_d, 1.0);
+  ck_close(s.run.t_end, -1.0);
+  ck_assert_int_eq(s.run.solver, BD_SOLVER_BDF_GMRES);
+  ck_assert_int_eq(s.run.nprobe, 3);
+  ck_close(s.run.probe[2], 21.0); /* l = 4 L + d */
+  bd_spec_free(&s);
+}
+END_TEST
+
+/* Generated bad cases: message fragments (the fixtures in tests/bad/ check the marks). */
+typedef struct {
+  const char *text, *prefix, *msg;
+} bad_text;
+static const bad_text bad_gen[] = {
+    {BEAM5 "deployment: {law: eq21, start_length: 150, final_length: 5, v_max: 0.26666, t_max: 750,\n"
+           "             clock_zero_length: 100}\n",
+     ":3:33: deployment.clock_zero_length: ", "expected a number >= start_length (= 150) for mode retract, got '100'"},
+    {BEAM5 "deployment: {law: eq20, mode: retract, start_length: 160, final_length: 5, v_max: 0.2,\n"
+           "             t_max: 100, clock_zero_length: 180}\n",
+     ":3:45: deployment.clock_zero_length: ", "less than 0.75 v_max t_max (= 15"},
+    {BEAM5 "deployment: {law: eq21, start_length: 150, final_length: 3, v_max: 1, t_max: 1}\n",
+     ":2:58: deployment.final_length: ", "expected a number >= beam.segment_length (= 5"},
+    {BEAM5 "deployment: {law: eq21, mode: sideways, start_length: 150, final_length: 5, v_max: 1, t_max: 1}\n",
+     ":2:31: deployment.mode: ", "expected extrude or retract, got 'sideways'"},
+    {BEAM5 "deployment: {law: constant, mode: extrude, start_length: 5, final_length: 50, speed: 0}\n",
+     ":2:86: deployment.speed: ", "expected a number > 0, got '0'"},
+    {BEAM5 "deployment: {law: eq20, start_length: 5, final_length: 150, t_max: 750, v_max: -1}\n",
+     ":2:80: deployment.v_max: ", "expected a number > 0, got '-1'"},
+    {BEAM5 "deployment: {law: table, mode: extrude, start_length: 5, final_length: 50,\n"
+           "             times: [-1, 10], speeds: [1, 1]}\n",
+     ":3:22: deployment.times[0]: ", "expected a number >= 0, got '-1'"},
+    {BEAM5 "deployment: {law: table, mode: extrude, start_length: 5, final_length: 50,\n"
+           "             times: [0], speeds: [1]}\n",
+     ":3:21: deployment.times: ", "expected a list of at least 2 times, got a list of 1 item"},
+    {BEAM5 "deployment: {law: table, mode: extrude, start_length: 5, final_length: 50,\n"
+           "             times: [0, 1], speeds: [0, 0]}\n",
+     ":3:37: deployment.speeds: ", "expected at least one speed > 0, got all zero"},
+    {BEAM5 "deployment: {law: table, mode: extrude, start_length: 5, final_length: 50, speed: 1,\n"
+           "             times: [0, 1], speeds: [1, 1]}\n",
+     ":2:76: deployment.speed: ", "does not apply to law table"},
+    {BEAM5 "deployment: {start_length: 5, final_length: 50}\n", ":2:13: deployment.law: ",
+     "missing required key"},
+    {BEAM5 "deployment: {law: eq20, start_length: 5, v_max: 1, t_max: 1}\n", ":2:13: deployment.final_length: ",
+     "missing required key"},
+    {BEAM5 "deployment: {law: eq20, start_length: 5, final_length: 9, v_max: 1, t_max: 1, foo: 1}\n",
+     ":2:79: deployment.foo: ",
+     "unknown key 'foo' (expected one of: law, mode, start_length, final_length, v_max, t_max, "
+     "clock_zero_length)"},
+    {"beam: {segment_length: 5, rho: 1, EI: 1}\n", ":1:7: beam.links: ",
+     "missing required key (required without a deployment)"},
+    {"beam: {links: 2, segment_length: 5, rho: 1, EI: 1}\nrun: {t_end: 0}\n", ":2:14: run.t_end: ",
+     "expected a number > 0, got '0'"},
+    {"beam: {links: 2, segment_length: 5, rho: 1, EI: 1}\nrun: {rtol: 0}\n", ":2:13: run.rtol: ",
+     "expected a number > 0"},
+    {"beam: {links: 2, segment_length: 5, rho: 1, EI: 1}\nrun: {max_steps: 0}\n", ":2:18: run.max_steps: ",
+     "expected an integer from 1 to"},
+    {"beam: {links: 2, segment_length: 5, rho: 1, EI: 1}\nrun: {probes: [-1]}\n", ":2:16: run.probes[0]: ",
+     "expected a number >= 0, got '-1'"},
+    {"chain: {bodies: [{mass: 1}]}\nrun: {probes: [1]}\n", ":2:7: run.probes: ",
+     "key 'run.probes' does not apply to a chain"},
+    {"chain: {bodies: [{mass: 1}]}\nrun: {t_end: 5, hold: 1}\n", ":2:17: run.hold: ",
+     "does not apply to a chain"},
+    {"beam: {links: 2, segment_length: 5, rho: 1, EI: 1}\nrun: {max_step: -1}\n", ":2:17: run.max_step: ",
+     "expected a number >= 0"},
+    {"beam: {links: 2, segment_length: 5, rho: 1, EI: 1}\nrun: [1]\n", ":2:6: run: ",
+     "expected a mapping, got a list of 1 item"},
+    {BEAM5 "deployment: 1\n", ":2:13: deployment: ",
+     "expected a mapping, got '1'"},
+};
+
+START_TEST(test_deploy_run_bad) {
+  const bad_text *b = &bad_gen[_i];
+  char path[512], err[ERRLEN], want[600];
+  bd_spec s;
+  write_case("bad.yaml", b->text, path, sizeof path);
+  ck_assert_msg(bd_case_read(path, &s, err, sizeof err) == 2, "case %d accepted", _i);
+  snprintf(want, sizeof want, "%s%s", path, b->prefix);
+  ck_assert_msg(strncmp(err, want, strlen(want)) == 0, "case %d: got '%s', want prefix '%s'", _i, err, want);
+  ck_assert_msg(strstr(err, b->msg) != NULL, "case %d: got '%s', want '%s' in it", _i, err, b->msg);
+  ck_assert_ptr_null(s.deploy.tab_t);
+  ck_assert_ptr_null(s.deploy.tab_v);
+  bd_spec_free(&s);
+}
+END_TEST
+
 /* Number syntax: accepted forms parse like strtod, the rest give an error
  * at the value (line 3, column 13 of the template). */
 static const char *const num_ok[] = {"1", "-0", "0.0", "1e10", "1.96491e10", "2.5E-3", ".5", "+3", "7."};
@@ -447,6 +779,7 @@ static Suite *caseio_suite(void) {
   tcase_add_loop_test(tc, test_bad_fixture, 0, NBAD);
   tcase_add_test(tc, test_small_err_buffer);
   tcase_add_loop_test(tc, test_number_bad, 0, (int)(sizeof num_bad / sizeof num_bad[0]));
+  tcase_add_loop_test(tc, test_deploy_run_bad, 0, (int)(sizeof bad_gen / sizeof bad_gen[0]));
   suite_add_tcase(su, tc);
   tc = tcase_create("good");
   tcase_add_test(tc, test_pendulum_spin);
@@ -456,6 +789,12 @@ static Suite *caseio_suite(void) {
   tcase_add_test(tc, test_table_and_spinup_defaults);
   tcase_add_loop_test(tc, test_number_ok, 0, (int)(sizeof num_ok / sizeof num_ok[0]));
   tcase_add_test(tc, test_find);
+  tcase_add_test(tc, test_deploy_eq20_wisp);
+  tcase_add_test(tc, test_deploy_eq21_defaults);
+  tcase_add_test(tc, test_deploy_mode_override);
+  tcase_add_test(tc, test_deploy_constant);
+  tcase_add_test(tc, test_deploy_table);
+  tcase_add_test(tc, test_run_without_deployment);
   suite_add_tcase(su, tc);
   tc = tcase_create("program");
   tcase_add_test(tc, test_exit_codes);

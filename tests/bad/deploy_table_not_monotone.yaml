@@ -1,0 +1,11 @@
+beam:
+  segment_length: 5
+  rho: 0.3644
+  EI: 1000
+deployment:
+  law: table
+  mode: extrude
+  start_length: 5
+  final_length: 50
+  times: [0, 100, 50, 200]
+  speeds: [0, 0.2, 0.2, 0]

@@ -1,0 +1,8 @@
+beam:
+  segment_length: 5
+  rho: 0.3644
+  EI: 1000
+deployment:
+  law: eq22
+  start_length: 5
+  final_length: 50
