@@ -46,6 +46,9 @@ $(BUILD)/boomdyn: src/main.c $(BUILD)/libboomdyn.a
 $(BUILD)/test_%: tests/test_%.c $(wildcard tests/*.h) src/dense.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc -Itests $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) $(CHECK_LIBS) -lquadmath -o $@
 
+# count allocations inside the library while the right-hand side runs
+$(BUILD)/test_alloc: LDFLAGS += -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc
+
 deps:
 	./scripts/deps.sh
 

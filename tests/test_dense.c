@@ -413,12 +413,9 @@ static void beam_case(tu_rng *r, bd_kind kind, int n, int base, double qamp, int
   char what[96];
   snprintf(what, sizeof what, "%s beam n = %d base %d qamp %g moving %d",
            kind == BD_BEAM_SPATIAL ? "spatial" : "planar", n, base, qamp, moving);
-  /* A 100-link spatial beam with every joint at up to 1 rad is a crumpled ball
-   * of wire (cond(M) ~ 1e12); there the order-n code's own round-off, against
-   * the quad judge, reaches ~1e-10 (point masses leave the articulated
-   * inertias rank-deficient).  At up to 0.5 rad per joint it stays below 1e-12. */
-  double tol = (kind == BD_BEAM_SPATIAL && n >= 100 && qamp >= 1.0) ? 1e-9 : TOL_ORDERN;
-  compare(m, &in, q, u, st, what, tol);
+  /* Joint angles up to 1 rad on a 100-link spatial beam make a crumpled coil
+   * with cond(M) ~ 1e12: the strictest case, still held to TOL_ORDERN. */
+  compare(m, &in, q, u, st, what, TOL_ORDERN);
   free(q);
   free(u);
   bd_model_free(m);

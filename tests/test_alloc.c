@@ -1,0 +1,75 @@
+/* The order-n right-hand side allocates nothing: malloc, calloc and realloc are
+ * wrapped at link time (-Wl,--wrap) and counted while it runs. */
+#include <check.h>
+#include <stdlib.h>
+
+#include "boomdyn.h"
+
+void *__real_malloc(size_t n);
+void *__real_calloc(size_t n, size_t s);
+void *__real_realloc(void *p, size_t n);
+static int counting, count;
+void *__wrap_malloc(size_t n) { count += counting; return __real_malloc(n); }
+void *__wrap_calloc(size_t n, size_t s) { count += counting; return __real_calloc(n, s); }
+void *__wrap_realloc(void *p, size_t n) { count += counting; return __real_realloc(p, n); }
+
+static bd_model *spatial_beam(void) {
+  bd_spec s;
+  bd_spec_init(&s);
+  s.kind = BD_BEAM_SPATIAL;
+  s.beam.links = 30;
+  s.beam.L = 1;
+  s.beam.rho = 1;
+  s.beam.EI = 10;
+  s.beam.damping = 0.1;
+  s.rot.kind = BD_ROT_EQ26;
+  s.rot.omega1 = 0.0174533;
+  s.rot.t1 = 600;
+  s.rot.bias[0] = 0.001;
+  char err[128];
+  bd_model *m = bd_model_compile(&s, err, sizeof err);
+  bd_spec_free(&s);
+  return m;
+}
+
+START_TEST(ordern_allocates_nothing) {
+  bd_model *m = spatial_beam();
+  ck_assert_ptr_nonnull(m);
+  bd_instant in;
+  bd_instant_fixed(m, 100.0, &in);
+  int N = in.N;
+  bd_work *ws = bd_work_alloc(N);
+  double *q = calloc((size_t)N, sizeof *q), *u = calloc((size_t)N, sizeof *u), *ud = calloc((size_t)N, sizeof *ud);
+  double *arm = calloc((size_t)N, sizeof *arm);
+  for (int k = 0; k < N; k++) { q[k] = 0.01 * k; u[k] = -0.02 * k; arm[k] = 0.5; }
+  counting = 1;
+  count = 0;
+  for (int r = 0; r < 100; r++) {
+    bd_ordern_accel(m, ws, &in, q, u, NULL, ud);
+    bd_ordern_accel(m, ws, &in, q, u, arm, ud);
+  }
+  counting = 0;
+  ck_assert_int_eq(count, 0);
+  /* the counter works: the dense workspace allocation is seen */
+  counting = 1;
+  bd_dense *dw = bd_dense_alloc(N);
+  counting = 0;
+  ck_assert_int_gt(count, 0);
+  bd_dense_free(dw);
+  free(q); free(u); free(ud); free(arm);
+  bd_work_free(ws);
+  bd_model_free(m);
+}
+END_TEST
+
+int main(void) {
+  Suite *s = suite_create("alloc");
+  TCase *tc = tcase_create("rhs");
+  tcase_add_test(tc, ordern_allocates_nothing);
+  suite_add_tcase(s, tc);
+  SRunner *sr = srunner_create(s);
+  srunner_run_all(sr, CK_NORMAL);
+  int nf = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return nf != 0;
+}
