@@ -77,12 +77,17 @@ static inline void gsim(double *X, const double *C) { /* X <- C X C^T, general *
 static void shift_inertia(double *A, double *B, double *D, const double *r, int noshift) {
   if (noshift) return;
   /* T^T P T with T = [[E, -r~], [0, E]]:
-   *   A' = A,  B' = B - A r~,  D' = D + r~ B - B^T r~ - r~ A r~ */
-  double rx[9] = {0, -r[2], r[1], r[2], 0, -r[0], -r[1], r[0], 0};
+   *   A' = A,  B' = B - A r~,  D' = D + r~ B - B^T r~ - r~ A r~
+   * using row_i(A r~) = row_i(A) x r and col_j(r~ X) = r x col_j(X). */
   double Ar[9], rB[9], rAr[9];
-  m3_mul(Ar, A, rx);
-  m3_mul(rB, rx, B);
-  m3_mul(rAr, rx, Ar);
+  for (int i = 0; i < 3; i++) v3_cross(&Ar[3 * i], &A[3 * i], r);
+  for (int j = 0; j < 3; j++) {
+    double cb[3] = {B[j], B[3 + j], B[6 + j]}, ca[3] = {Ar[j], Ar[3 + j], Ar[6 + j]}, t[3], u[3];
+    v3_cross(t, r, cb);
+    v3_cross(u, r, ca);
+    rB[j] = t[0]; rB[3 + j] = t[1]; rB[6 + j] = t[2];
+    rAr[j] = u[0]; rAr[3 + j] = u[1]; rAr[6 + j] = u[2];
+  }
   for (int i = 0; i < 3; i++)
     for (int j = i; j < 3; j++) {
       double v = D[3 * i + j] + rB[3 * i + j] + rB[3 * j + i] - rAr[3 * i + j];
@@ -189,12 +194,16 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     if (k == N - 1) break;
     /* Eq. (12): M -= Z Z^T / m_kk, X -= Z f_k / m_kk */
     double s = 1.0 / mkk;
+    double zs[6];
+    for (int j = 0; j < 6; j++) zs[j] = Z[j] * s;
     for (int i = 0; i < 3; i++) {
-      for (int j = 0; j < 3; j++) {
-        PA[3 * i + j] -= Z[i] * Z[j] * s;
-        PB[3 * i + j] -= Z[i] * Z[3 + j] * s;
-        PD[3 * i + j] -= Z[3 + i] * Z[3 + j] * s;
+      for (int j = i; j < 3; j++) {
+        PA[3 * i + j] -= zs[i] * Z[j];
+        PA[3 * j + i] = PA[3 * i + j];
+        PD[3 * i + j] -= zs[3 + i] * Z[3 + j];
+        PD[3 * j + i] = PD[3 * i + j];
       }
+      for (int j = 0; j < 3; j++) PB[3 * i + j] -= zs[i] * Z[3 + j];
     }
     for (int j = 0; j < 6; j++) X[j] -= Z[j] * fk * s;
     /* Eq. (14): shift to the inboard body with W (correction f) */
