@@ -224,6 +224,10 @@ int bd_deploy_initial_links(const bd_model *m);
 void bd_instant_at(const bd_model *m, double t, int n, bd_instant *in);
 /* Links out at time t as the run's events give them (for accel/check --t). */
 int bd_deploy_links_at(const bd_model *m, double t);
+/* Links in the phase that contains the final length (no event fires in it). */
+int bd_deploy_final_links(const bd_model *m);
+/* Resolve the deployment timing of a compiled model (t_start, t_stop, l_stop). */
+int bd_deploy_setup(bd_model *m, char *err, size_t errlen);
 /* Times in (t0, t1] where the prescribed motion is not smooth (rate-law ends,
  * table knots, spin-up ends, Eq. 26 end); sorted, at most cap, returns count. */
 int bd_motion_breakpoints(const bd_model *m, double t0, double t1, double *bp, int cap);
@@ -231,7 +235,8 @@ int bd_motion_breakpoints(const bd_model *m, double t0, double t1, double *bp, i
 /* Fill an instant for time t with n links out, d and its rates given. */
 void bd_instant_fill(const bd_model *m, double t, int n, double d, double dd,
                      double ddd, bd_instant *in);
-/* The fixed configuration of a non-deploying model at time t. */
+/* The configuration the case gives at time t: the fixed chain, or for a
+ * deploying beam the links out at t (bd_deploy_links_at) and d from l(t). */
 void bd_instant_fixed(const bd_model *m, double t, bd_instant *in);
 
 /* ------------------------------------------------------------- order-n ----- */
@@ -296,6 +301,26 @@ int bd_dense64_accel(const bd_model *m, bd_dense64 *dw, const bd_instant *in,
  * may be NULL).  O(N), allocates nothing. */
 void bd_chain_positions(const bd_model *m, const bd_instant *in, const double *q,
                         double *pos, double *hinge, double *C_Bk);
+/* Positions, velocities relative to B (including d' e) of every mass centre,
+ * angular velocities relative to B and orientations, all in the B basis. */
+void bd_chain_velocities(const bd_model *m, const bd_instant *in, const double *q, const double *u,
+                         double *pos, double *vel, double *omega, double *C_Bk);
+
+/* ------------------------------------------------------------ deployment --- */
+/* The retraction remap (Eqs. 22-25) through KLU; workspace for the largest chain. */
+typedef struct bd_remap bd_remap;
+bd_remap *bd_remap_alloc(const bd_model *m);
+void bd_remap_free(bd_remap *r);
+/* y_old (2N at old_in, n links, d = 0) -> y_new (2N' at new_in, n-1 links,
+ * d = L).  res_pos, res_vel: the largest change of a remaining particle's
+ * transverse position (m) and velocity (m/s), from the model's kinematics.
+ * Returns 0, or -1 with the reason in msg (the link would have to stretch,
+ * Newton did not converge, a singular system). */
+int bd_remap_retract(const bd_model *m, bd_remap *r, const bd_instant *old_in, const bd_instant *new_in,
+                     const double *y_old, double *y_new, double *res_pos, double *res_vel, char *msg,
+                     size_t msglen);
+/* Extrusion: the new root link enters at q = u = 0 (no remap needed). */
+void bd_extrude_state(int N_old, const double *y_old, int N_new, double *y_new);
 
 /* ------------------------------------------------------------- case io ----- */
 /* Read a YAML case.  Returns 0, or 2 with a message "file:line:col: key: ..."

@@ -24,3 +24,36 @@ void bd_chain_positions(const bd_model *m, const bd_instant *in, const double *q
     for (int j = 0; j < 9; j++) Ci[j] = Ck[j];
   }
 }
+
+void bd_chain_velocities(const bd_model *m, const bd_instant *in, const double *q, const double *u,
+                         double *pos, double *vel, double *omega, double *C_Bk) {
+  double Ci[9], Ck[9], R[9], Cik[9], pi[3], vi[3], wi[3] = {0, 0, 0}, t[3], h[3], vh[3];
+  m3_identity(Ci);
+  for (int j = 0; j < 3; j++) {
+    pi[j] = in->d * m->anchor_dir[j]; /* A, moving along e at d' */
+    vi[j] = in->dd * m->anchor_dir[j];
+  }
+  int root = 1;
+  for (int k = in->N - 1; k >= 0; k--) {
+    /* hinge point k, fixed in the inboard body (root: fixed in B, offset from A) */
+    m3_mulv(t, Ci, &m->r1[3 * k]);
+    for (int j = 0; j < 3; j++) h[j] = pi[j] + t[j];
+    v3_copy(vh, vi);
+    if (!root) v3_addcross(vh, wi, t);
+    root = 0;
+    m3_rot(R, &m->axis[3 * k], q[k]);
+    m3_mul(Cik, &m->C0[9 * k], R);
+    m3_mul(Ck, Ci, Cik);
+    double ax[3];
+    m3_mulv(ax, Ck, &m->axis[3 * k]);
+    for (int j = 0; j < 3; j++) wi[j] += u[k] * ax[j]; /* angular velocity of k relative to B */
+    m3_mulv(t, Ck, &m->r2[3 * k]);
+    for (int j = 0; j < 3; j++) { pi[j] = h[j] - t[j]; vi[j] = vh[j]; }
+    v3_subcross(vi, wi, t); /* v(k*) = v(hinge) + w x (k* - hinge) */
+    if (pos) v3_copy(&pos[3 * k], pi);
+    if (vel) v3_copy(&vel[3 * k], vi);
+    if (omega) v3_copy(&omega[3 * k], wi);
+    if (C_Bk) for (int j = 0; j < 9; j++) C_Bk[9 * k + j] = Ck[j];
+    for (int j = 0; j < 9; j++) Ci[j] = Ck[j];
+  }
+}

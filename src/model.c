@@ -68,6 +68,8 @@ void bd_model_free(bd_model *m) {
   free(m->C0); free(m->c0_identity); free(m->axcode); free(m->inert); free(m->noshift); free(m->stiff); free(m->damp); free(m->rest);
   free(m->force); free(m->torque); free(m->joint);
   free(m->rot.tab_t); free(m->rot.tab_w);
+  free(m->dep.tab_t); free(m->dep.tab_v);
+  free(m->q0); free(m->u0);
   free(m);
 }
 
@@ -145,12 +147,22 @@ static int compile_chain(const bd_spec *s, bd_model *m, char *err, size_t errlen
 static int compile_beam(const bd_spec *s, bd_model *m, char *err, size_t errlen) {
   const bd_beam_spec *b = &s->beam;
   int n = b->links;
+  if (s->deploy.law != BD_DEPLOY_NONE) {
+    /* room for the longest chain the deployment reaches, plus the link that
+     * a boundary crossing at the final instant could add */
+    double lmax = fmax(s->deploy.start_length, s->deploy.final_length);
+    n = (int)ceil(lmax / b->L - 1e-9) + 1;
+  }
   if (n < 1 || !(b->L > 0) || !(b->rho > 0)) {
     snprintf(err, errlen, "beam needs links >= 1, segment_length > 0, rho > 0");
     return -1;
   }
   double I = 0, A = 0;
-  if (b->section != BD_SECTION_NONE) section_props(b, &I, &A);
+  if (b->section != BD_SECTION_NONE) {
+    section_props(b, &I, &A);
+    m->I_section = I;
+    m->c_section = 0.5 * b->diameter;
+  }
   m->L = b->L;
   m->rho = b->rho;
   m->EI = b->EI >= 0 ? b->EI : b->E * I;
@@ -260,6 +272,36 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
   memcpy(m->C_NB0, s->C_NB0, sizeof m->C_NB0);
   m->gravity_on = v3_norm(s->gravity) > 0;
   m->rot_fixed_axis = rotation_axis(&s->rot, m->rot_axis);
+  if (m->dpj && (m->anchor_dir[0] != 1.0 || m->anchor_dir[1] != 0.0 || m->anchor_dir[2] != 0.0)) {
+    snprintf(err, errlen, "a beam is extruded along b1: base.anchor.direction must be [1, 0, 0]");
+    bd_model_free(m);
+    return NULL;
+  }
+  /* deployment and run */
+  m->run = s->run;
+  m->dep = s->deploy;
+  m->dep.tab_t = m->dep.tab_v = NULL;
+  if (s->deploy.law != BD_DEPLOY_NONE) {
+    if (!m->dpj) { snprintf(err, errlen, "deployment needs a beam"); bd_model_free(m); return NULL; }
+    if (s->deploy.law == BD_DEPLOY_TABLE) {
+      size_t nt = (size_t)s->deploy.ntab;
+      m->dep.tab_t = malloc(nt * sizeof(double));
+      m->dep.tab_v = malloc(nt * sizeof(double));
+      if (!m->dep.tab_t || !m->dep.tab_v) { snprintf(err, errlen, "out of memory"); bd_model_free(m); return NULL; }
+      memcpy(m->dep.tab_t, s->deploy.tab_t, nt * sizeof(double));
+      memcpy(m->dep.tab_v, s->deploy.tab_v, nt * sizeof(double));
+    }
+    m->deploying = 1;
+    if (bd_deploy_setup(m, err, errlen)) { bd_model_free(m); return NULL; }
+  }
+  m->t_end = s->run.t_end;
+  if (m->t_end < 0 && m->deploying) m->t_end = m->t_stop + s->run.hold;
+  /* initial state, zero-padded to the largest chain */
+  m->q0 = calloc((size_t)m->nmax, sizeof(double));
+  m->u0 = calloc((size_t)m->nmax, sizeof(double));
+  if (!m->q0 || !m->u0) { snprintf(err, errlen, "out of memory"); bd_model_free(m); return NULL; }
+  for (int k = 0; k < s->nq0 && k < m->nmax; k++) m->q0[k] = s->q0[k];
+  for (int k = 0; k < s->nu0 && k < m->nmax; k++) m->u0[k] = s->u0[k];
   if (m->gravity_on && !m->rot_fixed_axis) {
     snprintf(err, errlen, "gravity needs a base rotation about a fixed axis (the attitude of B is then in closed form)");
     bd_model_free(m);

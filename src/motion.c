@@ -150,5 +150,6 @@ void bd_instant_fill(const bd_model *m, double t, int n, double d, double dd, do
 }
 
 void bd_instant_fixed(const bd_model *m, double t, bd_instant *in) {
-  bd_instant_fill(m, t, m->dpj ? m->nlinks : 0, m->anchor_d, 0.0, 0.0, in);
+  if (m->deploying) bd_instant_at(m, t, bd_deploy_links_at(m, t), in);
+  else bd_instant_fill(m, t, m->dpj ? m->nlinks : 0, m->anchor_d, 0.0, 0.0, in);
 }

@@ -1,0 +1,39 @@
+# WISP antenna extrusion: Banerjee (1991), "Numerical Simulation", Fig. 5.
+# A tube 0.0635 m in diameter with a 0.00254 m wall, rho = 0.3644 kg/m,
+# E = 1.96491e10 N/m^2 (I = pi/64 (D^4 - (D - 2t)^4)), in links of L = 5 m, is
+# extruded from 5 m to 150 m with the rate law of Eq. (20), v_max = 0.26666 m/s,
+# t_max = 750 s, from a base spinning at 1 deg/s about b3 (normal to the
+# extrusion direction b1).  The paper reports a tip deflection of 16.1 m when
+# the beam is about 130.5 m long, lagging the spin.
+# Assumption (the paper does not say where the Eq. 20 clock starts): the law's
+# clock starts at zero length, so that it deploys 0.75 v_max t_max = 150 m over
+# t_max; the run starts when 5 m are out (t = 18.75 s) and ends 50 s after the
+# law stops at t_max (149.996 m out).
+name: wisp_extrusion
+beam:
+  model: planar
+  segment_length: 5.0
+  rho: 0.3644
+  E: 1.96491e10
+  section:
+    shape: tube
+    diameter: 0.0635
+    wall: 0.00254
+base:
+  rotation:
+    type: constant
+    omega: [0, 0, 0.0174533]       # 1 deg/s
+deployment:
+  law: eq20
+  mode: extrude
+  start_length: 5.0
+  final_length: 150.0
+  v_max: 0.26666
+  t_max: 750.0
+  clock_zero_length: 0.0
+run:
+  hold: 50
+  output_interval: 1.0
+  rtol: 1.0e-8
+  atol: 1.0e-9
+  probes: [50]
