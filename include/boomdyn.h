@@ -268,6 +268,13 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in,
                     const double *q, const double *u, const double *armature,
                     double *udot);
 
+/* (M + D)^-1 by the articulated-body passes (DESIGN.md 4): factor at q with
+ * diagonal joint armature D (may be NULL), then solve x = (M + D)^-1 tau in
+ * O(N) for any tau.  The factors live in ws until the next factor/accel call. */
+int bd_ordern_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q,
+                     const double *armature);
+void bd_ordern_solve(const bd_model *m, bd_work *ws, int N, const double *tau, double *x);
+
 /* Hinge torque applied by i on k (DESIGN.md 1): -k (q - rest) - c u. */
 double bd_hinge_torque(const bd_model *m, const bd_instant *in, int k,
                        double q, double u);
@@ -321,6 +328,69 @@ int bd_remap_retract(const bd_model *m, bd_remap *r, const bd_instant *old_in, c
                      size_t msglen);
 /* Extrusion: the new root link enters at q = u = 0 (no remap needed). */
 void bd_extrude_state(int N_old, const double *y_old, int N_new, double *y_new);
+
+/* --------------------------------------------------------------- outputs --- */
+/* What a run reports at one instant (positions in B, m; energies in N, J). */
+typedef struct bd_obs {
+  double t, length, d;
+  int n, N;
+  double tip[3];                     /* particle 1 */
+  double probe[BD_MAXPROBE][3];      /* run.probe[i] m from the tip */
+  int probe_out[BD_MAXPROBE];        /* 0: still inside the base */
+  double kinetic, spring, gravity, total;
+  double jacobi;                     /* T - w_B . H_O + V */
+  int jacobi_ok;                     /* the integral applies at this instant */
+  double root_force[3], root_moment[3]; /* applied by B at hinge N, B basis */
+  double root_moment_bending;        /* |moment normal to the root link|, N m */
+  double root_stress;                /* M c / I, Pa (NaN without a section) */
+  double axial_force;                /* along e: what the mechanism applies at A, N */
+} bd_obs;
+
+typedef struct bd_observer bd_observer;
+bd_observer *bd_observer_alloc(int nmax);
+void bd_observer_free(bd_observer *o);
+int bd_observe(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
+               bd_obs *ob);
+
+/* ------------------------------------------------------------------- run --- */
+typedef struct bd_run_stats {
+  long steps, rhs_evals, lin_iters, jac_evals, prec_setups, prec_solves;
+  long nonlin_iters, nonlin_fails, err_fails;
+  int reinits, extrusions, retractions;
+} bd_run_stats;
+
+typedef struct bd_run_result {
+  int status;            /* 0 completed, 1 failed (reason says why, at what time) */
+  char reason[1024];
+  int method_dense;
+  double t_reached, length_final;
+  int n_final;
+  bd_run_stats st;
+  double wall;           /* s */
+  double max_tip_defl, t_max_tip_defl, len_max_tip_defl; /* transverse |tip| in B, m */
+  double max_root_moment, t_max_root_moment;
+  double max_root_stress, t_max_root_stress;
+  double max_axial, t_max_axial;                 /* largest |axial force| */
+  double E0, E1, energy_drift;                   /* total energy, first and last row */
+  double jacobi_drift;   /* max |h - h0| / |h0| when the integral applies throughout (NaN otherwise) */
+  double max_remap_pos, max_remap_vel;
+} bd_run_result;
+
+typedef struct bd_run_opts {
+  const char *outdir;    /* NULL: no files */
+  int method_dense;      /* right-hand side from the dense formulation */
+  int progress;          /* a live status line on stderr */
+  /* optional in-process observers (tests, embedding programs) */
+  void (*on_row)(void *ctx, const bd_obs *ob, const double *y);
+  void (*on_event)(void *ctx, double t, int kind, int n_before, int n_after, double res_pos,
+                   double res_vel);  /* kind: +1 extrusion, -1 retraction */
+  void *ctx;
+} bd_run_opts;
+
+/* Simulate the case from its start to its end time (CVODE, events, remaps).
+ * Returns 0 when completed, 1 when the run failed (files are still written
+ * complete up to that instant), 2 when it could not start (outputs). */
+int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res);
 
 /* ------------------------------------------------------------- case io ----- */
 /* Read a YAML case.  Returns 0, or 2 with a message "file:line:col: key: ..."

@@ -5,12 +5,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "boomdyn.h"
 
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: boomdyn check CASE.yaml [--t T]\n"
+          "usage: boomdyn run CASE.yaml [-o DIR] [--method ordern|dense] [--quiet]\n"
+          "       boomdyn check CASE.yaml [--t T]\n"
           "       boomdyn accel CASE.yaml [--t T] [--method ordern|dense] < STATE\n"
           "       boomdyn --version\n"
           "STATE: 2N numbers q_1..q_N u_1..u_N (tip first); accel prints u'_1..u'_N.\n");
@@ -24,8 +26,9 @@ static int parse_time(const char *s, double *t) {
 }
 
 typedef struct {
-  const char *cmd, *file, *method;
+  const char *cmd, *file, *method, *outdir;
   double t;
+  int quiet;
 } cli;
 
 static int parse_cli(int argc, char **argv, cli *c) {
@@ -40,7 +43,11 @@ static int parse_cli(int argc, char **argv, cli *c) {
         fprintf(stderr, "boomdyn: --t: expected a finite number, got '%s'\n", argv[i]);
         return 2;
       }
-    } else if (!strcmp(argv[i], "--method") && i + 1 < argc && !strcmp(c->cmd, "accel")) {
+    } else if (!strcmp(argv[i], "-o") && i + 1 < argc && !strcmp(c->cmd, "run")) {
+      c->outdir = argv[++i];
+    } else if (!strcmp(argv[i], "--quiet") && !strcmp(c->cmd, "run")) {
+      c->quiet = 1;
+    } else if (!strcmp(argv[i], "--method") && i + 1 < argc && (!strcmp(c->cmd, "accel") || !strcmp(c->cmd, "run"))) {
       c->method = argv[++i];
       if (strcmp(c->method, "ordern") && strcmp(c->method, "dense")) {
         fprintf(stderr, "boomdyn: --method: expected ordern or dense, got '%s'\n", c->method);
@@ -112,6 +119,35 @@ done:
   return rc;
 }
 
+static int cmd_run(const bd_model *m, const cli *c) {
+  char dir[1024];
+  if (c->outdir) snprintf(dir, sizeof dir, "%s", c->outdir);
+  else snprintf(dir, sizeof dir, "out/%s", m->name);
+  if (m->t_end < 0) {
+    fprintf(stderr, "boomdyn: %s: run.t_end: expected an end time in s (required without a deployment)\n", c->file);
+    return 2;
+  }
+  bd_run_opts o;
+  memset(&o, 0, sizeof o);
+  o.outdir = dir;
+  o.method_dense = !strcmp(c->method, "dense");
+  o.progress = !c->quiet && isatty(fileno(stderr));
+  bd_run_result r;
+  int rc = bd_run(m, &o, &r);
+  if (rc == 2) {
+    fprintf(stderr, "boomdyn: %s: %s\n", c->file, r.reason);
+    return 2;
+  }
+  if (rc == 1) fprintf(stderr, "boomdyn: run failed: %s\n", r.reason);
+  if (!c->quiet || rc)
+    fprintf(stderr,
+            "boomdyn: %s: %s; %s in %.2f s wall, %ld steps, %d extrusions, %d retractions, max tip deflection "
+            "%.4g m at t = %.6g s; results in %s/\n",
+            c->file, rc ? "failed" : "completed", rc ? r.reason : "", r.wall, r.st.steps, r.st.extrusions,
+            r.st.retractions, r.max_tip_defl, r.t_max_tip_defl, dir);
+  return rc;
+}
+
 int main(int argc, char **argv) {
   if (argc == 2 && (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version"))) {
     printf("boomdyn %s\n", BD_VERSION);
@@ -121,7 +157,7 @@ int main(int argc, char **argv) {
   cli c;
   int rc = parse_cli(argc, argv, &c);
   if (rc) return rc;
-  if (strcmp(c.cmd, "check") && strcmp(c.cmd, "accel")) {
+  if (strcmp(c.cmd, "check") && strcmp(c.cmd, "accel") && strcmp(c.cmd, "run")) {
     fprintf(stderr, "boomdyn: unknown command '%s'\n", c.cmd);
     usage(stderr);
     return 2;
@@ -135,6 +171,8 @@ int main(int argc, char **argv) {
     printf("%s: ok\n", c.file);
     bd_model_print(m, &in, stdout);
     rc = 0;
+  } else if (!strcmp(c.cmd, "run")) {
+    rc = cmd_run(m, &c);
   } else {
     rc = cmd_accel(m, &c);
   }

@@ -256,5 +256,152 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     for (int j = 0; j < 6; j++) Ak[j] += Y[j] * ud;
     Ai = Ak;
   }
+
+  /* Wrench B applies on the root body at hinge N (outputs: axial force at A,
+   * root bending moment): (F, T) at N* = P_N A_N + X_N, moved to the hinge
+   * (T_h = T - r2 x F) and expressed in B. */
+  {
+    const int k = N - 1;
+    const double *An = &ws->A[6 * k], *r2 = &m->r2[3 * k], *C = &ws->C[9 * k];
+    double F[3], T[3];
+    for (int i = 0; i < 3; i++) {
+      F[i] = X[i] + PA[3 * i] * An[0] + PA[3 * i + 1] * An[1] + PA[3 * i + 2] * An[2] +
+             PB[3 * i] * An[3] + PB[3 * i + 1] * An[4] + PB[3 * i + 2] * An[5];
+      T[i] = X[3 + i] + PB[i] * An[0] + PB[3 + i] * An[1] + PB[6 + i] * An[2] +
+             PD[3 * i] * An[3] + PD[3 * i + 1] * An[4] + PD[3 * i + 2] * An[5];
+    }
+    v3_subcross(T, r2, F);
+    m3_mulv(ws->root_force, C, F);
+    m3_mulv(ws->root_moment, C, T);
+  }
   return 0;
+}
+
+int bd_ordern_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q,
+                     const double *armature) {
+  /* Kinematic part of the forward pass and the articulated inertias (Eqs. 3,
+   * 10c, 11a-b, 12a, 13, 14a), keeping Z_k, m_kk, C_ik, r^{i*k*} for solves. */
+  const int N = in->N;
+  for (int k = N - 1; k >= 0; k--) {
+    double *C = &ws->C[9 * k], *Y = &ws->Y[6 * k], *rik = &ws->rik[3 * k];
+    const double *lam = &m->axis[3 * k], *r1 = &m->r1[3 * k], *r2 = &m->r2[3 * k];
+    double cq = cos(q[k]), sq = sin(q[k]);
+    ws->cs[2 * k] = cq;
+    ws->cs[2 * k + 1] = sq;
+    if (m->axcode[k] >= 0) {
+      int a = m->axcode[k], i = (a + 1) % 3, j = (a + 2) % 3;
+      m3_identity(C);
+      C[4 * i] = C[4 * j] = cq;
+      C[3 * i + j] = -sq;
+      C[3 * j + i] = sq;
+    } else if (m->c0_identity[k]) {
+      m3_rot(C, lam, q[k]);
+    } else {
+      double R[9];
+      m3_rot(R, lam, q[k]);
+      m3_mul(C, &m->C0[9 * k], R);
+    }
+    m3_tmulv(rik, C, r1);
+    for (int j = 0; j < 3; j++) rik[j] -= r2[j];
+    v3_cross(Y, r2, lam);
+    v3_copy(Y + 3, lam);
+  }
+  double PA[9] = {0}, PB[9] = {0}, PD[9] = {0};
+  for (int k = 0; k < N; k++) {
+    if (!m->inert[k]) {
+      const double mk = m->mass[k], *Ik = &m->inertia[9 * k];
+      PA[0] += mk; PA[4] += mk; PA[8] += mk;
+      for (int j = 0; j < 9; j++) PD[j] += Ik[j];
+    }
+    const double *Y = &ws->Y[6 * k];
+    double *Z = &ws->Z[6 * k];
+    for (int i = 0; i < 3; i++) {
+      Z[i] = PA[3 * i] * Y[0] + PA[3 * i + 1] * Y[1] + PA[3 * i + 2] * Y[2] +
+             PB[3 * i] * Y[3] + PB[3 * i + 1] * Y[4] + PB[3 * i + 2] * Y[5];
+      Z[3 + i] = PB[i] * Y[0] + PB[3 + i] * Y[1] + PB[6 + i] * Y[2] +
+                 PD[3 * i] * Y[3] + PD[3 * i + 1] * Y[4] + PD[3 * i + 2] * Y[5];
+    }
+    double mkk = 0;
+    for (int j = 0; j < 6; j++) mkk += Y[j] * Z[j];
+    if (armature) mkk += armature[k];
+    if (!(mkk > 0)) return -1;
+    ws->mkk[k] = mkk;
+    if (k == N - 1) break;
+    double s = 1.0 / mkk, zs[6];
+    for (int j = 0; j < 6; j++) zs[j] = Z[j] * s;
+    for (int i = 0; i < 3; i++) {
+      for (int j = i; j < 3; j++) {
+        PA[3 * i + j] -= zs[i] * Z[j];
+        PA[3 * j + i] = PA[3 * i + j];
+        PD[3 * i + j] -= zs[3 + i] * Z[3 + j];
+        PD[3 * j + i] = PD[3 * i + j];
+      }
+      for (int j = 0; j < 3; j++) PB[3 * i + j] -= zs[i] * Z[3 + j];
+    }
+    shift_inertia(PA, PB, PD, &ws->rik[3 * k], m->noshift[k]);
+    if (m->axcode[k] >= 0) {
+      int a = m->axcode[k];
+      double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
+      csim(PA, a, c, sn); csim(PB, a, c, sn); csim(PD, a, c, sn);
+    } else {
+      const double *C = &ws->C[9 * k];
+      gsim(PA, C); gsim(PB, C); gsim(PD, C);
+    }
+  }
+  return 0;
+}
+
+void bd_ordern_solve(const bd_model *m, bd_work *ws, int N, const double *tau, double *x) {
+  /* x = (M + D)^-1 tau with the factors of bd_ordern_factor: the bias passes
+   * of Eqs. (11c), (12b), (14b), (15), (16) with no velocity or base terms. */
+  double X[6] = {0};
+  for (int k = 0; k < N; k++) {
+    const double *Y = &ws->Y[6 * k], *Z = &ws->Z[6 * k];
+    double yx = 0;
+    for (int j = 0; j < 6; j++) yx += Y[j] * X[j];
+    double fk = yx - tau[k];
+    ws->f[k] = fk;
+    if (k == N - 1) break;
+    double s = fk / ws->mkk[k];
+    for (int j = 0; j < 6; j++) X[j] -= Z[j] * s;
+    const double *r = &ws->rik[3 * k];
+    if (!m->noshift[k]) v3_addcross(X + 3, r, X);
+    if (m->axcode[k] >= 0) {
+      int a = m->axcode[k];
+      double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
+      crot(X, a, c, sn); crot(X + 3, a, c, sn);
+    } else {
+      const double *C = &ws->C[9 * k];
+      double t[3];
+      v3_copy(t, X); m3_mulv(X, C, t);
+      v3_copy(t, X + 3); m3_mulv(X + 3, C, t);
+    }
+  }
+  const double *Ai = NULL;
+  for (int k = N - 1; k >= 0; k--) {
+    double *Ak = &ws->A[6 * k];
+    const double *Z = &ws->Z[6 * k], *Y = &ws->Y[6 * k];
+    if (Ai) {
+      if (m->axcode[k] >= 0) {
+        int a = m->axcode[k];
+        double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
+        memcpy(Ak, Ai, 6 * sizeof(double));
+        crot_t(Ak, a, c, sn);
+        crot_t(Ak + 3, a, c, sn);
+      } else {
+        const double *C = &ws->C[9 * k];
+        m3_tmulv(Ak + 3, C, Ai + 3);
+        m3_tmulv(Ak, C, Ai);
+      }
+      if (!m->noshift[k]) v3_addcross(Ak, Ak + 3, &ws->rik[3 * k]);
+    } else {
+      memset(Ak, 0, 6 * sizeof(double));
+    }
+    double za = 0;
+    for (int j = 0; j < 6; j++) za += Z[j] * Ak[j];
+    double ud = -(za + ws->f[k]) / ws->mkk[k];
+    x[k] = ud;
+    for (int j = 0; j < 6; j++) Ak[j] += Y[j] * ud;
+    Ai = Ak;
+  }
 }

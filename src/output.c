@@ -1,0 +1,164 @@
+/* Result files of a run: DIR/history.csv, DIR/events.csv, DIR/summary.json.
+ * Each is written under a temporary name and renamed into place when the run
+ * ends (completed or failed cleanly), so no truncated file is ever left. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+
+#include "boomdyn.h"
+#include "output.h"
+
+static int mkdir_p(const char *dir) {
+  char buf[1024];
+  snprintf(buf, sizeof buf, "%s", dir);
+  for (char *p = buf + 1; *p; p++) {
+    if (*p != '/') continue;
+    *p = 0;
+    if (mkdir(buf, 0777) && errno != EEXIST) return -1;
+    *p = '/';
+  }
+  if (mkdir(buf, 0777) && errno != EEXIST) return -1;
+  return 0;
+}
+
+static void fnum(FILE *f, double v) {
+  if (isfinite(v)) fprintf(f, ",%.12g", v);
+  else fputc(',', f);
+}
+
+static FILE *open_tmp(bd_output *o, int i, const char *name, char *err, size_t errlen) {
+  char dir[sizeof o->dir];
+  memcpy(dir, o->dir, sizeof dir);
+  snprintf(o->final[i], sizeof o->final[i], "%s/%s", dir, name);
+  snprintf(o->tmp[i], sizeof o->tmp[i], "%s/.%s.tmp", dir, name);
+  FILE *f = fopen(o->tmp[i], "w");
+  if (!f) snprintf(err, errlen, "%s: cannot write: %s", o->tmp[i], strerror(errno));
+  return f;
+}
+
+int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, size_t errlen) {
+  memset(o, 0, sizeof *o);
+  snprintf(o->dir, sizeof o->dir, "%s", dir);
+  if (mkdir_p(dir)) { snprintf(err, errlen, "%s: cannot create directory: %s", dir, strerror(errno)); return -1; }
+  if (!(o->hist = open_tmp(o, 0, "history.csv", err, errlen))) return -1;
+  if (!(o->ev = open_tmp(o, 1, "events.csv", err, errlen))) return -1;
+  fprintf(o->hist, "t,length,n,d,tip_x,tip_y,tip_z");
+  for (int i = 0; i < m->run.nprobe; i++) {
+    char nm[32];
+    snprintf(nm, sizeof nm, "p%g", m->run.probe[i]);
+    fprintf(o->hist, ",%s_x,%s_y,%s_z", nm, nm, nm);
+  }
+  fprintf(o->hist, ",kinetic,spring,gravity,total_energy,jacobi,root_moment,root_stress,axial_force\n");
+  fprintf(o->ev, "t,kind,n_before,n_after,length,remap_residual_pos,remap_residual_vel\n");
+  return 0;
+}
+
+void bd_output_row(bd_output *o, const bd_model *m, const bd_obs *ob) {
+  if (!o->hist) return;
+  FILE *f = o->hist;
+  fprintf(f, "%.12g", ob->t);
+  if (m->dpj) fprintf(f, ",%.12g,%d,%.12g", ob->length, ob->n, ob->d);
+  else fprintf(f, ",,,");
+  for (int c = 0; c < 3; c++) fnum(f, ob->tip[c]);
+  for (int i = 0; i < m->run.nprobe; i++)
+    for (int c = 0; c < 3; c++) fnum(f, ob->probe_out[i] ? ob->probe[i][c] : NAN);
+  fnum(f, ob->kinetic);
+  fnum(f, ob->spring);
+  fnum(f, ob->gravity);
+  fnum(f, ob->total);
+  fnum(f, ob->jacobi_ok ? ob->jacobi : NAN);
+  fnum(f, ob->root_moment_bending);
+  fnum(f, ob->root_stress);
+  fnum(f, ob->axial_force);
+  fputc('\n', f);
+}
+
+void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, double length, double rp,
+                     double rv) {
+  if (!o->ev) return;
+  fprintf(o->ev, "%.15g,%s,%d,%d,%.12g", t, kind, nb, na, length);
+  fnum(o->ev, rp);
+  fnum(o->ev, rv);
+  fputc('\n', o->ev);
+}
+
+static void jnum(FILE *f, const char *key, double v, int comma) {
+  if (isfinite(v)) fprintf(f, "  \"%s\": %.12g%s\n", key, v, comma ? "," : "");
+  else fprintf(f, "  \"%s\": null%s\n", key, comma ? "," : "");
+}
+
+static void jstr(FILE *f, const char *s) {
+  fputc('"', f);
+  for (; *s; s++) {
+    if (*s == '"' || *s == '\\') fprintf(f, "\\%c", *s);
+    else if ((unsigned char)*s < 0x20) fprintf(f, "\\u%04x", *s);
+    else fputc(*s, f);
+  }
+  fputc('"', f);
+}
+
+int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen) {
+  int rc = 0;
+  FILE *s = open_tmp(o, 2, "summary.json", err, errlen);
+  if (s) {
+    static const char *solvers[] = {"bdf-dense", "bdf-gmres", "bdf-pgmres", "adams"};
+    fprintf(s, "{\n  \"case\": ");
+    jstr(s, m->name);
+    fprintf(s, ",\n  \"boomdyn_version\": \"%s\",\n  \"exit\": \"%s\",\n  \"reason\": ", BD_VERSION,
+            r->status == 0 ? "completed" : "failed");
+    jstr(s, r->reason);
+    fprintf(s, ",\n  \"method\": \"%s\",\n  \"solver\": \"%s\",\n", r->method_dense ? "dense" : "ordern",
+            solvers[m->run.solver]);
+    jnum(s, "t_start", m->t_start, 1);
+    jnum(s, "t_end", m->t_end, 1);
+    jnum(s, "t_reached", r->t_reached, 1);
+    fprintf(s, "  \"n_final\": %d,\n", r->n_final);
+    jnum(s, "length_final", r->length_final, 1);
+    jnum(s, "wall_time_s", r->wall, 1);
+    fprintf(s, "  \"solver_stats\": {\"steps\": %ld, \"rhs_evals\": %ld, \"lin_iters\": %ld, "
+               "\"jac_evals\": %ld, \"prec_setups\": %ld, \"prec_solves\": %ld, \"nonlin_iters\": %ld, "
+               "\"nonlin_conv_fails\": %ld, \"err_test_fails\": %ld, \"reinits\": %d},\n",
+            r->st.steps, r->st.rhs_evals, r->st.lin_iters, r->st.jac_evals, r->st.prec_setups,
+            r->st.prec_solves, r->st.nonlin_iters, r->st.nonlin_fails, r->st.err_fails, r->st.reinits);
+    fprintf(s, "  \"events\": {\"extrusions\": %d, \"retractions\": %d},\n", r->st.extrusions,
+            r->st.retractions);
+    fprintf(s, "  \"max_tip_deflection\": {\"value\": %.12g, \"t\": %.12g, \"length\": %.12g},\n",
+            r->max_tip_defl, r->t_max_tip_defl, r->len_max_tip_defl);
+    fprintf(s, "  \"max_root_moment\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_root_moment, r->t_max_root_moment);
+    if (isfinite(r->max_root_stress))
+      fprintf(s, "  \"max_root_stress\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_root_stress, r->t_max_root_stress);
+    else
+      fprintf(s, "  \"max_root_stress\": null,\n");
+    fprintf(s, "  \"max_axial_force\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_axial, r->t_max_axial);
+    jnum(s, "energy_initial", r->E0, 1);
+    jnum(s, "energy_final", r->E1, 1);
+    jnum(s, "energy_drift_rel", r->energy_drift, 1);
+    jnum(s, "jacobi_drift_rel", r->jacobi_drift, 1);
+    jnum(s, "max_remap_residual_pos", r->max_remap_pos, 1);
+    jnum(s, "max_remap_residual_vel", r->max_remap_vel, 0);
+    fprintf(s, "}\n");
+    if (fclose(s)) rc = -1;
+  } else {
+    rc = -1;
+  }
+  if (o->hist && fclose(o->hist)) rc = -1;
+  if (o->ev && fclose(o->ev)) rc = -1;
+  o->hist = o->ev = NULL;
+  for (int i = 0; i < 3 && rc == 0; i++)
+    if (rename(o->tmp[i], o->final[i])) {
+      snprintf(err, errlen, "%s: cannot rename: %s", o->final[i], strerror(errno));
+      rc = -1;
+    }
+  return rc;
+}
+
+void bd_output_abort(bd_output *o) {
+  if (o->hist) fclose(o->hist);
+  if (o->ev) fclose(o->ev);
+  o->hist = o->ev = NULL;
+  for (int i = 0; i < 3; i++) if (o->tmp[i][0]) remove(o->tmp[i]);
+}

@@ -1,0 +1,22 @@
+/* Result files of a run (internal to the library). */
+#ifndef BD_OUTPUT_H
+#define BD_OUTPUT_H
+#include <stdio.h>
+
+#include "boomdyn.h"
+
+typedef struct bd_output {
+  char dir[1024];
+  char tmp[3][1100], final[3][1100]; /* history, events, summary */
+  FILE *hist, *ev;
+} bd_output;
+
+int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, size_t errlen);
+void bd_output_row(bd_output *o, const bd_model *m, const bd_obs *ob);
+void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, double length, double rp,
+                     double rv);
+/* write summary.json and move all three files into place */
+int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen);
+/* remove the temporary files (a run that could not start) */
+void bd_output_abort(bd_output *o);
+#endif
