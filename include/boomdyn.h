@@ -56,6 +56,7 @@ typedef struct bd_beam_spec {
   double damping;        /* hinge damping per DOF, N m s/rad */
   double tip_mass;       /* extra mass at particle 1, kg */
   double tip_inertia[3]; /* its central principal inertia (b1, b2, b3 of link 1), kg m^2 */
+  double tip_force[3];   /* constant force on the tip, link 1's basis (a follower load), N */
 } bd_beam_spec;
 
 typedef enum {

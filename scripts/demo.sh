@@ -1,14 +1,18 @@
 #!/bin/sh
-# make demo: validate the main case and evaluate the order-n right-hand side on it.
+# make demo: run the main case (the paper's WISP extrusion) and print where
+# the results are and the headline numbers.
 set -eu
 B=${1:-build}
-case_file=cases/beam_static.yaml
-echo "== boomdyn check $case_file"
-"$B/boomdyn" check "$case_file"
-N=$("$B/boomdyn" check "$case_file" | awk -F': ' '/^bodies N/{print $2}')
-echo "== boomdyn accel $case_file (a bent state, order-n and dense)"
-state=$(awk -v n="$N" 'BEGIN{for(i=1;i<=n;i++) printf "0.01 "; for(i=1;i<=n;i++) printf "0 "; print ""}')
-echo "$state" | "$B/boomdyn" accel "$case_file" --method ordern > /tmp/boomdyn_demo_o.$$
-echo "$state" | "$B/boomdyn" accel "$case_file" --method dense > /tmp/boomdyn_demo_d.$$
-paste /tmp/boomdyn_demo_o.$$ /tmp/boomdyn_demo_d.$$ | awk '{printf "u%d'"'"' = %-24s (dense %s)\n", NR, $1, $2}'
-rm -f /tmp/boomdyn_demo_o.$$ /tmp/boomdyn_demo_d.$$
+case_file=cases/wisp_extrusion.yaml
+out=out/wisp_extrusion
+echo "== boomdyn run $case_file -o $out"
+"$B/boomdyn" run "$case_file" -o "$out"
+. tests/regress/lib.sh
+y=$(col_at "$out/history.csv" length 130.5 tip_y)
+echo
+echo "results: $out/history.csv, $out/events.csv, $out/summary.json"
+echo "tip deflection when the beam is 130.5 m long: $y m (paper: 16.1 m, lagging the spin)"
+awk -F'[:,{} ]+' '/max_tip_deflection/ {printf "largest tip deflection: %.2f m at t = %.1f s (length %.1f m)\n", $4, $6, $8}
+  /max_root_moment/ {printf "largest root bending moment: %.2f N m at t = %.1f s\n", $4, $6}
+  /max_root_stress/ {printf "largest root bending stress: %.2f MPa\n", $4 / 1e6}
+  /wall_time_s/ {printf "wall time: %.2f s\n", $3}' "$out/summary.json"

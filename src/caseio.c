@@ -664,6 +664,7 @@ static int h_shear(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
 static const fld tip_tab[] = {
     BEAMF("mass", h_num, tip_mass, CN_NONNEG, 0, 0),
     BEAMF("inertia", h_diag3, tip_inertia, CN_NONNEG, 0, 0),
+    BEAMF("force", h_vec3, tip_force, CN_ANY, 0, 0),
 };
 
 static const fld beam_tab[] = {

@@ -141,10 +141,10 @@ static int cmd_run(const bd_model *m, const cli *c) {
   if (rc == 1) fprintf(stderr, "boomdyn: run failed: %s\n", r.reason);
   if (!c->quiet || rc)
     fprintf(stderr,
-            "boomdyn: %s: %s; %s in %.2f s wall, %ld steps, %d extrusions, %d retractions, max tip deflection "
+            "boomdyn: %s: %s in %.2f s wall, %ld steps, %d extrusions, %d retractions, max tip deflection "
             "%.4g m at t = %.6g s; results in %s/\n",
-            c->file, rc ? "failed" : "completed", rc ? r.reason : "", r.wall, r.st.steps, r.st.extrusions,
-            r.st.retractions, r.max_tip_defl, r.t_max_tip_defl, dir);
+            c->file, rc ? "failed" : "completed", r.wall, r.st.steps, r.st.extrusions, r.st.retractions,
+            r.max_tip_defl, r.t_max_tip_defl, dir);
   return rc;
 }
 

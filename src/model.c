@@ -193,6 +193,7 @@ static int compile_beam(const bd_spec *s, bd_model *m, char *err, size_t errlen)
     }
   }
   m->mass[0] += b->tip_mass;
+  for (int i = 0; i < 3; i++) m->force[i] = b->tip_force[i];
   for (int i = 0; i < 3; i++) m->inertia[4 * i] = b->tip_inertia[i];
   return 0;
 }
