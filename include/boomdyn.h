@@ -162,6 +162,8 @@ typedef struct bd_model {
   signed char *axcode;   /* [nmax] c when C0 == I and axis == +b_c (c = 0, 1, 2), else -1 */
   unsigned char *inert;  /* [nmax] body has no mass, inertia, force or torque */
   unsigned char *noshift;/* [nmax] r1 = r2 = 0: mass centres coincide, W is a pure rotation */
+  int planar;            /* every hinge about b3, everything in the b1-b2 plane: 3x3 passes */
+  int force_general;     /* use the general 6x6 passes even when planar (tests, benchmarks) */
   double *stiff, *damp, *rest; /* [nmax] */
   double *force, *torque;      /* [3 nmax] */
   int *joint;            /* [nmax] beam joint (link) number of each body, 1-based; chain: hinge group */
@@ -252,7 +254,7 @@ typedef struct bd_work {
   double *rik;     /* [3] r^{i*k*}, own basis (Eq. 13) */
   double *Y;       /* [6] partial velocities (Eq. 10c) */
   double *Z;       /* [6] Eq. 11a */
-  double *mkk;     /* [1] Eq. 11b */
+  double *dinv;    /* [1] 1 / m_kk (Eq. 11b) */
   double *f;       /* [1] Eq. 11c */
   double *A;       /* [6] joint-acceleration part of (a, alpha), Eq. 16a */
   double *cs;      /* [2] cos q, sin q */

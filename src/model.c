@@ -7,6 +7,7 @@
 
 #include "boomdyn.h"
 #include "linalg.h"
+#include "ordern_planar.h"
 
 void bd_spec_init(bd_spec *s) {
   memset(s, 0, sizeof *s);
@@ -253,6 +254,7 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
     for (int i = 0; i < 3; i++) ns &= m->r1[3 * k + i] == 0.0 && m->r2[3 * k + i] == 0.0;
     m->noshift[k] = (unsigned char)ns;
   }
+  m->planar = bd_planar_eligible(m);
   m->rot = s->rot;
   m->rot.tab_t = m->rot.tab_w = NULL;
   if (s->rot.kind == BD_ROT_TABLE) {

@@ -8,6 +8,7 @@
 
 #include "boomdyn.h"
 #include "linalg.h"
+#include "ordern_planar.h"
 
 bd_work *bd_work_alloc(int nmax) {
   bd_work *w = calloc(1, sizeof *w);
@@ -22,11 +23,11 @@ bd_work *bd_work_alloc(int nmax) {
   w->rik = malloc(3 * n * sizeof(double));
   w->Y = malloc(6 * n * sizeof(double));
   w->Z = malloc(6 * n * sizeof(double));
-  w->mkk = malloc(n * sizeof(double));
+  w->dinv = malloc(n * sizeof(double));
   w->f = malloc(n * sizeof(double));
   w->A = malloc(6 * n * sizeof(double));
   w->cs = malloc(2 * n * sizeof(double));
-  if (!w->C || !w->w || !w->at || !w->alt || !w->g || !w->rik || !w->Y || !w->Z || !w->mkk ||
+  if (!w->C || !w->w || !w->at || !w->alt || !w->g || !w->rik || !w->Y || !w->Z || !w->dinv ||
       !w->f || !w->A || !w->cs) {
     bd_work_free(w);
     return NULL;
@@ -37,7 +38,7 @@ bd_work *bd_work_alloc(int nmax) {
 void bd_work_free(bd_work *w) {
   if (!w) return;
   free(w->C); free(w->w); free(w->at); free(w->alt); free(w->g); free(w->rik);
-  free(w->Y); free(w->Z); free(w->mkk); free(w->f); free(w->A); free(w->cs);
+  free(w->Y); free(w->Z); free(w->dinv); free(w->f); free(w->A); free(w->cs);
   free(w);
 }
 
@@ -64,6 +65,11 @@ static inline void csim(double *X, int a, double c, double s) { /* X <- C X C^T 
     X[3 * k + i] = c * xi - s * xj;
     X[3 * k + j] = s * xi + c * xj;
   }
+}
+/* y = C^T x, through the Givens form when the hinge is about a body axis */
+static inline void rot_t(double *y, const double *C, int ax, double c, double s, const double *x) {
+  if (ax >= 0) { v3_copy(y, x); crot_t(y, ax, c, s); }
+  else m3_tmulv(y, C, x);
 }
 static inline void gsim(double *X, const double *C) { /* X <- C X C^T, general */
   double T[9], Ct[9] = {C[0], C[3], C[6], C[1], C[4], C[7], C[2], C[5], C[8]};
@@ -98,6 +104,7 @@ static void shift_inertia(double *A, double *B, double *D, const double *r, int 
 
 int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q,
                     const double *u, const double *armature, double *udot) {
+  if (m->planar && !m->force_general) return bd_planar_accel(m, ws, in, q, u, armature, udot);
   const int N = in->N;
 
   /* ---- Forward pass (kinematics), root N -> tip 1 -------------------------- */
@@ -125,32 +132,39 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
       m3_mul(C, &m->C0[9 * k], R);
     }
     double ul[3] = {u[k] * lam[0], u[k] * lam[1], u[k] * lam[2]};
+    const int ax = m->axcode[k];
     /* Eq. (4): w^k = C_ik^T w^i + u_k lambda_k */
-    m3_tmulv(wk, C, wi);
+    rot_t(wk, C, ax, cq, sq, wi);
     for (int j = 0; j < 3; j++) wk[j] += ul[j];
     /* Eq. (7c), root included (correction a): alpha_t^k = C^T alpha_t^i + w^k x u_k lambda_k */
-    m3_tmulv(alt, C, alti);
+    rot_t(alt, C, ax, cq, sq, alti);
     v3_addcross(alt, wk, ul);
     /* Eq. (8c), root included (corrections b, c): a_t^{k*} = C^T [a_t^{i*} + alpha_t^i x r1
      *   + w^i x (w^i x r1)] - alpha_t^k x r2 - w^k x (w^k x r2) */
-    double p[3], t1[3];
-    v3_copy(p, ati);
-    v3_addcross(p, alti, r1);
-    v3_cross(t1, wi, r1);
-    v3_addcross(p, wi, t1);
-    m3_tmulv(at, C, p);
-    v3_subcross(at, alt, r2);
-    v3_cross(t1, wk, r2);
-    v3_subcross(at, wk, t1);
-    /* gravity in the k basis: g^k = C_ik^T g^i */
-    m3_tmulv(g, C, gi);
-    /* Eq. (13): r^{i*k*} = C_ik^T r1 - r2 (k basis) */
     double *rik = &ws->rik[3 * k];
-    m3_tmulv(rik, C, r1);
-    for (int j = 0; j < 3; j++) rik[j] -= r2[j];
-    /* Eqs. (5), (6), (10c): Y_k = [-lambda x r2 ; lambda] */
-    v3_cross(Y, r2, lam);
+    if (m->noshift[k]) { /* hinge at both mass centres: a rotation only */
+      rot_t(at, C, ax, cq, sq, ati);
+      rik[0] = rik[1] = rik[2] = 0;
+      Y[0] = Y[1] = Y[2] = 0;
+    } else {
+      double p[3], t1[3];
+      v3_copy(p, ati);
+      v3_addcross(p, alti, r1);
+      v3_cross(t1, wi, r1);
+      v3_addcross(p, wi, t1);
+      rot_t(at, C, ax, cq, sq, p);
+      v3_subcross(at, alt, r2);
+      v3_cross(t1, wk, r2);
+      v3_subcross(at, wk, t1);
+      /* Eq. (13): r^{i*k*} = C_ik^T r1 - r2 (k basis) */
+      rot_t(rik, C, ax, cq, sq, r1);
+      for (int j = 0; j < 3; j++) rik[j] -= r2[j];
+      /* Eqs. (5), (6), (10c): Y_k = [-lambda x r2 ; lambda] */
+      v3_cross(Y, r2, lam);
+    }
     v3_copy(Y + 3, lam);
+    /* gravity in the k basis: g^k = C_ik^T g^i */
+    rot_t(g, C, ax, cq, sq, gi);
     wi = wk; alti = alt; ati = at; gi = g;
   }
 
@@ -176,24 +190,42 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     /* Eq. (11a): Z = M Y */
     const double *Y = &ws->Y[6 * k];
     double *Z = &ws->Z[6 * k];
-    for (int i = 0; i < 3; i++) {
-      Z[i] = PA[3 * i] * Y[0] + PA[3 * i + 1] * Y[1] + PA[3 * i + 2] * Y[2] +
-             PB[3 * i] * Y[3] + PB[3 * i + 1] * Y[4] + PB[3 * i + 2] * Y[5];
-      Z[3 + i] = PB[i] * Y[0] + PB[3 + i] * Y[1] + PB[6 + i] * Y[2] +
-                 PD[3 * i] * Y[3] + PD[3 * i + 1] * Y[4] + PD[3 * i + 2] * Y[5];
+    double mkk = 0, yx = 0;
+    const int ax = m->axcode[k];
+    if (ax >= 0) { /* Y = [v ; b_ax]: Z = [PA v + PB_(:,ax) ; PB^T v + PD_(:,ax)] */
+      for (int i = 0; i < 3; i++) {
+        Z[i] = PB[3 * i + ax];
+        Z[3 + i] = PD[3 * i + ax];
+      }
+      if (!m->noshift[k]) {
+        for (int i = 0; i < 3; i++) {
+          Z[i] += PA[3 * i] * Y[0] + PA[3 * i + 1] * Y[1] + PA[3 * i + 2] * Y[2];
+          Z[3 + i] += PB[i] * Y[0] + PB[3 + i] * Y[1] + PB[6 + i] * Y[2];
+        }
+        mkk = Y[0] * Z[0] + Y[1] * Z[1] + Y[2] * Z[2];
+        yx = Y[0] * X[0] + Y[1] * X[1] + Y[2] * X[2];
+      }
+      mkk += Z[3 + ax];
+      yx += X[3 + ax];
+    } else {
+      for (int i = 0; i < 3; i++) {
+        Z[i] = PA[3 * i] * Y[0] + PA[3 * i + 1] * Y[1] + PA[3 * i + 2] * Y[2] +
+               PB[3 * i] * Y[3] + PB[3 * i + 1] * Y[4] + PB[3 * i + 2] * Y[5];
+        Z[3 + i] = PB[i] * Y[0] + PB[3 + i] * Y[1] + PB[6 + i] * Y[2] +
+                   PD[3 * i] * Y[3] + PD[3 * i + 1] * Y[4] + PD[3 * i + 2] * Y[5];
+      }
+      for (int j = 0; j < 6; j++) { mkk += Y[j] * Z[j]; yx += Y[j] * X[j]; }
     }
     /* Eq. (11b), plus joint armature if asked (preconditioner, DESIGN.md 4) */
-    double mkk = 0, yx = 0;
-    for (int j = 0; j < 6; j++) { mkk += Y[j] * Z[j]; yx += Y[j] * X[j]; }
     if (armature) mkk += armature[k];
     if (!(mkk > 0)) return -1;
     /* Eq. (11c) with correction (d): f_k = Y^T X - tau_k, tau_k applied by i on k */
     double fk = yx - bd_hinge_torque(m, in, k, q[k], u[k]);
-    ws->mkk[k] = mkk;
+    ws->dinv[k] = 1.0 / mkk;
     ws->f[k] = fk;
     if (k == N - 1) break;
     /* Eq. (12): M -= Z Z^T / m_kk, X -= Z f_k / m_kk */
-    double s = 1.0 / mkk;
+    double s = ws->dinv[k];
     double zs[6];
     for (int j = 0; j < 6; j++) zs[j] = Z[j] * s;
     for (int i = 0; i < 3; i++) {
@@ -250,7 +282,7 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     /* Eq. (16b) */
     double za = 0;
     for (int j = 0; j < 6; j++) za += Z[j] * Ak[j];
-    double ud = -(za + ws->f[k]) / ws->mkk[k];
+    double ud = -(za + ws->f[k]) * ws->dinv[k];
     udot[k] = ud;
     /* correction (e): pass W A_i + Y_k u'_k outward */
     for (int j = 0; j < 6; j++) Ak[j] += Y[j] * ud;
@@ -279,6 +311,7 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
 
 int bd_ordern_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q,
                      const double *armature) {
+  if (m->planar && !m->force_general) return bd_planar_factor(m, ws, in, q, armature);
   /* Kinematic part of the forward pass and the articulated inertias (Eqs. 3,
    * 10c, 11a-b, 12a, 13, 14a), keeping Z_k, m_kk, C_ik, r^{i*k*} for solves. */
   const int N = in->N;
@@ -325,9 +358,9 @@ int bd_ordern_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const
     for (int j = 0; j < 6; j++) mkk += Y[j] * Z[j];
     if (armature) mkk += armature[k];
     if (!(mkk > 0)) return -1;
-    ws->mkk[k] = mkk;
+    ws->dinv[k] = 1.0 / mkk;
     if (k == N - 1) break;
-    double s = 1.0 / mkk, zs[6];
+    double s = ws->dinv[k], zs[6];
     for (int j = 0; j < 6; j++) zs[j] = Z[j] * s;
     for (int i = 0; i < 3; i++) {
       for (int j = i; j < 3; j++) {
@@ -352,6 +385,7 @@ int bd_ordern_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const
 }
 
 void bd_ordern_solve(const bd_model *m, bd_work *ws, int N, const double *tau, double *x) {
+  if (m->planar && !m->force_general) { bd_planar_solve(m, ws, N, tau, x); return; }
   /* x = (M + D)^-1 tau with the factors of bd_ordern_factor: the bias passes
    * of Eqs. (11c), (12b), (14b), (15), (16) with no velocity or base terms. */
   double X[6] = {0};
@@ -362,7 +396,7 @@ void bd_ordern_solve(const bd_model *m, bd_work *ws, int N, const double *tau, d
     double fk = yx - tau[k];
     ws->f[k] = fk;
     if (k == N - 1) break;
-    double s = fk / ws->mkk[k];
+    double s = fk * ws->dinv[k];
     for (int j = 0; j < 6; j++) X[j] -= Z[j] * s;
     const double *r = &ws->rik[3 * k];
     if (!m->noshift[k]) v3_addcross(X + 3, r, X);
@@ -399,7 +433,7 @@ void bd_ordern_solve(const bd_model *m, bd_work *ws, int N, const double *tau, d
     }
     double za = 0;
     for (int j = 0; j < 6; j++) za += Z[j] * Ak[j];
-    double ud = -(za + ws->f[k]) / ws->mkk[k];
+    double ud = -(za + ws->f[k]) * ws->dinv[k];
     x[k] = ud;
     for (int j = 0; j < 6; j++) Ak[j] += Y[j] * ud;
     Ai = Ak;

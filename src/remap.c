@@ -56,6 +56,7 @@ bd_remap *bd_remap_alloc(const bd_model *m) {
     return NULL;
   }
   klu_defaults(&r->common);
+  r->common.tol = 1.0; /* true partial pivoting: the default threshold (0.001) loses digits in the velocity solve */
   return r;
 }
 
