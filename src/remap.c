@@ -184,8 +184,10 @@ int bd_remap_retract(const bd_model *m, bd_remap *r, const bd_instant *old_in, c
    * the old root link's absolute direction. */
   double *qn = r->q;
   memcpy(qn, q, (size_t)Nn * sizeof(double));
-  if (dpj == 1) {
-    qn[nl - 1] = q[nl - 1] + q[nl];
+  if (dpj == 1) { /* the new root link's closed form, pointing out of the base */
+    double th_old = q[nl - 1] + q[nl];
+    qn[nl - 1] = asin(r->tv[3 * (nl - 1) + 1] / L);
+    if (nl >= 2) qn[nl - 2] += th_old - qn[nl - 1]; /* the outboard links keep their directions */
   } else { /* a direction with the target's transverse part, pointing outward */
     double ty = r->tv[3 * (nl - 1) + 1] / L, tz = r->tv[3 * (nl - 1) + 2] / L;
     double ex = sqrt(fmax(1.0 - ty * ty - tz * tz, 0.0));

@@ -1,0 +1,943 @@
+/* Deployment (DESIGN.md 3-4): event times against closed forms of the rate
+ * laws, an undeformed beam under pure deployment, conservation at fixed n, the
+ * retraction remap (continuity in runs, the planar closed form, refusal), the
+ * solver choices, the armature solve, and the links-out bookkeeping. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "boomdyn.h"
+#include "testutil.h"
+
+/* WISP antenna (DESIGN.md 6) */
+#define WISP_L 5.0
+#define WISP_RHO 0.3644
+#define WISP_EI 4447.6
+#define WISP_SPIN 0.0174533
+#define VMAX 0.26666
+#define TMAX 750.0
+#define DEG (3.14159265358979323846 / 180.0)
+
+#define TOL_EVENT 1e-8    /* s */
+#define TOL_REMAP_RUN 1e-10 /* m, m/s */
+#define TOL_CLOSED 1e-12
+
+/* ------------------------------------------------------------ recording --- */
+
+typedef struct { double t; int kind, nb, na; double rp, rv; } ev_rec;
+typedef struct {
+  double t, length, d, tip[3], total, jacobi, ymax;
+  int n, N, jacobi_ok;
+} row_rec;
+
+typedef struct {
+  ev_rec *ev;
+  int nev, cev;
+  row_rec *row;
+  int nrow, crow;
+} rec;
+
+static void on_event(void *ctx, double t, int kind, int nb, int na, double rp, double rv) {
+  rec *r = ctx;
+  if (r->nev == r->cev) {
+    r->cev = r->cev ? 2 * r->cev : 64;
+    r->ev = realloc(r->ev, (size_t)r->cev * sizeof *r->ev);
+    ck_assert_ptr_nonnull(r->ev);
+  }
+  r->ev[r->nev++] = (ev_rec){t, kind, nb, na, rp, rv};
+}
+
+static void on_row(void *ctx, const bd_obs *ob, const double *y) {
+  rec *r = ctx;
+  if (r->nrow == r->crow) {
+    r->crow = r->crow ? 2 * r->crow : 1024;
+    r->row = realloc(r->row, (size_t)r->crow * sizeof *r->row);
+    ck_assert_ptr_nonnull(r->row);
+  }
+  row_rec *w = &r->row[r->nrow++];
+  w->t = ob->t;
+  w->length = ob->length;
+  w->d = ob->d;
+  for (int c = 0; c < 3; c++) w->tip[c] = ob->tip[c];
+  w->total = ob->total;
+  w->jacobi = ob->jacobi;
+  w->jacobi_ok = ob->jacobi_ok;
+  w->n = ob->n;
+  w->N = ob->N;
+  double a = 0;
+  for (int i = 0; i < 2 * ob->N; i++) a = fmax(a, fabs(y[i]));
+  w->ymax = a;
+}
+
+static void rec_free(rec *r) {
+  free(r->ev);
+  free(r->row);
+  memset(r, 0, sizeof *r);
+}
+
+/* Run m to its end; the run must complete.  Returns the wall time. */
+static double run_model(const bd_model *m, rec *r, bd_run_result *res) {
+  bd_run_opts o;
+  memset(&o, 0, sizeof o);
+  o.outdir = NULL;
+  o.on_row = on_row;
+  o.on_event = on_event;
+  o.ctx = r;
+  int rc = bd_run(m, &o, res);
+  ck_assert_msg(rc == 0 && res->status == 0, "run failed (%d): %s", rc, res->reason);
+  return res->wall;
+}
+
+/* ---------------------------------------------------------------- models --- */
+
+static void wisp_spec(bd_spec *s, bd_kind kind) {
+  bd_spec_init(s);
+  s->kind = kind;
+  s->beam.L = WISP_L;
+  s->beam.rho = WISP_RHO;
+  s->beam.EI = WISP_EI;
+  s->rot.kind = BD_ROT_CONSTANT;
+  s->rot.omega[0] = s->rot.omega[1] = 0;
+  s->rot.omega[2] = WISP_SPIN;
+}
+
+static void set_eq20_extrusion(bd_spec *s, double l0, double l1) {
+  s->deploy.law = BD_DEPLOY_EQ20;
+  s->deploy.retract = 0;
+  s->deploy.start_length = l0;
+  s->deploy.final_length = l1;
+  s->deploy.v_max = VMAX;
+  s->deploy.t_max = TMAX;
+  s->deploy.has_clock_zero = 1;
+  s->deploy.clock_zero_length = 0.0;
+}
+
+static void set_eq21_retraction(bd_spec *s, double l0, double l1) {
+  s->deploy.law = BD_DEPLOY_EQ21;
+  s->deploy.retract = 1;
+  s->deploy.start_length = l0;
+  s->deploy.final_length = l1;
+  s->deploy.v_max = VMAX;
+  s->deploy.t_max = TMAX;
+}
+
+static void set_constant(bd_spec *s, int retract, double l0, double l1, double v) {
+  s->deploy.law = BD_DEPLOY_CONSTANT;
+  s->deploy.retract = retract;
+  s->deploy.start_length = l0;
+  s->deploy.final_length = l1;
+  s->deploy.speed = v;
+}
+
+/* Compile and free the spec. */
+static bd_model *compile(bd_spec *s) {
+  char err[512];
+  bd_model *m = bd_model_compile(s, err, sizeof err);
+  ck_assert_msg(m != NULL, "compile: %s", err);
+  bd_spec_free(s);
+  return m;
+}
+
+/* ------------------------------------------- closed-form deployed length --- */
+/* Written independently of src/deploy.c from the paper's rate laws. */
+
+typedef enum { REF_EQ20_FROM_ZERO, REF_EQ21_FROM_START, REF_CONSTANT } ref_kind;
+typedef struct {
+  ref_kind kind;
+  double l0;     /* eq21 / constant: length at t = 0 */
+  double sigma;  /* constant: +1 extrusion, -1 retraction */
+  double v;      /* constant: speed */
+  double target; /* bisection: l(t) - target */
+} ref_law;
+
+static double ref_length(const ref_law *r, double t) {
+  const double T = TMAX, T3 = T * T * T;
+  switch (r->kind) {
+  case REF_EQ20_FROM_ZERO: /* l' = vmax [1 - (t/T)^3], l(0) = 0 */
+    if (t > T) t = T;
+    return VMAX * (t - t * t * t * t / (4 * T3));
+  case REF_EQ21_FROM_START: { /* l' = -vmax [1 - ((T - t)/T)^3] */
+    double s = T - t;
+    return r->l0 - VMAX * (t - (T * T * T * T - s * s * s * s) / (4 * T3));
+  }
+  case REF_CONSTANT: return r->l0 + r->sigma * r->v * t;
+  }
+  return NAN;
+}
+
+/* Root of l(t) = target in [a, b] (l monotone there) by bisection to 1e-13 s
+ * (or to the last bit of t). */
+static double ref_time(ref_law *r, double target, double a, double b) {
+  r->target = target;
+  double fa = ref_length(r, a) - target, fb = ref_length(r, b) - target;
+  ck_assert_msg((fa <= 0 && fb >= 0) || (fa >= 0 && fb <= 0), "bisection: no sign change for l = %g", target);
+  for (int it = 0; it < 500 && b - a > 1e-13; it++) {
+    double mid = 0.5 * (a + b);
+    if (mid <= a || mid >= b) break;
+    double fm = ref_length(r, mid) - target;
+    if ((fm <= 0) == (fa <= 0)) { a = mid; fa = fm; } else b = mid;
+  }
+  return 0.5 * (a + b);
+}
+
+/* ----------------------------------------------- 1. event times ----------- */
+
+/* Run m and compare its events with the reference boundary crossings
+ * l(t) = k L for every k L strictly between the start and the final length
+ * the law reaches (l_reach); [ta, tb] brackets every crossing. */
+static void check_events(bd_model *m, ref_law *ref, int retract, double l_start, double l_reach, double ta,
+                         double tb, double t_start_ref, double t_stop_ref, const char *what) {
+  const double L = m->L;
+  double tb_ref[256];
+  int kb[256], nb = 0;
+  for (int k = 1; k * L < 1000; k++) {
+    double lk = k * L;
+    int inside = retract ? (lk < l_start && lk > l_reach) : (lk > l_start && lk < l_reach);
+    if (!inside) continue;
+    ck_assert_int_lt(nb, 256);
+    kb[nb] = k;
+    tb_ref[nb++] = ref_time(ref, lk, ta, tb);
+  }
+  if (retract) /* crossings in time order: decreasing k */
+    for (int i = 0; i < nb / 2; i++) {
+      double t = tb_ref[i]; tb_ref[i] = tb_ref[nb - 1 - i]; tb_ref[nb - 1 - i] = t;
+      int k = kb[i]; kb[i] = kb[nb - 1 - i]; kb[nb - 1 - i] = k;
+    }
+  rec r = {0};
+  bd_run_result res;
+  double wall = run_model(m, &r, &res);
+  printf("%s: t_start %.12f s (ref %.12f, diff %.2e), t_stop %.12f s (ref %.12f, diff %.2e)\n", what, m->t_start,
+         t_start_ref, m->t_start - t_start_ref, m->t_stop, t_stop_ref, m->t_stop - t_stop_ref);
+  ck_assert_msg(fabs(m->t_start - t_start_ref) <= TOL_EVENT, "%s: t_start %.15g vs %.15g", what, m->t_start,
+                t_start_ref);
+  ck_assert_msg(fabs(m->t_stop - t_stop_ref) <= TOL_EVENT, "%s: t_stop %.15g vs %.15g", what, m->t_stop, t_stop_ref);
+  double worst = 0;
+  int wi = -1;
+  for (int i = 0; i < r.nev && i < nb; i++) {
+    double e = fabs(r.ev[i].t - tb_ref[i]);
+    if (e > worst) { worst = e; wi = i; }
+  }
+  printf("%s: %d events (expected %d), max |t_event - t_ref| = %.3e s, wall %.2f s\n", what, r.nev, nb, worst,
+         wall);
+  if (wi >= 0) printf("   worst at boundary l = %g m: t_event %.13f, t_ref %.13f\n", kb[wi] * L, r.ev[wi].t, tb_ref[wi]);
+  for (int i = 0; i < r.nev; i++) { /* no event at the start or the final length */
+    ck_assert_msg(fabs(r.ev[i].t - m->t_start) > 1e-6 && fabs(r.ev[i].t - m->t_stop) > 1e-6,
+                  "%s: event %d at t = %.12g at the start (%.12g) or the stop (%.12g)", what, i, r.ev[i].t,
+                  m->t_start, m->t_stop);
+  }
+  ck_assert_msg(r.nev == nb, "%s: %d events, expected %d", what, r.nev, nb);
+  for (int i = 0; i < nb; i++) {
+    const ev_rec *e = &r.ev[i];
+    int k = kb[i];
+    ck_assert_msg(fabs(e->t - tb_ref[i]) <= TOL_EVENT, "%s: event at l = %g: t %.13f vs ref %.13f (diff %.3g)",
+                  what, k * L, e->t, tb_ref[i], e->t - tb_ref[i]);
+    ck_assert_int_eq(e->kind, retract ? -1 : +1);
+    /* extrusion through l = kL: k-1 -> k links; retraction: k -> k-1 */
+    ck_assert_int_eq(e->nb, retract ? k : k - 1);
+    ck_assert_int_eq(e->na, retract ? k - 1 : k);
+  }
+  ck_assert_int_eq(res.st.extrusions + res.st.retractions, nb);
+  rec_free(&r);
+  bd_model_free(m);
+}
+
+START_TEST(events_eq20_extrusion) {
+  bd_spec s;
+  wisp_spec(&s, BD_BEAM_PLANAR);
+  set_eq20_extrusion(&s, 5.0, 150.0);
+  s.run.hold = 5;
+  bd_model *m = compile(&s);
+  ref_law ref = {REF_EQ20_FROM_ZERO, 0, 0, 0, 0};
+  double l_reach = ref_length(&ref, TMAX); /* 0.75 vmax tmax = 149.996 < 150: the law stops short */
+  double t0 = ref_time(&ref, 5.0, 0, TMAX);
+  double t1 = l_reach < 150.0 ? TMAX : ref_time(&ref, 150.0, 0, TMAX);
+  printf("eq20 extrusion: the law reaches %.9f m at t_max; model l_stop %.9f m\n", l_reach, m->l_stop);
+  ck_assert_double_eq_tol(m->l_stop, l_reach, 1e-9);
+  check_events(m, &ref, 0, 5.0, fmin(l_reach, 150.0), 0, TMAX, t0, t1, "eq20 extrusion 5 -> 150 m");
+}
+END_TEST
+
+START_TEST(events_eq21_retraction) {
+  bd_spec s;
+  wisp_spec(&s, BD_BEAM_PLANAR);
+  set_eq21_retraction(&s, 150.0, 5.0);
+  s.run.hold = 5;
+  bd_model *m = compile(&s);
+  ref_law ref = {REF_EQ21_FROM_START, 150.0, 0, 0, 0};
+  double t1 = ref_time(&ref, 5.0, 0, TMAX);
+  check_events(m, &ref, 1, 150.0, 5.0, 0, TMAX, 0.0, t1, "eq21 retraction 150 -> 5 m");
+}
+END_TEST
+
+/* Constant rate, both senses; the final length sits on a link boundary, where
+ * no event may fire (the run holds there). */
+START_TEST(events_constant_rate) {
+  bd_spec s;
+  wisp_spec(&s, BD_BEAM_PLANAR);
+  set_constant(&s, 0, 5.0, 40.0, 0.25);
+  s.run.hold = 5;
+  bd_model *m = compile(&s);
+  ref_law ref = {REF_CONSTANT, 5.0, +1, 0.25, 0};
+  check_events(m, &ref, 0, 5.0, 40.0, 0, 200, 0.0, ref_time(&ref, 40.0, 0, 200), "constant extrusion 5 -> 40 m");
+
+  wisp_spec(&s, BD_BEAM_PLANAR);
+  set_constant(&s, 1, 40.0, 5.0, 0.3);
+  s.run.hold = 5;
+  m = compile(&s);
+  ref_law ref2 = {REF_CONSTANT, 40.0, -1, 0.3, 0};
+  check_events(m, &ref2, 1, 40.0, 5.0, 0, 200, 0.0, ref_time(&ref2, 5.0, 0, 200), "constant retraction 40 -> 5 m");
+}
+END_TEST
+
+/* ------------------------------------- 2. pure deployment: no deformation --- */
+
+static void check_undeformed(bd_kind kind, int retract, double l0, double l1, const char *what) {
+  bd_spec s;
+  wisp_spec(&s, kind);
+  s.rot.kind = BD_ROT_NONE;
+  if (retract) set_eq21_retraction(&s, l0, l1);
+  else set_eq20_extrusion(&s, l0, l1);
+  s.run.hold = 5;
+  bd_model *m = compile(&s);
+  rec r = {0};
+  bd_run_result res;
+  run_model(m, &r, &res);
+  int bad = 0, first_bad = -1;
+  double ymax = 0, tipmax = 0;
+  for (int i = 0; i < r.nrow; i++) {
+    const row_rec *w = &r.row[i];
+    ymax = fmax(ymax, w->ymax);
+    tipmax = fmax(tipmax, fmax(fabs(w->tip[1]), fabs(w->tip[2])));
+    if (w->ymax != 0.0 || w->tip[1] != 0.0 || w->tip[2] != 0.0) {
+      if (first_bad < 0) first_bad = i;
+      bad++;
+    }
+  }
+  printf("%s: %d rows, %d events, n %d -> %d, max |y| = %.3g, max |tip transverse| = %.3g, rows not exact: %d\n",
+         what, r.nrow, r.nev, r.row[0].n, r.row[r.nrow - 1].n, ymax, tipmax, bad);
+  ck_assert_msg(bad == 0, "%s: %d rows deformed, first at t = %.9g (max |y| %.3g, tip y %.3g)", what, bad,
+                r.row[first_bad].t, r.row[first_bad].ymax, r.row[first_bad].tip[1]);
+  ck_assert_int_ge(r.nev, 8);
+  ck_assert(r.nrow > 100);
+  rec_free(&r);
+  bd_model_free(m);
+}
+
+START_TEST(undeformed_without_base_motion) {
+  check_undeformed(BD_BEAM_PLANAR, 0, 5.0, 150.0, "planar extrusion 5 -> 150 m, base at rest");
+  check_undeformed(BD_BEAM_PLANAR, 1, 150.0, 5.0, "planar retraction 150 -> 5 m, base at rest");
+  check_undeformed(BD_BEAM_SPATIAL, 0, 5.0, 50.0, "spatial extrusion 5 -> 50 m, base at rest");
+  check_undeformed(BD_BEAM_SPATIAL, 1, 50.0, 5.0, "spatial retraction 50 -> 5 m, base at rest");
+}
+END_TEST
+
+/* ----------------------------------------- 3. conservation at fixed n ----- */
+
+/* Fixed-length WISP beam, initially bent (q = qk, u = uk on every hinge). */
+static bd_model *fixed_beam(bd_kind kind, int links, int spin, double damping, double qk, double uk,
+                            double t_end, bd_solver_kind solver, double rtol) {
+  bd_spec s;
+  wisp_spec(&s, kind);
+  if (!spin) s.rot.kind = BD_ROT_NONE;
+  s.beam.links = links;
+  s.beam.damping = damping;
+  int N = links * (kind == BD_BEAM_SPATIAL ? 2 : 1);
+  s.nq0 = s.nu0 = N;
+  s.q0 = malloc((size_t)N * sizeof(double));
+  s.u0 = malloc((size_t)N * sizeof(double));
+  ck_assert_ptr_nonnull(s.q0);
+  ck_assert_ptr_nonnull(s.u0);
+  for (int k = 0; k < N; k++) { s.q0[k] = qk; s.u0[k] = uk * (k % 2 ? -1 : 1); }
+  s.run.t_end = t_end;
+  s.run.rtol = rtol;
+  s.run.atol = 1e-2 * rtol;
+  s.run.solver = solver;
+  return compile(&s);
+}
+
+/* max |X - X0| / |X0| over the rows: X the Jacobi integral or the total energy */
+static double drift(const rec *r, int jacobi) {
+  double x0 = jacobi ? r->row[0].jacobi : r->row[0].total, e = 0;
+  for (int i = 0; i < r->nrow; i++) {
+    double x = jacobi ? r->row[i].jacobi : r->row[i].total;
+    e = fmax(e, fabs(x - x0) / fabs(x0));
+  }
+  return e;
+}
+
+/* The conservation runs use Adams: BDF damps oscillations numerically, and
+ * at rtol 1e-10 its drift over 1000 s (2e-6 for the Jacobi integral) exceeds
+ * the bound.  That this drift is the integrator's, not the model's, is shown
+ * by its falling with the tolerance (about 8x per decade). */
+static double jacobi_run(bd_solver_kind solver, double rtol, const char *what) {
+  bd_model *m = fixed_beam(BD_BEAM_PLANAR, 10, 1, 0.0, 0.02, 0.0, 1000, solver, rtol);
+  rec r = {0};
+  bd_run_result res;
+  double wall = run_model(m, &r, &res);
+  int notok = 0;
+  for (int i = 0; i < r.nrow; i++) notok += r.row[i].jacobi_ok != 1;
+  double e = drift(&r, 1), eE = drift(&r, 0);
+  printf("Jacobi integral, planar 10 links spinning 1 deg/s, 1000 s, %s rtol %g: h0 = %.12g J, max rel drift %.3e "
+         "(run's own %.3e); energy (not conserved) varies by %.3e; %d rows, %ld steps, wall %.2f s\n",
+         what, rtol, r.row[0].jacobi, e, res.jacobi_drift, eE, r.nrow, res.st.steps, wall);
+  ck_assert_int_eq(notok, 0);
+  ck_assert_int_eq(r.nrow, 1001);
+  ck_assert_msg(fabs(e - res.jacobi_drift) <= 1e-3 * e + 1e-15, "run's jacobi_drift %.3g vs %.3g", res.jacobi_drift, e);
+  /* the measure is not trivially small: the energy alone is not conserved */
+  ck_assert_msg(eE > 1e-2, "energy variation %.3g: the spin does not act?", eE);
+  rec_free(&r);
+  bd_model_free(m);
+  return e;
+}
+
+START_TEST(jacobi_integral_spinning) {
+  double e = jacobi_run(BD_SOLVER_ADAMS, 1e-10, "adams");
+  ck_assert_msg(e < 1e-6, "Jacobi drift %.3g", e);
+  double b9 = jacobi_run(BD_SOLVER_BDF_DENSE, 1e-9, "bdf");
+  double b10 = jacobi_run(BD_SOLVER_BDF_DENSE, 1e-10, "bdf");
+  printf("BDF Jacobi drift falls by %.2fx from rtol 1e-9 to 1e-10\n", b9 / b10);
+  ck_assert_msg(b10 < 0.25 * b9, "BDF drift does not converge: %.3g at 1e-9, %.3g at 1e-10", b9, b10);
+}
+END_TEST
+
+START_TEST(energy_no_base_motion) {
+  static const struct { bd_kind kind; int links; const char *what; } cs[] = {
+      {BD_BEAM_PLANAR, 10, "planar 10 links"}, {BD_BEAM_SPATIAL, 5, "spatial 5 links"}};
+  for (int c = 0; c < 2; c++) {
+    bd_model *m = fixed_beam(cs[c].kind, cs[c].links, 0, 0.0, 0.02, 0.01, 1000, BD_SOLVER_ADAMS, 1e-10);
+    rec r = {0};
+    bd_run_result res;
+    double wall = run_model(m, &r, &res);
+    double e = drift(&r, 0);
+    printf("energy, %s, base at rest, 1000 s, adams rtol 1e-10: E0 = %.12g J, max rel drift %.3e; %d rows, %ld steps, wall %.2f s\n",
+           cs[c].what, r.row[0].total, e, r.nrow, res.st.steps, wall);
+    ck_assert_int_eq(r.nrow, 1001);
+    ck_assert_msg(e < 1e-6, "%s: energy drift %.3g", cs[c].what, e);
+    rec_free(&r);
+    bd_model_free(m);
+  }
+}
+END_TEST
+
+/* With hinge damping the same measure must see the loss: E decreases at every
+ * row (dE/dt = -c sum u^2) and by far more than the conservation tolerance. */
+START_TEST(energy_decreases_with_damping) {
+  bd_model *m = fixed_beam(BD_BEAM_PLANAR, 10, 0, 2.0, 0.02, 0.01, 300, BD_SOLVER_BDF_DENSE, 1e-10);
+  rec r = {0};
+  bd_run_result res;
+  run_model(m, &r, &res);
+  int rises = 0;
+  double worst_rise = 0, min_drop = INFINITY;
+  for (int i = 1; i < r.nrow; i++) {
+    double dE = r.row[i].total - r.row[i - 1].total;
+    if (dE >= 0) { rises++; worst_rise = fmax(worst_rise, dE); }
+    else min_drop = fmin(min_drop, -dE);
+  }
+  double e = drift(&r, 0);
+  printf("energy, planar 10 links, damping 2 N m s/rad, 300 s: E0 = %.6g J, E_end = %.6g J, rel drift %.3e, "
+         "rows where E did not fall: %d (worst rise %.3g J), smallest drop per row %.3g J\n",
+         r.row[0].total, r.row[r.nrow - 1].total, e, rises, worst_rise, min_drop);
+  ck_assert_int_eq(rises, 0);
+  ck_assert_msg(e > 1e-2, "damped energy drift %.3g: the measure does not see the loss", e);
+  rec_free(&r);
+  bd_model_free(m);
+}
+END_TEST
+
+/* ------------------------------------------------- 4. retraction remap ----- */
+
+static void check_remap_run(bd_model *m, int nexp, const char *what) {
+  rec r = {0};
+  bd_run_result res;
+  double wall = run_model(m, &r, &res);
+  double rp = 0, rv = 0;
+  for (int i = 0; i < r.nev; i++) {
+    ck_assert_int_eq(r.ev[i].kind, -1);
+    ck_assert_msg(isfinite(r.ev[i].rp) && isfinite(r.ev[i].rv), "%s: event %d residuals not finite", what, i);
+    rp = fmax(rp, r.ev[i].rp);
+    rv = fmax(rv, r.ev[i].rv);
+  }
+  printf("%s: %d retractions, max remap residual %.3e m, %.3e m/s (run summary %.3e, %.3e), max tip deflection "
+         "%.3f m, wall %.2f s\n",
+         what, r.nev, rp, rv, res.max_remap_pos, res.max_remap_vel, res.max_tip_defl, wall);
+  ck_assert_int_eq(r.nev, nexp);
+  ck_assert_msg(rp <= TOL_REMAP_RUN && rv <= TOL_REMAP_RUN, "%s: residuals %.3g m, %.3g m/s", what, rp, rv);
+  ck_assert(res.max_tip_defl > 0.1); /* the beam is bent when its links go in */
+  rec_free(&r);
+  bd_model_free(m);
+}
+
+START_TEST(remap_continuity_in_runs) {
+  bd_spec s;
+  wisp_spec(&s, BD_BEAM_PLANAR);
+  set_eq21_retraction(&s, 150.0, 5.0);
+  s.run.hold = 5;
+  check_remap_run(compile(&s), 28, "planar WISP retraction 150 -> 5 m (eq21)");
+
+  wisp_spec(&s, BD_BEAM_SPATIAL);
+  s.rot.omega[0] = 0.002;
+  s.rot.omega[1] = 0.001;
+  s.rot.omega[2] = WISP_SPIN;
+  set_constant(&s, 1, 60.0, 20.0, 0.25);
+  s.run.hold = 5;
+  check_remap_run(compile(&s), 7, "spatial retraction 60 -> 20 m at 0.25 m/s, w_B = [0.002, 0.001, 0.0174533]");
+}
+END_TEST
+
+/* Transverse (b2, b3) position and velocity of particle j (1-based) */
+static const double *particle(const bd_model *m, const double *a, int j) { return &a[3 * (j - 1) * m->dpj]; }
+
+/* Independent residuals: the remaining particles 1..n-1, old chain vs new. */
+static void own_residuals(const bd_model *m, const bd_instant *io, const bd_instant *inw, const double *yo,
+                          const double *yn, double *ep, double *ev) {
+  int No = io->N, Nn = inw->N;
+  double *po = malloc(3 * (size_t)No * sizeof(double)), *vo = malloc(3 * (size_t)No * sizeof(double));
+  double *pn = malloc(3 * (size_t)Nn * sizeof(double)), *vn = malloc(3 * (size_t)Nn * sizeof(double));
+  ck_assert(po && vo && pn && vn);
+  bd_chain_velocities(m, io, yo, yo + No, po, vo, NULL, NULL);
+  bd_chain_velocities(m, inw, yn, yn + Nn, pn, vn, NULL, NULL);
+  *ep = *ev = 0;
+  for (int j = 1; j <= inw->n; j++)
+    for (int c = 1; c < 3; c++) {
+      *ep = fmax(*ep, fabs(particle(m, pn, j)[c] - particle(m, po, j)[c]));
+      *ev = fmax(*ev, fabs(particle(m, vn, j)[c] - particle(m, vo, j)[c]));
+    }
+  free(po); free(vo); free(pn); free(vn);
+}
+
+/* The planar closed form: sin theta_i^+ = (y_i - y_{i+1}) / L with y_n = 0
+ * (the new root link spans from A, on the axis, to particle n-1), and its
+ * time derivative cos theta_i^+ theta_i^+' = (v_i - v_{i+1}) / L. */
+static double planar_closed_form(const bd_model *m, const bd_instant *io, const double *yo, const double *yn,
+                                 double *es, double *ec) {
+  int n = io->n;
+  double *p = malloc(3 * (size_t)n * sizeof(double)), *v = malloc(3 * (size_t)n * sizeof(double));
+  ck_assert(p && v);
+  bd_chain_velocities(m, io, yo, yo + n, p, v, NULL, NULL);
+  const double L = m->L, *qn = yn, *un = yn + (n - 1);
+  double cmin = 1;
+  *es = *ec = 0;
+  for (int i = 1; i <= n - 1; i++) {
+    double th = 0, thd = 0;
+    for (int j = i; j <= n - 1; j++) { th += qn[j - 1]; thd += un[j - 1]; }
+    double yi = p[3 * (i - 1) + 1], yi1 = i + 1 <= n - 1 ? p[3 * i + 1] : 0.0;
+    double vi = v[3 * (i - 1) + 1], vi1 = i + 1 <= n - 1 ? v[3 * i + 1] : 0.0;
+    *es = fmax(*es, fabs(sin(th) - (yi - yi1) / L));
+    *ec = fmax(*ec, fabs(cos(th) * thd - (vi - vi1) / L));
+    cmin = fmin(cmin, cos(th));
+  }
+  free(p); free(v);
+  return cmin; /* smallest cos theta+: a link pointing back toward the base has cos < 0 */
+}
+
+START_TEST(remap_direct_planar) {
+  bd_spec s;
+  wisp_spec(&s, BD_BEAM_PLANAR);
+  s.beam.links = 40;
+  bd_model *m = compile(&s);
+  bd_remap *rm = bd_remap_alloc(m);
+  ck_assert_ptr_nonnull(rm);
+  tu_rng rng = {20240917};
+  const double L = m->L, t = 3.7;
+  double yo[80], yn[80], wsin = 0, wcos = 0, wp = 0, wv = 0, wrp = 0, wrv = 0;
+  char msg[256];
+  int cases = 0;
+  for (int n = 2; n <= 40; n++)
+    for (int rep = 0; rep < 3; rep++) {
+      double dd = -tu_range(&rng, 0.05, 0.5);
+      bd_instant io, inw;
+      bd_instant_fill(m, t, n, 0.0, dd, 0, &io);
+      bd_instant_fill(m, t, n - 1, L, dd, 0, &inw);
+      for (int k = 0; k < n; k++) { yo[k] = tu_range(&rng, -0.2, 0.2); yo[n + k] = tu_range(&rng, -0.3, 0.3); }
+      double rp, rv, es, ec, ep, ev;
+      int rc = bd_remap_retract(m, rm, &io, &inw, yo, yn, &rp, &rv, msg, sizeof msg);
+      ck_assert_msg(rc == 0, "n = %d: remap refused: %s", n, msg);
+      double cmin = planar_closed_form(m, &io, yo, yn, &es, &ec);
+      ck_assert_msg(cmin > 0, "n = %d: a new link points back (cos theta %.3g)", n, cmin);
+      own_residuals(m, &io, &inw, yo, yn, &ep, &ev);
+      wsin = fmax(wsin, es); wcos = fmax(wcos, ec);
+      wp = fmax(wp, ep); wv = fmax(wv, ev);
+      wrp = fmax(wrp, rp); wrv = fmax(wrv, rv);
+      ck_assert_msg(es <= TOL_CLOSED, "n = %d: |sin theta+ - (y_i - y_i+1)/L| = %.3g", n, es);
+      ck_assert_msg(ec <= TOL_CLOSED, "n = %d: velocity closed form off by %.3g 1/s", n, ec);
+      ck_assert_msg(ep <= TOL_CLOSED && ev <= TOL_CLOSED, "n = %d: own residuals %.3g m, %.3g m/s", n, ep, ev);
+      ck_assert_msg(rp <= TOL_CLOSED && rv <= TOL_CLOSED, "n = %d: reported residuals %.3g m, %.3g m/s", n, rp, rv);
+      cases++;
+    }
+  printf("remap planar, %d random states n = 2..40: closed form sin %.3e, d/dt %.3e 1/s; own residuals %.3e m, "
+         "%.3e m/s; reported %.3e m, %.3e m/s\n",
+         cases, wsin, wcos, wp, wv, wrp, wrv);
+
+  /* A state the n-1 links cannot match: the old root link and the next both
+   * at 80 deg (absolute), so the new root link would span 2 L sin 80 > L. */
+  {
+    const int n = 5;
+    bd_instant io, inw;
+    bd_instant_fill(m, t, n, 0.0, -0.2, 0, &io);
+    bd_instant_fill(m, t, n - 1, L, -0.2, 0, &inw);
+    memset(yo, 0, sizeof yo);
+    yo[n - 1] = 80 * DEG; /* q_n: root link absolute 80 deg; q_{n-1} = 0: link n-1 also at 80 deg */
+    double rp, rv;
+    msg[0] = 0;
+    int rc = bd_remap_retract(m, rm, &io, &inw, yo, yn, &rp, &rv, msg, sizeof msg);
+    printf("remap of an unmatchable state (links n, n-1 at 80, 80 deg): rc %d, \"%s\"\n", rc, msg);
+    ck_assert_int_eq(rc, -1);
+    ck_assert_msg(strstr(msg, "stretch") || strstr(msg, "cannot match"), "message: %s", msg);
+  }
+  bd_remap_free(rm);
+  bd_model_free(m);
+}
+END_TEST
+
+/* Smallest b1 component of a link's direction in the chain of instant in
+ * (cos theta for a planar link): negative for a link pointing back toward
+ * the base. */
+static double min_outward(const bd_model *m, const bd_instant *in, const double *q) {
+  double *C = malloc(9 * (size_t)in->N * sizeof(double)), c = 1;
+  ck_assert_ptr_nonnull(C);
+  bd_chain_positions(m, in, q, NULL, NULL, C);
+  for (int j = 1; j <= in->n; j++) c = fmin(c, C[9 * (j - 1) * m->dpj + 0]);
+  free(C);
+  return c;
+}
+
+/* Links n and n-1 at 80 and -80 deg (absolute) put particle n-1 on the axis,
+ * 2 L cos 80 from A_old, inside the new anchor A_new = L b1.  The transverse
+ * match has two roots for the new root link: along +b1 (out of the base) and
+ * along -b1 (back into the base); only the first is a beam.  The outer links
+ * keep their directions (b1 component cos 80). */
+START_TEST(remap_new_root_points_outward) {
+  const int n = 5;
+  for (int kind = 0; kind < 3; kind++) { /* spatial bent about b3, spatial about b2, planar */
+    bd_spec s;
+    wisp_spec(&s, kind < 2 ? BD_BEAM_SPATIAL : BD_BEAM_PLANAR);
+    s.beam.links = 8;
+    bd_model *m = compile(&s);
+    bd_remap *rm = bd_remap_alloc(m);
+    ck_assert_ptr_nonnull(rm);
+    const int dpj = m->dpj;
+    /* joint j's in-plane hinge (about b3) is body index j dpj - 1, the
+     * out-of-plane one (spatial, about b2) index 2j - 2 */
+    int off = kind == 1 ? 0 : dpj - 1;
+    double yo[40] = {0}, yn[40], rp, rv;
+    yo[(n - 1) * dpj + off] = 80 * DEG;   /* root link n at 80 deg */
+    yo[(n - 2) * dpj + off] = -160 * DEG; /* link n-1 at -80 deg */
+    bd_instant io, inw;
+    bd_instant_fill(m, 0.0, n, 0.0, -0.2, 0, &io);
+    bd_instant_fill(m, 0.0, n - 1, m->L, -0.2, 0, &inw);
+    char msg[256] = "";
+    int rc = bd_remap_retract(m, rm, &io, &inw, yo, yn, &rp, &rv, msg, sizeof msg);
+    ck_assert_msg(rc == 0, "80/-80 deg: %s", msg);
+    double ep, ev, cmin = min_outward(m, &inw, yn);
+    own_residuals(m, &io, &inw, yo, yn, &ep, &ev);
+    const char *what = kind == 0 ? "spatial, bent about b3" : kind == 1 ? "spatial, bent about b2" : "planar";
+    double C[9 * 40];
+    bd_chain_positions(m, &inw, yn, NULL, NULL, C);
+    double root = C[9 * (n - 2) * dpj]; /* b1 component of the new root link's direction */
+    printf("remap of links n, n-1 at 80, -80 deg (%s): rc %d, residuals %.3e m %.3e m/s, new root link b1 = %.6f, "
+           "smallest b1 of a new link %.6f (cos 80 = %.6f)\n",
+           what, rc, ep, ev, root, cmin, cos(80 * DEG));
+    ck_assert_msg(root > 0.999, "%s: the new root link points back into the base (b1 component %.6f)", what, root);
+    ck_assert(ep <= TOL_CLOSED && ev <= TOL_CLOSED);
+    ck_assert_msg(fabs(cmin - cos(80 * DEG)) < 1e-9, "%s: smallest b1 %.9f", what, cmin);
+    bd_remap_free(rm);
+    bd_model_free(m);
+  }
+}
+END_TEST
+
+START_TEST(remap_direct_spatial) {
+  bd_spec s;
+  wisp_spec(&s, BD_BEAM_SPATIAL);
+  s.beam.links = 20;
+  bd_model *m = compile(&s);
+  bd_remap *rm = bd_remap_alloc(m);
+  ck_assert_ptr_nonnull(rm);
+  tu_rng rng = {777};
+  double yo[80], yn[80], wp = 0, wv = 0, wrp = 0, wrv = 0;
+  char msg[256];
+  int cases = 0;
+  for (int n = 2; n <= 20; n++)
+    for (int rep = 0; rep < 3; rep++) {
+      double dd = -tu_range(&rng, 0.05, 0.5);
+      bd_instant io, inw;
+      bd_instant_fill(m, 1.0, n, 0.0, dd, 0, &io);
+      bd_instant_fill(m, 1.0, n - 1, m->L, dd, 0, &inw);
+      for (int k = 0; k < io.N; k++) { yo[k] = tu_range(&rng, -0.2, 0.2); yo[io.N + k] = tu_range(&rng, -0.3, 0.3); }
+      double rp, rv, ep, ev;
+      int rc = bd_remap_retract(m, rm, &io, &inw, yo, yn, &rp, &rv, msg, sizeof msg);
+      ck_assert_msg(rc == 0, "n = %d: remap refused: %s", n, msg);
+      own_residuals(m, &io, &inw, yo, yn, &ep, &ev);
+      wp = fmax(wp, ep); wv = fmax(wv, ev);
+      wrp = fmax(wrp, rp); wrv = fmax(wrv, rv);
+      ck_assert_msg(ep <= TOL_CLOSED && ev <= TOL_CLOSED, "n = %d: own residuals %.3g m, %.3g m/s", n, ep, ev);
+      ck_assert_msg(rp <= TOL_CLOSED && rv <= TOL_CLOSED, "n = %d: reported residuals %.3g m, %.3g m/s", n, rp, rv);
+      cases++;
+    }
+  printf("remap spatial, %d random states n = 2..20: own residuals %.3e m, %.3e m/s; reported %.3e m, %.3e m/s\n",
+         cases, wp, wv, wrp, wrv);
+  bd_remap_free(rm);
+  bd_model_free(m);
+}
+END_TEST
+
+/* A run whose retraction cannot be remapped stops cleanly (status 1, the reason). */
+START_TEST(remap_failure_stops_run) {
+  bd_spec s;
+  wisp_spec(&s, BD_BEAM_PLANAR);
+  s.rot.kind = BD_ROT_NONE;
+  set_constant(&s, 1, 10.0001, 5.0, 1.0); /* 2 links, d = 1e-4 m: the event at t = 1e-4 s */
+  s.run.hold = 1;
+  s.nq0 = 2;
+  s.q0 = calloc(2, sizeof(double));
+  ck_assert_ptr_nonnull(s.q0);
+  s.q0[1] = 80 * DEG; /* root link at 80 deg, tip link straight on it */
+  bd_model *m = compile(&s);
+  rec r = {0};
+  bd_run_opts o;
+  memset(&o, 0, sizeof o);
+  o.on_row = on_row;
+  o.on_event = on_event;
+  o.ctx = &r;
+  bd_run_result res;
+  int rc = bd_run(m, &o, &res);
+  printf("unmatchable retraction in a run: rc %d, status %d, t_reached %.9g s, events %d: %s\n", rc, res.status,
+         res.t_reached, r.nev, res.reason);
+  ck_assert_int_eq(rc, 1);
+  ck_assert_int_eq(res.status, 1);
+  ck_assert_int_eq(r.nev, 0);
+  ck_assert(strstr(res.reason, "stretch") || strstr(res.reason, "cannot match"));
+  ck_assert_double_eq_tol(res.t_reached, 1e-4, 1e-9);
+  rec_free(&r);
+  bd_model_free(m);
+}
+END_TEST
+
+/* ---------------------------------------------------------- 5. solvers ---- */
+
+START_TEST(solvers_agree) {
+  static const struct { bd_solver_kind k; const char *name; } sv[] = {
+      {BD_SOLVER_BDF_DENSE, "bdf dense"},
+      {BD_SOLVER_BDF_GMRES, "bdf gmres"},
+      {BD_SOLVER_BDF_PGMRES, "bdf pgmres"},
+      {BD_SOLVER_ADAMS, "adams"}};
+  enum { NS = 4 };
+  double tipy[NS], evt[NS][16];
+  int nev[NS];
+  for (int i = 0; i < NS; i++) {
+    bd_spec s;
+    wisp_spec(&s, BD_BEAM_PLANAR);
+    set_eq20_extrusion(&s, 5.0, 40.0);
+    s.run.hold = 10;
+    s.run.rtol = 1e-9;
+    s.run.atol = 1e-10;
+    s.run.solver = sv[i].k;
+    bd_model *m = compile(&s);
+    rec r = {0};
+    bd_run_result res;
+    double wall = run_model(m, &r, &res);
+    tipy[i] = r.row[r.nrow - 1].tip[1];
+    nev[i] = r.nev;
+    ck_assert_int_le(r.nev, 16);
+    for (int e = 0; e < r.nev; e++) evt[i][e] = r.ev[e].t;
+    printf("solver %-10s: t_end %.6f s, n %d, tip_y %.12f m, %d events, %ld steps, %ld rhs, %ld lin iters, "
+           "wall %.2f s\n",
+           sv[i].name, r.row[r.nrow - 1].t, r.row[r.nrow - 1].n, tipy[i], r.nev, res.st.steps, res.st.rhs_evals,
+           res.st.lin_iters, wall);
+    rec_free(&r);
+    bd_model_free(m);
+  }
+  double dtip = 0, dev = 0;
+  for (int i = 0; i < NS; i++)
+    for (int j = 0; j < NS; j++) {
+      dtip = fmax(dtip, fabs(tipy[i] - tipy[j]));
+      ck_assert_int_eq(nev[i], nev[j]);
+      for (int e = 0; e < nev[i]; e++) dev = fmax(dev, fabs(evt[i][e] - evt[j][e]));
+    }
+  printf("solvers: max tip_y spread %.3e m, max event-time spread %.3e s\n", dtip, dev);
+  ck_assert_int_eq(nev[0], 6);
+  ck_assert_msg(dtip <= 1e-5, "tip_y spread %.3g m", dtip);
+  ck_assert_msg(dev <= TOL_EVENT, "event-time spread %.3g s", dev);
+}
+END_TEST
+
+/* ------------------------------------------------ 6. armature solve ------- */
+
+START_TEST(ordern_armature_solve) {
+  tu_rng rng = {4242};
+  double worst = 0, worst_bw = 0;
+  int cases = 0, worstN = 0;
+  for (int trial = 0; trial < 60; trial++) {
+    bd_kind kind = trial % 2 ? BD_BEAM_SPATIAL : BD_BEAM_PLANAR;
+    int n = 1 + (int)(tu_uniform(&rng) * 30);
+    bd_spec s;
+    bd_spec_init(&s);
+    s.kind = kind;
+    s.beam.links = n;
+    s.beam.L = tu_range(&rng, 0.5, 5);
+    s.beam.rho = tu_range(&rng, 0.1, 2);
+    s.beam.EI = tu_range(&rng, 10, 5000);
+    s.beam.tip_mass = trial % 3 == 0 ? tu_range(&rng, 0, 5) : 0;
+    s.rot.kind = BD_ROT_CONSTANT;
+    for (int c = 0; c < 3; c++) s.rot.omega[c] = tu_range(&rng, -0.1, 0.1);
+    bd_model *m = compile(&s);
+    bd_instant in;
+    bd_instant_fill(m, tu_range(&rng, 0, 100), n, tu_range(&rng, 0, m->L), tu_range(&rng, -0.5, 0.5),
+                    tu_range(&rng, -0.1, 0.1), &in);
+    const int N = in.N;
+    double *q = malloc((size_t)N * sizeof(double)), *u = calloc((size_t)N, sizeof(double));
+    double *D = malloc((size_t)N * sizeof(double)), *tau = malloc((size_t)N * sizeof(double));
+    double *x = malloc((size_t)N * sizeof(double)), *rhs = malloc((size_t)N * sizeof(double));
+    double *M = malloc((size_t)N * N * sizeof(double));
+    ck_assert(q && u && D && tau && x && rhs && M);
+    double qamp = trial % 4 == 3 ? 1.0 : 0.3;
+    for (int k = 0; k < N; k++) {
+      q[k] = tu_range(&rng, -qamp, qamp);
+      /* armature over many decades, some zero (massless intermediates keep a zero one) */
+      D[k] = tu_uniform(&rng) < 0.2 ? 0.0 : pow(10.0, tu_range(&rng, -3, 4));
+      tau[k] = tu_range(&rng, -1, 1);
+    }
+    int useD = trial % 5 != 4; /* some trials with D = NULL */
+    bd_work *ws = bd_work_alloc(m->nmax);
+    bd_dense *dw = bd_dense_alloc(m->nmax);
+    ck_assert(ws && dw);
+    ck_assert_int_eq(bd_ordern_factor(m, ws, &in, q, useD ? D : NULL), 0);
+    bd_ordern_solve(m, ws, N, tau, x);
+    ck_assert_int_eq(bd_dense_system(m, dw, &in, q, u, M, rhs), 0);
+    double rmax = 0, tmax = 0, Mn = 0, xmax = 0;
+    for (int i = 0; i < N; i++) {
+      double ri = -tau[i], rown = 0;
+      for (int j = 0; j < N; j++) {
+        double a = M[(size_t)i * N + j] + (useD && i == j ? D[i] : 0.0);
+        ri += a * x[j];
+        rown += fabs(a);
+      }
+      rmax = fmax(rmax, fabs(ri));
+      tmax = fmax(tmax, fabs(tau[i]));
+      xmax = fmax(xmax, fabs(x[i]));
+      Mn = fmax(Mn, rown);
+    }
+    double rel = rmax / tmax, bw = rmax / (Mn * xmax + tmax);
+    if (rel > worst) { worst = rel; worstN = N; }
+    worst_bw = fmax(worst_bw, bw);
+    ck_assert_msg(rel < 1e-10, "trial %d (%s n = %d, D %s): relative residual %.3g (backward error %.3g)", trial,
+                  kind == BD_BEAM_SPATIAL ? "spatial" : "planar", n, useD ? "random" : "NULL", rel, bw);
+    cases++;
+    free(q); free(u); free(D); free(tau); free(x); free(rhs); free(M);
+    bd_work_free(ws);
+    bd_dense_free(dw);
+    bd_model_free(m);
+  }
+  printf("(M + D)^-1 by the order-n passes, %d random beams: max |(M+D)x - tau| / |tau| = %.3e (N = %d), "
+         "max backward error %.3e\n",
+         cases, worst, worstN, worst_bw);
+}
+END_TEST
+
+/* ----------------------------------------- 7. links out between events ----- */
+
+static void check_links_at(bd_model *m, const char *what) {
+  rec r = {0};
+  bd_run_result res;
+  run_model(m, &r, &res);
+  int checked = 0, skipped = 0, mid = 0;
+  for (int i = 0; i < r.nrow; i++) {
+    const row_rec *w = &r.row[i];
+    int near = 0;
+    for (int e = 0; e < r.nev; e++) near |= fabs(r.ev[e].t - w->t) < 1e-6;
+    if (near) { skipped++; continue; }
+    int n = bd_deploy_links_at(m, w->t);
+    bd_instant in;
+    bd_instant_fixed(m, w->t, &in);
+    ck_assert_msg(n == w->n, "%s: t = %.9g: bd_deploy_links_at %d, run had %d", what, w->t, n, w->n);
+    ck_assert_msg(in.n == w->n && in.N == w->N, "%s: t = %.9g: bd_instant_fixed n %d N %d, run had %d %d", what,
+                  w->t, in.n, in.N, w->n, w->N);
+    ck_assert_msg(fabs(in.d - w->d) <= 1e-9, "%s: t = %.9g: d %.12g vs %.12g", what, w->t, in.d, w->d);
+    checked++;
+  }
+  /* midpoints between consecutive events (and before the first, after the last) */
+  for (int e = 0; e <= r.nev; e++) {
+    double ta = e == 0 ? m->t_start : r.ev[e - 1].t, tb = e == r.nev ? m->t_end : r.ev[e].t;
+    int nexp = e == 0 ? r.row[0].n : r.ev[e - 1].na;
+    double tm = 0.5 * (ta + tb);
+    bd_instant in;
+    bd_instant_fixed(m, tm, &in);
+    ck_assert_msg(bd_deploy_links_at(m, tm) == nexp && in.n == nexp, "%s: t = %.9g (between events): %d / %d, run %d",
+                  what, tm, bd_deploy_links_at(m, tm), in.n, nexp);
+    mid++;
+  }
+  ck_assert_int_eq(bd_deploy_initial_links(m), r.row[0].n);
+  ck_assert_int_eq(bd_deploy_final_links(m), r.row[r.nrow - 1].n);
+  ck_assert_int_eq(res.n_final, r.row[r.nrow - 1].n);
+  printf("%s: links out agree at %d rows (%d rows at events skipped) and %d midpoints; n %d -> %d over %d events\n",
+         what, checked, skipped, mid, r.row[0].n, r.row[r.nrow - 1].n, r.nev);
+  ck_assert(checked > 100 && r.nev >= 6);
+  rec_free(&r);
+  bd_model_free(m);
+}
+
+START_TEST(links_at_matches_run) {
+  bd_spec s;
+  wisp_spec(&s, BD_BEAM_PLANAR);
+  set_eq20_extrusion(&s, 5.0, 150.0);
+  s.run.hold = 20;
+  s.run.rtol = 1e-6;
+  s.run.atol = 1e-8;
+  check_links_at(compile(&s), "eq20 extrusion 5 -> 150 m");
+
+  wisp_spec(&s, BD_BEAM_PLANAR);
+  set_eq21_retraction(&s, 150.0, 5.0);
+  s.run.hold = 20;
+  s.run.rtol = 1e-6;
+  s.run.atol = 1e-8;
+  check_links_at(compile(&s), "eq21 retraction 150 -> 5 m");
+
+  wisp_spec(&s, BD_BEAM_PLANAR);
+  set_constant(&s, 0, 5.0, 40.0, 0.25);
+  s.run.hold = 20;
+  s.run.output_interval = 0.25; /* rows exactly on the events (every 20 s) */
+  check_links_at(compile(&s), "constant extrusion 5 -> 40 m, rows on the events");
+}
+END_TEST
+
+int main(void) {
+  setvbuf(stdout, NULL, _IOLBF, 0);
+  Suite *s = suite_create("deploy");
+  TCase *tc = tcase_create("events");
+  tcase_set_timeout(tc, 300);
+  tcase_add_test(tc, events_eq20_extrusion);
+  tcase_add_test(tc, events_eq21_retraction);
+  tcase_add_test(tc, events_constant_rate);
+  tcase_add_test(tc, links_at_matches_run);
+  suite_add_tcase(s, tc);
+  tc = tcase_create("undeformed");
+  tcase_set_timeout(tc, 300);
+  tcase_add_test(tc, undeformed_without_base_motion);
+  suite_add_tcase(s, tc);
+  tc = tcase_create("conservation");
+  tcase_set_timeout(tc, 300);
+  tcase_add_test(tc, jacobi_integral_spinning);
+  tcase_add_test(tc, energy_no_base_motion);
+  tcase_add_test(tc, energy_decreases_with_damping);
+  suite_add_tcase(s, tc);
+  tc = tcase_create("remap");
+  tcase_set_timeout(tc, 300);
+  tcase_add_test(tc, remap_continuity_in_runs);
+  tcase_add_test(tc, remap_direct_planar);
+  tcase_add_test(tc, remap_new_root_points_outward);
+  tcase_add_test(tc, remap_direct_spatial);
+  tcase_add_test(tc, remap_failure_stops_run);
+  suite_add_tcase(s, tc);
+  tc = tcase_create("solvers");
+  tcase_set_timeout(tc, 300);
+  tcase_add_test(tc, solvers_agree);
+  tcase_add_test(tc, ordern_armature_solve);
+  suite_add_tcase(s, tc);
+  SRunner *sr = srunner_create(s);
+  srunner_run_all(sr, CK_NORMAL);
+  int nf = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return nf != 0;
+}
