@@ -69,9 +69,17 @@ unit: all $(TEST_BIN)
 regress: all
 	cd tests && BD_BIN=$(abspath $(BUILD)/boomdyn) ctest --output-on-failure
 
+# Benchmarks: timings measured side by side in one run, never pass/fail.
+# MuJoCo (Debian's libmujoco-dev) is needed by the benchmark only.
 bench: all
-	$(MAKE) $(BUILD)/bench_rhs
+	./scripts/deps.sh libmujoco-dev
+	$(MAKE) $(BUILD)/bench_rhs $(BUILD)/bench_mujoco $(BUILD)/bench_runs
 	$(BUILD)/bench_rhs
+	$(BUILD)/bench_mujoco
+	$(BUILD)/bench_runs
+
+$(BUILD)/bench_mujoco: bench/bench_mujoco.c $(BUILD)/libboomdyn.a
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -lmujoco -o $@
 
 $(BUILD)/bench_%: bench/bench_%.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -o $@

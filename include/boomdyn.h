@@ -54,6 +54,7 @@ typedef struct bd_beam_spec {
   double diameter, wall; /* section: outer diameter, wall thickness (tube), m */
   double kappa, G, area; /* shear (Eq. 18): shape factor, shear modulus, area (0: from section) */
   double damping;        /* hinge damping per DOF, N m s/rad */
+  double beta;           /* stiffness-proportional damping, s: c_j += beta k_j (Rayleigh) */
   double tip_mass;       /* extra mass at particle 1, kg */
   double tip_inertia[3]; /* its central principal inertia (b1, b2, b3 of link 1), kg m^2 */
   double tip_force[3];   /* constant force on the tip, link 1's basis (a follower load), N */
@@ -169,6 +170,7 @@ typedef struct bd_model {
   int *joint;            /* [nmax] beam joint (link) number of each body, 1-based; chain: hinge group */
   /* beam */
   double L, rho, EI, k1, shear_flex; /* shear_flex = 1/(kappa A G), 0 without shear */
+  double beta;           /* stiffness-proportional hinge damping (s): c = damp + beta k */
   /* base */
   bd_rot_spec rot;       /* copy; table arrays owned by the model */
   bd_trans_spec trans;
@@ -399,6 +401,19 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res);
 /* Read a YAML case.  Returns 0, or 2 with a message "file:line:col: key: ..."
  * in err (bad input: exit status 2). */
 int bd_case_read(const char *path, bd_spec *s, char *err, size_t errlen);
+/* The same with command-line overrides sets[0..nsets-1], each "dotted.key=value"
+ * (beam.segment_length=1, chain.bodies[2].mass=3, base.rotation.omega=[0,0,0.5]),
+ * applied in order to the file's YAML tree before it is validated; a missing
+ * key (and missing mappings on its path) is added.  Errors at an override say
+ * "file: --set KEY=VALUE: key: ..." instead of "file:line:col: key: ...".
+ * bd_case_read(p, s, e, n) == bd_case_read_set(p, NULL, 0, s, e, n). */
+int bd_case_read_set(const char *path, const char *const *sets, int nsets, bd_spec *s, char *err,
+                     size_t errlen);
+/* Write the case as run (the file with the overrides applied, validated) as
+ * YAML to out_path (NULL: stdout), headed by a comment naming the file and the
+ * overrides; reading it back gives the same spec.  0, or 2 with err set. */
+int bd_case_write_set(const char *path, const char *const *sets, int nsets, const char *out_path,
+                      char *err, size_t errlen);
 /* Print the compiled model (bodies, DOF, stiffness) for `boomdyn check`. */
 void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out);
 

@@ -14,8 +14,19 @@
  *
  * Loading (bd_case_load), building the spec from a loaded document
  * (bd_case_from_doc) and finding a node by dotted path (bd_case_find) are
- * separate so that a later `--set a.b.c=value` can edit the document between
- * the first two.  They are not in boomdyn.h yet; their prototypes are below.
+ * separate so that command-line overrides (`--set a.b[2].c=value`,
+ * bd_case_read_set) edit the document between the first two: the value is
+ * parsed as a tiny YAML document and its nodes are grafted into the case's
+ * tree, which is then validated as usual.  Grafted nodes carry no useful
+ * libyaml mark; a table (struct graft) maps their node ids to the override
+ * that made them, and the error printer names that override instead of
+ * LINE:COL:
+ *
+ *     FILE: --set KEY=VALUE: KEY: expected WHAT[, got 'VALUE']
+ *
+ * bd_case_write_set emits the edited document (the case as run) as YAML.
+ * bd_case_load, bd_case_from_doc and bd_case_find are not in boomdyn.h;
+ * their prototypes are below.
  *
  * Adding a key: one line in the mapping's table (a plain number, vector,
  * direction or rotation matrix needs no new code), plus a default in
@@ -24,9 +35,11 @@
 #include "boomdyn.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -50,6 +63,15 @@ yaml_node_t *bd_case_find(yaml_document_t *doc, const char *dotted);
 
 /* ------------------------------------------------------------ context --- */
 
+/* Command-line overrides applied to a document: the nodes that sets[k] added
+ * have ids first[k] .. first[k + 1] - 1 (first[nsets]: one past the last
+ * grafted node); every node below first[0] came from the file. */
+typedef struct graft {
+  const char *const *sets;
+  int nsets;
+  int *first; /* [nsets + 1] */
+} graft;
+
 typedef struct cx {
   const char *file;
   yaml_document_t *doc;
@@ -57,22 +79,78 @@ typedef struct cx {
   char *err;
   size_t errlen;
   int has_deploy; /* the case has a top-level `deployment` (set before the values are read) */
+  const graft *gr; /* NULL: no overrides */
 } cx;
 
-static int fail_mark(cx *c, const yaml_mark_t *m, const char *path, const char *fmt, ...)
 #if defined(__GNUC__)
-    __attribute__((format(printf, 4, 5)))
+#define PRINTF_LIKE(f, a) __attribute__((format(printf, f, a)))
+#else
+#define PRINTF_LIKE(f, a)
 #endif
-    ;
 
-static int fail_mark(cx *c, const yaml_mark_t *m, const char *path, const char *fmt, ...) {
-  char msg[512], where[64] = "";
-  va_list ap;
+#define SETSHOW 160 /* characters of an override shown in a message */
+
+/* An override as shown in messages and comments: control characters as '?',
+ * at most max characters (then "..."; max == 0: all). */
+static void set_text(const char *set, size_t max, char *buf, size_t len) {
+  size_t j = 0;
+  if (len == 0) return;
+  for (size_t i = 0; set[i] && j + 4 < len; i++) {
+    if (max && i == max) {
+      memcpy(buf + j, "...", 3);
+      j += 3;
+      break;
+    }
+    unsigned char ch = (unsigned char)set[i];
+    buf[j++] = (ch < 0x20 || ch == 0x7f) ? '?' : (char)ch;
+  }
+  buf[j] = 0;
+}
+
+/* The override that made node n, or -1 (a node of the file, or no node). */
+static int node_set(const cx *c, const yaml_node_t *n) {
+  if (!c->gr || !n || !c->doc || n < c->doc->nodes.start || n >= c->doc->nodes.top) return -1;
+  ptrdiff_t id = n - c->doc->nodes.start + 1;
+  if (id < c->gr->first[0]) return -1;
+  for (int k = 0; k < c->gr->nsets; k++)
+    if (id < c->gr->first[k + 1]) return k;
+  return -1;
+}
+
+/* Document order: grafted nodes come after the whole file, in override order. */
+static size_t node_pos(const cx *c, const yaml_node_t *n) {
+  if (node_set(c, n) >= 0) return SIZE_MAX / 2 + (size_t)(n - c->doc->nodes.start);
+  return n->start_mark.index;
+}
+/* The one of two nodes given later (for "not both" messages). */
+static yaml_node_t *later_of(const cx *c, yaml_node_t *a, yaml_node_t *b) {
+  return node_pos(c, b) > node_pos(c, a) ? b : a;
+}
+/* Where node n was given: "line L" or "--set KEY=VALUE". */
+static const char *node_where(const cx *c, const yaml_node_t *n, char *buf, size_t len) {
+  int k = node_set(c, n);
+  if (k >= 0) {
+    char t[SETSHOW + 8];
+    set_text(c->gr->sets[k], SETSHOW, t, sizeof t);
+    snprintf(buf, len, "--set %s", t);
+  } else {
+    snprintf(buf, len, "line %zu", n->start_mark.line + 1);
+  }
+  return buf;
+}
+
+/* FILE[:LINE:COL | : --set KEY=VALUE]: [PATH: ]MSG.  set >= 0: override set. */
+static int vfail(cx *c, const yaml_mark_t *m, int set, const char *path, const char *fmt, va_list ap) {
+  char msg[512], where[SETSHOW + 16] = "";
   if (!c->err || c->errlen == 0) return 2;
-  va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
-  va_end(ap);
-  if (m) snprintf(where, sizeof where, ":%zu:%zu", m->line + 1, m->column + 1);
+  if (set >= 0 && c->gr) {
+    char t[SETSHOW + 8];
+    set_text(c->gr->sets[set] ? c->gr->sets[set] : "(null)", SETSHOW, t, sizeof t);
+    snprintf(where, sizeof where, ": --set %s", t);
+  } else if (m) {
+    snprintf(where, sizeof where, ":%zu:%zu", m->line + 1, m->column + 1);
+  }
   if (path && *path)
     snprintf(c->err, c->errlen, "%s%s: %s: %s", c->file, where, path, msg);
   else
@@ -80,7 +158,36 @@ static int fail_mark(cx *c, const yaml_mark_t *m, const char *path, const char *
   return 2;
 }
 
-#define fail(c, n, path, ...) fail_mark((c), (n) ? &(n)->start_mark : NULL, (path), __VA_ARGS__)
+static int fail_mark(cx *c, const yaml_mark_t *m, const char *path, const char *fmt, ...) PRINTF_LIKE(4, 5);
+static int fail_mark(cx *c, const yaml_mark_t *m, const char *path, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vfail(c, m, -1, path, fmt, ap);
+  va_end(ap);
+  return 2;
+}
+
+/* At node n (NULL: no position): its mark, or the override that made it. */
+static int fail_node(cx *c, const yaml_node_t *n, const char *path, const char *fmt, ...) PRINTF_LIKE(4, 5);
+static int fail_node(cx *c, const yaml_node_t *n, const char *path, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vfail(c, n ? &n->start_mark : NULL, node_set(c, n), path, fmt, ap);
+  va_end(ap);
+  return 2;
+}
+
+/* In override set (before its nodes exist). */
+static int fail_set(cx *c, int set, const char *path, const char *fmt, ...) PRINTF_LIKE(4, 5);
+static int fail_set(cx *c, int set, const char *path, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vfail(c, NULL, set, path, fmt, ap);
+  va_end(ap);
+  return 2;
+}
+
+#define fail(c, n, path, ...) fail_node((c), (n), (path), __VA_ARGS__)
 
 /* ------------------------------------------------------- node helpers --- */
 
@@ -386,9 +493,11 @@ static int map_collect(cx *c, yaml_node_t *map, const char *path, const fld *tab
         }
       return fail(c, k, p, "unknown key '%s' (expected one of: %s)", kt, list);
     }
-    if (sn->key[i])
-      return fail(c, k, p, "duplicate key '%s' (first given at line %zu)", kt,
-                  sn->key[i]->start_mark.line + 1);
+    if (sn->key[i]) {
+      char w[SETSHOW + 16];
+      return fail(c, k, p, "duplicate key '%s' (first given at %s)", kt,
+                  node_where(c, sn->key[i], w, sizeof w));
+    }
     if (!applies(&tab[i], variant))
       return fail(c, k, p, "key '%s' does not apply to %s", p, vname ? vname : "this case");
     sn->key[i] = k;
@@ -677,6 +786,7 @@ static const fld beam_tab[] = {
     {"section", h_section, 0, CN_ANY, 0, 0, NULL, 0}, /* before shear: it needs to know */
     {"shear", h_shear, 0, CN_ANY, 0, 0, NULL, 0},
     BEAMF("damping", h_num, damping, CN_NONNEG, 0, 0),
+    BEAMF("rayleigh_beta", h_num, beta, CN_NONNEG, 0, 0),
     {"tip", h_map, 0, CN_ANY, 0, 0, tip_tab, NF(tip_tab)},
 };
 
@@ -697,7 +807,7 @@ static int h_beam(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
     return fail(c, v, pk, "missing required key (required without a deployment)");
   yaml_node_t *kei = seen_key(&sn, beam_tab, nf, "EI"), *ke = seen_key(&sn, beam_tab, nf, "E");
   if (kei && ke) {
-    yaml_node_t *later = ke->start_mark.index > kei->start_mark.index ? ke : kei;
+    yaml_node_t *later = later_of(c, kei, ke);
     path_key(pk, p, later == ke ? "E" : "EI");
     return fail(c, later, pk, "expected either 'EI' or 'E' (with 'section'), not both");
   }
@@ -1079,7 +1189,7 @@ static int h_run(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   yaml_node_t *kt = seen_key(&sn, run_tab, nf, "t_end"), *kh = seen_key(&sn, run_tab, nf, "hold");
   if (kt && kh) {
     char pk[PATHMAX];
-    yaml_node_t *later = kh->start_mark.index > kt->start_mark.index ? kh : kt;
+    yaml_node_t *later = later_of(c, kt, kh);
     path_key(pk, p, later == kh ? "hold" : "t_end");
     return fail(c, later, pk, "expected either 't_end' or 'hold', not both");
   }
@@ -1166,7 +1276,7 @@ static int case_build(cx *c) {
   if (map_collect(c, root, "", top_tab, nf, 1u, NULL, &sn)) return 2;
   yaml_node_t *kc = seen_key(&sn, top_tab, nf, "chain"), *kb = seen_key(&sn, top_tab, nf, "beam");
   if (kc && kb) {
-    yaml_node_t *later = kb->start_mark.index > kc->start_mark.index ? kb : kc;
+    yaml_node_t *later = later_of(c, kc, kb);
     return fail(c, later, later == kb ? "beam" : "chain",
                 "expected exactly one of 'chain' or 'beam', got both");
   }
@@ -1261,7 +1371,7 @@ static int yaml_fail(cx *c, yaml_parser_t *ps, FILE *f) {
 /* Load the (single) YAML document of a case file.  0, or 2 with err set;
  * on success the caller owns *doc (yaml_document_delete). */
 int bd_case_load(const char *path, yaml_document_t *doc, char *err, size_t errlen) {
-  cx c = {path, doc, NULL, err, errlen, 0};
+  cx c = {path, doc, NULL, err, errlen, 0, NULL};
   struct stat st;
   FILE *f = fopen(path, "rb");
   if (!f) return fail_mark(&c, NULL, NULL, "cannot open: %s", strerror(errno));
@@ -1297,10 +1407,9 @@ int bd_case_load(const char *path, yaml_document_t *doc, char *err, size_t errle
   return rc;
 }
 
-/* Build a spec from a loaded document (path: for messages and the default
- * name).  Calls bd_spec_init(s); on failure s is freed and re-initialised. */
-int bd_case_from_doc(yaml_document_t *doc, const char *path, bd_spec *s, char *err, size_t errlen) {
-  cx c = {path, doc, s, err, errlen, 0};
+static int from_doc(yaml_document_t *doc, const char *path, const graft *gr, bd_spec *s, char *err,
+                    size_t errlen) {
+  cx c = {path, doc, s, err, errlen, 0, gr};
   bd_spec_init(s);
   if (case_build(&c)) {
     bd_spec_free(s);
@@ -1310,12 +1419,345 @@ int bd_case_from_doc(yaml_document_t *doc, const char *path, bd_spec *s, char *e
   return 0;
 }
 
-int bd_case_read(const char *path, bd_spec *s, char *err, size_t errlen) {
+/* Build a spec from a loaded document (path: for messages and the default
+ * name).  Calls bd_spec_init(s); on failure s is freed and re-initialised. */
+int bd_case_from_doc(yaml_document_t *doc, const char *path, bd_spec *s, char *err, size_t errlen) {
+  return from_doc(doc, path, NULL, s, err, errlen);
+}
+
+/* ------------------------------------------------------- overrides --- */
+
+#define MAXSEG 64          /* components of an override's key */
+#define GRAFT_DEPTH 64     /* nesting of an override's value */
+#define GRAFT_NODES 100000 /* nodes in one override's value */
+
+/* One component of a dotted key: a mapping key (name, len) or a list index. */
+typedef struct kseg {
+  const char *name;
+  size_t len;
+  int is_idx;
+  size_t idx; /* SIZE_MAX: too large; name, len: its digits */
+  size_t end; /* offset in the key just after this component */
+} kseg;
+
+/* name(.name | [digits])*, names without '.', '[', ']'.  0, or -1: malformed,
+ * -2: too many components. */
+static int key_parse(const char *key, kseg *sg, int *ns) {
+  size_t p = 0;
+  int n = 0;
+  for (;;) {
+    if (n == MAXSEG) return -2;
+    kseg *g = &sg[n];
+    memset(g, 0, sizeof *g);
+    if (n > 0 && key[p] == '[') {
+      size_t q = ++p, v = 0;
+      while (key[p] >= '0' && key[p] <= '9') {
+        size_t d = (size_t)(key[p] - '0');
+        v = v > (SIZE_MAX - d) / 10 ? SIZE_MAX : v * 10 + d;
+        p++;
+      }
+      if (p == q || key[p] != ']') return -1;
+      g->is_idx = 1, g->idx = v, g->name = key + q, g->len = p - q; /* name: the digits */
+      p++;
+    } else {
+      if (n > 0) {
+        if (key[p] != '.') return -1;
+        p++;
+      }
+      size_t k = strcspn(key + p, ".[]");
+      if (k == 0) return -1;
+      g->name = key + p, g->len = k;
+      p += k;
+    }
+    g->end = p;
+    n++;
+    if (!key[p]) break;
+  }
+  *ns = n;
+  return 0;
+}
+
+/* Copy node id of src (and everything under it) into dst; the new id, or 0
+ * with *why: 1 out of memory / invalid text, 2 nested too deeply, 3 too large. */
+static int graft_copy(yaml_document_t *dst, yaml_document_t *src, int id, int depth, long *budget,
+                      int *why) {
+  yaml_node_t *n = yaml_document_get_node(src, id);
+  int out = 0;
+  *why = 1;
+  if (!n) return 0;
+  if (depth > GRAFT_DEPTH) return *why = 2, 0;
+  if (--*budget < 0) return *why = 3, 0;
+  switch (n->type) {
+  case YAML_SCALAR_NODE:
+    if (n->data.scalar.length > INT_MAX) return 0;
+    return yaml_document_add_scalar(dst, n->tag, n->data.scalar.value, (int)n->data.scalar.length,
+                                    n->data.scalar.style);
+  case YAML_SEQUENCE_NODE:
+    out = yaml_document_add_sequence(dst, n->tag, n->data.sequence.style);
+    for (yaml_node_item_t *it = n->data.sequence.items.start; out && it < n->data.sequence.items.top;
+         it++) {
+      int v = graft_copy(dst, src, *it, depth + 1, budget, why);
+      if (!v || !yaml_document_append_sequence_item(dst, out, v)) return 0;
+    }
+    return out;
+  case YAML_MAPPING_NODE:
+    out = yaml_document_add_mapping(dst, n->tag, n->data.mapping.style);
+    for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; out && pr < n->data.mapping.pairs.top;
+         pr++) {
+      int k = graft_copy(dst, src, pr->key, depth + 1, budget, why);
+      int v = k ? graft_copy(dst, src, pr->value, depth + 1, budget, why) : 0;
+      if (!v || !yaml_document_append_mapping_pair(dst, out, k, v)) return 0;
+    }
+    return out;
+  default:
+    return 0;
+  }
+}
+
+/* Parse the value text of override k as one YAML document and graft it into
+ * c->doc; *id the new node (an empty text gives an empty plain scalar, as
+ * `key:` does in a file). */
+static int graft_value(cx *c, int k, const char *key, const char *text, int *id) {
+  yaml_parser_t ps;
+  yaml_document_t vd, more;
+  int rc = 0, why = 1;
+  long budget = GRAFT_NODES;
+  if (!yaml_parser_initialize(&ps)) return fail_set(c, k, key, "out of memory");
+  yaml_parser_set_input_string(&ps, (const unsigned char *)text, strlen(text));
+  if (!yaml_parser_load(&ps, &vd)) {
+    rc = fail_set(c, k, key, "malformed YAML value: %s", ps.problem ? ps.problem : "error");
+    yaml_parser_delete(&ps);
+    return rc;
+  }
+  if (!yaml_parser_load(&ps, &more)) {
+    rc = fail_set(c, k, key, "malformed YAML value: %s", ps.problem ? ps.problem : "error");
+  } else {
+    if (yaml_document_get_root_node(&more))
+      rc = fail_set(c, k, key, "expected a single YAML value, got more than one document");
+    yaml_document_delete(&more);
+  }
+  if (!rc) {
+    if (yaml_document_get_root_node(&vd))
+      *id = graft_copy(c->doc, &vd, 1, 0, &budget, &why);
+    else
+      *id = yaml_document_add_scalar(c->doc, NULL, (const yaml_char_t *)"", 0, YAML_PLAIN_SCALAR_STYLE);
+    if (!*id)
+      rc = fail_set(c, k, key, "%s",
+                    why == 2   ? "value nested too deeply"
+                    : why == 3 ? "value too large"
+                               : "out of memory");
+  }
+  yaml_document_delete(&vd);
+  yaml_parser_delete(&ps);
+  return rc;
+}
+
+/* Apply override k ("dotted.key=value") to c->doc. */
+static int apply_set(cx *c, int k) {
+  const char *set = c->gr->sets[k];
+  const char *eq = set ? strchr(set, '=') : NULL;
+  char key[PATHMAX], pre[PATHMAX], g[96];
+  kseg sg[MAXSEG];
+  int ns = 0, vid = 0;
+  yaml_document_t *doc = c->doc;
+  if (!eq)
+    return fail_set(c, k, NULL, "expected KEY=VALUE, KEY a dotted path such as beam.links or "
+                                "chain.bodies[2].mass");
+  size_t klen = (size_t)(eq - set);
+  if (klen == 0) return fail_set(c, k, NULL, "empty key (expected KEY=VALUE)");
+  if (klen >= PATHMAX) return fail_set(c, k, NULL, "key longer than %d characters", PATHMAX - 1);
+  memcpy(key, set, klen);
+  key[klen] = 0;
+  int pr = key_parse(key, sg, &ns);
+  if (pr == -2) return fail_set(c, k, key, "key of more than %d components", MAXSEG);
+  if (pr)
+    return fail_set(c, k, key, "malformed key (expected names separated by '.', and [i] for list "
+                               "items, e.g. chain.bodies[2].mass)");
+  if (graft_value(c, k, key, eq + 1, &vid)) return 2;
+  int cur = 1; /* the root (load_set gives an empty file one) */
+  for (int i = 0; i < ns; i++) {
+    const int last = i == ns - 1;
+    yaml_node_t *n = yaml_document_get_node(doc, cur);
+    memcpy(pre, key, i ? sg[i - 1].end : 0);
+    pre[i ? sg[i - 1].end : 0] = 0;
+    if (!sg[i].is_idx) {
+      if (!is_map(n)) {
+        if (i == 0)
+          return fail_set(c, k, key, "expected a YAML mapping at top level, got %s",
+                          got(n, g, sizeof g));
+        return fail_set(c, k, key, "expected %s to be a mapping, got %s%s%s%s", pre, got(n, g, sizeof g),
+                        is_seq(n) ? " (an item is " : "", is_seq(n) ? pre : "", is_seq(n) ? "[i])" : "");
+      }
+      yaml_node_pair_t *hit = NULL;
+      for (yaml_node_pair_t *p = n->data.mapping.pairs.start; p < n->data.mapping.pairs.top && !hit; p++)
+        if (key_is(yaml_document_get_node(doc, p->key), sg[i].name, sg[i].len)) hit = p;
+      if (hit) {
+        if (last)
+          hit->value = vid;
+        else
+          cur = hit->value;
+        continue;
+      }
+      if (!last && sg[i + 1].is_idx) {
+        memcpy(pre, key, sg[i].end);
+        pre[sg[i].end] = 0;
+        return fail_set(c, k, key, "%s does not exist, so it has no items to set (give the whole "
+                                   "list: --set %s=[...])",
+                        pre, pre);
+      }
+      /* a new key (and a new mapping for the rest of the path) */
+      int kid = yaml_document_add_scalar(doc, NULL, (const yaml_char_t *)sg[i].name, (int)sg[i].len,
+                                         YAML_PLAIN_SCALAR_STYLE);
+      int nid = !kid ? 0 : last ? vid : yaml_document_add_mapping(doc, NULL, YAML_BLOCK_MAPPING_STYLE);
+      if (!kid || !nid || !yaml_document_append_mapping_pair(doc, cur, kid, nid))
+        return fail_set(c, k, key, "cannot add key '%.*s' (not valid UTF-8, or out of memory)",
+                        (int)sg[i].len, sg[i].name);
+      cur = nid;
+    } else {
+      if (!is_seq(n))
+        return fail_set(c, k, key, "expected %s to be a list, got %s", pre, got(n, g, sizeof g));
+      size_t len = seqlen(n);
+      if (sg[i].idx >= len)
+        return fail_set(c, k, key, "index %.*s out of range (%s has %zu item%s)", (int)sg[i].len,
+                        sg[i].name, pre, len, len == 1 ? "" : "s");
+      if (last)
+        n->data.sequence.items.start[sg[i].idx] = vid;
+      else
+        cur = n->data.sequence.items.start[sg[i].idx];
+    }
+  }
+  return 0;
+}
+
+/* Load a case and apply the overrides; on success the caller owns *doc and
+ * gr->first (free). */
+static int load_set(const char *path, const char *const *sets, int nsets, yaml_document_t *doc,
+                    graft *gr, char *err, size_t errlen) {
+  cx c = {path, doc, NULL, err, errlen, 0, gr};
+  gr->sets = sets, gr->nsets = nsets, gr->first = NULL;
+  if (nsets < 0 || (nsets > 0 && !sets)) return fail_mark(&c, NULL, NULL, "bad override list");
+  if (bd_case_load(path, doc, err, errlen)) return 2;
+  gr->first = malloc(((size_t)nsets + 1) * sizeof *gr->first);
+  if (!gr->first) {
+    yaml_document_delete(doc);
+    return fail_mark(&c, NULL, NULL, "out of memory");
+  }
+  if (nsets > 0 && !yaml_document_get_root_node(doc)) {
+    /* an empty file: the overrides give the whole case */
+    if (!yaml_document_add_mapping(doc, NULL, YAML_BLOCK_MAPPING_STYLE)) {
+      free(gr->first);
+      yaml_document_delete(doc);
+      return fail_mark(&c, NULL, NULL, "out of memory");
+    }
+  }
+  for (int k = 0; k < nsets; k++) {
+    gr->first[k] = (int)(doc->nodes.top - doc->nodes.start) + 1;
+    if (apply_set(&c, k)) {
+      free(gr->first);
+      gr->first = NULL;
+      yaml_document_delete(doc);
+      return 2;
+    }
+  }
+  gr->first[nsets] = (int)(doc->nodes.top - doc->nodes.start) + 1;
+  return 0;
+}
+
+int bd_case_read_set(const char *path, const char *const *sets, int nsets, bd_spec *s, char *err,
+                     size_t errlen) {
   yaml_document_t doc;
+  graft gr;
   if (err && errlen) err[0] = 0;
   bd_spec_init(s);
-  if (bd_case_load(path, &doc, err, errlen)) return 2;
-  int rc = bd_case_from_doc(&doc, path, s, err, errlen);
+  if (load_set(path, sets, nsets, &doc, &gr, err, errlen)) return 2;
+  int rc = from_doc(&doc, path, &gr, s, err, errlen);
   yaml_document_delete(&doc);
+  free(gr.first);
+  return rc;
+}
+
+int bd_case_read(const char *path, bd_spec *s, char *err, size_t errlen) {
+  return bd_case_read_set(path, NULL, 0, s, err, errlen);
+}
+
+/* ------------------------------------------------------ case as run --- */
+
+/* Give the document a top-level `name` (first) if it has none, so that the
+ * written file keeps the name the original's file name gave it. */
+static int add_name(yaml_document_t *doc, const char *name) {
+  yaml_node_t *root = yaml_document_get_root_node(doc);
+  cx c = {"", doc, NULL, NULL, 0, 0, NULL};
+  if (!is_map(root) || map_lookup(&c, root, "name")) return 0;
+  int k = yaml_document_add_scalar(doc, NULL, (const yaml_char_t *)"name", 4, YAML_PLAIN_SCALAR_STYLE);
+  int v = k ? yaml_document_add_scalar(doc, NULL, (const yaml_char_t *)name, -1, YAML_ANY_SCALAR_STYLE) : 0;
+  if (!v || !yaml_document_append_mapping_pair(doc, 1, k, v)) return -1;
+  root = yaml_document_get_root_node(doc);
+  yaml_node_pair_t *p = root->data.mapping.pairs.start, last = root->data.mapping.pairs.top[-1];
+  memmove(p + 1, p, (size_t)(root->data.mapping.pairs.top - 1 - p) * sizeof *p);
+  *p = last;
+  return 0;
+}
+
+/* s with control characters as '?' (for a comment line). */
+static void put_clean(FILE *f, const char *s) {
+  for (; *s; s++) fputc((unsigned char)*s < 0x20 || *s == 0x7f ? '?' : *s, f);
+}
+
+int bd_case_write_set(const char *path, const char *const *sets, int nsets, const char *out_path,
+                      char *err, size_t errlen) {
+  yaml_document_t doc;
+  graft gr;
+  bd_spec s;
+  const char *out = out_path ? out_path : "(stdout)";
+  cx c = {out, &doc, NULL, err, errlen, 0, NULL};
+  if (err && errlen) err[0] = 0;
+  if (load_set(path, sets, nsets, &doc, &gr, err, errlen)) return 2;
+  /* validate: the file written is a case that reads back to the same spec */
+  int rc = from_doc(&doc, path, &gr, &s, err, errlen);
+  free(gr.first);
+  if (!rc && add_name(&doc, s.name)) rc = fail_mark(&c, NULL, NULL, "out of memory");
+  bd_spec_free(&s);
+  if (rc) {
+    yaml_document_delete(&doc);
+    return rc;
+  }
+  FILE *f = out_path ? fopen(out_path, "w") : stdout;
+  if (!f) {
+    yaml_document_delete(&doc);
+    return fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
+  }
+  /* the header comment: where it came from, on one line */
+  fputs("# case as run by boomdyn: ", f);
+  put_clean(f, path);
+  for (int k = 0; k < nsets; k++) {
+    fputs(k ? " --set " : " with --set ", f);
+    put_clean(f, sets[k]);
+  }
+  fputc('\n', f);
+  yaml_emitter_t em;
+  if (!yaml_emitter_initialize(&em)) {
+    yaml_document_delete(&doc);
+    rc = fail_mark(&c, NULL, NULL, "out of memory");
+  } else {
+    yaml_emitter_set_output_file(&em, f);
+    yaml_emitter_set_unicode(&em, 1);
+    yaml_emitter_set_width(&em, -1); /* no folding */
+    /* yaml_emitter_dump deletes the document, also when it fails */
+    if (!yaml_emitter_open(&em)) {
+      yaml_document_delete(&doc);
+      rc = 1;
+    } else if (!yaml_emitter_dump(&em, &doc) || !yaml_emitter_close(&em) || !yaml_emitter_flush(&em)) {
+      rc = 1;
+    }
+    if (rc) rc = fail_mark(&c, NULL, NULL, "cannot write: %s", em.problem ? em.problem : "emitter error");
+    yaml_emitter_delete(&em);
+  }
+  if (fflush(f) || ferror(f)) {
+    if (!rc) rc = fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
+  }
+  if (out_path) {
+    if (fclose(f) && !rc) rc = fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
+    if (rc) remove(out_path); /* no partial case as run */
+  }
   return rc;
 }

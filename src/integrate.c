@@ -41,6 +41,11 @@ typedef struct sim {
   SUNNonlinearSolver NLS;
   char cverr[300];
   bd_run_stats st;
+  /* shapes: evenly spaced snapshots, and the state at the largest root moment */
+  int nsnap, isnap;
+  double tsnap0, dtsnap;
+  double *yworst, tworst, worst_moment;
+  int nworst;
 } sim;
 
 static double now(void) {
@@ -87,7 +92,7 @@ static int psetup(double t, N_Vector yv, N_Vector fy, int jok, int *jcur, double
   for (int k = 0; k < s->N; k++) {
     double kk = (s->m->dpj && s->m->joint[k] == in.n) ? in.kroot : s->m->stiff[k];
     s->tmp2[k] = kk;
-    s->arm[k] = gamma * s->m->damp[k] + gamma * gamma * kk;
+    s->arm[k] = gamma * (s->m->damp[k] + s->m->beta * kk) + gamma * gamma * kk;
   }
   s->gamma = gamma;
   *jcur = 1;
@@ -226,6 +231,16 @@ static int observe_row(sim *s, bd_output *out, bd_run_result *r, double t, const
   bd_instant_at(s->m, t, s->n, &in);
   if (bd_observe(s->m, s->ws, s->ob, &in, y, &ob)) return -1;
   bd_output_row(out, s->m, &ob);
+  if (s->m->dpj && s->isnap < s->nsnap && t >= s->tsnap0 + s->isnap * s->dtsnap - 1e-9 * s->dtsnap) {
+    bd_output_shape(out, s->m, &in, y, "snapshot");
+    s->isnap++;
+  }
+  if (s->m->dpj && ob.root_moment_bending > s->worst_moment) {
+    s->worst_moment = ob.root_moment_bending;
+    s->tworst = t;
+    s->nworst = s->n;
+    memcpy(s->yworst, y, 2 * (size_t)s->N * sizeof(double));
+  }
   track(r, s->m, &ob, J0, first);
   r->length_final = ob.length;
   if (s->o->on_row) s->o->on_row(s->o->ctx, &ob, y);
@@ -274,8 +289,13 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   s->arm = calloc((size_t)nmax, sizeof(double));
   s->tmp = calloc((size_t)nmax, sizeof(double));
   s->tmp2 = calloc((size_t)nmax, sizeof(double));
+  s->yworst = calloc(2 * (size_t)nmax, sizeof(double));
+  s->nsnap = 9;
+  s->tsnap0 = m->t_start;
+  s->dtsnap = (m->t_end - m->t_start) / (s->nsnap - 1);
+  s->worst_moment = -1;
   if (!s->ws || !s->wp || !s->ob || (m->dpj && !s->rm) || (o->method_dense && !s->dw) || !s->y || !s->ynew ||
-      !s->arm || !s->tmp || !s->tmp2) {
+      !s->arm || !s->tmp || !s->tmp2 || !s->yworst) {
     snprintf(res->reason, sizeof res->reason, "out of memory");
     goto cleanup;
   }
@@ -387,6 +407,11 @@ finish:
   res->n_final = s->n;
   res->wall = now() - wall0;
   if (o->progress) progress(s, t, m->t_start, m->t_end, wall0, 1);
+  if (m->dpj && s->worst_moment >= 0) {
+    bd_instant iw;
+    bd_instant_at(m, s->tworst, s->nworst, &iw);
+    bd_output_shape(&out, m, &iw, s->yworst, "worst");
+  }
   if (o->outdir && bd_output_close(&out, m, res, err, sizeof err)) {
     snprintf(res->reason, sizeof res->reason, "%s", err);
     rc = 2;
@@ -399,7 +424,7 @@ cleanup:
   bd_observer_free(s->ob);
   bd_remap_free(s->rm);
   bd_dense_free(s->dw);
-  free(s->y); free(s->ynew); free(s->arm); free(s->tmp); free(s->tmp2);
+  free(s->y); free(s->ynew); free(s->arm); free(s->tmp); free(s->tmp2); free(s->yworst);
   res->status = rc;
   return rc;
 }

@@ -11,8 +11,9 @@
 
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: boomdyn run CASE.yaml [-o DIR] [--method ordern|dense] [--quiet]\n"
-          "       boomdyn check CASE.yaml [--t T]\n"
+          "usage: boomdyn run CASE.yaml [-o DIR] [--method ordern|dense] [--quiet] [--set KEY=VALUE ...]\n"
+          "       boomdyn check CASE.yaml [--t T] [--set KEY=VALUE ...]\n"
+          "       boomdyn plot DIR [options of scripts/plot.sh]\n"
           "       boomdyn accel CASE.yaml [--t T] [--method ordern|dense] < STATE\n"
           "       boomdyn --version\n"
           "STATE: 2N numbers q_1..q_N u_1..u_N (tip first); accel prints u'_1..u'_N.\n");
@@ -25,10 +26,13 @@ static int parse_time(const char *s, double *t) {
   return (end == s || *end || errno || !isfinite(*t)) ? 1 : 0;
 }
 
+#define MAXSET 256
 typedef struct {
   const char *cmd, *file, *method, *outdir;
   double t;
   int quiet;
+  int nset;
+  const char *set[MAXSET];
 } cli;
 
 static int parse_cli(int argc, char **argv, cli *c) {
@@ -45,6 +49,12 @@ static int parse_cli(int argc, char **argv, cli *c) {
       }
     } else if (!strcmp(argv[i], "-o") && i + 1 < argc && !strcmp(c->cmd, "run")) {
       c->outdir = argv[++i];
+    } else if (!strcmp(argv[i], "--set") && i + 1 < argc) {
+      if (c->nset == MAXSET) { fprintf(stderr, "boomdyn: more than %d --set options\n", MAXSET); return 2; }
+      c->set[c->nset++] = argv[++i];
+    } else if (!strncmp(argv[i], "--set=", 6)) {
+      if (c->nset == MAXSET) { fprintf(stderr, "boomdyn: more than %d --set options\n", MAXSET); return 2; }
+      c->set[c->nset++] = argv[i] + 6;
     } else if (!strcmp(argv[i], "--quiet") && !strcmp(c->cmd, "run")) {
       c->quiet = 1;
     } else if (!strcmp(argv[i], "--method") && i + 1 < argc && (!strcmp(c->cmd, "accel") || !strcmp(c->cmd, "run"))) {
@@ -62,9 +72,10 @@ static int parse_cli(int argc, char **argv, cli *c) {
   return 0;
 }
 
-static bd_model *load(const char *file, char *err, size_t errlen) {
+static bd_model *load(const cli *c, char *err, size_t errlen) {
+  const char *file = c->file;
   bd_spec s;
-  if (bd_case_read(file, &s, err, errlen)) { bd_spec_free(&s); return NULL; }
+  if (bd_case_read_set(file, c->set, c->nset, &s, err, errlen)) { bd_spec_free(&s); return NULL; }
   char cerr[512];
   bd_model *m = bd_model_compile(&s, cerr, sizeof cerr);
   if (!m) snprintf(err, errlen, "%s: %s", file, cerr);
@@ -138,6 +149,11 @@ static int cmd_run(const bd_model *m, const cli *c) {
     fprintf(stderr, "boomdyn: %s: %s\n", c->file, r.reason);
     return 2;
   }
+  /* the exact case as run, overrides applied: rerunning it reproduces the results */
+  char cpath[1100], err[1024];
+  snprintf(cpath, sizeof cpath, "%s/case.yaml", dir);
+  if (bd_case_write_set(c->file, c->set, c->nset, cpath, err, sizeof err))
+    fprintf(stderr, "boomdyn: warning: %s\n", err);
   if (rc == 1) fprintf(stderr, "boomdyn: run failed: %s\n", r.reason);
   if (!c->quiet || rc)
     fprintf(stderr,
@@ -148,7 +164,40 @@ static int cmd_run(const bd_model *m, const cli *c) {
   return rc;
 }
 
+/* boomdyn plot DIR: the plotting script lives in the source tree's scripts/
+ * (BOOMDYN_SCRIPTS overrides); found from the binary's own location. */
+static int cmd_plot(int argc, char **argv) {
+  char exe[1024], script[1200];
+  const char *dir = getenv("BOOMDYN_SCRIPTS");
+  if (dir) {
+    snprintf(script, sizeof script, "%s/plot.sh", dir);
+  } else {
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n < 0) { fprintf(stderr, "boomdyn: plot: cannot locate the boomdyn binary\n"); return 2; }
+    exe[n] = 0;
+    char *slash = strrchr(exe, '/');
+    if (slash) *slash = 0;
+    snprintf(script, sizeof script, "%s/../scripts/plot.sh", exe);
+  }
+  if (access(script, X_OK)) {
+    fprintf(stderr, "boomdyn: plot: %s not found (set BOOMDYN_SCRIPTS to the scripts/ folder)\n", script);
+    return 2;
+  }
+  char *args[64];
+  int k = 0;
+  args[k++] = script;
+  for (int i = 2; i < argc && k < 63; i++) args[k++] = argv[i];
+  args[k] = NULL;
+  execv(script, args);
+  fprintf(stderr, "boomdyn: plot: cannot run %s\n", script);
+  return 2;
+}
+
 int main(int argc, char **argv) {
+  if (argc >= 2 && !strcmp(argv[1], "plot")) {
+    if (argc < 3) { usage(stderr); return 2; }
+    return cmd_plot(argc, argv);
+  }
   if (argc == 2 && (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version"))) {
     printf("boomdyn %s\n", BD_VERSION);
     return 0;
@@ -163,7 +212,7 @@ int main(int argc, char **argv) {
     return 2;
   }
   char err[1024];
-  bd_model *m = load(c.file, err, sizeof err);
+  bd_model *m = load(&c, err, sizeof err);
   if (!m) { fprintf(stderr, "boomdyn: %s\n", err); return 2; }
   if (!strcmp(c.cmd, "check")) {
     bd_instant in;

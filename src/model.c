@@ -174,6 +174,7 @@ static int compile_beam(const bd_spec *s, bd_model *m, char *err, size_t errlen)
     m->shear_flex = 1.0 / (b->kappa * area * b->G);
   }
   m->dpj = s->kind == BD_BEAM_SPATIAL ? 2 : 1;
+  m->beta = b->beta;
   m->nlinks = n;
   int N = n * m->dpj;
   if (!model_alloc(m, N)) { snprintf(err, errlen, "out of memory"); return -1; }
@@ -315,7 +316,7 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
 
 double bd_hinge_torque(const bd_model *m, const bd_instant *in, int k, double q, double u) {
   double kk = (m->dpj && m->joint[k] == in->n) ? in->kroot : m->stiff[k];
-  return -kk * (q - m->rest[k]) - m->damp[k] * u;
+  return -kk * (q - m->rest[k]) - (m->damp[k] + m->beta * kk) * u;
 }
 
 void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {

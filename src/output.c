@@ -46,6 +46,12 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, 
   if (mkdir_p(dir)) { snprintf(err, errlen, "%s: cannot create directory: %s", dir, strerror(errno)); return -1; }
   if (!(o->hist = open_tmp(o, 0, "history.csv", err, errlen))) return -1;
   if (!(o->ev = open_tmp(o, 1, "events.csv", err, errlen))) return -1;
+  if (m->dpj) {
+    if (!(o->shp = open_tmp(o, 3, "shapes.csv", err, errlen))) return -1;
+    o->pos = malloc(3 * (size_t)m->nmax * sizeof(double));
+    if (!o->pos) { snprintf(err, errlen, "out of memory"); return -1; }
+    fprintf(o->shp, "t,kind,k,s,x,y,z,moment\n");
+  }
   fprintf(o->hist, "t,length,n,d,tip_x,tip_y,tip_z");
   for (int i = 0; i < m->run.nprobe; i++) {
     char nm[32];
@@ -84,6 +90,24 @@ void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, d
   fnum(o->ev, rp);
   fnum(o->ev, rv);
   fputc('\n', o->ev);
+}
+
+void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, const char *kind) {
+  if (!o->shp) return;
+  const int n = in->n, dpj = m->dpj, N = in->N;
+  bd_chain_positions(m, in, y, o->pos, NULL, NULL);
+  for (int j = 0; j < n; j++) { /* particle j+1, and the moment at the joint at its link's inner end */
+    const double *p = &o->pos[3 * j * dpj];
+    double mo = 0;
+    for (int a = 0; a < dpj; a++) {
+      double t = bd_hinge_torque(m, in, j * dpj + a, y[j * dpj + a], y[N + j * dpj + a]);
+      mo = dpj == 1 ? -t : mo + t * t;
+    }
+    if (dpj == 2) mo = sqrt(mo);
+    fprintf(o->shp, "%.12g,%s,%d,%.12g,%.12g,%.12g,%.12g,%.12g\n", in->t, kind, j + 1, j * m->L, p[0], p[1], p[2], mo);
+  }
+  fprintf(o->shp, "%.12g,%s,%d,%.12g,%.12g,0,0,\n", in->t, kind, n + 1, n * m->L, in->d * m->anchor_dir[0]);
+  fprintf(o->shp, "%.12g,%s,%d,%.12g,0,0,0,\n", in->t, kind, n + 2, n * m->L + in->d);
 }
 
 static void jnum(FILE *f, const char *key, double v, int comma) {
@@ -147,8 +171,12 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
   }
   if (o->hist && fclose(o->hist)) rc = -1;
   if (o->ev && fclose(o->ev)) rc = -1;
-  o->hist = o->ev = NULL;
-  for (int i = 0; i < 3 && rc == 0; i++)
+  if (o->shp && fclose(o->shp)) rc = -1;
+  free(o->pos);
+  o->pos = NULL;
+  o->hist = o->ev = o->shp = NULL;
+  for (int i = 0; i < 4 && rc == 0; i++)
+    if (o->tmp[i][0])
     if (rename(o->tmp[i], o->final[i])) {
       snprintf(err, errlen, "%s: cannot rename: %s", o->final[i], strerror(errno));
       rc = -1;
@@ -159,6 +187,9 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
 void bd_output_abort(bd_output *o) {
   if (o->hist) fclose(o->hist);
   if (o->ev) fclose(o->ev);
-  o->hist = o->ev = NULL;
-  for (int i = 0; i < 3; i++) if (o->tmp[i][0]) remove(o->tmp[i]);
+  if (o->shp) fclose(o->shp);
+  free(o->pos);
+  o->pos = NULL;
+  o->hist = o->ev = o->shp = NULL;
+  for (int i = 0; i < 4; i++) if (o->tmp[i][0]) remove(o->tmp[i]);
 }

@@ -7,15 +7,19 @@
 
 typedef struct bd_output {
   char dir[1024];
-  char tmp[3][1100], final[3][1100]; /* history, events, summary */
-  FILE *hist, *ev;
+  char tmp[4][1100], final[4][1100]; /* history, events, summary, shapes */
+  FILE *hist, *ev, *shp;
+  double *pos;           /* [3 nmax] scratch for shapes */
 } bd_output;
 
 int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, size_t errlen);
 void bd_output_row(bd_output *o, const bd_model *m, const bd_obs *ob);
 void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, double length, double rp,
                      double rv);
-/* write summary.json and move all three files into place */
+/* beam shape in B at one instant: every particle, the anchor A and O, with
+ * the bending moment at each joint (kind: "snapshot" or "worst") */
+void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, const char *kind);
+/* write summary.json and move all files into place */
 int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen);
 /* remove the temporary files (a run that could not start) */
 void bd_output_abort(bd_output *o);

@@ -293,7 +293,8 @@ END_TEST
 /* A scratch directory made by main() (shared by the forked tests), removed at the end. */
 static char tmpdir[64];
 static const char *const tmpnames[] = {"wisp_case.yaml", "table.yaml", "spin.yml", "num.yaml",
-                                       "dep.yaml", "bad.yaml"};
+                                       "dep.yaml", "bad.yaml", "noname.yaml", "asrun.yaml",
+                                       "asrun2.yaml", "empty.yaml"};
 
 static void write_case(const char *name, const char *text, char *path, size_t len) {
   ck_assert_msg(tmpdir[0], "no scratch directory");
@@ -750,6 +751,429 @@ START_TEST(test_find) {
 }
 END_TEST
 
+/* ------------------------------------------------ --set overrides --- */
+
+#define NSETS(a) ((int)(sizeof(a) / sizeof((a)[0])))
+
+static void read_set_ok(const char *path, const char *const *sets, int nsets, bd_spec *s) {
+  char err[ERRLEN] = "";
+  int rc = bd_case_read_set(path, sets, nsets, s, err, sizeof err);
+  ck_assert_msg(rc == 0, "%s with %d overrides: status %d: %s", path, nsets, rc, err);
+}
+
+START_TEST(test_set_number) {
+  static const char *const sets[] = {"beam.segment_length=2", "beam.links=7", "beam.EI=1e-9"};
+  bd_spec s, s0;
+  read_ok("cases/beam_static.yaml", &s0);
+  read_set_ok("cases/beam_static.yaml", sets, NSETS(sets), &s);
+  ck_close(s.beam.L, 2.0);
+  ck_assert_int_eq(s.beam.links, 7);
+  ck_close(s.beam.EI, 1e-9);
+  ck_close(s.beam.rho, s0.beam.rho); /* the rest as in the file */
+  ck_assert_str_eq(s.name, s0.name);
+  check_run_defaults(&s.run);
+  bd_spec_free(&s);
+  /* the last of two overrides of a key wins; none: the same as bd_case_read */
+  static const char *const twice[] = {"beam.links=7", "beam.links=9"};
+  read_set_ok("cases/beam_static.yaml", twice, 2, &s);
+  ck_assert_int_eq(s.beam.links, 9);
+  bd_spec_free(&s);
+  read_set_ok("cases/beam_static.yaml", NULL, 0, &s);
+  ck_assert_int_eq(s.beam.links, s0.beam.links);
+  ck_close(s.beam.L, s0.beam.L);
+  bd_spec_free(&s);
+  bd_spec_free(&s0);
+}
+END_TEST
+
+START_TEST(test_set_add_key) {
+  /* wisp_extrusion has a run section without a solver */
+  static const char *const sets[] = {"run.solver=adams", "run.max_step=0.5", "deployment.v_max=0.3"};
+  bd_spec s;
+  read_set_ok("cases/wisp_extrusion.yaml", sets, NSETS(sets), &s);
+  ck_assert_int_eq(s.run.solver, BD_SOLVER_ADAMS);
+  ck_close(s.run.max_step, 0.5);
+  ck_close(s.deploy.v_max, 0.3);
+  ck_close(s.run.hold, 50.0); /* the file's run keys stay */
+  ck_close(s.run.rtol, 1e-8);
+  ck_assert_int_eq(s.run.nprobe, 1);
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_set_add_section) {
+  /* beam_static has neither run nor base: both made, with base.rotation in between */
+  static const char *const sets[] = {"run.t_end=100", "base.rotation.type=constant",
+                                     "base.rotation.omega=[0, 0, 0.5]", "run.solver=bdf-pgmres",
+                                     "base.anchor.direction=[0,1,0]"};
+  bd_spec s;
+  read_set_ok("cases/beam_static.yaml", sets, NSETS(sets), &s);
+  ck_close(s.run.t_end, 100.0);
+  ck_assert_int_eq(s.run.solver, BD_SOLVER_BDF_PGMRES);
+  ck_assert_int_eq(s.rot.kind, BD_ROT_CONSTANT);
+  ck_close(s.rot.omega[0], 0.0);
+  ck_close(s.rot.omega[2], 0.5);
+  ck_close(s.anchor_dir[0], 0.0);
+  ck_close(s.anchor_dir[1], 1.0);
+  ck_assert_int_eq(s.beam.links, 5);
+  bd_spec_free(&s);
+  /* a whole mapping as the value */
+  static const char *const sec[] = {"beam.section={shape: solid, diameter: 0.05}",
+                                    "beam.tip={mass: 2, inertia: 0.25}"};
+  read_set_ok("cases/wisp_extrusion.yaml", sec, NSETS(sec), &s);
+  ck_assert_int_eq(s.beam.section, BD_SECTION_SOLID);
+  ck_close(s.beam.diameter, 0.05);
+  ck_close(s.beam.wall, 0.0);
+  ck_close(s.beam.tip_mass, 2.0);
+  ck_close(s.beam.tip_inertia[1], 0.25);
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_set_list_value) {
+  static const char *const spin[] = {"base.rotation.omega=[0,0,0.5]", "initial.q=[0.2]"};
+  static const char *const probes[] = {"run.probes=[10, 20, 0]", "gravity=[0, -1, 0]"};
+  bd_spec s;
+  read_set_ok("cases/pendulum_spin.yaml", spin, NSETS(spin), &s);
+  ck_close(s.rot.omega[2], 0.5);
+  ck_assert_int_eq(s.nq0, 1);
+  ck_close(s.q0[0], 0.2);
+  bd_spec_free(&s);
+  read_set_ok("cases/wisp_extrusion.yaml", probes, NSETS(probes), &s);
+  ck_assert_int_eq(s.run.nprobe, 3);
+  ck_close(s.run.probe[0], 10.0);
+  ck_close(s.run.probe[1], 20.0);
+  ck_close(s.gravity[1], -1.0);
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_set_list_item) {
+  static const char *const sets[] = {"chain.bodies[2].mass=5", "initial.q[3]=0.5",
+                                     "chain.bodies[1].stiffness[1]=4", "chain.bodies[0].r1[2]=-0.1",
+                                     "chain.bodies[1].C0[0][1]=-0.8", "chain.bodies[0].rest=0.01"};
+  bd_spec s;
+  read_set_ok("cases/chain_random.yaml", sets, NSETS(sets), &s);
+  ck_close(s.body[2].mass, 5.0);
+  ck_close(s.body[1].mass, 1.3);
+  ck_close(s.q0[3], 0.5);
+  ck_close(s.q0[2], 0.3);
+  ck_close(s.body[1].stiffness[0], 5.0);
+  ck_close(s.body[1].stiffness[1], 4.0);
+  ck_close(s.body[0].r1[2], -0.1);
+  ck_close(s.body[1].C0[1], -0.8);
+  ck_close(s.body[0].rest[0], 0.01);
+  bd_spec_free(&s);
+  static const char *const probe[] = {"run.probes[0]=25"};
+  read_set_ok("cases/wisp_extrusion.yaml", probe, 1, &s);
+  ck_assert_int_eq(s.run.nprobe, 1);
+  ck_close(s.run.probe[0], 25.0);
+  bd_spec_free(&s);
+}
+END_TEST
+
+START_TEST(test_set_empty_file) {
+  /* an empty file: the overrides give the whole case */
+  static const char *const sets[] = {"beam.links=3", "beam.segment_length=2", "beam.rho=1",
+                                     "beam.EI=10", "run.t_end=5"};
+  char path[512];
+  bd_spec s;
+  write_case("empty.yaml", "", path, sizeof path);
+  read_set_ok(path, sets, NSETS(sets), &s);
+  ck_assert_str_eq(s.name, "empty");
+  ck_assert_int_eq(s.kind, BD_BEAM_PLANAR);
+  ck_assert_int_eq(s.beam.links, 3);
+  ck_close(s.beam.L, 2.0);
+  ck_close(s.run.t_end, 5.0);
+  bd_spec_free(&s);
+}
+END_TEST
+
+/* Bad overrides: status 2, "FILE: --set SET: KEY: MSG" (KEY NULL: no key part). */
+typedef struct {
+  const char *file;
+  const char *sets[3]; /* the last one given is the bad one */
+  const char *key, *msg;
+} bad_set;
+static const bad_set bad_sets[] = {
+    /* values, validated as in the file */
+    {"cases/beam_static.yaml", {"beam.segment_length=-1"}, "beam.segment_length",
+     "expected a number > 0, got '-1'"},
+    {"cases/beam_static.yaml", {"beam.links=2.5"}, "beam.links", "expected an integer from 1 to 1000000, got '2.5'"},
+    {"cases/beam_static.yaml", {"beam.links='5'"}, "beam.links", "got a quoted string '5'"},
+    {"cases/beam_static.yaml", {"beam.links="}, "beam.links", "expected an integer from 1 to 1000000, got ''"},
+    {"cases/beam_static.yaml", {"run.solver=bdf-klu"}, "run.solver",
+     "expected bdf-dense, bdf-gmres, bdf-pgmres or adams, got 'bdf-klu'"},
+    {"cases/chain_random.yaml", {"chain.bodies[0].mass=heavy"}, "chain.bodies[0].mass",
+     "expected a number >= 0, got 'heavy'"},
+    {"cases/chain_random.yaml", {"initial.q=[1, 2]"}, "initial.q",
+     "expected a list of 4 numbers (one per hinge DOF), got a list of 2 items"},
+    {"cases/pendulum_spin.yaml", {"base.rotation.omega=[0, 0]"}, "base.rotation.omega",
+     "expected a list of 3 numbers, got a list of 2 items"},
+    {"cases/chain_random.yaml", {"chain.bodies[0].axis=[0, 0, 0]"}, "chain.bodies[0].axis",
+     "expected a nonzero direction vector"},
+    {"cases/wisp_extrusion.yaml", {"run.probes[0]=155"}, "run.probes[0]",
+     "expected a number from 0 to 150 (the longest the beam gets), got '155'"},
+    {"cases/beam_static.yaml", {"base.anchor.d=1.5"}, "base.anchor.d",
+     "expected a number <= beam.segment_length (= 1), got '1.5'"},
+    {"cases/wisp_extrusion.yaml", {"deployment.final_length=3"}, "deployment.final_length",
+     "expected a number > start_length (= 5) for mode extrude, got '3'"},
+    {"cases/beam_static.yaml", {"beam.links=7", "beam.rho=-1"}, "beam.rho", "expected a number > 0, got '-1'"},
+    /* keys: unknown, not applicable, conflicting, missing in a mapping the override made */
+    {"cases/beam_static.yaml", {"beam.foo=1"}, "beam.foo", "unknown key 'foo' (expected one of: model, links,"},
+    {"cases/beam_static.yaml", {"run.t_end=5", "run.tend=5"}, "run.tend", "unknown key 'tend'"},
+    {"cases/beam_static.yaml", {"run.hold=5"}, "run.hold",
+     "key 'run.hold' does not apply to a case without a deployment"},
+    {"cases/pendulum_spin.yaml", {"base.rotation.omega1=1"}, "base.rotation.omega1",
+     "key 'base.rotation.omega1' does not apply to type constant"},
+    {"cases/wisp_extrusion.yaml", {"beam.links=5"}, "beam.links",
+     "key 'beam.links' does not apply with a deployment"},
+    {"cases/wisp_extrusion.yaml", {"run.t_end=100"}, "run.t_end", "expected either 't_end' or 'hold', not both"},
+    {"cases/chain_random.yaml", {"beam.links=5"}, "beam", "expected exactly one of 'chain' or 'beam', got both"},
+    {"cases/beam_static.yaml", {"base.translation.type=sine"}, "base.translation.direction",
+     "missing required key (required with type sine)"},
+    {"cases/beam_static.yaml", {"beam=1"}, "beam", "expected a mapping, got '1'"},
+    /* malformed overrides */
+    {"cases/beam_static.yaml", {"beam.links"}, NULL, "expected KEY=VALUE"},
+    {"cases/beam_static.yaml", {"beam.links=7", "=5"}, NULL, "empty key"},
+    {"cases/beam_static.yaml", {"beam..links=1"}, "beam..links", "malformed key"},
+    {"cases/beam_static.yaml", {"beam.links.=1"}, "beam.links.", "malformed key"},
+    {"cases/beam_static.yaml", {"[0]=1"}, "[0]", "malformed key"},
+    {"cases/chain_random.yaml", {"chain.bodies[x].mass=1"}, "chain.bodies[x].mass", "malformed key"},
+    {"cases/chain_random.yaml", {"chain.bodies[1]mass=1"}, "chain.bodies[1]mass", "malformed key"},
+    {"cases/beam_static.yaml", {"beam.rho.x=1"}, "beam.rho.x", "expected beam.rho to be a mapping, got '0.1'"},
+    {"cases/beam_static.yaml", {"beam.rho[0]=1"}, "beam.rho[0]", "expected beam.rho to be a list, got '0.1'"},
+    {"cases/beam_static.yaml", {"beam[0]=1"}, "beam[0]", "expected beam to be a list, got a mapping"},
+    {"cases/chain_random.yaml", {"chain.bodies.mass=1"}, "chain.bodies.mass",
+     "expected chain.bodies to be a mapping, got a list of 3 items"},
+    {"cases/chain_random.yaml", {"chain.bodies[3].mass=1"}, "chain.bodies[3].mass",
+     "index 3 out of range (chain.bodies has 3 items)"},
+    {"cases/chain_random.yaml", {"initial.q[99999999999999999999999]=1"}, "initial.q[99999999999999999999999]",
+     "index 99999999999999999999999 out of range (initial.q has 4 items)"},
+    {"cases/beam_static.yaml", {"run.probes[0]=1"}, "run.probes[0]", "run.probes does not exist"},
+    {"cases/beam_static.yaml", {"run.probes=[1, 2"}, "run.probes", "malformed YAML value"},
+    {"cases/beam_static.yaml", {"beam.links=1\n---\n2"}, "beam.links", "expected a single YAML value"},
+    {"cases/beam_static.yaml", {"beam.links=[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[["
+                                "]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]"},
+     "beam.links", "value nested too deeply"},
+    {"tests/bad/top_level_list.yaml", {"beam.links=5"}, "beam.links", "expected a YAML mapping at top level"},
+};
+
+/* sets[] of a bad_set: how many, and the message's view of the last one. */
+static int bad_set_n(const bad_set *b) {
+  int n = 0;
+  while (n < 3 && b->sets[n]) n++;
+  return n;
+}
+
+START_TEST(test_set_bad) {
+  const bad_set *b = &bad_sets[_i];
+  char err[ERRLEN] = "", want[ERRLEN], shown[ERRLEN];
+  bd_spec s;
+  int n = bad_set_n(b);
+  int rc = bd_case_read_set(b->file, b->sets, n, &s, err, sizeof err);
+  ck_assert_msg(rc == 2, "case %d: status %d (err '%s')", _i, rc, err);
+  /* the override as shown: control characters as '?', long ones cut */
+  size_t j = 0;
+  for (const char *q = b->sets[n - 1]; *q && j + 1 < sizeof shown; q++)
+    shown[j++] = (unsigned char)*q < 0x20 ? '?' : *q;
+  shown[j] = 0;
+  if (strlen(shown) > 160) strcpy(shown + 160, "...");
+  snprintf(want, sizeof want, "%s: --set %s: %s%s", b->file, shown, b->key ? b->key : "", b->key ? ": " : "");
+  ck_assert_msg(strncmp(err, want, strlen(want)) == 0, "case %d: got '%s', want prefix '%s'", _i, err, want);
+  ck_assert_msg(strstr(err, b->msg) != NULL, "case %d: got '%s', want '%s' in it", _i, err, b->msg);
+  ck_assert_msg(strchr(err, '\n') == NULL, "case %d: message is not one line", _i);
+  ck_assert_ptr_null(s.body);
+  ck_assert_ptr_null(s.q0);
+  ck_assert_ptr_null(s.rot.tab_t);
+  bd_spec_free(&s);
+  /* writing the case as run fails the same way, and writes nothing */
+  char out[512], err2[ERRLEN] = "";
+  snprintf(out, sizeof out, "%s/asrun.yaml", tmpdir);
+  unlink(out);
+  ck_assert_int_eq(bd_case_write_set(b->file, b->sets, n, out, err2, sizeof err2), 2);
+  ck_assert_str_eq(err2, err);
+  ck_assert_int_ne(access(out, F_OK), 0);
+}
+END_TEST
+
+START_TEST(test_set_exact_message) {
+  static const char *const sets[] = {"beam.segment_length=-1"};
+  char err[ERRLEN];
+  bd_spec s;
+  ck_assert_int_eq(bd_case_read_set("cases/beam_static.yaml", sets, 1, &s, err, sizeof err), 2);
+  ck_assert_str_eq(err, "cases/beam_static.yaml: --set beam.segment_length=-1: beam.segment_length: "
+                        "expected a number > 0, got '-1'");
+  /* an error in the file itself still gives its line and column */
+  static const char *const ok[] = {"beam.links=3"};
+  ck_assert_int_eq(bd_case_read_set("tests/bad/negative_length.yaml", ok, 1, &s, err, sizeof err), 2);
+  ck_assert_msg(strncmp(err, "tests/bad/negative_length.yaml:3:19: beam.segment_length: ", 58) == 0, "got '%s'",
+                err);
+  /* and a file error comes first when both are bad (the document is built after the edits) */
+  static const char *const bad1[] = {"beam.links=3", "nope=1"};
+  ck_assert_int_eq(bd_case_read_set("tests/bad/malformed.yaml", bad1, 2, &s, err, sizeof err), 2);
+  ck_assert_ptr_nonnull(strstr(err, "malformed YAML"));
+  bd_spec_free(&s);
+}
+END_TEST
+
+/* ---------------------------------------- the case as run, read back --- */
+
+#define SAMEN(a, b, n) ck_assert_msg(memcmp((a), (b), (size_t)(n) * sizeof *(a)) == 0, "%s differs", #a)
+#define SAME(f) SAMEN(&a->f, &b->f, 1)
+
+/* Every field of two specs, bit for bit (arrays through their pointers). */
+static void spec_same(const bd_spec *a, const bd_spec *b) {
+  ck_assert_str_eq(a->name, b->name);
+  SAME(kind), SAME(nbody);
+  for (int i = 0; i < a->nbody; i++) {
+    const bd_body_spec *p = &a->body[i], *q = &b->body[i];
+    SAMEN(&p->mass, &q->mass, 1), SAMEN(p->inertia, q->inertia, 9), SAMEN(p->r1, q->r1, 3);
+    SAMEN(p->r2, q->r2, 3), SAMEN(p->C0, q->C0, 9), SAMEN(&p->ndof, &q->ndof, 1);
+    SAMEN(&p->axis[0][0], &q->axis[0][0], 3 * BD_MAXHINGE);
+    SAMEN(p->stiffness, q->stiffness, BD_MAXHINGE), SAMEN(p->damping, q->damping, BD_MAXHINGE);
+    SAMEN(p->rest, q->rest, BD_MAXHINGE), SAMEN(p->force, q->force, 3), SAMEN(p->torque, q->torque, 3);
+  }
+  SAME(beam.links), SAME(beam.L), SAME(beam.rho), SAME(beam.EI), SAME(beam.E), SAME(beam.section);
+  SAME(beam.diameter), SAME(beam.wall), SAME(beam.kappa), SAME(beam.G), SAME(beam.area);
+  SAME(beam.damping), SAME(beam.tip_mass), SAMEN(a->beam.tip_inertia, b->beam.tip_inertia, 3);
+  SAMEN(a->beam.tip_force, b->beam.tip_force, 3);
+  SAME(rot.kind), SAMEN(a->rot.omega, b->rot.omega, 3), SAME(rot.omega0), SAME(rot.omega1);
+  SAME(rot.t0), SAME(rot.t1), SAMEN(a->rot.bias, b->rot.bias, 3), SAME(rot.ntab);
+  if (a->rot.ntab) SAMEN(a->rot.tab_t, b->rot.tab_t, a->rot.ntab), SAMEN(a->rot.tab_w, b->rot.tab_w, 3 * a->rot.ntab);
+  SAME(trans.kind), SAMEN(a->trans.direction, b->trans.direction, 3), SAME(trans.amplitude);
+  SAME(trans.frequency), SAME(trans.phase);
+  SAMEN(a->anchor_dir, b->anchor_dir, 3), SAME(anchor_d), SAMEN(a->gravity, b->gravity, 3);
+  SAMEN(a->C_NB0, b->C_NB0, 9), SAME(nq0), SAME(nu0);
+  if (a->nq0) SAMEN(a->q0, b->q0, a->nq0);
+  if (a->nu0) SAMEN(a->u0, b->u0, a->nu0);
+  SAME(deploy.law), SAME(deploy.retract), SAME(deploy.start_length), SAME(deploy.final_length);
+  SAME(deploy.v_max), SAME(deploy.t_max), SAME(deploy.has_clock_zero), SAME(deploy.clock_zero_length);
+  SAME(deploy.speed), SAME(deploy.ntab);
+  if (a->deploy.ntab) SAMEN(a->deploy.tab_t, b->deploy.tab_t, a->deploy.ntab), SAMEN(a->deploy.tab_v, b->deploy.tab_v, a->deploy.ntab);
+  SAME(run.t_end), SAME(run.hold), SAME(run.output_interval), SAME(run.solver), SAME(run.rtol);
+  SAME(run.atol), SAME(run.max_step), SAME(run.max_steps), SAME(run.nprobe);
+  SAMEN(a->run.probe, b->run.probe, a->run.nprobe);
+}
+
+/* The compiled models' arrays and numbers, bit for bit. */
+static void model_same(const bd_spec *sa, const bd_spec *sb) {
+  char e1[ERRLEN], e2[ERRLEN];
+  bd_model *a = bd_model_compile(sa, e1, sizeof e1), *b = bd_model_compile(sb, e2, sizeof e2);
+  ck_assert_msg(a && b, "compile: %s / %s", a ? "" : e1, b ? "" : e2);
+  SAME(kind), SAME(nmax), SAME(nlinks), SAME(dpj);
+  int n = a->nmax;
+  SAMEN(a->mass, b->mass, n), SAMEN(a->inertia, b->inertia, 9 * n), SAMEN(a->r1, b->r1, 3 * n);
+  SAMEN(a->r2, b->r2, 3 * n), SAMEN(a->axis, b->axis, 3 * n), SAMEN(a->C0, b->C0, 9 * n);
+  SAMEN(a->stiff, b->stiff, n), SAMEN(a->damp, b->damp, n), SAMEN(a->rest, b->rest, n);
+  SAMEN(a->force, b->force, 3 * n), SAMEN(a->torque, b->torque, 3 * n), SAMEN(a->joint, b->joint, n);
+  SAMEN(a->q0, b->q0, n), SAMEN(a->u0, b->u0, n);
+  SAME(L), SAME(rho), SAME(EI), SAME(k1), SAME(shear_flex), SAME(t_start), SAME(t_stop), SAME(l_stop);
+  SAME(t_end), SAME(I_section), SAME(c_section);
+  ck_assert_str_eq(a->name, b->name);
+  bd_model_free(a);
+  bd_model_free(b);
+}
+
+/* A whole file as a string (malloc), or NULL. */
+static char *slurp(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  size_t cap = 4096, n = 0, r;
+  char *b = malloc(cap);
+  while (b && (r = fread(b + n, 1, cap - n - 1, f)) > 0) {
+    n += r;
+    if (cap - n - 1 == 0) {
+      char *nb = realloc(b, cap *= 2);
+      if (!nb) free(b);
+      b = nb;
+    }
+  }
+  fclose(f);
+  if (b) b[n] = 0;
+  return b;
+}
+
+typedef struct {
+  const char *file; /* NULL: the generated case without a name */
+  const char *sets[5];
+} trip;
+static const trip trips[] = {
+    {"cases/chain_random.yaml",
+     {"chain.bodies[2].mass=5", "initial.q[3]=0.5", "run.t_end=3", "chain.bodies[1].stiffness=[1, 2]"}},
+    {"cases/wisp_extrusion.yaml",
+     {"beam.section={shape: solid, diameter: 0.05}", "run.solver=adams", "run.probes=[10, 20]"}},
+    {"cases/pendulum_spin.yaml", {"base.rotation.omega=[0,0,0.5]", "run.t_end=100", "name=pend 2"}},
+    {"cases/oscillating_base.yaml", {"base.translation.amplitude=0.002", "beam.tip.inertia=0.25"}},
+    {"cases/spinup_spatial.yaml", {"base.rotation.bias=[0.002, 0, 0]", "run.probes[0]=25", "run.rtol=1e-9"}},
+    {"cases/tether_retrieval.yaml", {"deployment.v_max=0.2", "beam.EI=1.5"}},
+    {"cases/beam_static.yaml", {"base.rotation={type: table, times: [0, 1], omegas: [[0, 0, 0], [0, 0, 1]]}",
+                                "base.anchor.d=0.5", "beam.shear={kappa: 0.5, G: 1e9, area: 1e-4}"}},
+    {"cases/chain20_release.yaml", {NULL}},
+    {"cases/static_tipload.yaml", {"beam.tip.force[1]=0.006"}},
+    {"cases/wisp_retraction.yaml", {"deployment={law: constant, mode: retract, speed: 0.1, start_length: 100,"
+                                    " final_length: 10}"}},
+    {NULL, {"base.anchor.d=1", "beam.tip={mass: 2}"}},
+};
+
+START_TEST(test_set_round_trip) {
+  const trip *t = &trips[_i];
+  char path[512], out[512], err[ERRLEN] = "", line[4096];
+  bd_spec s1, s2;
+  int n = 0;
+  while (n < 5 && t->sets[n]) n++;
+  if (t->file) {
+    snprintf(path, sizeof path, "%s", t->file);
+  } else {
+    write_case("noname.yaml", "beam: {links: 2, segment_length: 5, rho: 1, EI: 1}\n", path, sizeof path);
+  }
+  snprintf(out, sizeof out, "%s/asrun.yaml", tmpdir);
+  read_set_ok(path, t->sets, n, &s1);
+  ck_assert_msg(bd_case_write_set(path, t->sets, n, out, err, sizeof err) == 0, "%s: %s", path, err);
+  read_ok(out, &s2);
+  spec_same(&s1, &s2);
+  model_same(&s1, &s2);
+  if (!t->file) ck_assert_str_eq(s2.name, "noname"); /* the written file keeps the name */
+  /* the header comment names the file and the overrides */
+  FILE *f = fopen(out, "r");
+  ck_assert_ptr_nonnull(f);
+  ck_assert_ptr_nonnull(fgets(line, sizeof line, f));
+  fclose(f);
+  ck_assert_msg(strncmp(line, "# case as run by boomdyn: ", 26) == 0, "header '%s'", line);
+  ck_assert_ptr_nonnull(strstr(line, path));
+  for (int k = 0; k < n; k++) {
+    char want[600];
+    snprintf(want, sizeof want, "--set %s", t->sets[k]);
+    ck_assert_msg(strstr(line, want) != NULL, "header '%s' without '%s'", line, want);
+  }
+  /* writing what was written again gives the same YAML (after the header) */
+  char out2[512];
+  snprintf(out2, sizeof out2, "%s/asrun2.yaml", tmpdir);
+  ck_assert_msg(bd_case_write_set(out, NULL, 0, out2, err, sizeof err) == 0, "%s: %s", out, err);
+  char *y1 = slurp(out), *y2 = slurp(out2);
+  ck_assert_ptr_nonnull(y1);
+  ck_assert_ptr_nonnull(y2);
+  ck_assert_ptr_nonnull(strchr(y1, '\n'));
+  ck_assert_ptr_nonnull(strchr(y2, '\n'));
+  ck_assert_str_eq(strchr(y1, '\n'), strchr(y2, '\n'));
+  free(y1);
+  free(y2);
+  bd_spec_free(&s1);
+  bd_spec_free(&s2);
+}
+END_TEST
+
+START_TEST(test_write_errors) {
+  char err[ERRLEN];
+  static const char *const sets[] = {"beam.links=3"};
+  ck_assert_int_eq(bd_case_write_set("cases/beam_static.yaml", sets, 1, "/nonexistent/dir/asrun.yaml", err,
+                                     sizeof err), 2);
+  ck_assert_msg(strstr(err, "/nonexistent/dir/asrun.yaml: cannot write: ") == err, "got '%s'", err);
+  ck_assert_int_eq(bd_case_write_set("tests/bad/does_not_exist.yaml", NULL, 0, "/dev/null", err, sizeof err), 2);
+  ck_assert_ptr_nonnull(strstr(err, "cannot open"));
+}
+END_TEST
+
 /* --------------------------------------------------- the program --- */
 
 static int run_check(const char *bin, const char *file) {
@@ -795,6 +1219,18 @@ static Suite *caseio_suite(void) {
   tcase_add_test(tc, test_deploy_constant);
   tcase_add_test(tc, test_deploy_table);
   tcase_add_test(tc, test_run_without_deployment);
+  suite_add_tcase(su, tc);
+  tc = tcase_create("set");
+  tcase_add_test(tc, test_set_number);
+  tcase_add_test(tc, test_set_add_key);
+  tcase_add_test(tc, test_set_add_section);
+  tcase_add_test(tc, test_set_list_value);
+  tcase_add_test(tc, test_set_list_item);
+  tcase_add_test(tc, test_set_empty_file);
+  tcase_add_loop_test(tc, test_set_bad, 0, (int)(sizeof bad_sets / sizeof bad_sets[0]));
+  tcase_add_test(tc, test_set_exact_message);
+  tcase_add_loop_test(tc, test_set_round_trip, 0, (int)(sizeof trips / sizeof trips[0]));
+  tcase_add_test(tc, test_write_errors);
   suite_add_tcase(su, tc);
   tc = tcase_create("program");
   tcase_add_test(tc, test_exit_codes);
