@@ -106,7 +106,8 @@ typedef struct bd_deploy_spec {
 } bd_deploy_spec;
 
 typedef enum {
-  BD_SOLVER_BDF_DENSE = 0, BD_SOLVER_BDF_GMRES, BD_SOLVER_BDF_PGMRES, BD_SOLVER_ADAMS
+  BD_SOLVER_BDF_DENSE = 0, BD_SOLVER_BDF_GMRES, BD_SOLVER_BDF_PGMRES, BD_SOLVER_ADAMS,
+  BD_SOLVER_AUTO /* resolved at compile: adams without hinge damping, bdf-pgmres with it (README) */
 } bd_solver_kind;
 
 #define BD_MAXPROBE 16

@@ -1113,8 +1113,8 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
 
 /* ------------------------------------------------------------------ run --- */
 
-static const char *const solver_names[] = {"bdf-dense", "bdf-gmres", "bdf-pgmres", "adams"};
-static const bd_solver_kind solver_kinds[] = {BD_SOLVER_BDF_DENSE, BD_SOLVER_BDF_GMRES,
+static const char *const solver_names[] = {"auto", "bdf-dense", "bdf-gmres", "bdf-pgmres", "adams"};
+static const bd_solver_kind solver_kinds[] = {BD_SOLVER_AUTO, BD_SOLVER_BDF_DENSE, BD_SOLVER_BDF_GMRES,
                                               BD_SOLVER_BDF_PGMRES, BD_SOLVER_ADAMS};
 /* Variants of `run`: what the case is. */
 enum { RV_CHAIN = 0, RV_BEAM, RV_DEPLOY };

@@ -187,6 +187,7 @@ static int solver_build(sim *s, double t) {
     if (pre && CVodeSetPreconditioner(s->cv, psetup, psolve) != CV_SUCCESS) return -1;
     break;
   }
+  case BD_SOLVER_AUTO: /* resolved by bd_model_compile */
   case BD_SOLVER_ADAMS:
     s->NLS = SUNNonlinSol_FixedPoint(s->yv, 0, s->ctx);
     if (!s->NLS || CVodeSetNonlinearSolver(s->cv, s->NLS) != CV_SUCCESS) return -1;

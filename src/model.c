@@ -18,7 +18,7 @@ void bd_spec_init(bd_spec *s) {
   m3_identity(s->C_NB0);
   s->run.t_end = -1.0; /* required without deployment */
   s->run.output_interval = 1.0;
-  s->run.solver = BD_SOLVER_BDF_DENSE;
+  s->run.solver = BD_SOLVER_AUTO;
   s->run.rtol = 1e-8;
   s->run.atol = 1e-10;
   s->run.max_steps = 100000;
@@ -297,6 +297,14 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
     }
     m->deploying = 1;
     if (bd_deploy_setup(m, err, errlen)) { bd_model_free(m); return NULL; }
+  }
+  if (m->run.solver == BD_SOLVER_AUTO) {
+    /* measured (README, Performance): with undamped hinges the excited joint
+     * modes bound every solver's step, and Adams is fastest; with damping
+     * they decay and BDF with the order-n preconditioner steps over them */
+    int damped = m->beta > 0;
+    for (int k = 0; k < m->nmax; k++) damped |= m->damp[k] > 0;
+    m->run.solver = damped ? BD_SOLVER_BDF_PGMRES : BD_SOLVER_ADAMS;
   }
   m->t_end = s->run.t_end;
   if (m->t_end < 0 && m->deploying) m->t_end = m->t_stop + s->run.hold;

@@ -97,7 +97,7 @@ static const bad_case bad[] = {
     {"run_hold_and_t_end.yaml", "13:3", "run.hold", "expected either 't_end' or 'hold', not both"},
     {"run_max_steps_fraction.yaml", "4:14", "run.max_steps", "expected an integer from 1 to 2000000000, got '1000.5'"},
     {"run_unknown_solver.yaml", "4:11", "run.solver",
-     "expected bdf-dense, bdf-gmres, bdf-pgmres or adams, got 'bdf-klu'"},
+     "expected auto, bdf-dense, bdf-gmres, bdf-pgmres or adams, got 'bdf-klu'"},
     {"run_too_many_probes.yaml", "4:11", "run.probes",
      "expected a list of at most 16 numbers >= 0 (m from the tip), got a list of 17 items"},
     {"run_probe_beyond_tip.yaml", "4:21", "run.probes[2]",
@@ -152,7 +152,7 @@ static void check_run_defaults(const bd_run_spec *r) {
   ck_assert_msg(r->t_end == -1.0, "t_end = %g", r->t_end);
   ck_assert_msg(r->hold == 0.0, "hold = %g", r->hold);
   ck_assert_msg(r->output_interval == 1.0, "output_interval = %g", r->output_interval);
-  ck_assert_int_eq(r->solver, BD_SOLVER_BDF_DENSE);
+  ck_assert_int_eq(r->solver, BD_SOLVER_AUTO);
   ck_assert_msg(r->rtol == 1e-8 && r->atol == 1e-10, "rtol %g atol %g", r->rtol, r->atol);
   ck_assert_msg(r->max_step == 0.0, "max_step = %g", r->max_step);
   ck_assert_int_eq(r->max_steps, 100000);
@@ -903,7 +903,7 @@ static const bad_set bad_sets[] = {
     {"cases/beam_static.yaml", {"beam.links='5'"}, "beam.links", "got a quoted string '5'"},
     {"cases/beam_static.yaml", {"beam.links="}, "beam.links", "expected an integer from 1 to 1000000, got ''"},
     {"cases/beam_static.yaml", {"run.solver=bdf-klu"}, "run.solver",
-     "expected bdf-dense, bdf-gmres, bdf-pgmres or adams, got 'bdf-klu'"},
+     "expected auto, bdf-dense, bdf-gmres, bdf-pgmres or adams, got 'bdf-klu'"},
     {"cases/chain_random.yaml", {"chain.bodies[0].mass=heavy"}, "chain.bodies[0].mass",
      "expected a number >= 0, got 'heavy'"},
     {"cases/chain_random.yaml", {"initial.q=[1, 2]"}, "initial.q",
