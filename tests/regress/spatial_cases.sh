@@ -1,7 +1,8 @@
 #!/bin/sh
 # The spatial cases run to completion: the Eq. (26) spin-up gives large
 # three-dimensional deflections with axial foreshortening of the tip (Fig. 8),
-# and the spatial deployment crosses its 18 link boundaries (10 .. 95 m).
+# the spatial deployment crosses its 18 link boundaries (10 .. 95 m), and the
+# spatial retraction remaps both transverse components at its 15 events.
 set -eu
 . tests/regress/lib.sh
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
@@ -16,3 +17,8 @@ ne=$(grep -c ',extrusion,' "$d/d/events.csv")
 mz=$(col_absmax "$d/d/history.csv" tip_z 0 1000)
 echo "spatial deployment: 18 extrusions, max |tip z| $mz m"
 awk -v z="$mz" 'BEGIN{exit !(z > 0.1)}' || fail "no out-of-plane response"
+"$BD" run cases/spatial_retraction.yaml -o "$d/r" --quiet
+ne=$(grep -c ',retraction,' "$d/r/events.csv")
+[ "$ne" -eq 15 ] || fail "expected 15 retractions (95 .. 25 m), got $ne"
+awk -F, 'NR>1 && $2=="retraction" { if ($6+0 > 1e-10 || $7+0 > 1e-10) bad=1; if ($6+0>p) p=$6+0; if ($7+0>v) v=$7+0 }
+  END { printf "spatial retraction: 15 remaps, largest residuals %.3g m, %.3g m/s\n", p, v; exit bad }' "$d/r/events.csv" || fail "spatial remap residual above 1e-10"
