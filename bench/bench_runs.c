@@ -55,12 +55,15 @@ static int run(bd_model *m, bd_run_result *r, double *tip) {
 static void table(const char *casefile, double L, double beta, double t_end, int skip_dense) {
   double tip_ref, tol = 1e-6;
   bd_run_result r;
-  /* reference: Adams at a tight tolerance (it is the one that stays cheap there) */
-  bd_model *m = wisp(casefile, L, beta, BD_SOLVER_ADAMS, 1e-10, t_end);
+  /* reference at a tight tolerance, with the solver that stays cheap there:
+   * Adams without damping, preconditioned BDF with it */
+  int refsv = beta > 0 ? BD_SOLVER_BDF_PGMRES : BD_SOLVER_ADAMS;
+  double reftol = beta > 0 ? 1e-9 : 1e-10;
+  bd_model *m = wisp(casefile, L, beta, refsv, reftol, t_end);
   int n_end = (int)ceil(149.99625 / L);
-  printf("\nextrusion, L = %g m (n up to %d), %s, %s; rtol = atol = %g; reference: adams at 1e-10\n", L,
+  printf("\nextrusion, L = %g m (n up to %d), %s, %s; rtol = atol = %g; reference: %s at %g\n", L,
          n_end, beta > 0 ? "stiffness-proportional damping beta" : "undamped (the paper's model)",
-         t_end > 0 ? "first part of the run" : "whole run", tol);
+         t_end > 0 ? "first part of the run" : "whole run", tol, solver_name[refsv], reftol);
   if (beta > 0) printf("  beta = %g s (zeta = beta w / 2: %.2g at the highest joint mode)\n", beta,
                        beta * 2 * sqrt(m->k1 / (m->rho * L * L * L)) / 2);
   run(m, &r, &tip_ref);
@@ -133,7 +136,7 @@ static void peak_memory(const char *casefile) {
     s.beam.beta = 1e-3;
     s.run.solver = BD_SOLVER_BDF_PGMRES;
     s.run.rtol = s.run.atol = 1e-6;
-    s.run.t_end = 0.05;
+    s.run.t_end = 2.0;
     s.run.nprobe = 0;
     s.rot.kind = BD_ROT_CONSTANT;
     bd_model *m = bd_model_compile(&s, err, sizeof err);
@@ -142,7 +145,7 @@ static void peak_memory(const char *casefile) {
     bd_run_result r;
     double tip;
     int rc = run(m, &r, &tip);
-    printf("\n10,000-link planar run (bdf-pgmres, 0.05 s simulated): %ld steps, %.2f s wall, status %d\n",
+    printf("\n10,000-link planar run (bdf-pgmres, 2 s simulated): %ld steps, %.2f s wall, status %d\n",
            r.st.steps, r.wall, rc);
     fflush(stdout);
     bd_model_free(m);
@@ -158,14 +161,21 @@ static void peak_memory(const char *casefile) {
 int main(int argc, char **argv) {
   const char *casefile = argc > 1 ? argv[1] : "cases/wisp_extrusion.yaml";
   int full = getenv("BENCH_FULL") != NULL;
+  const char *part = getenv("BENCH_PART"); /* a, b, c: one part only */
   printf("boomdyn %s whole-run benchmark on %s (measured in this run; timings vary by machine)\n", BD_VERSION, casefile);
-  table(casefile, 5.0, 0.0, -1, 0);
-  table(casefile, 1.0, 0.0, full ? -1 : 150, 0);
-  table(casefile, 0.25, 0.0, full ? -1 : 40, 1);
-  table(casefile, 5.0, 1e-3, -1, 0);
-  table(casefile, 1.0, 1e-3, -1, 0);
-  table(casefile, 0.25, 1e-3, -1, 1);
-  per_step(casefile);
-  peak_memory(casefile);
+  if (!part || strchr(part, 'a')) {
+    table(casefile, 5.0, 0.0, -1, 0);
+    table(casefile, 1.0, 0.0, full ? -1 : 150, 0);
+    table(casefile, 0.25, 0.0, full ? -1 : 40, 1);
+  }
+  if (!part || strchr(part, 'b')) {
+    table(casefile, 5.0, 1e-3, -1, 0);
+    table(casefile, 1.0, 1e-3, -1, 0);
+    table(casefile, 0.25, 1e-3, full ? -1 : 100, 1);
+  }
+  if (!part || strchr(part, 'c')) {
+    per_step(casefile);
+    peak_memory(casefile);
+  }
   return 0;
 }
