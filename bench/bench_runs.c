@@ -139,6 +139,9 @@ static void peak_memory(const char *casefile) {
     s.run.t_end = 2.0;
     s.run.nprobe = 0;
     s.rot.kind = BD_ROT_CONSTANT;
+    s.nq0 = 10000;
+    s.q0 = calloc(10000, sizeof(double));
+    for (int k = 0; k < 10000; k++) s.q0[k] = 1e-5; /* bent: something to integrate */
     bd_model *m = bd_model_compile(&s, err, sizeof err);
     bd_spec_free(&s);
     if (!m) _exit(2);
