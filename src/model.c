@@ -341,6 +341,18 @@ void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {
             in->d, in->dd, in->ddd, in->kroot);
     fprintf(out, "length: %.9g m\n", in->n * m->L + in->d);
   }
+  if (m->deploying) {
+    static const char *laws[] = {"none", "eq20", "eq21", "constant", "table"};
+    fprintf(out, "deployment: %s, %s from %.9g m to %.9g m\n", laws[m->dep.law], m->dep.retract ? "retract" : "extrude",
+            m->dep.start_length, m->dep.final_length);
+    fprintf(out, "run starts: %.9g s; motion stops: %.9g s at %.9g m; links %d -> %d\n", m->t_start, m->t_stop,
+            m->l_stop, bd_deploy_initial_links(m), bd_deploy_final_links(m));
+  }
+  {
+    static const char *solvers[] = {"bdf-dense", "bdf-gmres", "bdf-pgmres", "adams", "auto"};
+    if (m->t_end >= 0) fprintf(out, "run ends: %.9g s; solver: %s\n", m->t_end, solvers[m->run.solver]);
+    else fprintf(out, "run ends: (run.t_end not given); solver: %s\n", solvers[m->run.solver]);
+  }
   fprintf(out, "bodies N (DOF): %d\ntotal mass: %.9g kg\n", in->N, mt);
   fprintf(out, "%5s %5s %12s %24s %14s %12s\n", "body", "joint", "mass", "axis", "stiffness", "damping");
   for (int k = 0; k < in->N; k++) {
