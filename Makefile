@@ -57,7 +57,10 @@ demo: deps
 	./scripts/demo.sh $(BUILD)
 
 # Unit tests (Check), then the CTest regression suite; under SAN=1 the unit tests only.
+# The sweep-on-Slurm regression test starts a single-node Slurm of its own:
+# `make check` also installs Debian's slurm-wlm and munge for it.
 check: deps
+	./scripts/deps.sh slurm-wlm munge
 	$(MAKE) unit
 ifneq ($(SAN),1)
 	$(MAKE) regress

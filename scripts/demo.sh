@@ -16,3 +16,6 @@ awk -F'[:,{} ]+' '/max_tip_deflection/ {printf "largest tip deflection: %.2f m a
   /max_root_moment/ {printf "largest root bending moment: %.2f N m at t = %.1f s\n", $4, $6}
   /max_root_stress/ {printf "largest root bending stress: %.2f MPa\n", $4 / 1e6}
   /wall_time_s/ {printf "wall time: %.2f s\n", $3}' "$out/summary.json"
+echo
+echo "figures:"
+"$B/boomdyn" plot "$out"

@@ -1,0 +1,472 @@
+#!/bin/sh
+# Plot the results of `boomdyn run CASE.yaml -o DIR` with gnuplot (pngcairo).
+#
+#   scripts/plot.sh DIR [--probe S] [--snapshots t1,t2,...]
+#
+# Reads DIR/history.csv (required), DIR/events.csv, DIR/shapes.csv and
+# DIR/summary.json, writes PNGs into DIR/plots/ and prints their paths, one per
+# line, on stdout.  Notes (a figure or panel left out, and why) go to stderr.
+#
+#   deflection.png  (a) tip deflection, (b) deflection S m from the tip (a probe),
+#                   (c) deployed length and links out, against t
+#   tip_xyz.png     tip x, y, z against t            (spatial runs only)
+#   tip_path3d.png  3-D view of the tip's path in B  (spatial runs only)
+#   shapes.png      the beam in B at the snapshot instants (beams only)
+#   energy.png      kinetic, spring, total energy; drift of the Jacobi integral
+#                   (or change of the total energy where it does not apply)
+#   moment.png      bending moment along the beam at the worst instant (beams
+#                   only), and the root moment against t
+#
+# --probe S         the material point S m from the tip for panel (b); it must be
+#                   one of the case's run.probes (default: the first probe)
+# --snapshots LIST  the instants for shapes.png: for each time, the nearest
+#                   instant stored in shapes.csv (default: all snapshots)
+#
+# Exit status: 0 done, 2 bad usage or no history.csv, 1 gnuplot failed.
+set -eu
+
+me=plot.sh
+die() { echo "$me: $*" >&2; exit 2; }
+note() { echo "$me: note: $*" >&2; }
+usage() { sed -n '2,/^set -eu/p' "$0" | sed -e '/^set -eu/d' -e 's/^# \{0,1\}//'; }
+
+dir="" probe="" snaps=""
+while [ $# -gt 0 ]; do
+  case $1 in
+    --probe) [ $# -ge 2 ] || die "--probe needs a distance S (m)"; probe=$2; shift 2 ;;
+    --probe=*) probe=${1#--probe=}; shift ;;
+    --snapshots) [ $# -ge 2 ] || die "--snapshots needs a list of times t1,t2,..."; snaps=$2; shift 2 ;;
+    --snapshots=*) snaps=${1#--snapshots=}; shift ;;
+    -h|--help) usage; exit 0 ;;
+    -*) die "unknown option '$1' (usage: $me DIR [--probe S] [--snapshots t1,t2,...])" ;;
+    *) [ -z "$dir" ] || die "only one DIR, got '$dir' and '$1'"; dir=$1; shift ;;
+  esac
+done
+dir=${dir%/}; [ -n "$dir" ] || dir=/
+[ -n "$dir" ] || die "usage: $me DIR [--probe S] [--snapshots t1,t2,...]"
+[ -d "$dir" ] || die "$dir: no such folder"
+H=$dir/history.csv
+[ -f "$H" ] || die "$dir has no history.csv: give the folder that 'boomdyn run CASE.yaml -o DIR' wrote"
+[ "$(awk 'END{print NR}' "$H")" -ge 2 ] || die "$H has no data rows"
+isnum() { awk -v x="$1" 'BEGIN{exit !(x ~ /^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$/)}'; }
+if [ -n "$probe" ]; then isnum "$probe" || die "--probe: expected a distance in m, got '$probe'"; fi
+if [ -n "$snaps" ]; then
+  for s in $(echo "$snaps" | tr ',' ' '); do isnum "$s" || die "--snapshots: expected times in s separated by commas, got '$s'"; done
+fi
+command -v gnuplot >/dev/null 2>&1 || die "gnuplot not found: run scripts/deps.sh (Debian package gnuplot-nox)"
+gnuplot -e 'set terminal pngcairo' >/dev/null 2>&1 || die "this gnuplot has no pngcairo terminal (Debian package gnuplot-nox has it)"
+
+E=$dir/events.csv S=$dir/shapes.csv J=$dir/summary.json
+out=$dir/plots
+mkdir -p "$out"
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/bdplot.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT INT TERM
+
+# ---- reading the CSV files ---------------------------------------------------
+# has COL: history.csv has column COL
+has() { head -n 1 "$H" | tr -d '\r' | tr ',' '\n' | grep -qx "$1"; }
+# cols FILE COL...: the named columns, space separated, of the rows where all of
+# them are filled in; a blank line (a break in gnuplot's lines) wherever a run of
+# such rows is interrupted
+cols() {
+  _cf=$1; shift
+  awk -F, -v names="$*" '
+    NR == 1 { sub(/\r$/, ""); n = split(names, nm, " ")
+              for (j = 1; j <= n; j++) { c[j] = 0; for (i = 1; i <= NF; i++) if ($i == nm[j]) c[j] = i }
+              next }
+    { sub(/\r$/, ""); ok = 1
+      for (j = 1; j <= n; j++) if (!c[j] || $(c[j]) == "") ok = 0
+      if (!ok) { if (prev) print ""; prev = 0; next }
+      line = $(c[1]); for (j = 2; j <= n; j++) line = line " " $(c[j]); print line; prev = 1 }' "$_cf"
+}
+# stat COL: "count min max absmax" over the filled-in values of COL
+stat() {
+  awk -F, -v name="$1" '
+    NR == 1 { sub(/\r$/, ""); for (i = 1; i <= NF; i++) if ($i == name) c = i; next }
+    c && $c != "" { v = $c + 0; if (!k++) { lo = hi = v }; if (v < lo) lo = v; if (v > hi) hi = v
+                    a = v < 0 ? -v : v; if (a > am) am = a }
+    END { printf "%d %.10g %.10g %.10g\n", k, lo, hi, am }' "$H"
+}
+count() { set -- $(stat "$1"); echo "$1"; }
+# json KEY: a string or number from summary.json; for an object {"value": V, "t": T}, V
+json() {
+  [ -f "$J" ] || return 0
+  sed -n -e "s/.*\"$1\": *{\"value\": *\([^,}]*\).*/\1/p" -e "s/.*\"$1\": *\"\([^\"]*\)\".*/\1/p" \
+         -e "s/.*\"$1\": *\([-0-9.eE+]*\),*$/\1/p" "$J" | head -n 1
+}
+json_t() { [ -f "$J" ] || return 0; sed -n "s/.*\"$1\": *{\"value\": *[^,]*, *\"t\": *\([^,}]*\).*/\1/p" "$J" | head -n 1; }
+fmt() { awk -v x="$1" -v f="$2" 'BEGIN{printf f, x}'; }
+calc() { awk "BEGIN { printf \"%.10g\", $* }"; }
+
+name=$(json case); [ -n "$name" ] || name=$(basename "$dir")
+exit_note=""
+if [ "$(json exit)" = failed ]; then exit_note=" - run FAILED at t = $(fmt "$(json t_reached)" %.4g) s"; fi
+set -- $(stat t); tmin=$2 tmax=$3
+[ "$tmin" != "$tmax" ] || tmax=$(calc "$tmin + 1")
+
+spatial=0
+if has tip_z; then set -- $(stat tip_z); awk -v a="$4" 'BEGIN{exit !(a > 0)}' && spatial=1; fi
+beam=0; [ "$(count length)" -gt 0 ] && beam=1
+deploying=0 lmax=0 nlinks=""
+if [ $beam = 1 ]; then
+  set -- $(stat length); lmax=$3; [ "$2" != "$3" ] && deploying=1
+  set -- $(stat n); nlinks=$3
+fi
+# the link length L, from a row of history.csv: (length - d) / n
+L=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "length") a = i; if ($i == "n") b = i; if ($i == "d") c = i }; next }
+             a && b && c && $b > 0 { printf "%.10g\n", ($a - $c) / $b; exit }' "$H")
+
+# ---- gnuplot, common settings ------------------------------------------------
+W=1200 HT=900
+preamble() { # width height
+  cat <<EOF
+set terminal pngcairo size $1,$2 noenhanced font "DejaVu Sans,13" linewidth 1.5
+set datafile separator whitespace
+set grid lc rgb "#e4e4e4" lw 1
+set border lw 1
+set key opaque box lc rgb "#c8c8c8" samplen 2.5 spacing 1.1
+set tics out nomirror
+set mxtics
+EOF
+}
+# light vertical lines at the events, drawn behind the time panels
+nev_x=0 nev_r=0
+if [ -f "$E" ]; then
+  awk -F, 'NR > 1 && $1 != "" { col = $2 == "retraction" ? "#f5d3b0" : "#d3dbe8"
+      printf "set arrow from first %s, graph 0 to first %s, graph 1 nohead back lc rgb \"%s\" lw 1\n", $1, $1, col }' "$E" > "$tmp/events.gp"
+  nev_x=$(grep -c ',extrusion,' "$E" || true); nev_r=$(grep -c ',retraction,' "$E" || true)
+else : > "$tmp/events.gp"; fi
+evkey=""
+[ "$nev_x" -gt 0 ] && evkey="$evkey, keyentry with lines lc rgb '#b4c2d8' lw 3 title 'extrusion events ($nev_x)'"
+[ "$nev_r" -gt 0 ] && evkey="$evkey, keyentry with lines lc rgb '#f0b37a' lw 3 title 'retraction events ($nev_r)'"
+
+run_gp() { # script png
+  if ! gnuplot "$1" 2> "$tmp/gp.err"; then
+    cat "$tmp/gp.err" >&2; echo "$me: gnuplot failed on $2 (script kept in $2.gp)" >&2
+    cp "$1" "$2.gp"; exit 1
+  fi
+  grep -v "^ *$" "$tmp/gp.err" | grep -v "Warning: empty [a-z0-9]* range" | sed "s|^|$me: gnuplot: |" >&2 || true
+  echo "$2"
+}
+# multiplot with stacked panels sharing the time axis
+stack_begin() { # npanels title
+  echo "set multiplot layout $1,1 title \"$2\" font \",15\" margins 0.105,0.895,0.075,0.92 spacing 0,0.06"
+  echo "set xrange [$tmin:$tmax]"
+}
+# time labels under the last panel only
+xaxis() { # is_last
+  if [ "$1" = 1 ]; then echo 'set format x "%g"; set xlabel "t (s)"'; else echo 'set format x ""; unset xlabel'; fi
+}
+ptitle() { echo "set title \"$1\" offset 0,-0.6"; }
+
+# ---- deflection.png ------------------------------------------------------------
+cols "$H" t tip_y > "$tmp/tipy.dat"
+[ $spatial = 1 ] && cols "$H" t tip_z > "$tmp/tipz.dat"
+# the probe for panel (b)
+probes=$(head -n 1 "$H" | tr -d '\r' | tr ',' '\n' | sed -n 's/^p\(.*\)_y$/\1/p' | tr '\n' ' ')
+pcol=""
+if [ -n "$probe" ]; then
+  p=$(awk -v x="$probe" 'BEGIN{printf "%g", x + 0}')
+  if has "p${p}_y"; then pcol=p$p
+  elif [ -n "$probes" ]; then note "no probe at $probe m in $H (probes: ${probes% } m): panel (b) of deflection.png left out; add $probe to the case's run.probes"
+  else note "$H has no probes: panel (b) of deflection.png left out; add run.probes: [$probe] to the case"; fi
+elif [ -n "$probes" ]; then
+  pcol=p${probes%% *}
+elif [ $beam = 1 ]; then
+  note "no probe in $H: panel (b) of deflection.png left out (to record one, add e.g. run.probes: [$(fmt "$(calc "$lmax / 2")" %g)] to the case)"
+fi
+if [ -n "$pcol" ]; then
+  cols "$H" t "${pcol}_y" > "$tmp/py.dat"
+  [ $spatial = 1 ] && cols "$H" t "${pcol}_z" > "$tmp/pz.dat"
+  if [ ! -s "$tmp/py.dat" ]; then note "the point ${pcol#p} m from the tip is never outside the base: panel (b) left out"; pcol=""; fi
+fi
+np=1; [ -n "$pcol" ] && np=$((np + 1)); [ $deploying = 1 ] && np=$((np + 1))
+ttl="$name: transverse deflection in B"
+[ $beam = 1 ] && [ $deploying = 0 ] && ttl="$ttl (beam $(fmt "$lmax" %g) m, $nlinks links, fixed length)"
+[ $beam = 0 ] && ttl="$name: transverse deflection of body 1 (the tip body) in B"
+f=$out/deflection.png
+{
+  preamble $W $HT
+  echo "set output \"$f\""
+  cat "$tmp/events.gp"
+  stack_begin $np "$ttl$exit_note"
+  i=1
+  xaxis $([ $np = 1 ] && echo 1 || echo 0)
+  echo "set ylabel \"deflection (m)\"; set key top left; set offsets 0, 0, graph 0.3, 0"
+  if [ $beam = 1 ]; then ptitle "(a) tip (particle 1)"; else ptitle "(a) tip body (body 1)"; fi
+  if [ $spatial = 1 ]; then
+    echo "plot \"$tmp/tipy.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'tip y (in-plane)', \"$tmp/tipz.dat\" using 1:2 with lines lw 2 lc rgb '#c0392b' title 'tip z (out-of-plane)'"
+  else
+    echo "plot \"$tmp/tipy.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'tip y'"
+  fi
+  if [ -n "$pcol" ]; then
+    i=$((i + 1)); xaxis $([ $i = $np ] && echo 1 || echo 0)
+    ptitle "(b) material point ${pcol#p} m from the tip (shown once it is outside the base)"
+    if [ $spatial = 1 ]; then
+      echo "plot \"$tmp/py.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'y (in-plane)', \"$tmp/pz.dat\" using 1:2 with lines lw 2 lc rgb '#c0392b' title 'z (out-of-plane)'"
+    else
+      echo "plot \"$tmp/py.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'y'"
+    fi
+  fi
+  if [ $deploying = 1 ]; then
+    cols "$H" t length n > "$tmp/len.dat"
+    i=$((i + 1)); xaxis 1
+    ptitle "($( [ $i = 3 ] && echo c || echo b)) deployed length and links out"
+    echo 'set ylabel "deployed length l (m)"; set y2label "links out n"'
+    # n on the right axis, scaled so that n L lies on the length axis
+    ytop=$(calc "$lmax * 1.35")
+    echo "set yrange [0:$ytop]; set y2tics; set my2tics"
+    [ -n "$L" ] && echo "set y2range [0:$(calc "$ytop / $L")]"
+    # extruding, the line runs from bottom left to top right; retracting, from top left down
+    if awk 'NF { if (!k++) a = $2; b = $2 } END { exit !(b < a) }' "$tmp/len.dat"; then echo "set key bottom left"; else echo "set key top left"; fi
+    echo "plot \"$tmp/len.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'length l (left)', \"$tmp/len.dat\" using 1:3 axes x1y2 with steps lw 1.5 lc rgb '#2e8b57' title 'n (right)'$evkey"
+  fi
+  echo "unset multiplot"
+} > "$tmp/deflection.gp"
+run_gp "$tmp/deflection.gp" "$f"
+
+# ---- tip_xyz.png and tip_path3d.png (spatial) -----------------------------------
+if [ $spatial = 1 ]; then
+  cols "$H" t tip_x tip_y tip_z > "$tmp/tip.dat"
+  f=$out/tip_xyz.png
+  {
+    preamble $W $HT
+    echo "set output \"$f\""
+    cat "$tmp/events.gp"
+    stack_begin 3 "$name: tip position in B$exit_note"
+    echo 'set key off'
+    xaxis 0; ptitle "(a) x, along the undeformed axis (foreshortening)"; echo 'set ylabel "tip x (m)"'
+    echo "plot \"$tmp/tip.dat\" using 1:2 with lines lw 2 lc rgb '#444444'"
+    xaxis 0; ptitle "(b) y, in-plane"; echo 'set ylabel "tip y (m)"'
+    echo "plot \"$tmp/tip.dat\" using 1:3 with lines lw 2 lc rgb '#1f5fa8'"
+    xaxis 1; ptitle "(c) z, out-of-plane"; echo 'set ylabel "tip z (m)"'
+    echo "plot \"$tmp/tip.dat\" using 1:4 with lines lw 2 lc rgb '#c0392b'"
+    echo "unset multiplot"
+  } > "$tmp/tipxyz.gp"
+  run_gp "$tmp/tipxyz.gp" "$f"
+
+  f=$out/tip_path3d.png
+  awk 'NF' "$tmp/tip.dat" | head -n 1 > "$tmp/tip0.dat"
+  awk 'NF' "$tmp/tip.dat" | tail -n 1 > "$tmp/tip1.dat"
+  # the floor of the box, a little under the lowest z: the path's shadow lies on it
+  set -- $(awk 'NF { if (!k++) { a = b = $4 } if ($4 < a) a = $4; if ($4 > b) b = $4 } END { s = b - a; if (s <= 0) s = 1; print a - 0.08 * s, b + 0.05 * s }' "$tmp/tip.dat")
+  z0=$1 z1=$2
+  {
+    preamble $W $HT
+    echo "set output \"$f\""
+    cat <<EOF
+set title "$name: path of the tip in B (colour: time; axes not to scale)$exit_note" font ",15"
+set view 62, 36, 0.95, 1
+set xlabel "x (m)" offset 0,-1; set ylabel "y (m)" offset 1,-1; set zlabel "z (m)" rotate parallel offset -1,0
+set xyplane at $z0
+set zrange [$z0:$z1]
+set grid x y z lc rgb "#dddddd"
+set palette defined (0 "#2c3e91", 0.5 "#1fa187", 1 "#f0c419")
+set cblabel "t (s)"; set cbrange [$tmin:$tmax]
+set colorbox vertical user origin 0.9,0.25 size 0.022,0.5
+set key at screen 0.87, screen 0.93 right top
+set tics nomirror
+splot "$tmp/tip.dat" using 2:3:4:1 with lines lw 2.5 lc palette title "tip path", \\
+      "$tmp/tip.dat" using 2:3:($z0) with lines lw 1 lc rgb "#b8b8b8" title "its shadow on the floor", \\
+      "$tmp/tip0.dat" using 2:3:4 with points pt 7 ps 2 lc rgb "#2c3e91" title "start, t = $(fmt "$tmin" %.4g) s", \\
+      "$tmp/tip1.dat" using 2:3:4 with points pt 5 ps 2 lc rgb "#d35400" title "end, t = $(fmt "$tmax" %.4g) s"
+EOF
+  } > "$tmp/path3d.gp"
+  run_gp "$tmp/path3d.gp" "$f"
+fi
+
+# ---- shapes.png ----------------------------------------------------------------
+wt=""
+if [ -f "$S" ]; then
+  # the stored instants (t kind); a snapshot and the worst instant may share a t
+  awk -F, 'NR > 1 && (NR == 2 || $1 != p || $2 != q) { print $1, $2; p = $1; q = $2 }' "$S" > "$tmp/instants"
+  wt=$(awk '$2 == "worst" { print $1; exit }' "$tmp/instants")
+  if [ -n "$snaps" ]; then
+    for want in $(echo "$snaps" | tr ',' ' '); do
+      got=$(awk -v w="$want" '{ d = $1 - w; if (d < 0) d = -d; if (NR == 1 || d < bd) { bd = d; b = $1 " " $2 } } END { print b }' "$tmp/instants")
+      awk -v a="$want" -v b="${got% *}" -v sp="$(calc "$tmax - $tmin")" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d > 1e-4 * sp) }' &&
+        note "shapes.csv has no instant at t = $want s; using the nearest stored one, t = $(fmt "${got% *}" %.6g) s"
+      echo "$got"
+    done | awk '!seen[$1]++' | sort -g > "$tmp/chosen"
+  else
+    awk '$2 == "snapshot"' "$tmp/instants" > "$tmp/chosen"
+    [ -n "$wt" ] && echo "$wt worst" >> "$tmp/chosen"
+  fi
+  # one block per instant (x y z), tip -> ... -> root particle -> A -> O
+  : > "$tmp/shapes.dat"; idx=0; nsh=0; pl_y="" pl_z=""
+  # colours spread over a dark-purple to orange scale, early to late
+  colors="#440154 #472d7b #3b528b #2c728e #21918c #28ae80 #5ec962 #addc30 #e0c31c #f88d1f"
+  ns=$(grep -vc ' worst$' "$tmp/chosen" || true)
+  while read -r t kind; do
+    awk -F, -v t="$t" -v k="$kind" 'NR > 1 && $1 == t && $2 == k { print $5, $6, $7 }' "$S" >> "$tmp/shapes.dat"
+    printf '\n\n' >> "$tmp/shapes.dat"
+    len=$(awk -F, -v t="$t" -v k="$kind" 'NR > 1 && $1 == t && $2 == k { s = $4 } END { printf "%.4g", s }' "$S")
+    if [ "$kind" = worst ]; then
+      lt="t = $(fmt "$t" %.4g) s, l = $len m: largest root moment"; st="with lines lw 2.5 dt 2 lc rgb '#000000'"
+    else
+      nsh=$((nsh + 1)); ci=$(awk -v i="$nsh" -v n="$ns" 'BEGIN { print (n > 1 ? 1 + int((i - 1) * 9 / (n - 1) + 0.5) : 1) }')
+      c=$(echo "$colors" | cut -d' ' -f"$ci")
+      lt="t = $(fmt "$t" %.4g) s, l = $len m"; st="with linespoints pt 7 ps 0.5 lw 2 lc rgb '$c'"
+    fi
+    pl_y="$pl_y, \"$tmp/shapes.dat\" index $idx using 1:2 $st title \"$lt\""
+    pl_z="$pl_z, \"$tmp/shapes.dat\" index $idx using 1:3 $st title \"$lt\""
+    idx=$((idx + 1))
+  done < "$tmp/chosen"
+  pl_y=${pl_y#, } pl_z=${pl_z#, }
+  # Equal scales: the x range fixes metres per pixel, and each panel is as tall
+  # as its transverse extent needs (at least 130 px, with the y range widened
+  # around the data then).  A planar beam also gets a panel with the transverse
+  # scale stretched, when equal scales squeeze it flat.
+  set -- $(awk 'NF == 3 { if (!k++) { x0 = x1 = $1; y0 = y1 = $2; z0 = z1 = $3 }
+      if ($1 < x0) x0 = $1; if ($1 > x1) x1 = $1; if ($2 < y0) y0 = $2; if ($2 > y1) y1 = $2; if ($3 < z0) z0 = $3; if ($3 > z1) z1 = $3 }
+      END { print x0, x1, y0, y1, z0, z1 }' "$tmp/shapes.dat")
+  gx0=$1 gx1=$2 gy0=$3 gy1=$4 gz0=$5 gz1=$6
+  layout=$(awk -v x0="$gx0" -v x1="$gx1" -v y0="$gy0" -v y1="$gy1" -v z0="$gz0" -v z1="$gz1" -v sp="$spatial" -v nk="$idx" '
+    function panel(name, a, b, eq) {  # a y range [a, b] in data units -> pixel height, range
+      if (eq) { h = pw * (b - a) / xs; if (h < 130) { m = (a + b) / 2; h = 130; s = xs * h / pw; a = m - s / 2; b = m + s / 2 } }
+      else { h = 320; s = b - a; if (s <= 0) s = xs * 0.01; a -= 0.08 * s; b += 0.08 * s }
+      np++; P[np, "h"] = h; P[np, "a"] = a; P[np, "b"] = b; P[np, "k"] = (h / (b - a)) / (pw / xs) }
+    BEGIN { xs = x1 - x0; if (xs <= 0) xs = 1; xa = x0 - 0.04 * xs; xb = x1 + 0.04 * xs; xs = xb - xa
+            pw = 1040; pad = 0.03 * xs
+            # the equal-scale panels, at most 620 px tall: else a narrower plot
+            ty = (y1 - y0) + 2 * pad; tz = (z1 - z0) + 2 * pad
+            big = ty; if (sp && tz > big) big = tz
+            if (pw * big / xs > 620) pw = 620 * xs / big
+            panel("y", y0 - pad, y1 + pad, 1)
+            if (sp) panel("z", z0 - pad, z1 + pad, 1)
+            else if (y1 - y0 > 1e-9 * xs && 320 / ((y1 - y0) * 1.16) >= 2.5 * pw / xs) panel("ys", y0, y1, 0)
+            rows = int((nk + 1) / 2); keyh = 24 * rows + 30
+            top = 60; Hh = top; for (i = 1; i <= np; i++) Hh += 38 + P[i, "h"] + 62; Hh += keyh
+            printf "H %d\nX %.8g %.8g\nL %.6f %.6f\nK %.6f %d\n", Hh, xa, xb, (110 + (1040 - pw) / 2) / 1200, (110 + (1040 - pw) / 2 + pw) / 1200, (keyh - 10) / Hh, rows
+            y = top
+            for (i = 1; i <= np; i++) { y += 38; printf "P %d %.6f %.6f %.10g %.10g %.3g\n", i, 1 - y / Hh, 1 - (y + P[i, "h"]) / Hh, P[i, "a"], P[i, "b"], P[i, "k"]; y += P[i, "h"] + 62 }
+          }')
+  hh=$(echo "$layout" | awk '$1 == "H" { print $2 }')
+  f=$out/shapes.png
+  {
+    preamble $W "$hh"
+    echo "set output \"$f\""
+    echo "$layout" | awk '$1 == "X" { printf "set xrange [%s:%s]\n", $2, $3 } $1 == "L" { printf "set lmargin at screen %s; set rmargin at screen %s\n", $2, $3 }'
+    echo "set multiplot title \"$name: shape of the beam in B, from the tip to A and the base point O$exit_note\" font \",15\""
+    echo 'set xlabel "x (m)" offset 0,0.4; set key off'
+    npan=$(echo "$layout" | grep -c '^P')
+    kh=$(echo "$layout" | awk '$1 == "K" { print $2 }'); kr=$(echo "$layout" | awk '$1 == "K" { print $3 }')
+    echo "$layout" | awk '$1 == "P"' | while read -r _ i tm bm ya yb kx; do
+      echo "set tmargin at screen $tm; set bmargin at screen $bm; set yrange [$ya:$yb]"
+      if [ $spatial = 1 ]; then
+        if [ "$i" = 1 ]; then echo 'set ylabel "y (m)"'; ptitle "(a) in-plane, x-y, equal scales"; pl=$pl_y
+        else echo 'set ylabel "z (m)"'; ptitle "(b) out-of-plane, x-z, equal scales"; pl=$pl_z; fi
+      else
+        echo 'set ylabel "y (m)"'; pl=$pl_y
+        if [ "$i" = 1 ]; then ptitle "(a) equal scales"
+        else ptitle "(b) the same, transverse scale stretched $(fmt "$kx" %.2g) times"; fi
+      fi
+      if [ "$i" = "$npan" ]; then
+        echo "set key at screen 0.5, screen $kh center top vertical maxrows $kr Left reverse width 2 font \",12\""
+      fi
+      echo "plot $pl"
+    done
+    echo "unset multiplot"
+  } > "$tmp/shapes.gp"
+  run_gp "$tmp/shapes.gp" "$f"
+elif [ $beam = 1 ]; then
+  note "$dir has no shapes.csv: shapes.png and the moment diagram of moment.png left out"
+fi
+
+# ---- energy.png ----------------------------------------------------------------
+cols "$H" t kinetic spring total_energy > "$tmp/energy.dat"
+grav=0
+if has gravity; then set -- $(stat gravity); awk -v a="$4" 'BEGIN{exit !(a > 0)}' && grav=1; fi
+[ $grav = 1 ] && cols "$H" t gravity > "$tmp/grav.dat"
+set -- $(stat spring); smax=$4; set -- $(stat total_energy); emax=$4; set -- $(stat kinetic); kmax=$4
+big=$(awk -v a="$emax" -v b="$kmax" 'BEGIN { print (a > b ? a : b) }')
+spring_right=0; awk -v s="$smax" -v e="$big" 'BEGIN { exit !(s > 0 && s < 0.1 * e) }' && spring_right=1
+# the Jacobi integral is conserved only while the spin is constant and n does
+# not change: its relative drift over each such stretch of two or more rows,
+# from the stretch's first value, as summary.json's jacobi_drift_rel: (J - J0)/|J0|
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "jacobi") j = i; if ($i == "t") c = i }; next }
+  function flush() { if (m >= 2) { if (nout++) print ""; for (q = 1; q <= m; q++) print buf[q] } m = 0 }
+  j && $j != "" { if (!m) { J0 = $j; d = J0 < 0 ? -J0 : J0; if (d == 0) d = 1 }
+                  buf[++m] = sprintf("%s %.10g", $c, ($j - J0) / d); next }
+  { flush() } END { flush() }' "$H" > "$tmp/jacobi.dat"
+jranges=$(awk 'NF { if (!on) { a = $1; on = 1 } b = $1 } !NF { if (on) s = s (s ? ", " : "") sprintf("%.4g-%.4g s", a, b); on = 0 }
+  END { if (on) s = s (s ? ", " : "") sprintf("%.4g-%.4g s", a, b); print s }' "$tmp/jacobi.dat")
+f=$out/energy.png
+{
+  preamble $W $HT
+  echo "set output \"$f\""
+  cat "$tmp/events.gp"
+  stack_begin 2 "$name: energy$exit_note" | sed "s/margins 0.105/margins 0.125/"
+  xaxis 0
+  ptitle "(a) kinetic energy (in the inertial frame N), energy of the hinge springs, their total"
+  echo "set ylabel \"energy (J)\"; set key top left; set offsets 0, 0, graph 0.3, 0"
+  g=""; [ $grav = 1 ] && g=", \"$tmp/grav.dat\" using 1:2 with lines lw 2 lc rgb '#8e44ad' title 'gravity'"
+  if [ $spring_right = 1 ]; then
+    echo "set y2label \"spring energy (J)\" textcolor rgb '#2e8b57'; set y2tics textcolor rgb '#2e8b57'; set my2tics; set y2range [0:$(calc "$smax * 1.3")]"
+    sp="\"$tmp/energy.dat\" using 1:3 axes x1y2 with lines lw 2 lc rgb '#2e8b57' title 'spring (right axis)'"
+  else
+    sp="\"$tmp/energy.dat\" using 1:3 with lines lw 2 lc rgb '#2e8b57' title 'spring'"
+  fi
+  echo "plot \"$tmp/energy.dat\" using 1:4 with lines lw 5 lc rgb '#bbbbbb' title 'total', \"$tmp/energy.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'kinetic', $sp$g"
+  echo "unset y2tics; unset y2label; unset my2tics"
+  xaxis 1
+  if [ -s "$tmp/jacobi.dat" ]; then
+    echo 'set format y "%.1e"'
+    ptitle "(b) drift of the Jacobi integral J = T - w_B . H_O + V, where it applies: $jranges"
+    echo 'set ylabel "(J - J0) / |J0|"'
+    echo "plot \"$tmp/jacobi.dat\" using 1:2 with lines lw 2 lc rgb '#c0392b' title 'relative drift from the start of each stretch'"
+  else
+    awk 'NF { if (!k++) { E0 = $4; d = E0 < 0 ? -E0 : E0; if (d == 0) d = 1 } printf "%s %.10g\n", $1, ($4 - E0) / d }' "$tmp/energy.dat" > "$tmp/edrift.dat"
+    ptitle "(b) change of the total energy: the prescribed motion does work on the beam (no Jacobi integral here)"
+    echo 'set ylabel "(E - E0) / |E0|"'
+    echo "plot \"$tmp/edrift.dat\" using 1:2 with lines lw 2 lc rgb '#c0392b' title 'relative change of the total energy (|E0| = 1 J if E0 = 0)'"
+  fi
+  echo "unset multiplot"
+} > "$tmp/energy.gp"
+run_gp "$tmp/energy.gp" "$f"
+
+# ---- moment.png ----------------------------------------------------------------
+cols "$H" t root_moment > "$tmp/rootm.dat"
+have_diag=0 send=""
+if [ -f "$S" ] && [ -n "$wt" ]; then
+  # row k's moment acts at the joint at the inner end of link k: at row k+1's s
+  awk -F, -v t="$wt" 'NR > 1 && $1 == t && $2 == "worst" { if (pm != "") print $4, pm; pm = $8 }' "$S" > "$tmp/diag.dat"
+  send=$(awk -F, -v t="$wt" 'NR > 1 && $1 == t && $2 == "worst" { s = $4 } END { print s }' "$S")
+  [ -s "$tmp/diag.dat" ] && have_diag=1
+fi
+set -- $(stat root_moment); mmax=$4; mt=$(json_t max_root_moment)
+[ -n "$(json max_root_moment)" ] && mmax=$(json max_root_moment)
+[ -n "$mt" ] || mt=$(awk -v m="$mmax" '$2 == m { print $1; exit }' "$tmp/rootm.dat")
+# the root stress per unit moment (c / I, in MPa per N m), for a second axis
+cI=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "root_moment") a = i; if ($i == "root_stress") b = i }; next }
+  a && b && $a != "" && $b != "" && $a > m { m = $a; r = $b / $a / 1e6 } END { if (r > 0) printf "%.10g\n", r }' "$H")
+f=$out/moment.png
+{
+  preamble $W $HT
+  echo "set output \"$f\""
+  if [ $have_diag = 1 ]; then
+    echo "set multiplot layout 2,1 title \"$name: bending moment$exit_note\" font \",15\" margins 0.105,0.895,0.075,0.92 spacing 0,0.12"
+    if [ $spatial = 1 ]; then yl="|M| (N m)"; else yl="M (N m)"; fi
+    ptitle "(a) along the beam at t = $(fmt "$wt" %.4g) s (largest root moment); the last joint is the root hinge at A"
+    echo "set xlabel \"distance from the tip s (m)\"; set ylabel \"bending moment $yl\""
+    echo "set xrange [0:$send]; set yrange [*<0:0<*]; set key top left; set xzeroaxis lt -1 lw 0.8; set offsets 0, 0, graph 0.15, graph 0.05"
+    # the free tip (s = 0) carries no bending moment: a dotted line to it
+    awk 'NR == 1 { print 0, 0; print }' "$tmp/diag.dat" > "$tmp/diag0.dat"
+    echo "plot \"$tmp/diag0.dat\" using 1:2 with lines dt 3 lw 2 lc rgb '#1f5fa8' title 'to the free tip, M = 0', \"$tmp/diag.dat\" using 1:2 with linespoints pt 7 ps 0.9 lw 2 lc rgb '#1f5fa8' title 'at the joints'"
+    echo "unset offsets; set yrange [*:*]"
+    echo "unset xzeroaxis"
+  else
+    echo "set multiplot layout 1,1 title \"$name: bending moment at the root$exit_note\" font \",15\" margins 0.105,0.895,0.09,0.90"
+  fi
+  echo "set xrange [$tmin:$tmax]; set xlabel \"t (s)\"; set ylabel \"root bending moment (N m)\"; set key top left"
+  cat "$tmp/events.gp"
+  rnote=""; awk -v m="$mmax" 'BEGIN { exit !(m < 1e-9) }' && rnote=": zero to round-off (no bending stiffness, or no bending)"
+  ptitle "($([ $have_diag = 1 ] && echo b || echo a)) at the root hinge, against time$rnote"
+  ytop=$(awk -v m="$mmax" 'BEGIN { print (m > 0 ? 1.3 * m : 1) }')
+  echo "set yrange [0:$ytop]"
+  [ -n "$cI" ] && echo "set y2label \"root bending stress (MPa)\"; set y2tics; set my2tics; set y2range [0:$(calc "$ytop * $cI")]"
+  mk=""; [ -n "$mt" ] && mk=", \"< echo '$mt $mmax'\" using 1:2 with points pt 6 ps 2.2 lw 2 lc rgb '#c0392b' title 'largest: $(fmt "$mmax" %.4g) N m at t = $(fmt "$mt" %.4g) s'"
+  echo "plot \"$tmp/rootm.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'root moment'$mk$evkey"
+  echo "unset multiplot"
+} > "$tmp/moment.gp"
+run_gp "$tmp/moment.gp" "$f"

@@ -1,0 +1,44 @@
+#!/bin/sh
+# scripts/plot.sh draws every figure it should, as valid PNGs, for a short
+# planar deploying run and a short spatial run; the spatial-only figures
+# (tip_xyz, tip_path3d) appear only for the spatial one.  A folder without
+# history.csv gives exit 2.
+set -eu
+. tests/regress/lib.sh
+command -v gnuplot > /dev/null 2>&1 || fail "gnuplot not installed (scripts/deps.sh installs gnuplot-nox)"
+d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
+# a valid PNG: the 8-byte signature, then the IHDR chunk (length 13)
+is_png() {
+  [ -s "$1" ] || return 1
+  [ "$(od -An -tx1 -N16 "$1" | tr -d ' \n')" = 89504e470d0a1a0a0000000d49484452 ]
+}
+check_plots() { # DIR "expected names" "absent names"
+  sh scripts/plot.sh "$1" > "$d/printed" 2> "$d/notes" || { cat "$d/notes"; fail "plot.sh $1 failed"; }
+  for f in $2; do
+    is_png "$1/plots/$f" || fail "$1/plots/$f missing, empty or not a PNG"
+    grep -qx "$1/plots/$f" "$d/printed" || fail "plot.sh did not print $1/plots/$f"
+  done
+  for f in $3; do
+    [ ! -e "$1/plots/$f" ] || fail "$1/plots/$f should not be drawn for this run"
+  done
+  n=$(wc -l < "$d/printed"); e=$(echo $2 | wc -w)
+  [ "$n" -eq "$e" ] || fail "plot.sh printed $n paths, expected $e"
+  echo "$1: $(ls "$1/plots" | tr '\n' ' ')"
+}
+common="deflection.png shapes.png energy.png moment.png"
+spatial="tip_xyz.png tip_path3d.png"
+# planar: the WISP extrusion to 40 m (7 extrusions), a probe 20 m from the tip
+"$BD" run cases/wisp_extrusion.yaml --set deployment.final_length=40 --set 'run.probes=[20]' -o "$d/planar" --quiet
+check_plots "$d/planar" "$common" "$spatial"
+# spatial: the Eq. 26 spin-up for 300 s
+"$BD" run cases/spinup_spatial.yaml --set run.t_end=300 -o "$d/spatial" --quiet
+check_plots "$d/spatial" "$common $spatial" ""
+# options: a probe and snapshot times
+sh scripts/plot.sh "$d/planar" --probe 20 --snapshots 50,100 > /dev/null 2>&1 || fail "plot.sh --probe 20 --snapshots 50,100 failed"
+is_png "$d/planar/plots/shapes.png" || fail "shapes.png with --snapshots is not a PNG"
+# no history.csv: exit 2 and a message
+mkdir "$d/empty"
+set +e; sh scripts/plot.sh "$d/empty" > /dev/null 2> "$d/err"; rc=$?; set -e
+[ "$rc" -eq 2 ] || fail "plot.sh on a folder without history.csv: exit $rc, expected 2"
+grep -q 'history.csv' "$d/err" || fail "plot.sh without history.csv: no message naming history.csv"
+echo "no history.csv: exit 2: $(cat "$d/err")"
