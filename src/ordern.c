@@ -102,6 +102,61 @@ static void shift_inertia(double *A, double *B, double *D, const double *r, int 
   for (int i = 0; i < 9; i++) B[i] -= Ar[i];
 }
 
+/* Eqs. (15), (16) with correction (e): the outward pass from the stored Z_k,
+ * f_k, 1/m_kk and W; u'_N = -f_N / m_NN, then each body in turn, passing
+ * W (a_0^i, alpha_0^i) + Y_k u'_k outward (kept in ws->A). */
+static void outward_pass(const bd_model *m, bd_work *ws, int N, double *udot) {
+  const double *Ai = NULL;
+  for (int k = N - 1; k >= 0; k--) {
+    double *Ak = &ws->A[6 * k];
+    const double *Z = &ws->Z[6 * k], *Y = &ws->Y[6 * k];
+    if (Ai) {
+      /* Eq. (16a): (a, alpha)^ = W (a_0^i, alpha_0^i): a = C^T a_i + (C^T alpha_i) x r */
+      const double *C = &ws->C[9 * k], *r = &ws->rik[3 * k];
+      if (m->axcode[k] >= 0) {
+        int a = m->axcode[k];
+        double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
+        memcpy(Ak, Ai, 6 * sizeof(double));
+        crot_t(Ak, a, c, sn);
+        crot_t(Ak + 3, a, c, sn);
+      } else {
+        m3_tmulv(Ak + 3, C, Ai + 3);
+        m3_tmulv(Ak, C, Ai);
+      }
+      if (!m->noshift[k]) v3_addcross(Ak, Ak + 3, r);
+    } else {
+      memset(Ak, 0, 6 * sizeof(double));
+    }
+    /* Eq. (16b) */
+    double za = 0;
+    for (int j = 0; j < 6; j++) za += Z[j] * Ak[j];
+    double ud = -(za + ws->f[k]) * ws->dinv[k];
+    udot[k] = ud;
+    for (int j = 0; j < 6; j++) Ak[j] += Y[j] * ud;
+    Ai = Ak;
+  }
+}
+
+/* Eq. (3): C_ik = C0 R(lambda, q), with (cos q, sin q) kept for the Givens forms */
+static void hinge_rotation(const bd_model *m, bd_work *ws, int k, double q) {
+  double *C = &ws->C[9 * k], cq = cos(q), sq = sin(q);
+  ws->cs[2 * k] = cq;
+  ws->cs[2 * k + 1] = sq;
+  if (m->axcode[k] >= 0) {
+    int a = m->axcode[k], i = (a + 1) % 3, j = (a + 2) % 3;
+    m3_identity(C);
+    C[4 * i] = C[4 * j] = cq;
+    C[3 * i + j] = -sq;
+    C[3 * j + i] = sq;
+  } else if (m->c0_identity[k]) {
+    m3_rot(C, &m->axis[3 * k], q);
+  } else {
+    double R[9];
+    m3_rot(R, &m->axis[3 * k], q);
+    m3_mul(C, &m->C0[9 * k], R);
+  }
+}
+
 int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q,
                     const double *u, const double *armature, double *udot) {
   if (m->planar && !m->force_general) return bd_planar_accel(m, ws, in, q, u, armature, udot);
@@ -114,23 +169,8 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     double *C = &ws->C[9 * k], *wk = &ws->w[3 * k], *at = &ws->at[3 * k];
     double *alt = &ws->alt[3 * k], *g = &ws->g[3 * k], *Y = &ws->Y[6 * k];
     const double *lam = &m->axis[3 * k], *r1 = &m->r1[3 * k], *r2 = &m->r2[3 * k];
-    /* Eq. (3): C_ik = C0 R(lambda, q) */
-    double cq = cos(q[k]), sq = sin(q[k]);
-    ws->cs[2 * k] = cq;
-    ws->cs[2 * k + 1] = sq;
-    if (m->axcode[k] >= 0) {
-      int a = m->axcode[k], i = (a + 1) % 3, j = (a + 2) % 3;
-      m3_identity(C);
-      C[4 * i] = C[4 * j] = cq;
-      C[3 * i + j] = -sq;
-      C[3 * j + i] = sq;
-    } else if (m->c0_identity[k]) {
-      m3_rot(C, lam, q[k]);
-    } else {
-      double R[9];
-      m3_rot(R, lam, q[k]);
-      m3_mul(C, &m->C0[9 * k], R);
-    }
+    hinge_rotation(m, ws, k, q[k]); /* Eq. (3) */
+    const double cq = ws->cs[2 * k], sq = ws->cs[2 * k + 1];
     double ul[3] = {u[k] * lam[0], u[k] * lam[1], u[k] * lam[2]};
     const int ax = m->axcode[k];
     /* Eq. (4): w^k = C_ik^T w^i + u_k lambda_k */
@@ -257,37 +297,7 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
   }
 
   /* ---- Forward pass (accelerations), root N -> tip 1 ----------------------- */
-  /* Eq. (15): u'_N = -f_N / m_NN; then Eq. (16) with correction (e). */
-  const double *Ai = NULL;
-  for (int k = N - 1; k >= 0; k--) {
-    double *Ak = &ws->A[6 * k];
-    const double *Z = &ws->Z[6 * k], *Y = &ws->Y[6 * k];
-    if (Ai) {
-      /* Eq. (16a): (a, alpha)^ = W (a_0^i, alpha_0^i): a = C^T a_i + (C^T alpha_i) x r */
-      const double *C = &ws->C[9 * k], *r = &ws->rik[3 * k];
-      if (m->axcode[k] >= 0) {
-        int a = m->axcode[k];
-        double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
-        memcpy(Ak, Ai, 6 * sizeof(double));
-        crot_t(Ak, a, c, sn);
-        crot_t(Ak + 3, a, c, sn);
-      } else {
-        m3_tmulv(Ak + 3, C, Ai + 3);
-        m3_tmulv(Ak, C, Ai);
-      }
-      if (!m->noshift[k]) v3_addcross(Ak, Ak + 3, r);
-    } else {
-      memset(Ak, 0, 6 * sizeof(double));
-    }
-    /* Eq. (16b) */
-    double za = 0;
-    for (int j = 0; j < 6; j++) za += Z[j] * Ak[j];
-    double ud = -(za + ws->f[k]) * ws->dinv[k];
-    udot[k] = ud;
-    /* correction (e): pass W A_i + Y_k u'_k outward */
-    for (int j = 0; j < 6; j++) Ak[j] += Y[j] * ud;
-    Ai = Ak;
-  }
+  outward_pass(m, ws, N, udot);
 
   /* Wrench B applies on the root body at hinge N (outputs: axial force at A,
    * root bending moment): (F, T) at N* = P_N A_N + X_N, moved to the hinge
@@ -318,22 +328,7 @@ int bd_ordern_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const
   for (int k = N - 1; k >= 0; k--) {
     double *C = &ws->C[9 * k], *Y = &ws->Y[6 * k], *rik = &ws->rik[3 * k];
     const double *lam = &m->axis[3 * k], *r1 = &m->r1[3 * k], *r2 = &m->r2[3 * k];
-    double cq = cos(q[k]), sq = sin(q[k]);
-    ws->cs[2 * k] = cq;
-    ws->cs[2 * k + 1] = sq;
-    if (m->axcode[k] >= 0) {
-      int a = m->axcode[k], i = (a + 1) % 3, j = (a + 2) % 3;
-      m3_identity(C);
-      C[4 * i] = C[4 * j] = cq;
-      C[3 * i + j] = -sq;
-      C[3 * j + i] = sq;
-    } else if (m->c0_identity[k]) {
-      m3_rot(C, lam, q[k]);
-    } else {
-      double R[9];
-      m3_rot(R, lam, q[k]);
-      m3_mul(C, &m->C0[9 * k], R);
-    }
+    hinge_rotation(m, ws, k, q[k]); /* Eq. (3) */
     m3_tmulv(rik, C, r1);
     for (int j = 0; j < 3; j++) rik[j] -= r2[j];
     v3_cross(Y, r2, lam);
@@ -411,31 +406,5 @@ void bd_ordern_solve(const bd_model *m, bd_work *ws, int N, const double *tau, d
       v3_copy(t, X + 3); m3_mulv(X + 3, C, t);
     }
   }
-  const double *Ai = NULL;
-  for (int k = N - 1; k >= 0; k--) {
-    double *Ak = &ws->A[6 * k];
-    const double *Z = &ws->Z[6 * k], *Y = &ws->Y[6 * k];
-    if (Ai) {
-      if (m->axcode[k] >= 0) {
-        int a = m->axcode[k];
-        double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
-        memcpy(Ak, Ai, 6 * sizeof(double));
-        crot_t(Ak, a, c, sn);
-        crot_t(Ak + 3, a, c, sn);
-      } else {
-        const double *C = &ws->C[9 * k];
-        m3_tmulv(Ak + 3, C, Ai + 3);
-        m3_tmulv(Ak, C, Ai);
-      }
-      if (!m->noshift[k]) v3_addcross(Ak, Ak + 3, &ws->rik[3 * k]);
-    } else {
-      memset(Ak, 0, 6 * sizeof(double));
-    }
-    double za = 0;
-    for (int j = 0; j < 6; j++) za += Z[j] * Ak[j];
-    double ud = -(za + ws->f[k]) * ws->dinv[k];
-    x[k] = ud;
-    for (int j = 0; j < 6; j++) Ak[j] += Y[j] * ud;
-    Ai = Ak;
-  }
+  outward_pass(m, ws, N, x);
 }

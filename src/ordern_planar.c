@@ -43,6 +43,27 @@ static inline void shift_rotate(double *P, const double *r, double c, double s) 
   P[5] = f1;
 }
 
+/* the outward pass root -> tip (Eqs. 15-16, correction e) from the stored
+ * Z_k, f_k, 1/m_kk; the root's (a_1, a_2, alpha_3) is kept for the wrench */
+static void outward(const bd_model *m, bd_work *ws, int N, double *udot) {
+  double A[3] = {0, 0, 0};
+  for (int k = N - 1; k >= 0; k--) {
+    const double *Z = &ws->Z[6 * k], *r2 = &m->r2[3 * k];
+    if (k < N - 1) {
+      const double *r = &ws->rik[3 * k];
+      rz_t(A, ws->cs[2 * k], ws->cs[2 * k + 1]);
+      A[0] -= A[2] * r[1];
+      A[1] += A[2] * r[0];
+    }
+    double ud = -(Z[0] * A[0] + Z[1] * A[1] + Z[2] * A[2] + ws->f[k]) * ws->dinv[k];
+    udot[k] = ud;
+    A[0] += r2[1] * ud;
+    A[1] -= r2[0] * ud;
+    A[2] += ud;
+    if (k == N - 1) memcpy(&ws->A[6 * k], A, 3 * sizeof(double));
+  }
+}
+
 /* forward kinematics, root -> tip (Eqs. 3-8 with corrections a-c, f) */
 static void kinematics(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q, const double *u) {
   const double *wi = in->w, *alti = in->alpha, *ati = in->aA, *gi = in->g;
@@ -118,23 +139,7 @@ int bd_planar_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     rz(X, c, s);
     rz(X + 3, c, s);
   }
-  /* forward pass, root -> tip (Eqs. 15-16, correction e) */
-  double A[3] = {0, 0, 0};
-  for (int k = N - 1; k >= 0; k--) {
-    const double *Z = &ws->Z[6 * k], *r2 = &m->r2[3 * k];
-    if (k < N - 1) {
-      const double *r = &ws->rik[3 * k];
-      rz_t(A, ws->cs[2 * k], ws->cs[2 * k + 1]);
-      A[0] -= A[2] * r[1];
-      A[1] += A[2] * r[0];
-    }
-    double ud = -(Z[0] * A[0] + Z[1] * A[1] + Z[2] * A[2] + ws->f[k]) * ws->dinv[k];
-    udot[k] = ud;
-    A[0] += r2[1] * ud;
-    A[1] -= r2[0] * ud;
-    A[2] += ud;
-    if (k == N - 1) memcpy(&ws->A[6 * k], A, 3 * sizeof(double));
-  }
+  outward(m, ws, N, udot); /* Eqs. 15-16, correction e */
   /* root wrench: in plane P A + X, out of plane X alone (decoupled, A = 0 there) */
   {
     const int k = N - 1;
@@ -201,19 +206,5 @@ void bd_planar_solve(const bd_model *m, bd_work *ws, int N, const double *tau, d
     X[2] += r[0] * X[1] - r[1] * X[0];
     rz(X, ws->cs[2 * k], ws->cs[2 * k + 1]);
   }
-  double A[3] = {0, 0, 0};
-  for (int k = N - 1; k >= 0; k--) {
-    const double *Z = &ws->Z[6 * k], *r2 = &m->r2[3 * k];
-    if (k < N - 1) {
-      const double *r = &ws->rik[3 * k];
-      rz_t(A, ws->cs[2 * k], ws->cs[2 * k + 1]);
-      A[0] -= A[2] * r[1];
-      A[1] += A[2] * r[0];
-    }
-    double ud = -(Z[0] * A[0] + Z[1] * A[1] + Z[2] * A[2] + ws->f[k]) * ws->dinv[k];
-    x[k] = ud;
-    A[0] += r2[1] * ud;
-    A[1] -= r2[0] * ud;
-    A[2] += ud;
-  }
+  outward(m, ws, N, x);
 }
