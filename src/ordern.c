@@ -71,6 +71,17 @@ static inline void rot_t(double *y, const double *C, int ax, double c, double s,
   if (ax >= 0) { v3_copy(y, x); crot_t(y, ax, c, s); }
   else m3_tmulv(y, C, x);
 }
+/* X <- C X C^T for a symmetric X (the A and D blocks): 6 distinct entries */
+static inline void csim_sym(double *X, int a, double c, double s) {
+  int i = (a + 1) % 3, j = (a + 2) % 3;
+  double xai = X[3 * a + i], xaj = X[3 * a + j], xii = X[4 * i], xjj = X[4 * j], xij = X[3 * i + j];
+  double cc = c * c, ss = s * s, cs = c * s;
+  X[3 * a + i] = X[3 * i + a] = c * xai - s * xaj;
+  X[3 * a + j] = X[3 * j + a] = s * xai + c * xaj;
+  X[4 * i] = cc * xii - 2 * cs * xij + ss * xjj;
+  X[4 * j] = ss * xii + 2 * cs * xij + cc * xjj;
+  X[3 * i + j] = X[3 * j + i] = cs * (xii - xjj) + (cc - ss) * xij;
+}
 static inline void gsim(double *X, const double *C) { /* X <- C X C^T, general */
   double T[9], Ct[9] = {C[0], C[3], C[6], C[1], C[4], C[7], C[2], C[5], C[8]};
   m3_mul(T, C, X);
@@ -286,7 +297,7 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     if (m->axcode[k] >= 0) {
       int a = m->axcode[k];
       double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
-      csim(PA, a, c, sn); csim(PB, a, c, sn); csim(PD, a, c, sn);
+      csim_sym(PA, a, c, sn); csim(PB, a, c, sn); csim_sym(PD, a, c, sn);
       crot(X, a, c, sn); crot(X + 3, a, c, sn);
     } else {
       gsim(PA, C); gsim(PB, C); gsim(PD, C);
@@ -370,7 +381,7 @@ int bd_ordern_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const
     if (m->axcode[k] >= 0) {
       int a = m->axcode[k];
       double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
-      csim(PA, a, c, sn); csim(PB, a, c, sn); csim(PD, a, c, sn);
+      csim_sym(PA, a, c, sn); csim(PB, a, c, sn); csim_sym(PD, a, c, sn);
     } else {
       const double *C = &ws->C[9 * k];
       gsim(PA, C); gsim(PB, C); gsim(PD, C);
