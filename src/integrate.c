@@ -252,10 +252,12 @@ static void progress(const sim *s, double t, double t0, double t1, double wall0,
   if (!s->o->progress) return;
   double l;
   bd_deploy_length(s->m, t, &l, NULL, NULL);
+  long cur = 0;
+  if (s->cv) CVodeGetNumSteps(s->cv, &cur); /* steps of the solver since its last rebuild */
   double el = now() - wall0, frac = (t - t0) / (t1 - t0 > 0 ? t1 - t0 : 1);
   double left = frac > 0 ? el * (1 - frac) / frac : 0;
   fprintf(stderr, "\r  t %9.2f / %.2f s  length %8.3f m  n %4d  events %4d  steps %8ld  left %6.1f s%s",
-          t, t1, s->m->dpj ? l : 0.0, s->n, s->st.extrusions + s->st.retractions, s->st.steps, left,
+          t, t1, s->m->dpj ? l : 0.0, s->n, s->st.extrusions + s->st.retractions, s->st.steps + cur, left,
           force ? "\n" : "");
   fflush(stderr);
 }
