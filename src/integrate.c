@@ -21,7 +21,6 @@
 #include "boomdyn.h"
 #include "output.h"
 
-#define MAXBP 4096
 
 typedef struct sim {
   const bd_model *m;
@@ -268,7 +267,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   res->jacobi_drift = NAN;
   res->max_remap_pos = res->max_remap_vel = NAN;
   res->method_dense = o->method_dense;
-  double wall0 = now();
+  double wall0 = now(), *bp = NULL;
   sim S, *s = &S;
   memset(s, 0, sizeof S);
   s->m = m;
@@ -323,8 +322,11 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     goto finish;
   }
 
-  double bp[MAXBP];
-  int nbp = bd_motion_breakpoints(m, t, m->t_end, bp, MAXBP), ibp = 0;
+  /* every corner of the prescribed motion: rate-law ends, table knots, spin-up ends */
+  int capbp = 8 + (m->rot.kind == BD_ROT_TABLE ? m->rot.ntab : 0) + (m->deploying && m->dep.law == BD_DEPLOY_TABLE ? m->dep.ntab : 0);
+  bp = malloc((size_t)capbp * sizeof *bp);
+  if (!bp) { snprintf(res->reason, sizeof res->reason, "out of memory"); goto finish; }
+  int nbp = bd_motion_breakpoints(m, t, m->t_end, bp, capbp), ibp = 0;
   const double dt = m->run.output_interval, t0 = t, tend = m->t_end;
   long kout = 1;
   double tout_next = fmin(t0 + dt, tend), last_prog = now();
@@ -428,6 +430,7 @@ cleanup:
   bd_remap_free(s->rm);
   bd_dense_free(s->dw);
   free(s->y); free(s->ynew); free(s->arm); free(s->tmp); free(s->tmp2); free(s->yworst);
+  free(bp);
   res->status = rc;
   return rc;
 }
