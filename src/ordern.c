@@ -113,6 +113,86 @@ static void shift_inertia(double *A, double *B, double *D, const double *r, int 
   for (int i = 0; i < 9; i++) B[i] -= Ar[i];
 }
 
+/* Eq. (11a-b): Z = M Y and m_kk = Y^T Z (no armature); Y = [v ; b_ax] for a
+ * hinge about a body axis, so only a column of PB and PD and the v terms. */
+static double project_z(const bd_model *m, int k, const double *PA, const double *PB, const double *PD,
+                        const double *Y, double *Z) {
+  const int ax = m->axcode[k];
+  double mkk = 0;
+  if (ax >= 0) {
+    for (int i = 0; i < 3; i++) {
+      Z[i] = PB[3 * i + ax];
+      Z[3 + i] = PD[3 * i + ax];
+    }
+    if (!m->noshift[k]) {
+      for (int i = 0; i < 3; i++) {
+        Z[i] += PA[3 * i] * Y[0] + PA[3 * i + 1] * Y[1] + PA[3 * i + 2] * Y[2];
+        Z[3 + i] += PB[i] * Y[0] + PB[3 + i] * Y[1] + PB[6 + i] * Y[2];
+      }
+      mkk = Y[0] * Z[0] + Y[1] * Z[1] + Y[2] * Z[2];
+    }
+    return mkk + Z[3 + ax];
+  }
+  for (int i = 0; i < 3; i++) {
+    Z[i] = PA[3 * i] * Y[0] + PA[3 * i + 1] * Y[1] + PA[3 * i + 2] * Y[2] +
+           PB[3 * i] * Y[3] + PB[3 * i + 1] * Y[4] + PB[3 * i + 2] * Y[5];
+    Z[3 + i] = PB[i] * Y[0] + PB[3 + i] * Y[1] + PB[6 + i] * Y[2] +
+               PD[3 * i] * Y[3] + PD[3 * i + 1] * Y[4] + PD[3 * i + 2] * Y[5];
+  }
+  for (int j = 0; j < 6; j++) mkk += Y[j] * Z[j];
+  return mkk;
+}
+
+/* Y^T X of Eq. (11c), with the same sparsity as project_z */
+static double y_dot(const bd_model *m, int k, const double *Y, const double *X) {
+  const int ax = m->axcode[k];
+  if (ax >= 0) return (m->noshift[k] ? 0.0 : Y[0] * X[0] + Y[1] * X[1] + Y[2] * X[2]) + X[3 + ax];
+  double yx = 0;
+  for (int j = 0; j < 6; j++) yx += Y[j] * X[j];
+  return yx;
+}
+
+/* Eqs. (12a), (14a): P -= Z Z^T / m_kk, then P <- W^T P W into the inboard basis */
+static void articulate(const bd_model *m, bd_work *ws, int k, double *PA, double *PB, double *PD,
+                       const double *Z) {
+  double s = ws->dinv[k], zs[6];
+  for (int j = 0; j < 6; j++) zs[j] = Z[j] * s;
+  for (int i = 0; i < 3; i++) {
+    for (int j = i; j < 3; j++) {
+      PA[3 * i + j] -= zs[i] * Z[j];
+      PA[3 * j + i] = PA[3 * i + j];
+      PD[3 * i + j] -= zs[3 + i] * Z[3 + j];
+      PD[3 * j + i] = PD[3 * i + j];
+    }
+    for (int j = 0; j < 3; j++) PB[3 * i + j] -= zs[i] * Z[3 + j];
+  }
+  shift_inertia(PA, PB, PD, &ws->rik[3 * k], m->noshift[k]);
+  if (m->axcode[k] >= 0) {
+    int a = m->axcode[k];
+    double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
+    csim_sym(PA, a, c, sn); csim(PB, a, c, sn); csim_sym(PD, a, c, sn);
+  } else {
+    const double *C = &ws->C[9 * k];
+    gsim(PA, C); gsim(PB, C); gsim(PD, C);
+  }
+}
+
+/* Eq. (14b) with correction (f): W^T X, the force F at k* moved to i*
+ * (F, T + r x F) and rotated to the inboard basis */
+static void shift_bias(const bd_model *m, const bd_work *ws, int k, double *X) {
+  if (!m->noshift[k]) v3_addcross(X + 3, &ws->rik[3 * k], X);
+  if (m->axcode[k] >= 0) {
+    int a = m->axcode[k];
+    double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
+    crot(X, a, c, sn); crot(X + 3, a, c, sn);
+  } else {
+    const double *C = &ws->C[9 * k];
+    double t[3];
+    v3_copy(t, X); m3_mulv(X, C, t);
+    v3_copy(t, X + 3); m3_mulv(X + 3, C, t);
+  }
+}
+
 /* Eqs. (15), (16) with correction (e): the outward pass from the stored Z_k,
  * f_k, 1/m_kk and W; u'_N = -f_N / m_NN, then each body in turn, passing
  * W (a_0^i, alpha_0^i) + Y_k u'_k outward (kept in ws->A). */
@@ -238,73 +318,21 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
       }
       v3_addcross(X + 3, wk, Iw);
     }
-    /* Eq. (11a): Z = M Y */
+    /* Eq. (11a-b), plus joint armature if asked (preconditioner, DESIGN.md 4) */
     const double *Y = &ws->Y[6 * k];
     double *Z = &ws->Z[6 * k];
-    double mkk = 0, yx = 0;
-    const int ax = m->axcode[k];
-    if (ax >= 0) { /* Y = [v ; b_ax]: Z = [PA v + PB_(:,ax) ; PB^T v + PD_(:,ax)] */
-      for (int i = 0; i < 3; i++) {
-        Z[i] = PB[3 * i + ax];
-        Z[3 + i] = PD[3 * i + ax];
-      }
-      if (!m->noshift[k]) {
-        for (int i = 0; i < 3; i++) {
-          Z[i] += PA[3 * i] * Y[0] + PA[3 * i + 1] * Y[1] + PA[3 * i + 2] * Y[2];
-          Z[3 + i] += PB[i] * Y[0] + PB[3 + i] * Y[1] + PB[6 + i] * Y[2];
-        }
-        mkk = Y[0] * Z[0] + Y[1] * Z[1] + Y[2] * Z[2];
-        yx = Y[0] * X[0] + Y[1] * X[1] + Y[2] * X[2];
-      }
-      mkk += Z[3 + ax];
-      yx += X[3 + ax];
-    } else {
-      for (int i = 0; i < 3; i++) {
-        Z[i] = PA[3 * i] * Y[0] + PA[3 * i + 1] * Y[1] + PA[3 * i + 2] * Y[2] +
-               PB[3 * i] * Y[3] + PB[3 * i + 1] * Y[4] + PB[3 * i + 2] * Y[5];
-        Z[3 + i] = PB[i] * Y[0] + PB[3 + i] * Y[1] + PB[6 + i] * Y[2] +
-                   PD[3 * i] * Y[3] + PD[3 * i + 1] * Y[4] + PD[3 * i + 2] * Y[5];
-      }
-      for (int j = 0; j < 6; j++) { mkk += Y[j] * Z[j]; yx += Y[j] * X[j]; }
-    }
-    /* Eq. (11b), plus joint armature if asked (preconditioner, DESIGN.md 4) */
-    if (armature) mkk += armature[k];
+    double mkk = project_z(m, k, PA, PB, PD, Y, Z) + (armature ? armature[k] : 0.0);
     if (!(mkk > 0)) return -1;
     /* Eq. (11c) with correction (d): f_k = Y^T X - tau_k, tau_k applied by i on k */
-    double fk = yx - bd_hinge_torque(m, in, k, q[k], u[k]);
+    double fk = y_dot(m, k, Y, X) - bd_hinge_torque(m, in, k, q[k], u[k]);
     ws->dinv[k] = 1.0 / mkk;
     ws->f[k] = fk;
     if (k == N - 1) break;
-    /* Eq. (12): M -= Z Z^T / m_kk, X -= Z f_k / m_kk */
+    /* Eq. (12b): X -= Z f_k / m_kk; Eqs. (12a), (14): the inertia to the inboard body */
     double s = ws->dinv[k];
-    double zs[6];
-    for (int j = 0; j < 6; j++) zs[j] = Z[j] * s;
-    for (int i = 0; i < 3; i++) {
-      for (int j = i; j < 3; j++) {
-        PA[3 * i + j] -= zs[i] * Z[j];
-        PA[3 * j + i] = PA[3 * i + j];
-        PD[3 * i + j] -= zs[3 + i] * Z[3 + j];
-        PD[3 * j + i] = PD[3 * i + j];
-      }
-      for (int j = 0; j < 3; j++) PB[3 * i + j] -= zs[i] * Z[3 + j];
-    }
     for (int j = 0; j < 6; j++) X[j] -= Z[j] * fk * s;
-    /* Eq. (14): shift to the inboard body with W (correction f) */
-    const double *C = &ws->C[9 * k], *r = &ws->rik[3 * k];
-    shift_inertia(PA, PB, PD, r, m->noshift[k]);
-    /* W^T X: force F at k* -> at i*: (F, T + r x F), then rotate to the i basis */
-    if (!m->noshift[k]) v3_addcross(X + 3, r, X);
-    if (m->axcode[k] >= 0) {
-      int a = m->axcode[k];
-      double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
-      csim_sym(PA, a, c, sn); csim(PB, a, c, sn); csim_sym(PD, a, c, sn);
-      crot(X, a, c, sn); crot(X + 3, a, c, sn);
-    } else {
-      gsim(PA, C); gsim(PB, C); gsim(PD, C);
-      double t[3];
-      v3_copy(t, X); m3_mulv(X, C, t);
-      v3_copy(t, X + 3); m3_mulv(X + 3, C, t);
-    }
+    articulate(m, ws, k, PA, PB, PD, Z);
+    shift_bias(m, ws, k, X);
   }
 
   /* ---- Forward pass (accelerations), root N -> tip 1 ----------------------- */
@@ -352,40 +380,12 @@ int bd_ordern_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const
       PA[0] += mk; PA[4] += mk; PA[8] += mk;
       for (int j = 0; j < 9; j++) PD[j] += Ik[j];
     }
-    const double *Y = &ws->Y[6 * k];
     double *Z = &ws->Z[6 * k];
-    for (int i = 0; i < 3; i++) {
-      Z[i] = PA[3 * i] * Y[0] + PA[3 * i + 1] * Y[1] + PA[3 * i + 2] * Y[2] +
-             PB[3 * i] * Y[3] + PB[3 * i + 1] * Y[4] + PB[3 * i + 2] * Y[5];
-      Z[3 + i] = PB[i] * Y[0] + PB[3 + i] * Y[1] + PB[6 + i] * Y[2] +
-                 PD[3 * i] * Y[3] + PD[3 * i + 1] * Y[4] + PD[3 * i + 2] * Y[5];
-    }
-    double mkk = 0;
-    for (int j = 0; j < 6; j++) mkk += Y[j] * Z[j];
-    if (armature) mkk += armature[k];
+    double mkk = project_z(m, k, PA, PB, PD, &ws->Y[6 * k], Z) + (armature ? armature[k] : 0.0);
     if (!(mkk > 0)) return -1;
     ws->dinv[k] = 1.0 / mkk;
     if (k == N - 1) break;
-    double s = ws->dinv[k], zs[6];
-    for (int j = 0; j < 6; j++) zs[j] = Z[j] * s;
-    for (int i = 0; i < 3; i++) {
-      for (int j = i; j < 3; j++) {
-        PA[3 * i + j] -= zs[i] * Z[j];
-        PA[3 * j + i] = PA[3 * i + j];
-        PD[3 * i + j] -= zs[3 + i] * Z[3 + j];
-        PD[3 * j + i] = PD[3 * i + j];
-      }
-      for (int j = 0; j < 3; j++) PB[3 * i + j] -= zs[i] * Z[3 + j];
-    }
-    shift_inertia(PA, PB, PD, &ws->rik[3 * k], m->noshift[k]);
-    if (m->axcode[k] >= 0) {
-      int a = m->axcode[k];
-      double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
-      csim_sym(PA, a, c, sn); csim(PB, a, c, sn); csim_sym(PD, a, c, sn);
-    } else {
-      const double *C = &ws->C[9 * k];
-      gsim(PA, C); gsim(PB, C); gsim(PD, C);
-    }
+    articulate(m, ws, k, PA, PB, PD, Z);
   }
   return 0;
 }
@@ -397,25 +397,12 @@ void bd_ordern_solve(const bd_model *m, bd_work *ws, int N, const double *tau, d
   double X[6] = {0};
   for (int k = 0; k < N; k++) {
     const double *Y = &ws->Y[6 * k], *Z = &ws->Z[6 * k];
-    double yx = 0;
-    for (int j = 0; j < 6; j++) yx += Y[j] * X[j];
-    double fk = yx - tau[k];
+    double fk = y_dot(m, k, Y, X) - tau[k];
     ws->f[k] = fk;
     if (k == N - 1) break;
     double s = fk * ws->dinv[k];
     for (int j = 0; j < 6; j++) X[j] -= Z[j] * s;
-    const double *r = &ws->rik[3 * k];
-    if (!m->noshift[k]) v3_addcross(X + 3, r, X);
-    if (m->axcode[k] >= 0) {
-      int a = m->axcode[k];
-      double c = ws->cs[2 * k], sn = ws->cs[2 * k + 1];
-      crot(X, a, c, sn); crot(X + 3, a, c, sn);
-    } else {
-      const double *C = &ws->C[9 * k];
-      double t[3];
-      v3_copy(t, X); m3_mulv(X, C, t);
-      v3_copy(t, X + 3); m3_mulv(X + 3, C, t);
-    }
+    shift_bias(m, ws, k, X);
   }
   outward_pass(m, ws, N, x);
 }

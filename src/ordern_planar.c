@@ -43,6 +43,23 @@ static inline void shift_rotate(double *P, const double *r, double c, double s) 
   P[5] = f1;
 }
 
+/* Eqs. 10c, 11a-b: Y = (r2 x b3 ; b3), Z = P Y; returns m_kk = Y^T Z (no armature) */
+static inline double planar_z(const double *P, const double *r2, double *Z) {
+  const double y0 = r2[1], y1 = -r2[0];
+  Z[0] = P[0] * y0 + P[1] * y1 + P[2];
+  Z[1] = P[1] * y0 + P[3] * y1 + P[4];
+  Z[2] = P[2] * y0 + P[4] * y1 + P[5];
+  return Z[0] * y0 + Z[1] * y1 + Z[2];
+}
+
+/* Eqs. 12a, 14a: P -= Z Z^T / m_kk, then shift and rotate to the inboard body */
+static inline void planar_articulate(bd_work *ws, int k, double *P, const double *Z) {
+  double sm = ws->dinv[k], z0 = Z[0] * sm, z1 = Z[1] * sm, z2 = Z[2] * sm;
+  P[0] -= z0 * Z[0]; P[1] -= z0 * Z[1]; P[2] -= z0 * Z[2];
+  P[3] -= z1 * Z[1]; P[4] -= z1 * Z[2]; P[5] -= z2 * Z[2];
+  shift_rotate(P, &ws->rik[3 * k], ws->cs[2 * k], ws->cs[2 * k + 1]);
+}
+
 /* the outward pass root -> tip (Eqs. 15-16, correction e) from the stored
  * Z_k, f_k, 1/m_kk; the root's (a_1, a_2, alpha_3) is kept for the wrench */
 static void outward(const bd_model *m, bd_work *ws, int N, double *udot) {
@@ -118,23 +135,17 @@ int bd_planar_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
       }
       v3_addcross(X + 3, wk, Iw);
     }
-    const double y0 = r2[1], y1 = -r2[0]; /* Y = (r2 x b3 ; b3), Eq. 10c */
     double *Z = &ws->Z[6 * k];
-    Z[0] = P[0] * y0 + P[1] * y1 + P[2];  /* Eq. 11a */
-    Z[1] = P[1] * y0 + P[3] * y1 + P[4];
-    Z[2] = P[2] * y0 + P[4] * y1 + P[5];
-    double mkk = Z[0] * y0 + Z[1] * y1 + Z[2] + (armature ? armature[k] : 0.0); /* Eq. 11b */
+    double mkk = planar_z(P, r2, Z) + (armature ? armature[k] : 0.0); /* Eqs. 11a-b */
     if (!(mkk > 0)) return -1;
-    double fk = X[0] * y0 + X[1] * y1 + X[5] - bd_hinge_torque(m, in, k, q[k], u[k]); /* Eq. 11c (d) */
+    double fk = X[0] * r2[1] - X[1] * r2[0] + X[5] - bd_hinge_torque(m, in, k, q[k], u[k]); /* Eq. 11c (d) */
     ws->dinv[k] = 1.0 / mkk;
     ws->f[k] = fk;
     if (k == N - 1) break;
-    double sm = ws->dinv[k], z0 = Z[0] * sm, z1 = Z[1] * sm, z2 = Z[2] * sm; /* Eq. 12 */
-    P[0] -= z0 * Z[0]; P[1] -= z0 * Z[1]; P[2] -= z0 * Z[2];
-    P[3] -= z1 * Z[1]; P[4] -= z1 * Z[2]; P[5] -= z2 * Z[2];
-    X[0] -= z0 * fk; X[1] -= z1 * fk; X[5] -= z2 * fk;
+    double sm = ws->dinv[k]; /* Eq. 12b */
+    X[0] -= Z[0] * sm * fk; X[1] -= Z[1] * sm * fk; X[5] -= Z[2] * sm * fk;
+    planar_articulate(ws, k, P, Z);                                   /* Eqs. 12a, 14a */
     const double *r = &ws->rik[3 * k], c = ws->cs[2 * k], s = ws->cs[2 * k + 1];
-    shift_rotate(P, r, c, s);                                         /* Eq. 14a */
     v3_addcross(X + 3, r, X);                                         /* Eq. 14b */
     rz(X, c, s);
     rz(X + 3, c, s);
@@ -176,19 +187,12 @@ int bd_planar_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const
   for (int k = 0; k < N; k++) {
     const double *r2 = &m->r2[3 * k];
     if (!m->inert[k]) { P[0] += m->mass[k]; P[3] += m->mass[k]; P[5] += m->inertia[9 * k + 8]; }
-    const double y0 = r2[1], y1 = -r2[0];
     double *Z = &ws->Z[6 * k];
-    Z[0] = P[0] * y0 + P[1] * y1 + P[2];
-    Z[1] = P[1] * y0 + P[3] * y1 + P[4];
-    Z[2] = P[2] * y0 + P[4] * y1 + P[5];
-    double mkk = Z[0] * y0 + Z[1] * y1 + Z[2] + (armature ? armature[k] : 0.0);
+    double mkk = planar_z(P, r2, Z) + (armature ? armature[k] : 0.0);
     if (!(mkk > 0)) return -1;
     ws->dinv[k] = 1.0 / mkk;
     if (k == N - 1) break;
-    double sm = ws->dinv[k], z0 = Z[0] * sm, z1 = Z[1] * sm, z2 = Z[2] * sm;
-    P[0] -= z0 * Z[0]; P[1] -= z0 * Z[1]; P[2] -= z0 * Z[2];
-    P[3] -= z1 * Z[1]; P[4] -= z1 * Z[2]; P[5] -= z2 * Z[2];
-    shift_rotate(P, &ws->rik[3 * k], ws->cs[2 * k], ws->cs[2 * k + 1]);
+    planar_articulate(ws, k, P, Z);
   }
   return 0;
 }
