@@ -14,7 +14,6 @@
 
 #include "boomdyn.h"
 
-static const char *solver_name[] = {"bdf-dense", "bdf-gmres", "bdf-pgmres", "adams"};
 
 typedef struct { double tip; } last_row;
 static void on_row(void *ctx, const bd_obs *ob, const double *y) {
@@ -63,7 +62,7 @@ static void table(const char *casefile, double L, double beta, double t_end, int
   int n_end = (int)ceil(149.99625 / L);
   printf("\nextrusion, L = %g m (n up to %d), %s, %s; rtol = atol = %g; reference: %s at %g\n", L,
          n_end, beta > 0 ? "stiffness-proportional damping beta" : "undamped (the paper's model)",
-         t_end > 0 ? "first part of the run" : "whole run", tol, solver_name[refsv], reftol);
+         t_end > 0 ? "first part of the run" : "whole run", tol, bd_solver_name((bd_solver_kind)refsv), reftol);
   if (beta > 0) printf("  beta = %g s (zeta = beta w / 2: %.2g at the highest joint mode)\n", beta,
                        beta * 2 * sqrt(m->k1 / (m->rho * L * L * L)) / 2);
   run(m, &r, &tip_ref);
@@ -73,13 +72,13 @@ static void table(const char *casefile, double L, double beta, double t_end, int
          "tip_y m", "|err| m");
   for (int sv = 0; sv < 4; sv++) {
     if (sv == BD_SOLVER_BDF_DENSE && skip_dense) {
-      printf("  %-11s %10s   (skipped: dense 2N x 2N LU and finite-difference Jacobian at N = %d)\n", solver_name[sv], "-", n_end);
+      printf("  %-11s %10s   (skipped: dense 2N x 2N LU and finite-difference Jacobian at N = %d)\n", bd_solver_name((bd_solver_kind)sv), "-", n_end);
       continue;
     }
     m = wisp(casefile, L, beta, sv, tol, t_end);
     double tip;
     int rc = run(m, &r, &tip);
-    printf("  %-11s %10.2f %10ld %11ld %11ld %14.9f %12.3e%s\n", solver_name[sv], r.wall, r.st.steps, r.st.rhs_evals,
+    printf("  %-11s %10.2f %10ld %11ld %11ld %14.9f %12.3e%s\n", bd_solver_name((bd_solver_kind)sv), r.wall, r.st.steps, r.st.rhs_evals,
            r.st.lin_iters, tip, fabs(tip - tip_ref), rc ? "  (failed)" : "");
     fflush(stdout);
     bd_model_free(m);

@@ -110,6 +110,9 @@ typedef enum {
   BD_SOLVER_AUTO /* resolved at compile: adams without hinge damping, bdf-pgmres with it (README) */
 } bd_solver_kind;
 
+/* The case-file name of a solver ("bdf-dense", ..., "auto"). */
+const char *bd_solver_name(bd_solver_kind k);
+
 #define BD_MAXPROBE 16
 
 /* How to run: solver, tolerances, outputs. */

@@ -322,6 +322,11 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
   return m;
 }
 
+const char *bd_solver_name(bd_solver_kind k) {
+  static const char *names[] = {"bdf-dense", "bdf-gmres", "bdf-pgmres", "adams", "auto"};
+  return (unsigned)k < sizeof names / sizeof names[0] ? names[k] : "?";
+}
+
 double bd_hinge_torque(const bd_model *m, const bd_instant *in, int k, double q, double u) {
   double kk = (m->dpj && m->joint[k] == in->n) ? in->kroot : m->stiff[k];
   return -kk * (q - m->rest[k]) - (m->damp[k] + m->beta * kk) * u;
@@ -348,11 +353,8 @@ void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {
     fprintf(out, "run starts: %.9g s; motion stops: %.9g s at %.9g m; links %d -> %d\n", m->t_start, m->t_stop,
             m->l_stop, bd_deploy_initial_links(m), bd_deploy_final_links(m));
   }
-  {
-    static const char *solvers[] = {"bdf-dense", "bdf-gmres", "bdf-pgmres", "adams", "auto"};
-    if (m->t_end >= 0) fprintf(out, "run ends: %.9g s; solver: %s\n", m->t_end, solvers[m->run.solver]);
-    else fprintf(out, "run ends: (run.t_end not given); solver: %s\n", solvers[m->run.solver]);
-  }
+  if (m->t_end >= 0) fprintf(out, "run ends: %.9g s; solver: %s\n", m->t_end, bd_solver_name(m->run.solver));
+  else fprintf(out, "run ends: (run.t_end not given); solver: %s\n", bd_solver_name(m->run.solver));
   fprintf(out, "bodies N (DOF): %d\ntotal mass: %.9g kg\n", in->N, mt);
   fprintf(out, "%5s %5s %12s %24s %14s %12s\n", "body", "joint", "mass", "axis", "stiffness", "damping");
   for (int k = 0; k < in->N; k++) {

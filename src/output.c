@@ -129,14 +129,13 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
   int rc = 0;
   FILE *s = open_tmp(o, 2, "summary.json", err, errlen);
   if (s) {
-    static const char *solvers[] = {"bdf-dense", "bdf-gmres", "bdf-pgmres", "adams"};
     fprintf(s, "{\n  \"case\": ");
     jstr(s, m->name);
     fprintf(s, ",\n  \"boomdyn_version\": \"%s\",\n  \"exit\": \"%s\",\n  \"reason\": ", BD_VERSION,
             r->status == 0 ? "completed" : "failed");
     jstr(s, r->reason);
     fprintf(s, ",\n  \"method\": \"%s\",\n  \"solver\": \"%s\",\n", r->method_dense ? "dense" : "ordern",
-            solvers[m->run.solver]);
+            bd_solver_name(m->run.solver));
     jnum(s, "t_start", m->t_start, 1);
     jnum(s, "t_end", m->t_end, 1);
     jnum(s, "t_reached", r->t_reached, 1);
