@@ -84,6 +84,10 @@ bench: all
 $(BUILD)/bench_mujoco: bench/bench_mujoco.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -lmujoco -o $@
 
+# ARKStep experiments (issue 9): the only program that links ARKODE
+$(BUILD)/bench_solvers: bench/bench_solvers.c $(BUILD)/libboomdyn.a
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -lsundials_arkode -o $@
+
 $(BUILD)/bench_%: bench/bench_%.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -o $@
 

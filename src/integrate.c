@@ -164,6 +164,8 @@ static int solver_build(sim *s, double t) {
   s->yv = N_VNew_Serial(n2, s->ctx);
   if (!s->yv) return -1;
   memcpy(N_VGetArrayPointer(s->yv), s->y, (size_t)n2 * sizeof(double));
+  /* fused vector operations: CVODE's linear combinations in one pass */
+  if (N_VEnableFusedOps_Serial(s->yv, SUNTRUE)) return -1;
   s->cv = CVodeCreate(r->solver == BD_SOLVER_ADAMS ? CV_ADAMS : CV_BDF, s->ctx);
   if (!s->cv) return -1;
   CVodeSetErrHandlerFn(s->cv, errh, s);
@@ -179,8 +181,11 @@ static int solver_build(sim *s, double t) {
     if (!s->A || !s->LS || CVodeSetLinearSolver(s->cv, s->LS, s->A) != CV_SUCCESS) return -1;
     break;
   case BD_SOLVER_BDF_GMRES:
+  case BD_SOLVER_BDF2_PGMRES:
   case BD_SOLVER_BDF_PGMRES: {
-    int pre = r->solver == BD_SOLVER_BDF_PGMRES;
+    int pre = r->solver != BD_SOLVER_BDF_GMRES;
+    /* order <= 2: A-stable on the undamped joint modes (issue 9) */
+    if (r->solver == BD_SOLVER_BDF2_PGMRES && CVodeSetMaxOrd(s->cv, 2) != CV_SUCCESS) return -1;
     s->LS = SUNLinSol_SPGMR(s->yv, pre ? SUN_PREC_LEFT : SUN_PREC_NONE, 30, s->ctx);
     if (!s->LS || CVodeSetLinearSolver(s->cv, s->LS, NULL) != CV_SUCCESS) return -1;
     if (pre && CVodeSetPreconditioner(s->cv, psetup, psolve) != CV_SUCCESS) return -1;

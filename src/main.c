@@ -14,6 +14,7 @@ static void usage(FILE *f) {
           "usage: boomdyn run CASE.yaml [-o DIR] [--method ordern|dense] [--quiet] [--set KEY=VALUE ...]\n"
           "       boomdyn check CASE.yaml [--t T] [--set KEY=VALUE ...]\n"
           "       boomdyn plot DIR [options of scripts/plot.sh]\n"
+          "       boomdyn converge CASE.yaml [--levels K] [--at length=X|time=X ...] [-o DIR] [--set KEY=VALUE ...]\n"
           "       boomdyn accel CASE.yaml [--t T] [--method ordern|dense] < STATE\n"
           "       boomdyn --version\n"
           "STATE: 2N numbers q_1..q_N u_1..u_N (tip first); accel prints u'_1..u'_N.\n");
@@ -144,6 +145,7 @@ static int cmd_run(const bd_model *m, const cli *c) {
   o.method_dense = !strcmp(c->method, "dense");
   o.progress = !c->quiet && isatty(fileno(stderr));
   bd_run_result r;
+  if (m->warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, m->warning);
   int rc = bd_run(m, &o, &r);
   if (rc == 2) {
     fprintf(stderr, "boomdyn: %s: %s\n", c->file, r.reason);
@@ -164,23 +166,25 @@ static int cmd_run(const bd_model *m, const cli *c) {
   return rc;
 }
 
-/* boomdyn plot DIR: the plotting script lives in the source tree's scripts/
- * (BOOMDYN_SCRIPTS overrides); found from the binary's own location. */
-static int cmd_plot(int argc, char **argv) {
+/* boomdyn plot DIR, boomdyn converge CASE: the scripts live in the source
+ * tree's scripts/ (BOOMDYN_SCRIPTS overrides); found from the binary's own
+ * location, which they get in BOOMDYN_BIN. */
+static int cmd_script(const char *cmd, const char *file, int argc, char **argv) {
   char exe[1024], script[1200];
   const char *dir = getenv("BOOMDYN_SCRIPTS");
+  ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n < 0) { fprintf(stderr, "boomdyn: %s: cannot locate the boomdyn binary\n", cmd); return 2; }
+  exe[n] = 0;
+  setenv("BOOMDYN_BIN", exe, 1);
   if (dir) {
-    snprintf(script, sizeof script, "%s/plot.sh", dir);
+    snprintf(script, sizeof script, "%s/%s", dir, file);
   } else {
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n < 0) { fprintf(stderr, "boomdyn: plot: cannot locate the boomdyn binary\n"); return 2; }
-    exe[n] = 0;
     char *slash = strrchr(exe, '/');
     if (slash) *slash = 0;
-    snprintf(script, sizeof script, "%s/../scripts/plot.sh", exe);
+    snprintf(script, sizeof script, "%s/../scripts/%s", exe, file);
   }
   if (access(script, X_OK)) {
-    fprintf(stderr, "boomdyn: plot: %s not found (set BOOMDYN_SCRIPTS to the scripts/ folder)\n", script);
+    fprintf(stderr, "boomdyn: %s: %s not found (set BOOMDYN_SCRIPTS to the scripts/ folder)\n", cmd, script);
     return 2;
   }
   char *args[64];
@@ -189,14 +193,18 @@ static int cmd_plot(int argc, char **argv) {
   for (int i = 2; i < argc && k < 63; i++) args[k++] = argv[i];
   args[k] = NULL;
   execv(script, args);
-  fprintf(stderr, "boomdyn: plot: cannot run %s\n", script);
+  fprintf(stderr, "boomdyn: %s: cannot run %s\n", cmd, script);
   return 2;
 }
 
 int main(int argc, char **argv) {
   if (argc >= 2 && !strcmp(argv[1], "plot")) {
     if (argc < 3) { usage(stderr); return 2; }
-    return cmd_plot(argc, argv);
+    return cmd_script("plot", "plot.sh", argc, argv);
+  }
+  if (argc >= 2 && !strcmp(argv[1], "converge")) {
+    if (argc < 3) { usage(stderr); return 2; }
+    return cmd_script("converge", "converge", argc, argv);
   }
   if (argc == 2 && (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version"))) {
     printf("boomdyn %s\n", BD_VERSION);

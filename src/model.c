@@ -234,6 +234,47 @@ static int rotation_axis(const bd_rot_spec *r, double ax[3]) {
   return 0;
 }
 
+/* `auto` and the forced-solver warning (README, Solvers; issue 9).  BDF at
+ * orders 3-5 is not A-stable: on lightly damped oscillatory joint modes with
+ * h w in its unstable lobes it grows them and still reports success (measured:
+ * bdf-pgmres on the undamped L = 1.25 m WISP extrusion at rtol 1e-3 gives
+ * -41.9 m for -16.34 m).  Capped at order 2 it is A-stable.  So `auto` picks
+ * Adams without damping (its step is bounded by the joint modes, and it is
+ * the fastest at the shipped tolerances) and bdf2-pgmres with damping; a
+ * forced BDF of order up to 5 on a model with an oscillatory hinge whose
+ * highest joint mode is damped below 0.62 of critical (cos 51.8 deg, the
+ * BDF5 stability wedge) gets a warning. */
+static void solver_choice(bd_model *m, int is_auto) {
+  int damped = m->beta > 0, oscill = 0;
+  double zeta_min = INFINITY;
+  for (int k = 0; k < m->nmax; k++) {
+    damped |= m->damp[k] > 0;
+    double kk = m->stiff[k];
+    if (!(kk > 0)) continue;
+    /* the hinge's own mode: inertia of the link outboard of it about the hinge */
+    double I = 0;
+    if (m->dpj) I = m->rho * m->L * m->L * m->L;
+    else {
+      const double *r = &m->r2[3 * k];
+      I = m->mass[k] * (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]) + m->inertia[9 * k] + m->inertia[9 * k + 4] +
+          m->inertia[9 * k + 8];
+    }
+    if (!(I > 0)) continue;
+    oscill = 1;
+    double w = m->dpj ? 2 * sqrt(kk / I) : sqrt(kk / I);
+    double zeta = (m->damp[k] + m->beta * kk) * w / (2 * kk);
+    if (zeta < zeta_min) zeta_min = zeta;
+  }
+  if (is_auto) m->run.solver = damped ? BD_SOLVER_BDF2_PGMRES : BD_SOLVER_ADAMS;
+  int high_order_bdf = m->run.solver == BD_SOLVER_BDF_DENSE || m->run.solver == BD_SOLVER_BDF_GMRES ||
+                       m->run.solver == BD_SOLVER_BDF_PGMRES;
+  if (high_order_bdf && oscill && zeta_min < 0.62)
+    snprintf(m->warning, sizeof m->warning,
+             "solver %s: BDF orders 3-5 are unstable on oscillatory joint modes damped below 0.62 of critical "
+             "(here %.2g): the result may be wrong without a solver failure; use bdf2-pgmres or adams",
+             bd_solver_name(m->run.solver), zeta_min);
+}
+
 bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
   bd_model *m = calloc(1, sizeof *m);
   if (!m) { snprintf(err, errlen, "out of memory"); return NULL; }
@@ -298,14 +339,7 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
     m->deploying = 1;
     if (bd_deploy_setup(m, err, errlen)) { bd_model_free(m); return NULL; }
   }
-  if (m->run.solver == BD_SOLVER_AUTO) {
-    /* measured (README, Performance): with undamped hinges the excited joint
-     * modes bound every solver's step, and Adams is fastest; with damping
-     * they decay and BDF with the order-n preconditioner steps over them */
-    int damped = m->beta > 0;
-    for (int k = 0; k < m->nmax; k++) damped |= m->damp[k] > 0;
-    m->run.solver = damped ? BD_SOLVER_BDF_PGMRES : BD_SOLVER_ADAMS;
-  }
+  solver_choice(m, s->run.solver == BD_SOLVER_AUTO);
   m->t_end = s->run.t_end;
   if (m->t_end < 0 && m->deploying) m->t_end = m->t_stop + s->run.hold;
   /* initial state, zero-padded to the largest chain */
@@ -323,7 +357,7 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
 }
 
 const char *bd_solver_name(bd_solver_kind k) {
-  static const char *names[] = {"bdf-dense", "bdf-gmres", "bdf-pgmres", "adams", "auto"};
+  static const char *names[] = {"bdf-dense", "bdf-gmres", "bdf-pgmres", "adams", "auto", "bdf2-pgmres"};
   return (unsigned)k < sizeof names / sizeof names[0] ? names[k] : "?";
 }
 
