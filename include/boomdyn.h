@@ -58,6 +58,8 @@ typedef struct bd_beam_spec {
   double tip_mass;       /* extra mass at particle 1, kg */
   double tip_inertia[3]; /* its central principal inertia (b1, b2, b3 of link 1), kg m^2 */
   double tip_force[3];   /* constant force on the tip, link 1's basis (a follower load), N */
+  int mass_distributed;  /* beam.mass_model: 0 lumped (the paper's particle at each link's
+                          * outer end), 1 distributed (mass centre at mid-link, rho L^3/12) */
 } bd_beam_spec;
 
 typedef enum {
@@ -176,6 +178,9 @@ typedef struct bd_model {
   /* beam */
   double L, rho, EI, k1, shear_flex; /* shear_flex = 1/(kappa A G), 0 without shear */
   double beta;           /* stiffness-proportional hinge damping (s): c = damp + beta k */
+  int distributed;       /* beam.mass_model distributed: link mass centres at mid-link */
+  double r1_root[3];     /* beams: r1 of the root body (k = N - 1), always 0: the root
+                          * hinge is at A whichever body is the root (bd_r1) */
   /* base */
   bd_rot_spec rot;       /* copy; table arrays owned by the model */
   bd_trans_spec trans;
@@ -197,6 +202,12 @@ typedef struct bd_model {
   char name[128];
   char warning[256];     /* "" or why the forced solver may give a wrong answer */
 } bd_model;
+
+/* r1 of body k in a chain of N bodies (DESIGN.md 1): the model's, except a
+ * beam's root hinge, which sits at A (r1 = 0) whichever body is the root. */
+static inline const double *bd_r1(const bd_model *m, int k, int N) {
+  return (m->dpj && k == N - 1) ? m->r1_root : &m->r1[3 * k];
+}
 
 /* Compile a spec; returns NULL with a message in err on failure. */
 bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen);
@@ -323,6 +334,13 @@ void bd_chain_positions(const bd_model *m, const bd_instant *in, const double *q
  * angular velocities relative to B and orientations, all in the B basis. */
 void bd_chain_velocities(const bd_model *m, const bd_instant *in, const double *q, const double *u,
                          double *pos, double *vel, double *omega, double *C_Bk);
+
+/* Beams: the outer end of each link j+1 (the particle of the lumped model; the
+ * tip is link 1's) and its velocity relative to B, B basis, at the link body's
+ * index k = j dpj: ends[3k], vends[3k] (other entries untouched; u and vends
+ * may be NULL).  What the outputs and the remap call the beam's points. */
+void bd_beam_ends(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *ends,
+                  double *vends);
 
 /* ------------------------------------------------------------ deployment --- */
 /* The retraction remap (Eqs. 22-25) through KLU; workspace for the largest chain. */

@@ -776,8 +776,18 @@ static const fld tip_tab[] = {
     BEAMF("force", h_vec3, tip_force, CN_ANY, 0, 0),
 };
 
+static const char *const mass_model_names[] = {"lumped", "distributed"};
+static int h_mass_model(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  int k;
+  UNUSED(f);
+  if (get_enum(c, v, p, mass_model_names, NF(mass_model_names), &k)) return 2;
+  ((bd_beam_spec *)b)->mass_distributed = k;
+  return 0;
+}
+
 static const fld beam_tab[] = {
     {"model", h_model, 0, CN_ANY, 0, 0, NULL, 0},
+    {"mass_model", h_mass_model, 0, CN_ANY, 0, 0, NULL, 0},
     BEAMF("links", h_links, links, CN_ANY, 0, 0), /* required without a deployment: h_beam */
     BEAMF("segment_length", h_num, L, CN_POS, 0, ALWAYS),
     BEAMF("rho", h_num, rho, CN_POS, 0, ALWAYS),

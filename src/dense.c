@@ -143,7 +143,7 @@ static int system_r(const bd_model *m, DTYPE *dw, const bd_instant *in, const do
     dreal *CB = dw->CB + 9 * k, *Hk = dw->H + 3 * k, *pk = dw->p + 3 * k;
     ld(ax, m->axis + 3 * k, 3);
     ld(C0, m->C0 + 9 * k, 9);
-    ld(r1, m->r1 + 3 * k, 3);
+    ld(r1, bd_r1(m, k, N), 3);
     ld(r2, m->r2 + 3 * k, 3);
     rodrigues(R, ax, q[k]);
     mul33(Cik, C0, R);

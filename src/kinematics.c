@@ -10,7 +10,7 @@ void bd_chain_positions(const bd_model *m, const bd_instant *in, const double *q
   for (int j = 0; j < 3; j++) pi[j] = in->d * m->anchor_dir[j]; /* A */
   for (int k = in->N - 1; k >= 0; k--) {
     /* hinge k = i* + C_Bi r1 (root: A + r1, r1 in B) */
-    m3_mulv(t, Ci, &m->r1[3 * k]);
+    m3_mulv(t, Ci, bd_r1(m, k, in->N));
     for (int j = 0; j < 3; j++) h[j] = pi[j] + t[j];
     m3_rot(R, &m->axis[3 * k], q[k]);
     m3_mul(Cik, &m->C0[9 * k], R);
@@ -25,8 +25,11 @@ void bd_chain_positions(const bd_model *m, const bd_instant *in, const double *q
   }
 }
 
-void bd_chain_velocities(const bd_model *m, const bd_instant *in, const double *q, const double *u,
-                         double *pos, double *vel, double *omega, double *C_Bk) {
+/* One root -> tip pass: mass centres (pos, vel, omega, C_Bk) and, for beams,
+ * the outer end of each link (ends, vends at the link bodies' indices). u may
+ * be NULL when no velocity is asked for. */
+static void chain_pass(const bd_model *m, const bd_instant *in, const double *q, const double *u,
+                       double *pos, double *vel, double *omega, double *C_Bk, double *ends, double *vends) {
   double Ci[9], Ck[9], R[9], Cik[9], pi[3], vi[3], wi[3] = {0, 0, 0}, t[3], h[3], vh[3];
   m3_identity(Ci);
   for (int j = 0; j < 3; j++) {
@@ -36,7 +39,7 @@ void bd_chain_velocities(const bd_model *m, const bd_instant *in, const double *
   int root = 1;
   for (int k = in->N - 1; k >= 0; k--) {
     /* hinge point k, fixed in the inboard body (root: fixed in B, offset from A) */
-    m3_mulv(t, Ci, &m->r1[3 * k]);
+    m3_mulv(t, Ci, bd_r1(m, k, in->N));
     for (int j = 0; j < 3; j++) h[j] = pi[j] + t[j];
     v3_copy(vh, vi);
     if (!root) v3_addcross(vh, wi, t);
@@ -46,7 +49,17 @@ void bd_chain_velocities(const bd_model *m, const bd_instant *in, const double *
     m3_mul(Ck, Ci, Cik);
     double ax[3];
     m3_mulv(ax, Ck, &m->axis[3 * k]);
-    for (int j = 0; j < 3; j++) wi[j] += u[k] * ax[j]; /* angular velocity of k relative to B */
+    if (u) for (int j = 0; j < 3; j++) wi[j] += u[k] * ax[j]; /* angular velocity of k relative to B */
+    if (ends && (m->dpj == 1 || k % 2 == 0)) { /* link body: its outer end, L along its b1 */
+      double e[3] = {m->L * Ck[0], m->L * Ck[3], m->L * Ck[6]};
+      for (int j = 0; j < 3; j++) ends[3 * k + j] = h[j] + e[j];
+      if (vends) {
+        double ve[3];
+        v3_copy(ve, vh);
+        v3_addcross(ve, wi, e);
+        v3_copy(&vends[3 * k], ve);
+      }
+    }
     m3_mulv(t, Ck, &m->r2[3 * k]);
     for (int j = 0; j < 3; j++) { pi[j] = h[j] - t[j]; vi[j] = vh[j]; }
     v3_subcross(vi, wi, t); /* v(k*) = v(hinge) + w x (k* - hinge) */
@@ -56,4 +69,14 @@ void bd_chain_velocities(const bd_model *m, const bd_instant *in, const double *
     if (C_Bk) for (int j = 0; j < 9; j++) C_Bk[9 * k + j] = Ck[j];
     for (int j = 0; j < 9; j++) Ci[j] = Ck[j];
   }
+}
+
+void bd_chain_velocities(const bd_model *m, const bd_instant *in, const double *q, const double *u,
+                         double *pos, double *vel, double *omega, double *C_Bk) {
+  chain_pass(m, in, q, u, pos, vel, omega, C_Bk, NULL, NULL);
+}
+
+void bd_beam_ends(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *ends,
+                  double *vends) {
+  chain_pass(m, in, q, u, NULL, NULL, NULL, NULL, ends, u ? vends : NULL);
 }

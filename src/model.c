@@ -185,14 +185,43 @@ static int compile_beam(const bd_spec *s, bd_model *m, char *err, size_t errlen)
     m3_identity(&m->C0[9 * k]);
     m->stiff[k] = m->k1; /* Eq. (2c); the root joint takes bd_instant.kroot */
     m->damp[k] = b->damping;
+    /* the body whose hinge is the joint's first (inboard) one; its r1 goes
+     * from the inboard link's mass centre to the joint (bd_r1: 0 at the root) */
+    int first = (m->dpj == 1) || (k % 2 == 1);
     if (link) {
       m->mass[k] = b->rho * b->L; /* Eq. (1): particle at the outer end */
-      v3_set(&m->r2[3 * k], -b->L, 0, 0);
       if (m->dpj == 1) v3_set(&m->axis[3 * k], 0, 0, 1);
       else v3_set(&m->axis[3 * k], 0, 1, 0); /* out-of-plane: +q turns b1 toward -b3 */
+      if (b->mass_distributed) { /* mass centre at mid-link, a slender rod's inertia */
+        double J = b->rho * b->L * b->L * b->L / 12.0;
+        v3_set(&m->r2[3 * k], -0.5 * b->L, 0, 0);
+        m->inertia[9 * k + 4] = m->inertia[9 * k + 8] = J;
+      } else {
+        v3_set(&m->r2[3 * k], -b->L, 0, 0);
+      }
     } else {
       v3_set(&m->axis[3 * k], 0, 0, 1); /* massless intermediate, in-plane hinge */
     }
+    if (first && b->mass_distributed) v3_set(&m->r1[3 * k], 0.5 * b->L, 0, 0);
+  }
+  m->distributed = b->mass_distributed;
+  if (b->mass_distributed) {
+    /* link 1 with a tip mass at its outer end: one body, the common mass
+     * centre c from hinge 1, the parallel-axis inertia; the tip force acts
+     * at the outer end, L - c outboard of that centre (a constant torque in
+     * link 1's basis, where the force is given) */
+    double mr = b->rho * b->L, mt = b->tip_mass, L = b->L;
+    double c = (mr * 0.5 * L + mt * L) / (mr + mt);
+    double J = mr * L * L / 12.0 + mr * (c - 0.5 * L) * (c - 0.5 * L) + mt * (L - c) * (L - c);
+    m->mass[0] = mr + mt;
+    v3_set(&m->r2[0], -c, 0, 0);
+    m->inertia[0] = b->tip_inertia[0];
+    m->inertia[4] = J + b->tip_inertia[1];
+    m->inertia[8] = J + b->tip_inertia[2];
+    for (int i = 0; i < 3; i++) m->force[i] = b->tip_force[i];
+    double off[3] = {L - c, 0, 0};
+    v3_cross(&m->torque[0], off, b->tip_force);
+    return 0;
   }
   m->mass[0] += b->tip_mass;
   for (int i = 0; i < 3; i++) m->force[i] = b->tip_force[i];

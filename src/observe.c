@@ -11,6 +11,7 @@
 struct bd_observer {
   int nmax;
   double *pos, *vel, *om, *C, *ud;
+  double *ends;          /* beams: link outer ends (bd_beam_ends) */
 };
 
 bd_observer *bd_observer_alloc(int nmax) {
@@ -23,13 +24,14 @@ bd_observer *bd_observer_alloc(int nmax) {
   o->om = malloc(3 * n * sizeof(double));
   o->C = malloc(9 * n * sizeof(double));
   o->ud = malloc(n * sizeof(double));
-  if (!o->pos || !o->vel || !o->om || !o->C || !o->ud) { bd_observer_free(o); return NULL; }
+  o->ends = malloc(3 * n * sizeof(double));
+  if (!o->pos || !o->vel || !o->om || !o->C || !o->ud || !o->ends) { bd_observer_free(o); return NULL; }
   return o;
 }
 
 void bd_observer_free(bd_observer *o) {
   if (!o) return;
-  free(o->pos); free(o->vel); free(o->om); free(o->C); free(o->ud);
+  free(o->pos); free(o->vel); free(o->om); free(o->C); free(o->ud); free(o->ends);
   free(o);
 }
 
@@ -66,9 +68,12 @@ int bd_observe(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant 
   ob->d = in->d;
   ob->length = m->dpj ? in->n * m->L + in->d : 0;
   bd_chain_velocities(m, in, q, u, o->pos, o->vel, o->om, o->C);
-  v3_copy(ob->tip, &o->pos[0]);
+  /* beams: tip and probes on the link ends (the particles of the lumped
+   * model; the mass centres are mid-link with beam.mass_model distributed) */
+  if (m->dpj) bd_beam_ends(m, in, q, NULL, o->ends, NULL);
+  v3_copy(ob->tip, m->dpj ? &o->ends[0] : &o->pos[0]);
   for (int i = 0; i < m->run.nprobe && i < BD_MAXPROBE; i++)
-    ob->probe_out[i] = m->dpj ? probe_position(m, in, o->pos, m->run.probe[i], ob->probe[i]) : 0;
+    ob->probe_out[i] = m->dpj ? probe_position(m, in, o->ends, m->run.probe[i], ob->probe[i]) : 0;
 
   /* energies in N: v = v_O + w_B x p + v_rel, omega = w_B + omega_rel (B basis) */
   double T = 0, Vs = 0, Vg = 0, H[3] = {0, 0, 0};

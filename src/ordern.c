@@ -259,7 +259,7 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
   for (int k = N - 1; k >= 0; k--) {
     double *C = &ws->C[9 * k], *wk = &ws->w[3 * k], *at = &ws->at[3 * k];
     double *alt = &ws->alt[3 * k], *g = &ws->g[3 * k], *Y = &ws->Y[6 * k];
-    const double *lam = &m->axis[3 * k], *r1 = &m->r1[3 * k], *r2 = &m->r2[3 * k];
+    const double *lam = &m->axis[3 * k], *r1 = bd_r1(m, k, N), *r2 = &m->r2[3 * k];
     hinge_rotation(m, ws, k, q[k]); /* Eq. (3) */
     const double cq = ws->cs[2 * k], sq = ws->cs[2 * k + 1];
     double ul[3] = {u[k] * lam[0], u[k] * lam[1], u[k] * lam[2]};
@@ -366,7 +366,7 @@ int bd_ordern_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const
   const int N = in->N;
   for (int k = N - 1; k >= 0; k--) {
     double *C = &ws->C[9 * k], *Y = &ws->Y[6 * k], *rik = &ws->rik[3 * k];
-    const double *lam = &m->axis[3 * k], *r1 = &m->r1[3 * k], *r2 = &m->r2[3 * k];
+    const double *lam = &m->axis[3 * k], *r1 = bd_r1(m, k, N), *r2 = &m->r2[3 * k];
     hinge_rotation(m, ws, k, q[k]); /* Eq. (3) */
     m3_tmulv(rik, C, r1);
     for (int j = 0; j < 3; j++) rik[j] -= r2[j];

@@ -87,7 +87,7 @@ static void kinematics(const bd_model *m, bd_work *ws, const bd_instant *in, con
   for (int k = in->N - 1; k >= 0; k--) {
     double c = cos(q[k]), s = sin(q[k]);
     double *wk = &ws->w[3 * k], *alt = &ws->alt[3 * k], *at = &ws->at[3 * k], *g = &ws->g[3 * k];
-    const double *r1 = &m->r1[3 * k], *r2 = &m->r2[3 * k];
+    const double *r1 = bd_r1(m, k, in->N), *r2 = &m->r2[3 * k];
     ws->cs[2 * k] = c;
     ws->cs[2 * k + 1] = s;
     v3_copy(wk, wi); rz_t(wk, c, s); wk[2] += u[k];                   /* Eq. 4 */
@@ -176,7 +176,7 @@ int bd_planar_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const
   const int N = in->N;
   for (int k = N - 1; k >= 0; k--) {
     double c = cos(q[k]), s = sin(q[k]), *rik = &ws->rik[3 * k];
-    const double *r1 = &m->r1[3 * k], *r2 = &m->r2[3 * k];
+    const double *r1 = bd_r1(m, k, N), *r2 = &m->r2[3 * k];
     ws->cs[2 * k] = c;
     ws->cs[2 * k + 1] = s;
     rik[0] = c * r1[0] + s * r1[1] - r2[0];

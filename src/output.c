@@ -95,7 +95,7 @@ void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, d
 void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, const char *kind) {
   if (!o->shp) return;
   const int n = in->n, dpj = m->dpj, N = in->N;
-  bd_chain_positions(m, in, y, o->pos, NULL, NULL);
+  bd_beam_ends(m, in, y, NULL, o->pos, NULL); /* link outer ends (the lumped model's particles) */
   for (int j = 0; j < n; j++) { /* particle j+1, and the moment at the joint at its link's inner end */
     const double *p = &o->pos[3 * j * dpj];
     double mo = 0;

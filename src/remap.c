@@ -69,7 +69,7 @@ void bd_remap_free(bd_remap *r) {
 }
 
 /* Geometry of the chain of nl links with angles q: hinge axes h (B basis) and
- * link vectors v_j = -C_B,link r2 (B basis), root to tip. */
+ * link vectors v_j = L C_B,link b1 (B basis; -C r2 in the lumped model), root to tip. */
 static void link_geometry(const bd_model *m, int nl, const double *q, double *h, double *v) {
   double C[9], R[9], T[9];
   m3_identity(C);
@@ -82,9 +82,7 @@ static void link_geometry(const bd_model *m, int nl, const double *q, double *h,
       m3_mul(T, C, R);
       memcpy(C, T, sizeof T);
     }
-    double t[3];
-    m3_mulv(t, C, &m->r2[3 * b]);
-    for (int c = 0; c < 3; c++) v[3 * j + c] = -t[c];
+    for (int c = 0; c < 3; c++) v[3 * j + c] = m->L * C[3 * c];
   }
 }
 
@@ -150,7 +148,8 @@ int bd_remap_retract(const bd_model *m, bd_remap *r, const bd_instant *old_in, c
   if (nl < 1 || Nn != nl * dpj) { snprintf(msg, msglen, "cannot retract the last link"); return -1; }
 
   /* old particles, velocities relative to B, link rotation rates (Eq. 22-23 right sides) */
-  bd_chain_velocities(m, old_in, q, u, r->pos, r->vel, r->om, NULL);
+  /* the points matched are the link ends (the lumped model's particles) */
+  bd_beam_ends(m, old_in, q, u, r->pos, r->vel);
   for (int j = 0; j < n; j++) {
     int k = j * dpj;
     double p1[3], w1[3];
@@ -247,7 +246,7 @@ int bd_remap_retract(const bd_model *m, bd_remap *r, const bd_instant *old_in, c
 
   /* independent check with the model's own kinematics: transverse positions
    * and velocities of the remaining particles before and after */
-  bd_chain_velocities(m, new_in, y_new, y_new + Nn, r->pos2, r->vel2, NULL, NULL);
+  bd_beam_ends(m, new_in, y_new, y_new + Nn, r->pos2, r->vel2);
   *res_pos = max_transverse(m, r->pos2, r->pos, nl);
   *res_vel = max_transverse(m, r->vel2, r->vel, nl);
   rc = 0;
