@@ -787,7 +787,6 @@ static int h_mass_model(cx *c, yaml_node_t *v, const char *p, void *b, const fld
 
 static const fld beam_tab[] = {
     {"model", h_model, 0, CN_ANY, 0, 0, NULL, 0},
-    {"mass_model", h_mass_model, 0, CN_ANY, 0, 0, NULL, 0},
     BEAMF("links", h_links, links, CN_ANY, 0, 0), /* required without a deployment: h_beam */
     BEAMF("segment_length", h_num, L, CN_POS, 0, ALWAYS),
     BEAMF("rho", h_num, rho, CN_POS, 0, ALWAYS),
@@ -798,6 +797,7 @@ static const fld beam_tab[] = {
     BEAMF("damping", h_num, damping, CN_NONNEG, 0, 0),
     BEAMF("rayleigh_beta", h_num, beta, CN_NONNEG, 0, 0),
     {"tip", h_map, 0, CN_ANY, 0, 0, tip_tab, NF(tip_tab)},
+    {"mass_model", h_mass_model, 0, CN_ANY, 0, 0, NULL, 0},
 };
 
 static int h_beam(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
@@ -1123,9 +1123,9 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
 
 /* ------------------------------------------------------------------ run --- */
 
-static const char *const solver_names[] = {"auto", "bdf-dense", "bdf-gmres", "bdf-pgmres", "adams", "bdf2-pgmres"};
+static const char *const solver_names[] = {"auto", "bdf-dense", "bdf-gmres", "bdf-pgmres", "bdf2-pgmres", "adams"};
 static const bd_solver_kind solver_kinds[] = {BD_SOLVER_AUTO, BD_SOLVER_BDF_DENSE, BD_SOLVER_BDF_GMRES,
-                                              BD_SOLVER_BDF_PGMRES, BD_SOLVER_ADAMS, BD_SOLVER_BDF2_PGMRES};
+                                              BD_SOLVER_BDF_PGMRES, BD_SOLVER_BDF2_PGMRES, BD_SOLVER_ADAMS};
 /* Variants of `run`: what the case is. */
 enum { RV_CHAIN = 0, RV_BEAM, RV_DEPLOY };
 static const char *const run_vnames[] = {"a chain", "a case without a deployment", "a deployment"};

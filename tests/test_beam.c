@@ -153,6 +153,64 @@ START_TEST(no_shared_state) {
 }
 END_TEST
 
+/* beam.mass_model distributed (issue 9): a rigid rod per link, mass centre at
+ * mid-link, inertia rho L^3/12 about it.  One link on its root spring obeys
+ * I u' = -k q with I = rho L^3/3 about the hinge (lumped: rho L^3); two links
+ * have the rods' kinetic energy and put the tip at the outer end of link 1. */
+static bd_model *rods(int n, int distributed) {
+  bd_spec s;
+  bd_spec_init(&s);
+  s.kind = BD_BEAM_PLANAR;
+  s.beam.links = n;
+  s.beam.L = 1.5;
+  s.beam.rho = 0.7;
+  s.beam.EI = 20;
+  s.beam.mass_distributed = distributed;
+  s.rot.kind = BD_ROT_NONE;
+  char err[256];
+  bd_model *m = bd_model_compile(&s, err, sizeof err);
+  ck_assert_msg(m != NULL, "%s", err);
+  bd_spec_free(&s);
+  return m;
+}
+
+START_TEST(distributed_mass) {
+  const double L = 1.5, rho = 0.7;
+  for (int dist = 0; dist <= 1; dist++) {
+    bd_model *m = rods(1, dist);
+    bd_instant in;
+    bd_instant_fixed(m, 0, &in);
+    bd_work *ws = bd_work_alloc(1);
+    double q = 1e-3, u = 0, ud;
+    ck_assert_int_eq(bd_ordern_accel(m, ws, &in, &q, &u, NULL, &ud), 0);
+    double I = dist ? rho * L * L * L / 3 : rho * L * L * L;
+    ck_assert_double_eq_tol(ud, -in.kroot * q / I, 1e-12 * fabs(ud));
+    bd_work_free(ws);
+    bd_model_free(m);
+  }
+  bd_model *m = rods(2, 1);
+  bd_instant in;
+  bd_instant_fixed(m, 0, &in);
+  bd_work *ws = bd_work_alloc(2);
+  bd_observer *o = bd_observer_alloc(2);
+  double y[4] = {0.3, -0.2, 0.7, 1.1}, q1 = y[0], q2 = y[1], u1 = y[2], u2 = y[3]; /* body 0: link 1 (tip) */
+  bd_obs ob;
+  ck_assert_int_eq(bd_observe(m, ws, o, &in, y, &ob), 0);
+  double tip[2] = {L * cos(q2) + L * cos(q1 + q2), L * sin(q2) + L * sin(q1 + q2)};
+  ck_assert_double_eq_tol(ob.tip[0], tip[0], 1e-13);
+  ck_assert_double_eq_tol(ob.tip[1], tip[1], 1e-13);
+  /* rod 2 about its hinge; rod 1: its centre's velocity and its spin */
+  double vx = -L * sin(q2) * u2 - 0.5 * L * sin(q1 + q2) * (u1 + u2);
+  double vy = L * cos(q2) * u2 + 0.5 * L * cos(q1 + q2) * (u1 + u2);
+  double T = 0.5 * rho * L * L * L / 3 * u2 * u2 + 0.5 * rho * L * (vx * vx + vy * vy) +
+             0.5 * rho * L * L * L / 12 * (u1 + u2) * (u1 + u2);
+  ck_assert_double_eq_tol(ob.kinetic, T, 1e-13 * T);
+  bd_observer_free(o);
+  bd_work_free(ws);
+  bd_model_free(m);
+}
+END_TEST
+
 int main(void) {
   Suite *s = suite_create("beam");
   TCase *tc = tcase_create("statics");
@@ -161,6 +219,7 @@ int main(void) {
   tcase_add_test(tc, static_timoshenko);
   tcase_add_test(tc, k2_values);
   tcase_add_test(tc, no_shared_state);
+  tcase_add_test(tc, distributed_mass);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);
   srunner_run_all(sr, CK_NORMAL);
