@@ -8,7 +8,7 @@
  *
  *   bench_solvers CASE READOFF_LENGTH METHOD[,METHOD...] RTOL [--set k=v ...]
  *
- * METHOD: adams | bdfK-pgmres (K = max order 1..5) | bdfK-sld (stability-limit
+ * METHOD: adams | adamsK (max order K) | bdfK-pgmres (K = max order 1..5) | bdfK-sld (stability-limit
  * detection) | bdfK-wq (velocity tolerance x100) | ark-<table> with table one of
  * esdirk324, esdirk325, esdirk436, esdirk437, esdirk547, sdirk534, ark436,
  * sdirk212, billington, trbdf2, kvaerno437, cash534. */
@@ -127,6 +127,7 @@ static int parse_method(const char *s, method *me) {
   me->name = s;
   me->maxord = 5;
   if (!strcmp(s, "adams")) { me->adams = 1; me->maxord = 12; return 0; }
+  if (!strncmp(s, "adams", 5) && atoi(s + 5) >= 1 && atoi(s + 5) <= 12) { me->adams = 1; me->maxord = atoi(s + 5); return 0; }
   if (!strncmp(s, "ark-", 4)) {
     for (size_t i = 0; i < sizeof tables / sizeof tables[0]; i++)
       if (!strcmp(s + 4, tables[i].name)) { me->ark = 1; me->dirk = tables[i].id; return 0; }
@@ -177,7 +178,7 @@ static int integ_build(const method *me, integ *I, sim *s, SUNContext ctx, doubl
   CVodeSetUserData(I->mem, s);
   if (me->wq) CVodeWFtolerances(I->mem, ewt); else CVodeSStolerances(I->mem, rtol, atol);
   CVodeSetMaxNumSteps(I->mem, 10000000);
-  if (!me->adams) CVodeSetMaxOrd(I->mem, me->maxord);
+  CVodeSetMaxOrd(I->mem, me->maxord);
   if (me->sld) CVodeSetStabLimDet(I->mem, SUNTRUE);
   if (me->adams) {
     I->NLS = SUNNonlinSol_FixedPoint(I->y, 0, ctx);

@@ -109,7 +109,8 @@ typedef struct bd_deploy_spec {
 
 typedef enum {
   BD_SOLVER_BDF_DENSE = 0, BD_SOLVER_BDF_GMRES, BD_SOLVER_BDF_PGMRES, BD_SOLVER_ADAMS,
-  BD_SOLVER_AUTO, /* resolved at compile: adams without hinge damping, bdf2-pgmres with it (README) */
+  BD_SOLVER_AUTO, /* resolved at compile: adams without hinge damping, bdf2-pgmres with light
+                   * damping, bdf-pgmres when every hinge mode is damped >= 0.62 (README, Solvers) */
   BD_SOLVER_BDF2_PGMRES /* bdf-pgmres with the order capped at 2: A-stable (issue 9) */
 } bd_solver_kind;
 
@@ -200,7 +201,7 @@ typedef struct bd_model {
   double *q0, *u0;       /* [nmax] initial state (zeros unless given) */
   double I_section, c_section; /* second moment of area, outer fibre distance (0: none) */
   char name[128];
-  char warning[256];     /* "" or why the forced solver may give a wrong answer */
+  char warning[512];     /* "" or why the forced solver may give a wrong answer */
 } bd_model;
 
 /* r1 of body k in a chain of N bodies (DESIGN.md 1): the model's, except a

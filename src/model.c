@@ -269,10 +269,16 @@ static int rotation_axis(const bd_rot_spec *r, double ax[3]) {
  * bdf-pgmres on the undamped L = 1.25 m WISP extrusion at rtol 1e-3 gives
  * -41.9 m for -16.34 m).  Capped at order 2 it is A-stable.  So `auto` picks
  * Adams without damping (its step is bounded by the joint modes, and it is
- * the fastest at the shipped tolerances) and bdf2-pgmres with damping; a
- * forced BDF of order up to 5 on a model with an oscillatory hinge whose
- * highest joint mode is damped below 0.62 of critical (cos 51.8 deg, the
- * BDF5 stability wedge) gets a warning. */
+ * the fastest at the shipped tolerances), bdf-pgmres when every oscillatory
+ * hinge's own mode is damped at 0.62 of critical or more (cos 51.8 deg: inside
+ * the BDF5 stability wedge; static_tipload: 75x faster than order 2 at its
+ * rtol 1e-12), and bdf2-pgmres with lighter damping.  A forced BDF of order
+ * up to 5 where some hinge's mode is damped below 0.62 gets a warning.
+ * Adams is no safer at loose tolerances: on the undamped L = 1.25 m WISP
+ * extrusion it gives -16.355 m at rtol = atol = 1e-5, -16.90 at 1e-4 and
+ * +54.4 at 1e-3, all "successful".  So `auto` takes Adams only at rtol <= 1e-5
+ * (bdf2-pgmres above), and a forced Adams above that on an undamped
+ * oscillatory hinge gets a warning too. */
 static void solver_choice(bd_model *m, int is_auto) {
   int damped = m->beta > 0, oscill = 0;
   double zeta_min = INFINITY;
@@ -294,7 +300,10 @@ static void solver_choice(bd_model *m, int is_auto) {
     double zeta = (m->damp[k] + m->beta * kk) * w / (2 * kk);
     if (zeta < zeta_min) zeta_min = zeta;
   }
-  if (is_auto) m->run.solver = damped ? BD_SOLVER_BDF2_PGMRES : BD_SOLVER_ADAMS;
+  const double adams_rtol_max = 1e-5;
+  if (is_auto)
+    m->run.solver = !damped ? (m->run.rtol <= adams_rtol_max || !oscill ? BD_SOLVER_ADAMS : BD_SOLVER_BDF2_PGMRES)
+                    : (oscill && zeta_min < 0.62) ? BD_SOLVER_BDF2_PGMRES : BD_SOLVER_BDF_PGMRES;
   int high_order_bdf = m->run.solver == BD_SOLVER_BDF_DENSE || m->run.solver == BD_SOLVER_BDF_GMRES ||
                        m->run.solver == BD_SOLVER_BDF_PGMRES;
   if (high_order_bdf && oscill && zeta_min < 0.62)
@@ -302,6 +311,11 @@ static void solver_choice(bd_model *m, int is_auto) {
              "solver %s: BDF orders 3-5 are unstable on oscillatory joint modes damped below 0.62 of critical "
              "(here %.2g): the result may be wrong without a solver failure; use bdf2-pgmres or adams",
              bd_solver_name(m->run.solver), zeta_min);
+  if (m->run.solver == BD_SOLVER_ADAMS && oscill && zeta_min < 0.62 && m->run.rtol > adams_rtol_max)
+    snprintf(m->warning, sizeof m->warning,
+             "solver adams at rtol %g > %g: Adams is unstable on lightly damped oscillatory joint modes at loose "
+             "tolerances (measured: +54 m for -16.3 m at 1e-3): the result may be wrong without a solver failure; "
+             "use bdf2-pgmres or rtol <= %g", m->run.rtol, adams_rtol_max, adams_rtol_max);
 }
 
 bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {

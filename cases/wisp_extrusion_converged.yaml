@@ -1,0 +1,45 @@
+# converge: --at length=130.5
+# WISP antenna extrusion (Banerjee 1991, Fig. 5; the case of wisp_extrusion.yaml)
+# at a discretization and solver whose tip deflection at 130.5 m is within
+# 0.5% of the converged value, in under 2 s.  How that was established (README,
+# Convergence; issue 9), all with the paper's lumped mass model:
+#   - the tip deflection y at 130.5 m (read at the exact instant, bench_solvers)
+#     with Adams at rtol = atol = 1e-8 against L: -15.513 m (L = 5), -16.061
+#     (2.5), -16.358 (1.25), -16.34 (0.625; ESDIRK3(2) at 1e-4: -16.342), not
+#     monotone below 2.5 m: the converged value is taken as -16.34 m, +-0.02 m
+#     (the last difference, 0.1%);
+#   - L = 1.25 m links carry 0.1% discretization error; the joint modes of
+#     1.25 m links (up to about 280 rad/s) are stepped over by BDF capped at
+#     order 2 (A-stable, bdf2-pgmres), which at rtol = atol = 1e-3 gives
+#     -16.297 m (0.26% from -16.34) in about 1 s here, where Adams at the
+#     same L needs about 54 s.
+# The regression tier (tests/regress/converged_cases.sh) checks the 0.5%.
+name: wisp_extrusion_converged
+beam:
+  model: planar
+  segment_length: 1.25
+  rho: 0.3644
+  E: 1.96491e10
+  section:
+    shape: tube
+    diameter: 0.0635
+    wall: 0.00254
+base:
+  rotation:
+    type: constant
+    omega: [0, 0, 0.0174533]       # 1 deg/s
+deployment:
+  law: eq20
+  mode: extrude
+  start_length: 5.0
+  final_length: 150.0
+  v_max: 0.26666
+  t_max: 750.0
+  clock_zero_length: 0.0
+run:
+  hold: 50
+  output_interval: 0.1
+  solver: bdf2-pgmres
+  rtol: 1.0e-3
+  atol: 1.0e-3
+  probes: [50]

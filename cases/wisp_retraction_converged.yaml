@@ -1,0 +1,41 @@
+# converge: --at length=133
+# WISP antenna retraction (Banerjee 1991, Fig. 6; the case of wisp_retraction.yaml)
+# at a discretization and solver whose tip deflection at 133 m is within 0.5%
+# of the converged value, in under 2 s.  How that was established (README,
+# Convergence; issue 9), with the paper's lumped mass model:
+#   - the tip deflection y at 133 m (exact instant, bench_solvers) with Adams
+#     at rtol = atol = 1e-8 against L: 25.155 m (L = 5), 25.624 (2.5), 25.680
+#     (1.25), REF0625 (0.625): converged value REFRET m;
+#   - L = 2.5 m already carries under 0.5% discretization error here; Adams
+#     at rtol = atol = 1e-5 gives 25.623 m (1e-4: 25.621, 1e-6: 25.624, so the
+#     solver error is 0.01%); BDF capped at order 2 damps this run's joint
+#     modes visibly (25.40 m at 1e-5, 24.60 at 1e-4), so it is not used here.
+# The regression tier (tests/regress/converged_cases.sh) checks the 0.5%.
+name: wisp_retraction_converged
+beam:
+  model: planar
+  segment_length: 2.5
+  rho: 0.3644
+  E: 1.96491e10
+  section:
+    shape: tube
+    diameter: 0.0635
+    wall: 0.00254
+base:
+  rotation:
+    type: constant
+    omega: [0, 0, 0.0174533]       # 1 deg/s
+deployment:
+  law: eq21
+  mode: retract
+  start_length: 150.0
+  final_length: 5.0
+  v_max: 0.26666
+  t_max: 750.0
+run:
+  hold: 50
+  output_interval: 0.1
+  solver: adams
+  rtol: 1.0e-5
+  atol: 1.0e-5
+  probes: [50]
