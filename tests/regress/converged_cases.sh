@@ -7,21 +7,24 @@
 #    reference runs listed in the README (Convergence), written below.
 # 2. `boomdyn converge` on the extrusion with the converged case's solver at
 #    L = 5, 2.5, 1.25 m (a few seconds): it writes converge.csv and the figure,
-#    its finest level is the converged case's value, and the reference value
-#    lies inside its error estimate.
-# 3. The undamped L = 1.25 m extrusion under every solver `auto` can pick
-#    (adams: no damping; bdf2-pgmres: with damping) is within 1% of the
-#    converged value, at rtol = atol = 1e-3, where BDF of order up to 5 gives
-#    -41.9 m; and a forced bdf-pgmres there is flagged in summary.json.
+#    its finest level reads the same value as the converged case's own run, and
+#    the reference value lies inside its error estimate.
+# 3. The undamped L = 1.25 m extrusion under every solver `auto` picks for it
+#    (bdf2-pgmres at rtol > 1e-5, adams at rtol <= 1e-5) is within 1% of the
+#    converged value; bdf-pgmres (orders up to 5, -41.9 m at rtol 1e-3) is
+#    picked only where every hinge mode is damped >= 0.62 of critical, and a
+#    forced one here, or a forced Adams at loose tolerance, is flagged in
+#    summary.json and on stderr.
 set -eu
 . tests/regress/lib.sh
-REF_EXT=-16.34   # README, Convergence: reference runs
-REF_RET=25.64
+REF_EXT=-16.344  # README, Convergence: the reference runs (L = 0.625 m, Adams, rtol 1e-8)
+REF_RET=25.618
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
 relerr() { awk -v a="$1" -v b="$2" 'BEGIN{e=(a-b)/b; if(e<0)e=-e; printf "%.4f\n", e}'; }
 
 "$BD" run cases/wisp_extrusion_converged.yaml -o "$d/e" --quiet
 y=$(col_at "$d/e/history.csv" length 130.5 tip_y)
+y_ext=$y
 echo "converged extrusion: tip_y at 130.5 m $y m (converged $REF_EXT m, error $(relerr "$y" "$REF_EXT"))"
 within "$y" "$REF_EXT" 0.005 || fail "extrusion: $y m not within 0.5% of $REF_EXT m"
 "$BD" run cases/wisp_retraction_converged.yaml -o "$d/r" --quiet
@@ -35,22 +38,28 @@ for k in e r; do grep -q '"exit": "completed"' "$d/$k/summary.json" || fail "$k:
 cat "$d/cv.txt"
 [ -s "$d/cv/converge.png" ] || fail "converge: no figure"
 line=$(grep '^tip_y_at_length_130.5,1.25,' "$d/cv/converge.csv") || fail "converge: no L = 1.25 m row"
-echo "$line" | awk -F, -v ref="$REF_EXT" '{ v=$3; x=$5; e=$6; if (x == "nan") exit 1;
-  d = x - ref; if (d < 0) d = -d; dv = v - ref; if (dv < 0) dv = -dv
-  exit !(d <= e + dv) }' || fail "converge: reference $REF_EXT outside the estimate ($line)"
+v=$(echo "$line" | cut -d, -f3)
+awk -v a="$v" -v b="$y_ext" 'BEGIN{d=a-b; if(d<0)d=-d; exit !(d <= 1e-8 * (b<0?-b:b))}' || fail "converge: its L = 1.25 m value $v differs from the converged case's run ($y_ext)"
+echo "$line" | awk -F, -v ref="$REF_EXT" '{ x=$5; e=$6; if (x == "nan" || e == "nan") exit 1;
+  d = x - ref; if (d < 0) d = -d; exit !(d <= e) }' || fail "converge: reference $REF_EXT outside its estimate ($line)"
 grep -q '^max_root_moment,' "$d/cv/converge.csv" || fail "converge: no summary maxima"
 
-# 3. every solver auto can pick, on the undamped L = 1.25 m extrusion at loose tolerance
-for s in adams bdf2-pgmres; do
-  "$BD" run cases/wisp_extrusion.yaml -o "$d/$s" --quiet --set beam.segment_length=1.25 --set run.solver=$s \
-    --set run.rtol=1e-3 --set run.atol=1e-3 --set run.output_interval=0.5 || true
-  if grep -q '"exit": "completed"' "$d/$s/summary.json"; then
-    y=$(col_at "$d/$s/history.csv" length 130.5 tip_y)
-    echo "$s, L = 1.25 m, rtol 1e-3: tip_y $y m (error $(relerr "$y" "$REF_EXT"))"
-    within "$y" "$REF_EXT" 0.01 || fail "$s: $y m not within 1% of $REF_EXT m"
+# 3. every solver auto can pick, on the undamped L = 1.25 m extrusion: bdf2-pgmres at
+# rtol 1e-3 and adams at 1e-5 (where auto switches; Adams at 1e-4 is 3.4% off, at
+# 1e-3 +54 m).  The run stops at 131 m: the motion up to the read-off is the same.
+for tol in 1e-3 1e-5; do
+  "$BD" run cases/wisp_extrusion.yaml -o "$d/a$tol" --quiet --set beam.segment_length=1.25 \
+    --set run.rtol=$tol --set run.atol=$tol --set run.output_interval=0.1 \
+    --set deployment.final_length=131 --set run.hold=0 || true
+  s=$(sed -n 's/^ *"solver": "\([^"]*\)".*/\1/p' "$d/a$tol/summary.json")
+  if grep -q '"exit": "completed"' "$d/a$tol/summary.json"; then
+    y=$(col_at "$d/a$tol/history.csv" length 130.5 tip_y)
+    echo "auto -> $s, L = 1.25 m, rtol $tol: tip_y $y m (error $(relerr "$y" "$REF_EXT"))"
+    within "$y" "$REF_EXT" 0.01 || fail "auto ($s) at rtol $tol: $y m not within 1% of $REF_EXT m"
   else
-    echo "$s, L = 1.25 m, rtol 1e-3: refused ($(grep '"reason"' "$d/$s/summary.json"))"
+    echo "auto -> $s, L = 1.25 m, rtol $tol: refused ($(grep '"reason"' "$d/a$tol/summary.json"))"
   fi
+  grep -q '"warnings": \[\]' "$d/a$tol/summary.json" || fail "auto's choice $s should not be flagged"
 done
 "$BD" check cases/wisp_extrusion.yaml | grep -q 'solver: adams' || fail "auto should pick adams without damping"
 "$BD" check cases/wisp_extrusion.yaml --set beam.damping=0.01 | grep -q 'solver: bdf2-pgmres' ||
@@ -59,5 +68,10 @@ done
 "$BD" run cases/wisp_extrusion.yaml -o "$d/w" --quiet --set run.solver=bdf-pgmres --set run.hold=0 --set deployment.final_length=6 --set run.probes=[] 2>"$d/w.err"
 grep -q '"warnings": \["solver bdf-pgmres' "$d/w/summary.json" || fail "no warning in summary.json for a forced bdf-pgmres"
 grep -q 'warning: solver bdf-pgmres' "$d/w.err" || fail "no warning on stderr for a forced bdf-pgmres"
+"$BD" check cases/wisp_extrusion.yaml --set beam.rayleigh_beta=10 | grep -q 'solver: bdf-pgmres' ||
+  fail "auto should pick bdf-pgmres when every joint mode is heavily damped"
+"$BD" run cases/wisp_extrusion.yaml -o "$d/wa" --quiet --set run.solver=adams --set run.rtol=1e-3 --set run.hold=0 \
+  --set deployment.final_length=6 --set run.probes=[] 2>/dev/null
+grep -q '"warnings": \["solver adams at rtol' "$d/wa/summary.json" || fail "no warning for a forced Adams at rtol 1e-3"
 "$BD" run cases/static_tipload.yaml -o "$d/w2" --quiet --set run.t_end=1
 grep -q '"warnings": \[\]' "$d/w2/summary.json" || fail "auto's choice should not be flagged"
