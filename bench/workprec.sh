@@ -14,13 +14,15 @@
 # L at a tight tolerance.
 #
 #   bench/workprec.sh BUILD [LEVELS]     (default LEVELS "5 2.5 1.25 0.625")
-# Writes BUILD/workprec.csv and BUILD/workprec.png.  Adams rows at L < 1.25 m
-# take minutes each: they run only with BENCH_LONG=1.
+# Writes BUILD/workprec.csv and BUILD/workprec.png.  At L < 1.25 m only the
+# rows that take seconds run (bdf2-pgmres 1e-3, ESDIRK3(2) 1e-3 and 1e-4); the
+# others take minutes each and run with BENCH_LONG=1.  Measured: about 15
+# minutes for the default set on this machine under load.
 set -eu
 B=${1:-build}
 LEVELS=${2:-"5 2.5 1.25 0.625"}
-REF_EXT=${REF_EXT:--16.340}
-REF_RET=${REF_RET:-25.640}
+REF_EXT=${REF_EXT:--16.344}
+REF_RET=${REF_RET:-25.618}
 out="$B/workprec.csv"
 echo "case,solver,rtol,L,tip_y,wall_s,steps,error_rel" > "$out.tmp"
 row() { # case readoff ref solver rtol L
@@ -37,7 +39,10 @@ for c in "extrusion 130.5 $REF_EXT" "retraction 133 $REF_RET"; do
     for st in "adams 1e-8" "adams 1e-5" "bdf5-pgmres 1e-6" "bdf2-pgmres 1e-3" "bdf2-pgmres 1e-4" \
               "ark-esdirk324 1e-3" "ark-esdirk324 1e-4" "ark-esdirk436 1e-4"; do
       set -- $c $st
-      if [ "$4" = adams ] && [ "${BENCH_LONG:-0}" != 1 ] && awk -v L="$L" 'BEGIN{exit !(L < 1.25)}'; then continue; fi
+      # rows that take minutes each (measured): only with BENCH_LONG=1
+      if [ "${BENCH_LONG:-0}" != 1 ] && awk -v L="$L" 'BEGIN{exit !(L < 1.25)}'; then
+        case "$4 $5" in "ark-esdirk324 1e-3"|"ark-esdirk324 1e-4"|"bdf2-pgmres 1e-3") ;; *) continue ;; esac
+      fi
       row "$1" "$2" "$3" "$4" "$5" "$L" | tee -a "$out.tmp"
     done
   done
