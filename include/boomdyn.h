@@ -189,6 +189,7 @@ typedef struct bd_model {
   double sigma;          /* +1 extrusion, -1 retraction */
   double t_start, t_stop;/* run start; instant the deployment motion ends */
   double l_stop;         /* length held after t_stop */
+  int end_event;         /* extrusion stopping on a link boundary: the last link comes out at t_stop */
   bd_run_spec run;
   double t_end;          /* resolved end time */
   double *q0, *u0;       /* [nmax] initial state (zeros unless given) */
@@ -224,13 +225,19 @@ void bd_base_motion(const bd_model *m, double t, double w[3], double alpha[3]);
 /* Attitude of B in N at t (C_NB maps B to N components); 0 on success, -1 if
  * w_B does not keep a fixed direction (no closed form). */
 int bd_base_attitude(const bd_model *m, double t, double C_NB[9]);
-/* Deployed length l(t) and its first two derivatives (exact, closed form). */
+/* Deployed length l(t) and its first two derivatives (exact, closed form),
+ * right-hand limits at t (bd_deploy_state with side = +1). */
 void bd_deploy_length(const bd_model *m, double t, double *l, double *ld, double *ldd);
+/* The same with the side of a jump: side > 0 right-hand, side < 0 left-hand
+ * limits (they differ at t_start and, for a law that stops moving, at t_stop). */
+void bd_deploy_state(const bd_model *m, double t, int side, double *l, double *ld, double *ldd);
 /* Links out at the start of the run (DESIGN.md 3: extrusion from l = kL starts
  * with k links and d = 0, retraction with k - 1 links and d = L). */
 int bd_deploy_initial_links(const bd_model *m);
-/* Instant at time t with n links out (d from l(t)); fixed models ignore n. */
+/* Instant at time t with n links out (d from l(t)); fixed models ignore n.
+ * Right-hand limits of the deployment rates (bd_instant_at_side: either side). */
 void bd_instant_at(const bd_model *m, double t, int n, bd_instant *in);
+void bd_instant_at_side(const bd_model *m, double t, int n, int side, bd_instant *in);
 /* Links out at time t as the run's events give them (for accel/check --t). */
 int bd_deploy_links_at(const bd_model *m, double t);
 /* Links in the phase that contains the final length (no event fires in it). */
@@ -353,6 +360,17 @@ typedef struct bd_obs {
   double root_moment_bending;        /* |moment normal to the root link|, N m */
   double root_stress;                /* M c / I, Pa (NaN without a section) */
   double axial_force;                /* along e: what the mechanism applies at A, N */
+  double tip_deflection;             /* distance of the tip from the axis (O, e), m */
+  double base_force[3], base_moment[3]; /* what the beam applies to B: N, and N m about O, B basis */
+  double power_in;                   /* dW_in/dt: work rate of the prescribed motion and applied loads, W */
+  double dissipation;                /* sum c u^2 over the hinges, W */
+  int energy_ok;                     /* total energy is conserved at this instant */
+  int conservative;                  /* no damping and no applied loads (model) */
+  /* filled by the run driver (integrate.c), J: */
+  double work_in;                    /* integral of power_in from the start */
+  double dissipated;                 /* integral of dissipation from the start */
+  double energy_jumps;               /* sum of the energy jumps at events so far */
+  double energy_residual;            /* E - E(t0) - work_in + dissipated - energy_jumps */
 } bd_obs;
 
 typedef struct bd_observer bd_observer;
@@ -360,6 +378,15 @@ bd_observer *bd_observer_alloc(int nmax);
 void bd_observer_free(bd_observer *o);
 int bd_observe(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
                bd_obs *ob);
+/* The part of bd_observe the run needs at every solver step: the tip, the root
+ * loads, the base reaction and the work rate (no energies, probes or velocities). */
+int bd_observe_loads(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
+                     bd_obs *ob);
+/* The work rate of the prescribed motion and the applied loads on the beam, and
+ * the dissipation rate, at state y; ws must hold the root wrench of a
+ * bd_ordern_accel call at this (in, y).  O(N), allocates nothing. */
+int bd_power(const bd_model *m, const bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
+             double *power, double *dissipation);
 
 /* ------------------------------------------------------------------- run --- */
 typedef struct bd_run_stats {
@@ -380,9 +407,18 @@ typedef struct bd_run_result {
   double max_root_moment, t_max_root_moment;
   double max_root_stress, t_max_root_stress;
   double max_axial, t_max_axial;                 /* largest |axial force| */
-  double E0, E1, energy_drift;                   /* total energy, first and last row */
-  double jacobi_drift;   /* max |h - h0| / |h0| when the integral applies throughout (NaN otherwise) */
+  double max_base_force, t_max_base_force;       /* largest |base reaction force|, N */
+  double max_base_moment, t_max_base_moment;     /* largest |base reaction moment about O|, N m */
+  /* Maxima are over every internal solver step, refined between steps by the
+   * solver's interpolant (independent of the output interval). */
+  double E0, E1;                                 /* total energy at the start and the end */
+  double work_in, dissipated, energy_jumps;      /* at the end (bd_obs) */
+  double energy_balance;  /* max |E - E0 - W_in + D - J| / max(|E|, |W_in|, |D|) over the run */
+  double energy_drift;    /* max relative drift of E over spans where it is conserved (NaN: none) */
+  double jacobi_drift;    /* the same for the Jacobi integral (NaN: no such span) */
   double max_remap_pos, max_remap_vel;
+  int nwarn;
+  char warn[4][256];      /* invariants that broke (also printed on stderr) */
 } bd_run_result;
 
 typedef struct bd_run_opts {

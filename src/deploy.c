@@ -151,10 +151,18 @@ int bd_deploy_setup(bd_model *m, char *err, size_t errlen) {
   /* clamp the last-bit overshoot onto final_length */
   if (m->sigma * (l_at_stop - d->final_length) > 0) l_at_stop = d->final_length;
   m->l_stop = l_at_stop;
+  /* an extrusion that stops on a link boundary: the last link comes out at t_stop */
+  double x = m->l_stop / m->L;
+  m->end_event = !d->retract && fabs(x - floor(x + 0.5)) <= 1e-9 && floor(x + 0.5) > bd_deploy_initial_links(m);
   return 0;
 }
 
-void bd_deploy_length(const bd_model *m, double t, double *l, double *ld, double *ldd) {
+/* l(t), l'(t), l''(t).  side > 0: right-hand limits (the values an interval
+ * starting at t sees), side < 0: left-hand limits.  They differ only where the
+ * law jumps: at t_start (before it nothing moves; at it the law's rates, so a
+ * law that moves at once has l' != 0 there, issue 8.6) and at t_stop (a law
+ * stopped with a nonzero speed). */
+void bd_deploy_state(const bd_model *m, double t, int side, double *l, double *ld, double *ldd) {
   if (!m->deploying) {
     if (l) *l = m->nlinks * m->L + m->anchor_d;
     if (ld) *ld = 0;
@@ -162,8 +170,10 @@ void bd_deploy_length(const bd_model *m, double t, double *l, double *ld, double
     return;
   }
   const bd_deploy_spec *d = &m->dep;
-  if (t <= m->t_start || t >= m->t_stop) {
-    if (l) *l = t <= m->t_start ? d->start_length : m->l_stop;
+  int before = side > 0 ? t < m->t_start : t <= m->t_start;
+  int after = side > 0 ? t >= m->t_stop : t > m->t_stop;
+  if (before || after) {
+    if (l) *l = before ? d->start_length : m->l_stop;
     if (ld) *ld = 0;
     if (ldd) *ldd = 0;
     return;
@@ -171,9 +181,13 @@ void bd_deploy_length(const bd_model *m, double t, double *l, double *ld, double
   double v, vd, F, F0;
   law_eval(d, t, &v, &vd, &F);
   law_eval(d, m->t_start, NULL, NULL, &F0);
-  if (l) *l = d->start_length + m->sigma * (F - F0);
+  if (l) *l = t >= m->t_stop ? m->l_stop : d->start_length + m->sigma * (F - F0);
   if (ld) *ld = m->sigma * v;
   if (ldd) *ldd = m->sigma * vd;
+}
+
+void bd_deploy_length(const bd_model *m, double t, double *l, double *ld, double *ldd) {
+  bd_deploy_state(m, t, +1, l, ld, ldd);
 }
 
 /* Links out for a length l under the convention of DESIGN.md 3 (retraction
@@ -189,11 +203,14 @@ int bd_deploy_initial_links(const bd_model *m) {
   return links_for(m, m->dep.start_length, m->dep.retract);
 }
 
-/* The phase that contains the final length: no event fires inside it, so a
- * deployment that stops exactly on a link boundary stays in this phase. */
+/* The phase the run ends in.  A deployment that ends on a link boundary
+ * (final length kL within 1e-9 L) ends with every link out flexible: k links
+ * and d = 0 (issue 8.2).  An extrusion gets there by an event fired when the
+ * motion stops (m->end_event: the root function d - L only touches zero
+ * there); a retraction simply stops before the event at d = 0 would fire. */
 int bd_deploy_final_links(const bd_model *m) {
   if (!m->deploying) return m->nlinks;
-  int n = links_for(m, m->l_stop, !m->dep.retract);
+  int n = links_for(m, m->l_stop, 0);
   int n0 = bd_deploy_initial_links(m);
   return m->dep.retract ? (n > n0 ? n0 : n) : (n < n0 ? n0 : n);
 }
@@ -203,15 +220,9 @@ int bd_deploy_links_at(const bd_model *m, double t) {
   double l;
   bd_deploy_length(m, t, &l, NULL, NULL);
   int n = links_for(m, l, m->dep.retract), n0 = bd_deploy_initial_links(m), nf = bd_deploy_final_links(m);
+  if (m->end_event && t < m->t_stop && n >= nf) n = nf - 1; /* the last link comes out at t_stop */
   int lo = n0 < nf ? n0 : nf, hi = n0 < nf ? nf : n0;
   return n < lo ? lo : n > hi ? hi : n;
-}
-
-void bd_instant_at(const bd_model *m, double t, int n, bd_instant *in) {
-  if (!m->deploying) { bd_instant_fill(m, t, m->nlinks, m->anchor_d, 0, 0, in); return; }
-  double l, ld, ldd;
-  bd_deploy_length(m, t, &l, &ld, &ldd);
-  bd_instant_fill(m, t, n, l - n * m->L, ld, ldd, in);
 }
 
 static int cmp_double(const void *a, const void *b) {

@@ -1,9 +1,14 @@
-/* The CVODE driver (DESIGN.md 3-4): the order-n routine is the right-hand
- * side; link extrusion and retraction are root-finding events on d(t), each
- * followed by a rebuild of the solver for the new state size (SUNDIALS 6
- * cannot resize); the prescribed motion's corners (rate-law ends, table knots,
- * spin-up ends) are stop times followed by a re-init; outputs are sampled at
- * exact times by CVode's interpolation (CV_NORMAL to each output time). */
+/* The CVODE driver (docs/theory.md, "Deployment" and "Integration"): the
+ * order-n routine is the right-hand side; link extrusion and retraction are
+ * root-finding events on d(t), each followed by a rebuild of the solver for
+ * the new state size (SUNDIALS 6 cannot resize); the prescribed motion's
+ * corners (rate-law ends, table knots, spin-up ends) are stop times followed
+ * by a re-init.  CVODE runs in one-step mode: after every internal step the
+ * run observes the state (maxima over every step, refined between steps by the
+ * interpolant), output rows are interpolated at their exact times, and the
+ * work done on the beam and the energy dissipated are integrated with the
+ * state as two extra components (energy balance; CVODE has no quadratures,
+ * and these have no error control of their own: they follow the state's steps). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,6 +26,13 @@
 #include "boomdyn.h"
 #include "output.h"
 
+/* quantities whose maximum is tracked over every step */
+enum { PK_TIP, PK_MOMENT, PK_AXIAL, PK_BFORCE, PK_BMOMENT, PK_COUNT };
+
+typedef struct peak {
+  double best, t_best, len_best;
+  double f[3];             /* the samples of the last three step ends (ring order) */
+} peak;
 
 typedef struct sim {
   const bd_model *m;
@@ -32,14 +44,28 @@ typedef struct sim {
   int n, N, nfinal;      /* links out, bodies, links of the final phase */
   double *y, *ynew, *arm, *tmp, *tmp2; /* [2 nmax] and [nmax] scratch */
   double gamma;
+  double tseg_end;       /* the stop time ahead: the motion's left-hand limits there */
   SUNContext ctx;
   void *cv;
-  N_Vector yv;
+  N_Vector yv, vtmp, vtmp2;   /* [2N + 2]: q, u, then W_in, D since the build */
+  N_Vector atol;
+  bd_observer *obr;      /* kinematics scratch of the right-hand side (applied loads) */
   SUNMatrix A;
   SUNLinearSolver LS;
   SUNNonlinearSolver NLS;
   char cverr[300];
   bd_run_stats st;
+  /* the last three step ends of this segment: t, y, y' (ring) */
+  double rt[3], *ry[3], *ryd[3];
+  int nring, iring;
+  peak pk[PK_COUNT];
+  /* energy bookkeeping: work and dissipation before this solver build,
+   * event jumps so far, the balance and the drift spans */
+  double W0, D0, J, E0, bal_max, bal_scale;
+  int qvalid;            /* the solver's quadrature counts from W0, D0 (0 once folded) */
+  int espan, jspan;      /* a conserved span is open */
+  double espan0, espan_dev, espan_scale, jspan0, jspan_dev, jspan_scale;
+  double edrift, jdrift; /* NaN until a span closes */
   /* shapes: evenly spaced snapshots, and the state at the largest root moment */
   int nsnap, isnap;
   double tsnap0, dtsnap;
@@ -53,6 +79,12 @@ static double now(void) {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+/* The instant the dynamics sees at t: at the stop time ahead the left-hand
+ * limits of the prescribed motion (the interval being integrated ends there). */
+static void instant(const sim *s, double t, bd_instant *in) {
+  bd_instant_at_side(s->m, t, s->n, t >= s->tseg_end ? -1 : +1, in);
+}
+
 /* ---- CVODE callbacks ------------------------------------------------------ */
 
 static int rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
@@ -60,12 +92,16 @@ static int rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
   const double *y = N_VGetArrayPointer(yv);
   double *yd = N_VGetArrayPointer(ydot);
   bd_instant in;
-  bd_instant_at(s->m, t, s->n, &in);
+  instant(s, t, &in);
   const int N = s->N;
   memcpy(yd, y + N, (size_t)N * sizeof(double)); /* q' = u */
-  int rc = s->dw ? bd_dense_accel(s->m, s->dw, &in, y, y + N, yd + N)
+  int rc = s->dw ? bd_dense_accel(s->m, s->dw, &in, y, y + N, yd + N) ||
+                       bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, s->tmp) /* root wrench */
                  : bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, yd + N);
-  return rc ? 1 : 0; /* recoverable: CVODE retries with a smaller step */
+  if (rc) return 1; /* recoverable: CVODE retries with a smaller step */
+  /* W_in' and D' (docs/theory.md, Energy) from the root wrench of this pass */
+  bd_power(s->m, s->ws, s->obr, &in, y, &yd[2 * N], &yd[2 * N + 1]);
+  return 0;
 }
 
 /* d(t) - L (extrusion: a link comes out) or d(t) (retraction: one goes in) */
@@ -79,7 +115,7 @@ static int roots(double t, N_Vector yv, double *g, void *ud) {
   return 0;
 }
 
-/* Preconditioner (DESIGN.md 4): J ~ [[0, I], [-M^-1 K, -M^-1 C]];
+/* Preconditioner (docs/theory.md, Integration): J ~ [[0, I], [-M^-1 K, -M^-1 C]];
  * (I - gamma J)^-1 by one articulated-body factorization with armature
  * D = gamma C + gamma^2 K, O(N). */
 static int psetup(double t, N_Vector yv, N_Vector fy, int jok, int *jcur, double gamma, void *ud) {
@@ -87,7 +123,7 @@ static int psetup(double t, N_Vector yv, N_Vector fy, int jok, int *jcur, double
   sim *s = ud;
   const double *y = N_VGetArrayPointer(yv);
   bd_instant in;
-  bd_instant_at(s->m, t, s->n, &in);
+  instant(s, t, &in);
   for (int k = 0; k < s->N; k++) {
     double kk = (s->m->dpj && s->m->joint[k] == in.n) ? in.kroot : s->m->stiff[k];
     s->tmp2[k] = kk;
@@ -114,6 +150,8 @@ static int psolve(double t, N_Vector yv, N_Vector fy, N_Vector rv, N_Vector zv, 
     z[N + k] = b[N + k] - z[N + k];
     z[k] = b[k] + g * z[N + k];
   }
+  z[2 * N] = b[2 * N]; /* W_in, D: no feedback into the state */
+  z[2 * N + 1] = b[2 * N + 1];
   return 0;
 }
 
@@ -148,11 +186,24 @@ static void solver_free(sim *s) {
   if (s->A) SUNMatDestroy(s->A);
   if (s->NLS) SUNNonlinSolFree(s->NLS);
   if (s->yv) N_VDestroy(s->yv);
+  if (s->vtmp) N_VDestroy(s->vtmp);
+  if (s->vtmp2) N_VDestroy(s->vtmp2);
+  if (s->atol) N_VDestroy(s->atol);
   s->cv = NULL;
   s->LS = NULL;
   s->A = NULL;
   s->NLS = NULL;
-  s->yv = NULL;
+  s->yv = s->vtmp = s->vtmp2 = s->atol = NULL;
+}
+
+/* Does the current phase end in an event the root function finds?  Not in
+ * the final phase, nor before an extrusion's last link, which comes out at
+ * t_stop (the root function only touches zero there). */
+static int phase_has_root(const sim *s) {
+  const bd_model *m = s->m;
+  if (!m->deploying) return 0;
+  if (m->dep.retract) return s->n > s->nfinal;
+  return s->n < s->nfinal - (m->end_event ? 1 : 0);
 }
 
 /* (Re)build CVODE for the current size at time t from s->y. */
@@ -161,20 +212,27 @@ static int solver_build(sim *s, double t) {
   const bd_run_spec *r = &m->run;
   solver_free(s);
   int n2 = 2 * s->N;
-  s->yv = N_VNew_Serial(n2, s->ctx);
-  if (!s->yv) return -1;
-  memcpy(N_VGetArrayPointer(s->yv), s->y, (size_t)n2 * sizeof(double));
+  s->yv = N_VNew_Serial(n2 + 2, s->ctx);
+  s->vtmp = N_VNew_Serial(n2 + 2, s->ctx);
+  s->vtmp2 = N_VNew_Serial(n2 + 2, s->ctx);
+  s->atol = N_VNew_Serial(n2 + 2, s->ctx);
+  if (!s->yv || !s->vtmp || !s->vtmp2 || !s->atol) return -1;
+  double *yv = N_VGetArrayPointer(s->yv), *at = N_VGetArrayPointer(s->atol);
+  memcpy(yv, s->y, (size_t)n2 * sizeof(double));
+  yv[n2] = yv[n2 + 1] = 0.0;
+  for (int i = 0; i < n2; i++) at[i] = r->atol;
+  at[n2] = at[n2 + 1] = 1e300; /* W_in, D: outside the error test */
   s->cv = CVodeCreate(r->solver == BD_SOLVER_ADAMS ? CV_ADAMS : CV_BDF, s->ctx);
   if (!s->cv) return -1;
   CVodeSetErrHandlerFn(s->cv, errh, s);
   if (CVodeInit(s->cv, rhs, t, s->yv) != CV_SUCCESS) return -1;
   CVodeSetUserData(s->cv, s);
-  CVodeSStolerances(s->cv, r->rtol, r->atol);
+  CVodeSVtolerances(s->cv, r->rtol, s->atol);
   CVodeSetMaxNumSteps(s->cv, r->max_steps);
   if (r->max_step > 0) CVodeSetMaxStep(s->cv, r->max_step);
   switch (r->solver) {
   case BD_SOLVER_BDF_DENSE:
-    s->A = SUNDenseMatrix(n2, n2, s->ctx);
+    s->A = SUNDenseMatrix(n2 + 2, n2 + 2, s->ctx);
     s->LS = SUNLinSol_Dense(s->yv, s->A, s->ctx);
     if (!s->A || !s->LS || CVodeSetLinearSolver(s->cv, s->LS, s->A) != CV_SUCCESS) return -1;
     break;
@@ -192,58 +250,234 @@ static int solver_build(sim *s, double t) {
     if (!s->NLS || CVodeSetNonlinearSolver(s->cv, s->NLS) != CV_SUCCESS) return -1;
     break;
   }
-  if (m->deploying && s->n != s->nfinal) {
+  if (phase_has_root(s)) {
     int dir = m->dep.retract ? -1 : 1;
     if (CVodeRootInit(s->cv, 1, roots) != CV_SUCCESS) return -1;
     CVodeSetRootDirection(s->cv, &dir);
     CVodeSetNoInactiveRootWarn(s->cv);
   }
+  s->qvalid = 1;
   s->st.reinits++;
   return 0;
 }
 
-/* ---- the run ---------------------------------------------------------------- */
+/* A corner of the prescribed motion with the same chain: restart CVODE's
+ * history there (state and work carried over). */
+static int solver_restart(sim *s, double t) {
+  double *yv = N_VGetArrayPointer(s->yv);
+  memcpy(yv, s->y, 2 * (size_t)s->N * sizeof(double));
+  yv[2 * s->N] = yv[2 * s->N + 1] = 0.0;
+  if (CVodeReInit(s->cv, t, s->yv) != CV_SUCCESS) return -1;
+  s->qvalid = 1;
+  s->st.reinits++;
+  return 0;
+}
 
-static void track(bd_run_result *r, const bd_model *m, const bd_obs *ob, double *J0, int *first) {
-  double defl = m->dpj == 2 ? hypot(ob->tip[1], ob->tip[2]) : fabs(ob->tip[1]);
-  if (defl > r->max_tip_defl) { r->max_tip_defl = defl; r->t_max_tip_defl = ob->t; r->len_max_tip_defl = ob->length; }
-  if (ob->root_moment_bending > r->max_root_moment) { r->max_root_moment = ob->root_moment_bending; r->t_max_root_moment = ob->t; }
-  if (isfinite(ob->root_stress) && !(ob->root_stress <= r->max_root_stress)) { r->max_root_stress = ob->root_stress; r->t_max_root_stress = ob->t; }
-  if (fabs(ob->axial_force) > r->max_axial) { r->max_axial = fabs(ob->axial_force); r->t_max_axial = ob->t; }
-  if (*first) {
-    r->E0 = ob->total;
-    *J0 = ob->jacobi;
-    r->jacobi_drift = ob->jacobi_ok ? 0 : NAN;
-    *first = 0;
+/* Work and dissipation at t: from the solver's last step end (interp = 0) or
+ * its interpolant at t (interp = 1). */
+static void quad_at(sim *s, double t, int interp, double *W, double *D) {
+  *W = s->W0;
+  *D = s->D0;
+  if (!s->qvalid || !s->cv) return;
+  const double *v;
+  if (interp) {
+    if (CVodeGetDky(s->cv, t, 0, s->vtmp) != CV_SUCCESS) return;
+    v = N_VGetArrayPointer(s->vtmp);
+  } else {
+    v = N_VGetArrayPointer(s->yv);
   }
-  r->E1 = ob->total;
-  r->energy_drift = (r->E1 - r->E0) / (fabs(r->E0) > 0 ? fabs(r->E0) : 1.0);
-  if (!ob->jacobi_ok) r->jacobi_drift = NAN;
-  else if (isfinite(r->jacobi_drift)) {
-    double dj = fabs(ob->jacobi - *J0) / (fabs(*J0) > 0 ? fabs(*J0) : 1.0);
-    if (dj > r->jacobi_drift) r->jacobi_drift = dj;
+  *W += v[2 * s->N];
+  *D += v[2 * s->N + 1];
+}
+
+/* Before a rebuild or re-init at t: fold the quadrature into W0, D0. */
+static void quad_fold(sim *s, double t) {
+  double W, D;
+  quad_at(s, t, 0, &W, &D);
+  s->W0 = W;
+  s->D0 = D;
+  s->qvalid = 0;
+}
+
+/* ---- invariants and maxima ------------------------------------------------ */
+
+static double quantity(const bd_obs *ob, int i) {
+  switch (i) {
+  case PK_TIP: return ob->tip_deflection;
+  case PK_MOMENT: return ob->root_moment_bending;
+  case PK_AXIAL: return fabs(ob->axial_force);
+  case PK_BFORCE: return sqrt(ob->base_force[0] * ob->base_force[0] + ob->base_force[1] * ob->base_force[1] +
+                              ob->base_force[2] * ob->base_force[2]);
+  default: return sqrt(ob->base_moment[0] * ob->base_moment[0] + ob->base_moment[1] * ob->base_moment[1] +
+                       ob->base_moment[2] * ob->base_moment[2]);
   }
 }
 
-static int observe_row(sim *s, bd_output *out, bd_run_result *r, double t, const double *y, double *J0, int *first) {
+/* a candidate maximum of quantity i at t, from state y (n links) */
+static void peak_offer(sim *s, int i, double f, const bd_obs *ob, const double *y) {
+  peak *p = &s->pk[i];
+  if (!(f > p->best)) return;
+  p->best = f;
+  p->t_best = ob->t;
+  p->len_best = ob->length;
+  if (i == PK_MOMENT && s->m->dpj) {
+    s->worst_moment = f;
+    s->tworst = ob->t;
+    s->nworst = s->n;
+    memcpy(s->yworst, y, 2 * (size_t)s->N * sizeof(double));
+  }
+}
+
+/* The energy balance and the conserved-quantity drifts at one observation
+ * (ob->work_in etc. already filled). */
+static void invariants(sim *s, bd_obs *ob) {
+  ob->energy_residual = ob->total - s->E0 - ob->work_in + ob->dissipated - ob->energy_jumps;
+  double sc = fmax(fmax(fabs(ob->total), fabs(ob->work_in)), fabs(ob->dissipated));
+  if (sc > s->bal_scale) s->bal_scale = sc;
+  if (fabs(ob->energy_residual) > s->bal_max) s->bal_max = fabs(ob->energy_residual);
+  /* energy: conserved while B is inertial, the length fixed, nothing applied */
+  double esc = fmax(fabs(ob->total), ob->kinetic + fabs(ob->spring) + fabs(ob->gravity));
+  if (ob->energy_ok) {
+    if (!s->espan) { s->espan = 1; s->espan0 = ob->total; s->espan_dev = 0; s->espan_scale = 0; }
+    s->espan_dev = fmax(s->espan_dev, fabs(ob->total - s->espan0));
+    s->espan_scale = fmax(s->espan_scale, esc);
+    double d = s->espan_scale > 0 ? s->espan_dev / s->espan_scale : 0;
+    if (!(d <= s->edrift)) s->edrift = d;
+  } else {
+    s->espan = 0;
+  }
+  /* Jacobi integral: conserved while B spins steadily, the length fixed, nothing applied */
+  if (ob->jacobi_ok && ob->conservative) {
+    double jsc = fmax(fabs(ob->jacobi), esc + fabs(ob->total - ob->jacobi));
+    if (!s->jspan) { s->jspan = 1; s->jspan0 = ob->jacobi; s->jspan_dev = 0; s->jspan_scale = 0; }
+    s->jspan_dev = fmax(s->jspan_dev, fabs(ob->jacobi - s->jspan0));
+    s->jspan_scale = fmax(s->jspan_scale, jsc);
+    double d = s->jspan_scale > 0 ? s->jspan_dev / s->jspan_scale : 0;
+    if (!(d <= s->jdrift)) s->jdrift = d;
+  } else {
+    s->jspan = 0;
+  }
+}
+
+/* State at tau in [t_a, t_c] of the last two steps: the solver's interpolant
+ * in the current step [t_b, t_c], cubic Hermite in the previous one. */
+static void state_at(sim *s, double tau, double *y) {
+  int a = (s->iring + 1) % 3, b = (s->iring + 2) % 3; /* oldest, middle (iring: newest) */
+  const int n2 = 2 * s->N;
+  if (tau >= s->rt[b]) {
+    if (CVodeGetDky(s->cv, tau, 0, s->vtmp) == CV_SUCCESS) {
+      memcpy(y, N_VGetArrayPointer(s->vtmp), (size_t)n2 * sizeof(double));
+      return;
+    }
+    tau = s->rt[b];
+  }
+  double h = s->rt[b] - s->rt[a], x = h > 0 ? (tau - s->rt[a]) / h : 0, x2 = x * x, x3 = x2 * x;
+  double h00 = 2 * x3 - 3 * x2 + 1, h10 = x3 - 2 * x2 + x, h01 = -2 * x3 + 3 * x2, h11 = x3 - x2;
+  for (int i = 0; i < n2; i++)
+    y[i] = h00 * s->ry[a][i] + h10 * h * s->ryd[a][i] + h01 * s->ry[b][i] + h11 * h * s->ryd[b][i];
+}
+
+/* The maximum of quantity i on [t_a, t_c] by golden-section search on the
+ * interpolated state (the sampled peak is at t_b). */
+static void peak_refine(sim *s, int i) {
+  int a = (s->iring + 1) % 3, c = s->iring;
+  const double gr = 0.5 * (sqrt(5.0) - 1.0);
+  double lo = s->rt[a], hi = s->rt[c];
+  double *y = s->ynew; /* scratch of 2 nmax, free between events */
+  bd_obs ob;
+  bd_instant in;
+  double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo), f1, f2;
+#define EVAL(x, f)                                                         \
+  do {                                                                     \
+    state_at(s, (x), y);                                                   \
+    instant(s, (x), &in);                                                  \
+    if (bd_observe_loads(s->m, s->ws, s->ob, &in, y, &ob)) return;         \
+    (f) = quantity(&ob, i);                                                \
+    peak_offer(s, i, (f), &ob, y);                                         \
+  } while (0)
+  EVAL(x1, f1);
+  EVAL(x2, f2);
+  for (int it = 0; it < 24 && hi - lo > 1e-12 * fabs(hi); it++) {
+    if (f1 >= f2) { hi = x2; x2 = x1; f2 = f1; x1 = hi - gr * (hi - lo); EVAL(x1, f1); }
+    else { lo = x1; x1 = x2; f1 = f2; x2 = lo + gr * (hi - lo); EVAL(x2, f2); }
+  }
+#undef EVAL
+}
+
+/* One observation of the solution at a step end or a segment start: maxima
+ * (refined when the last three step ends bracket a peak), invariants. */
+static int sample(sim *s, double t, const double *y, const bd_obs *ob_in, int segment_start) {
+  bd_obs obl, *ob = &obl;
+  if (ob_in) obl = *ob_in;
+  else {
+    bd_instant in;
+    instant(s, t, &in);
+    if (bd_observe_loads(s->m, s->ws, s->ob, &in, y, ob)) return -1;
+  }
+  /* ring of (t, y, y') */
+  const int n2 = 2 * s->N;
+  s->iring = (s->iring + 1) % 3;
+  s->nring = segment_start ? 1 : s->nring + 1;
+  s->rt[s->iring] = t;
+  memcpy(s->ry[s->iring], y, (size_t)n2 * sizeof(double));
+  if (segment_start) {
+    memcpy(N_VGetArrayPointer(s->vtmp2), y, (size_t)n2 * sizeof(double));
+    if (rhs(t, s->vtmp2, s->vtmp, s)) return -1;
+    memcpy(s->ryd[s->iring], N_VGetArrayPointer(s->vtmp), (size_t)n2 * sizeof(double));
+  } else if (CVodeGetDky(s->cv, t, 1, s->vtmp) == CV_SUCCESS) {
+    memcpy(s->ryd[s->iring], N_VGetArrayPointer(s->vtmp), (size_t)n2 * sizeof(double));
+  } else {
+    memset(s->ryd[s->iring], 0, (size_t)n2 * sizeof(double));
+  }
+  int a = (s->iring + 1) % 3, b = (s->iring + 2) % 3, c = s->iring;
+  for (int i = 0; i < PK_COUNT; i++) {
+    peak *p = &s->pk[i];
+    double f = quantity(ob, i);
+    p->f[c] = f;
+    peak_offer(s, i, f, ob, y);
+    if (s->nring >= 3 && p->f[b] >= p->f[a] && p->f[b] > f && p->f[b] > p->best * (1 - 1e-3)) peak_refine(s, i);
+  }
+  return 0;
+}
+
+/* An output row at t: the state given, or interpolated in the current step. */
+static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const double *y_or_null) {
+  const double *y = y_or_null;
+  if (!y) {
+    if (CVodeGetDky(s->cv, t, 0, s->vtmp) != CV_SUCCESS) return -1;
+    y = N_VGetArrayPointer(s->vtmp);
+  }
   bd_instant in;
   bd_obs ob;
   bd_instant_at(s->m, t, s->n, &in);
   if (bd_observe(s->m, s->ws, s->ob, &in, y, &ob)) return -1;
+  double W, D;
+  quad_at(s, t, !y_or_null, &W, &D);
+  ob.work_in = W;
+  ob.dissipated = D;
+  ob.energy_jumps = s->J;
+  invariants(s, &ob);
   bd_output_row(out, s->m, &ob);
   if (s->m->dpj && s->isnap < s->nsnap && t >= s->tsnap0 + s->isnap * s->dtsnap - 1e-9 * s->dtsnap) {
     bd_output_shape(out, s->m, &in, y, "snapshot");
     s->isnap++;
   }
-  if (s->m->dpj && ob.root_moment_bending > s->worst_moment) {
-    s->worst_moment = ob.root_moment_bending;
-    s->tworst = t;
-    s->nworst = s->n;
-    memcpy(s->yworst, y, 2 * (size_t)s->N * sizeof(double));
-  }
-  track(r, s->m, &ob, J0, first);
+  r->E1 = ob.total;
+  r->work_in = W;
+  r->dissipated = D;
+  r->energy_jumps = s->J;
   r->length_final = ob.length;
   if (s->o->on_row) s->o->on_row(s->o->ctx, &ob, y);
+  return 0;
+}
+
+/* Energy of the state s->y with n links at t, on one side of a jump. */
+static int energy(sim *s, double t, int side, double *E) {
+  bd_instant in;
+  bd_obs ob;
+  bd_instant_at_side(s->m, t, s->n, side, &in);
+  if (bd_observe(s->m, s->ws, s->ob, &in, s->y, &ob)) return -1;
+  *E = ob.total;
   return 0;
 }
 
@@ -261,10 +495,35 @@ static void progress(const sim *s, double t, double t0, double t1, double wall0,
   fflush(stderr);
 }
 
+static void warn(bd_run_result *r, const char *fmt, double a, double b) {
+  if (r->nwarn >= (int)(sizeof r->warn / sizeof r->warn[0])) return;
+  snprintf(r->warn[r->nwarn++], sizeof r->warn[0], fmt, a, b);
+}
+
+/* ---- the run ---------------------------------------------------------------- */
+
+/* Extrusion at t: a link comes out (n -> n + 1, new root link at q = u = 0). */
+static void extrude(sim *s, bd_output *out, double t) {
+  int nb = s->n, Nb = s->N;
+  double l, E0 = 0, E1 = 0;
+  bd_deploy_length(s->m, t, &l, NULL, NULL);
+  int ok = !energy(s, t, +1, &E0);
+  s->n++;
+  s->N = s->n * s->m->dpj;
+  bd_extrude_state(Nb, s->y, s->N, s->ynew);
+  memcpy(s->y, s->ynew, 2 * (size_t)s->N * sizeof(double));
+  ok = ok && !energy(s, t, +1, &E1);
+  s->J += ok ? E1 - E0 : 0.0;
+  s->st.extrusions++;
+  bd_output_event(out, t, "extrusion", nb, s->n, l, NAN, NAN, ok ? E1 - E0 : NAN);
+  if (s->o->on_event) s->o->on_event(s->o->ctx, t, +1, nb, s->n, NAN, NAN);
+}
+
 int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   memset(res, 0, sizeof *res);
   res->max_root_stress = NAN;
   res->jacobi_drift = NAN;
+  res->energy_drift = NAN;
   res->max_remap_pos = res->max_remap_vel = NAN;
   res->method_dense = o->method_dense;
   double wall0 = now(), *bp = NULL;
@@ -272,6 +531,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   memset(s, 0, sizeof S);
   s->m = m;
   s->o = o;
+  s->edrift = s->jdrift = NAN;
   int nmax = m->nmax, rc = 2;
   bd_output out;
   memset(&out, 0, sizeof out);
@@ -281,23 +541,32 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     return 2;
   }
   if (SUNContext_Create(NULL, &s->ctx)) { snprintf(res->reason, sizeof res->reason, "cannot create a SUNDIALS context"); return 2; }
+  size_t n2 = 2 * (size_t)nmax;
   s->ws = bd_work_alloc(nmax);
   s->wp = bd_work_alloc(nmax);
   s->ob = bd_observer_alloc(nmax);
   s->rm = m->dpj ? bd_remap_alloc(m) : NULL;
   s->dw = o->method_dense ? bd_dense_alloc(nmax) : NULL;
-  s->y = calloc(2 * (size_t)nmax, sizeof(double));
-  s->ynew = calloc(2 * (size_t)nmax, sizeof(double));
+  s->y = calloc(n2, sizeof(double));
+  s->ynew = calloc(n2, sizeof(double));
   s->arm = calloc((size_t)nmax, sizeof(double));
   s->tmp = calloc((size_t)nmax, sizeof(double));
   s->tmp2 = calloc((size_t)nmax, sizeof(double));
-  s->yworst = calloc(2 * (size_t)nmax, sizeof(double));
+  s->yworst = calloc(n2, sizeof(double));
+  s->obr = bd_observer_alloc(nmax);
+  int ring_ok = 1;
+  for (int i = 0; i < 3; i++) {
+    s->ry[i] = calloc(n2, sizeof(double));
+    s->ryd[i] = calloc(n2, sizeof(double));
+    ring_ok &= s->ry[i] && s->ryd[i];
+  }
   s->nsnap = 9;
   s->tsnap0 = m->t_start;
   s->dtsnap = (m->t_end - m->t_start) / (s->nsnap - 1);
   s->worst_moment = -1;
+  for (int i = 0; i < PK_COUNT; i++) s->pk[i].best = -1;
   if (!s->ws || !s->wp || !s->ob || (m->dpj && !s->rm) || (o->method_dense && !s->dw) || !s->y || !s->ynew ||
-      !s->arm || !s->tmp || !s->tmp2 || !s->yworst) {
+      !s->arm || !s->tmp || !s->tmp2 || !s->yworst || !s->obr || !ring_ok) {
     snprintf(res->reason, sizeof res->reason, "out of memory");
     goto cleanup;
   }
@@ -307,98 +576,159 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     goto cleanup;
   }
 
+  /* every corner of the prescribed motion: rate-law ends, table knots, spin-up ends */
+  int capbp = 8 + (m->rot.kind == BD_ROT_TABLE ? m->rot.ntab : 0) + (m->deploying && m->dep.law == BD_DEPLOY_TABLE ? m->dep.ntab : 0);
+  bp = malloc((size_t)capbp * sizeof *bp);
+  if (!bp) { snprintf(res->reason, sizeof res->reason, "out of memory"); goto cleanup; }
+
   /* initial state */
   double t = m->t_start;
+  const double tend = m->t_end;
+  int nbp = bd_motion_breakpoints(m, t, tend, bp, capbp), ibp = 0;
   s->n = m->dpj ? bd_deploy_initial_links(m) : 0;
   s->nfinal = m->dpj ? bd_deploy_final_links(m) : 0;
   s->N = m->dpj ? s->n * m->dpj : nmax;
   for (int k = 0; k < s->N; k++) { s->y[k] = m->q0[k]; s->y[s->N + k] = m->u0[k]; }
-  double J0 = 0;
-  int first = 1;
   rc = 1;
+  s->tseg_end = nbp > 0 && bp[0] < tend ? bp[0] : tend;
   if (solver_build(s, t)) { snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot set up CVODE: %s", t, s->cverr); goto finish; }
-  if (observe_row(s, &out, res, t, s->y, &J0, &first)) {
+  {
+    bd_instant in;
+    bd_obs ob;
+    bd_instant_at(m, t, s->n, &in);
+    if (bd_observe(m, s->ws, s->ob, &in, s->y, &ob)) {
+      snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix at the initial state", t);
+      goto finish;
+    }
+    s->E0 = res->E0 = ob.total;
+  }
+  if (output_row(s, &out, res, t, s->y) || sample(s, t, s->y, NULL, 1)) {
     snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix at the initial state", t);
     goto finish;
   }
 
-  /* every corner of the prescribed motion: rate-law ends, table knots, spin-up ends */
-  int capbp = 8 + (m->rot.kind == BD_ROT_TABLE ? m->rot.ntab : 0) + (m->deploying && m->dep.law == BD_DEPLOY_TABLE ? m->dep.ntab : 0);
-  bp = malloc((size_t)capbp * sizeof *bp);
-  if (!bp) { snprintf(res->reason, sizeof res->reason, "out of memory"); goto finish; }
-  int nbp = bd_motion_breakpoints(m, t, m->t_end, bp, capbp), ibp = 0;
-  const double dt = m->run.output_interval, t0 = t, tend = m->t_end;
-  long kout = 1;
+  const double dt = m->run.output_interval, t0 = t;
+  long kout = 1, steps_since_row = 0;
   double tout_next = fmin(t0 + dt, tend), last_prog = now();
   for (;;) {
     while (ibp < nbp && bp[ibp] <= t) ibp++;
     double tstop = ibp < nbp && bp[ibp] < tend ? bp[ibp] : tend;
+    s->tseg_end = tstop;
     CVodeSetStopTime(s->cv, tstop);
-    double tout = fmin(tout_next, tstop), tret = t;
-    int flag = CVode(s->cv, tout, s->yv, &tret, CV_NORMAL);
-    memcpy(s->y, N_VGetArrayPointer(s->yv), 2 * (size_t)s->N * sizeof(double));
-    t = tret;
+    double tret = t;
+    int flag = CVode(s->cv, tstop, s->yv, &tret, CV_ONE_STEP);
     if (flag < 0) {
       snprintf(res->reason, sizeof res->reason, "t = %.9g s, n = %d: solver failure (%d): %s", t, s->n, flag,
                s->cverr);
-      observe_row(s, &out, res, t, s->y, &J0, &first);
+      output_row(s, &out, res, t, s->y);
       goto finish;
     }
+    /* rows strictly before tret, from the interpolant of this step */
+    while (tout_next < tret * (1 - 1e-15) - 1e-300) {
+      if (output_row(s, &out, res, tout_next, NULL)) {
+        snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix", tout_next);
+        goto finish;
+      }
+      kout++;
+      steps_since_row = 0;
+      tout_next = fmin(t0 + kout * dt, tend);
+    }
+    memcpy(s->y, N_VGetArrayPointer(s->yv), 2 * (size_t)s->N * sizeof(double));
+    t = tret;
+    if (++steps_since_row > m->run.max_steps) {
+      snprintf(res->reason, sizeof res->reason,
+               "t = %.9g s, n = %d: more than run.max_steps = %ld solver steps in one output interval", t, s->n,
+               m->run.max_steps);
+      output_row(s, &out, res, t, s->y);
+      goto finish;
+    }
+    /* the step end: maxima, invariants */
+    if (sample(s, t, s->y, NULL, 0)) {
+      snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix", t);
+      goto finish;
+    }
+    int rebuild = 0, restart = 0;
     if (flag == CV_ROOT_RETURN) { /* a link comes out or goes in at t */
-      int nb = s->n, Nb = s->N;
-      double l;
-      bd_deploy_length(m, t, &l, NULL, NULL);
+      quad_fold(s, t);
       if (!m->dep.retract) {
-        s->n++;
-        s->N = s->n * m->dpj;
-        bd_extrude_state(Nb, s->y, s->N, s->ynew);
-        memcpy(s->y, s->ynew, 2 * (size_t)s->N * sizeof(double));
-        s->st.extrusions++;
-        bd_output_event(&out, t, "extrusion", nb, s->n, l, NAN, NAN);
-        if (o->on_event) o->on_event(o->ctx, t, +1, nb, s->n, NAN, NAN);
+        extrude(s, &out, t);
       } else {
+        int nb = s->n;
+        double l, E0 = 0, E1 = 0;
+        bd_deploy_length(m, t, &l, NULL, NULL);
         bd_instant in_old, in_new;
         bd_instant_at(m, t, nb, &in_old);
         bd_instant_at(m, t, nb - 1, &in_new);
         double rp, rv;
         char msg[256];
+        int eok = !energy(s, t, +1, &E0);
         if (bd_remap_retract(m, s->rm, &in_old, &in_new, s->y, s->ynew, &rp, &rv, msg, sizeof msg)) {
           snprintf(res->reason, sizeof res->reason, "t = %.9g s, length %.6g m, retraction n = %d -> %d: %s", t, l, nb,
                    nb - 1, msg);
-          bd_output_event(&out, t, "retraction_failed", nb, nb, l, NAN, NAN);
-          observe_row(s, &out, res, t, s->y, &J0, &first);
+          bd_output_event(&out, t, "retraction_failed", nb, nb, l, NAN, NAN, NAN);
+          output_row(s, &out, res, t, s->y);
           goto finish;
         }
         s->n--;
         s->N = s->n * m->dpj;
         memcpy(s->y, s->ynew, 2 * (size_t)s->N * sizeof(double));
+        eok = eok && !energy(s, t, +1, &E1);
+        s->J += eok ? E1 - E0 : 0.0;
         s->st.retractions++;
         if (!(rp <= res->max_remap_pos)) res->max_remap_pos = rp;
         if (!(rv <= res->max_remap_vel)) res->max_remap_vel = rv;
-        bd_output_event(&out, t, "retraction", nb, s->n, l, rp, rv);
+        bd_output_event(&out, t, "retraction", nb, s->n, l, rp, rv, eok ? E1 - E0 : NAN);
         if (o->on_event) o->on_event(o->ctx, t, -1, nb, s->n, rp, rv);
       }
-      if (solver_build(s, t)) {
-        snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot rebuild CVODE for n = %d: %s", t, s->n, s->cverr);
+      rebuild = 1;
+    } else if (t >= tstop) { /* a corner of the prescribed motion */
+      quad_fold(s, t);
+      if (m->deploying && t == m->t_stop) {
+        /* the deployment speed may jump to zero here: an impulsive change of
+         * the particles' absolute velocities, an energy jump of its own */
+        double ldl, ldr, El, Er;
+        bd_deploy_state(m, t, -1, NULL, &ldl, NULL);
+        bd_deploy_state(m, t, +1, NULL, &ldr, NULL);
+        if (ldl != ldr && !energy(s, t, -1, &El) && !energy(s, t, +1, &Er)) {
+          double l;
+          bd_deploy_length(m, t, &l, NULL, NULL);
+          s->J += Er - El;
+          bd_output_event(&out, t, "stop", s->n, s->n, l, NAN, NAN, Er - El);
+        }
+        /* an extrusion that stops on a link boundary: the last link comes out now */
+        if (m->end_event && s->n == s->nfinal - 1) {
+          extrude(s, &out, t);
+          rebuild = 1;
+        }
+      }
+      restart = !rebuild;
+    }
+    if (rebuild || restart) {
+      while (ibp < nbp && bp[ibp] <= t) ibp++;
+      s->tseg_end = ibp < nbp && bp[ibp] < tend ? bp[ibp] : tend;
+      if (t < tend) {
+        if (rebuild ? solver_build(s, t) : solver_restart(s, t)) {
+          snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot %s CVODE for n = %d: %s", t,
+                   rebuild ? "rebuild" : "restart", s->n, s->cverr);
+          goto finish;
+        }
+      }
+      if (t < tend && sample(s, t, s->y, NULL, 1)) {
+        snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix", t);
         goto finish;
       }
-      if (t < tout_next * (1 - 1e-15) - 1e-300) continue;
-      /* the event fell on an output time (to round-off): report the new chain there */
     }
-    /* CVode stopped at tout (an output time, a corner of the motion, or both) */
-    if (t >= tout_next * (1 - 1e-15)) {
-      if (observe_row(s, &out, res, t, s->y, &J0, &first)) {
+    /* a row at tret itself (after any event there: the new chain is reported) */
+    if (tout_next <= t * (1 + 1e-15) + 1e-300) {
+      if (output_row(s, &out, res, t, s->y)) {
         snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix", t);
         goto finish;
       }
       kout++;
+      steps_since_row = 0;
       tout_next = fmin(t0 + kout * dt, tend);
     }
     if (t >= tend) break;
-    if (t >= tstop) { /* a corner of the prescribed motion: restart there */
-      CVodeReInit(s->cv, t, s->yv);
-      s->st.reinits++;
-    }
     if (o->progress && now() - last_prog > 0.2) { progress(s, t, t0, tend, wall0, 0); last_prog = now(); }
   }
   rc = 0;
@@ -411,6 +741,31 @@ finish:
   res->t_reached = t;
   res->n_final = s->n;
   res->wall = now() - wall0;
+  /* maxima over every step */
+  res->max_tip_defl = fmax(s->pk[PK_TIP].best, 0);
+  res->t_max_tip_defl = s->pk[PK_TIP].t_best;
+  res->len_max_tip_defl = s->pk[PK_TIP].len_best;
+  res->max_root_moment = fmax(s->pk[PK_MOMENT].best, 0);
+  res->t_max_root_moment = s->pk[PK_MOMENT].t_best;
+  if (m->dpj && m->I_section > 0) {
+    res->max_root_stress = res->max_root_moment * m->c_section / m->I_section;
+    res->t_max_root_stress = res->t_max_root_moment;
+  }
+  res->max_axial = fmax(s->pk[PK_AXIAL].best, 0);
+  res->t_max_axial = s->pk[PK_AXIAL].t_best;
+  res->max_base_force = fmax(s->pk[PK_BFORCE].best, 0);
+  res->t_max_base_force = s->pk[PK_BFORCE].t_best;
+  res->max_base_moment = fmax(s->pk[PK_BMOMENT].best, 0);
+  res->t_max_base_moment = s->pk[PK_BMOMENT].t_best;
+  res->energy_balance = s->bal_scale > 0 ? s->bal_max / s->bal_scale : 0.0;
+  res->energy_drift = s->edrift;
+  res->jacobi_drift = s->jdrift;
+  /* invariants that broke say so (summary.json and stderr) */
+  if (rc == 0 && !(res->energy_balance <= 1e-4))
+    warn(res, "energy balance broken: |E - E0 - W_in + D - J| reaches %.3g of the energy scale (over %.0e): "
+              "the solution is not accurate; tighten run.rtol/atol or change run.solver", res->energy_balance, 1e-4);
+  if (isfinite(res->max_remap_pos) && res->max_remap_pos > 1e-3 * m->L)
+    warn(res, "retraction remap moved a particle by %.3g m (over %.3g m)", res->max_remap_pos, 1e-3 * m->L);
   if (o->progress) progress(s, t, m->t_start, m->t_end, wall0, 1);
   if (m->dpj && s->worst_moment >= 0) {
     bd_instant iw;
@@ -430,6 +785,8 @@ cleanup:
   bd_remap_free(s->rm);
   bd_dense_free(s->dw);
   free(s->y); free(s->ynew); free(s->arm); free(s->tmp); free(s->tmp2); free(s->yworst);
+  bd_observer_free(s->obr);
+  for (int i = 0; i < 3; i++) { free(s->ry[i]); free(s->ryd[i]); }
   free(bp);
   res->status = rc;
   return rc;

@@ -7,7 +7,6 @@
 
 #include "boomdyn.h"
 #include "linalg.h"
-#include "ordern_planar.h"
 
 void bd_spec_init(bd_spec *s) {
   memset(s, 0, sizeof *s);
@@ -200,6 +199,17 @@ static int compile_beam(const bd_spec *s, bd_model *m, char *err, size_t errlen)
   return 0;
 }
 
+/* The 3x3 planar passes apply (ordern_planar.c): every hinge about b3 with
+ * C0 = I, r1, r2 in the b1-b2 plane, no inertia products with b3. */
+static int planar_eligible(const bd_model *m) {
+  for (int k = 0; k < m->nmax; k++) {
+    const double *I = &m->inertia[9 * k];
+    if (m->axcode[k] != 2 || m->r1[3 * k + 2] != 0 || m->r2[3 * k + 2] != 0) return 0;
+    if (I[2] != 0 || I[5] != 0 || I[6] != 0 || I[7] != 0) return 0;
+  }
+  return 1;
+}
+
 /* Does w_B keep one direction in B?  Then the attitude has a closed form. */
 static int rotation_axis(const bd_rot_spec *r, double ax[3]) {
   v3_set(ax, 0, 0, 1);
@@ -255,7 +265,7 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
     for (int i = 0; i < 3; i++) ns &= m->r1[3 * k + i] == 0.0 && m->r2[3 * k + i] == 0.0;
     m->noshift[k] = (unsigned char)ns;
   }
-  m->planar = bd_planar_eligible(m);
+  m->planar = planar_eligible(m);
   m->rot = s->rot;
   m->rot.tab_t = m->rot.tab_w = NULL;
   if (s->rot.kind == BD_ROT_TABLE) {

@@ -34,11 +34,11 @@ void bd_base_motion(const bd_model *m, double t, double w[3], double alpha[3]) {
     for (int i = 0; i < 3; i++) { w[i] = s * r->omega[i]; alpha[i] = sd * r->omega[i]; }
     break;
   }
-  case BD_ROT_EQ26: { /* Eq. (26) */
-    double T = r->t1, s, sd;
+  case BD_ROT_EQ26: { /* Eq. (26): w3 = (w1/T) [t - (T/2pi) sin(2 pi t/T)], T = 600 s in the paper */
+    double T = r->t1, s, sd, om = 2.0 * M_PI / T;
     if (t <= T) {
-      s = r->omega1 / T * (t - T / M_PI * sin(M_PI * t / T));
-      sd = r->omega1 / T * (1.0 - cos(M_PI * t / T));
+      s = r->omega1 / T * (t - sin(om * t) / om);
+      sd = r->omega1 / T * (1.0 - cos(om * t)); /* smooth: 0 at t = 0 and t = T */
     } else {
       s = r->omega1;
       sd = 0;
@@ -74,10 +74,10 @@ static double rotation_angle(const bd_model *m, double t) {
     if (t > t1) a += r->omega1 * (t - t1);
     return a;
   }
-  case BD_ROT_EQ26: { /* bias parallel to the axis (checked at compile) */
-    double T = r->t1, b = v3_dot(r->bias, r->omega), a;
-    if (t <= T) a = r->omega1 / T * (0.5 * t * t + T * T / (M_PI * M_PI) * (cos(M_PI * t / T) - 1.0));
-    else a = r->omega1 / T * (0.5 * T * T - 2.0 * T * T / (M_PI * M_PI)) + r->omega1 * (t - T);
+  case BD_ROT_EQ26: { /* bias parallel to the axis (checked at compile); integral of Eq. (26) */
+    double T = r->t1, b = v3_dot(r->bias, r->omega), om = 2.0 * M_PI / T, a;
+    if (t <= T) a = r->omega1 / T * (0.5 * t * t + (cos(om * t) - 1.0) / (om * om));
+    else a = r->omega1 * (0.5 * T + (t - T));
     return a + b * t;
   }
   case BD_ROT_TABLE: {
@@ -115,41 +115,3 @@ int bd_base_attitude(const bd_model *m, double t, double C_NB[9]) {
   return 0;
 }
 
-void bd_instant_fill(const bd_model *m, double t, int n, double d, double dd, double ddd,
-                     bd_instant *in) {
-  memset(in, 0, sizeof *in);
-  in->t = t;
-  in->n = m->dpj ? n : 0;
-  in->N = m->dpj ? n * m->dpj : m->nmax;
-  in->d = d;
-  in->dd = dd;
-  in->ddd = ddd;
-  bd_base_motion(m, t, in->w, in->alpha);
-  if (m->trans.kind == BD_TRANS_SINE) { /* x = A sin(2 pi f t + phase) along the direction */
-    double om = 2.0 * M_PI * m->trans.frequency, ph = om * t + m->trans.phase;
-    for (int i = 0; i < 3; i++) {
-      in->vO[i] = m->trans.amplitude * om * cos(ph) * m->trans.direction[i];
-      in->aO[i] = -m->trans.amplitude * om * om * sin(ph) * m->trans.direction[i];
-    }
-  }
-  /* a_A = a_O + alpha x r + w x (w x r) + 2 w x (d' e) + d'' e, r = d e (DESIGN.md 1) */
-  const double *e = m->anchor_dir;
-  double r[3], wr[3], v[3];
-  for (int i = 0; i < 3; i++) { r[i] = d * e[i]; v[i] = dd * e[i]; }
-  v3_cross(wr, in->w, r);
-  for (int i = 0; i < 3; i++) in->aA[i] = in->aO[i] + ddd * e[i];
-  v3_addcross(in->aA, in->alpha, r);
-  v3_addcross(in->aA, in->w, wr);
-  for (int i = 0; i < 3; i++) v[i] *= 2.0;
-  v3_addcross(in->aA, in->w, v);
-  if (m->gravity_on) {
-    double C[9];
-    if (bd_base_attitude(m, t, C) == 0) m3_tmulv(in->g, C, m->gravity);
-  }
-  in->kroot = m->dpj ? bd_beam_root_stiffness(m, n, d) : 0.0;
-}
-
-void bd_instant_fixed(const bd_model *m, double t, bd_instant *in) {
-  if (m->deploying) bd_instant_at(m, t, bd_deploy_links_at(m, t), in);
-  else bd_instant_fill(m, t, m->dpj ? m->nlinks : 0, m->anchor_d, 0.0, 0.0, in);
-}

@@ -55,6 +55,157 @@ static int probe_position(const bd_model *m, const bd_instant *in, const double 
   return 1;
 }
 
+/* Work rate of the prescribed motion and the applied loads on the beam, and
+ * the dissipation rate (docs/theory.md, Energy):
+ *   dE/dt = F.v_H + M.w_B + 1/2 k_n' sum_root (q - rest)^2 + P_applied + m g.v_O - sum c u^2
+ * F, M: the wrench B applies on the root body at its hinge H (B basis);
+ * o->pos, vel, om, C must hold the chain's kinematics when loads are applied. */
+static double power_terms(const bd_model *m, const bd_instant *in, const double *q, const double *u,
+                          const double *F, const double *M, const bd_observer *o, double *dis, int *applied) {
+  const int N = in->N;
+  double rOH[3], vH[3];
+  for (int c = 0; c < 3; c++) {
+    rOH[c] = in->d * m->anchor_dir[c] + m->r1[3 * (N - 1) + c];
+    vH[c] = in->vO[c] + in->dd * m->anchor_dir[c];
+  }
+  v3_addcross(vH, in->w, rOH);
+  double P = v3_dot(F, vH) + v3_dot(M, in->w), Dis = 0, mtot = 0;
+  double kdot = m->dpj ? (m->k1 - bd_beam_k2(m, in->n)) * in->dd / m->L : 0.0;
+  *applied = 0;
+  for (int k = 0; k < N; k++) {
+    int root = m->dpj && m->joint[k] == in->n;
+    double kk = root ? in->kroot : m->stiff[k];
+    double c = m->damp[k] + m->beta * kk, dq = q[k] - m->rest[k];
+    Dis += c * u[k] * u[k];
+    if (root) P += 0.5 * kdot * dq * dq;
+    mtot += m->mass[k];
+    if (c != 0) *applied |= 1;
+    const double *fk = &m->force[3 * k], *tk = &m->torque[3 * k];
+    if (fk[0] == 0 && fk[1] == 0 && fk[2] == 0 && tk[0] == 0 && tk[1] == 0 && tk[2] == 0) continue;
+    *applied |= 1;
+    if (!o) { *applied |= 2; continue; } /* kinematics needed */
+    const double *C = &o->C[9 * k], *p = &o->pos[3 * k];
+    double fB[3], tB[3], v[3], w[3];
+    m3_mulv(fB, C, fk);
+    m3_mulv(tB, C, tk);
+    for (int i = 0; i < 3; i++) { v[i] = in->vO[i] + o->vel[3 * k + i]; w[i] = in->w[i] + o->om[3 * k + i]; }
+    v3_addcross(v, in->w, p);
+    P += v3_dot(fB, v) + v3_dot(tB, w);
+  }
+  *dis = Dis;
+  return P + mtot * v3_dot(in->g, in->vO);
+}
+
+int bd_power(const bd_model *m, const bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
+             double *power, double *dissipation) {
+  const double *q = y, *u = y + in->N;
+  int applied;
+  double P = power_terms(m, in, q, u, ws->root_force, ws->root_moment, NULL, dissipation, &applied);
+  if (applied & 2) { /* body loads: their points' velocities */
+    bd_chain_velocities(m, in, q, u, o->pos, o->vel, o->om, o->C);
+    P = power_terms(m, in, q, u, ws->root_force, ws->root_moment, o, dissipation, &applied);
+  }
+  *power = P;
+  return 0;
+}
+
+/* the tip's distance from the axis through O along e, one definition for
+ * beams and chains (docs/theory.md, Outputs) */
+static void tip_deflection(const bd_model *m, bd_obs *ob) {
+  const double *e = m->anchor_dir;
+  double te = v3_dot(ob->tip, e), perp[3];
+  for (int c = 0; c < 3; c++) perp[c] = ob->tip[c] - te * e[c];
+  ob->tip_deflection = v3_norm(perp);
+}
+
+/* Root loads, base reaction and the work rate, from one order-n pass. */
+static int loads(const bd_model *m, bd_work *ws, bd_observer *o, int kin, const bd_instant *in, const double *q,
+                 const double *u, bd_obs *ob) {
+  const int N = in->N;
+  /* root loads from the order-n pass */
+  if (bd_ordern_accel(m, ws, in, q, u, NULL, o->ud)) return -1;
+  double e[3];
+  const double *F = ws->root_force, *M = ws->root_moment;
+  v3_copy(ob->root_force, F);
+  v3_copy(ob->root_moment, M);
+  ob->axial_force = v3_dot(F, m->anchor_dir);
+
+  /* base reaction: the beam applies -F at the root hinge H and -M about it;
+   * about O: -(M + r_OH x F), r_OH = d e + r1 of the root (B basis) */
+  double rOH[3];
+  for (int c = 0; c < 3; c++) rOH[c] = in->d * m->anchor_dir[c] + m->r1[3 * (N - 1) + c];
+  v3_cross(ob->base_moment, rOH, F);
+  for (int c = 0; c < 3; c++) {
+    ob->base_moment[c] = -(ob->base_moment[c] + M[c]);
+    ob->base_force[c] = -F[c];
+  }
+
+  int applied = 0;
+  double P = power_terms(m, in, q, u, F, M, kin ? o : NULL, &ob->dissipation, &applied);
+  ob->power_in = (applied & 2) ? NAN : P; /* body loads need the kinematics */
+  applied &= 1;
+  ob->conservative = !applied;
+  ob->energy_ok = ob->conservative && v3_norm(in->w) == 0 && v3_norm(in->alpha) == 0 && v3_norm(in->aO) == 0 &&
+                  v3_norm(in->vO) == 0 && in->dd == 0 && in->ddd == 0;
+  if (m->dpj) { /* bending: the moment normal to the root link's axis */
+    int b = (in->n - 1) * m->dpj; /* the root link (after the spatial intermediate) */
+    double C[9], R[9], T[9];
+    m3_identity(C);
+    for (int k = N - 1; k >= b; k--) {
+      m3_rot(R, &m->axis[3 * k], q[k]);
+      m3_mul(T, C, &m->C0[9 * k]);
+      m3_mul(C, T, R);
+    }
+    m3_mulv(e, C, &m->r2[3 * b]); /* the link's mass centre to its inner hinge */
+    for (int c = 0; c < 3; c++) e[c] = -e[c];
+    double en = v3_norm(e);
+    for (int c = 0; c < 3; c++) e[c] /= en;
+    double Mt = v3_dot(M, e), Mb[3];
+    for (int c = 0; c < 3; c++) Mb[c] = M[c] - Mt * e[c];
+    ob->root_moment_bending = v3_norm(Mb);
+    ob->root_stress = m->I_section > 0 ? ob->root_moment_bending * m->c_section / m->I_section : NAN;
+  } else {
+    ob->root_moment_bending = v3_norm(M);
+    ob->root_stress = NAN;
+  }
+  return 0;
+}
+
+int bd_observe_loads(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
+                     bd_obs *ob) {
+  const int N = in->N;
+  const double *q = y, *u = y + N;
+  memset(ob, 0, sizeof *ob);
+  ob->t = in->t;
+  ob->n = in->n;
+  ob->N = N;
+  ob->d = in->d;
+  ob->length = m->dpj ? in->n * m->L + in->d : 0;
+  ob->jacobi = ob->total = ob->kinetic = ob->spring = ob->gravity = NAN;
+  int rc = loads(m, ws, o, 0, in, q, u, ob);
+  if (rc) return rc;
+  if (m->planar && !m->force_general) { /* tip from the pass's cos q, sin q: no trigonometry */
+    double c = 1, sn = 0, p[3] = {in->d * m->anchor_dir[0], in->d * m->anchor_dir[1], in->d * m->anchor_dir[2]};
+    for (int k = N - 1; k >= 0; k--) {
+      const double *r1 = &m->r1[3 * k], *r2 = &m->r2[3 * k];
+      p[0] += c * r1[0] - sn * r1[1];
+      p[1] += sn * r1[0] + c * r1[1];
+      double ck = ws->cs[2 * k], sk = ws->cs[2 * k + 1], c2 = c * ck - sn * sk;
+      sn = sn * ck + c * sk;
+      c = c2;
+      p[0] -= c * r2[0] - sn * r2[1];
+      p[1] -= sn * r2[0] + c * r2[1];
+      p[2] -= r2[2];
+    }
+    v3_copy(ob->tip, p);
+  } else {
+    bd_chain_positions(m, in, q, o->pos, NULL, NULL);
+    v3_copy(ob->tip, &o->pos[0]);
+  }
+  tip_deflection(m, ob);
+  return 0;
+}
+
 int bd_observe(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
                bd_obs *ob) {
   const int N = in->N;
@@ -102,27 +253,6 @@ int bd_observe(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant 
                   in->dd == 0 && in->ddd == 0 && (gn == 0 || wn == 0 || v3_norm(wg) <= 1e-12 * wn * gn);
   ob->jacobi = ob->total - v3_dot(in->w, H);
 
-  /* root loads from the order-n pass */
-  if (bd_ordern_accel(m, ws, in, q, u, NULL, o->ud)) return -1;
-  double e[3];
-  v3_copy(ob->root_force, ws->root_force);
-  v3_copy(ob->root_moment, ws->root_moment);
-  ob->axial_force = v3_dot(ws->root_force, m->anchor_dir);
-  if (m->dpj) { /* bending: the moment normal to the root link's axis */
-    int b = (in->n - 1) * m->dpj;
-    const double *p = &o->pos[3 * b];
-    double A[3];
-    for (int c = 0; c < 3; c++) A[c] = in->d * m->anchor_dir[c];
-    for (int c = 0; c < 3; c++) e[c] = p[c] - A[c];
-    double en = v3_norm(e);
-    for (int c = 0; c < 3; c++) e[c] /= en;
-    double Mt = v3_dot(ws->root_moment, e), Mb[3];
-    for (int c = 0; c < 3; c++) Mb[c] = ws->root_moment[c] - Mt * e[c];
-    ob->root_moment_bending = v3_norm(Mb);
-    ob->root_stress = m->I_section > 0 ? ob->root_moment_bending * m->c_section / m->I_section : NAN;
-  } else {
-    ob->root_moment_bending = v3_norm(ws->root_moment);
-    ob->root_stress = NAN;
-  }
-  return 0;
+  tip_deflection(m, ob);
+  return loads(m, ws, o, 1, in, q, u, ob);
 }

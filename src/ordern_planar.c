@@ -14,15 +14,6 @@
 #include "linalg.h"
 #include "ordern_planar.h"
 
-int bd_planar_eligible(const bd_model *m) {
-  for (int k = 0; k < m->nmax; k++) {
-    const double *I = &m->inertia[9 * k];
-    if (m->axcode[k] != 2 || m->r1[3 * k + 2] != 0 || m->r2[3 * k + 2] != 0) return 0;
-    if (I[2] != 0 || I[5] != 0 || I[6] != 0 || I[7] != 0) return 0;
-  }
-  return 1;
-}
-
 /* v <- C^T v and v <- C v for C = rotation about b3 by (c, s) */
 static inline void rz_t(double *v, double c, double s) { double x = v[0], y = v[1]; v[0] = c * x + s * y; v[1] = -s * x + c * y; }
 static inline void rz(double *v, double c, double s) { double x = v[0], y = v[1]; v[0] = c * x - s * y; v[1] = s * x + c * y; }

@@ -2,7 +2,6 @@
 #ifndef BD_ORDERN_PLANAR_H
 #define BD_ORDERN_PLANAR_H
 #include "boomdyn.h"
-int bd_planar_eligible(const bd_model *m);
 int bd_planar_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q, const double *u,
                     const double *armature, double *udot);
 int bd_planar_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q, const double *armature);

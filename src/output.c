@@ -58,8 +58,10 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, 
     snprintf(nm, sizeof nm, "p%g", m->run.probe[i]);
     fprintf(o->hist, ",%s_x,%s_y,%s_z", nm, nm, nm);
   }
-  fprintf(o->hist, ",kinetic,spring,gravity,total_energy,jacobi,root_moment,root_stress,axial_force\n");
-  fprintf(o->ev, "t,kind,n_before,n_after,length,remap_residual_pos,remap_residual_vel\n");
+  fprintf(o->hist, ",kinetic,spring,gravity,total_energy,jacobi,root_moment,root_stress,axial_force"
+                   ",base_fx,base_fy,base_fz,base_mx,base_my,base_mz,tip_deflection"
+                   ",work_in,dissipated,energy_jumps,energy_residual\n");
+  fprintf(o->ev, "t,kind,n_before,n_after,length,remap_residual_pos,remap_residual_vel,energy_jump\n");
   return 0;
 }
 
@@ -80,15 +82,23 @@ void bd_output_row(bd_output *o, const bd_model *m, const bd_obs *ob) {
   fnum(f, ob->root_moment_bending);
   fnum(f, ob->root_stress);
   fnum(f, ob->axial_force);
+  for (int c = 0; c < 3; c++) fnum(f, ob->base_force[c]);
+  for (int c = 0; c < 3; c++) fnum(f, ob->base_moment[c]);
+  fnum(f, ob->tip_deflection);
+  fnum(f, ob->work_in);
+  fnum(f, ob->dissipated);
+  fnum(f, ob->energy_jumps);
+  fnum(f, ob->energy_residual);
   fputc('\n', f);
 }
 
 void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, double length, double rp,
-                     double rv) {
+                     double rv, double energy_jump) {
   if (!o->ev) return;
   fprintf(o->ev, "%.15g,%s,%d,%d,%.12g", t, kind, nb, na, length);
   fnum(o->ev, rp);
   fnum(o->ev, rv);
+  fnum(o->ev, energy_jump);
   fputc('\n', o->ev);
 }
 
@@ -157,12 +167,25 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
     else
       fprintf(s, "  \"max_root_stress\": null,\n");
     fprintf(s, "  \"max_axial_force\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_axial, r->t_max_axial);
+    fprintf(s, "  \"max_base_force\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_base_force, r->t_max_base_force);
+    fprintf(s, "  \"max_base_moment\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_base_moment,
+            r->t_max_base_moment);
     jnum(s, "energy_initial", r->E0, 1);
     jnum(s, "energy_final", r->E1, 1);
+    jnum(s, "work_in", r->work_in, 1);
+    jnum(s, "dissipated", r->dissipated, 1);
+    jnum(s, "energy_jumps", r->energy_jumps, 1);
+    jnum(s, "energy_balance_rel", r->energy_balance, 1);
     jnum(s, "energy_drift_rel", r->energy_drift, 1);
     jnum(s, "jacobi_drift_rel", r->jacobi_drift, 1);
     jnum(s, "max_remap_residual_pos", r->max_remap_pos, 1);
-    jnum(s, "max_remap_residual_vel", r->max_remap_vel, 0);
+    jnum(s, "max_remap_residual_vel", r->max_remap_vel, 1);
+    fprintf(s, "  \"warnings\": [");
+    for (int i = 0; i < r->nwarn; i++) {
+      fprintf(s, "%s", i ? ", " : "");
+      jstr(s, r->warn[i]);
+    }
+    fprintf(s, "]\n");
     fprintf(s, "}\n");
     if (fclose(s)) rc = -1;
   } else {

@@ -15,7 +15,7 @@ typedef struct bd_output {
 int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, size_t errlen);
 void bd_output_row(bd_output *o, const bd_model *m, const bd_obs *ob);
 void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, double length, double rp,
-                     double rv);
+                     double rv, double energy_jump);
 /* beam shape in B at one instant: every particle, the anchor A and O, with
  * the bending moment at each joint (kind: "snapshot" or "worst") */
 void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, const char *kind);

@@ -28,7 +28,7 @@
 
 typedef struct { double t; int kind, nb, na; double rp, rv; } ev_rec;
 typedef struct {
-  double t, length, d, tip[3], total, jacobi, ymax;
+  double t, length, d, tip[3], total, jacobi, ymax, kinetic, spring, gravity;
   int n, N, jacobi_ok;
 } row_rec;
 
@@ -63,6 +63,9 @@ static void on_row(void *ctx, const bd_obs *ob, const double *y) {
   for (int c = 0; c < 3; c++) w->tip[c] = ob->tip[c];
   w->total = ob->total;
   w->jacobi = ob->jacobi;
+  w->kinetic = ob->kinetic;
+  w->spring = ob->spring;
+  w->gravity = ob->gravity;
   w->jacobi_ok = ob->jacobi_ok;
   w->n = ob->n;
   w->N = ob->N;
@@ -194,7 +197,9 @@ static void check_events(bd_model *m, ref_law *ref, int retract, double l_start,
   int kb[256], nb = 0;
   for (int k = 1; k * L < 1000; k++) {
     double lk = k * L;
-    int inside = retract ? (lk < l_start && lk > l_reach) : (lk > l_start && lk < l_reach);
+    /* an extrusion that stops on a boundary ends with that link out (issue 8.2):
+     * its event fires at the stop; a retraction stops before its event */
+    int inside = retract ? (lk < l_start && lk > l_reach) : (lk > l_start && lk < l_reach + 1e-9 * L);
     if (!inside) continue;
     ck_assert_int_lt(nb, 256);
     kb[nb] = k;
@@ -222,7 +227,14 @@ static void check_events(bd_model *m, ref_law *ref, int retract, double l_start,
   printf("%s: %d events (expected %d), max |t_event - t_ref| = %.3e s, wall %.2f s\n", what, r.nev, nb, worst,
          wall);
   if (wi >= 0) printf("   worst at boundary l = %g m: t_event %.13f, t_ref %.13f\n", kb[wi] * L, r.ev[wi].t, tb_ref[wi]);
-  for (int i = 0; i < r.nev; i++) { /* no event at the start or the final length */
+  int last_at_stop = !retract && nb > 0 && fabs(kb[nb - 1] * L - l_reach) <= 1e-9 * L;
+  ck_assert_int_eq(m->end_event, last_at_stop);
+  for (int i = 0; i < r.nev; i++) { /* no event at the start or the final length (but the end rule's) */
+    if (last_at_stop && i == nb - 1) {
+      ck_assert_msg(r.ev[i].t == m->t_stop, "%s: the last link comes out at %.17g, not at the stop %.17g", what,
+                    r.ev[i].t, m->t_stop);
+      continue;
+    }
     ck_assert_msg(fabs(r.ev[i].t - m->t_start) > 1e-6 && fabs(r.ev[i].t - m->t_stop) > 1e-6,
                   "%s: event %d at t = %.12g at the start (%.12g) or the stop (%.12g)", what, i, r.ev[i].t,
                   m->t_start, m->t_stop);
@@ -367,6 +379,21 @@ static double drift(const rec *r, int jacobi) {
   return e;
 }
 
+/* The run's own measure (summary.json): the largest deviation over the span
+ * divided by the span's energy scale, max(|h|, |E|, T + |V_s| + |V_g|, + |w.H|). */
+static double drift_scaled(const rec *r, int jacobi) {
+  double x0 = jacobi ? r->row[0].jacobi : r->row[0].total, dev = 0, sc = 0;
+  for (int i = 0; i < r->nrow; i++) {
+    const row_rec *o = &r->row[i];
+    double x = jacobi ? o->jacobi : o->total;
+    double esc = fmax(fabs(o->total), o->kinetic + fabs(o->spring) + fabs(o->gravity));
+    if (jacobi) esc = fmax(fabs(o->jacobi), esc + fabs(o->total - o->jacobi));
+    dev = fmax(dev, fabs(x - x0));
+    sc = fmax(sc, esc);
+  }
+  return dev / sc;
+}
+
 /* The conservation runs use Adams: BDF damps oscillations numerically, and
  * at rtol 1e-10 its drift over 1000 s (2e-6 for the Jacobi integral) exceeds
  * the bound.  That this drift is the integrator's, not the model's, is shown
@@ -384,7 +411,14 @@ static double jacobi_run(bd_solver_kind solver, double rtol, const char *what) {
          what, rtol, r.row[0].jacobi, e, res.jacobi_drift, eE, r.nrow, res.st.steps, wall);
   ck_assert_int_eq(notok, 0);
   ck_assert_int_eq(r.nrow, 1001);
-  ck_assert_msg(fabs(e - res.jacobi_drift) <= 1e-3 * e + 1e-15, "run's jacobi_drift %.3g vs %.3g", res.jacobi_drift, e);
+  double es = drift_scaled(&r, 1);
+  ck_assert_msg(fabs(es - res.jacobi_drift) <= 1e-3 * es + 1e-15, "run's jacobi_drift %.3g vs %.3g", res.jacobi_drift,
+                es);
+  /* with a constant spin about a fixed O, W_in = w.(H - H0), so the energy
+   * balance's residual is the Jacobi integral's drift (docs/theory.md, Energy) */
+  printf("  energy balance %.3e, Jacobi drift (run's measure) %.3e\n", res.energy_balance, es);
+  ck_assert_msg(res.energy_balance <= 10 * es + 1e-12, "energy balance %.3g vs Jacobi drift %.3g", res.energy_balance,
+                es);
   /* the measure is not trivially small: the energy alone is not conserved */
   ck_assert_msg(eE > 1e-2, "energy variation %.3g: the spin does not act?", eE);
   rec_free(&r);
@@ -757,7 +791,7 @@ START_TEST(solvers_agree) {
       for (int e = 0; e < nev[i]; e++) dev = fmax(dev, fabs(evt[i][e] - evt[j][e]));
     }
   printf("solvers: max tip_y spread %.3e m, max event-time spread %.3e s\n", dtip, dev);
-  ck_assert_int_eq(nev[0], 6);
+  ck_assert_int_eq(nev[0], 7); /* 10 .. 35 m, and 40 m at the stop (issue 8.2) */
   ck_assert_msg(dtip <= 1e-5, "tip_y spread %.3g m", dtip);
   ck_assert_msg(dev <= TOL_EVENT, "event-time spread %.3g s", dev);
 }

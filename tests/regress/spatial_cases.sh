@@ -1,7 +1,9 @@
 #!/bin/sh
 # The spatial cases run to completion: the Eq. (26) spin-up gives large
 # three-dimensional deflections with axial foreshortening of the tip (Fig. 8),
-# the spatial deployment crosses its 18 link boundaries (10 .. 95 m), and the
+# the spatial deployment crosses its 18 link boundaries (10 .. 95 m) and ends
+# with the 19th link out at 100 m (the end rule: it comes out when the motion
+# stops), and the
 # spatial retraction remaps both transverse components at its 15 events.
 set -eu
 . tests/regress/lib.sh
@@ -13,9 +15,10 @@ echo "spin-up: max |tip y| $my m, max |tip z| $mz m, min tip x $mx m"
 awk -v y="$my" -v z="$mz" -v x="$mx" 'BEGIN{exit !(y > 10 && z > 1 && x < 149)}' || fail "spin-up response too small"
 "$BD" run cases/spatial_deployment.yaml -o "$d/d" --quiet
 ne=$(grep -c ',extrusion,' "$d/d/events.csv")
-[ "$ne" -eq 18 ] || fail "expected 18 extrusions, got $ne"
+[ "$ne" -eq 19 ] || fail "expected 19 extrusions, got $ne"
+tail -1 "$d/d/history.csv" | awk -F, '{ exit !($3 == 20 && $4 + 0 == 0) }' || fail "the deployment does not end with 20 links and d = 0"
 mz=$(col_absmax "$d/d/history.csv" tip_z 0 1000)
-echo "spatial deployment: 18 extrusions, max |tip z| $mz m"
+echo "spatial deployment: 19 extrusions, ends with 20 links and d = 0, max |tip z| $mz m"
 awk -v z="$mz" 'BEGIN{exit !(z > 0.1)}' || fail "no out-of-plane response"
 "$BD" run cases/spatial_retraction.yaml -o "$d/r" --quiet
 ne=$(grep -c ',retraction,' "$d/r/events.csv")
