@@ -7,3 +7,6 @@ beam:
   segment_length: 1.0
   rho: 0.1
   EI: 100
+run:
+  t_end: 10
+  output_interval: 0.5

@@ -42,3 +42,8 @@ base:
 initial:
   q: [0.1, -0.2, 0.3, 0.05]
   u: [0, 0.1, 0, -0.1]
+run:
+  t_end: 20                   # the 10 s spin-up and 10 s at the final rate
+  output_interval: 0.05
+  rtol: 1.0e-10
+  atol: 1.0e-12

@@ -46,5 +46,5 @@ deployment:
 run:
   hold: 10
   output_interval: 0.02
-  rtol: 1.0e-6
-  atol: 1.0e-7
+  rtol: 1.0e-8              # energy balance 2.6e-5 at 1e-6
+  atol: 1.0e-10

@@ -20,3 +20,8 @@ base:
 initial:
   q: [0.1]
   u: [0]
+run:
+  t_end: 31.4159265358979     # five periods of the 1 rad/s oscillation
+  output_interval: 0.05
+  rtol: 1.0e-10
+  atol: 1.0e-12

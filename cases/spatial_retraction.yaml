@@ -29,6 +29,6 @@ deployment:
 run:
   hold: 30
   output_interval: 1.0
-  rtol: 1.0e-8
-  atol: 1.0e-9
+  rtol: 3.0e-10             # energy balance 4.1e-7 (at 1e-9: 1.1e-6)
+  atol: 3.0e-11
   probes: [50]

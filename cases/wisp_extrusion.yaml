@@ -34,6 +34,6 @@ deployment:
 run:
   hold: 50
   output_interval: 1.0
-  rtol: 1.0e-8
-  atol: 1.0e-9
+  rtol: 1.0e-9              # energy balance 2.6e-7 (at 1e-8: 2.1e-6)
+  atol: 1.0e-10
   probes: [50]

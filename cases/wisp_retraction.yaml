@@ -30,6 +30,6 @@ deployment:
 run:
   hold: 50
   output_interval: 1.0
-  rtol: 1.0e-8
-  atol: 1.0e-9
+  rtol: 1.0e-11              # energy balance 1.9e-7 (at 1e-10: 1.4e-6; the 5 m link whipping in the hold)
+  atol: 1.0e-12
   probes: [50]
