@@ -24,7 +24,7 @@ static void table_eval(const bd_deploy_spec *d, double t, double *v, double *vd,
     vp = s == n - 1 ? V[n - 1] : V[s] + (V[s + 1] - V[s]) * (0 - T[s]) / (T[s + 1] - T[s]);
   }
   double vt = V[0], vdt = 0;
-  if (t <= T[0]) { vt = V[0]; vdt = 0; }
+  if (t < T[0]) { vt = V[0]; vdt = 0; } /* at a knot: the right-hand slope */
   else if (t >= T[n - 1]) { vt = V[n - 1]; vdt = 0; }
   else {
     int lo = 0, hi = n - 1;

@@ -9,6 +9,7 @@
 
 #include "boomdyn.h"
 #include "testutil.h"
+#include "statics.h"
 
 static bd_model *make_beam(int n, double L, double EI, double P, double kappa, double G, double area) {
   bd_spec s;
@@ -29,52 +30,6 @@ static bd_model *make_beam(int n, double L, double EI, double P, double kappa, d
   return m;
 }
 
-/* Static equilibrium through the order-n engine: Newton on u'(q, u = 0) = 0,
- * Jacobian by central differences of the engine itself. */
-static void equilibrium(const bd_model *m, const bd_instant *in, double *q) {
-  int N = in->N;
-  bd_work *ws = bd_work_alloc(N);
-  double *u = calloc((size_t)N, sizeof *u), *r = calloc((size_t)N, sizeof *r);
-  double *J = calloc((size_t)N * N, sizeof *J), *rp = calloc((size_t)N, sizeof *rp),
-         *rm = calloc((size_t)N, sizeof *rm);
-  memset(q, 0, (size_t)N * sizeof *q);
-  for (int it = 0; it < 20; it++) {
-    ck_assert_int_eq(bd_ordern_accel(m, ws, in, q, u, NULL, r), 0);
-    for (int j = 0; j < N; j++) {
-      double h = 1e-6, q0 = q[j];
-      q[j] = q0 + h; bd_ordern_accel(m, ws, in, q, u, NULL, rp);
-      q[j] = q0 - h; bd_ordern_accel(m, ws, in, q, u, NULL, rm);
-      q[j] = q0;
-      for (int i = 0; i < N; i++) J[i * N + j] = (rp[i] - rm[i]) / (2 * h);
-    }
-    /* Gaussian elimination with partial pivoting: J dq = -r */
-    for (int i = 0; i < N; i++) r[i] = -r[i];
-    for (int c = 0; c < N; c++) {
-      int p = c;
-      for (int i = c + 1; i < N; i++) if (fabs(J[i * N + c]) > fabs(J[p * N + c])) p = i;
-      for (int j = 0; j < N; j++) { double t = J[c * N + j]; J[c * N + j] = J[p * N + j]; J[p * N + j] = t; }
-      double t = r[c]; r[c] = r[p]; r[p] = t;
-      for (int i = c + 1; i < N; i++) {
-        double f = J[i * N + c] / J[c * N + c];
-        for (int j = c; j < N; j++) J[i * N + j] -= f * J[c * N + j];
-        r[i] -= f * r[c];
-      }
-    }
-    double dmax = 0, qmax = 0;
-    for (int i = N - 1; i >= 0; i--) {
-      double s = r[i];
-      for (int j = i + 1; j < N; j++) s -= J[i * N + j] * r[j];
-      r[i] = s / J[i * N + i];
-      q[i] += r[i];
-      if (fabs(r[i]) > dmax) dmax = fabs(r[i]);
-      if (fabs(q[i]) > qmax) qmax = fabs(q[i]);
-    }
-    if (dmax <= 1e-15 * qmax) break;
-  }
-  free(u); free(r); free(J); free(rp); free(rm);
-  bd_work_free(ws);
-}
-
 /* Deflection of every particle against y(x) = P x^2 (3l - x) / (6 EI) + P x / (kappa A G). */
 static double static_error(int n, double kappa, double G, double area) {
   const double L = 0.8, EI = 250.0, l = n * L;
@@ -83,7 +38,7 @@ static double static_error(int n, double kappa, double G, double area) {
   bd_instant in;
   bd_instant_fixed(m, 0.0, &in); /* d = 0: root spring k2 */
   double *q = calloc((size_t)n, sizeof *q), *pos = calloc(3 * (size_t)n, sizeof *pos);
-  equilibrium(m, &in, q);
+  tu_equilibrium(m, &in, q);
   bd_chain_positions(m, &in, q, pos, NULL, NULL);
   double worst = 0, sflex = kappa > 0 ? 1.0 / (kappa * area * G) : 0.0;
   for (int k = 0; k < n; k++) {

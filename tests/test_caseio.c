@@ -190,7 +190,9 @@ START_TEST(test_pendulum_spin) {
   ck_close(s.u0[0], 0.0);
   ck_close(s.gravity[2], 0.0);
   ck_close(s.C_NB0[8], 1.0);
-  check_run_defaults(&s.run);
+  ck_close(s.run.t_end, 31.4159265358979); /* five periods */
+  ck_close(s.run.output_interval, 0.05);
+  ck_close(s.run.rtol, 1e-10);
   ck_assert_int_eq(s.deploy.law, BD_DEPLOY_NONE);
   bd_spec_free(&s);
 }
@@ -259,7 +261,8 @@ START_TEST(test_chain_random) {
   ck_close(s.q0[1], -0.2);
   ck_close(s.q0[3], 0.05);
   ck_close(s.u0[3], -0.1);
-  check_run_defaults(&s.run);
+  ck_close(s.run.t_end, 20.0);
+  ck_close(s.run.rtol, 1e-10);
   bd_spec_free(&s);
 }
 END_TEST
@@ -282,7 +285,9 @@ START_TEST(test_beam_static) {
   ck_assert_int_eq(s.nq0, 0);
   ck_assert_ptr_null(s.q0);
   ck_assert_int_eq(s.nbody, 0);
-  check_run_defaults(&s.run);
+  ck_close(s.run.t_end, 10.0);
+  ck_close(s.run.output_interval, 0.5);
+  ck_assert_int_eq(s.run.solver, BD_SOLVER_AUTO);
   ck_assert_int_eq(s.deploy.law, BD_DEPLOY_NONE);
   bd_spec_free(&s);
 }
@@ -771,7 +776,7 @@ START_TEST(test_set_number) {
   ck_close(s.beam.EI, 1e-9);
   ck_close(s.beam.rho, s0.beam.rho); /* the rest as in the file */
   ck_assert_str_eq(s.name, s0.name);
-  check_run_defaults(&s.run);
+  ck_close(s.run.t_end, 10.0); /* the file's run section stays */
   bd_spec_free(&s);
   /* the last of two overrides of a key wins; none: the same as bd_case_read */
   static const char *const twice[] = {"beam.links=7", "beam.links=9"};
@@ -795,7 +800,7 @@ START_TEST(test_set_add_key) {
   ck_close(s.run.max_step, 0.5);
   ck_close(s.deploy.v_max, 0.3);
   ck_close(s.run.hold, 50.0); /* the file's run keys stay */
-  ck_close(s.run.rtol, 1e-8);
+  ck_close(s.run.rtol, 1e-9);
   ck_assert_int_eq(s.run.nprobe, 1);
   bd_spec_free(&s);
 }

@@ -1,0 +1,28 @@
+#!/bin/sh
+# Every file in cases/ runs (issue 8): each completes (the tether case fails
+# by design: it flies off, tests/regress/tether.sh), leaves no temporary file,
+# reports no warning, and its energy balance |E - E0 - W_in + D - J| is at most
+# 1e-6 of the run's energy scale at the case's own tolerances.
+set -eu
+. tests/regress/lib.sh
+d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
+expect_fail="tether_retrieval"
+ls cases/*.yaml | xargs -P 2 -I{} sh -c 'c=$(basename {} .yaml); "$1" run {} -o "$2/$c" --quiet 2> "$2/$c.err"; echo $? > "$2/$c.rc"' sh "$BD" "$d"
+bad=0
+for f in cases/*.yaml; do
+  c=$(basename "$f" .yaml)
+  rc=$(cat "$d/$c.rc")
+  want=0
+  for x in $expect_fail; do [ "$c" = "$x" ] && want=1; done
+  j="$d/$c/summary.json"
+  bal=$(sed -n 's/.*"energy_balance_rel": \([^,]*\),*/\1/p' "$j" 2>/dev/null)
+  wall=$(sed -n 's/.*"wall_time_s": \([^,]*\),*/\1/p' "$j" 2>/dev/null)
+  printf '%-32s exit %s (expected %s)  energy balance %-12s wall %s s\n' "$c" "$rc" "$want" "$bal" "$wall"
+  [ "$rc" -eq "$want" ] || { echo "  $(cat "$d/$c.err")"; bad=1; }
+  ls -a "$d/$c" | grep -q '\.tmp' && { echo "  temporary files left in $c"; bad=1; }
+  [ "$want" -eq 1 ] && continue
+  grep -q '"exit": "completed"' "$j" || { echo "  $c did not complete"; bad=1; }
+  grep -q '"warnings": \[\]' "$j" || { echo "  $c has warnings: $(grep warnings "$j")"; bad=1; }
+  awk -v b="$bal" 'BEGIN{exit !(b != "" && b <= 1e-6)}' || { echo "  $c: energy balance $bal above 1e-6"; bad=1; }
+done
+[ $bad -eq 0 ] || fail "some shipped case does not run cleanly"
