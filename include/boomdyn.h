@@ -109,8 +109,8 @@ typedef struct bd_deploy_spec {
 
 typedef enum {
   BD_SOLVER_BDF_DENSE = 0, BD_SOLVER_BDF_GMRES, BD_SOLVER_BDF_PGMRES, BD_SOLVER_ADAMS,
-  BD_SOLVER_AUTO, /* resolved at compile: adams without hinge damping, bdf2-pgmres with light
-                   * damping, bdf-pgmres when every hinge mode is damped >= 0.62 (README, Solvers) */
+  BD_SOLVER_AUTO, /* resolved at compile: bdf-pgmres when every hinge mode is damped >= 0.62,
+                   * else adams at rtol <= 1e-5, bdf2-pgmres above (README, Solvers) */
   BD_SOLVER_BDF2_PGMRES /* bdf-pgmres with the order capped at 2: A-stable (issue 9) */
 } bd_solver_kind;
 

@@ -277,18 +277,18 @@ static int rotation_axis(const bd_rot_spec *r, double ax[3]) {
  * orders 3-5 is not A-stable: on lightly damped oscillatory joint modes with
  * h w in its unstable lobes it grows them and still reports success (measured:
  * bdf-pgmres on the undamped L = 1.25 m WISP extrusion at rtol 1e-3 gives
- * -41.9 m for -16.34 m).  Capped at order 2 it is A-stable.  So `auto` picks
- * Adams without damping (its step is bounded by the joint modes, and it is
- * the fastest at the shipped tolerances), bdf-pgmres when every oscillatory
- * hinge's own mode is damped at 0.62 of critical or more (cos 51.8 deg: inside
- * the BDF5 stability wedge; static_tipload: 75x faster than order 2 at its
- * rtol 1e-12), and bdf2-pgmres with lighter damping.  A forced BDF of order
- * up to 5 where some hinge's mode is damped below 0.62 gets a warning.
- * Adams is no safer at loose tolerances: on the undamped L = 1.25 m WISP
- * extrusion it gives -16.355 m at rtol = atol = 1e-5, -16.90 at 1e-4 and
- * +54.4 at 1e-3, all "successful".  So `auto` takes Adams only at rtol <= 1e-5
- * (bdf2-pgmres above), and a forced Adams above that on an undamped
- * oscillatory hinge gets a warning too. */
+ * -41.9 m for -16.34 m).  Capped at order 2 it is A-stable.  Adams is no
+ * safer at loose tolerances: there it gives -16.355 m at rtol = atol = 1e-5,
+ * -16.90 at 1e-4 and +54.4 at 1e-3, all "successful".  So `auto` picks
+ *   - bdf-pgmres when every oscillatory hinge's own mode is damped at 0.62 of
+ *     critical or more (cos 51.8 deg: inside the BDF5 stability wedge;
+ *     static_tipload: 75x faster than order 2 at its rtol 1e-12);
+ *   - otherwise (undamped or lightly damped) Adams at rtol <= 1e-5 (its step
+ *     is bounded by the joint modes; the fastest at tight tolerances:
+ *     oscillating_base 20 s against 153 s for bdf2-pgmres) and bdf2-pgmres
+ *     above.
+ * A forced BDF of order up to 5 where some hinge's mode is damped below 0.62,
+ * or a forced Adams at rtol > 1e-5 there, gets a warning. */
 static void solver_choice(bd_model *m, int is_auto) {
   int damped = m->beta > 0, oscill = 0;
   double zeta_min = INFINITY;
@@ -311,9 +311,11 @@ static void solver_choice(bd_model *m, int is_auto) {
     if (zeta < zeta_min) zeta_min = zeta;
   }
   const double adams_rtol_max = 1e-5;
-  if (is_auto)
-    m->run.solver = !damped ? (m->run.rtol <= adams_rtol_max || !oscill ? BD_SOLVER_ADAMS : BD_SOLVER_BDF2_PGMRES)
-                    : (oscill && zeta_min < 0.62) ? BD_SOLVER_BDF2_PGMRES : BD_SOLVER_BDF_PGMRES;
+  if (is_auto) {
+    if (damped && !(oscill && zeta_min < 0.62)) m->run.solver = BD_SOLVER_BDF_PGMRES;
+    else if (!oscill || m->run.rtol <= adams_rtol_max) m->run.solver = BD_SOLVER_ADAMS;
+    else m->run.solver = BD_SOLVER_BDF2_PGMRES;
+  }
   int high_order_bdf = m->run.solver == BD_SOLVER_BDF_DENSE || m->run.solver == BD_SOLVER_BDF_GMRES ||
                        m->run.solver == BD_SOLVER_BDF_PGMRES;
   if (high_order_bdf && oscill && zeta_min < 0.62)

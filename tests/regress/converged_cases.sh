@@ -62,8 +62,10 @@ for tol in 1e-3 1e-5; do
   grep -q '"warnings": \["solver' "$d/a$tol/summary.json" && fail "auto's choice $s should not get a solver warning"
 done
 "$BD" check cases/wisp_extrusion.yaml | grep -q 'solver: adams' || fail "auto should pick adams without damping"
-"$BD" check cases/wisp_extrusion.yaml --set beam.damping=0.01 | grep -q 'solver: bdf2-pgmres' ||
-  fail "auto should pick bdf2-pgmres with damping"
+"$BD" check cases/wisp_extrusion.yaml --set beam.damping=0.01 --set run.rtol=1e-4 | grep -q 'solver: bdf2-pgmres' ||
+  fail "auto should pick bdf2-pgmres with light damping at rtol 1e-4"
+"$BD" check cases/wisp_extrusion.yaml --set beam.damping=0.01 | grep -q 'solver: adams' ||
+  fail "auto should pick adams with light damping at rtol 1e-8"
 # a forced BDF of order up to 5 is flagged (the run itself is not made here: 66 s)
 "$BD" run cases/wisp_extrusion.yaml -o "$d/w" --quiet --set run.solver=bdf-pgmres --set run.hold=0 --set deployment.final_length=6 --set run.probes=[] 2>"$d/w.err"
 grep -q '"warnings": \["solver bdf-pgmres' "$d/w/summary.json" || fail "no warning in summary.json for a forced bdf-pgmres"
