@@ -4,15 +4,18 @@
 # 0.5% of the converged value, in under 2 s.  How that was established (README,
 # Convergence; issue 9), all with the paper's lumped mass model:
 #   - the tip deflection y at 130.5 m (read at the exact instant, bench_solvers)
-#     with Adams at rtol = atol = 1e-8 against L: -15.513 m (L = 5), -16.061
-#     (2.5), -16.358 (1.25), -16.34 (0.625; ESDIRK3(2) at 1e-4: -16.342), not
-#     monotone below 2.5 m: the converged value is taken as -16.34 m, +-0.02 m
-#     (the last difference, 0.1%);
+#     with Adams at rtol = atol = 1e-8 against L: -15.513 m (L = 5), -16.057
+#     (2.5), -16.355 (1.25), -16.344 (0.625; ESDIRK3(2) at 1e-4: -16.342), not
+#     monotone below 1.25 m: the converged value is taken as -16.344 m,
+#     +-0.011 m (the last difference, 0.07%);
 #   - L = 1.25 m links carry 0.1% discretization error; the joint modes of
 #     1.25 m links (up to about 280 rad/s) are stepped over by BDF capped at
 #     order 2 (A-stable, bdf2-pgmres), which at rtol = atol = 1e-3 gives
-#     -16.297 m (0.26% from -16.34) in about 1 s here, where Adams at the
-#     same L needs about 54 s.
+#     -16.277 m in the whole run (0.41% from -16.344; -16.297 at the exact
+#     instant in bench_solvers), where Adams at the same L needs about 54 s.
+# BDF2 damps the joint modes it steps over: summary.json warns that the energy
+# balance is off by 2% of the energy scale.  That energy is in the unresolved
+# joint modes; the tip deflection is what this case is accurate for.
 # The regression tier (tests/regress/converged_cases.sh) checks the 0.5%.
 name: wisp_extrusion_converged
 beam:

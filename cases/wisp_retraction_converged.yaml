@@ -4,12 +4,16 @@
 # of the converged value, in under 2 s.  How that was established (README,
 # Convergence; issue 9), with the paper's lumped mass model:
 #   - the tip deflection y at 133 m (exact instant, bench_solvers) with Adams
-#     at rtol = atol = 1e-8 against L: 25.155 m (L = 5), 25.624 (2.5), 25.680
-#     (1.25), REF0625 (0.625): converged value REFRET m;
+#     at rtol = atol = 1e-8 against L: 25.153 m (L = 5), 25.624 (2.5), 25.684
+#     (1.25), 25.618 (0.625), not monotone below 1.25 m: the converged value
+#     is taken as 25.618 m, +-0.066 m (the last difference, 0.26%);
 #   - L = 2.5 m already carries under 0.5% discretization error here; Adams
 #     at rtol = atol = 1e-5 gives 25.623 m (1e-4: 25.621, 1e-6: 25.624, so the
 #     solver error is 0.01%); BDF capped at order 2 damps this run's joint
 #     modes visibly (25.40 m at 1e-5, 24.60 at 1e-4), so it is not used here.
+#     The whole run reads 25.625 m (0.03%).
+# summary.json warns that the energy balance is off by 1.3% of the energy
+# scale at this tolerance; the tip deflection is what this case is accurate for.
 # The regression tier (tests/regress/converged_cases.sh) checks the 0.5%.
 name: wisp_retraction_converged
 beam:

@@ -3,6 +3,11 @@
 # by design: it flies off, tests/regress/tether.sh), leaves no temporary file,
 # reports no warning, and its energy balance |E - E0 - W_in + D - J| is at most
 # 1e-6 of the run's energy scale at the case's own tolerances.
+# Except the *_converged cases (issue 9): they step over the unresolved joint
+# modes (BDF2, or Adams at rtol 1e-5), whose energy the integrator dissipates,
+# so their balance is off by 1-2% and they carry that warning; they are
+# accurate for the tip deflection, checked in converged_cases.sh.  For them
+# only the energy-balance warning is allowed and the balance must stay < 5%.
 set -eu
 . tests/regress/lib.sh
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
@@ -22,7 +27,14 @@ for f in cases/*.yaml; do
   ls -a "$d/$c" | grep -q '\.tmp' && { echo "  temporary files left in $c"; bad=1; }
   [ "$want" -eq 1 ] && continue
   grep -q '"exit": "completed"' "$j" || { echo "  $c did not complete"; bad=1; }
-  grep -q '"warnings": \[\]' "$j" || { echo "  $c has warnings: $(grep warnings "$j")"; bad=1; }
-  awk -v b="$bal" 'BEGIN{exit !(b != "" && b <= 1e-6)}' || { echo "  $c: energy balance $bal above 1e-6"; bad=1; }
+  case $c in
+  *_converged)
+    grep -q '"warnings": \[\]' "$j" || grep -q '"warnings": \["energy balance broken[^"]*"\]' "$j" ||
+      { echo "  $c has warnings: $(grep warnings "$j")"; bad=1; }
+    awk -v b="$bal" 'BEGIN{exit !(b != "" && b <= 0.05)}' || { echo "  $c: energy balance $bal above 0.05"; bad=1; } ;;
+  *)
+    grep -q '"warnings": \[\]' "$j" || { echo "  $c has warnings: $(grep warnings "$j")"; bad=1; }
+    awk -v b="$bal" 'BEGIN{exit !(b != "" && b <= 1e-6)}' || { echo "  $c: energy balance $bal above 1e-6"; bad=1; } ;;
+  esac
 done
 [ $bad -eq 0 ] || fail "some shipped case does not run cleanly"

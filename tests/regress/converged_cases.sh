@@ -59,7 +59,7 @@ for tol in 1e-3 1e-5; do
   else
     echo "auto -> $s, L = 1.25 m, rtol $tol: refused ($(grep '"reason"' "$d/a$tol/summary.json"))"
   fi
-  grep -q '"warnings": \["solver' "$d/a$tol/summary.json" && fail "auto's choice $s should not get a solver warning"
+  if grep -q '"warnings": \["solver' "$d/a$tol/summary.json"; then fail "auto's choice $s should not get a solver warning"; fi
 done
 "$BD" check cases/wisp_extrusion.yaml | grep -q 'solver: adams' || fail "auto should pick adams without damping"
 "$BD" check cases/wisp_extrusion.yaml --set beam.damping=0.01 --set run.rtol=1e-4 | grep -q 'solver: bdf2-pgmres' ||
@@ -76,4 +76,5 @@ grep -q 'warning: solver bdf-pgmres' "$d/w.err" || fail "no warning on stderr fo
   --set deployment.final_length=6 --set run.probes=[] 2>/dev/null
 grep -q '"warnings": \["solver adams at rtol' "$d/wa/summary.json" || fail "no warning for a forced Adams at rtol 1e-3"
 "$BD" run cases/static_tipload.yaml -o "$d/w2" --quiet --set run.t_end=1
-grep -q '"warnings": \["solver' "$d/w2/summary.json" && fail "auto's choice should not get a solver warning"
+if grep -q '"warnings": \["solver' "$d/w2/summary.json"; then fail "auto's choice should not get a solver warning"; fi
+echo "converged_cases: all checks passed"
