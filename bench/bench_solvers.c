@@ -8,7 +8,8 @@
  *
  *   bench_solvers CASE READOFF_LENGTH METHOD[,METHOD...] RTOL [--set k=v ...]
  *
- * METHOD: adams | adamsK (max order K) | bdfK-pgmres (K = max order 1..5) | bdfK-sld (stability-limit
+ * METHOD: adams | adamsK (max order K) | amK-pgmres (Adams-Moulton up to order K
+ * with Newton and the preconditioned GMRES; K = 2: the trapezoidal rule) | bdfK-pgmres (K = max order 1..5) | bdfK-sld (stability-limit
  * detection) | bdfK-wq (velocity tolerance x100) | ark-<table> with table one of
  * esdirk324, esdirk325, esdirk436, esdirk437, esdirk547, sdirk534, ark436,
  * sdirk212, billington, trbdf2, kvaerno437, cash534. */
@@ -30,7 +31,7 @@
 typedef struct {
   const char *name;
   int ark;        /* 0 CVODE, 1 ARKStep */
-  int adams, maxord, sld, wq;
+  int adams, maxord, sld, wq, newton; /* newton: Adams with Newton + preconditioned GMRES */
   ARKODE_DIRKTableID dirk;
 } method;
 
@@ -127,6 +128,9 @@ static int parse_method(const char *s, method *me) {
   me->name = s;
   me->maxord = 5;
   if (!strcmp(s, "adams")) { me->adams = 1; me->maxord = 12; return 0; }
+  if (!strncmp(s, "am", 2) && s[2] >= '1' && s[2] <= '9' && !strcmp(s + 3, "-pgmres")) {
+    me->adams = me->newton = 1; me->maxord = s[2] - '0'; return 0;
+  }
   if (!strncmp(s, "adams", 5) && atoi(s + 5) >= 1 && atoi(s + 5) <= 12) { me->adams = 1; me->maxord = atoi(s + 5); return 0; }
   if (!strncmp(s, "ark-", 4)) {
     for (size_t i = 0; i < sizeof tables / sizeof tables[0]; i++)
@@ -180,7 +184,7 @@ static int integ_build(const method *me, integ *I, sim *s, SUNContext ctx, doubl
   CVodeSetMaxNumSteps(I->mem, 10000000);
   CVodeSetMaxOrd(I->mem, me->maxord);
   if (me->sld) CVodeSetStabLimDet(I->mem, SUNTRUE);
-  if (me->adams) {
+  if (me->adams && !me->newton) {
     I->NLS = SUNNonlinSol_FixedPoint(I->y, 0, ctx);
     CVodeSetNonlinearSolver(I->mem, I->NLS);
   } else {

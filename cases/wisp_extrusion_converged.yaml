@@ -1,7 +1,7 @@
 # converge: --at length=130.5
 # WISP antenna extrusion (Banerjee 1991, Fig. 5; the case of wisp_extrusion.yaml)
 # at a discretization and solver whose tip deflection at 130.5 m is within
-# 0.5% of the converged value, in under 2 s.  How that was established (README,
+# 0.5% of the converged value, in about 2 s here.  How that was established (README,
 # Convergence; issue 9), all with the paper's lumped mass model:
 #   - the tip deflection y at 130.5 m (read at the exact instant, bench_solvers)
 #     with Adams at rtol = atol = 1e-8 against L: -15.513 m (L = 5), -16.057
