@@ -15,6 +15,7 @@
 #    picked only where every hinge mode is damped >= 0.62 of critical, and a
 #    forced one here, or a forced Adams at loose tolerance, is flagged in
 #    summary.json and on stderr.
+# 4. The distributed mass model's energy balance through a whole retraction.
 set -eu
 . tests/regress/lib.sh
 REF_EXT=-16.344  # README, Convergence: the reference runs (L = 0.625 m, Adams, rtol 1e-8)
@@ -77,4 +78,11 @@ grep -q 'warning: solver bdf-pgmres' "$d/w.err" || fail "no warning on stderr fo
 grep -q '"warnings": \["solver adams at rtol' "$d/wa/summary.json" || fail "no warning for a forced Adams at rtol 1e-3"
 "$BD" run cases/static_tipload.yaml -o "$d/w2" --quiet --set run.t_end=1
 if grep -q '"warnings": \["solver' "$d/w2/summary.json"; then fail "auto's choice should not get a solver warning"; fi
+# 4. beam.mass_model distributed through a whole retraction (remaps on the link
+#    ends, the root hinge at A): the energy balance holds as for the lumped model
+"$BD" run cases/wisp_retraction.yaml -o "$d/dist" --quiet --set beam.mass_model=distributed
+bal=$(sed -n 's/.*"energy_balance_rel": \([^,]*\),*/\1/p' "$d/dist/summary.json")
+rp=$(sed -n 's/.*"max_remap_residual_pos": \([^,]*\),*/\1/p' "$d/dist/summary.json")
+echo "distributed mass, WISP retraction at L = 5 m: energy balance $bal, remap residual $rp m"
+awk -v b="$bal" -v r="$rp" 'BEGIN{exit !(b <= 1e-6 && r <= 1e-12)}' || fail "distributed: energy balance $bal or remap residual $rp"
 echo "converged_cases: all checks passed"
