@@ -57,6 +57,7 @@ typedef struct sim {
   bd_run_stats st;
   /* the last three step ends of this segment: t, y, y' (ring) */
   double rt[3], *ry[3], *ryd[3];
+  int rydok[3];
   int nring, iring;
   peak pk[PK_COUNT];
   /* energy bookkeeping: work and dissipation before this solver build,
@@ -359,6 +360,18 @@ static void invariants(sim *s, bd_obs *ob) {
   }
 }
 
+/* y' at ring entry i from the right-hand side, once */
+static void ring_yd(sim *s, int i) {
+  if (s->rydok[i]) return;
+  const int n2 = 2 * s->N;
+  memcpy(N_VGetArrayPointer(s->vtmp2), s->ry[i], (size_t)n2 * sizeof(double));
+  if (rhs(s->rt[i], s->vtmp2, s->vtmp, s) == 0)
+    memcpy(s->ryd[i], N_VGetArrayPointer(s->vtmp), (size_t)n2 * sizeof(double));
+  else
+    memset(s->ryd[i], 0, (size_t)n2 * sizeof(double));
+  s->rydok[i] = 1;
+}
+
 /* State at tau in [t_a, t_c] of the last two steps: the solver's interpolant
  * in the current step [t_b, t_c], cubic Hermite in the previous one. */
 static void state_at(sim *s, double tau, double *y) {
@@ -371,6 +384,8 @@ static void state_at(sim *s, double tau, double *y) {
     }
     tau = s->rt[b];
   }
+  ring_yd(s, a);
+  ring_yd(s, b);
   double h = s->rt[b] - s->rt[a], x = h > 0 ? (tau - s->rt[a]) / h : 0, x2 = x * x, x3 = x2 * x;
   double h00 = 2 * x3 - 3 * x2 + 1, h10 = x3 - 2 * x2 + x, h01 = -2 * x3 + 3 * x2, h11 = x3 - x2;
   for (int i = 0; i < n2; i++)
@@ -420,15 +435,7 @@ static int sample(sim *s, double t, const double *y, const bd_obs *ob_in, int se
   s->nring = segment_start ? 1 : s->nring + 1;
   s->rt[s->iring] = t;
   memcpy(s->ry[s->iring], y, (size_t)n2 * sizeof(double));
-  if (segment_start) {
-    memcpy(N_VGetArrayPointer(s->vtmp2), y, (size_t)n2 * sizeof(double));
-    if (rhs(t, s->vtmp2, s->vtmp, s)) return -1;
-    memcpy(s->ryd[s->iring], N_VGetArrayPointer(s->vtmp), (size_t)n2 * sizeof(double));
-  } else if (CVodeGetDky(s->cv, t, 1, s->vtmp) == CV_SUCCESS) {
-    memcpy(s->ryd[s->iring], N_VGetArrayPointer(s->vtmp), (size_t)n2 * sizeof(double));
-  } else {
-    memset(s->ryd[s->iring], 0, (size_t)n2 * sizeof(double));
-  }
+  s->rydok[s->iring] = 0; /* y' only when a refinement needs it */
   int a = (s->iring + 1) % 3, b = (s->iring + 2) % 3, c = s->iring;
   for (int i = 0; i < PK_COUNT; i++) {
     peak *p = &s->pk[i];
