@@ -5,7 +5,7 @@
 # particles (probes at 0, 1, 2, 3, 4 m from the tip) must match the
 # Bernoulli-Euler cantilever y(x) = P x^2 (3l - x) / (6 EI), x from the root,
 # to 1e-6 relative (tests/regress/static_tipload.sh): the stiffness of
-# DESIGN.md (k1 = EI/L, root k2 = 6nEI/((3n-1)L)) makes the match exact.
+# docs/theory.md 2 (k1 = EI/L, root k2 = 6nEI/((3n-1)L)) makes the match exact.
 name: static_tipload
 beam:
   model: planar

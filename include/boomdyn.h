@@ -1,7 +1,7 @@
 /* boomdyn: order-n dynamics of a beam extruded from / retracted into a base in
  * prescribed motion (A. K. Banerjee, JGCD 1991).  Public API.
  *
- * Conventions (../shared/DESIGN.md section 1):
+ * Conventions (docs/theory.md 1):
  *   bodies k = 1 (tip) ... N (root), stored at index k-1; body N is hinged to the
  *   base B at the anchor A.  State y = [q_1..q_N, u_1..u_N].  All vectors of a body
  *   are in its own basis; matrices are row-major 3x3 (C[3*r + c]).
@@ -89,7 +89,7 @@ typedef enum {
   BD_DEPLOY_NONE = 0, BD_DEPLOY_EQ20, BD_DEPLOY_EQ21, BD_DEPLOY_CONSTANT, BD_DEPLOY_TABLE
 } bd_deploy_law;
 
-/* Prescribed deployment (DESIGN.md 3): the deployed length l(t) = n L + d moves
+/* Prescribed deployment (docs/theory.md 5): the deployed length l(t) = n L + d moves
  * monotonically from start_length toward final_length, then holds.  Speeds are
  * magnitudes; `retract` gives the sense. */
 typedef struct bd_deploy_spec {
@@ -201,7 +201,7 @@ typedef struct bd_model {
 bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen);
 void bd_model_free(bd_model *m);
 
-/* Beam stiffness (DESIGN.md section 1, Eqs. 2 and 18 with the derived k2). */
+/* Beam stiffness (docs/theory.md 2, Eqs. 2 and 18 with the derived k2). */
 double bd_beam_k2(const bd_model *m, int n);
 double bd_beam_root_stiffness(const bd_model *m, int n, double d);
 
@@ -214,7 +214,7 @@ typedef struct bd_instant {
   int N;                 /* bodies in the chain now */
   double d, dd, ddd;     /* anchor distance OA and its rates */
   double w[3], alpha[3]; /* w_B, alpha_B, B basis */
-  double aA[3];          /* acceleration of A in N, B basis (DESIGN.md 1) */
+  double aA[3];          /* acceleration of A in N, B basis (docs/theory.md 1.1) */
   double aO[3], vO[3];   /* acceleration, velocity of O, B basis */
   double g[3];           /* gravity, B basis */
   double kroot;          /* stiffness of the root joint's hinges (beams) */
@@ -231,7 +231,7 @@ void bd_deploy_length(const bd_model *m, double t, double *l, double *ld, double
 /* The same with the side of a jump: side > 0 right-hand, side < 0 left-hand
  * limits (they differ at t_start and, for a law that stops moving, at t_stop). */
 void bd_deploy_state(const bd_model *m, double t, int side, double *l, double *ld, double *ldd);
-/* Links out at the start of the run (DESIGN.md 3: extrusion from l = kL starts
+/* Links out at the start of the run (docs/theory.md 5.3: extrusion from l = kL starts
  * with k links and d = 0, retraction with k - 1 links and d = L). */
 int bd_deploy_initial_links(const bd_model *m);
 /* Instant at time t with n links out (d from l(t)); fixed models ignore n.
@@ -278,20 +278,20 @@ bd_work *bd_work_alloc(int nmax);
 void bd_work_free(bd_work *w);
 
 /* Order-n accelerations udot[0..N-1] for state q, u (length N) at instant in.
- * armature: NULL, or [N] extra diagonal joint inertia (preconditioner, DESIGN 4).
+ * armature: NULL, or [N] extra diagonal joint inertia (preconditioner, docs/theory.md 7.3).
  * Allocates nothing; O(N).  Returns 0, or -1 if a pivot m_kk is not positive. */
 int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in,
                     const double *q, const double *u, const double *armature,
                     double *udot);
 
-/* (M + D)^-1 by the articulated-body passes (DESIGN.md 4): factor at q with
+/* (M + D)^-1 by the articulated-body passes (docs/theory.md 7.3): factor at q with
  * diagonal joint armature D (may be NULL), then solve x = (M + D)^-1 tau in
  * O(N) for any tau.  The factors live in ws until the next factor/accel call. */
 int bd_ordern_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q,
                      const double *armature);
 void bd_ordern_solve(const bd_model *m, bd_work *ws, int N, const double *tau, double *x);
 
-/* Hinge torque applied by i on k (DESIGN.md 1): -k (q - rest) - c u. */
+/* Hinge torque applied by i on k (docs/theory.md 1.2): -k (q - rest) - c u. */
 double bd_hinge_torque(const bd_model *m, const bd_instant *in, int k,
                        double q, double u);
 

@@ -1,4 +1,4 @@
-/* The independent "conventional" O(N^3) reference formulation (DESIGN.md 2).
+/* The independent "conventional" O(N^3) reference formulation (docs/theory.md 4).
  *
  * Kane's equations written directly in the base basis B with explicit partial
  * velocities: no articulated inertias, shift matrices or remainder recursions.

@@ -1,4 +1,4 @@
-/* Prescribed deployment (DESIGN.md 3, paper Eqs. 20-21): the deployed length
+/* Prescribed deployment (docs/theory.md 5, paper Eqs. 20-21): the deployed length
  * l(t) = n L + d in closed form, the links out at any instant under the event
  * convention, and the instants where the prescribed motion is not smooth. */
 #include <float.h>
@@ -190,7 +190,7 @@ void bd_deploy_length(const bd_model *m, double t, double *l, double *ld, double
   bd_deploy_state(m, t, +1, l, ld, ldd);
 }
 
-/* Links out for a length l under the convention of DESIGN.md 3 (retraction
+/* Links out for a length l under the convention of docs/theory.md 5.3 (retraction
  * keeps d in (0, L], extrusion in [0, L)); exact multiples within 1e-9 L. */
 static int links_for(const bd_model *m, double l, int retract) {
   double x = l / m->L;

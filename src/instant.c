@@ -29,7 +29,7 @@ void bd_instant_fill(const bd_model *m, double t, int n, double d, double dd, do
     }
     v3_addcross(in->aO, in->w, in->vO);
   }
-  /* a_A = a_O + alpha x r + w x (w x r) + 2 w x (d' e) + d'' e, r = d e (DESIGN.md 1) */
+  /* a_A = a_O + alpha x r + w x (w x r) + 2 w x (d' e) + d'' e, r = d e (docs/theory.md 1.1) */
   const double *e = m->anchor_dir;
   double r[3], wr[3], v[3];
   for (int i = 0; i < 3; i++) { r[i] = d * e[i]; v[i] = dd * e[i]; }

@@ -1,4 +1,4 @@
-/* boomdyn command line (DESIGN.md section 5).  Exit status: 0 success, 1 a run
+/* boomdyn command line (README, Commands).  Exit status: 0 success, 1 a run
  * that failed, 2 bad input. */
 #include <errno.h>
 #include <math.h>

@@ -1,5 +1,5 @@
 /* The compiled model: spec defaults, compilation of a general chain or a
- * discretized beam into one-DOF bodies, beam stiffness (DESIGN.md 1, Eqs. 2, 18). */
+ * discretized beam into one-DOF bodies, beam stiffness (docs/theory.md 2, Eqs. 2, 18). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -86,7 +86,7 @@ static void section_props(const bd_beam_spec *b, double *I, double *A) {
   *A = M_PI / 4.0 * (D * D - Di * Di);
 }
 
-/* k2 from the tip-load criterion (DESIGN.md 1): Eq. (18b); without shear it is
+/* k2 from the tip-load criterion (docs/theory.md 2.2): Eq. (18b); without shear it is
  * 6 n EI / ((3n - 1) L), not the printed Eq. (2b). */
 double bd_beam_k2(const bd_model *m, int n) {
   if (m->EI <= 0.0) return 0.0;

@@ -1,6 +1,6 @@
 /* Prescribed base motion: angular velocity and acceleration of B (constant,
  * spin-up ramp, Eq. 26, piecewise-linear table), translation of O, the anchor
- * acceleration a_A (DESIGN.md 1, Eq. 19c generalised), attitude of B. */
+ * attitude of B (docs/theory.md 1.1, Eq. 26: 9). */
 #include <math.h>
 #include <string.h>
 

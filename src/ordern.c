@@ -1,5 +1,5 @@
 /* The order-n right-hand side: Rosenthal's recursion as corrected in the paper
- * ("Order-n Algorithm") and in DESIGN.md section 2.  Three passes over the
+ * ("Order-n Algorithm") and in docs/theory.md 3 (corrections: 3.6).  Three passes over the
  * chain, O(N), no allocation: kinematics root -> tip, articulated inertia and
  * bias tip -> root, accelerations root -> tip.  Everything in body bases. */
 #include <math.h>
@@ -318,7 +318,7 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
       }
       v3_addcross(X + 3, wk, Iw);
     }
-    /* Eq. (11a-b), plus joint armature if asked (preconditioner, DESIGN.md 4) */
+    /* Eq. (11a-b), plus joint armature if asked (preconditioner, docs/theory.md 7.3) */
     const double *Y = &ws->Y[6 * k];
     double *Z = &ws->Z[6 * k];
     double mkk = project_z(m, k, PA, PB, PD, Y, Z) + (armature ? armature[k] : 0.0);

@@ -2,7 +2,7 @@
  * b3 with C0 = I, every r1, r2 in the b1-b2 plane, inertias with no products
  * involving b3 (all planar beams).  Then the articulated inertia never couples
  * the in-plane motion (a_1, a_2, alpha_3) with the out-of-plane one, and the
- * 6x6 recursion of DESIGN.md 2 reduces to 3x3 (the paper's closing remark:
+ * 6x6 recursion of docs/theory.md 3 reduces to 3x3 (the paper's closing remark:
  * "explicit coding ... no multiplications by known zeros").  The kinematics
  * and the bias forces stay three-dimensional, so an out-of-plane base motion
  * is still exact; the out-of-plane wrench at the root is a plain sum.

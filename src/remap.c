@@ -1,4 +1,4 @@
-/* The retraction remap (paper Eqs. 22-25, DESIGN.md 3): when link n goes in,
+/* The retraction remap (paper Eqs. 22-25, docs/theory.md 6): when link n goes in,
  * find the n-1 link state whose particles keep their transverse positions
  * (Eq. 22) and transverse velocities relative to B (Eq. 23).
  *

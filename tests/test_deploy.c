@@ -1,4 +1,4 @@
-/* Deployment (DESIGN.md 3-4): event times against closed forms of the rate
+/* Deployment (docs/theory.md 5-7): event times against closed forms of the rate
  * laws, an undeformed beam under pure deployment, conservation at fixed n, the
  * retraction remap (continuity in runs, the planar closed form, refusal), the
  * solver choices, the armature solve, and the links-out bookkeeping. */
@@ -11,7 +11,7 @@
 #include "boomdyn.h"
 #include "testutil.h"
 
-/* WISP antenna (DESIGN.md 6) */
+/* WISP antenna (README, the paper's cases) */
 #define WISP_L 5.0
 #define WISP_RHO 0.3644
 #define WISP_EI 4447.6

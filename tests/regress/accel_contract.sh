@@ -1,5 +1,5 @@
 #!/bin/sh
-# The accel contract (DESIGN.md 5): wrong state length or a non-number is bad
+# The accel contract (README, Commands): wrong state length or a non-number is bad
 # input (exit 2); the pendulum case at rest hanging straight has zero acceleration.
 set -eu
 . tests/regress/lib.sh
