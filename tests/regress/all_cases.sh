@@ -24,5 +24,13 @@ for f in cases/*.yaml; do
   grep -q '"exit": "completed"' "$j" || { echo "  $c did not complete"; bad=1; }
   grep -q '"warnings": \[\]' "$j" || { echo "  $c has warnings: $(grep warnings "$j")"; bad=1; }
   awk -v b="$bal" 'BEGIN{exit !(b != "" && b <= 1e-6)}' || { echo "  $c: energy balance $bal above 1e-6"; bad=1; }
+  # one tip-deflection definition (the distance from the axis O-b1), beams
+  # and chains alike, and no row above the summary's maximum
+  mt=$(sed -n 's/.*"max_tip_deflection": {"value": \([^,]*\),.*/\1/p' "$j")
+  awk -F, -v mt="$mt" 'NR==1{for(i=1;i<=NF;i++)h[$i]=i; next}
+    { y=$(h["tip_y"]); z=$(h["tip_z"]); r=sqrt(y*y+z*z); e=$(h["tip_deflection"])-r; if(e<0)e=-e
+      if (e > 1e-9*(1+r)) bad=1; if (r > m) m=r }
+    END { exit !(bad==0 && m <= mt*(1+1e-9) + 1e-12) }' "$d/$c/history.csv" \
+    || { echo "  $c: tip_deflection is not the distance from the axis, or a row exceeds max_tip_deflection $mt"; bad=1; }
 done
 [ $bad -eq 0 ] || fail "some shipped case does not run cleanly"
