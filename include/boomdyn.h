@@ -126,6 +126,7 @@ typedef struct bd_run_spec {
   long max_steps;        /* per output interval, CVodeSetMaxNumSteps */
   int nprobe;
   double probe[BD_MAXPROBE]; /* material points, m from the tip (p50_y for 50 m) */
+  double vtk_interval;   /* s between ParaView frames (beams); < 0: the output interval, 0: none */
 } bd_run_spec;
 
 typedef struct bd_spec {

@@ -1176,6 +1176,7 @@ static const fld run_tab[] = {
     RF("max_step", h_num, max_step, CN_NONNEG, 0),
     RF("max_steps", h_max_steps, max_steps, CN_ANY, 0),
     RF("probes", h_probes, probe, CN_ANY, V(RV_BEAM) | V(RV_DEPLOY)),
+    RF("vtk_interval", h_num, vtk_interval, CN_NONNEG, V(RV_BEAM) | V(RV_DEPLOY)),
 };
 
 /* run: everything optional; t_end stays -1 when absent (the `run` command

@@ -72,6 +72,10 @@ typedef struct sim {
   double tsnap0, dtsnap;
   double *yworst, tworst, worst_moment;
   int nworst;
+  /* ParaView frames: the next frame's time, the interval (0: every row) */
+  double tvtk, dtvtk;
+  long kvtk;
+  char ferr[512];        /* an output file that could not be written */
 } sim;
 
 static double now(void) {
@@ -469,6 +473,11 @@ static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
     bd_output_shape(out, s->m, &in, y, "snapshot");
     s->isnap++;
   }
+  if (out->pvd && t >= s->tvtk - 1e-9 * fmax(s->dtvtk, s->m->run.output_interval)) {
+    if (bd_output_vtk(out, s->m, &in, y, s->ferr, sizeof s->ferr)) return -2;
+    s->kvtk++;
+    s->tvtk = s->dtvtk > 0 ? s->m->t_start + s->kvtk * s->dtvtk : t;
+  }
   r->E1 = ob.total;
   r->work_in = W;
   r->dissipated = D;
@@ -476,6 +485,12 @@ static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
   r->length_final = ob.length;
   if (s->o->on_row) s->o->on_row(s->o->ctx, &ob, y);
   return 0;
+}
+
+/* why an output row failed: -1 a singular mass matrix, -2 a file not written */
+static void row_failed(sim *s, bd_run_result *r, double t, int orc) {
+  if (orc == -2) snprintf(r->reason, sizeof r->reason, "t = %.9g s: %.900s", t, s->ferr);
+  else snprintf(r->reason, sizeof r->reason, "t = %.9g s: singular mass matrix", t);
 }
 
 /* Energy of the state s->y with n links at t, on one side of a jump. */
@@ -539,7 +554,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   s->m = m;
   s->o = o;
   s->edrift = s->jdrift = NAN;
-  int nmax = m->nmax, rc = 2;
+  int nmax = m->nmax, rc = 2, orc;
   bd_output out;
   memset(&out, 0, sizeof out);
   char err[1024] = "";
@@ -572,6 +587,8 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   s->dtsnap = (m->t_end - m->t_start) / (s->nsnap - 1);
   s->worst_moment = -1;
   for (int i = 0; i < PK_COUNT; i++) s->pk[i].best = -1;
+  s->dtvtk = m->run.vtk_interval > 0 ? m->run.vtk_interval : 0;
+  s->tvtk = m->t_start;
   if (!s->ws || !s->wp || !s->ob || (m->dpj && !s->rm) || (o->method_dense && !s->dw) || !s->y || !s->ynew ||
       !s->arm || !s->tmp || !s->tmp2 || !s->yworst || !s->obr || !ring_ok) {
     snprintf(res->reason, sizeof res->reason, "out of memory");
@@ -598,7 +615,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   for (int k = 0; k < s->N; k++) { s->y[k] = m->q0[k]; s->y[s->N + k] = m->u0[k]; }
   rc = 1;
   s->tseg_end = nbp > 0 && bp[0] < tend ? bp[0] : tend;
-  if (solver_build(s, t)) { snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot set up CVODE: %s", t, s->cverr); goto finish; }
+  if (solver_build(s, t)) { snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot set up CVODE: %.250s", t, s->cverr); goto finish; }
   {
     bd_instant in;
     bd_obs ob;
@@ -609,7 +626,11 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     }
     s->E0 = res->E0 = ob.total;
   }
-  if (output_row(s, &out, res, t, s->y) || sample(s, t, s->y, NULL, 1)) {
+  if ((orc = output_row(s, &out, res, t, s->y))) {
+    row_failed(s, res, t, orc);
+    goto finish;
+  }
+  if (sample(s, t, s->y, NULL, 1)) {
     snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix at the initial state", t);
     goto finish;
   }
@@ -625,15 +646,15 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     double tret = t;
     int flag = CVode(s->cv, tstop, s->yv, &tret, CV_ONE_STEP);
     if (flag < 0) {
-      snprintf(res->reason, sizeof res->reason, "t = %.9g s, n = %d: solver failure (%d): %s", t, s->n, flag,
+      snprintf(res->reason, sizeof res->reason, "t = %.9g s, n = %d: solver failure (%d): %.250s", t, s->n, flag,
                s->cverr);
       output_row(s, &out, res, t, s->y);
       goto finish;
     }
     /* rows strictly before tret, from the interpolant of this step */
     while (tout_next < tret * (1 - 1e-15) - 1e-300) {
-      if (output_row(s, &out, res, tout_next, NULL)) {
-        snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix", tout_next);
+      if ((orc = output_row(s, &out, res, tout_next, NULL))) {
+        row_failed(s, res, tout_next, orc);
         goto finish;
       }
       kout++;
@@ -715,7 +736,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
       s->tseg_end = ibp < nbp && bp[ibp] < tend ? bp[ibp] : tend;
       if (t < tend) {
         if (rebuild ? solver_build(s, t) : solver_restart(s, t)) {
-          snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot %s CVODE for n = %d: %s", t,
+          snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot %s CVODE for n = %d: %.250s", t,
                    rebuild ? "rebuild" : "restart", s->n, s->cverr);
           goto finish;
         }
@@ -727,8 +748,8 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     }
     /* a row at tret itself (after any event there: the new chain is reported) */
     if (tout_next <= t * (1 + 1e-15) + 1e-300) {
-      if (output_row(s, &out, res, t, s->y)) {
-        snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix", t);
+      if ((orc = output_row(s, &out, res, t, s->y))) {
+        row_failed(s, res, t, orc);
         goto finish;
       }
       kout++;

@@ -21,6 +21,7 @@ void bd_spec_init(bd_spec *s) {
   s->run.rtol = 1e-8;
   s->run.atol = 1e-10;
   s->run.max_steps = 100000;
+  s->run.vtk_interval = -1.0; /* at the output interval */
 }
 
 void bd_spec_free(bd_spec *s) {

@@ -1,6 +1,7 @@
 /* Result files of a run: DIR/history.csv, DIR/events.csv, DIR/summary.json.
  * Each is written under a temporary name and renamed into place when the run
  * ends (completed or failed cleanly), so no truncated file is ever left. */
+#include <dirent.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -52,6 +53,34 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, 
     if (!o->pos) { snprintf(err, errlen, "out of memory"); return -1; }
     fprintf(o->shp, "t,kind,k,s,x,y,z,moment\n");
   }
+  if (m->dpj && m->run.vtk_interval != 0) { /* ParaView: DIR/beam.pvd and DIR/vtk/ */
+    char vd[1100];
+    snprintf(vd, sizeof vd, "%s/vtk", o->dir);
+    if (mkdir(vd, 0777) && errno != EEXIST) {
+      snprintf(err, errlen, "%s: cannot create directory: %s", vd, strerror(errno));
+      return -1;
+    }
+    DIR *dd = opendir(vd); /* an earlier run's frames are not this run's */
+    if (dd) {
+      struct dirent *de;
+      char f[1400];
+      while ((de = readdir(dd)))
+        if (!strncmp(de->d_name, "beam_", 5) || !strncmp(de->d_name, ".beam_", 6)) {
+          snprintf(f, sizeof f, "%s/%s", vd, de->d_name);
+          remove(f);
+        }
+      closedir(dd);
+    }
+    if (!(o->pvd = open_tmp(o, 4, "beam.pvd", err, errlen))) return -1;
+    size_t n = (size_t)m->nmax;
+    o->vel = malloc(3 * n * sizeof(double));
+    o->om = malloc(3 * n * sizeof(double));
+    o->C = malloc(9 * n * sizeof(double));
+    o->vtkbuf = malloc(7 * (n + 2) * sizeof(double));
+    if (!o->pos) o->pos = malloc(3 * n * sizeof(double));
+    if (!o->vel || !o->om || !o->C || !o->vtkbuf || !o->pos) { snprintf(err, errlen, "out of memory"); return -1; }
+    fprintf(o->pvd, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
+  }
   fprintf(o->hist, "t,length,n,d,tip_x,tip_y,tip_z");
   for (int i = 0; i < m->run.nprobe; i++) {
     char nm[32];
@@ -90,6 +119,11 @@ void bd_output_row(bd_output *o, const bd_model *m, const bd_obs *ob) {
   fnum(f, ob->energy_jumps);
   fnum(f, ob->energy_residual);
   fputc('\n', f);
+}
+
+int bd_output_vtk(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, char *err, size_t errlen) {
+  if (!o->pvd) return 0;
+  return bd_vtk_frame(o, m, in, y, err, errlen);
 }
 
 void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, double length, double rp,
@@ -194,10 +228,14 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
   if (o->hist && fclose(o->hist)) rc = -1;
   if (o->ev && fclose(o->ev)) rc = -1;
   if (o->shp && fclose(o->shp)) rc = -1;
-  free(o->pos);
-  o->pos = NULL;
-  o->hist = o->ev = o->shp = NULL;
-  for (int i = 0; i < 4 && rc == 0; i++)
+  if (o->pvd) {
+    fprintf(o->pvd, "  </Collection>\n</VTKFile>\n");
+    if (fclose(o->pvd)) rc = -1;
+  }
+  free(o->pos); free(o->vel); free(o->om); free(o->C); free(o->vtkbuf);
+  o->pos = o->vel = o->om = o->C = o->vtkbuf = NULL;
+  o->hist = o->ev = o->shp = o->pvd = NULL;
+  for (int i = 0; i < 5 && rc == 0; i++)
     if (o->tmp[i][0])
     if (rename(o->tmp[i], o->final[i])) {
       snprintf(err, errlen, "%s: cannot rename: %s", o->final[i], strerror(errno));
@@ -210,8 +248,9 @@ void bd_output_abort(bd_output *o) {
   if (o->hist) fclose(o->hist);
   if (o->ev) fclose(o->ev);
   if (o->shp) fclose(o->shp);
-  free(o->pos);
-  o->pos = NULL;
-  o->hist = o->ev = o->shp = NULL;
-  for (int i = 0; i < 4; i++) if (o->tmp[i][0]) remove(o->tmp[i]);
+  if (o->pvd) fclose(o->pvd);
+  free(o->pos); free(o->vel); free(o->om); free(o->C); free(o->vtkbuf);
+  o->pos = o->vel = o->om = o->C = o->vtkbuf = NULL;
+  o->hist = o->ev = o->shp = o->pvd = NULL;
+  for (int i = 0; i < 5; i++) if (o->tmp[i][0]) remove(o->tmp[i]);
 }

@@ -7,9 +7,11 @@
 
 typedef struct bd_output {
   char dir[1024];
-  char tmp[4][1100], final[4][1100]; /* history, events, summary, shapes */
-  FILE *hist, *ev, *shp;
+  char tmp[5][1100], final[5][1100]; /* history, events, summary, shapes, beam.pvd */
+  FILE *hist, *ev, *shp, *pvd;
   double *pos;           /* [3 nmax] scratch for shapes */
+  double *vel, *om, *C, *vtkbuf; /* ParaView frames (vtk.c) */
+  int nvtk;              /* frames written */
 } bd_output;
 
 int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, size_t errlen);
@@ -19,6 +21,9 @@ void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, d
 /* beam shape in B at one instant: every particle, the anchor A and O, with
  * the bending moment at each joint (kind: "snapshot" or "worst") */
 void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, const char *kind);
+/* one ParaView frame (DIR/vtk/beam_NNNNN.vtp, listed in DIR/beam.pvd); 0 or -1 with err */
+int bd_output_vtk(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, char *err, size_t errlen);
+int bd_vtk_frame(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, char *err, size_t errlen);
 /* write summary.json and move all files into place */
 int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen);
 /* remove the temporary files (a run that could not start) */
