@@ -28,7 +28,10 @@ TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(patsubst tests/%.c,$(BUILD)/%,$(TEST_SRC))
 BENCH_SRC = $(wildcard bench/*.c)
 
-.PHONY: all deps demo check unit regress bench clean
+PREFIX  ?= /usr/local
+DESTDIR ?=
+
+.PHONY: all deps demo check unit regress bench clean install uninstall
 all: $(BUILD)/boomdyn $(BUILD)/libboomdyn.a
 
 $(BUILD)/obj/%.o: src/%.c include/boomdyn.h $(wildcard src/*.h)
@@ -86,6 +89,25 @@ $(BUILD)/bench_mujoco: bench/bench_mujoco.c $(BUILD)/libboomdyn.a
 
 $(BUILD)/bench_%: bench/bench_%.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -o $@
+
+# make install PREFIX=...: the binary, the library, the header, the man page,
+# the scripts `boomdyn plot` runs, and boomdyn.pc for pkg-config.
+install: all
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include \
+	  $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/boomdyn/scripts
+	install -m 755 $(BUILD)/boomdyn $(DESTDIR)$(PREFIX)/bin/boomdyn
+	install -m 644 $(BUILD)/libboomdyn.a $(DESTDIR)$(PREFIX)/lib/libboomdyn.a
+	install -m 644 include/boomdyn.h $(DESTDIR)$(PREFIX)/include/boomdyn.h
+	install -m 644 boomdyn.1 $(DESTDIR)$(PREFIX)/share/man/man1/boomdyn.1
+	install -m 755 $(wildcard scripts/plot.sh scripts/converge scripts/fig3.sh) $(DESTDIR)$(PREFIX)/share/boomdyn/scripts/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(shell sed -n 's/^#define BD_VERSION "\(.*\)"/\1/p' include/boomdyn.h)|' \
+	  -e 's|@LIBS@|$(LIBS)|' boomdyn.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/boomdyn.pc
+
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/bin/boomdyn $(DESTDIR)$(PREFIX)/lib/libboomdyn.a \
+	  $(DESTDIR)$(PREFIX)/include/boomdyn.h $(DESTDIR)$(PREFIX)/share/man/man1/boomdyn.1 \
+	  $(DESTDIR)$(PREFIX)/lib/pkgconfig/boomdyn.pc
+	rm -rf $(DESTDIR)$(PREFIX)/share/boomdyn
 
 clean:
 	rm -rf build build-san

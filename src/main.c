@@ -165,25 +165,33 @@ static int cmd_run(const bd_model *m, const cli *c) {
   return rc;
 }
 
-/* boomdyn plot DIR: the plotting script lives in the source tree's scripts/
- * (BOOMDYN_SCRIPTS overrides); found from the binary's own location. */
-static int cmd_plot(int argc, char **argv) {
-  char exe[1024], script[1200];
+/* boomdyn plot DIR: the plotting script is found in BOOMDYN_SCRIPTS, else
+ * beside the binary: ../scripts (the source tree's build/) or
+ * ../share/boomdyn/scripts (make install). */
+static int find_script(const char *cmd, const char *name, char *script, size_t len) {
   const char *dir = getenv("BOOMDYN_SCRIPTS");
   if (dir) {
-    snprintf(script, sizeof script, "%s/plot.sh", dir);
+    snprintf(script, len, "%s/%s", dir, name);
   } else {
+    char exe[1024];
     ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n < 0) { fprintf(stderr, "boomdyn: plot: cannot locate the boomdyn binary\n"); return 2; }
+    if (n < 0) { fprintf(stderr, "boomdyn: %s: cannot locate the boomdyn binary\n", cmd); return 2; }
     exe[n] = 0;
     char *slash = strrchr(exe, '/');
     if (slash) *slash = 0;
-    snprintf(script, sizeof script, "%s/../scripts/plot.sh", exe);
+    snprintf(script, len, "%s/../scripts/%s", exe, name);
+    if (access(script, X_OK)) snprintf(script, len, "%s/../share/boomdyn/scripts/%s", exe, name);
   }
   if (access(script, X_OK)) {
-    fprintf(stderr, "boomdyn: plot: %s not found (set BOOMDYN_SCRIPTS to the scripts/ folder)\n", script);
+    fprintf(stderr, "boomdyn: %s: %s not found (set BOOMDYN_SCRIPTS to the scripts/ folder)\n", cmd, script);
     return 2;
   }
+  return 0;
+}
+
+static int cmd_plot(int argc, char **argv) {
+  char script[1200];
+  if (find_script("plot", "plot.sh", script, sizeof script)) return 2;
   char *args[64];
   int k = 0;
   args[k++] = script;
