@@ -12,7 +12,8 @@
 #   tip_xyz.png     tip x, y, z against t            (spatial runs only)
 #   tip_path3d.png  3-D view of the tip's path in B  (spatial runs only)
 #   shapes.png      the beam in B at the snapshot instants (beams only)
-#   energy.png      kinetic, spring, total energy; drift of the Jacobi integral
+#   energy.png      kinetic, spring, total energy; the energy balance residual;
+#                   drift of the Jacobi integral over the span where it is conserved
 #                   (or change of the total energy where it does not apply)
 #   moment.png      bending moment along the beam at the worst instant (beams
 #                   only), and the root moment against t
@@ -219,7 +220,8 @@ f=$out/deflection.png
     [ -n "$L" ] && echo "set y2range [0:$(calc "$ytop / $L")]"
     # extruding, the line runs from bottom left to top right; retracting, from top left down
     if awk 'NF { if (!k++) a = $2; b = $2 } END { exit !(b < a) }' "$tmp/len.dat"; then echo "set key bottom left"; else echo "set key top left"; fi
-    echo "plot \"$tmp/len.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'length l (left)', \"$tmp/len.dat\" using 1:3 axes x1y2 with steps lw 1.5 lc rgb '#2e8b57' title 'n (right)'$evkey"
+    # the staircase filled (light) behind the length line: the gap between them is d, the rigid segment OA
+    echo "plot \"$tmp/len.dat\" using 1:3 axes x1y2 with fillsteps fs solid 0.5 noborder lc rgb '#b9e3c6' notitle, \"$tmp/len.dat\" using 1:3 axes x1y2 with steps lw 1.2 lc rgb '#1e7a46' title 'links out n (right; the shaded steps reach n L)', \"$tmp/len.dat\" using 1:2 with lines lw 2.5 lc rgb '#1f5fa8' title 'length l = n L + d (left)'$evkey"
   fi
   echo "unset multiplot"
 } > "$tmp/deflection.gp"
@@ -281,6 +283,8 @@ if [ -f "$S" ]; then
   # the stored instants (t kind); a snapshot and the worst instant may share a t
   awk -F, 'NR > 1 && (NR == 2 || $1 != p || $2 != q) { print $1, $2; p = $1; q = $2 }' "$S" > "$tmp/instants"
   wt=$(awk '$2 == "worst" { print $1; exit }' "$tmp/instants")
+  tt=$(awk '$2 == "tension" { print $1; exit }' "$tmp/instants")
+  ft=$(awk '$2 == "failure" { print $1; exit }' "$tmp/instants")
   if [ -n "$snaps" ]; then
     for want in $(echo "$snaps" | tr ',' ' '); do
       got=$(awk -v w="$want" '{ d = $1 - w; if (d < 0) d = -d; if (NR == 1 || d < bd) { bd = d; b = $1 " " $2 } } END { print b }' "$tmp/instants")
@@ -291,18 +295,24 @@ if [ -f "$S" ]; then
   else
     awk '$2 == "snapshot"' "$tmp/instants" > "$tmp/chosen"
     [ -n "$wt" ] && echo "$wt worst" >> "$tmp/chosen"
+    [ -n "$tt" ] && echo "$tt tension" >> "$tmp/chosen"
+    [ -n "$ft" ] && echo "$ft failure" >> "$tmp/chosen"
   fi
   # one block per instant (x y z), tip -> ... -> root particle -> A -> O
   : > "$tmp/shapes.dat"; idx=0; nsh=0; pl_y="" pl_z=""
   # colours spread over a dark-purple to orange scale, early to late
   colors="#440154 #472d7b #3b528b #2c728e #21918c #28ae80 #5ec962 #addc30 #e0c31c #f88d1f"
-  ns=$(grep -vc ' worst$' "$tmp/chosen" || true)
+  ns=$(grep -c ' snapshot$' "$tmp/chosen" || true)
   while read -r t kind; do
     awk -F, -v t="$t" -v k="$kind" 'NR > 1 && $1 == t && $2 == k { print $5, $6, $7 }' "$S" >> "$tmp/shapes.dat"
     printf '\n\n' >> "$tmp/shapes.dat"
     len=$(awk -F, -v t="$t" -v k="$kind" 'NR > 1 && $1 == t && $2 == k { s = $4 } END { printf "%.4g", s }' "$S")
     if [ "$kind" = worst ]; then
       lt="t = $(fmt "$t" %.4g) s, l = $len m: largest root moment"; st="with lines lw 2.5 dt 2 lc rgb '#000000'"
+    elif [ "$kind" = tension ]; then
+      lt="t = $(fmt "$t" %.4g) s, l = $len m: largest tension at A"; st="with lines lw 2.5 dt 2 lc rgb '#000000'"
+    elif [ "$kind" = failure ]; then
+      lt="t = $(fmt "$t" %.4g) s, l = $len m: where the run failed"; st="with linespoints pt 5 ps 0.6 lw 3 lc rgb '#c0392b'"
     else
       nsh=$((nsh + 1)); ci=$(awk -v i="$nsh" -v n="$ns" 'BEGIN { print (n > 1 ? 1 + int((i - 1) * 9 / (n - 1) + 0.5) : 1) }')
       c=$(echo "$colors" | cut -d' ' -f"$ci")
@@ -358,7 +368,8 @@ if [ -f "$S" ]; then
         else echo 'set ylabel "z (m)"'; ptitle "(b) out-of-plane, x-z, equal scales"; pl=$pl_z; fi
       else
         echo 'set ylabel "y (m)"'; pl=$pl_y
-        if [ "$i" = 1 ]; then ptitle "(a) equal scales"
+        if [ "$i" = 1 ] && [ "$npan" = 1 ]; then ptitle "equal scales"
+        elif [ "$i" = 1 ]; then ptitle "(a) equal scales"
         else ptitle "(b) the same, transverse scale stretched $(fmt "$kx" %.2g) times"; fi
       fi
       if [ "$i" = "$npan" ]; then
@@ -391,12 +402,24 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "jacobi") j = i; if ($i
   { flush() } END { flush() }' "$H" > "$tmp/jacobi.dat"
 jranges=$(awk 'NF { if (!on) { a = $1; on = 1 } b = $1 } !NF { if (on) s = s (s ? ", " : "") sprintf("%.4g-%.4g s", a, b); on = 0 }
   END { if (on) s = s (s ? ", " : "") sprintf("%.4g-%.4g s", a, b); print s }' "$tmp/jacobi.dat")
+# the energy balance residual over the run, relative to summary.json's scale
+bal=0 bscale=1
+if has energy_residual && has work_in; then
+  bal=1
+  bscale=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "total_energy") e = i; if ($i == "work_in") w = i; if ($i == "dissipated") d = i }; next }
+    { for (k = 1; k <= 3; k++) { c = k == 1 ? e : k == 2 ? w : d; v = $c < 0 ? -$c : $c; if (v > m) m = v } }
+    END { printf "%.10g\n", (m > 0 ? m : 1) }' "$H")
+  cols "$H" t energy_residual | awk -v s="$bscale" '{ printf "%s %.10g\n", $1, $2 / s }' > "$tmp/balance.dat"
+fi
+jt0=$(awk 'NF { print $1; exit }' "$tmp/jacobi.dat"); jt1=$(awk 'NF { t = $1 } END { print t }' "$tmp/jacobi.dat")
+[ -n "$jt0" ] && [ "$jt0" != "$jt1" ] || jt1=$(calc "${jt0:-0} + 1")
+npe=2; [ $bal = 1 ] && [ -s "$tmp/jacobi.dat" ] && npe=3
 f=$out/energy.png
 {
-  preamble $W $HT
+  preamble $W $([ $npe = 3 ] && echo 1100 || echo $HT)
   echo "set output \"$f\""
   cat "$tmp/events.gp"
-  stack_begin 2 "$name: energy$exit_note" | sed "s/margins 0.105/margins 0.125/"
+  stack_begin $npe "$name: energy$exit_note" | sed "s/margins 0.105/margins 0.125/"
   xaxis 0
   ptitle "(a) kinetic energy (in the inertial frame N), energy of the hinge springs, their total"
   echo "set ylabel \"energy (J)\"; set key top left; set offsets 0, 0, graph 0.3, 0"
@@ -409,13 +432,25 @@ f=$out/energy.png
   fi
   echo "plot \"$tmp/energy.dat\" using 1:4 with lines lw 5 lc rgb '#bbbbbb' title 'total', \"$tmp/energy.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'kinetic', $sp$g"
   echo "unset y2tics; unset y2label; unset my2tics"
-  xaxis 1
-  if [ -s "$tmp/jacobi.dat" ]; then
+  if [ $bal = 1 ]; then
+    # (b) the energy balance over the whole run: what is left of
+    # E - E0 - W_in + D - J, relative to the energy scale (summary.json)
+    xaxis $([ -s "$tmp/jacobi.dat" ] && echo 0 || echo 1)
     echo 'set format y "%.1e"'
-    ptitle "(b) drift of the Jacobi integral J = T - w_B . H_O + V, where it applies: $jranges"
+    ptitle "(b) energy balance: (E - E0 - W_in + D - J) / $(fmt "$bscale" %.3g) J, the solver error in the energy (max $(fmt "$(json energy_balance_rel)" %.2g))"
+    echo 'set ylabel "residual / energy scale"'
+    echo "plot \"$tmp/balance.dat\" using 1:2 with lines lw 2 lc rgb '#7a4f9a' title 'energy residual'"
+  fi
+  if [ -s "$tmp/jacobi.dat" ]; then
+    # (c) the Jacobi integral, drawn only over the span where it is conserved
+    xaxis 1
+    echo "set xrange [$jt0:$jt1]"
+    echo 'set format y "%.1e"'
+    ptitle "($([ $bal = 1 ] && echo c || echo b)) drift of the Jacobi integral J = T - w_B . H_O + V, only where it is conserved: $jranges"
     echo 'set ylabel "(J - J0) / |J0|"'
     echo "plot \"$tmp/jacobi.dat\" using 1:2 with lines lw 2 lc rgb '#c0392b' title 'relative drift from the start of each stretch'"
-  else
+  elif [ $bal = 0 ]; then
+    xaxis 1
     awk 'NF { if (!k++) { E0 = $4; d = E0 < 0 ? -E0 : E0; if (d == 0) d = 1 } printf "%s %.10g\n", $1, ($4 - E0) / d }' "$tmp/energy.dat" > "$tmp/edrift.dat"
     ptitle "(b) change of the total energy: the prescribed motion does work on the beam (no Jacobi integral here)"
     echo 'set ylabel "(E - E0) / |E0|"'
@@ -426,6 +461,35 @@ f=$out/energy.png
 run_gp "$tmp/energy.gp" "$f"
 
 # ---- moment.png ----------------------------------------------------------------
+# a beam without bending stiffness (a tether): nothing bends; its load is the
+# tension at A, the axial force, drawn instead
+tether=0
+if [ $beam = 1 ]; then
+  set -- $(stat root_moment); awk -v m="$4" 'BEGIN { exit !(m < 1e-9) }' && has axial_force && tether=1
+fi
+if [ $tether = 1 ]; then
+  cols "$H" t axial_force > "$tmp/axial.dat"
+  set -- $(stat axial_force); amax=$4; amt=$(json_t max_axial_force)
+  [ -n "$(json max_axial_force)" ] && amax=$(json max_axial_force)
+  # the largest |axial force| carries the sign of the rows around it
+  [ -n "$amt" ] && amax=$(awk -v t="$amt" -v a="$amax" 'NF { d = $1 - t; if (d < 0) d = -d; if (!k++ || d < bd) { bd = d; v = $2 } }
+    END { printf "%.10g\n", (v < 0 ? -a : a) }' "$tmp/axial.dat")
+  f=$out/moment.png
+  {
+    preamble $W 600
+    echo "set output \"$f\""
+    echo "set multiplot layout 1,1 title \"$name: tension at the root (no bending stiffness)$exit_note\" font \",15\" margins 0.105,0.895,0.12,0.86"
+    echo "set xrange [$tmin:$tmax]; set xlabel \"t (s)\"; set ylabel \"axial force at A (N)\"; set key top left"
+    cat "$tmp/events.gp"
+    echo "set xzeroaxis lt -1 lw 0.8; set offsets 0, 0, graph 0.25, graph 0.05"
+    ptitle "the force the deployment mechanism applies to the tether at A along the axis (negative: it holds the tether in, tension)"
+    mk=""; [ -n "$amt" ] && mk=", \"< echo '$amt $amax'\" using 1:2 with points pt 6 ps 2.2 lw 2 lc rgb '#c0392b' title 'largest |axial force| (over every solver step): $(fmt "$amax" %.4g) N at t = $(fmt "$amt" %.4g) s'"
+    echo "plot \"$tmp/axial.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'axial force'$mk$evkey"
+    echo "unset multiplot"
+  } > "$tmp/moment.gp"
+  run_gp "$tmp/moment.gp" "$f"
+  exit 0
+fi
 cols "$H" t root_moment > "$tmp/rootm.dat"
 have_diag=0 send=""
 if [ -f "$S" ] && [ -n "$wt" ]; then
@@ -465,7 +529,7 @@ f=$out/moment.png
   ytop=$(awk -v m="$mmax" 'BEGIN { print (m > 0 ? 1.3 * m : 1) }')
   echo "set yrange [0:$ytop]"
   [ -n "$cI" ] && echo "set y2label \"root bending stress (MPa)\"; set y2tics; set my2tics; set y2range [0:$(calc "$ytop * $cI")]"
-  mk=""; [ -n "$mt" ] && mk=", \"< echo '$mt $mmax'\" using 1:2 with points pt 6 ps 2.2 lw 2 lc rgb '#c0392b' title 'largest: $(fmt "$mmax" %.4g) N m at t = $(fmt "$mt" %.4g) s'"
+  mk=""; [ -n "$mt" ] && mk=", \"< echo '$mt $mmax'\" using 1:2 with points pt 6 ps 2.2 lw 2 lc rgb '#c0392b' title 'largest (over every solver step): $(fmt "$mmax" %.4g) N m at t = $(fmt "$mt" %.4g) s'"
   echo "plot \"$tmp/rootm.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'root moment'$mk$evkey"
   echo "unset multiplot"
 } > "$tmp/moment.gp"

@@ -71,7 +71,7 @@ typedef struct sim {
   int nsnap, isnap;
   double tsnap0, dtsnap;
   double *yworst, tworst, worst_moment;
-  int nworst;
+  int nworst, worst_q;   /* the shape kept: at the largest root moment, or tension for a tether */
   /* ParaView frames: the next frame's time, the interval (0: every row) */
   double tvtk, dtvtk;
   long kvtk;
@@ -325,7 +325,7 @@ static void peak_offer(sim *s, int i, double f, const bd_obs *ob, const double *
   p->best = f;
   p->t_best = ob->t;
   p->len_best = ob->length;
-  if (i == PK_MOMENT && s->m->dpj) {
+  if (i == s->worst_q && s->m->dpj) {
     s->worst_moment = f;
     s->tworst = ob->t;
     s->nworst = s->n;
@@ -586,6 +586,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   s->tsnap0 = m->t_start;
   s->dtsnap = (m->t_end - m->t_start) / (s->nsnap - 1);
   s->worst_moment = -1;
+  s->worst_q = m->dpj && !(m->EI > 0) ? PK_AXIAL : PK_MOMENT; /* a tether does not bend */
   for (int i = 0; i < PK_COUNT; i++) s->pk[i].best = -1;
   s->dtvtk = m->run.vtk_interval > 0 ? m->run.vtk_interval : 0;
   s->tvtk = m->t_start;
@@ -798,7 +799,12 @@ finish:
   if (m->dpj && s->worst_moment >= 0) {
     bd_instant iw;
     bd_instant_at(m, s->tworst, s->nworst, &iw);
-    bd_output_shape(&out, m, &iw, s->yworst, "worst");
+    bd_output_shape(&out, m, &iw, s->yworst, s->worst_q == PK_AXIAL ? "tension" : "worst");
+  }
+  if (m->dpj && rc == 1) { /* the shape where the run failed */
+    bd_instant ifl;
+    bd_instant_at(m, t, s->n, &ifl);
+    bd_output_shape(&out, m, &ifl, s->y, "failure");
   }
   if (o->outdir && bd_output_close(&out, m, res, err, sizeof err)) {
     snprintf(res->reason, sizeof res->reason, "%s", err);

@@ -42,3 +42,15 @@ set +e; sh scripts/plot.sh "$d/empty" > /dev/null 2> "$d/err"; rc=$?; set -e
 [ "$rc" -eq 2 ] || fail "plot.sh on a folder without history.csv: exit $rc, expected 2"
 grep -q 'history.csv' "$d/err" || fail "plot.sh without history.csv: no message naming history.csv"
 echo "no history.csv: exit 2: $(cat "$d/err")"
+# a failed tether run: its shape at the failure and at the largest tension are
+# kept (a tether does not bend: no "largest root moment"), and all figures draw
+set +e
+"$BD" run cases/tether_retrieval.yaml -o "$d/tether" --quiet 2>/dev/null
+set -e
+for k in failure tension; do
+  grep -q ",$k," "$d/tether/shapes.csv" || fail "the tether's shapes.csv has no '$k' shape"
+done
+grep -q ',worst,' "$d/tether/shapes.csv" && fail "a tether got a 'largest root moment' shape"
+"$BD" plot "$d/tether" > "$d/tether.log" 2>&1 || { cat "$d/tether.log"; fail "plot of the failed tether run"; }
+grep -q 'tension at the root' "$d/tether/plots/moment.png.gp" 2>/dev/null && fail "gnuplot script left behind"
+echo "failed tether run: shapes at the failure and at the largest tension, figures drawn"
