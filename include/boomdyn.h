@@ -127,6 +127,8 @@ typedef struct bd_run_spec {
   int nprobe;
   double probe[BD_MAXPROBE]; /* material points, m from the tip (p50_y for 50 m) */
   double vtk_interval;   /* s between ParaView frames (beams); < 0: the output interval, 0: none */
+  double t_start;        /* s; >= 0: start the run here (a restart), the state given for this instant;
+                            < 0: at the start of the deployment, or 0 */
 } bd_run_spec;
 
 typedef struct bd_spec {
@@ -188,7 +190,8 @@ typedef struct bd_model {
   bd_deploy_spec dep;
   int deploying;         /* beam with a deployment law */
   double sigma;          /* +1 extrusion, -1 retraction */
-  double t_start, t_stop;/* run start; instant the deployment motion ends */
+  double t_start, t_stop;/* the deployment's start (its law's reference); instant the motion ends */
+  double t_run;          /* the run's start: t_start, or run.t_start of a restart (>= t_start) */
   double l_stop;         /* length held after t_stop */
   int end_event;         /* extrusion stopping on a link boundary: the last link comes out at t_stop */
   bd_run_spec run;
@@ -420,6 +423,8 @@ typedef struct bd_run_result {
   double max_remap_pos, max_remap_vel;
   int nwarn;
   char warn[4][256];      /* invariants that broke (also printed on stderr) */
+  double t_last_row;      /* the last output row: its time, links out and bodies (y_last) */
+  int n_last_row, N_last_row;
 } bd_run_result;
 
 typedef struct bd_run_opts {
@@ -431,6 +436,8 @@ typedef struct bd_run_opts {
   void (*on_event)(void *ctx, double t, int kind, int n_before, int n_after, double res_pos,
                    double res_vel);  /* kind: +1 extrusion, -1 retraction */
   void *ctx;
+  /* optional: [2 nmax] filled with the state at the last output row (restart files) */
+  double *y_last;
 } bd_run_opts;
 
 /* Simulate the case from its start to its end time (CVODE, events, remaps).

@@ -476,13 +476,17 @@ static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
   if (out->pvd && t >= s->tvtk - 1e-9 * fmax(s->dtvtk, s->m->run.output_interval)) {
     if (bd_output_vtk(out, s->m, &in, y, s->ferr, sizeof s->ferr)) return -2;
     s->kvtk++;
-    s->tvtk = s->dtvtk > 0 ? s->m->t_start + s->kvtk * s->dtvtk : t;
+    s->tvtk = s->dtvtk > 0 ? s->m->t_run + s->kvtk * s->dtvtk : t;
   }
   r->E1 = ob.total;
   r->work_in = W;
   r->dissipated = D;
   r->energy_jumps = s->J;
   r->length_final = ob.length;
+  r->t_last_row = t;
+  r->n_last_row = s->n;
+  r->N_last_row = s->N;
+  if (s->o->y_last) memcpy(s->o->y_last, y, 2 * (size_t)s->N * sizeof(double));
   if (s->o->on_row) s->o->on_row(s->o->ctx, &ob, y);
   return 0;
 }
@@ -558,8 +562,8 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   bd_output out;
   memset(&out, 0, sizeof out);
   char err[1024] = "";
-  if (!(m->t_end > m->t_start)) {
-    snprintf(res->reason, sizeof res->reason, "run.t_end (%g s) must be after the start (%g s)", m->t_end, m->t_start);
+  if (!(m->t_end > m->t_run)) {
+    snprintf(res->reason, sizeof res->reason, "run.t_end (%g s) must be after the start (%g s)", m->t_end, m->t_run);
     return 2;
   }
   if (SUNContext_Create(NULL, &s->ctx)) { snprintf(res->reason, sizeof res->reason, "cannot create a SUNDIALS context"); return 2; }
@@ -583,13 +587,13 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     ring_ok &= s->ry[i] && s->ryd[i];
   }
   s->nsnap = 9;
-  s->tsnap0 = m->t_start;
-  s->dtsnap = (m->t_end - m->t_start) / (s->nsnap - 1);
+  s->tsnap0 = m->t_run;
+  s->dtsnap = (m->t_end - m->t_run) / (s->nsnap - 1);
   s->worst_moment = -1;
   s->worst_q = m->dpj && !(m->EI > 0) ? PK_AXIAL : PK_MOMENT; /* a tether does not bend */
   for (int i = 0; i < PK_COUNT; i++) s->pk[i].best = -1;
   s->dtvtk = m->run.vtk_interval > 0 ? m->run.vtk_interval : 0;
-  s->tvtk = m->t_start;
+  s->tvtk = m->t_run;
   if (!s->ws || !s->wp || !s->ob || (m->dpj && !s->rm) || (o->method_dense && !s->dw) || !s->y || !s->ynew ||
       !s->arm || !s->tmp || !s->tmp2 || !s->yworst || !s->obr || !ring_ok) {
     snprintf(res->reason, sizeof res->reason, "out of memory");
@@ -607,10 +611,11 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   if (!bp) { snprintf(res->reason, sizeof res->reason, "out of memory"); goto cleanup; }
 
   /* initial state */
-  double t = m->t_start;
+  double t = m->t_run;
   const double tend = m->t_end;
   int nbp = bd_motion_breakpoints(m, t, tend, bp, capbp), ibp = 0;
-  s->n = m->dpj ? bd_deploy_initial_links(m) : 0;
+  /* a restart starts with the chain the run has at t_run (the event convention) */
+  s->n = m->dpj ? (m->t_run > m->t_start ? bd_deploy_links_at(m, m->t_run) : bd_deploy_initial_links(m)) : 0;
   s->nfinal = m->dpj ? bd_deploy_final_links(m) : 0;
   s->N = m->dpj ? s->n * m->dpj : nmax;
   for (int k = 0; k < s->N; k++) { s->y[k] = m->q0[k]; s->y[s->N + k] = m->u0[k]; }
@@ -795,7 +800,7 @@ finish:
               "the solution is not accurate; tighten run.rtol/atol or change run.solver", res->energy_balance, 1e-4);
   if (isfinite(res->max_remap_pos) && res->max_remap_pos > 1e-3 * m->L)
     warn(res, "retraction remap moved a particle by %.3g m (over %.3g m)", res->max_remap_pos, 1e-3 * m->L);
-  if (o->progress) progress(s, t, m->t_start, m->t_end, wall0, 1);
+  if (o->progress) progress(s, t, m->t_run, m->t_end, wall0, 1);
   if (m->dpj && s->worst_moment >= 0) {
     bd_instant iw;
     bd_instant_at(m, s->tworst, s->nworst, &iw);

@@ -22,6 +22,7 @@ void bd_spec_init(bd_spec *s) {
   s->run.atol = 1e-10;
   s->run.max_steps = 100000;
   s->run.vtk_interval = -1.0; /* at the output interval */
+  s->run.t_start = -1.0;      /* at the deployment's start, or 0 */
 }
 
 void bd_spec_free(bd_spec *s) {
@@ -319,6 +320,7 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
   }
   m->t_end = s->run.t_end;
   if (m->t_end < 0 && m->deploying) m->t_end = m->t_stop + s->run.hold;
+  m->t_run = s->run.t_start >= 0 ? fmax(s->run.t_start, m->t_start) : m->t_start;
   /* initial state, zero-padded to the largest chain */
   m->q0 = calloc((size_t)m->nmax, sizeof(double));
   m->u0 = calloc((size_t)m->nmax, sizeof(double));
@@ -361,7 +363,7 @@ void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {
     static const char *laws[] = {"none", "eq20", "eq21", "constant", "table"};
     fprintf(out, "deployment: %s, %s from %.9g m to %.9g m\n", laws[m->dep.law], m->dep.retract ? "retract" : "extrude",
             m->dep.start_length, m->dep.final_length);
-    fprintf(out, "run starts: %.9g s; motion stops: %.9g s at %.9g m; links %d -> %d\n", m->t_start, m->t_stop,
+    fprintf(out, "deployment starts: %.9g s; motion stops: %.9g s at %.9g m; links %d -> %d\n", m->t_start, m->t_stop,
             m->l_stop, bd_deploy_initial_links(m), bd_deploy_final_links(m));
   }
   if (m->t_end >= 0) fprintf(out, "run ends: %.9g s; solver: %s\n", m->t_end, bd_solver_name(m->run.solver));

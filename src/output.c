@@ -180,7 +180,7 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
     jstr(s, r->reason);
     fprintf(s, ",\n  \"method\": \"%s\",\n  \"solver\": \"%s\",\n", r->method_dense ? "dense" : "ordern",
             bd_solver_name(m->run.solver));
-    jnum(s, "t_start", m->t_start, 1);
+    jnum(s, "t_start", m->t_run, 1);
     jnum(s, "t_end", m->t_end, 1);
     jnum(s, "t_reached", r->t_reached, 1);
     fprintf(s, "  \"n_final\": %d,\n", r->n_final);
