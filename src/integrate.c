@@ -57,6 +57,7 @@ typedef struct sim {
   bd_run_stats st;
   /* the last three step ends of this segment: t, y, y' (ring) */
   double rt[3], *ry[3], *ryd[3];
+  int rydok[3];
   int nring, iring;
   peak pk[PK_COUNT];
   /* energy bookkeeping: work and dissipation before this solver build,
@@ -70,7 +71,11 @@ typedef struct sim {
   int nsnap, isnap;
   double tsnap0, dtsnap;
   double *yworst, tworst, worst_moment;
-  int nworst;
+  int nworst, worst_q;   /* the shape kept: at the largest root moment, or tension for a tether */
+  /* ParaView frames: the next frame's time, the interval (0: every row) */
+  double tvtk, dtvtk;
+  long kvtk;
+  char ferr[512];        /* an output file that could not be written */
 } sim;
 
 static double now(void) {
@@ -326,7 +331,7 @@ static void peak_offer(sim *s, int i, double f, const bd_obs *ob, const double *
   p->best = f;
   p->t_best = ob->t;
   p->len_best = ob->length;
-  if (i == PK_MOMENT && s->m->dpj) {
+  if (i == s->worst_q && s->m->dpj) {
     s->worst_moment = f;
     s->tworst = ob->t;
     s->nworst = s->n;
@@ -365,6 +370,18 @@ static void invariants(sim *s, bd_obs *ob) {
   }
 }
 
+/* y' at ring entry i from the right-hand side, once */
+static void ring_yd(sim *s, int i) {
+  if (s->rydok[i]) return;
+  const int n2 = 2 * s->N;
+  memcpy(N_VGetArrayPointer(s->vtmp2), s->ry[i], (size_t)n2 * sizeof(double));
+  if (rhs(s->rt[i], s->vtmp2, s->vtmp, s) == 0)
+    memcpy(s->ryd[i], N_VGetArrayPointer(s->vtmp), (size_t)n2 * sizeof(double));
+  else
+    memset(s->ryd[i], 0, (size_t)n2 * sizeof(double));
+  s->rydok[i] = 1;
+}
+
 /* State at tau in [t_a, t_c] of the last two steps: the solver's interpolant
  * in the current step [t_b, t_c], cubic Hermite in the previous one. */
 static void state_at(sim *s, double tau, double *y) {
@@ -377,6 +394,8 @@ static void state_at(sim *s, double tau, double *y) {
     }
     tau = s->rt[b];
   }
+  ring_yd(s, a);
+  ring_yd(s, b);
   double h = s->rt[b] - s->rt[a], x = h > 0 ? (tau - s->rt[a]) / h : 0, x2 = x * x, x3 = x2 * x;
   double h00 = 2 * x3 - 3 * x2 + 1, h10 = x3 - 2 * x2 + x, h01 = -2 * x3 + 3 * x2, h11 = x3 - x2;
   for (int i = 0; i < n2; i++)
@@ -426,15 +445,7 @@ static int sample(sim *s, double t, const double *y, const bd_obs *ob_in, int se
   s->nring = segment_start ? 1 : s->nring + 1;
   s->rt[s->iring] = t;
   memcpy(s->ry[s->iring], y, (size_t)n2 * sizeof(double));
-  if (segment_start) {
-    memcpy(N_VGetArrayPointer(s->vtmp2), y, (size_t)n2 * sizeof(double));
-    if (rhs(t, s->vtmp2, s->vtmp, s)) return -1;
-    memcpy(s->ryd[s->iring], N_VGetArrayPointer(s->vtmp), (size_t)n2 * sizeof(double));
-  } else if (CVodeGetDky(s->cv, t, 1, s->vtmp) == CV_SUCCESS) {
-    memcpy(s->ryd[s->iring], N_VGetArrayPointer(s->vtmp), (size_t)n2 * sizeof(double));
-  } else {
-    memset(s->ryd[s->iring], 0, (size_t)n2 * sizeof(double));
-  }
+  s->rydok[s->iring] = 0; /* y' only when a refinement needs it */
   int a = (s->iring + 1) % 3, b = (s->iring + 2) % 3, c = s->iring;
   for (int i = 0; i < PK_COUNT; i++) {
     peak *p = &s->pk[i];
@@ -468,13 +479,28 @@ static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
     bd_output_shape(out, s->m, &in, y, "snapshot");
     s->isnap++;
   }
+  if (out->pvd && t >= s->tvtk - 1e-9 * fmax(s->dtvtk, s->m->run.output_interval)) {
+    if (bd_output_vtk(out, s->m, &in, y, s->ferr, sizeof s->ferr)) return -2;
+    s->kvtk++;
+    s->tvtk = s->dtvtk > 0 ? s->m->t_run + s->kvtk * s->dtvtk : t;
+  }
   r->E1 = ob.total;
   r->work_in = W;
   r->dissipated = D;
   r->energy_jumps = s->J;
   r->length_final = ob.length;
+  r->t_last_row = t;
+  r->n_last_row = s->n;
+  r->N_last_row = s->N;
+  if (s->o->y_last) memcpy(s->o->y_last, y, 2 * (size_t)s->N * sizeof(double));
   if (s->o->on_row) s->o->on_row(s->o->ctx, &ob, y);
   return 0;
+}
+
+/* why an output row failed: -1 a singular mass matrix, -2 a file not written */
+static void row_failed(sim *s, bd_run_result *r, double t, int orc) {
+  if (orc == -2) snprintf(r->reason, sizeof r->reason, "t = %.9g s: %.900s", t, s->ferr);
+  else snprintf(r->reason, sizeof r->reason, "t = %.9g s: singular mass matrix", t);
 }
 
 /* Energy of the state s->y with n links at t, on one side of a jump. */
@@ -538,12 +564,12 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   s->m = m;
   s->o = o;
   s->edrift = s->jdrift = NAN;
-  int nmax = m->nmax, rc = 2;
+  int nmax = m->nmax, rc = 2, orc;
   bd_output out;
   memset(&out, 0, sizeof out);
   char err[1024] = "";
-  if (!(m->t_end > m->t_start)) {
-    snprintf(res->reason, sizeof res->reason, "run.t_end (%g s) must be after the start (%g s)", m->t_end, m->t_start);
+  if (!(m->t_end > m->t_run)) {
+    snprintf(res->reason, sizeof res->reason, "run.t_end (%g s) must be after the start (%g s)", m->t_end, m->t_run);
     return 2;
   }
   if (SUNContext_Create(NULL, &s->ctx)) { snprintf(res->reason, sizeof res->reason, "cannot create a SUNDIALS context"); return 2; }
@@ -567,10 +593,13 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     ring_ok &= s->ry[i] && s->ryd[i];
   }
   s->nsnap = 9;
-  s->tsnap0 = m->t_start;
-  s->dtsnap = (m->t_end - m->t_start) / (s->nsnap - 1);
+  s->tsnap0 = m->t_run;
+  s->dtsnap = (m->t_end - m->t_run) / (s->nsnap - 1);
   s->worst_moment = -1;
+  s->worst_q = m->dpj && !(m->EI > 0) ? PK_AXIAL : PK_MOMENT; /* a tether does not bend */
   for (int i = 0; i < PK_COUNT; i++) s->pk[i].best = -1;
+  s->dtvtk = m->run.vtk_interval > 0 ? m->run.vtk_interval : 0;
+  s->tvtk = m->t_run;
   if (!s->ws || !s->wp || !s->ob || (m->dpj && !s->rm) || (o->method_dense && !s->dw) || !s->y || !s->ynew ||
       !s->arm || !s->tmp || !s->tmp2 || !s->yworst || !s->obr || !ring_ok) {
     snprintf(res->reason, sizeof res->reason, "out of memory");
@@ -588,16 +617,17 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   if (!bp) { snprintf(res->reason, sizeof res->reason, "out of memory"); goto cleanup; }
 
   /* initial state */
-  double t = m->t_start;
+  double t = m->t_run;
   const double tend = m->t_end;
   int nbp = bd_motion_breakpoints(m, t, tend, bp, capbp), ibp = 0;
-  s->n = m->dpj ? bd_deploy_initial_links(m) : 0;
+  /* a restart starts with the chain the run has at t_run (the event convention) */
+  s->n = m->dpj ? (m->t_run > m->t_start ? bd_deploy_links_at(m, m->t_run) : bd_deploy_initial_links(m)) : 0;
   s->nfinal = m->dpj ? bd_deploy_final_links(m) : 0;
   s->N = m->dpj ? s->n * m->dpj : nmax;
   for (int k = 0; k < s->N; k++) { s->y[k] = m->q0[k]; s->y[s->N + k] = m->u0[k]; }
   rc = 1;
   s->tseg_end = nbp > 0 && bp[0] < tend ? bp[0] : tend;
-  if (solver_build(s, t)) { snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot set up CVODE: %s", t, s->cverr); goto finish; }
+  if (solver_build(s, t)) { snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot set up CVODE: %.250s", t, s->cverr); goto finish; }
   {
     bd_instant in;
     bd_obs ob;
@@ -608,7 +638,11 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     }
     s->E0 = res->E0 = ob.total;
   }
-  if (output_row(s, &out, res, t, s->y) || sample(s, t, s->y, NULL, 1)) {
+  if ((orc = output_row(s, &out, res, t, s->y))) {
+    row_failed(s, res, t, orc);
+    goto finish;
+  }
+  if (sample(s, t, s->y, NULL, 1)) {
     snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix at the initial state", t);
     goto finish;
   }
@@ -624,15 +658,15 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     double tret = t;
     int flag = CVode(s->cv, tstop, s->yv, &tret, CV_ONE_STEP);
     if (flag < 0) {
-      snprintf(res->reason, sizeof res->reason, "t = %.9g s, n = %d: solver failure (%d): %s", t, s->n, flag,
+      snprintf(res->reason, sizeof res->reason, "t = %.9g s, n = %d: solver failure (%d): %.250s", t, s->n, flag,
                s->cverr);
       output_row(s, &out, res, t, s->y);
       goto finish;
     }
     /* rows strictly before tret, from the interpolant of this step */
     while (tout_next < tret * (1 - 1e-15) - 1e-300) {
-      if (output_row(s, &out, res, tout_next, NULL)) {
-        snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix", tout_next);
+      if ((orc = output_row(s, &out, res, tout_next, NULL))) {
+        row_failed(s, res, tout_next, orc);
         goto finish;
       }
       kout++;
@@ -714,7 +748,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
       s->tseg_end = ibp < nbp && bp[ibp] < tend ? bp[ibp] : tend;
       if (t < tend) {
         if (rebuild ? solver_build(s, t) : solver_restart(s, t)) {
-          snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot %s CVODE for n = %d: %s", t,
+          snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot %s CVODE for n = %d: %.250s", t,
                    rebuild ? "rebuild" : "restart", s->n, s->cverr);
           goto finish;
         }
@@ -726,8 +760,8 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     }
     /* a row at tret itself (after any event there: the new chain is reported) */
     if (tout_next <= t * (1 + 1e-15) + 1e-300) {
-      if (output_row(s, &out, res, t, s->y)) {
-        snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix", t);
+      if ((orc = output_row(s, &out, res, t, s->y))) {
+        row_failed(s, res, t, orc);
         goto finish;
       }
       kout++;
@@ -772,11 +806,16 @@ finish:
               "the solution is not accurate; tighten run.rtol/atol or change run.solver", res->energy_balance, 1e-4);
   if (isfinite(res->max_remap_pos) && res->max_remap_pos > 1e-3 * m->L)
     warn(res, "retraction remap moved a particle by %.3g m (over %.3g m)", res->max_remap_pos, 1e-3 * m->L);
-  if (o->progress) progress(s, t, m->t_start, m->t_end, wall0, 1);
+  if (o->progress) progress(s, t, m->t_run, m->t_end, wall0, 1);
   if (m->dpj && s->worst_moment >= 0) {
     bd_instant iw;
     bd_instant_at(m, s->tworst, s->nworst, &iw);
-    bd_output_shape(&out, m, &iw, s->yworst, "worst");
+    bd_output_shape(&out, m, &iw, s->yworst, s->worst_q == PK_AXIAL ? "tension" : "worst");
+  }
+  if (m->dpj && rc == 1) { /* the shape where the run failed */
+    bd_instant ifl;
+    bd_instant_at(m, t, s->n, &ifl);
+    bd_output_shape(&out, m, &ifl, s->y, "failure");
   }
   if (o->outdir && bd_output_close(&out, m, res, err, sizeof err)) {
     snprintf(res->reason, sizeof res->reason, "%s", err);

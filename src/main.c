@@ -1,4 +1,4 @@
-/* boomdyn command line (DESIGN.md section 5).  Exit status: 0 success, 1 a run
+/* boomdyn command line (README, Commands).  Exit status: 0 success, 1 a run
  * that failed, 2 bad input. */
 #include <errno.h>
 #include <math.h>
@@ -167,27 +167,35 @@ static int cmd_run(const bd_model *m, const cli *c) {
   return rc;
 }
 
-/* boomdyn plot DIR, boomdyn converge CASE: the scripts live in the source
- * tree's scripts/ (BOOMDYN_SCRIPTS overrides); found from the binary's own
- * location, which they get in BOOMDYN_BIN. */
-static int cmd_script(const char *cmd, const char *file, int argc, char **argv) {
-  char exe[1024], script[1200];
+/* boomdyn plot DIR, boomdyn converge CASE: the scripts are found in
+ * BOOMDYN_SCRIPTS, else beside the binary: ../scripts (the source tree's
+ * build/) or ../share/boomdyn/scripts (make install).  They get the binary's
+ * own path in BOOMDYN_BIN. */
+static int find_script(const char *cmd, const char *name, char *script, size_t len) {
   const char *dir = getenv("BOOMDYN_SCRIPTS");
+  char exe[1024];
   ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
   if (n < 0) { fprintf(stderr, "boomdyn: %s: cannot locate the boomdyn binary\n", cmd); return 2; }
   exe[n] = 0;
   setenv("BOOMDYN_BIN", exe, 1);
   if (dir) {
-    snprintf(script, sizeof script, "%s/%s", dir, file);
+    snprintf(script, len, "%s/%s", dir, name);
   } else {
     char *slash = strrchr(exe, '/');
     if (slash) *slash = 0;
-    snprintf(script, sizeof script, "%s/../scripts/%s", exe, file);
+    snprintf(script, len, "%s/../scripts/%s", exe, name);
+    if (access(script, X_OK)) snprintf(script, len, "%s/../share/boomdyn/scripts/%s", exe, name);
   }
   if (access(script, X_OK)) {
     fprintf(stderr, "boomdyn: %s: %s not found (set BOOMDYN_SCRIPTS to the scripts/ folder)\n", cmd, script);
     return 2;
   }
+  return 0;
+}
+
+static int cmd_script(const char *cmd, const char *name, int argc, char **argv) {
+  char script[1200];
+  if (find_script(cmd, name, script, sizeof script)) return 2;
   char *args[64];
   int k = 0;
   args[k++] = script;
