@@ -42,6 +42,7 @@ deployment:
 run:
   hold: 50
   output_interval: 0.1
+  vtk_interval: 5             # ParaView frames: every 0.1 s would be 8000 files
   solver: bdf2-pgmres
   rtol: 1.0e-3
   atol: 1.0e-3
