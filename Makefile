@@ -20,7 +20,8 @@ endif
 CHECK_LIBS := $(shell pkg-config --libs check 2>/dev/null || echo -lcheck -lsubunit -lrt -lm -lpthread)
 LIBS = -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
        -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
-       -lsundials_sunlinsolklu -lsundials_sunmatrixsparse -lklu -lyaml -lm
+       -lsundials_sunlinsolklu -lsundials_sunmatrixsparse -lklu -lyaml \
+       -llapacke -llapack -lblas -lm
 
 LIB_SRC  = $(filter-out src/main.c,$(wildcard src/*.c))
 LIB_OBJ  = $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))

@@ -58,7 +58,10 @@ typedef struct bd_beam_spec {
   double tip_mass;       /* extra mass at particle 1, kg */
   double tip_inertia[3]; /* its central principal inertia (b1, b2, b3 of link 1), kg m^2 */
   double tip_force[3];   /* constant force on the tip, link 1's basis (a follower load), N */
+  int modes;             /* --method modal: shape functions per field (Eq. 17), 1..BD_MAXMODES, 0: 3 */
 } bd_beam_spec;
+
+#define BD_MAXMODES 8    /* monomials [x/L]^i beyond this make the modal mass matrix singular in double */
 
 typedef enum {
   BD_ROT_NONE = 0, BD_ROT_CONSTANT, BD_ROT_SPINUP, BD_ROT_EQ26, BD_ROT_TABLE
@@ -193,6 +196,8 @@ typedef struct bd_model {
   double t_end;          /* resolved end time */
   double *q0, *u0;       /* [nmax] initial state (zeros unless given) */
   double I_section, c_section; /* second moment of area, outer fibre distance (0: none) */
+  double A_section;      /* section area (0: no section); the modal model's rotary inertia rho I/A */
+  int modes;             /* beam.modes (modal model), resolved: 1..BD_MAXMODES */
   char name[128];
 } bd_model;
 
@@ -361,6 +366,49 @@ void bd_observer_free(bd_observer *o);
 int bd_observe(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
                bd_obs *ob);
 
+/* --------------------------------------------------------------- modal --- */
+/* The time-varying modal model of the paper's Ref. 10 (Creamer 1990) for a
+ * planar beam (docs/theory-modal.md): v(x,t), and with shear the section
+ * rotation alpha(x,t), in monomials [x/l(t)]^i (Eqs. 17a, 17b), linear in the
+ * deformation ("premature linearization": no geometric stiffening).  State
+ * y = [z_1..z_nz, z'_1..z'_nz]: Timoshenko z = [q_1..q_n, s_1..s_n] (nz = 2n);
+ * without shear Euler-Bernoulli, v = sum [x/l]^(i+1) q_i (nz = n). */
+typedef enum { BD_METHOD_ORDERN = 0, BD_METHOD_DENSE = 1, BD_METHOD_MODAL = 2 } bd_method;
+
+typedef struct bd_modal bd_modal;
+/* Workspace and shape-function data for the model's beam; NULL with a reason
+ * in err when the case is outside the modal model (chains, spatial beams,
+ * base rotation not about b3, a given initial state). */
+bd_modal *bd_modal_alloc(const bd_model *m, char *err, size_t errlen);
+void bd_modal_free(bd_modal *md);
+int bd_modal_nz(const bd_modal *md);
+/* What the modal right-hand side needs about time t (planar, B basis). */
+typedef struct bd_modal_instant {
+  double t, l, ld, ldd;  /* deployed length and its rates */
+  double w, alpha;       /* b3 components of w_B, alpha_B */
+  double vO[2], aO[2], g[2];
+} bd_modal_instant;
+void bd_modal_instant_at(const bd_model *m, double t, bd_modal_instant *mi);
+/* z'' for state z, z' (nz each).  Allocates nothing.  0, or -1 if the mass
+ * matrix is not positive definite. */
+int bd_modal_accel(bd_modal *md, const bd_modal_instant *mi, const double *z, const double *zd, double *zdd);
+/* The history.csv quantities of the modal model (n and d: not defined, -1/NaN). */
+int bd_modal_observe(bd_modal *md, const bd_modal_instant *mi, const double *y, bd_obs *ob);
+
+/* --------------------------------------------------------------- modes --- */
+/* Natural frequencies (Hz, lowest first) of small motions about q = u = 0 at
+ * instant t with the base motion frozen there (docs/theory-modal.md, "modes"):
+ * w_B held, alpha_B = 0, O at rest, a deploying beam held at its length l(t)
+ * (n(t) links out, d(t), d' = d'' = 0).  The first-order system y' = f(y) is
+ * linearized by central differences of the method's accelerations and its
+ * eigenvalues found by LAPACK dgeev; each complex pair gives |Im|/(2 pi) once,
+ * each two real eigenvalues one 0 Hz entry (a static or divergent mode).
+ * Writes min(count, available) values to hz; returns the number available,
+ * or -1 with err set.  nreal, maxreal (may be NULL): real eigenvalues found
+ * and the largest real part of any eigenvalue (> 0: divergent). */
+int bd_modes(const bd_model *m, double t, int method, int count, double *hz, int *nreal, double *maxreal,
+             char *err, size_t errlen);
+
 /* ------------------------------------------------------------------- run --- */
 typedef struct bd_run_stats {
   long steps, rhs_evals, lin_iters, jac_evals, prec_setups, prec_solves;
@@ -371,7 +419,7 @@ typedef struct bd_run_stats {
 typedef struct bd_run_result {
   int status;            /* 0 completed, 1 failed (reason says why, at what time) */
   char reason[1024];
-  int method_dense;
+  int method_dense, method_modal;
   double t_reached, length_final;
   int n_final;
   bd_run_stats st;
@@ -388,6 +436,7 @@ typedef struct bd_run_result {
 typedef struct bd_run_opts {
   const char *outdir;    /* NULL: no files */
   int method_dense;      /* right-hand side from the dense formulation */
+  int method_modal;      /* the modal model of Ref. 10 (bd_modal), planar beams */
   int progress;          /* a live status line on stderr */
   /* optional in-process observers (tests, embedding programs) */
   void (*on_row)(void *ctx, const bd_obs *ob, const double *y);

@@ -4,7 +4,7 @@
 # it names the missing packages and the command to install them, and fails.
 # Usage: scripts/deps.sh [extra-package ...]   (e.g. the benchmark's libmujoco-dev)
 set -eu
-PKGS="build-essential pkg-config libsundials-dev libsuitesparse-dev libyaml-dev check cmake gnuplot-nox parallel $*"
+PKGS="build-essential pkg-config libsundials-dev libsuitesparse-dev libyaml-dev liblapacke-dev check cmake gnuplot-nox parallel $*"
 missing=""
 for p in $PKGS; do
   st=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)

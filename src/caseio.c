@@ -723,6 +723,10 @@ static int h_links(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
   return get_int(c, v, p, 1, MAXLINKS, (int *)AT(b, f));
 }
 
+static int h_modes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  return get_int(c, v, p, 1, BD_MAXMODES, (int *)AT(b, f));
+}
+
 enum { SH_TUBE = 0, SH_SOLID = 1 };
 #define BEAMF(key, fn, member, cons, app, req) \
   {key, fn, offsetof(bd_beam_spec, member), cons, app, req, NULL, 0}
@@ -787,6 +791,7 @@ static const fld beam_tab[] = {
     {"shear", h_shear, 0, CN_ANY, 0, 0, NULL, 0},
     BEAMF("damping", h_num, damping, CN_NONNEG, 0, 0),
     BEAMF("rayleigh_beta", h_num, beta, CN_NONNEG, 0, 0),
+    BEAMF("modes", h_modes, modes, CN_ANY, 0, 0),
     {"tip", h_map, 0, CN_ANY, 0, 0, tip_tab, NF(tip_tab)},
 };
 

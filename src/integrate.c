@@ -29,6 +29,7 @@ typedef struct sim {
   bd_dense *dw;
   bd_remap *rm;
   bd_observer *ob;
+  bd_modal *modal;       /* modal (issue 10): --method modal, its own rhs and rows; NULL otherwise */
   int n, N, nfinal;      /* links out, bodies, links of the final phase */
   double *y, *ynew, *arm, *tmp, *tmp2; /* [2 nmax] and [nmax] scratch */
   double gamma;
@@ -59,6 +60,12 @@ static int rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
   sim *s = ud;
   const double *y = N_VGetArrayPointer(yv);
   double *yd = N_VGetArrayPointer(ydot);
+  if (s->modal) { /* modal (issue 10): z' and z'' of the modal model */
+    bd_modal_instant mi;
+    bd_modal_instant_at(s->m, t, &mi);
+    memcpy(yd, y + s->N, (size_t)s->N * sizeof(double));
+    return bd_modal_accel(s->modal, &mi, y, y + s->N, yd + s->N) ? 1 : 0;
+  }
   bd_instant in;
   bd_instant_at(s->m, t, s->n, &in);
   const int N = s->N;
@@ -172,7 +179,9 @@ static int solver_build(sim *s, double t) {
   CVodeSStolerances(s->cv, r->rtol, r->atol);
   CVodeSetMaxNumSteps(s->cv, r->max_steps);
   if (r->max_step > 0) CVodeSetMaxStep(s->cv, r->max_step);
-  switch (r->solver) {
+  bd_solver_kind sk = r->solver;
+  if (s->modal && sk == BD_SOLVER_BDF_PGMRES) sk = BD_SOLVER_BDF_DENSE; /* modal (issue 10): no order-n preconditioner */
+  switch (sk) {
   case BD_SOLVER_BDF_DENSE:
     s->A = SUNDenseMatrix(n2, n2, s->ctx);
     s->LS = SUNLinSol_Dense(s->yv, s->A, s->ctx);
@@ -180,7 +189,7 @@ static int solver_build(sim *s, double t) {
     break;
   case BD_SOLVER_BDF_GMRES:
   case BD_SOLVER_BDF_PGMRES: {
-    int pre = r->solver == BD_SOLVER_BDF_PGMRES;
+    int pre = sk == BD_SOLVER_BDF_PGMRES;
     s->LS = SUNLinSol_SPGMR(s->yv, pre ? SUN_PREC_LEFT : SUN_PREC_NONE, 30, s->ctx);
     if (!s->LS || CVodeSetLinearSolver(s->cv, s->LS, NULL) != CV_SUCCESS) return -1;
     if (pre && CVodeSetPreconditioner(s->cv, psetup, psolve) != CV_SUCCESS) return -1;
@@ -192,7 +201,7 @@ static int solver_build(sim *s, double t) {
     if (!s->NLS || CVodeSetNonlinearSolver(s->cv, s->NLS) != CV_SUCCESS) return -1;
     break;
   }
-  if (m->deploying && s->n != s->nfinal) {
+  if (m->deploying && s->n != s->nfinal && !s->modal) { /* modal (issue 10): l(t) is continuous, no events */
     int dir = m->dep.retract ? -1 : 1;
     if (CVodeRootInit(s->cv, 1, roots) != CV_SUCCESS) return -1;
     CVodeSetRootDirection(s->cv, &dir);
@@ -228,6 +237,16 @@ static void track(bd_run_result *r, const bd_model *m, const bd_obs *ob, double 
 static int observe_row(sim *s, bd_output *out, bd_run_result *r, double t, const double *y, double *J0, int *first) {
   bd_instant in;
   bd_obs ob;
+  if (s->modal) { /* modal (issue 10): the same history columns, no shapes */
+    bd_modal_instant mi;
+    bd_modal_instant_at(s->m, t, &mi);
+    if (bd_modal_observe(s->modal, &mi, y, &ob)) return -1;
+    bd_output_row(out, s->m, &ob);
+    track(r, s->m, &ob, J0, first);
+    r->length_final = ob.length;
+    if (s->o->on_row) s->o->on_row(s->o->ctx, &ob, y);
+    return 0;
+  }
   bd_instant_at(s->m, t, s->n, &in);
   if (bd_observe(s->m, s->ws, s->ob, &in, y, &ob)) return -1;
   bd_output_row(out, s->m, &ob);
@@ -267,6 +286,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   res->jacobi_drift = NAN;
   res->max_remap_pos = res->max_remap_vel = NAN;
   res->method_dense = o->method_dense;
+  res->method_modal = o->method_modal;
   double wall0 = now(), *bp = NULL;
   sim S, *s = &S;
   memset(s, 0, sizeof S);
@@ -301,6 +321,10 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     snprintf(res->reason, sizeof res->reason, "out of memory");
     goto cleanup;
   }
+  if (o->method_modal && !(s->modal = bd_modal_alloc(m, err, sizeof err))) { /* modal (issue 10) */
+    snprintf(res->reason, sizeof res->reason, "%s", err);
+    goto cleanup;
+  }
   if (o->outdir && bd_output_open(&out, m, o->outdir, err, sizeof err)) {
     snprintf(res->reason, sizeof res->reason, "%s", err);
     bd_output_abort(&out);
@@ -313,6 +337,10 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   s->nfinal = m->dpj ? bd_deploy_final_links(m) : 0;
   s->N = m->dpj ? s->n * m->dpj : nmax;
   for (int k = 0; k < s->N; k++) { s->y[k] = m->q0[k]; s->y[s->N + k] = m->u0[k]; }
+  if (s->modal) { /* modal (issue 10): undeformed, at rest */
+    s->N = bd_modal_nz(s->modal);
+    memset(s->y, 0, 2 * (size_t)s->N * sizeof(double));
+  }
   double J0 = 0;
   int first = 1;
   rc = 1;
@@ -427,6 +455,7 @@ cleanup:
   bd_work_free(s->ws);
   bd_work_free(s->wp);
   bd_observer_free(s->ob);
+  bd_modal_free(s->modal);
   bd_remap_free(s->rm);
   bd_dense_free(s->dw);
   free(s->y); free(s->ynew); free(s->arm); free(s->tmp); free(s->tmp2); free(s->yworst);

@@ -11,12 +11,14 @@
 
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: boomdyn run CASE.yaml [-o DIR] [--method ordern|dense] [--quiet] [--set KEY=VALUE ...]\n"
+          "usage: boomdyn run CASE.yaml [-o DIR] [--method ordern|dense|modal] [--quiet] [--set KEY=VALUE ...]\n"
           "       boomdyn check CASE.yaml [--t T] [--set KEY=VALUE ...]\n"
           "       boomdyn plot DIR [options of scripts/plot.sh]\n"
           "       boomdyn accel CASE.yaml [--t T] [--method ordern|dense] < STATE\n"
+          "       boomdyn modes CASE.yaml [--t T] [--method ordern|dense|modal] [--count K] [--set KEY=VALUE ...]\n"
           "       boomdyn --version\n"
-          "STATE: 2N numbers q_1..q_N u_1..u_N (tip first); accel prints u'_1..u'_N.\n");
+          "STATE: 2N numbers q_1..q_N u_1..u_N (tip first); accel prints u'_1..u'_N.\n"
+          "modes: natural frequencies in Hz, lowest first, about q = u = 0 at T, base motion frozen.\n");
 }
 
 static int parse_time(const char *s, double *t) {
@@ -30,7 +32,7 @@ static int parse_time(const char *s, double *t) {
 typedef struct {
   const char *cmd, *file, *method, *outdir;
   double t;
-  int quiet;
+  int quiet, count;
   int nset;
   const char *set[MAXSET];
 } cli;
@@ -57,12 +59,24 @@ static int parse_cli(int argc, char **argv, cli *c) {
       c->set[c->nset++] = argv[i] + 6;
     } else if (!strcmp(argv[i], "--quiet") && !strcmp(c->cmd, "run")) {
       c->quiet = 1;
-    } else if (!strcmp(argv[i], "--method") && i + 1 < argc && (!strcmp(c->cmd, "accel") || !strcmp(c->cmd, "run"))) {
+    } else if (!strcmp(argv[i], "--method") && i + 1 < argc &&
+               (!strcmp(c->cmd, "accel") || !strcmp(c->cmd, "run") || !strcmp(c->cmd, "modes"))) {
       c->method = argv[++i];
-      if (strcmp(c->method, "ordern") && strcmp(c->method, "dense")) {
-        fprintf(stderr, "boomdyn: --method: expected ordern or dense, got '%s'\n", c->method);
+      int modal_ok = strcmp(c->cmd, "accel") != 0;
+      if (strcmp(c->method, "ordern") && strcmp(c->method, "dense") && (!modal_ok || strcmp(c->method, "modal"))) {
+        fprintf(stderr, "boomdyn: --method: expected ordern%s, got '%s'\n", modal_ok ? ", dense or modal" : " or dense",
+                c->method);
         return 2;
       }
+    } else if (!strcmp(argv[i], "--count") && i + 1 < argc && !strcmp(c->cmd, "modes")) {
+      char *end;
+      errno = 0;
+      long k = strtol(argv[++i], &end, 10);
+      if (end == argv[i] || *end || errno || k < 1 || k > 1000000) {
+        fprintf(stderr, "boomdyn: --count: expected an integer from 1 to 1000000, got '%s'\n", argv[i]);
+        return 2;
+      }
+      c->count = (int)k;
     } else {
       fprintf(stderr, "boomdyn: unknown or incomplete option '%s'\n", argv[i]);
       usage(stderr);
@@ -142,6 +156,7 @@ static int cmd_run(const bd_model *m, const cli *c) {
   memset(&o, 0, sizeof o);
   o.outdir = dir;
   o.method_dense = !strcmp(c->method, "dense");
+  o.method_modal = !strcmp(c->method, "modal");
   o.progress = !c->quiet && isatty(fileno(stderr));
   bd_run_result r;
   int rc = bd_run(m, &o, &r);
@@ -162,6 +177,31 @@ static int cmd_run(const bd_model *m, const cli *c) {
             c->file, rc ? "failed" : "completed", r.wall, r.st.steps, r.st.extrusions, r.st.retractions,
             r.max_tip_defl, r.t_max_tip_defl, dir);
   return rc;
+}
+
+/* boomdyn modes: frequencies in Hz, one per line, lowest first (bd_modes) */
+static int cmd_modes(const bd_model *m, const cli *c) {
+  int method = !strcmp(c->method, "modal") ? BD_METHOD_MODAL : !strcmp(c->method, "dense") ? BD_METHOD_DENSE
+                                                                                              : BD_METHOD_ORDERN;
+  int cap = (m->nmax > 2 * BD_MAXMODES ? m->nmax : 2 * BD_MAXMODES);
+  double *hz = malloc((size_t)cap * sizeof(double));
+  if (!hz) { fprintf(stderr, "boomdyn: out of memory\n"); return 1; }
+  char err[512];
+  int nreal = 0;
+  double maxre = 0;
+  int nf = bd_modes(m, c->t, method, cap, hz, &nreal, &maxre, err, sizeof err);
+  if (nf < 0) {
+    fprintf(stderr, "boomdyn: %s: %s\n", c->file, err);
+    free(hz);
+    return strstr(err, "--method modal") ? 2 : 1;
+  }
+  if (nreal)
+    fprintf(stderr, "boomdyn: modes: %d real eigenvalues, listed as %d modes at 0 Hz (largest real part %.3g 1/s%s)\n",
+            nreal, nreal / 2 + nreal % 2, maxre, maxre > 1e-6 ? ": divergent" : "");
+  int k = c->count > 0 && c->count < nf ? c->count : nf;
+  for (int i = 0; i < k; i++) printf("%.9g\n", hz[i]);
+  free(hz);
+  return 0;
 }
 
 /* boomdyn plot DIR: the plotting script lives in the source tree's scripts/
@@ -206,7 +246,7 @@ int main(int argc, char **argv) {
   cli c;
   int rc = parse_cli(argc, argv, &c);
   if (rc) return rc;
-  if (strcmp(c.cmd, "check") && strcmp(c.cmd, "accel") && strcmp(c.cmd, "run")) {
+  if (strcmp(c.cmd, "check") && strcmp(c.cmd, "accel") && strcmp(c.cmd, "run") && strcmp(c.cmd, "modes")) {
     fprintf(stderr, "boomdyn: unknown command '%s'\n", c.cmd);
     usage(stderr);
     return 2;
@@ -222,6 +262,8 @@ int main(int argc, char **argv) {
     rc = 0;
   } else if (!strcmp(c.cmd, "run")) {
     rc = cmd_run(m, &c);
+  } else if (!strcmp(c.cmd, "modes")) {
+    rc = cmd_modes(m, &c);
   } else {
     rc = cmd_accel(m, &c);
   }

@@ -162,6 +162,7 @@ static int compile_beam(const bd_spec *s, bd_model *m, char *err, size_t errlen)
   if (b->section != BD_SECTION_NONE) {
     section_props(b, &I, &A);
     m->I_section = I;
+    m->A_section = A;
     m->c_section = 0.5 * b->diameter;
   }
   m->L = b->L;
@@ -175,6 +176,8 @@ static int compile_beam(const bd_spec *s, bd_model *m, char *err, size_t errlen)
   }
   m->dpj = s->kind == BD_BEAM_SPATIAL ? 2 : 1;
   m->beta = b->beta;
+  m->modes = b->modes > 0 ? b->modes : 3;
+  if (m->modes > BD_MAXMODES) { snprintf(err, errlen, "beam.modes %d above %d", m->modes, BD_MAXMODES); return -1; }
   m->nlinks = n;
   int N = n * m->dpj;
   if (!model_alloc(m, N)) { snprintf(err, errlen, "out of memory"); return -1; }

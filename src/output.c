@@ -67,7 +67,8 @@ void bd_output_row(bd_output *o, const bd_model *m, const bd_obs *ob) {
   if (!o->hist) return;
   FILE *f = o->hist;
   fprintf(f, "%.12g", ob->t);
-  if (m->dpj) fprintf(f, ",%.12g,%d,%.12g", ob->length, ob->n, ob->d);
+  if (m->dpj && ob->n < 0) fprintf(f, ",%.12g,,", ob->length); /* modal model: no links */
+  else if (m->dpj) fprintf(f, ",%.12g,%d,%.12g", ob->length, ob->n, ob->d);
   else fprintf(f, ",,,");
   for (int c = 0; c < 3; c++) fnum(f, ob->tip[c]);
   for (int i = 0; i < m->run.nprobe; i++)
@@ -134,7 +135,7 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
     fprintf(s, ",\n  \"boomdyn_version\": \"%s\",\n  \"exit\": \"%s\",\n  \"reason\": ", BD_VERSION,
             r->status == 0 ? "completed" : "failed");
     jstr(s, r->reason);
-    fprintf(s, ",\n  \"method\": \"%s\",\n  \"solver\": \"%s\",\n", r->method_dense ? "dense" : "ordern",
+    fprintf(s, ",\n  \"method\": \"%s\",\n  \"solver\": \"%s\",\n", r->method_modal ? "modal" : r->method_dense ? "dense" : "ordern",
             bd_solver_name(m->run.solver));
     jnum(s, "t_start", m->t_start, 1);
     jnum(s, "t_end", m->t_end, 1);
