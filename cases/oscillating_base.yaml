@@ -3,31 +3,42 @@
 # Timoshenko beam (stiffness of Eq. 18) with a tip mass of large rotary
 # inertia, extruded at 3 in/s (0.0762 m/s) from a base that oscillates
 # transversely with amplitude 0.05 in (0.00127 m) at 1 Hz.  The paper gives
-# only those figures; the beam data here are ASSUMED:
-#   - aluminium tube, diameter 10 mm, wall 1 mm: E = 70 GPa, G = 26 GPa,
-#     kappa = 0.5 (thin-walled tube), rho = 2700 kg/m^3 * A = 0.0763 kg/m;
-#   - tip body 1 kg with rotary inertia 0.5 kg m^2 about b3 (large: the tip
-#     hardly rotates, so the beam bends like a guided cantilever);
-#   - extruded from 0.5 m to 2.5 m in links of 0.1 m, then held 10 s;
-#   - hinge damping 0.005 N m s/rad: about 2% of critical for the highest
-#     joint mode (~3000 rad/s), which every extrusion event excites, and
-#     a damping ratio below 1e-4 at 1 Hz.
-# With these data the guided-cantilever frequency sqrt(12 EI / (l^3 m_tip))
-# passes 1 Hz near l = 1.8 m, so the run shows the approach to resonance.
+# only those figures; everything below is ASSUMED, chosen so that the first
+# natural frequency falls toward 1 Hz as the beam grows and reaches it when
+# the extrusion stops, as the paper's "eventual resonance at 1 Hz" requires:
+#   - a shear-flexible deployable boom (a lattice mast, not a solid tube):
+#     EI = 255 N m^2 and kappa A G = 1225 N given directly (shear adds
+#     about 10% to the tip deflection under a tip load at 2.5 m);
+#     rho = 0.2 kg/m; its rotary inertia rho I/A from a thin tube of the
+#     mast's diameter, 0.1 m (used by --method modal only: the order-n chain
+#     of particles has none);
+#   - tip body 1 kg with rotary inertia 0.5 kg m^2 about b3 (large: a radius
+#     of gyration of 0.7 m);
+#   - extruded from 1.0 m to 2.5 m (19.7 s) in links of 0.1 m, then held 10 s;
+#   - hinge damping 0.005 N m s/rad for the joint modes every extrusion event
+#     excites (damping ratio below 1e-4 at 1 Hz).
+# `boomdyn modes` along the run (order-n, 0.1 m links; modal, 3 modes):
+#   t = 0 s (1.0 m)  2.43 Hz | 2.68 Hz
+#   t = 10 s (1.76 m) 1.54 Hz | 1.47 Hz
+#   t >= 19.7 s (2.5 m) 1.000 Hz | 0.940 Hz
+# so the order-n model meets the 1 Hz base at the end of the extrusion and
+# resonates in the hold; the modal model is detuned by 6% (README).
 name: oscillating_base
 beam:
   model: planar
   segment_length: 0.1
-  rho: 0.0763
-  E: 7.0e10
-  section:
+  rho: 0.2
+  EI: 255
+  section:              # rotary inertia of the section (modal model only)
     shape: tube
-    diameter: 0.010
+    diameter: 0.1
     wall: 0.001
   shear:
-    kappa: 0.5
-    G: 2.6e10
-  damping: 0.005            # assumed: 2% of critical for the highest joint mode
+    kappa: 1.0
+    G: 1225             # with area 1: kappa A G = 1225 N (an effective value)
+    area: 1.0
+  damping: 0.005
+  modes: 3              # --method modal: three modes as in Fig. 3
   tip:
     mass: 1.0
     inertia: [0.5, 0.5, 0.5]
@@ -41,7 +52,7 @@ deployment:
   law: constant
   mode: extrude
   speed: 0.0762
-  start_length: 0.5
+  start_length: 1.0
   final_length: 2.5
 run:
   hold: 10
