@@ -23,5 +23,5 @@ for run in o m; do
   a0=$(col_absmax "$d/$run/history.csv" tip_y 0 2); a1=$(col_absmax "$d/$run/history.csv" tip_y 20 29.7)
   awk -v a="$a0" -v b="$a1" 'BEGIN{exit !(b > 10*a && b > 10*0.00127)}' || fail "$run: no growth toward resonance"
 done
-fo=$(awk '/^hold/{print $5}' "$d/stats")
+fo=$(awk '/^hold/{print $7}' "$d/stats")
 within "$fo" 1.0 0.01 || fail "order-n response in the hold is at $fo Hz, not 1 Hz"
