@@ -8,12 +8,15 @@
 #
 # The first form runs the case (default cases/oscillating_base.yaml) with
 # --method ordern and --method modal into DIR/ordern and DIR/modal (default
-# out/fig3), prints the comparison table and writes DIR/fig3.png.
+# out/fig3), prints the comparison table and writes DIR/fig3.png, and
+# DIR/fig3_frequency.png: the first natural frequency of each model along the
+# run (`boomdyn modes --t`, every 0.05 s) against the 1 Hz of the base.
 # --stats prints the table for two finished runs: per window, the tip
 # amplitude of each (max |tip_y|); over the hold (after the extrusion stops),
 # each run's mean frequency from its zero crossings, and its amplitude and
-# phase at 1 Hz from a least-squares fit of a cos + b sin + c, the phase of
-# the modal run's response minus the order-n one's.
+# phase lag at 1 Hz from a least-squares fit of a cos + b sin + c
+# (= A cos(2 pi t - phi), phi = atan2(b, a)), and the modal response's lag
+# behind the order-n one (negative: the modal response leads).
 set -eu
 me=fig3.sh
 die() { echo "$me: $*" >&2; exit 2; }
@@ -36,7 +39,7 @@ stats() { # ORDERN_DIR MODAL_DIR
     eval "d=\${$k}"
     fit "$d/history.csv" "$tstop" "$tend"
   done | awk -v ts="$tstop" '{f[NR]=$1; A[NR]=$2; p[NR]=$3}
-    END{printf "hold (t > %s s): order-n %.4f Hz, 1-Hz amplitude %.3f mm; modal %.4f Hz, %.3f mm; phase modal - order-n %+.0f deg\n",
+    END{printf "hold (t > %s s): order-n %.4f Hz, 1-Hz amplitude %.3f mm; modal %.4f Hz, %.3f mm; modal lags order-n by %+.0f deg\n",
         ts, f[1], A[1], f[2], A[2], (p[2]-p[1] > 180 ? p[2]-p[1]-360 : (p[2]-p[1] < -180 ? p[2]-p[1]+360 : p[2]-p[1]))}'
 }
 amax() { awk -F, -v t0="$2" -v t1="$3" 'NR==1{for(i=1;i<=NF;i++) if($i=="tip_y") c=i; next}
@@ -85,3 +88,22 @@ plot "$out/ordern/history.csv" using 1:(1000*column("tip_y")) with lines lw 1.5 
 GP
 mv "$out/fig3.png.tmp" "$out/fig3.png"
 echo "$out/fig3.png"
+# first natural frequency along the run, both models
+tend=$(awk -F, 'END{print $1}' "$out/ordern/history.csv")
+awk -v t1="$tend" 'BEGIN{for (t=0; t<=t1+1e-9; t+=0.05) printf "%.2f\n", t}' | while read -r t; do
+  printf "%s %s %s\n" "$t" "$("$bin" modes "$case" --t "$t" --count 1)" "$("$bin" modes "$case" --t "$t" --count 1 --method modal)"
+done > "$out/frequency.dat"
+gnuplot <<GP
+set terminal pngcairo size 1000,500 noenhanced font "DejaVu Sans,13" linewidth 1.5
+set output "$out/fig3_frequency.png.tmp"
+set key top right
+set grid
+set xlabel "time (s)"
+set ylabel "first natural frequency (Hz)"
+set title "boomdyn modes --t: base motion frozen at each instant"
+plot "$out/frequency.dat" using 1:2 with lines lw 1.5 lc rgb "black" dt 1 title "order-n chain (Eq. 18 springs)", \
+     "$out/frequency.dat" using 1:3 with lines lw 1.5 lc rgb "black" dt 2 title "modal model (3 modes)", \
+     1 with lines lw 1 lc rgb "red" dt 3 title "base, 1 Hz"
+GP
+mv "$out/fig3_frequency.png.tmp" "$out/fig3_frequency.png"
+echo "$out/fig3_frequency.png"

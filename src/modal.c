@@ -132,10 +132,10 @@ bd_modal *bd_modal_alloc(const bd_model *m, char *err, size_t errlen) {
   return md;
 }
 
-void bd_modal_instant_at(const bd_model *m, double t, bd_modal_instant *mi) {
+void bd_modal_instant_at(const bd_model *m, double t, int side, bd_modal_instant *mi) {
   memset(mi, 0, sizeof *mi);
   mi->t = t;
-  if (m->deploying) bd_deploy_length(m, t, &mi->l, &mi->ld, &mi->ldd);
+  if (m->deploying) bd_deploy_state(m, t, side, &mi->l, &mi->ld, &mi->ldd);
   else mi->l = m->nlinks * m->L + m->anchor_d;
   bd_instant in; /* base motion, translation of O, gravity in B (n, d unused here) */
   bd_instant_fill(m, t, 1, 0.0, 0.0, 0.0, &in);
@@ -242,21 +242,25 @@ int bd_modal_observe(bd_modal *md, const bd_modal_instant *mi, const double *y, 
   const bd_model *m = md->m;
   const int nz = md->nz, ng = md->ng;
   const double *z = y, *zd = y + nz, l = mi->l, w = mi->w;
+  double zdd[2 * BD_MAXMODES];
   memset(ob, 0, sizeof *ob);
+  if (bd_modal_accel(md, mi, z, zd, zdd)) return -1;
   ob->t = mi->t;
   ob->n = -1; /* no links: left empty in history.csv */
   ob->N = nz;
   ob->d = NAN;
   ob->length = l;
-  double T = 0, H = 0, Vg = 0, Fax = 0;
+  double T = 0, H = 0, Vg = 0, Fax = 0, F2 = 0, MO = 0;
   for (int g = 0; g <= ng; g++) {
     double x = g < ng ? md->xg[g] : 1.0;
     tables(md, mi, x, md->Pv, md->Qv, md->Gv, md->Hv, md->Pa, md->Qa, md->Ga, md->Ha, md->Vx, md->A, md->Ax);
-    double v = 0, Dv = 0, Da = 0;
+    double v = 0, Dv = 0, Da = 0, D2v = 0, D2a = 0;
     for (int j = 0; j < nz; j++) {
       v += md->Pv[j] * z[j];
       Dv += md->Pv[j] * zd[j] + md->Qv[j] * z[j];
       Da += md->Pa[j] * zd[j] + md->Qa[j] * z[j];
+      D2v += md->Pv[j] * zdd[j] + md->Gv[j] * zd[j] + md->Hv[j] * z[j];
+      D2a += md->Pa[j] * zdd[j] + md->Ga[j] * zd[j] + md->Ha[j] * z[j];
     }
     double mu = g < ng ? md->wg[g] * l * md->mu : md->Mt;
     double muI = g < ng ? md->wg[g] * l * md->muI : md->Jt;
@@ -268,7 +272,11 @@ int bd_modal_observe(bd_modal *md, const bd_modal_instant *mi, const double *y, 
     Vg -= mu * (mi->g[0] * X + mi->g[1] * v);
     /* axial: a_1 = a_O1 + l'' - alpha_B v - w^2 X - 2 w Dv; force on the beam along b1 */
     double a1 = mi->aO[0] + mi->ldd - mi->alpha * v - w * w * X - 2 * w * Dv;
+    double a2 = mi->aO[1] + D2v + mi->alpha * X - w * w * v + 2 * w * mi->ld;
     Fax += mu * (a1 - mi->g[0]);
+    /* B's force on the beam minus the tip force = sum m (a - g); its moment about O */
+    F2 += mu * (a2 - mi->g[1]);
+    MO += mu * (X * (a2 - mi->g[1]) - v * (a1 - mi->g[0])) + muI * (mi->alpha + D2a);
     if (g == ng) {
       ob->tip[0] = X;
       ob->tip[1] = v;
@@ -311,8 +319,20 @@ int bd_modal_observe(bd_modal *md, const bd_modal_instant *mi, const double *y, 
   ob->root_moment[2] = Mroot;
   ob->root_moment_bending = fabs(Mroot);
   ob->root_stress = m->I_section > 0 ? ob->root_moment_bending * m->c_section / m->I_section : NAN;
+  F2 -= md->ft; /* the tip force (b2 in the linear theory) at (l, v(l)) */
+  MO -= l * md->ft;
   ob->root_force[0] = Fax;
-  ob->root_force[1] = ob->root_force[2] = NAN; /* the transverse root shear is not formed */
+  ob->root_force[1] = F2;
+  ob->root_force[2] = 0;
   ob->axial_force = Fax;
+  /* what the beam applies to B: the opposite, about O */
+  ob->base_force[0] = -Fax;
+  ob->base_force[1] = -F2;
+  ob->base_moment[2] = -MO;
+  ob->tip_deflection = fabs(ob->tip[1]);
+  ob->power_in = ob->dissipation = NAN;
+  ob->conservative = md->eta == 0 && md->ft == 0;
+  ob->energy_ok = ob->conservative && w == 0 && mi->alpha == 0 && mi->aO[0] == 0 && mi->aO[1] == 0 &&
+                  mi->vO[0] == 0 && mi->vO[1] == 0 && mi->ld == 0 && mi->ldd == 0;
   return 0;
 }

@@ -46,7 +46,7 @@ int bd_modes(const bd_model *m, double t, int method, int count, double *hz, int
   if (method == BD_METHOD_MODAL) {
     if (!(L.md = bd_modal_alloc(m, err, errlen))) return -1;
     N = bd_modal_nz(L.md);
-    bd_modal_instant_at(m, t, &L.mi);
+    bd_modal_instant_at(m, t, +1, &L.mi);
     /* frozen: the length held, alpha_B = 0, O at rest (w_B and gravity kept) */
     L.mi.ld = L.mi.ldd = L.mi.alpha = 0;
     L.mi.vO[0] = L.mi.vO[1] = L.mi.aO[0] = L.mi.aO[1] = 0;

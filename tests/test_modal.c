@@ -137,7 +137,7 @@ static double kane_residual(const bd_model *m, double t0, unsigned seed) {
   tu_rng r = {seed};
   for (int i = 0; i < c.nz; i++) { c.z0[i] = tu_range(&r, -0.02, 0.02); c.zd0[i] = tu_range(&r, -0.05, 0.05); }
   bd_modal_instant mi;
-  bd_modal_instant_at(m, t0, &mi);
+  bd_modal_instant_at(m, t0, +1, &mi);
   ck_assert_int_eq(bd_modal_accel(md, &mi, c.z0, c.zd0, c.zdd0), 0);
   double Mt = m->mass[0] - m->rho * m->L, Jt = m->inertia[8], Ft = m->force[1], g2 = mi.g[1];
   double worst = 0;

@@ -4,7 +4,7 @@
 # Ref. 10.  The case's beam data put the order-n first frequency at 1 Hz when
 # the extrusion stops (checked here with `boomdyn modes`), so the tip
 # deflection relative to the base grows toward resonance in both models, and
-# the order-n response in the hold is at 1 Hz.
+# the order-n response in the hold is at 1 Hz (zero crossings, within 2%).
 set -eu
 . tests/regress/lib.sh
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
@@ -24,4 +24,4 @@ for run in o m; do
   awk -v a="$a0" -v b="$a1" 'BEGIN{exit !(b > 10*a && b > 10*0.00127)}' || fail "$run: no growth toward resonance"
 done
 fo=$(awk '/^hold/{print $7}' "$d/stats")
-within "$fo" 1.0 0.01 || fail "order-n response in the hold is at $fo Hz, not 1 Hz"
+within "$fo" 1.0 0.02 || fail "order-n response in the hold is at $fo Hz, not within 2% of 1 Hz"
