@@ -15,8 +15,11 @@
 #   - tip body 1 kg with rotary inertia 0.5 kg m^2 about b3 (large: a radius
 #     of gyration of 0.7 m);
 #   - extruded from 1.0 m to 2.5 m (19.7 s) in links of 0.1 m, then held 10 s;
-#   - hinge damping 0.005 N m s/rad for the joint modes every extrusion event
-#     excites (damping ratio below 1e-4 at 1 Hz).
+#   - stiffness-proportional damping beta = 1e-4 s (a damping ratio beta w/2)
+#     for the chain's joint modes that every extrusion event excites (up to
+#     2.4 kHz: ratio 0.77) and that would otherwise bound the solver's step;
+#     3.1e-4 at 1 Hz.  The modal model gets the same ratios (Kelvin-Voigt,
+#     eta = beta EI).
 # `boomdyn modes` along the run (order-n, 0.1 m links; modal, 3 modes):
 #   t = 0 s (1.0 m)      2.62 Hz | 2.89 Hz
 #   t = 10 s (1.76 m)    1.66 Hz | 1.58 Hz
@@ -37,7 +40,7 @@ beam:
     kappa: 1.0
     G: 1418             # with area 1: kappa A G = 1418 N (an effective value)
     area: 1.0
-  damping: 0.005
+  rayleigh_beta: 1.0e-4
   modes: 3              # --method modal: three modes as in Fig. 3
   tip:
     mass: 1.0
