@@ -1,4 +1,4 @@
-/* Prescribed deployment (DESIGN.md 3, paper Eqs. 20-21): the deployed length
+/* Prescribed deployment (docs/theory.md 5, paper Eqs. 20-21): the deployed length
  * l(t) = n L + d in closed form, the links out at any instant under the event
  * convention, and the instants where the prescribed motion is not smooth. */
 #include <float.h>
@@ -24,7 +24,7 @@ static void table_eval(const bd_deploy_spec *d, double t, double *v, double *vd,
     vp = s == n - 1 ? V[n - 1] : V[s] + (V[s + 1] - V[s]) * (0 - T[s]) / (T[s + 1] - T[s]);
   }
   double vt = V[0], vdt = 0;
-  if (t <= T[0]) { vt = V[0]; vdt = 0; }
+  if (t < T[0]) { vt = V[0]; vdt = 0; } /* at a knot: the right-hand slope */
   else if (t >= T[n - 1]) { vt = V[n - 1]; vdt = 0; }
   else {
     int lo = 0, hi = n - 1;
@@ -190,7 +190,7 @@ void bd_deploy_length(const bd_model *m, double t, double *l, double *ld, double
   bd_deploy_state(m, t, +1, l, ld, ldd);
 }
 
-/* Links out for a length l under the convention of DESIGN.md 3 (retraction
+/* Links out for a length l under the convention of docs/theory.md 5.3 (retraction
  * keeps d in (0, L], extrusion in [0, L)); exact multiples within 1e-9 L. */
 static int links_for(const bd_model *m, double l, int retract) {
   double x = l / m->L;
