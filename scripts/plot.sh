@@ -210,6 +210,8 @@ f=$out/deflection.png
   fi
   if [ $deploying = 1 ]; then
     cols "$H" t length n > "$tmp/len.dat"
+    nolinks=0 # a --method modal run has no links: the length alone
+    if [ ! -s "$tmp/len.dat" ]; then nolinks=1; cols "$H" t length > "$tmp/len.dat"; fi
     i=$((i + 1)); xaxis 1
     ptitle "($( [ $i = 3 ] && echo c || echo b)) deployed length and links out"
     echo 'set ylabel "deployed length l (m)"; set y2label "links out n"'
@@ -219,7 +221,11 @@ f=$out/deflection.png
     [ -n "$L" ] && echo "set y2range [0:$(calc "$ytop / $L")]"
     # extruding, the line runs from bottom left to top right; retracting, from top left down
     if awk 'NF { if (!k++) a = $2; b = $2 } END { exit !(b < a) }' "$tmp/len.dat"; then echo "set key bottom left"; else echo "set key top left"; fi
-    echo "plot \"$tmp/len.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'length l (left)', \"$tmp/len.dat\" using 1:3 axes x1y2 with steps lw 1.5 lc rgb '#2e8b57' title 'n (right)'$evkey"
+    if [ $nolinks = 1 ]; then
+      echo "unset y2label; unset y2tics; plot \"$tmp/len.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'length l (modal model: no links)'$evkey"
+    else
+      echo "plot \"$tmp/len.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'length l (left)', \"$tmp/len.dat\" using 1:3 axes x1y2 with steps lw 1.5 lc rgb '#2e8b57' title 'n (right)'$evkey"
+    fi
   fi
   echo "unset multiplot"
 } > "$tmp/deflection.gp"
@@ -277,7 +283,9 @@ fi
 
 # ---- shapes.png ----------------------------------------------------------------
 wt=""
-if [ -f "$S" ]; then
+if [ -f "$S" ] && [ "$(wc -l < "$S")" -le 1 ]; then # header only: a --method modal run
+  note "$S has no rows (a --method modal run stores no shapes): shapes.png and the moment diagram of moment.png left out"
+elif [ -f "$S" ]; then
   # the stored instants (t kind); a snapshot and the worst instant may share a t
   awk -F, 'NR > 1 && (NR == 2 || $1 != p || $2 != q) { print $1, $2; p = $1; q = $2 }' "$S" > "$tmp/instants"
   wt=$(awk '$2 == "worst" { print $1; exit }' "$tmp/instants")

@@ -1,6 +1,6 @@
 #!/bin/sh
 # scripts/plot.sh draws every figure it should, as valid PNGs, for a short
-# planar deploying run and a short spatial run; the spatial-only figures
+# planar deploying run (order-n and --method modal) and a short spatial run; the spatial-only figures
 # (tip_xyz, tip_path3d) appear only for the spatial one.  A folder without
 # history.csv gives exit 2.
 set -eu
@@ -33,6 +33,9 @@ check_plots "$d/planar" "$common" "$spatial"
 # spatial: the Eq. 26 spin-up for 300 s
 "$BD" run cases/spinup_spatial.yaml --set run.t_end=300 -o "$d/spatial" --quiet
 check_plots "$d/spatial" "$common $spatial" ""
+# a --method modal run (no links, no shapes): deflection, energy, moment only
+"$BD" run cases/wisp_extrusion.yaml --set deployment.final_length=40 --set 'run.probes=[20]' --method modal -o "$d/modal" --quiet
+check_plots "$d/modal" "deflection.png energy.png moment.png" "shapes.png $spatial"
 # options: a probe and snapshot times
 sh scripts/plot.sh "$d/planar" --probe 20 --snapshots 50,100 > /dev/null 2>&1 || fail "plot.sh --probe 20 --snapshots 50,100 failed"
 is_png "$d/planar/plots/shapes.png" || fail "shapes.png with --snapshots is not a PNG"
