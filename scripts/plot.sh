@@ -418,6 +418,8 @@ if has energy_residual && has work_in; then
     { for (k = 1; k <= 3; k++) { c = k == 1 ? e : k == 2 ? w : d; v = $c < 0 ? -$c : $c; if (v > m) m = v } }
     END { printf "%.10g\n", (m > 0 ? m : 1) }' "$H")
   cols "$H" t energy_residual | awk -v s="$bscale" '{ printf "%s %.10g\n", $1, $2 / s }' > "$tmp/balance.dat"
+  # a --method modal run leaves the balance columns empty
+  [ -s "$tmp/balance.dat" ] || { bal=0; note "$H has no energy balance (a --method modal run): its panel left out of energy.png"; }
 fi
 jt0=$(awk 'NF { print $1; exit }' "$tmp/jacobi.dat"); jt1=$(awk 'NF { t = $1 } END { print t }' "$tmp/jacobi.dat")
 [ -n "$jt0" ] && [ "$jt0" != "$jt1" ] || jt1=$(calc "${jt0:-0} + 1")
