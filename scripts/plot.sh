@@ -211,6 +211,8 @@ f=$out/deflection.png
   fi
   if [ $deploying = 1 ]; then
     cols "$H" t length n > "$tmp/len.dat"
+    nolinks=0 # a --method modal run has no links: the length alone
+    if [ ! -s "$tmp/len.dat" ]; then nolinks=1; cols "$H" t length > "$tmp/len.dat"; fi
     i=$((i + 1)); xaxis 1
     ptitle "($( [ $i = 3 ] && echo c || echo b)) deployed length and links out"
     echo 'set ylabel "deployed length l (m)"; set y2label "links out n"'
@@ -220,8 +222,12 @@ f=$out/deflection.png
     [ -n "$L" ] && echo "set y2range [0:$(calc "$ytop / $L")]"
     # extruding, the line runs from bottom left to top right; retracting, from top left down
     if awk 'NF { if (!k++) a = $2; b = $2 } END { exit !(b < a) }' "$tmp/len.dat"; then echo "set key bottom left"; else echo "set key top left"; fi
-    # the staircase filled (light) behind the length line: the gap between them is d, the rigid segment OA
-    echo "plot \"$tmp/len.dat\" using 1:3 axes x1y2 with fillsteps fs solid 0.5 noborder lc rgb '#b9e3c6' notitle, \"$tmp/len.dat\" using 1:3 axes x1y2 with steps lw 1.2 lc rgb '#1e7a46' title 'links out n (right; the shaded steps reach n L)', \"$tmp/len.dat\" using 1:2 with lines lw 2.5 lc rgb '#1f5fa8' title 'length l = n L + d (left)'$evkey"
+    if [ $nolinks = 1 ]; then
+      echo "unset y2label; unset y2tics; plot \"$tmp/len.dat\" using 1:2 with lines lw 2.5 lc rgb '#1f5fa8' title 'length l (modal model: no links)'$evkey"
+    else
+      # the staircase filled (light) behind the length line: the gap between them is d, the rigid segment OA
+      echo "plot \"$tmp/len.dat\" using 1:3 axes x1y2 with fillsteps fs solid 0.5 noborder lc rgb '#b9e3c6' notitle, \"$tmp/len.dat\" using 1:3 axes x1y2 with steps lw 1.2 lc rgb '#1e7a46' title 'links out n (right; the shaded steps reach n L)', \"$tmp/len.dat\" using 1:2 with lines lw 2.5 lc rgb '#1f5fa8' title 'length l = n L + d (left)'$evkey"
+    fi
   fi
   echo "unset multiplot"
 } > "$tmp/deflection.gp"
@@ -279,7 +285,9 @@ fi
 
 # ---- shapes.png ----------------------------------------------------------------
 wt=""
-if [ -f "$S" ]; then
+if [ -f "$S" ] && [ "$(wc -l < "$S")" -le 1 ]; then # header only: a --method modal run
+  note "$S has no rows (a --method modal run stores no shapes): shapes.png and the moment diagram of moment.png left out"
+elif [ -f "$S" ]; then
   # the stored instants (t kind); a snapshot and the worst instant may share a t
   awk -F, 'NR > 1 && (NR == 2 || $1 != p || $2 != q) { print $1, $2; p = $1; q = $2 }' "$S" > "$tmp/instants"
   wt=$(awk '$2 == "worst" { print $1; exit }' "$tmp/instants")
@@ -410,6 +418,8 @@ if has energy_residual && has work_in; then
     { for (k = 1; k <= 3; k++) { c = k == 1 ? e : k == 2 ? w : d; v = $c < 0 ? -$c : $c; if (v > m) m = v } }
     END { printf "%.10g\n", (m > 0 ? m : 1) }' "$H")
   cols "$H" t energy_residual | awk -v s="$bscale" '{ printf "%s %.10g\n", $1, $2 / s }' > "$tmp/balance.dat"
+  # a --method modal run leaves the balance columns empty
+  [ -s "$tmp/balance.dat" ] || { bal=0; note "$H has no energy balance (a --method modal run): its panel left out of energy.png"; }
 fi
 jt0=$(awk 'NF { print $1; exit }' "$tmp/jacobi.dat"); jt1=$(awk 'NF { t = $1 } END { print t }' "$tmp/jacobi.dat")
 [ -n "$jt0" ] && [ "$jt0" != "$jt1" ] || jt1=$(calc "${jt0:-0} + 1")

@@ -41,6 +41,7 @@ typedef struct sim {
   bd_dense *dw;
   bd_remap *rm;
   bd_observer *ob;
+  bd_modal *modal;       /* modal (issue 10): --method modal, its own rhs and observations; NULL otherwise */
   int n, N, nfinal;      /* links out, bodies, links of the final phase */
   double *y, *ynew, *arm, *tmp, *tmp2; /* [2 nmax] and [nmax] scratch */
   double gamma;
@@ -90,15 +91,37 @@ static void instant(const sim *s, double t, bd_instant *in) {
   bd_instant_at_side(s->m, t, s->n, t >= s->tseg_end ? -1 : +1, in);
 }
 
+/* modal (issue 10): the modal model's observation at t, the same sides */
+static int modal_observe(const sim *s, double t, const double *y, bd_obs *ob) {
+  bd_modal_instant mi;
+  bd_modal_instant_at(s->m, t, t >= s->tseg_end ? -1 : +1, &mi);
+  return bd_modal_observe(s->modal, &mi, y, ob);
+}
+
+/* the loads at a step end: order-n, or the modal model (issue 10) */
+static int observe_loads(const sim *s, double t, const double *y, bd_obs *ob) {
+  if (s->modal) return modal_observe(s, t, y, ob);
+  bd_instant in;
+  instant(s, t, &in);
+  return bd_observe_loads(s->m, s->ws, s->ob, &in, y, ob);
+}
+
 /* ---- CVODE callbacks ------------------------------------------------------ */
 
 static int rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
   sim *s = ud;
   const double *y = N_VGetArrayPointer(yv);
   double *yd = N_VGetArrayPointer(ydot);
+  const int N = s->N;
+  if (s->modal) { /* modal (issue 10): z', z''; no work/dissipation quadrature */
+    bd_modal_instant mi;
+    bd_modal_instant_at(s->m, t, t >= s->tseg_end ? -1 : +1, &mi);
+    memcpy(yd, y + N, (size_t)N * sizeof(double));
+    yd[2 * N] = yd[2 * N + 1] = 0.0;
+    return bd_modal_accel(s->modal, &mi, y, y + N, yd + N) ? 1 : 0;
+  }
   bd_instant in;
   instant(s, t, &in);
-  const int N = s->N;
   memcpy(yd, y + N, (size_t)N * sizeof(double)); /* q' = u */
   int rc = s->dw ? bd_dense_accel(s->m, s->dw, &in, y, y + N, yd + N) ||
                        bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, s->tmp) /* root wrench */
@@ -206,7 +229,7 @@ static void solver_free(sim *s) {
  * t_stop (the root function only touches zero there). */
 static int phase_has_root(const sim *s) {
   const bd_model *m = s->m;
-  if (!m->deploying) return 0;
+  if (!m->deploying || s->modal) return 0; /* modal (issue 10): l(t) is continuous, no events */
   if (m->dep.retract) return s->n > s->nfinal;
   return s->n < s->nfinal - (m->end_event ? 1 : 0);
 }
@@ -238,7 +261,9 @@ static int solver_build(sim *s, double t) {
   CVodeSVtolerances(s->cv, r->rtol, s->atol);
   CVodeSetMaxNumSteps(s->cv, r->max_steps);
   if (r->max_step > 0) CVodeSetMaxStep(s->cv, r->max_step);
-  switch (r->solver) {
+  bd_solver_kind sk = r->solver;
+  if (s->modal && sk == BD_SOLVER_BDF_PGMRES) sk = BD_SOLVER_BDF_DENSE; /* modal (issue 10): no order-n preconditioner */
+  switch (sk) {
   case BD_SOLVER_BDF_DENSE:
     s->A = SUNDenseMatrix(n2 + 2, n2 + 2, s->ctx);
     s->LS = SUNLinSol_Dense(s->yv, s->A, s->ctx);
@@ -247,9 +272,10 @@ static int solver_build(sim *s, double t) {
   case BD_SOLVER_BDF_GMRES:
   case BD_SOLVER_BDF2_PGMRES:
   case BD_SOLVER_BDF_PGMRES: {
-    int pre = r->solver != BD_SOLVER_BDF_GMRES;
+    /* modal (issue 10): no order-n preconditioner for the modal coordinates */
+    int pre = sk != BD_SOLVER_BDF_GMRES && !s->modal;
     /* order <= 2: A-stable on the undamped joint modes (issue 9) */
-    if (r->solver == BD_SOLVER_BDF2_PGMRES && CVodeSetMaxOrd(s->cv, 2) != CV_SUCCESS) return -1;
+    if (sk == BD_SOLVER_BDF2_PGMRES && CVodeSetMaxOrd(s->cv, 2) != CV_SUCCESS) return -1;
     s->LS = SUNLinSol_SPGMR(s->yv, pre ? SUN_PREC_LEFT : SUN_PREC_NONE, 30, s->ctx);
     if (!s->LS || CVodeSetLinearSolver(s->cv, s->LS, NULL) != CV_SUCCESS) return -1;
     if (pre && CVodeSetPreconditioner(s->cv, psetup, psolve) != CV_SUCCESS) return -1;
@@ -331,7 +357,7 @@ static void peak_offer(sim *s, int i, double f, const bd_obs *ob, const double *
   p->best = f;
   p->t_best = ob->t;
   p->len_best = ob->length;
-  if (i == s->worst_q && s->m->dpj) {
+  if (i == s->worst_q && s->m->dpj && !s->modal) { /* modal (issue 10): no chain shape */
     s->worst_moment = f;
     s->tworst = ob->t;
     s->nworst = s->n;
@@ -410,13 +436,11 @@ static void peak_refine(sim *s, int i) {
   double lo = s->rt[a], hi = s->rt[c];
   double *y = s->ynew; /* scratch of 2 nmax, free between events */
   bd_obs ob;
-  bd_instant in;
   double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo), f1, f2;
 #define EVAL(x, f)                                                         \
   do {                                                                     \
     state_at(s, (x), y);                                                   \
-    instant(s, (x), &in);                                                  \
-    if (bd_observe_loads(s->m, s->ws, s->ob, &in, y, &ob)) return;         \
+    if (observe_loads(s, (x), y, &ob)) return;                             \
     (f) = quantity(&ob, i);                                                \
     peak_offer(s, i, (f), &ob, y);                                         \
   } while (0)
@@ -434,11 +458,7 @@ static void peak_refine(sim *s, int i) {
 static int sample(sim *s, double t, const double *y, const bd_obs *ob_in, int segment_start) {
   bd_obs obl, *ob = &obl;
   if (ob_in) obl = *ob_in;
-  else {
-    bd_instant in;
-    instant(s, t, &in);
-    if (bd_observe_loads(s->m, s->ws, s->ob, &in, y, ob)) return -1;
-  }
+  else if (observe_loads(s, t, y, ob)) return -1;
   /* ring of (t, y, y') */
   const int n2 = 2 * s->N;
   s->iring = (s->iring + 1) % 3;
@@ -467,19 +487,20 @@ static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
   bd_instant in;
   bd_obs ob;
   bd_instant_at(s->m, t, s->n, &in);
-  if (bd_observe(s->m, s->ws, s->ob, &in, y, &ob)) return -1;
+  if (s->modal ? modal_observe(s, t, y, &ob) : bd_observe(s->m, s->ws, s->ob, &in, y, &ob)) return -1;
   double W, D;
   quad_at(s, t, !y_or_null, &W, &D);
   ob.work_in = W;
   ob.dissipated = D;
   ob.energy_jumps = s->J;
+  if (s->modal) ob.work_in = ob.dissipated = ob.energy_jumps = NAN; /* modal (issue 10): no energy balance */
   invariants(s, &ob);
   bd_output_row(out, s->m, &ob);
-  if (s->m->dpj && s->isnap < s->nsnap && t >= s->tsnap0 + s->isnap * s->dtsnap - 1e-9 * s->dtsnap) {
+  if (s->m->dpj && !s->modal && s->isnap < s->nsnap && t >= s->tsnap0 + s->isnap * s->dtsnap - 1e-9 * s->dtsnap) {
     bd_output_shape(out, s->m, &in, y, "snapshot");
     s->isnap++;
   }
-  if (out->pvd && t >= s->tvtk - 1e-9 * fmax(s->dtvtk, s->m->run.output_interval)) {
+  if (out->pvd && !s->modal && t >= s->tvtk - 1e-9 * fmax(s->dtvtk, s->m->run.output_interval)) { /* modal: no chain */
     if (bd_output_vtk(out, s->m, &in, y, s->ferr, sizeof s->ferr)) return -2;
     s->kvtk++;
     s->tvtk = s->dtvtk > 0 ? s->m->t_run + s->kvtk * s->dtvtk : t;
@@ -558,6 +579,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   res->energy_drift = NAN;
   res->max_remap_pos = res->max_remap_vel = NAN;
   res->method_dense = o->method_dense;
+  res->method_modal = o->method_modal;
   double wall0 = now(), *bp = NULL;
   sim S, *s = &S;
   memset(s, 0, sizeof S);
@@ -605,6 +627,10 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     snprintf(res->reason, sizeof res->reason, "out of memory");
     goto cleanup;
   }
+  if (o->method_modal && !(s->modal = bd_modal_alloc(m, err, sizeof err))) { /* modal (issue 10) */
+    snprintf(res->reason, sizeof res->reason, "%s", err);
+    goto cleanup;
+  }
   if (o->outdir && bd_output_open(&out, m, o->outdir, err, sizeof err)) {
     snprintf(res->reason, sizeof res->reason, "%s", err);
     bd_output_abort(&out);
@@ -625,6 +651,10 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   s->nfinal = m->dpj ? bd_deploy_final_links(m) : 0;
   s->N = m->dpj ? s->n * m->dpj : nmax;
   for (int k = 0; k < s->N; k++) { s->y[k] = m->q0[k]; s->y[s->N + k] = m->u0[k]; }
+  if (s->modal) { /* modal (issue 10): undeformed, at rest */
+    s->N = bd_modal_nz(s->modal);
+    memset(s->y, 0, 2 * (size_t)s->N * sizeof(double));
+  }
   rc = 1;
   s->tseg_end = nbp > 0 && bp[0] < tend ? bp[0] : tend;
   if (solver_build(s, t)) { snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot set up CVODE: %.250s", t, s->cverr); goto finish; }
@@ -632,7 +662,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     bd_instant in;
     bd_obs ob;
     bd_instant_at(m, t, s->n, &in);
-    if (bd_observe(m, s->ws, s->ob, &in, s->y, &ob)) {
+    if (s->modal ? modal_observe(s, t, s->y, &ob) : bd_observe(m, s->ws, s->ob, &in, s->y, &ob)) {
       snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix at the initial state", t);
       goto finish;
     }
@@ -723,7 +753,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
       rebuild = 1;
     } else if (t >= tstop) { /* a corner of the prescribed motion */
       quad_fold(s, t);
-      if (m->deploying && t == m->t_stop) {
+      if (m->deploying && t == m->t_stop && !s->modal) { /* modal (issue 10): no chain, no jump bookkeeping */
         /* the deployment speed may jump to zero here: an impulsive change of
          * the particles' absolute velocities, an energy jump of its own */
         double ldl, ldr, El, Er;
@@ -798,10 +828,11 @@ finish:
   res->max_base_moment = fmax(s->pk[PK_BMOMENT].best, 0);
   res->t_max_base_moment = s->pk[PK_BMOMENT].t_best;
   res->energy_balance = s->bal_scale > 0 ? s->bal_max / s->bal_scale : 0.0;
+  if (s->modal) res->energy_balance = res->work_in = res->dissipated = res->energy_jumps = NAN; /* issue 10 */
   res->energy_drift = s->edrift;
   res->jacobi_drift = s->jdrift;
   /* invariants that broke say so (summary.json and stderr) */
-  if (rc == 0 && !(res->energy_balance <= 1e-4))
+  if (rc == 0 && !s->modal && !(res->energy_balance <= 1e-4))
     warn(res, "energy balance broken: |E - E0 - W_in + D - J| reaches %.3g of the energy scale (over %.0e): "
               "the solution is not accurate; tighten run.rtol/atol or change run.solver", res->energy_balance, 1e-4);
   if (isfinite(res->max_remap_pos) && res->max_remap_pos > 1e-3 * m->L)
@@ -827,6 +858,7 @@ cleanup:
   bd_work_free(s->ws);
   bd_work_free(s->wp);
   bd_observer_free(s->ob);
+  bd_modal_free(s->modal);
   bd_remap_free(s->rm);
   bd_dense_free(s->dw);
   free(s->y); free(s->ynew); free(s->arm); free(s->tmp); free(s->tmp2); free(s->yworst);
