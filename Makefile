@@ -18,7 +18,7 @@ BUILD   ?= build
 endif
 
 CHECK_LIBS := $(shell pkg-config --libs check 2>/dev/null || echo -lcheck -lsubunit -lrt -lm -lpthread)
-LIBS = -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
+LIBS = -lsundials_cvode -lsundials_arkode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
        -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
        -lsundials_sunlinsolklu -lsundials_sunmatrixsparse -lklu -lyaml \
        -llapacke -llapack -lblas -lm
@@ -91,7 +91,7 @@ $(BUILD)/bench_mujoco: bench/bench_mujoco.c $(BUILD)/libboomdyn.a
 
 # ARKStep experiments (issue 9): the only program that links ARKODE
 $(BUILD)/bench_solvers: bench/bench_solvers.c $(BUILD)/libboomdyn.a
-	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -lsundials_arkode -o $@
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -o $@
 
 $(BUILD)/bench_%: bench/bench_%.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -o $@

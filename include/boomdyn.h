@@ -114,7 +114,8 @@ typedef enum {
   BD_SOLVER_BDF_DENSE = 0, BD_SOLVER_BDF_GMRES, BD_SOLVER_BDF_PGMRES, BD_SOLVER_ADAMS,
   BD_SOLVER_AUTO, /* resolved at compile: bdf-pgmres when every hinge mode is damped >= 0.62,
                    * else adams at rtol <= 1e-5, bdf2-pgmres above (README, Solvers) */
-  BD_SOLVER_BDF2_PGMRES /* bdf-pgmres with the order capped at 2: A-stable (issue 9) */
+  BD_SOLVER_BDF2_PGMRES, /* bdf-pgmres with the order capped at 2: A-stable (issue 9) */
+  BD_SOLVER_ESDIRK3_PGMRES /* ARKStep ESDIRK3(2) (ESDIRK324L2SA, L-stable), GMRES + the order-n preconditioner */
 } bd_solver_kind;
 
 /* The case-file name of a solver ("bdf-dense", ..., "auto"). */
@@ -495,7 +496,7 @@ typedef struct bd_run_result {
   double jacobi_drift;    /* the same for the Jacobi integral (NaN: no such span) */
   double max_remap_pos, max_remap_vel;
   int nwarn;
-  char warn[4][256];      /* invariants that broke (also printed on stderr) */
+  char warn[4][512];      /* invariants that broke (also printed on stderr) */
   double t_last_row;      /* the last output row: its time, links out and bodies (y_last) */
   int n_last_row, N_last_row;
 } bd_run_result;

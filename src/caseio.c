@@ -1128,9 +1128,11 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
 
 /* ------------------------------------------------------------------ run --- */
 
-static const char *const solver_names[] = {"auto", "bdf-dense", "bdf-gmres", "bdf-pgmres", "bdf2-pgmres", "adams"};
-static const bd_solver_kind solver_kinds[] = {BD_SOLVER_AUTO, BD_SOLVER_BDF_DENSE, BD_SOLVER_BDF_GMRES,
-                                              BD_SOLVER_BDF_PGMRES, BD_SOLVER_BDF2_PGMRES, BD_SOLVER_ADAMS};
+static const char *const solver_names[] = {"auto",        "bdf-dense", "bdf-gmres",     "bdf-pgmres",
+                                           "bdf2-pgmres", "adams",     "esdirk3-pgmres"};
+static const bd_solver_kind solver_kinds[] = {BD_SOLVER_AUTO,        BD_SOLVER_BDF_DENSE, BD_SOLVER_BDF_GMRES,
+                                              BD_SOLVER_BDF_PGMRES,  BD_SOLVER_BDF2_PGMRES, BD_SOLVER_ADAMS,
+                                              BD_SOLVER_ESDIRK3_PGMRES};
 /* Variants of `run`: what the case is. */
 enum { RV_CHAIN = 0, RV_BEAM, RV_DEPLOY };
 static const char *const run_vnames[] = {"a chain", "a case without a deployment", "a deployment"};

@@ -16,6 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <arkode/arkode_arkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -47,7 +48,8 @@ typedef struct sim {
   double gamma;
   double tseg_end;       /* the stop time ahead: the motion's left-hand limits there */
   SUNContext ctx;
-  void *cv;
+  void *cv;              /* the integrator: CVODE's memory, or ARKStep's when ark */
+  int ark;               /* run.solver esdirk3-pgmres: ARKStep ESDIRK3(2) */
   N_Vector yv, vtmp, vtmp2;   /* [2N + 2]: q, u, then W_in, D since the build */
   N_Vector atol;
   bd_observer *obr;      /* kinematics scratch of the right-hand side (applied loads) */
@@ -188,10 +190,50 @@ static void errh(int code, const char *module, const char *function, char *msg, 
   if (code < 0) snprintf(s->cverr, sizeof s->cverr, "%s: %s: %s", module, function, msg);
 }
 
+/* ---- one interface over CVODE and ARKStep ---------------------------------
+ * The two share the callbacks (rhs, roots, psetup, psolve have the same
+ * signatures and the same I - gamma J), the return codes of a step (0, 1 at
+ * the stop time, 2 at a root) and the dense output in the last step. */
+
+static int ode_dky(const sim *s, double t, int k, N_Vector v) {
+  return s->ark ? ARKStepGetDky(s->cv, t, k, v) : CVodeGetDky(s->cv, t, k, v);
+}
+static long ode_nsteps(const sim *s) {
+  long v = 0;
+  if (s->cv && (s->ark ? ARKStepGetNumSteps(s->cv, &v) : CVodeGetNumSteps(s->cv, &v))) v = 0;
+  return v;
+}
+static int ode_step(sim *s, double tstop, double *tret) {
+  if (s->ark) {
+    ARKStepSetStopTime(s->cv, tstop);
+    return ARKStepEvolve(s->cv, tstop, s->yv, tret, ARK_ONE_STEP);
+  }
+  CVodeSetStopTime(s->cv, tstop);
+  return CVode(s->cv, tstop, s->yv, tret, CV_ONE_STEP);
+}
+static int ode_reinit(sim *s, double t) {
+  return s->ark ? ARKStepReInit(s->cv, NULL, rhs, t, s->yv) : CVodeReInit(s->cv, t, s->yv);
+}
+
 /* ---- solver lifetime ------------------------------------------------------ */
+
+static void collect_stats_ark(sim *s) {
+  long v = 0, w = 0;
+  if (ARKStepGetNumSteps(s->cv, &v) == ARK_SUCCESS) s->st.steps += v;
+  if (ARKStepGetNumRhsEvals(s->cv, &w, &v) == ARK_SUCCESS) s->st.rhs_evals += v + w;
+  if (ARKStepGetNumNonlinSolvIters(s->cv, &v) == ARK_SUCCESS) s->st.nonlin_iters += v;
+  if (ARKStepGetNumNonlinSolvConvFails(s->cv, &v) == ARK_SUCCESS) s->st.nonlin_fails += v;
+  if (ARKStepGetNumErrTestFails(s->cv, &v) == ARK_SUCCESS) s->st.err_fails += v;
+  if (ARKStepGetNumLinIters(s->cv, &v) == ARK_SUCCESS) s->st.lin_iters += v;
+  if (ARKStepGetNumJacEvals(s->cv, &v) == ARK_SUCCESS) s->st.jac_evals += v;
+  if (ARKStepGetNumPrecEvals(s->cv, &v) == ARK_SUCCESS) s->st.prec_setups += v;
+  if (ARKStepGetNumPrecSolves(s->cv, &v) == ARK_SUCCESS) s->st.prec_solves += v;
+  if (ARKStepGetNumLinRhsEvals(s->cv, &v) == ARK_SUCCESS) s->st.rhs_evals += v;
+}
 
 static void collect_stats(sim *s) {
   if (!s->cv) return;
+  if (s->ark) { collect_stats_ark(s); return; }
   long v = 0;
   if (CVodeGetNumSteps(s->cv, &v) == CV_SUCCESS) s->st.steps += v;
   if (CVodeGetNumRhsEvals(s->cv, &v) == CV_SUCCESS) s->st.rhs_evals += v;
@@ -209,7 +251,7 @@ static void collect_stats(sim *s) {
 
 static void solver_free(sim *s) {
   collect_stats(s);
-  if (s->cv) CVodeFree(&s->cv);
+  if (s->cv) { if (s->ark) ARKStepFree(&s->cv); else CVodeFree(&s->cv); }
   if (s->LS) SUNLinSolFree(s->LS);
   if (s->A) SUNMatDestroy(s->A);
   if (s->NLS) SUNNonlinSolFree(s->NLS);
@@ -253,6 +295,30 @@ static int solver_build(sim *s, double t) {
   /* fused vector operations: CVODE's linear combinations in one pass (its
    * work vectors are cloned from yv) */
   if (N_VEnableFusedOps_Serial(s->yv, SUNTRUE)) return -1;
+  s->ark = r->solver == BD_SOLVER_ESDIRK3_PGMRES;
+  if (s->ark) { /* ARKStep, the whole right-hand side implicit */
+    s->cv = ARKStepCreate(NULL, rhs, t, s->yv, s->ctx);
+    if (!s->cv) return -1;
+    ARKStepSetErrHandlerFn(s->cv, errh, s);
+    ARKStepSetUserData(s->cv, s);
+    if (ARKStepSetTableNum(s->cv, ARKODE_ESDIRK324L2SA_4_2_3, ARKODE_ERK_NONE) != ARK_SUCCESS) return -1;
+    ARKStepSVtolerances(s->cv, r->rtol, s->atol);
+    ARKStepSetMaxNumSteps(s->cv, r->max_steps);
+    if (r->max_step > 0) ARKStepSetMaxStep(s->cv, r->max_step);
+    /* modal (issue 10): no order-n preconditioner for the modal coordinates */
+    s->LS = SUNLinSol_SPGMR(s->yv, s->modal ? SUN_PREC_NONE : SUN_PREC_LEFT, 30, s->ctx);
+    if (!s->LS || ARKStepSetLinearSolver(s->cv, s->LS, NULL) != ARK_SUCCESS) return -1;
+    if (!s->modal && ARKStepSetPreconditioner(s->cv, psetup, psolve) != ARK_SUCCESS) return -1;
+    if (phase_has_root(s)) {
+      int dir = m->dep.retract ? -1 : 1;
+      if (ARKStepRootInit(s->cv, 1, roots) != ARK_SUCCESS) return -1;
+      ARKStepSetRootDirection(s->cv, &dir);
+      ARKStepSetNoInactiveRootWarn(s->cv);
+    }
+    s->qvalid = 1;
+    s->st.reinits++;
+    return 0;
+  }
   s->cv = CVodeCreate(r->solver == BD_SOLVER_ADAMS ? CV_ADAMS : CV_BDF, s->ctx);
   if (!s->cv) return -1;
   CVodeSetErrHandlerFn(s->cv, errh, s);
@@ -282,6 +348,7 @@ static int solver_build(sim *s, double t) {
     break;
   }
   case BD_SOLVER_AUTO: /* resolved by bd_model_compile */
+  case BD_SOLVER_ESDIRK3_PGMRES: /* ARKStep, above */
   case BD_SOLVER_ADAMS:
     s->NLS = SUNNonlinSol_FixedPoint(s->yv, 0, s->ctx);
     if (!s->NLS || CVodeSetNonlinearSolver(s->cv, s->NLS) != CV_SUCCESS) return -1;
@@ -304,7 +371,7 @@ static int solver_restart(sim *s, double t) {
   double *yv = N_VGetArrayPointer(s->yv);
   memcpy(yv, s->y, 2 * (size_t)s->N * sizeof(double));
   yv[2 * s->N] = yv[2 * s->N + 1] = 0.0;
-  if (CVodeReInit(s->cv, t, s->yv) != CV_SUCCESS) return -1;
+  if (ode_reinit(s, t) != CV_SUCCESS) return -1;
   s->qvalid = 1;
   s->st.reinits++;
   return 0;
@@ -318,7 +385,7 @@ static void quad_at(sim *s, double t, int interp, double *W, double *D) {
   if (!s->qvalid || !s->cv) return;
   const double *v;
   if (interp) {
-    if (CVodeGetDky(s->cv, t, 0, s->vtmp) != CV_SUCCESS) return;
+    if (ode_dky(s, t, 0, s->vtmp) != CV_SUCCESS) return;
     v = N_VGetArrayPointer(s->vtmp);
   } else {
     v = N_VGetArrayPointer(s->yv);
@@ -414,7 +481,7 @@ static void state_at(sim *s, double tau, double *y) {
   int a = (s->iring + 1) % 3, b = (s->iring + 2) % 3; /* oldest, middle (iring: newest) */
   const int n2 = 2 * s->N;
   if (tau >= s->rt[b]) {
-    if (CVodeGetDky(s->cv, tau, 0, s->vtmp) == CV_SUCCESS) {
+    if (ode_dky(s, tau, 0, s->vtmp) == CV_SUCCESS) {
       memcpy(y, N_VGetArrayPointer(s->vtmp), (size_t)n2 * sizeof(double));
       return;
     }
@@ -481,7 +548,7 @@ static int sample(sim *s, double t, const double *y, const bd_obs *ob_in, int se
 static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const double *y_or_null) {
   const double *y = y_or_null;
   if (!y) {
-    if (CVodeGetDky(s->cv, t, 0, s->vtmp) != CV_SUCCESS) return -1;
+    if (ode_dky(s, t, 0, s->vtmp) != CV_SUCCESS) return -1;
     y = N_VGetArrayPointer(s->vtmp);
   }
   bd_instant in;
@@ -539,7 +606,7 @@ static void progress(const sim *s, double t, double t0, double t1, double wall0,
   double l;
   bd_deploy_length(s->m, t, &l, NULL, NULL);
   long cur = 0;
-  if (s->cv) CVodeGetNumSteps(s->cv, &cur); /* steps of the solver since its last rebuild */
+  cur = ode_nsteps(s); /* steps of the solver since its last rebuild */
   double el = now() - wall0, frac = (t - t0) / (t1 - t0 > 0 ? t1 - t0 : 1);
   double left = frac > 0 ? el * (1 - frac) / frac : 0;
   fprintf(stderr, "\r  t %9.2f / %.2f s  length %8.3f m  n %4d  events %4d  steps %8ld  left %6.1f s%s",
@@ -684,9 +751,8 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     while (ibp < nbp && bp[ibp] <= t) ibp++;
     double tstop = ibp < nbp && bp[ibp] < tend ? bp[ibp] : tend;
     s->tseg_end = tstop;
-    CVodeSetStopTime(s->cv, tstop);
     double tret = t;
-    int flag = CVode(s->cv, tstop, s->yv, &tret, CV_ONE_STEP);
+    int flag = ode_step(s, tstop, &tret);
     if (flag < 0) {
       snprintf(res->reason, sizeof res->reason, "t = %.9g s, n = %d: solver failure (%d): %.250s", t, s->n, flag,
                s->cverr);
@@ -805,7 +871,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   snprintf(res->reason, sizeof res->reason, "completed at t = %.9g s", t);
 finish:
   collect_stats(s);
-  if (s->cv) { CVodeFree(&s->cv); s->cv = NULL; }
+  if (s->cv) { if (s->ark) ARKStepFree(&s->cv); else CVodeFree(&s->cv); s->cv = NULL; }
   res->st = s->st;
   res->status = rc;
   res->t_reached = t;
@@ -833,8 +899,10 @@ finish:
   res->jacobi_drift = s->jdrift;
   /* invariants that broke say so (summary.json and stderr) */
   if (rc == 0 && !s->modal && !(res->energy_balance <= 1e-4))
-    warn(res, "energy balance broken: |E - E0 - W_in + D - J| reaches %.3g of the energy scale (over %.0e): "
-              "the solution is not accurate; tighten run.rtol/atol or change run.solver", res->energy_balance, 1e-4);
+    warn(res, "energy balance off: |E - E0 - W_in + D - J| reaches %.3g of the energy scale (over %.0e), the "
+              "solver's error in the energy: what depends on the fast joint modes (energies, root moments) is not "
+              "accurate (a stiff solver at a loose tolerance damps the modes it steps over); tighten run.rtol/atol "
+              "for those", res->energy_balance, 1e-4);
   if (isfinite(res->max_remap_pos) && res->max_remap_pos > 1e-3 * m->L)
     warn(res, "retraction remap moved a particle by %.3g m (over %.3g m)", res->max_remap_pos, 1e-3 * m->L);
   if (o->progress) progress(s, t, m->t_run, m->t_end, wall0, 1);

@@ -418,7 +418,8 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
 }
 
 const char *bd_solver_name(bd_solver_kind k) {
-  static const char *names[] = {"bdf-dense", "bdf-gmres", "bdf-pgmres", "adams", "auto", "bdf2-pgmres"};
+  static const char *names[] = {"bdf-dense", "bdf-gmres", "bdf-pgmres", "adams", "auto", "bdf2-pgmres",
+                                "esdirk3-pgmres"};
   return (unsigned)k < sizeof names / sizeof names[0] ? names[k] : "?";
 }
 
