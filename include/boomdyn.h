@@ -421,7 +421,7 @@ int bd_power(const bd_model *m, const bd_work *ws, bd_observer *o, const bd_inst
 
 /* --------------------------------------------------------------- modal --- */
 /* The time-varying modal model of the paper's Ref. 10 (Creamer 1990) for a
- * planar beam (docs/theory-modal.md): v(x,t), and with shear the section
+ * planar beam (docs/theory.md 11): v(x,t), and with shear the section
  * rotation alpha(x,t), in monomials [x/l(t)]^i (Eqs. 17a, 17b), linear in the
  * deformation ("premature linearization": no geometric stiffening).  State
  * y = [z_1..z_nz, z'_1..z'_nz]: Timoshenko z = [q_1..q_n, s_1..s_n] (nz = 2n);
@@ -454,7 +454,7 @@ int bd_modal_observe(bd_modal *md, const bd_modal_instant *mi, const double *y, 
 
 /* --------------------------------------------------------------- modes --- */
 /* Natural frequencies (Hz, lowest first) of small motions about q = u = 0 at
- * instant t with the base motion frozen there (docs/theory-modal.md, "modes"):
+ * instant t with the base motion frozen there (docs/theory.md 11.2):
  * w_B held, alpha_B = 0, O at rest, a deploying beam held at its length l(t)
  * (n(t) links out, d(t), d' = d'' = 0).  The first-order system y' = f(y) is
  * linearized by central differences of the method's accelerations and its

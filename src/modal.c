@@ -8,7 +8,7 @@
  * (Galerkin) equations of the material inside [0, l]:
  *   M z'' + (G + C) z' + (K + H) z = f_applied - f_base
  * with every shape-function integral by Gauss-Legendre quadrature, exact for
- * the monomials.  The derivation and every assumption: docs/theory-modal.md.
+ * the monomials.  The derivation and every assumption: docs/theory.md 11.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -154,7 +154,7 @@ static void mono(double c, int e, double x, double *f, double *f1, double *f2) {
 }
 
 /* Kinematics of one field f = l^-p psi(xi(t)) z at a material point, with
- * xi' = c (1 - xi), xi'' = (1 - xi)(c' - c^2), c = l'/l (docs/theory-modal.md):
+ * xi' = c (1 - xi), xi'' = (1 - xi)(c' - c^2), c = l'/l (docs/theory.md 11):
  *   Df  = P z' + Q z
  *   D2f = P z'' + G z' + H z                                                   */
 static void field(double cf, int e, int p, double x, double l, double c, double cd, double *P, double *Q,

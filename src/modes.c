@@ -1,5 +1,5 @@
 /* Natural frequencies of small motions about the undeformed configuration
- * q = u = 0 at an instant t, the base motion frozen there (docs/theory-modal.md,
+ * q = u = 0 at an instant t, the base motion frozen there (docs/theory.md 11,
  * "boomdyn modes"): the first-order system y' = f(y), y = [q, u], is linearized
  * by central differences of the accelerations the method computes (order-n,
  * dense or modal), J = [[0, I], [du'/dq, du'/du]], and its eigenvalues come

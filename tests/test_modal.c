@@ -1,4 +1,4 @@
-/* The modal model (docs/theory-modal.md) against its definition, by an
+/* The modal model (docs/theory.md 11) against its definition, by an
  * independent route: the z'' that bd_modal_accel returns must satisfy Kane's
  * equations  int (dV/dz'_i) . (a - g) dm + d U / d z_i - F_i = 0  where the
  * inertial acceleration a of every material point (and the angular
