@@ -29,7 +29,7 @@ for f in cases/*.yaml; do
   grep -q '"exit": "completed"' "$j" || { echo "  $c did not complete"; bad=1; }
   case $c in
   *_converged)
-    grep -q '"warnings": \[\]' "$j" || grep -q '"warnings": \["energy balance broken[^"]*"\]' "$j" ||
+    grep -q '"warnings": \[\]' "$j" || grep -q '"warnings": \["energy balance off[^"]*"\]' "$j" ||
       { echo "  $c has warnings: $(grep warnings "$j")"; bad=1; }
     awk -v b="$bal" 'BEGIN{exit !(b != "" && b <= 0.05)}' || { echo "  $c: energy balance $bal above 0.05"; bad=1; } ;;
   *)
