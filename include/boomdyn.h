@@ -135,6 +135,7 @@ typedef struct bd_run_spec {
   int nprobe;
   double probe[BD_MAXPROBE]; /* material points, m from the tip (p50_y for 50 m) */
   double vtk_interval;   /* s between ParaView frames (beams); < 0: the output interval, 0: none */
+  int frequencies;       /* beams: K > 0 writes frequencies.csv, the K lowest natural frequencies at each row */
   double t_start;        /* s; >= 0: start the run here (a restart), the state given for this instant;
                             < 0: at the start of the deployment, or 0 */
 } bd_run_spec;

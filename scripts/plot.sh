@@ -12,6 +12,8 @@
 #   tip_xyz.png     tip x, y, z against t            (spatial runs only)
 #   tip_path3d.png  3-D view of the tip's path in B  (spatial runs only)
 #   shapes.png      the beam in B at the snapshot instants (beams only)
+#   campbell.png    with run.frequencies: the natural frequencies against the length,
+#                   with the base's rotation rate and oscillation frequency (a Campbell diagram)
 #   energy.png      kinetic, spring, total energy; the energy balance residual;
 #                   drift of the Jacobi integral over the span where it is conserved
 #                   (or change of the total energy where it does not apply)
@@ -469,6 +471,32 @@ f=$out/energy.png
   echo "unset multiplot"
 } > "$tmp/energy.gp"
 run_gp "$tmp/energy.gp" "$f"
+
+# ---- campbell.png (run.frequencies) ---------------------------------------------
+FQ=$dir/frequencies.csv
+if [ -f "$FQ" ]; then
+  nfq=$(head -n 1 "$FQ" | tr ',' '\n' | grep -c '^f[0-9]')
+  awk -F, 'NR > 1 { print $2, $4, $5 }' "$FQ" > "$tmp/fq_lines.dat"
+  spin=$(awk 'NF { if ($2 > m) m = $2 } END { printf "%.10g\n", m }' "$tmp/fq_lines.dat")
+  basef=$(awk 'NF && $3 != "" { b = $3 } END { print b }' "$tmp/fq_lines.dat")
+  f=$out/campbell.png
+  {
+    preamble $W 700
+    echo "set output \"$f\""
+    echo "set title \"$name: natural frequencies along the run (base motion frozen at each row; boomdyn modes)$exit_note\" font \",14\""
+    echo "set xlabel \"deployed length l (m)\"; set ylabel \"frequency (Hz)\"; set logscale y; set format y \"%g\""
+    echo "set key outside right top vertical"
+    pl=""
+    for i in $(seq 1 "$nfq"); do
+      awk -F, -v c=$((5 + i)) 'NR > 1 && $c != "" && $c > 0 { print $2, $c }' "$FQ" > "$tmp/fq$i.dat"
+      [ -s "$tmp/fq$i.dat" ] && pl="$pl, \"$tmp/fq$i.dat\" using 1:2 with linespoints pt 7 ps 0.35 lw 1.5 title 'f$i'"
+    done
+    awk -v s="$spin" 'BEGIN { exit !(s > 0) }' && pl="$pl, \"$tmp/fq_lines.dat\" using 1:2 with lines lw 2.5 dt 2 lc rgb '#c0392b' title 'base rotation rate |w_B|/2pi'"
+    [ -n "$basef" ] && pl="$pl, \"$tmp/fq_lines.dat\" using 1:3 with lines lw 2.5 dt 4 lc rgb '#8e44ad' title 'base oscillation $(fmt "$basef" %g) Hz'"
+    echo "plot ${pl#, }"
+  } > "$tmp/campbell.gp"
+  if [ -n "$pl" ] || [ "$nfq" -gt 0 ]; then run_gp "$tmp/campbell.gp" "$f"; fi
+fi
 
 # ---- moment.png ----------------------------------------------------------------
 # a beam without bending stiffness (a tether): nothing bends; its load is the

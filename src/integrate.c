@@ -567,6 +567,7 @@ static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
     bd_output_shape(out, s->m, &in, y, "snapshot");
     s->isnap++;
   }
+  if (out->frq && !s->modal && bd_output_frequencies(out, s->m, &in, s->ferr, sizeof s->ferr)) return -2;
   if (out->pvd && !s->modal && t >= s->tvtk - 1e-9 * fmax(s->dtvtk, s->m->run.output_interval)) { /* modal: no chain */
     if (bd_output_vtk(out, s->m, &in, y, s->ferr, sizeof s->ferr)) return -2;
     s->kvtk++;

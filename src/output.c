@@ -53,6 +53,14 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, 
     if (!o->pos) { snprintf(err, errlen, "out of memory"); return -1; }
     fprintf(o->shp, "t,kind,k,s,x,y,z,moment\n");
   }
+  if (m->dpj && m->run.frequencies > 0) { /* a Campbell diagram: frequencies along the run */
+    if (!(o->frq = open_tmp(o, 5, "frequencies.csv", err, errlen))) return -1;
+    o->hz = malloc((size_t)m->run.frequencies * sizeof(double));
+    if (!o->hz) { snprintf(err, errlen, "out of memory"); return -1; }
+    fprintf(o->frq, "t,length,n,spin_hz,base_hz");
+    for (int i = 1; i <= m->run.frequencies; i++) fprintf(o->frq, ",f%d", i);
+    fprintf(o->frq, "\n");
+  }
   if (m->dpj && m->run.vtk_interval != 0) { /* ParaView: DIR/beam.pvd and DIR/vtk/ */
     char vd[1100];
     snprintf(vd, sizeof vd, "%s/vtk", o->dir);
@@ -120,6 +128,21 @@ void bd_output_row(bd_output *o, const bd_model *m, const bd_obs *ob) {
   fnum(f, ob->energy_jumps);
   fnum(f, ob->energy_residual);
   fputc('\n', f);
+}
+
+int bd_output_frequencies(bd_output *o, const bd_model *m, const bd_instant *in, char *err, size_t errlen) {
+  if (!o->frq) return 0;
+  const int K = m->run.frequencies;
+  int nreal = 0;
+  double maxre = 0;
+  int nf = bd_modes(m, in->t, BD_METHOD_ORDERN, K, o->hz, &nreal, &maxre, err, errlen);
+  if (nf < 0) return -1;
+  double spin = sqrt(in->w[0] * in->w[0] + in->w[1] * in->w[1] + in->w[2] * in->w[2]) / (2 * M_PI);
+  fprintf(o->frq, "%.12g,%.12g,%d,%.12g", in->t, in->n * m->L + in->d, in->n, spin);
+  fnum(o->frq, m->trans.kind == BD_TRANS_SINE ? m->trans.frequency : NAN);
+  for (int i = 0; i < K; i++) fnum(o->frq, i < nf ? o->hz[i] : NAN);
+  fputc('\n', o->frq);
+  return 0;
 }
 
 int bd_output_vtk(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, char *err, size_t errlen) {
@@ -234,10 +257,14 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
     fprintf(o->pvd, "  </Collection>\n</VTKFile>\n");
     if (fclose(o->pvd)) rc = -1;
   }
+  if (o->frq && fclose(o->frq)) rc = -1;
+  free(o->hz);
+  o->hz = NULL;
+  o->frq = NULL;
   free(o->pos); free(o->vel); free(o->om); free(o->C); free(o->vtkbuf);
   o->pos = o->vel = o->om = o->C = o->vtkbuf = NULL;
   o->hist = o->ev = o->shp = o->pvd = NULL;
-  for (int i = 0; i < 5 && rc == 0; i++)
+  for (int i = 0; i < 6 && rc == 0; i++)
     if (o->tmp[i][0])
     if (rename(o->tmp[i], o->final[i])) {
       snprintf(err, errlen, "%s: cannot rename: %s", o->final[i], strerror(errno));
@@ -251,8 +278,12 @@ void bd_output_abort(bd_output *o) {
   if (o->ev) fclose(o->ev);
   if (o->shp) fclose(o->shp);
   if (o->pvd) fclose(o->pvd);
+  if (o->frq) fclose(o->frq);
+  free(o->hz);
+  o->hz = NULL;
+  o->frq = NULL;
   free(o->pos); free(o->vel); free(o->om); free(o->C); free(o->vtkbuf);
   o->pos = o->vel = o->om = o->C = o->vtkbuf = NULL;
   o->hist = o->ev = o->shp = o->pvd = NULL;
-  for (int i = 0; i < 5; i++) if (o->tmp[i][0]) remove(o->tmp[i]);
+  for (int i = 0; i < 6; i++) if (o->tmp[i][0]) remove(o->tmp[i]);
 }

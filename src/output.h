@@ -7,8 +7,9 @@
 
 typedef struct bd_output {
   char dir[1024];
-  char tmp[5][1100], final[5][1100]; /* history, events, summary, shapes, beam.pvd */
-  FILE *hist, *ev, *shp, *pvd;
+  char tmp[6][1100], final[6][1100]; /* history, events, summary, shapes, beam.pvd, frequencies */
+  FILE *hist, *ev, *shp, *pvd, *frq;
+  double *hz;            /* [frequencies] */
   double *pos;           /* [3 nmax] scratch for shapes */
   double *vel, *om, *C, *vtkbuf; /* ParaView frames (vtk.c) */
   int nvtk;              /* frames written */
@@ -24,6 +25,9 @@ void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, cons
 /* one ParaView frame (DIR/vtk/beam_NNNNN.vtp, listed in DIR/beam.pvd); 0 or -1 with err */
 int bd_output_vtk(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, char *err, size_t errlen);
 int bd_vtk_frame(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, char *err, size_t errlen);
+/* one row of frequencies.csv (run.frequencies): the natural frequencies of the
+ * chain at t with the base motion frozen (bd_modes); 0 or -1 with err */
+int bd_output_frequencies(bd_output *o, const bd_model *m, const bd_instant *in, char *err, size_t errlen);
 /* write summary.json and move all files into place */
 int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen);
 /* remove the temporary files (a run that could not start) */
