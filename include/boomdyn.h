@@ -16,6 +16,7 @@
 #ifndef BOOMDYN_H
 #define BOOMDYN_H
 
+#include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -200,6 +201,16 @@ typedef struct bd_model {
 bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen);
 void bd_model_free(bd_model *m);
 
+/* Limits that need the compiled model (validate.c): at most BD_MAXROWS
+ * history rows, and a mass matrix at the initial state that the order-n
+ * passes can factor with finite accelerations.  0, or -1 with err starting
+ * with the key path it concerns ("run.output_interval: ...",
+ * "chain.bodies[2]: ..."); *body (may be NULL): the chain body index at
+ * fault, or -1.  `boomdyn check`, `run` and `accel` refuse such a case
+ * (exit 2), placed in the file by bd_case_locate. */
+#define BD_MAXROWS 1000000
+int bd_model_validate(const bd_model *m, char *err, size_t errlen, int *body);
+
 /* Beam stiffness (DESIGN.md section 1, Eqs. 2 and 18 with the derived k2). */
 double bd_beam_k2(const bd_model *m, int n);
 double bd_beam_root_stiffness(const bd_model *m, int n, double d);
@@ -265,6 +276,7 @@ typedef struct bd_work {
   double *A;       /* [6] joint-acceleration part of (a, alpha), Eq. 16a */
   double *cs;      /* [2] cos q, sin q */
   double root_force[3], root_moment[3]; /* wrench B applies on body N at hinge N, B basis */
+  int pivot_fail;  /* index k of the body whose pivot m_kk was not positive (after a -1) */
 } bd_work;
 
 bd_work *bd_work_alloc(int nmax);
@@ -394,12 +406,33 @@ typedef struct bd_run_opts {
   void (*on_event)(void *ctx, double t, int kind, int n_before, int n_after, double res_pos,
                    double res_vel);  /* kind: +1 extrusion, -1 retraction */
   void *ctx;
+  /* a stop request (NULL: none): when *stop is nonzero the run stops after
+   * the current solver step, writes its files and returns BD_RUN_INTERRUPTED
+   * (the CLI's signal handlers set it; the library keeps no global state) */
+  volatile sig_atomic_t *stop;
 } bd_run_opts;
+
+#define BD_RUN_INTERRUPTED 3 /* bd_run's status after a stop request */
 
 /* Simulate the case from its start to its end time (CVODE, events, remaps).
  * Returns 0 when completed, 1 when the run failed (files are still written
  * complete up to that instant), 2 when it could not start (outputs). */
 int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res);
+
+/* ------------------------------------------------------- output folder --- */
+/* One folder, one run (outdir.c): claim DIR (created if missing) with an
+ * exclusive lock on DIR/.boomdyn.lock holding "pid P, case WHO, since T",
+ * then remove what an earlier run left there (history.csv, events.csv,
+ * summary.json, shapes.csv, case.yaml, their temporaries, plot.sh's plots).
+ * 0, or 2 with err set: the path too long, the folder not writable, or held
+ * by another run (err names it).  Release removes the lock file. */
+#define BD_OUTDIR_MAX 1000 /* characters in an output folder path */
+typedef struct bd_outdir {
+  int fd;
+  char lock[BD_OUTDIR_MAX + 32];
+} bd_outdir;
+int bd_outdir_claim(const char *dir, const char *who, bd_outdir *od, char *err, size_t errlen);
+void bd_outdir_release(bd_outdir *od);
 
 /* ------------------------------------------------------------- case io ----- */
 /* Read a YAML case.  Returns 0, or 2 with a message "file:line:col: key: ..."
@@ -413,6 +446,26 @@ int bd_case_read(const char *path, bd_spec *s, char *err, size_t errlen);
  * bd_case_read(p, s, e, n) == bd_case_read_set(p, NULL, 0, s, e, n). */
 int bd_case_read_set(const char *path, const char *const *sets, int nsets, bd_spec *s, char *err,
                      size_t errlen);
+/* The same for a case held in memory (buf, len bytes); name stands for the
+ * file in messages and gives the default case name. */
+int bd_case_read_buffer(const char *name, const char *buf, size_t len, const char *const *sets, int nsets,
+                        bd_spec *s, char *err, size_t errlen);
+/* err = "FILE:LINE:COL: KEY: MSG" for msg = "KEY: MSG" (bd_model_validate's)
+ * about the case read from path with sets: the position of KEY in the file
+ * (or the override that gave it; its section when it is a default).  2. */
+int bd_case_locate(const char *path, const char *const *sets, int nsets, const char *msg, char *err,
+                   size_t errlen);
+/* Limits of the case reader, enforced while parsing (README, Limits). */
+#define BD_CASE_MAXBYTES (1 << 20) /* bytes in a case file */
+#define BD_CASE_MAXDEPTH 64        /* levels of nested lists and mappings */
+#define BD_CASE_MAXNODES 250000    /* YAML nodes, aliases expanded */
+#define BD_NUMBER_MAXLEN 64        /* characters in one number */
+/* The case reader's number rule: decimal notation only (digits, sign, '.',
+ * exponent: 1, -2.5, 1e10, .5; no hex, inf, nan), at most BD_NUMBER_MAXLEN
+ * characters, the whole text, finite and not out of double's range (1e-400
+ * and 1e400 are refused, not rounded to 0 or inf).  0 and *x, or -1 (not
+ * a number), -2 (beyond the range of a double). */
+int bd_parse_number(const char *text, size_t len, double *x);
 /* Write the case as run (the file with the overrides applied, validated) as
  * YAML to out_path (NULL: stdout), headed by a comment naming the file and the
  * overrides; reading it back gives the same spec.  0, or 2 with err set. */

@@ -280,26 +280,137 @@ static int cons_ok(double x, int cons) {
   return cons == CN_ANY || (cons == CN_NONNEG ? x >= 0 : x > 0);
 }
 
-/* A plain scalar in decimal notation (1, -2.5, 1e10, .5), finite. */
-static int parse_number(const yaml_node_t *n, double *x) {
-  if (!is_scalar(n) || n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) return -1;
-  const char *v = sval(n);
-  size_t len = n->data.scalar.length;
-  if (len == 0 || strlen(v) != len) return -1;
+/* The number rule (boomdyn.h): decimal notation, whole text, finite, in range. */
+int bd_parse_number(const char *text, size_t len, double *x) {
+  char buf[BD_NUMBER_MAXLEN + 1], *end;
+  if (!text || len == 0 || len > BD_NUMBER_MAXLEN) return -1;
   for (size_t i = 0; i < len; i++)
-    if (!strchr("0123456789+-.eE", v[i])) return -1; /* no hex, inf, nan */
-  char *end;
-  double d = strtod(v, &end);
-  if (end != v + len || !isfinite(d)) return -1;
+    if (!text[i] || !strchr("0123456789+-.eE", text[i])) return -1; /* no hex, inf, nan */
+  memcpy(buf, text, len);
+  buf[len] = 0;
+  errno = 0;
+  double d = strtod(buf, &end);
+  if (end != buf + len) return -1;
+  if (!isfinite(d) || errno == ERANGE) return -2;
   *x = d;
   return 0;
+}
+
+/* A plain (untagged, unquoted) scalar that follows the number rule. */
+static int parse_number(const yaml_node_t *n, double *x) {
+  if (!is_scalar(n) || n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) return -1;
+  return bd_parse_number(sval(n), n->data.scalar.length, x);
+}
+
+/* Physically meaningful ranges (docs/case-format.md, Limits), by key path
+ * with list indices dropped: a nonzero value must have lo <= |x| <= hi (the
+ * sign and whether 0 is allowed are the key's own rule).  They exclude values
+ * no real boom, tether or base has and that make the run meaningless
+ * (rho = 1e-300, rtol = 1e308), not merely unusual ones. */
+typedef struct range {
+  const char *path;
+  double lo, hi;
+  const char *unit;
+} range;
+static const range ranges[] = {
+    {"gravity", 0, 1e4, "m/s^2"},
+    {"chain.bodies.mass", 1e-9, 1e9, "kg"},
+    {"chain.bodies.inertia", 0, 1e12, "kg m^2"},
+    {"chain.bodies.r1", 0, 1e4, "m"},
+    {"chain.bodies.r2", 0, 1e4, "m"},
+    {"chain.bodies.stiffness", 0, 1e12, "N m/rad"},
+    {"chain.bodies.damping", 0, 1e12, "N m s/rad"},
+    {"chain.bodies.rest", 0, 1e3, "rad"},
+    {"chain.bodies.force", 0, 1e9, "N"},
+    {"chain.bodies.torque", 0, 1e9, "N m"},
+    {"beam.segment_length", 1e-4, 1e3, "m"},
+    {"beam.rho", 1e-9, 1e5, "kg/m"},
+    {"beam.EI", 1e-12, 1e14, "N m^2"},
+    {"beam.E", 1e3, 1e13, "Pa"},
+    {"beam.section.diameter", 1e-6, 10, "m"},
+    {"beam.section.wall", 1e-7, 5, "m"},
+    {"beam.shear.kappa", 1e-3, 2, ""},
+    {"beam.shear.G", 1e3, 1e13, "Pa"},
+    {"beam.shear.area", 1e-12, 100, "m^2"},
+    {"beam.damping", 0, 1e12, "N m s/rad"},
+    {"beam.rayleigh_beta", 0, 1e3, "s"},
+    {"beam.tip.mass", 1e-9, 1e9, "kg"},
+    {"beam.tip.inertia", 0, 1e12, "kg m^2"},
+    {"beam.tip.force", 0, 1e9, "N"},
+    {"base.rotation.omega", 0, 1e3, "rad/s"},
+    {"base.rotation.omega0", 0, 1e3, "rad/s"},
+    {"base.rotation.omega1", 0, 1e3, "rad/s"},
+    {"base.rotation.t0", 0, 1e9, "s"},
+    {"base.rotation.t1", 0, 1e9, "s"},
+    {"base.rotation.bias", 0, 1e3, "rad/s"},
+    {"base.rotation.times", 0, 1e9, "s"},
+    {"base.rotation.omegas", 0, 1e3, "rad/s"},
+    {"base.translation.amplitude", 0, 1e3, "m"},
+    {"base.translation.frequency", 1e-9, 1e4, "Hz"},
+    {"base.translation.phase", 0, 1e3, "rad"},
+    {"base.anchor.d", 0, 1e3, "m"},
+    {"deployment.start_length", 1e-4, 1e6, "m"},
+    {"deployment.final_length", 1e-4, 1e6, "m"},
+    {"deployment.v_max", 1e-9, 1e3, "m/s"},
+    {"deployment.t_max", 1e-6, 1e9, "s"},
+    {"deployment.clock_zero_length", 0, 1e6, "m"},
+    {"deployment.speed", 1e-9, 1e3, "m/s"},
+    {"deployment.times", 0, 1e9, "s"},
+    {"deployment.speeds", 0, 1e3, "m/s"},
+    {"run.t_end", 1e-9, 1e9, "s"},
+    {"run.hold", 0, 1e9, "s"},
+    {"run.output_interval", 1e-9, 1e9, "s"},
+    {"run.rtol", 1e-15, 1e-2, ""},
+    {"run.atol", 1e-20, 1e-2, ""},
+    {"run.max_step", 1e-12, 1e9, "s"},
+    {"run.probes", 0, 1e6, "m"},
+    {"initial.q", 0, 1e3, "rad"},
+    {"initial.u", 0, 1e4, "rad/s"},
+};
+
+/* The range of a key path (list indices dropped), or NULL. */
+static const range *range_of(const char *path) {
+  char p[PATHMAX];
+  size_t j = 0;
+  for (const char *q = path; *q && j + 1 < sizeof p; q++) {
+    if (*q == '[') {
+      while (*q && *q != ']') q++;
+      if (!*q) break;
+      continue;
+    }
+    p[j++] = *q;
+  }
+  p[j] = 0;
+  for (size_t i = 0; i < sizeof ranges / sizeof ranges[0]; i++)
+    if (!strcmp(ranges[i].path, p)) return &ranges[i];
+  return NULL;
+}
+
+/* x against its key's range; cons: may it be 0, may it be negative. */
+static int range_check(cx *c, const yaml_node_t *n, const char *path, int cons, double x) {
+  const range *r = range_of(path);
+  char g[96], u[24] = "";
+  if (!r || x == 0 || (fabs(x) >= r->lo && fabs(x) <= r->hi)) return 0;
+  if (*r->unit) snprintf(u, sizeof u, " %s", r->unit);
+  if (cons == CN_ANY && r->lo == 0)
+    return fail(c, n, path, "expected a number from %g to %g%s, got %s", -r->hi, r->hi, u, got(n, g, sizeof g));
+  if (cons == CN_ANY)
+    return fail(c, n, path, "expected 0 or a number with %g <= |x| <= %g%s, got %s", r->lo, r->hi, u,
+                got(n, g, sizeof g));
+  if (cons == CN_NONNEG && r->lo > 0)
+    return fail(c, n, path, "expected 0 or a number from %g to %g%s, got %s", r->lo, r->hi, u,
+                got(n, g, sizeof g));
+  return fail(c, n, path, "expected a number from %g to %g%s, got %s", r->lo, r->hi, u, got(n, g, sizeof g));
 }
 
 static int get_number(cx *c, const yaml_node_t *n, const char *path, int cons, double *x) {
   double d;
   char g[96];
-  if (parse_number(n, &d) || !cons_ok(d, cons))
-    return fail(c, n, path, "expected a number%s, got %s", cons_text[cons], got(n, g, sizeof g));
+  int pr = parse_number(n, &d);
+  if (pr || !cons_ok(d, cons))
+    return fail(c, n, path, "expected a number%s, got %s%s", cons_text[cons], got(n, g, sizeof g),
+                pr == -2 ? " (beyond the range of a double)" : "");
+  if (range_check(c, n, path, cons, d)) return 2;
   *x = d;
   return 0;
 }
@@ -584,6 +695,7 @@ static int h_diag3(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
     if (parse_number(v, &x) || !cons_ok(x, f->cons))
       return fail(c, v, p, "expected a number%s or a list of 3, got %s", cons_text[f->cons],
                   got(v, g, sizeof g));
+    if (range_check(c, v, p, f->cons, x)) return 2;
     d[0] = d[1] = d[2] = x;
     return 0;
   }
@@ -643,6 +755,7 @@ static int h_peraxis(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
   char g[96];
   if (is_seq(v) && seqlen(v) == (size_t)B->ndof) return get_vecn(c, v, p, seqlen(v), f->cons, d);
   if (is_scalar(v) && !parse_number(v, &x) && cons_ok(x, f->cons)) {
+    if (range_check(c, v, p, f->cons, x)) return 2;
     for (int i = 0; i < B->ndof; i++) d[i] = x;
     return 0;
   }
@@ -1335,27 +1448,332 @@ yaml_node_t *bd_case_find(yaml_document_t *doc, const char *dotted) {
   return n;
 }
 
-/* Line and column (0-based) of a byte offset in the file, for reader errors. */
-static void offset_mark(FILE *f, size_t off, yaml_mark_t *m) {
+/* ------------------------------------------------------------ loading --- */
+/* The document is built from libyaml's event stream (not yaml_parser_load) so
+ * that hostile input costs little and the tree is plain:
+ *  - at most BD_CASE_MAXBYTES bytes, BD_CASE_MAXDEPTH levels of nesting and
+ *    BD_CASE_MAXNODES nodes, enforced while parsing (libyaml's own scanner is
+ *    quadratic in the nesting depth, so the depth cap keeps rejection fast);
+ *  - no tags: `!!str 1.0e-12` is refused, as a quoted '1.0e-12' is;
+ *  - an alias is expanded into a copy of its anchor's node, so an override
+ *    changes exactly its own path and the case as run carries no alias. */
+
+/* What went wrong while loading: a libyaml error (parser holds it) or ours. */
+typedef struct lderr {
+  int parser;        /* 1: see the parser's error fields */
+  yaml_mark_t mark;
+  char msg[256];
+} lderr;
+
+typedef struct ldframe {
+  int id;            /* the open sequence or mapping */
+  int key;           /* mapping: the key waiting for its value (0: none) */
+  int lastkey;       /* mapping: the key of the value last attached */
+  size_t items;      /* sequence: items so far */
+  char *anchor;      /* its anchor, registered when it is complete (no self-reference) */
+} ldframe;
+
+typedef struct ldanchor {
+  char *name;
+  int id;
+} ldanchor;
+
+typedef struct loader {
+  yaml_document_t *doc;
+  ldframe stack[BD_CASE_MAXDEPTH + 1];
+  int depth;
+  ldanchor *anc;
+  int nanc, capanc;
+  lderr *e;
+} loader;
+
+static int ld_nodes(const loader *l) { return (int)(l->doc->nodes.top - l->doc->nodes.start); }
+
+/* The dotted path of the value the next node would be (for messages). */
+static void ld_path(const loader *l, char *out, size_t len) {
+  size_t j = 0;
+  out[0] = 0;
+  for (int i = 0; i < l->depth && j + 1 < len; i++) {
+    const ldframe *f = &l->stack[i];
+    const int top = i == l->depth - 1; /* where the next node goes; below: the open child */
+    yaml_node_t *n = yaml_document_get_node(l->doc, f->id);
+    if (n && n->type == YAML_SEQUENCE_NODE) {
+      j += (size_t)snprintf(out + j, len - j, "[%zu]", top ? f->items : f->items - 1);
+    } else {
+      yaml_node_t *k = yaml_document_get_node(l->doc, top ? f->key : f->lastkey);
+      if (!k || k->type != YAML_SCALAR_NODE) break;
+      j += (size_t)snprintf(out + j, len - j, "%s%.*s", j ? "." : "",
+                            (int)(k->data.scalar.length > 64 ? 64 : k->data.scalar.length),
+                            (const char *)k->data.scalar.value);
+    }
+    if (j >= len) j = len - 1;
+  }
+  for (char *p = out; *p; p++)
+    if ((unsigned char)*p < 0x20 || *p == 0x7f) *p = '?';
+}
+
+static int ld_fail(loader *l, const yaml_mark_t *m, const char *fmt, ...) PRINTF_LIKE(3, 4);
+static int ld_fail(loader *l, const yaml_mark_t *m, const char *fmt, ...) {
+  va_list ap;
+  l->e->parser = 0;
+  l->e->mark = *m;
+  va_start(ap, fmt);
+  vsnprintf(l->e->msg, sizeof l->e->msg, fmt, ap);
+  va_end(ap);
+  return -1;
+}
+
+/* Hang node id under the open collection (or make it the root). */
+static int ld_attach(loader *l, int id) {
+  if (l->depth == 0) return 0; /* the first node added is the root (id 1) */
+  ldframe *f = &l->stack[l->depth - 1];
+  yaml_node_t *n = yaml_document_get_node(l->doc, f->id);
+  if (n->type == YAML_SEQUENCE_NODE) {
+    f->items++;
+    return yaml_document_append_sequence_item(l->doc, f->id, id) ? 0 : -1;
+  }
+  if (!f->key) {
+    f->key = id;
+    return 0;
+  }
+  int k = f->key;
+  f->key = 0;
+  f->lastkey = k;
+  return yaml_document_append_mapping_pair(l->doc, f->id, k, id) ? 0 : -1;
+}
+
+static int ld_anchor(loader *l, const yaml_char_t *name, int id) {
+  if (!name) return 0;
+  if (l->nanc == l->capanc) {
+    int cap = l->capanc ? 2 * l->capanc : 16;
+    ldanchor *a = realloc(l->anc, (size_t)cap * sizeof *a);
+    if (!a) return -1;
+    l->anc = a, l->capanc = cap;
+  }
+  size_t n = strlen((const char *)name);
+  char *s = malloc(n + 1);
+  if (!s) return -1;
+  memcpy(s, name, n + 1);
+  l->anc[l->nanc].name = s;
+  l->anc[l->nanc++].id = id;
+  return 0;
+}
+
+/* A copy of node id (and everything under it) at nesting depth depth; the new
+ * id, 0 out of memory, -1 too deep, -2 too many nodes. */
+static int ld_copy(loader *l, int id, int depth) {
+  if (depth > BD_CASE_MAXDEPTH) return -1;
+  if (ld_nodes(l) >= BD_CASE_MAXNODES) return -2;
+  yaml_node_t *n = yaml_document_get_node(l->doc, id);
+  yaml_mark_t sm = n->start_mark, em = n->end_mark;
+  int out = 0;
+  if (n->type == YAML_SCALAR_NODE) {
+    out = yaml_document_add_scalar(l->doc, NULL, n->data.scalar.value, (int)n->data.scalar.length,
+                                   n->data.scalar.style);
+  } else if (n->type == YAML_SEQUENCE_NODE) {
+    out = yaml_document_add_sequence(l->doc, NULL, n->data.sequence.style);
+    /* the node array may move as nodes are added: index, never hold pointers */
+    for (size_t i = 0; out > 0; i++) {
+      n = yaml_document_get_node(l->doc, id);
+      if (i >= (size_t)(n->data.sequence.items.top - n->data.sequence.items.start)) break;
+      int v = ld_copy(l, n->data.sequence.items.start[i], depth + 1);
+      if (v <= 0) return v;
+      if (!yaml_document_append_sequence_item(l->doc, out, v)) return 0;
+    }
+  } else if (n->type == YAML_MAPPING_NODE) {
+    out = yaml_document_add_mapping(l->doc, NULL, n->data.mapping.style);
+    for (size_t i = 0; out > 0; i++) {
+      n = yaml_document_get_node(l->doc, id);
+      if (i >= (size_t)(n->data.mapping.pairs.top - n->data.mapping.pairs.start)) break;
+      int kid = n->data.mapping.pairs.start[i].key, vid = n->data.mapping.pairs.start[i].value;
+      int k = ld_copy(l, kid, depth + 1);
+      if (k <= 0) return k;
+      int v = ld_copy(l, vid, depth + 1);
+      if (v <= 0) return v;
+      if (!yaml_document_append_mapping_pair(l->doc, out, k, v)) return 0;
+    }
+  }
+  if (out > 0) {
+    yaml_node_t *c = yaml_document_get_node(l->doc, out);
+    c->start_mark = sm, c->end_mark = em;
+  }
+  return out;
+}
+
+static int ld_tag(loader *l, const yaml_event_t *ev, const yaml_char_t *tag) {
+  char p[PATHMAX], t[48];
+  if (!tag) return 0;
+  ld_path(l, p, sizeof p);
+  snprintf(t, sizeof t, "%.40s", (const char *)tag);
+  for (char *q = t; *q; q++)
+    if ((unsigned char)*q < 0x20 || *q == 0x7f) *q = '?';
+  if (!strncmp(t, "tag:yaml.org,2002:", 18)) { /* show !!str as written */
+    memmove(t + 2, t + 18, strlen(t + 18) + 1);
+    t[0] = t[1] = '!';
+  }
+  return ld_fail(l, &ev->start_mark, "%s%sexpected a value without a YAML tag, got tag '%s'", p,
+                 *p ? ": " : "", t);
+}
+
+/* One document from the parser's events into *doc (initialised here). */
+static int ld_run(yaml_parser_t *ps, yaml_document_t *doc, lderr *e) {
+  loader L, *l = &L;
+  yaml_event_t ev;
+  int rc = 0, ndoc = 0, done = 0;
+  memset(l, 0, sizeof L);
+  memset(e, 0, sizeof *e);
+  l->doc = doc, l->e = e;
+  if (!yaml_document_initialize(doc, NULL, NULL, NULL, 1, 1)) {
+    e->parser = 0;
+    snprintf(e->msg, sizeof e->msg, "out of memory reading YAML");
+    return -1;
+  }
+  while (!done && !rc) {
+    if (!yaml_parser_parse(ps, &ev)) {
+      e->parser = 1;
+      rc = -1;
+      break;
+    }
+    int id = 0;
+    const yaml_char_t *anchor = NULL;
+    switch (ev.type) {
+    case YAML_STREAM_END_EVENT:
+      done = 1;
+      break;
+    case YAML_DOCUMENT_START_EVENT:
+      if (ndoc++) {
+        /* report at the second document's first node, as a reader would see it */
+        yaml_event_t nx;
+        yaml_mark_t m = ev.start_mark;
+        if (yaml_parser_parse(ps, &nx)) {
+          if (nx.type != YAML_DOCUMENT_END_EVENT) m = nx.start_mark;
+          yaml_event_delete(&nx);
+        }
+        rc = ld_fail(l, &m, "expected a single YAML document, got a second one");
+      }
+      break;
+    case YAML_ALIAS_EVENT: {
+      int k = l->nanc - 1;
+      while (k >= 0 && strcmp(l->anc[k].name, (const char *)ev.data.alias.anchor)) k--;
+      if (k < 0) {
+        rc = ld_fail(l, &ev.start_mark, "alias '*%.40s' names no complete anchor before it",
+                     (const char *)ev.data.alias.anchor);
+        break;
+      }
+      id = ld_copy(l, l->anc[k].id, l->depth);
+      if (id == -1)
+        rc = ld_fail(l, &ev.start_mark, "nested too deeply (more than %d levels of lists and mappings)",
+                     BD_CASE_MAXDEPTH);
+      else if (id == -2)
+        rc = ld_fail(l, &ev.start_mark, "too large (more than %d YAML nodes with aliases expanded)",
+                     BD_CASE_MAXNODES);
+      else if (id == 0)
+        rc = ld_fail(l, &ev.start_mark, "out of memory reading YAML");
+      else
+        yaml_document_get_node(doc, id)->start_mark = ev.start_mark;
+      break;
+    }
+    case YAML_SCALAR_EVENT:
+      if ((rc = ld_tag(l, &ev, ev.data.scalar.tag))) break;
+      if (ld_nodes(l) >= BD_CASE_MAXNODES) {
+        rc = ld_fail(l, &ev.start_mark, "too large (more than %d YAML nodes)", BD_CASE_MAXNODES);
+        break;
+      }
+      if (ev.data.scalar.length > INT_MAX ||
+          !(id = yaml_document_add_scalar(doc, NULL, ev.data.scalar.value, (int)ev.data.scalar.length,
+                                          ev.data.scalar.style))) {
+        rc = ld_fail(l, &ev.start_mark, "out of memory reading YAML");
+        break;
+      }
+      anchor = ev.data.scalar.anchor;
+      break;
+    case YAML_SEQUENCE_START_EVENT:
+    case YAML_MAPPING_START_EVENT: {
+      int seq = ev.type == YAML_SEQUENCE_START_EVENT;
+      if ((rc = ld_tag(l, &ev, seq ? ev.data.sequence_start.tag : ev.data.mapping_start.tag))) break;
+      if (l->depth >= BD_CASE_MAXDEPTH) {
+        rc = ld_fail(l, &ev.start_mark, "nested too deeply (more than %d levels of lists and mappings)",
+                     BD_CASE_MAXDEPTH);
+        break;
+      }
+      if (ld_nodes(l) >= BD_CASE_MAXNODES) {
+        rc = ld_fail(l, &ev.start_mark, "too large (more than %d YAML nodes)", BD_CASE_MAXNODES);
+        break;
+      }
+      id = seq ? yaml_document_add_sequence(doc, NULL, ev.data.sequence_start.style)
+               : yaml_document_add_mapping(doc, NULL, ev.data.mapping_start.style);
+      if (!id) {
+        rc = ld_fail(l, &ev.start_mark, "out of memory reading YAML");
+        break;
+      }
+      yaml_document_get_node(doc, id)->start_mark = ev.start_mark;
+      if (ld_attach(l, id)) {
+        rc = ld_fail(l, &ev.start_mark, "out of memory reading YAML");
+        break;
+      }
+      ldframe *f = &l->stack[l->depth++];
+      f->id = id, f->key = f->lastkey = 0, f->items = 0, f->anchor = NULL;
+      anchor = seq ? ev.data.sequence_start.anchor : ev.data.mapping_start.anchor;
+      if (anchor) {
+        size_t n = strlen((const char *)anchor);
+        if (!(f->anchor = malloc(n + 1))) {
+          rc = ld_fail(l, &ev.start_mark, "out of memory reading YAML");
+          break;
+        }
+        memcpy(f->anchor, anchor, n + 1);
+      }
+      id = 0; /* attached already; its anchor is registered when it is complete */
+      break;
+    }
+    case YAML_SEQUENCE_END_EVENT:
+    case YAML_MAPPING_END_EVENT: {
+      ldframe *f = &l->stack[--l->depth];
+      yaml_document_get_node(doc, f->id)->end_mark = ev.end_mark;
+      if (f->anchor) {
+        if (ld_anchor(l, (const yaml_char_t *)f->anchor, f->id))
+          rc = ld_fail(l, &ev.start_mark, "out of memory reading YAML");
+        free(f->anchor);
+        f->anchor = NULL;
+      }
+      break;
+    }
+    default:
+      break;
+    }
+    if (!rc && id > 0) {
+      yaml_node_t *n = yaml_document_get_node(doc, id);
+      if (ev.type == YAML_SCALAR_EVENT) n->start_mark = ev.start_mark, n->end_mark = ev.end_mark;
+      if (ld_attach(l, id) || ld_anchor(l, anchor, id)) rc = ld_fail(l, &ev.start_mark, "out of memory reading YAML");
+    }
+    yaml_event_delete(&ev);
+  }
+  for (int k = 0; k < l->nanc; k++) free(l->anc[k].name);
+  free(l->anc);
+  for (int i = 0; i < l->depth; i++) free(l->stack[i].anchor);
+  if (rc) yaml_document_delete(doc);
+  return rc;
+}
+
+/* Line and column (0-based) of a byte offset in the text, for reader errors. */
+static void offset_mark(const char *buf, size_t len, size_t off, yaml_mark_t *m) {
   m->index = off, m->line = 0, m->column = 0;
-  rewind(f);
-  for (size_t i = 0; i < off; i++) {
-    int ch = getc(f);
-    if (ch == EOF) break;
-    if (ch == '\n')
+  for (size_t i = 0; i < off && i < len; i++) {
+    if (buf[i] == '\n')
       m->line++, m->column = 0;
     else
       m->column++;
   }
 }
 
-static int yaml_fail(cx *c, yaml_parser_t *ps, FILE *f) {
+/* A parser error (e->parser) or one of ours, as "FILE:LINE:COL: ..." */
+static int load_fail(cx *c, const yaml_parser_t *ps, const lderr *e, const char *buf, size_t len) {
+  if (!e->parser) return fail_mark(c, &e->mark, NULL, "%s", e->msg);
   switch (ps->error) {
   case YAML_MEMORY_ERROR:
     return fail_mark(c, NULL, NULL, "out of memory reading YAML");
   case YAML_READER_ERROR: {
     yaml_mark_t m;
-    offset_mark(f, ps->problem_offset, &m);
+    offset_mark(buf, len, ps->problem_offset, &m);
     return fail_mark(c, &m, NULL, "malformed YAML: %s", ps->problem ? ps->problem : "read error");
   }
   default:
@@ -1368,42 +1786,58 @@ static int yaml_fail(cx *c, yaml_parser_t *ps, FILE *f) {
   }
 }
 
+/* Load the (single) YAML document of a case held in memory. */
+static int load_buffer(cx *c, const char *buf, size_t len, yaml_document_t *doc) {
+  yaml_parser_t ps;
+  lderr e;
+  if (len > BD_CASE_MAXBYTES)
+    return fail_mark(c, NULL, NULL, "expected a case file of at most %d bytes, got %zu", BD_CASE_MAXBYTES, len);
+  if (!yaml_parser_initialize(&ps)) return fail_mark(c, NULL, NULL, "out of memory reading YAML");
+  yaml_parser_set_input_string(&ps, (const unsigned char *)buf, len);
+  int rc = ld_run(&ps, doc, &e) ? load_fail(c, &ps, &e, buf, len) : 0;
+  yaml_parser_delete(&ps);
+  return rc;
+}
+
+/* The whole file, at most BD_CASE_MAXBYTES bytes, into *buf (malloc'd). */
+static int read_file(cx *c, const char *path, char **buf, size_t *len) {
+  struct stat st;
+  *buf = NULL, *len = 0;
+  FILE *f = fopen(path, "rb");
+  if (!f) return fail_mark(c, NULL, NULL, "cannot open: %s", strerror(errno));
+  if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+    fclose(f);
+    return fail_mark(c, NULL, NULL, "cannot open: %s", strerror(EISDIR));
+  }
+  char *b = malloc((size_t)BD_CASE_MAXBYTES + 1);
+  if (!b) {
+    fclose(f);
+    return fail_mark(c, NULL, NULL, "out of memory");
+  }
+  size_t n = fread(b, 1, (size_t)BD_CASE_MAXBYTES + 1, f);
+  int bad = ferror(f);
+  fclose(f);
+  if (bad) {
+    free(b);
+    return fail_mark(c, NULL, NULL, "cannot read: %s", strerror(errno ? errno : EIO));
+  }
+  if (n > BD_CASE_MAXBYTES) {
+    free(b);
+    return fail_mark(c, NULL, NULL, "expected a case file of at most %d bytes, got more", BD_CASE_MAXBYTES);
+  }
+  *buf = b, *len = n;
+  return 0;
+}
+
 /* Load the (single) YAML document of a case file.  0, or 2 with err set;
  * on success the caller owns *doc (yaml_document_delete). */
 int bd_case_load(const char *path, yaml_document_t *doc, char *err, size_t errlen) {
   cx c = {path, doc, NULL, err, errlen, 0, NULL};
-  struct stat st;
-  FILE *f = fopen(path, "rb");
-  if (!f) return fail_mark(&c, NULL, NULL, "cannot open: %s", strerror(errno));
-  if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
-    fclose(f);
-    return fail_mark(&c, NULL, NULL, "cannot open: %s", strerror(EISDIR));
-  }
-  yaml_parser_t ps;
-  if (!yaml_parser_initialize(&ps)) {
-    fclose(f);
-    return fail_mark(&c, NULL, NULL, "out of memory reading YAML");
-  }
-  yaml_parser_set_input_file(&ps, f);
-  int rc = 0;
-  if (!yaml_parser_load(&ps, doc)) {
-    rc = yaml_fail(&c, &ps, f); /* libyaml has already emptied doc */
-  } else {
-    yaml_document_t more;
-    if (!yaml_parser_load(&ps, &more)) {
-      rc = yaml_fail(&c, &ps, f);
-      yaml_document_delete(doc);
-    } else {
-      yaml_node_t *r2 = yaml_document_get_root_node(&more);
-      if (r2 && yaml_document_get_root_node(doc)) {
-        rc = fail(&c, r2, NULL, "expected a single YAML document, got a second one");
-        yaml_document_delete(doc);
-      }
-      yaml_document_delete(&more);
-    }
-  }
-  yaml_parser_delete(&ps);
-  fclose(f);
+  char *buf;
+  size_t len;
+  if (read_file(&c, path, &buf, &len)) return 2;
+  int rc = load_buffer(&c, buf, len, doc);
+  free(buf);
   return rc;
 }
 
@@ -1428,8 +1862,9 @@ int bd_case_from_doc(yaml_document_t *doc, const char *path, bd_spec *s, char *e
 /* ------------------------------------------------------- overrides --- */
 
 #define MAXSEG 64          /* components of an override's key */
-#define GRAFT_DEPTH 64     /* nesting of an override's value */
+#define GRAFT_DEPTH BD_CASE_MAXDEPTH /* nesting of an override's value */
 #define GRAFT_NODES 100000 /* nodes in one override's value */
+#define GRAFT_BYTES 65536  /* characters of an override's value */
 
 /* One component of a dotted key: a mapping key (name, len) or a list index. */
 typedef struct kseg {
@@ -1519,34 +1954,35 @@ static int graft_copy(yaml_document_t *dst, yaml_document_t *src, int id, int de
  * `key:` does in a file). */
 static int graft_value(cx *c, int k, const char *key, const char *text, int *id) {
   yaml_parser_t ps;
-  yaml_document_t vd, more;
+  yaml_document_t vd;
+  lderr e;
   int rc = 0, why = 1;
   long budget = GRAFT_NODES;
+  size_t len = strlen(text);
+  if (len > GRAFT_BYTES) return fail_set(c, k, key, "value longer than %d characters", GRAFT_BYTES);
   if (!yaml_parser_initialize(&ps)) return fail_set(c, k, key, "out of memory");
-  yaml_parser_set_input_string(&ps, (const unsigned char *)text, strlen(text));
-  if (!yaml_parser_load(&ps, &vd)) {
-    rc = fail_set(c, k, key, "malformed YAML value: %s", ps.problem ? ps.problem : "error");
+  yaml_parser_set_input_string(&ps, (const unsigned char *)text, len);
+  if (ld_run(&ps, &vd, &e)) {
+    if (e.parser)
+      rc = fail_set(c, k, key, "malformed YAML value: %s", ps.problem ? ps.problem : "error");
+    else if (!strncmp(e.msg, "expected a single", 17))
+      rc = fail_set(c, k, key, "expected a single YAML value, got more than one document");
+    else if (!strncmp(e.msg, "nested", 6) || !strncmp(e.msg, "too large", 9) || !strncmp(e.msg, "alias", 5))
+      rc = fail_set(c, k, key, "value %s", e.msg);
+    else
+      rc = fail_set(c, k, key, "%s", e.msg);
     yaml_parser_delete(&ps);
     return rc;
   }
-  if (!yaml_parser_load(&ps, &more)) {
-    rc = fail_set(c, k, key, "malformed YAML value: %s", ps.problem ? ps.problem : "error");
-  } else {
-    if (yaml_document_get_root_node(&more))
-      rc = fail_set(c, k, key, "expected a single YAML value, got more than one document");
-    yaml_document_delete(&more);
-  }
-  if (!rc) {
-    if (yaml_document_get_root_node(&vd))
-      *id = graft_copy(c->doc, &vd, 1, 0, &budget, &why);
-    else
-      *id = yaml_document_add_scalar(c->doc, NULL, (const yaml_char_t *)"", 0, YAML_PLAIN_SCALAR_STYLE);
-    if (!*id)
-      rc = fail_set(c, k, key, "%s",
-                    why == 2   ? "value nested too deeply"
-                    : why == 3 ? "value too large"
-                               : "out of memory");
-  }
+  if (yaml_document_get_root_node(&vd))
+    *id = graft_copy(c->doc, &vd, 1, 0, &budget, &why);
+  else
+    *id = yaml_document_add_scalar(c->doc, NULL, (const yaml_char_t *)"", 0, YAML_PLAIN_SCALAR_STYLE);
+  if (!*id)
+    rc = fail_set(c, k, key, "%s",
+                  why == 2   ? "value nested too deeply"
+                  : why == 3 ? "value too large"
+                             : "out of memory");
   yaml_document_delete(&vd);
   yaml_parser_delete(&ps);
   return rc;
@@ -1631,12 +2067,12 @@ static int apply_set(cx *c, int k) {
 
 /* Load a case and apply the overrides; on success the caller owns *doc and
  * gr->first (free). */
-static int load_set(const char *path, const char *const *sets, int nsets, yaml_document_t *doc,
-                    graft *gr, char *err, size_t errlen) {
+static int load_set(const char *path, const char *buf, size_t len, const char *const *sets, int nsets,
+                    yaml_document_t *doc, graft *gr, char *err, size_t errlen) {
   cx c = {path, doc, NULL, err, errlen, 0, gr};
   gr->sets = sets, gr->nsets = nsets, gr->first = NULL;
   if (nsets < 0 || (nsets > 0 && !sets)) return fail_mark(&c, NULL, NULL, "bad override list");
-  if (bd_case_load(path, doc, err, errlen)) return 2;
+  if (buf ? load_buffer(&c, buf, len, doc) : bd_case_load(path, doc, err, errlen)) return 2;
   gr->first = malloc(((size_t)nsets + 1) * sizeof *gr->first);
   if (!gr->first) {
     yaml_document_delete(doc);
@@ -1663,13 +2099,26 @@ static int load_set(const char *path, const char *const *sets, int nsets, yaml_d
   return 0;
 }
 
+int bd_case_read_buffer(const char *name, const char *buf, size_t len, const char *const *sets, int nsets,
+                        bd_spec *s, char *err, size_t errlen) {
+  yaml_document_t doc;
+  graft gr;
+  if (err && errlen) err[0] = 0;
+  bd_spec_init(s);
+  if (load_set(name, buf ? buf : "", buf ? len : 0, sets, nsets, &doc, &gr, err, errlen)) return 2;
+  int rc = from_doc(&doc, name, &gr, s, err, errlen);
+  yaml_document_delete(&doc);
+  free(gr.first);
+  return rc;
+}
+
 int bd_case_read_set(const char *path, const char *const *sets, int nsets, bd_spec *s, char *err,
                      size_t errlen) {
   yaml_document_t doc;
   graft gr;
   if (err && errlen) err[0] = 0;
   bd_spec_init(s);
-  if (load_set(path, sets, nsets, &doc, &gr, err, errlen)) return 2;
+  if (load_set(path, NULL, 0, sets, nsets, &doc, &gr, err, errlen)) return 2;
   int rc = from_doc(&doc, path, &gr, s, err, errlen);
   yaml_document_delete(&doc);
   free(gr.first);
@@ -1678,6 +2127,35 @@ int bd_case_read_set(const char *path, const char *const *sets, int nsets, bd_sp
 
 int bd_case_read(const char *path, bd_spec *s, char *err, size_t errlen) {
   return bd_case_read_set(path, NULL, 0, s, err, errlen);
+}
+
+/* "FILE:LINE:COL: KEY: MSG" (or "FILE: --set K=V: KEY: MSG") for a message
+ * "KEY: MSG" about a case that reads (bd_model_validate's, after compile);
+ * a key the file does not give is placed at its section, else at the top. */
+int bd_case_locate(const char *path, const char *const *sets, int nsets, const char *msg, char *err,
+                   size_t errlen) {
+  yaml_document_t doc;
+  graft gr;
+  char key[PATHMAX], sec[PATHMAX], e2[8];
+  const char *colon = strstr(msg, ": ");
+  size_t kl = colon ? (size_t)(colon - msg) : 0;
+  if (!colon || kl >= sizeof key || load_set(path, NULL, 0, sets, nsets, &doc, &gr, e2, sizeof e2)) {
+    snprintf(err, errlen, "%s: %s", path, msg);
+    return 2;
+  }
+  cx c = {path, &doc, NULL, err, errlen, 0, &gr};
+  memcpy(key, msg, kl);
+  key[kl] = 0;
+  yaml_node_t *n = bd_case_find(&doc, key);
+  if (!n) {
+    snprintf(sec, sizeof sec, "%.*s", (int)strcspn(key, ".["), key);
+    n = bd_case_find(&doc, sec);
+    if (!n) n = yaml_document_get_root_node(&doc);
+  }
+  fail(&c, n, key, "%s", colon + 2);
+  yaml_document_delete(&doc);
+  free(gr.first);
+  return 2;
 }
 
 /* ------------------------------------------------------ case as run --- */
@@ -1711,7 +2189,7 @@ int bd_case_write_set(const char *path, const char *const *sets, int nsets, cons
   const char *out = out_path ? out_path : "(stdout)";
   cx c = {out, &doc, NULL, err, errlen, 0, NULL};
   if (err && errlen) err[0] = 0;
-  if (load_set(path, sets, nsets, &doc, &gr, err, errlen)) return 2;
+  if (load_set(path, NULL, 0, sets, nsets, &doc, &gr, err, errlen)) return 2;
   /* validate: the file written is a case that reads back to the same spec */
   int rc = from_doc(&doc, path, &gr, &s, err, errlen);
   free(gr.first);

@@ -1,7 +1,10 @@
 /* boomdyn command line (DESIGN.md section 5).  Exit status: 0 success, 1 a run
- * that failed, 2 bad input. */
+ * that failed, 2 bad input, 128 + signal a run stopped by SIGINT, SIGTERM or
+ * SIGHUP (its files written up to then, summary.json "exit": "interrupted"). */
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,11 +22,39 @@ static void usage(FILE *f) {
           "STATE: 2N numbers q_1..q_N u_1..u_N (tip first); accel prints u'_1..u'_N.\n");
 }
 
-static int parse_time(const char *s, double *t) {
-  char *end;
-  errno = 0;
-  *t = strtod(s, &end);
-  return (end == s || *end || errno || !isfinite(*t)) ? 1 : 0;
+/* The signal that asked the run to stop (0: none); set by on_signal only. */
+static volatile sig_atomic_t stop_signal = 0;
+
+static void on_signal(int sig) { stop_signal = sig; }
+
+/* SIGINT, SIGTERM, SIGHUP stop a run at its next step; a second one of them
+ * ends the process at once (SA_RESETHAND: the default action again). */
+static void catch_signals(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  sigaction(SIGHUP, &sa, NULL);
+}
+
+static const char *signal_name(int sig) {
+  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : sig == SIGHUP ? "SIGHUP" : "a signal";
+}
+
+/* The case reader's number rule (bd_parse_number). */
+static int parse_time(const char *s, double *t) { return bd_parse_number(s, strlen(s), t) ? 1 : 0; }
+
+/* Text for a message: control characters as '?', at most 40 characters. */
+static void shown(const char *s, size_t len, char *buf, size_t cap) {
+  size_t j = 0;
+  for (size_t i = 0; i < len && j + 4 < cap; i++) {
+    if (i == 40) { memcpy(buf + j, "...", 3); j += 3; break; }
+    buf[j++] = (unsigned char)s[i] < 0x20 || s[i] == 0x7f ? '?' : s[i];
+  }
+  buf[j] = 0;
 }
 
 #define MAXSET 256
@@ -49,6 +80,11 @@ static int parse_cli(int argc, char **argv, cli *c) {
       }
     } else if (!strcmp(argv[i], "-o") && i + 1 < argc && !strcmp(c->cmd, "run")) {
       c->outdir = argv[++i];
+      if (!*c->outdir || strlen(c->outdir) > BD_OUTDIR_MAX) {
+        fprintf(stderr, "boomdyn: -o: expected a folder path of 1 to %d characters, got %zu\n", BD_OUTDIR_MAX,
+                strlen(c->outdir));
+        return 2;
+      }
     } else if (!strcmp(argv[i], "--set") && i + 1 < argc) {
       if (c->nset == MAXSET) { fprintf(stderr, "boomdyn: more than %d --set options\n", MAXSET); return 2; }
       c->set[c->nset++] = argv[++i];
@@ -78,8 +114,17 @@ static bd_model *load(const cli *c, char *err, size_t errlen) {
   if (bd_case_read_set(file, c->set, c->nset, &s, err, errlen)) { bd_spec_free(&s); return NULL; }
   char cerr[512];
   bd_model *m = bd_model_compile(&s, cerr, sizeof cerr);
-  if (!m) snprintf(err, errlen, "%s: %s", file, cerr);
   bd_spec_free(&s);
+  if (!m) {
+    snprintf(err, errlen, "%s: %s", file, cerr);
+    return NULL;
+  }
+  /* limits that need the model: history rows, a singular initial state */
+  if (bd_model_validate(m, cerr, sizeof cerr, NULL)) {
+    bd_case_locate(file, c->set, c->nset, cerr, err, errlen);
+    bd_model_free(m);
+    return NULL;
+  }
   return m;
 }
 
@@ -89,22 +134,54 @@ static int cmd_accel(const bd_model *m, const cli *c) {
   int N = in.N, rc = 0;
   double *y = malloc(2 * (size_t)N * sizeof(double)), *ud = malloc((size_t)N * sizeof(double));
   if (!y || !ud) { fprintf(stderr, "boomdyn: out of memory\n"); free(y); free(ud); return 1; }
-  char tok[128];
-  int cnt = 0;
-  while (scanf("%127s", tok) == 1) {
-    char *end;
-    double v = strtod(tok, &end);
-    if (*end || end == tok || !isfinite(v)) {
-      fprintf(stderr, "boomdyn: stdin: value %d: expected a finite number, got '%s'\n", cnt + 1, tok);
+  /* STATE: whitespace-separated numbers under the case reader's number rule,
+   * read byte by byte (no token is cut or split, a NUL byte is an error) */
+  char tok[BD_NUMBER_MAXLEN + 1], sh[64];
+  size_t len = 0;
+  long cnt = 0, byte = 0;
+  for (int ch = 0; ch != EOF; byte++) {
+    ch = getchar();
+    if (ch == 0) {
+      fprintf(stderr, "boomdyn: stdin: byte %ld: expected numbers separated by white space, got a NUL byte\n",
+              byte + 1);
+      rc = 2;
+      goto done;
+    }
+    if (ch != EOF && !isspace(ch)) {
+      if (len == BD_NUMBER_MAXLEN) {
+        tok[len] = 0;
+        shown(tok, len, sh, sizeof sh);
+        fprintf(stderr, "boomdyn: stdin: value %ld: expected a number of at most %d characters, got '%s'\n",
+                cnt + 1, BD_NUMBER_MAXLEN, sh);
+        rc = 2;
+        goto done;
+      }
+      tok[len++] = (char)ch;
+      continue;
+    }
+    if (!len) continue;
+    double v;
+    int pr = bd_parse_number(tok, len, &v);
+    if (pr) {
+      shown(tok, len, sh, sizeof sh);
+      fprintf(stderr, "boomdyn: stdin: value %ld: expected a finite number in decimal notation%s, got '%s'\n",
+              cnt + 1, pr == -2 ? " within the range of a double" : "", sh);
       rc = 2;
       goto done;
     }
     if (cnt < 2 * N) y[cnt] = v;
     cnt++;
+    len = 0;
+    if (cnt > 2 * N) break;
+  }
+  if (ferror(stdin)) {
+    fprintf(stderr, "boomdyn: stdin: cannot read: %s\n", strerror(errno));
+    rc = 2;
+    goto done;
   }
   if (cnt != 2 * N) {
-    fprintf(stderr, "boomdyn: stdin: expected 2N = %d numbers (q_1..q_N u_1..u_N) for N = %d, got %d\n",
-            2 * N, N, cnt);
+    fprintf(stderr, "boomdyn: stdin: expected 2N = %d numbers (q_1..q_N u_1..u_N) for N = %d, got %s%ld\n",
+            2 * N, N, cnt > 2 * N ? "more than " : "", cnt > 2 * N ? 2L * N : cnt);
     rc = 2;
     goto done;
   }
@@ -123,7 +200,18 @@ static int cmd_accel(const bd_model *m, const cli *c) {
     rc = 1;
     goto done;
   }
+  for (int k = 0; k < N; k++)
+    if (!isfinite(ud[k])) {
+      fprintf(stderr, "boomdyn: t = %.9g: the acceleration of hinge %d is not finite (%g): the state is beyond "
+                      "what double precision can evaluate\n", c->t, k + 1, ud[k]);
+      rc = 1;
+      goto done;
+    }
   for (int k = 0; k < N; k++) printf("%.17g\n", ud[k]);
+  if (fflush(stdout) || ferror(stdout)) {
+    fprintf(stderr, "boomdyn: stdout: cannot write: %s\n", strerror(errno));
+    rc = 1;
+  }
 done:
   free(y);
   free(ud);
@@ -131,11 +219,27 @@ done:
 }
 
 static int cmd_run(const bd_model *m, const cli *c) {
-  char dir[1024];
-  if (c->outdir) snprintf(dir, sizeof dir, "%s", c->outdir);
-  else snprintf(dir, sizeof dir, "out/%s", m->name);
+  char dir[BD_OUTDIR_MAX + 8], err[1024];
+  if (c->outdir) {
+    snprintf(dir, sizeof dir, "%s", c->outdir);
+  } else {
+    /* out/NAME: the name must be one plain folder name */
+    if (!strcmp(m->name, ".") || !strcmp(m->name, "..") || strchr(m->name, '/') ||
+        strlen(m->name) + 4 > BD_OUTDIR_MAX) {
+      fprintf(stderr, "boomdyn: %s: name: '%s' cannot name the output folder out/NAME: give -o DIR\n", c->file,
+              m->name);
+      return 2;
+    }
+    snprintf(dir, sizeof dir, "out/%s", m->name);
+  }
   if (m->t_end < 0) {
     fprintf(stderr, "boomdyn: %s: run.t_end: expected an end time in s (required without a deployment)\n", c->file);
+    return 2;
+  }
+  /* one folder, one run: the lock, then nothing of an earlier run is left */
+  bd_outdir od;
+  if (bd_outdir_claim(dir, c->file, &od, err, sizeof err)) {
+    fprintf(stderr, "boomdyn: %s\n", err);
     return 2;
   }
   bd_run_opts o;
@@ -143,17 +247,28 @@ static int cmd_run(const bd_model *m, const cli *c) {
   o.outdir = dir;
   o.method_dense = !strcmp(c->method, "dense");
   o.progress = !c->quiet && isatty(fileno(stderr));
+  o.stop = &stop_signal;
   bd_run_result r;
   int rc = bd_run(m, &o, &r);
   if (rc == 2) {
     fprintf(stderr, "boomdyn: %s: %s\n", c->file, r.reason);
+    bd_outdir_release(&od);
     return 2;
   }
   /* the exact case as run, overrides applied: rerunning it reproduces the results */
-  char cpath[1100], err[1024];
+  char cpath[BD_OUTDIR_MAX + 32];
   snprintf(cpath, sizeof cpath, "%s/case.yaml", dir);
-  if (bd_case_write_set(c->file, c->set, c->nset, cpath, err, sizeof err))
-    fprintf(stderr, "boomdyn: warning: %s\n", err);
+  if (bd_case_write_set(c->file, c->set, c->nset, cpath, err, sizeof err)) {
+    fprintf(stderr, "boomdyn: %s\n", err);
+    if (rc == 0) rc = 1;
+  }
+  if (rc == BD_RUN_INTERRUPTED) {
+    int sig = stop_signal ? stop_signal : SIGINT;
+    fprintf(stderr, "boomdyn: %s: interrupted by %s at t = %.9g s; results up to then in %s/\n", c->file,
+            signal_name(sig), r.t_reached, dir);
+    bd_outdir_release(&od);
+    return 128 + sig;
+  }
   if (rc == 1) fprintf(stderr, "boomdyn: run failed: %s\n", r.reason);
   if (!c->quiet || rc)
     fprintf(stderr,
@@ -161,6 +276,7 @@ static int cmd_run(const bd_model *m, const cli *c) {
             "%.4g m at t = %.6g s; results in %s/\n",
             c->file, rc ? "failed" : "completed", r.wall, r.st.steps, r.st.extrusions, r.st.retractions,
             r.max_tip_defl, r.t_max_tip_defl, dir);
+  bd_outdir_release(&od);
   return rc;
 }
 
@@ -221,6 +337,7 @@ int main(int argc, char **argv) {
     bd_model_print(m, &in, stdout);
     rc = 0;
   } else if (!strcmp(c.cmd, "run")) {
+    catch_signals();
     rc = cmd_run(m, &c);
   } else {
     rc = cmd_accel(m, &c);

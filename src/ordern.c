@@ -322,7 +322,7 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     const double *Y = &ws->Y[6 * k];
     double *Z = &ws->Z[6 * k];
     double mkk = project_z(m, k, PA, PB, PD, Y, Z) + (armature ? armature[k] : 0.0);
-    if (!(mkk > 0)) return -1;
+    if (!(mkk > 0)) return ws->pivot_fail = k, -1;
     /* Eq. (11c) with correction (d): f_k = Y^T X - tau_k, tau_k applied by i on k */
     double fk = y_dot(m, k, Y, X) - bd_hinge_torque(m, in, k, q[k], u[k]);
     ws->dinv[k] = 1.0 / mkk;
@@ -382,7 +382,7 @@ int bd_ordern_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const
     }
     double *Z = &ws->Z[6 * k];
     double mkk = project_z(m, k, PA, PB, PD, &ws->Y[6 * k], Z) + (armature ? armature[k] : 0.0);
-    if (!(mkk > 0)) return -1;
+    if (!(mkk > 0)) return ws->pivot_fail = k, -1;
     ws->dinv[k] = 1.0 / mkk;
     if (k == N - 1) break;
     articulate(m, ws, k, PA, PB, PD, Z);

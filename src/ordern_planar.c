@@ -137,7 +137,7 @@ int bd_planar_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     }
     double *Z = &ws->Z[6 * k];
     double mkk = planar_z(P, r2, Z) + (armature ? armature[k] : 0.0); /* Eqs. 11a-b */
-    if (!(mkk > 0)) return -1;
+    if (!(mkk > 0)) return ws->pivot_fail = k, -1;
     double fk = X[0] * r2[1] - X[1] * r2[0] + X[5] - bd_hinge_torque(m, in, k, q[k], u[k]); /* Eq. 11c (d) */
     ws->dinv[k] = 1.0 / mkk;
     ws->f[k] = fk;
@@ -189,7 +189,7 @@ int bd_planar_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const
     if (!m->inert[k]) { P[0] += m->mass[k]; P[3] += m->mass[k]; P[5] += m->inertia[9 * k + 8]; }
     double *Z = &ws->Z[6 * k];
     double mkk = planar_z(P, r2, Z) + (armature ? armature[k] : 0.0);
-    if (!(mkk > 0)) return -1;
+    if (!(mkk > 0)) return ws->pivot_fail = k, -1;
     ws->dinv[k] = 1.0 / mkk;
     if (k == N - 1) break;
     planar_articulate(ws, k, P, Z);

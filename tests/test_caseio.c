@@ -326,7 +326,7 @@ START_TEST(test_wisp_like) {
       "    frequency: 1.0\n"
       "  anchor: {direction: [0, 0, -3], d: 2.5E0}\n"
       "  attitude: [[0, -1, 0], [1, 0, 0], [0, 0, 1]]\n"
-      "gravity: [+1, -2.5, 1e10]\n";
+      "gravity: [+1, -2.5, 1e3]\n";
   char path[512];
   bd_spec s;
   write_case("wisp_case.yaml", text, path, sizeof path);
@@ -363,7 +363,7 @@ START_TEST(test_wisp_like) {
   ck_close(s.C_NB0[3], 1.0);
   ck_close(s.gravity[0], 1.0);
   ck_close(s.gravity[1], -2.5);
-  ck_close(s.gravity[2], 1e10);
+  ck_close(s.gravity[2], 1e3);
   bd_spec_free(&s);
 }
 END_TEST
@@ -695,9 +695,13 @@ END_TEST
 
 /* Number syntax: accepted forms parse like strtod, the rest give an error
  * at the value (line 3, column 13 of the template). */
-static const char *const num_ok[] = {"1", "-0", "0.0", "1e10", "1.96491e10", "2.5E-3", ".5", "+3", "7."};
+static const char *const num_ok[] = {"1", "-0", "0.0", "1e5", "1.96491e5", "2.5E-3", ".5", "+3", "7.",
+                                     "0.0000000000000000000000000000000000000000000000000000001e52"};
 static const char *const num_bad[] = {".inf", "inf", "nan", "0x10", "1_000", "1.0abc", "1e", "--1",
-                                      "1:30", "~", "null", "'1'", "\"2\"", "[1]", "{a: 1}", "1e999"};
+                                      "1:30", "~", "null", "'1'", "\"2\"", "[1]", "{a: 1}", "1e999",
+                                      "1e-400", "0x1p3",
+                                      /* 65 characters: longer than any number needs */
+                                      "10000000000000000000000000000000000000000000000000000000000000000"};
 
 START_TEST(test_number_ok) {
   char text[256], path[512], err[ERRLEN];

@@ -1,0 +1,153 @@
+/* One folder, one run (README, "Faults").  A run claims its output folder
+ * with an exclusive flock on DIR/.boomdyn.lock, which holds the claimant's
+ * pid and case; a second run into the folder refuses and names the holder.
+ * The kernel drops the lock when its process ends, however it ends, so a
+ * crashed run leaves no stale lock (only the file, which the next run reuses).
+ * Having claimed the folder, the run removes the files an earlier run left
+ * there (results, temporaries, the plots of scripts/plot.sh) so that nothing
+ * of it survives beside the new files; files boomdyn does not write (a
+ * sweep's run.log, the user's own) are left alone. */
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "boomdyn.h"
+
+#define LOCKNAME ".boomdyn.lock"
+
+/* What a run (boomdyn run, scripts/plot.sh) writes into its folder. */
+static const char *const results[] = {
+    "history.csv", "events.csv", "summary.json", "shapes.csv", "case.yaml",
+    ".history.csv.tmp", ".events.csv.tmp", ".summary.json.tmp", ".shapes.csv.tmp", ".case.yaml.tmp",
+};
+static const char *const plots[] = {"deflection", "tip_xyz", "tip_path3d", "shapes", "energy", "moment"};
+
+static int mkdirs(const char *dir) {
+  char buf[BD_OUTDIR_MAX + 1];
+  size_t n = strlen(dir);
+  if (n > BD_OUTDIR_MAX) return errno = ENAMETOOLONG, -1;
+  memcpy(buf, dir, n + 1);
+  for (char *p = buf + 1; *p; p++) {
+    if (*p != '/') continue;
+    *p = 0;
+    if (mkdir(buf, 0777) && errno != EEXIST) return -1;
+    *p = '/';
+  }
+  if (mkdir(buf, 0777) && errno != EEXIST) return -1;
+  struct stat st;
+  if (stat(buf, &st)) return -1;
+  if (!S_ISDIR(st.st_mode)) return errno = ENOTDIR, -1;
+  return 0;
+}
+
+/* The holder's line from the lock file, printable, or "unknown". */
+static void holder(int fd, char *buf, size_t len) {
+  ssize_t n = pread(fd, buf, len - 1, 0);
+  if (n <= 0) {
+    snprintf(buf, len, "a run that has not yet said which");
+    return;
+  }
+  buf[n] = 0;
+  buf[strcspn(buf, "\n")] = 0;
+  for (char *p = buf; *p; p++)
+    if ((unsigned char)*p < 0x20 || *p == 0x7f) *p = '?';
+}
+
+static int remove_earlier(const char *dir, char *err, size_t errlen) {
+  char p[BD_OUTDIR_MAX + 64];
+  for (size_t i = 0; i < sizeof results / sizeof results[0]; i++) {
+    snprintf(p, sizeof p, "%s/%s", dir, results[i]);
+    if (unlink(p) && errno != ENOENT) {
+      snprintf(err, errlen, "%s: cannot remove the earlier run's file: %s", p, strerror(errno));
+      return -1;
+    }
+  }
+  for (size_t i = 0; i < sizeof plots / sizeof plots[0]; i++)
+    for (int gp = 0; gp < 2; gp++) {
+      snprintf(p, sizeof p, "%s/plots/%s.png%s", dir, plots[i], gp ? ".gp" : "");
+      if (unlink(p) && errno != ENOENT) {
+        snprintf(err, errlen, "%s: cannot remove the earlier run's file: %s", p, strerror(errno));
+        return -1;
+      }
+    }
+  snprintf(p, sizeof p, "%s/plots", dir);
+  if (rmdir(p) && errno != ENOENT && errno != ENOTEMPTY && errno != EEXIST) {
+    snprintf(err, errlen, "%s: cannot remove the earlier run's folder: %s", p, strerror(errno));
+    return -1;
+  }
+  return 0;
+}
+
+int bd_outdir_claim(const char *dir, const char *who, bd_outdir *od, char *err, size_t errlen) {
+  od->fd = -1;
+  od->lock[0] = 0;
+  if (strlen(dir) > BD_OUTDIR_MAX) {
+    snprintf(err, errlen, "-o: expected a folder path of at most %d characters, got %zu", BD_OUTDIR_MAX,
+             strlen(dir));
+    return 2;
+  }
+  if (mkdirs(dir)) {
+    snprintf(err, errlen, "%s: cannot create the output folder: %s", dir, strerror(errno));
+    return 2;
+  }
+  snprintf(od->lock, sizeof od->lock, "%s/%s", dir, LOCKNAME);
+  for (int tries = 0;; tries++) {
+    int fd = open(od->lock, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) {
+      snprintf(err, errlen, "%s: cannot create the lock file: %s", od->lock, strerror(errno));
+      return 2;
+    }
+    if (flock(fd, LOCK_EX | LOCK_NB)) {
+      int e = errno;
+      char h[256];
+      if (e == EWOULDBLOCK) {
+        holder(fd, h, sizeof h);
+        snprintf(err, errlen, "%s is in use by another run (%s): wait for it to end, or give another -o", dir, h);
+      } else {
+        snprintf(err, errlen, "%s: cannot lock: %s", od->lock, strerror(e));
+      }
+      close(fd);
+      return 2;
+    }
+    /* the holder before us may have removed the file after we opened it:
+     * then we locked a file nobody else will look at; take the new one */
+    struct stat a, b;
+    if (fstat(fd, &a) == 0 && stat(od->lock, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) {
+      od->fd = fd;
+      break;
+    }
+    close(fd);
+    if (tries == 20) {
+      snprintf(err, errlen, "%s: cannot lock: the lock file keeps changing", od->lock);
+      return 2;
+    }
+  }
+  char line[600], when[32] = "";
+  time_t now = time(NULL);
+  struct tm tmv;
+  if (gmtime_r(&now, &tmv)) strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tmv);
+  int n = snprintf(line, sizeof line, "pid %ld, case %s, since %s\n", (long)getpid(), who ? who : "?", when);
+  if (n > (int)sizeof line - 1) n = (int)sizeof line - 1;
+  if (ftruncate(od->fd, 0) || pwrite(od->fd, line, (size_t)n, 0) != n) {
+    snprintf(err, errlen, "%s: cannot write: %s", od->lock, strerror(errno));
+    bd_outdir_release(od);
+    return 2;
+  }
+  if (remove_earlier(dir, err, errlen)) {
+    bd_outdir_release(od);
+    return 2;
+  }
+  return 0;
+}
+
+void bd_outdir_release(bd_outdir *od) {
+  if (od->fd < 0) return;
+  unlink(od->lock); /* while still holding it (see the claim's check) */
+  close(od->fd);
+  od->fd = -1;
+}

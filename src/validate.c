@@ -1,0 +1,69 @@
+/* Limits that need the compiled model, checked before a run starts (and by
+ * `boomdyn check`): the number of history rows the run would write, and the
+ * mass matrix at the initial state (a test factorization and acceleration,
+ * the same order-n passes the run uses; a hinge with nothing outboard that
+ * has inertia about its axis gives a zero pivot m_kk, Eq. 11b). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "boomdyn.h"
+
+int bd_model_validate(const bd_model *m, char *err, size_t errlen, int *body) {
+  if (body) *body = -1;
+  /* history rows: one at the start, one per output interval, one at the end */
+  if (m->t_end > m->t_start) {
+    double dt = m->run.output_interval, span = m->t_end - m->t_start;
+    double rows = floor(span / dt) + 2;
+    if (rows > BD_MAXROWS) {
+      snprintf(err, errlen,
+               "run.output_interval: expected at most %d history rows, got %.4g rows (%.9g s from %.9g s to "
+               "%.9g s every %g s): give a larger output_interval",
+               BD_MAXROWS, rows, span, m->t_start, m->t_end, dt);
+      return -1;
+    }
+    if (dt < 1e-12 * fmax(fabs(m->t_start), fabs(m->t_end))) {
+      snprintf(err, errlen,
+               "run.output_interval: expected at least %g s (1e-12 of the end time, %.9g s), got %g s",
+               1e-12 * fmax(fabs(m->t_start), fabs(m->t_end)), m->t_end, dt);
+      return -1;
+    }
+  }
+  /* the mass matrix at the initial state */
+  bd_instant in;
+  bd_instant_fixed(m, m->t_start, &in);
+  const int N = in.N;
+  bd_work *ws = bd_work_alloc(N);
+  double *ud = malloc((size_t)(N > 0 ? N : 1) * sizeof *ud);
+  int rc = 0;
+  if (!ws || !ud) {
+    snprintf(err, errlen, "out of memory");
+    rc = -1;
+  } else if (bd_ordern_factor(m, ws, &in, m->q0, NULL)) {
+    int k = ws->pivot_fail;
+    const double *a = &m->axis[3 * k];
+    if (body) *body = m->joint[k] - 1;
+    if (m->kind == BD_CHAIN)
+      snprintf(err, errlen,
+               "chain.bodies[%d]: singular mass matrix at the initial state: nothing outboard of its hinge "
+               "about [%.3g, %.3g, %.3g] has inertia about that axis (a point mass on the hinge axis?): give "
+               "inertia about the axis or move the mass off it (r2)",
+               m->joint[k] - 1, a[0], a[1], a[2]);
+    else
+      snprintf(err, errlen, "beam: singular mass matrix at the initial state at joint %d", m->joint[k]);
+    rc = -1;
+  } else if (bd_ordern_accel(m, ws, &in, m->q0, m->u0, NULL, ud)) {
+    snprintf(err, errlen, "singular mass matrix at the initial state");
+    rc = -1;
+  } else {
+    for (int k = 0; k < N && !rc; k++)
+      if (!isfinite(ud[k])) {
+        if (body) *body = m->kind == BD_CHAIN ? m->joint[k] - 1 : -1;
+        snprintf(err, errlen, "initial: the initial state gives a non-finite acceleration of hinge %d", k + 1);
+        rc = -1;
+      }
+  }
+  bd_work_free(ws);
+  free(ud);
+  return rc;
+}
