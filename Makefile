@@ -28,7 +28,7 @@ TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(patsubst tests/%.c,$(BUILD)/%,$(TEST_SRC))
 BENCH_SRC = $(wildcard bench/*.c)
 
-.PHONY: all deps demo check unit regress bench clean
+.PHONY: all deps demo check unit regress bench fuzz clean
 all: $(BUILD)/boomdyn $(BUILD)/libboomdyn.a
 
 $(BUILD)/obj/%.o: src/%.c include/boomdyn.h $(wildcard src/*.h)
@@ -66,8 +66,15 @@ ifneq ($(SAN),1)
 	$(MAKE) regress
 endif
 
-unit: all $(TEST_BIN)
+# the fuzz harnesses' smoke test: each seed and fixture once, no crash
+REPLAY_BIN = $(BUILD)/replay_case $(BUILD)/replay_set
+unit: all $(TEST_BIN) $(REPLAY_BIN)
 	@set -e; for t in $(TEST_BIN); do echo "== $$t"; BD_BIN=$(BUILD)/boomdyn $$t; done
+	$(BUILD)/replay_case cases/*.yaml tests/bad/*.yaml
+	$(BUILD)/replay_set tests/fuzz/set_seeds/*
+
+$(BUILD)/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay.c $(BUILD)/libboomdyn.a
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) tests/fuzz/replay.c $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -o $@
 
 regress: all
 	cd tests && BD_BIN=$(abspath $(BUILD)/boomdyn) ctest --output-on-failure
@@ -87,5 +94,34 @@ $(BUILD)/bench_mujoco: bench/bench_mujoco.c $(BUILD)/libboomdyn.a
 $(BUILD)/bench_%: bench/bench_%.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -o $@
 
+# Fuzzing (libFuzzer, clang 14; Debian's clang and libclang-rt-14-dev, for
+# `make fuzz` only): the case reader and the override parser, each for
+# FUZZ_SECONDS, seeded from cases/, tests/bad/ and tests/fuzz/set_seeds/, the
+# corpora kept in build-fuzz/.  A crash stops it and leaves
+# build-fuzz/crash-* (make it a fixture in tests/bad/).
+FUZZ_SECONDS ?= 300
+FUZZ_CC ?= clang
+FUZZ_DIR = build-fuzz
+FUZZ_SAN = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+FUZZ_OBJ = $(patsubst src/%.c,$(FUZZ_DIR)/obj/%.o,$(LIB_SRC))
+
+$(FUZZ_DIR)/obj/%.o: src/%.c include/boomdyn.h $(wildcard src/*.h)
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(CPPFLAGS) $(WARN) -O1 -g $(FUZZ_SAN) -fsanitize=fuzzer-no-link -Isrc -c $< -o $@
+
+$(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJ)
+	$(FUZZ_CC) $(CPPFLAGS) $(WARN) -O1 -g $(FUZZ_SAN) -fsanitize=fuzzer $< $(FUZZ_OBJ) $(LIBS) -o $@
+
+fuzz:
+	./scripts/deps.sh clang libclang-rt-14-dev
+	$(MAKE) $(FUZZ_DIR)/fuzz_case $(FUZZ_DIR)/fuzz_set
+	mkdir -p $(FUZZ_DIR)/corpus_case $(FUZZ_DIR)/corpus_set
+	cp cases/*.yaml tests/bad/*.yaml $(FUZZ_DIR)/corpus_case/
+	cp tests/fuzz/set_seeds/* $(FUZZ_DIR)/corpus_set/
+	$(FUZZ_DIR)/fuzz_case -max_total_time=$$(( $(FUZZ_SECONDS) / 2 )) -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
+	  -dict=tests/fuzz/case.dict -artifact_prefix=$(FUZZ_DIR)/crash-case- -print_final_stats=1 $(FUZZ_DIR)/corpus_case
+	$(FUZZ_DIR)/fuzz_set -max_total_time=$$(( $(FUZZ_SECONDS) / 2 )) -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
+	  -dict=tests/fuzz/case.dict -artifact_prefix=$(FUZZ_DIR)/crash-set- -print_final_stats=1 $(FUZZ_DIR)/corpus_set
+
 clean:
-	rm -rf build build-san
+	rm -rf build build-san build-fuzz

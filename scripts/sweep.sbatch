@@ -1,6 +1,7 @@
 #!/bin/bash
 # One task of a boomdyn sweep's Slurm job array: runs line $SLURM_ARRAY_TASK_ID
-# of OUT/variants.txt (skipped when that variant's summary.json exists).
+# of OUT/variants.txt (skipped when that variant's summary.json exists and
+# does not say "interrupted").
 # Submitted by `scripts/sweep CASE key=... --slurm`, as
 #   sbatch --array=1-N%JOBS scripts/sweep.sbatch OUT /path/to/scripts/sweep [--plot]
 # Collect the results afterwards with `scripts/sweep --collect OUT` (the sweep

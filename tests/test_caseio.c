@@ -102,6 +102,17 @@ static const bad_case bad[] = {
      "expected a list of at most 16 numbers >= 0 (m from the tip), got a list of 17 items"},
     {"run_probe_beyond_tip.yaml", "4:21", "run.probes[2]",
      "expected a number from 0 to 150 (the longest the beam gets), got '155'"},
+    /* hostile input (issue 11): tags, aliases, nesting, ranges */
+    {"tagged_number.yaml", "3:13", "chain.bodies[0].mass", "expected a value without a YAML tag, got tag '!!str'"},
+    {"deep_nesting.yaml", "2:73", NULL, "nested too deeply (more than 64 levels"},
+    {"alias_undefined.yaml", "6:6", NULL, "alias '*s' names no complete anchor before it"},
+    {"alias_self.yaml", "5:7", NULL, "alias '*b' names no complete anchor before it"},
+    {"alias_bomb.yaml", "7:12", NULL, "too large (more than 250000 YAML nodes with aliases expanded)"},
+    {"range_rho.yaml", "4:8", "beam.rho", "expected a number from 1e-09 to 100000 kg/m, got '1e-300'"},
+    {"range_E.yaml", "5:6", "beam.E", "expected a number from 1000 to 1e+13 Pa, got '1e308'"},
+    {"range_wall_subnormal.yaml", "6:48", "beam.section.wall", "got '1e-320' (beyond the range of a double)"},
+    {"range_tolerances.yaml", "4:23", "run.rtol", "expected a number from 1e-15 to 0.01, got '1e308'"},
+    {"number_underflow.yaml", "3:22", "chain.bodies[0].r2[0]", "got '-1e-400' (beyond the range of a double)"},
 };
 #define NBAD ((int)(sizeof bad / sizeof bad[0]))
 
@@ -294,7 +305,7 @@ END_TEST
 static char tmpdir[64];
 static const char *const tmpnames[] = {"wisp_case.yaml", "table.yaml", "spin.yml", "num.yaml",
                                        "dep.yaml", "bad.yaml", "noname.yaml", "asrun.yaml",
-                                       "asrun2.yaml", "empty.yaml"};
+                                       "asrun2.yaml", "empty.yaml", "alias.yaml", "alias_run.yaml"};
 
 static void write_case(const char *name, const char *text, char *path, size_t len) {
   ck_assert_msg(tmpdir[0], "no scratch directory");
@@ -1178,6 +1189,171 @@ START_TEST(test_write_errors) {
 }
 END_TEST
 
+/* ------------------------------------------------- hostile input --- */
+
+/* An alias is a copy: an override of the anchor's path leaves the alias's
+ * path as it was, and the case as run has neither anchor nor alias. */
+START_TEST(test_alias_is_a_copy) {
+  static const char text[] =
+      "chain:\n"
+      "  bodies:\n"
+      "    - &b {mass: 1, inertia: [1, 1, 1], r2: [-1, 0, 0]}\n"
+      "    - *b\n"
+      "initial:\n"
+      "  q: &s [0.1, 0.2]\n"
+      "  u: *s\n"
+      "run: {t_end: 1}\n";
+  const char *sets[] = {"initial.q[0]=0.5", "chain.bodies[0].mass=3"};
+  char path[512], out[512], err[ERRLEN], line[512];
+  bd_spec s;
+  write_case("alias.yaml", text, path, sizeof path);
+  ck_assert_msg(bd_case_read_set(path, sets, 2, &s, err, sizeof err) == 0, "%s", err);
+  ck_close(s.q0[0], 0.5);
+  ck_close(s.q0[1], 0.2);
+  ck_close(s.u0[0], 0.1); /* not 0.5: u was a copy of q */
+  ck_close(s.u0[1], 0.2);
+  ck_close(s.body[0].mass, 3.0);
+  ck_close(s.body[1].mass, 1.0);
+  ck_close(s.body[1].inertia[8], 1.0);
+  bd_spec_free(&s);
+  snprintf(out, sizeof out, "%s/alias_run.yaml", tmpdir);
+  ck_assert_msg(bd_case_write_set(path, sets, 2, out, err, sizeof err) == 0, "%s", err);
+  FILE *f = fopen(out, "r");
+  ck_assert_ptr_nonnull(f);
+  int lines = 0;
+  while (fgets(line, sizeof line, f)) {
+    if (line[0] == '#') continue;
+    lines++;
+    ck_assert_msg(!strchr(line, '&') && !strchr(line, '*'), "case as run has an anchor or alias: %s", line);
+  }
+  fclose(f);
+  ck_assert_int_gt(lines, 4);
+  /* and it reads back to the overridden values */
+  ck_assert_msg(bd_case_read(out, &s, err, sizeof err) == 0, "%s", err);
+  ck_close(s.q0[0], 0.5);
+  ck_close(s.u0[0], 0.1);
+  bd_spec_free(&s);
+}
+END_TEST
+
+/* 100000 nested lists in a file and in an override are refused at the 65th
+ * level, at its position. */
+START_TEST(test_deep_nesting) {
+  const size_t depth = 100000;
+  char *t = malloc(2 * depth + 16), err[ERRLEN], want[ERRLEN];
+  bd_spec s;
+  ck_assert_ptr_nonnull(t);
+  memcpy(t, "beam: ", 6);
+  memset(t + 6, '[', depth);
+  memset(t + 6 + depth, ']', depth);
+  t[6 + 2 * depth] = 0;
+  ck_assert_int_eq(bd_case_read_buffer("deep.yaml", t, strlen(t), NULL, 0, &s, err, sizeof err), 2);
+  /* the top mapping is level 1: bracket 64 (column 70) is level 65 */
+  snprintf(want, sizeof want, "deep.yaml:1:%d: nested too deeply", 6 + BD_CASE_MAXDEPTH);
+  ck_assert_msg(!strncmp(err, want, strlen(want)), "got '%s', want '%s'", err, want);
+  const char *sets[1];
+  char *set = malloc(2 * depth + 32);
+  ck_assert_ptr_nonnull(set);
+  /* an override's value is at most 65536 characters: 30000 levels fit */
+  const size_t sd = 30000;
+  memcpy(set, "beam.links=", 11);
+  memset(set + 11, '[', sd);
+  memset(set + 11 + sd, ']', sd);
+  set[11 + 2 * sd] = 0;
+  sets[0] = set;
+  ck_assert_int_eq(bd_case_read_set("cases/beam_static.yaml", sets, 1, &s, err, sizeof err), 2);
+  ck_assert_msg(strstr(err, ": beam.links: value nested too deeply"), "got '%s'", err);
+  free(set);
+  free(t);
+  bd_spec_free(&s);
+}
+END_TEST
+
+/* The number rule shared by the reader, --t and accel's stdin. */
+START_TEST(test_parse_number) {
+  double x = 0;
+  static const char *const ok[] = {"1", "-2.5", ".5", "1e308", "2.2250738585072014e-308", "+0", "-0.0"};
+  static const char *const no[] = {"", "0x10", "inf", "nan", "1e", "1.0f", " 1", "1 ", "1,5", "--1"};
+  static const char *const range[] = {"1e-400", "5e-324", "1e-310", "1e309", "-1e400"};
+  for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
+    ck_assert_msg(bd_parse_number(ok[i], strlen(ok[i]), &x) == 0, "%s refused", ok[i]);
+    ck_assert(x == strtod(ok[i], NULL));
+  }
+  for (size_t i = 0; i < sizeof no / sizeof no[0]; i++)
+    ck_assert_msg(bd_parse_number(no[i], strlen(no[i]), &x) == -1, "%s accepted", no[i]);
+  for (size_t i = 0; i < sizeof range / sizeof range[0]; i++)
+    ck_assert_msg(bd_parse_number(range[i], strlen(range[i]), &x) == -2, "%s not out of range", range[i]);
+  char l[BD_NUMBER_MAXLEN + 2];
+  memset(l, '1', sizeof l);
+  ck_assert_int_eq(bd_parse_number(l, BD_NUMBER_MAXLEN, &x), 0);
+  ck_assert_int_eq(bd_parse_number(l, BD_NUMBER_MAXLEN + 1, &x), -1);
+  ck_assert_int_eq(bd_parse_number("1\0002", 3, &x), -1); /* embedded NUL */
+}
+END_TEST
+
+/* Limits that need the model: the singular chain names its body, the row
+ * cap names the count, and both are placed in the file. */
+START_TEST(test_model_limits) {
+  static const struct {
+    const char *file, *where, *key, *msg;
+    int body;
+  } lim[] = {
+      {"tests/bad/singular_point_mass.yaml", "7:7", "chain.bodies[1]", "singular mass matrix at the initial state", 1},
+      {"tests/bad/output_rows.yaml", "5:36", "run.output_interval",
+       "expected at most 1000000 history rows, got 1e+08 rows", -1},
+  };
+  for (size_t i = 0; i < sizeof lim / sizeof lim[0]; i++) {
+    char err[ERRLEN], msg[ERRLEN], want[ERRLEN];
+    bd_spec s;
+    int body = -7;
+    ck_assert_msg(bd_case_read(lim[i].file, &s, err, sizeof err) == 0, "%s", err);
+    bd_model *m = bd_model_compile(&s, err, sizeof err);
+    bd_spec_free(&s);
+    ck_assert_msg(m != NULL, "%s", err);
+    ck_assert_int_eq(bd_model_validate(m, msg, sizeof msg, &body), -1);
+    bd_model_free(m);
+    ck_assert_int_eq(body, lim[i].body);
+    ck_assert_int_eq(bd_case_locate(lim[i].file, NULL, 0, msg, err, sizeof err), 2);
+    snprintf(want, sizeof want, "%s:%s: %s: ", lim[i].file, lim[i].where, lim[i].key);
+    ck_assert_msg(!strncmp(err, want, strlen(want)), "got '%s', want prefix '%s'", err, want);
+    ck_assert_msg(strstr(err, lim[i].msg), "got '%s', want '%s'", err, lim[i].msg);
+  }
+  /* every shipped case passes */
+  static const char *const cases[] = {"cases/chain20_release.yaml", "cases/pendulum_spin.yaml",
+                                      "cases/wisp_extrusion.yaml", "cases/chain_random.yaml"};
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char err[ERRLEN];
+    bd_spec s;
+    ck_assert_msg(bd_case_read(cases[i], &s, err, sizeof err) == 0, "%s", err);
+    bd_model *m = bd_model_compile(&s, err, sizeof err);
+    bd_spec_free(&s);
+    ck_assert_msg(m != NULL, "%s", err);
+    ck_assert_msg(bd_model_validate(m, err, sizeof err, NULL) == 0, "%s: %s", cases[i], err);
+    bd_model_free(m);
+  }
+}
+END_TEST
+
+/* A case read from memory is the case read from its file. */
+START_TEST(test_read_buffer) {
+  char err[ERRLEN];
+  static char buf[1 << 16];
+  FILE *f = fopen("cases/wisp_extrusion.yaml", "rb");
+  ck_assert_ptr_nonnull(f);
+  size_t n = fread(buf, 1, sizeof buf, f);
+  fclose(f);
+  bd_spec a, b;
+  ck_assert_msg(bd_case_read("cases/wisp_extrusion.yaml", &a, err, sizeof err) == 0, "%s", err);
+  ck_assert_msg(bd_case_read_buffer("cases/wisp_extrusion.yaml", buf, n, NULL, 0, &b, err, sizeof err) == 0, "%s",
+                err);
+  ck_assert_str_eq(a.name, b.name);
+  ck_assert(a.beam.L == b.beam.L && a.beam.rho == b.beam.rho && a.deploy.v_max == b.deploy.v_max);
+  ck_assert(a.run.nprobe == b.run.nprobe && a.run.rtol == b.run.rtol);
+  bd_spec_free(&a);
+  bd_spec_free(&b);
+}
+END_TEST
+
 /* --------------------------------------------------- the program --- */
 
 static int run_check(const char *bin, const char *file) {
@@ -1235,6 +1411,13 @@ static Suite *caseio_suite(void) {
   tcase_add_test(tc, test_set_exact_message);
   tcase_add_loop_test(tc, test_set_round_trip, 0, (int)(sizeof trips / sizeof trips[0]));
   tcase_add_test(tc, test_write_errors);
+  suite_add_tcase(su, tc);
+  tc = tcase_create("hostile");
+  tcase_add_test(tc, test_alias_is_a_copy);
+  tcase_add_test(tc, test_deep_nesting);
+  tcase_add_test(tc, test_parse_number);
+  tcase_add_test(tc, test_model_limits);
+  tcase_add_test(tc, test_read_buffer);
   suite_add_tcase(su, tc);
   tc = tcase_create("program");
   tcase_add_test(tc, test_exit_codes);

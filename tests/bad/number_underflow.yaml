@@ -1,0 +1,4 @@
+chain:
+  bodies:
+    - {mass: 1, r2: [-1e-400, 0, 0]}
+run: {t_end: 1}
