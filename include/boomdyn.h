@@ -459,7 +459,8 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res);
 /* One folder, one run (outdir.c): claim DIR (created if missing) with an
  * exclusive lock on DIR/.boomdyn.lock holding "pid P, case WHO, since T",
  * then remove what an earlier run left there (history.csv, events.csv,
- * summary.json, shapes.csv, case.yaml, their temporaries, plot.sh's plots).
+ * summary.json, shapes.csv, their temporaries, plot.sh's plots; case.yaml
+ * is the caller's to rewrite).
  * 0, or 2 with err set: the path too long, the folder not writable, or held
  * by another run (err names it).  Release removes the lock file. */
 #define BD_OUTDIR_MAX 1000 /* characters in an output folder path */

@@ -70,6 +70,7 @@ typedef struct sim {
   int nsnap, isnap;
   double tsnap0, dtsnap;
   double *yworst, tworst, worst_moment;
+  double t_row;          /* time of the last history row written */
   int nworst;
 } sim;
 
@@ -468,6 +469,7 @@ static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
   r->energy_jumps = s->J;
   r->length_final = ob.length;
   if (s->o->on_row) s->o->on_row(s->o->ctx, &ob, y);
+  s->t_row = t;
   return 0;
 }
 
@@ -729,6 +731,19 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
       tout_next = fmin(t0 + kout * dt, tend);
     }
     if (t >= tend) break;
+    /* faults (issue 11): a write that failed (a full disk) ends the run here,
+     * keeping the complete rows; a stop request (SIGINT, SIGTERM, SIGHUP in the
+     * CLI) ends it after this step, with a row at the time reached */
+    if (bd_output_failed(&out, err, sizeof err)) {
+      snprintf(res->reason, sizeof res->reason, "t = %.9g s: %s", t, err);
+      goto finish;
+    }
+    if (o->stop && *o->stop) {
+      snprintf(res->reason, sizeof res->reason, "interrupted at t = %.9g s (a stop request, e.g. a signal)", t);
+      if (s->t_row != t) output_row(s, &out, res, t, s->y);
+      rc = BD_RUN_INTERRUPTED;
+      goto finish;
+    }
     if (o->progress && now() - last_prog > 0.2) { progress(s, t, t0, tend, wall0, 0); last_prog = now(); }
   }
   rc = 0;
@@ -773,8 +788,13 @@ finish:
     bd_output_shape(&out, m, &iw, s->yworst, "worst");
   }
   if (o->outdir && bd_output_close(&out, m, res, err, sizeof err)) {
-    snprintf(res->reason, sizeof res->reason, "%s", err);
-    rc = 2;
+    /* a write, close or rename that failed: a failed run (exit 1) that says why */
+    if (rc != 1) snprintf(res->reason, sizeof res->reason, "t = %.9g s: %s", t, err);
+    else if (!strstr(res->reason, err)) {
+      size_t l = strlen(res->reason);
+      snprintf(res->reason + l, sizeof res->reason - l, "; %s", err);
+    }
+    rc = 1;
   }
 cleanup:
   solver_free(s);

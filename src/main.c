@@ -242,6 +242,15 @@ static int cmd_run(const bd_model *m, const cli *c) {
     fprintf(stderr, "boomdyn: %s\n", err);
     return 2;
   }
+  /* the exact case as run, overrides applied: rerunning it reproduces the
+   * results (written first: it is there however the run ends) */
+  char cpath[BD_OUTDIR_MAX + 32];
+  snprintf(cpath, sizeof cpath, "%s/case.yaml", dir);
+  if (bd_case_write_set(c->file, c->set, c->nset, cpath, err, sizeof err)) {
+    fprintf(stderr, "boomdyn: run failed: %s\n", err);
+    bd_outdir_release(&od);
+    return 1;
+  }
   bd_run_opts o;
   memset(&o, 0, sizeof o);
   o.outdir = dir;
@@ -252,15 +261,9 @@ static int cmd_run(const bd_model *m, const cli *c) {
   int rc = bd_run(m, &o, &r);
   if (rc == 2) {
     fprintf(stderr, "boomdyn: %s: %s\n", c->file, r.reason);
+    remove(cpath); /* nothing ran */
     bd_outdir_release(&od);
     return 2;
-  }
-  /* the exact case as run, overrides applied: rerunning it reproduces the results */
-  char cpath[BD_OUTDIR_MAX + 32];
-  snprintf(cpath, sizeof cpath, "%s/case.yaml", dir);
-  if (bd_case_write_set(c->file, c->set, c->nset, cpath, err, sizeof err)) {
-    fprintf(stderr, "boomdyn: %s\n", err);
-    if (rc == 0) rc = 1;
   }
   if (rc == BD_RUN_INTERRUPTED) {
     int sig = stop_signal ? stop_signal : SIGINT;

@@ -20,9 +20,11 @@
 
 #define LOCKNAME ".boomdyn.lock"
 
-/* What a run (boomdyn run, scripts/plot.sh) writes into its folder. */
+/* What a run (boomdyn run, scripts/plot.sh) writes into its folder; not
+ * case.yaml, which the run rewrites next (and may be reading: a rerun of
+ * DIR/case.yaml into DIR). */
 static const char *const results[] = {
-    "history.csv", "events.csv", "summary.json", "shapes.csv", "case.yaml",
+    "history.csv", "events.csv", "summary.json", "shapes.csv",
     ".history.csv.tmp", ".events.csv.tmp", ".summary.json.tmp", ".shapes.csv.tmp", ".case.yaml.tmp",
 };
 static const char *const plots[] = {"deflection", "tip_xyz", "tip_path3d", "shapes", "energy", "moment"};

@@ -1,13 +1,18 @@
 /* Result files of a run: DIR/history.csv, DIR/events.csv, DIR/summary.json.
  * Each is written under a temporary name and renamed into place when the run
- * ends (completed or failed cleanly), so no truncated file is ever left. */
+ * ends (completed, failed or interrupted), so no truncated file is ever left.
+ * Every write is checked: the first that fails (a full disk) is kept in
+ * werr/wfile for the driver, which stops the run; the file keeps its
+ * complete rows (it is cut after its last newline at the end). */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+#include <unistd.h>
 
 #include "boomdyn.h"
 #include "output.h"
@@ -28,6 +33,17 @@ static int mkdir_p(const char *dir) {
 static void fnum(FILE *f, double v) {
   if (isfinite(v)) fprintf(f, ",%.12g", v);
   else fputc(',', f);
+}
+
+/* Remember the first failed write (stdio's error flag on stream f, file i). */
+static void note(bd_output *o, int i, FILE *f) {
+  if (!o->werr && f && ferror(f)) o->werr = errno ? errno : EIO, o->wfile = i;
+}
+
+int bd_output_failed(const bd_output *o, char *err, size_t errlen) {
+  if (!o->werr) return 0;
+  snprintf(err, errlen, "%s: cannot write: %s", o->final[o->wfile], strerror(o->werr));
+  return 1;
 }
 
 static FILE *open_tmp(bd_output *o, int i, const char *name, char *err, size_t errlen) {
@@ -62,6 +78,10 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, 
                    ",base_fx,base_fy,base_fz,base_mx,base_my,base_mz,tip_deflection"
                    ",work_in,dissipated,energy_jumps,energy_residual\n");
   fprintf(o->ev, "t,kind,n_before,n_after,length,remap_residual_pos,remap_residual_vel,energy_jump\n");
+  /* the header lines on disk now: a disk that fills later leaves files with headers */
+  if (fflush(o->hist)) note(o, 0, o->hist);
+  if (fflush(o->ev)) note(o, 1, o->ev);
+  if (o->shp && fflush(o->shp)) note(o, 3, o->shp);
   return 0;
 }
 
@@ -90,6 +110,7 @@ void bd_output_row(bd_output *o, const bd_model *m, const bd_obs *ob) {
   fnum(f, ob->energy_jumps);
   fnum(f, ob->energy_residual);
   fputc('\n', f);
+  note(o, 0, f);
 }
 
 void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, double length, double rp,
@@ -100,6 +121,7 @@ void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, d
   fnum(o->ev, rv);
   fnum(o->ev, energy_jump);
   fputc('\n', o->ev);
+  note(o, 1, o->ev);
 }
 
 void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, const char *kind) {
@@ -118,6 +140,7 @@ void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, cons
   }
   fprintf(o->shp, "%.12g,%s,%d,%.12g,%.12g,0,0,\n", in->t, kind, n + 1, n * m->L, in->d * m->anchor_dir[0]);
   fprintf(o->shp, "%.12g,%s,%d,%.12g,0,0,0,\n", in->t, kind, n + 2, n * m->L + in->d);
+  note(o, 3, o->shp);
 }
 
 static void jnum(FILE *f, const char *key, double v, int comma) {
@@ -135,15 +158,59 @@ static void jstr(FILE *f, const char *s) {
   fputc('"', f);
 }
 
+/* Close data file i; after a failed write, cut it after its last newline so
+ * that only complete rows remain (what a failed flush left is dropped). */
+static void finish_file(bd_output *o, int i, FILE **fp) {
+  FILE *f = *fp;
+  if (!f) return;
+  if (fflush(f)) note(o, i, f);
+  note(o, i, f);
+  int e = errno;
+  if (fclose(f) && !o->werr) o->werr = errno ? errno : e ? e : EIO, o->wfile = i;
+  *fp = NULL;
+  if (!(o->werr && o->wfile == i)) return;
+  int fd = open(o->tmp[i], O_RDWR | O_CLOEXEC);
+  if (fd < 0) return;
+  off_t end = lseek(fd, 0, SEEK_END), keep = 0;
+  char buf[4096];
+  for (off_t at = end; at > 0 && !keep;) {
+    off_t from = at > (off_t)sizeof buf ? at - (off_t)sizeof buf : 0;
+    ssize_t n = pread(fd, buf, (size_t)(at - from), from);
+    if (n <= 0) break;
+    for (ssize_t k = n - 1; k >= 0; k--)
+      if (buf[k] == '\n') { keep = from + k + 1; break; }
+    at = from;
+  }
+  if (ftruncate(fd, keep)) { /* keep the file as it is: rename still drops the temporary name */ }
+  close(fd);
+}
+
 int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen) {
   int rc = 0;
+  /* the data files first: a write that fails while they are flushed is a
+   * failed run, and summary.json must say so */
+  finish_file(o, 0, &o->hist);
+  finish_file(o, 1, &o->ev);
+  finish_file(o, 3, &o->shp);
+  free(o->pos);
+  o->pos = NULL;
+  char wmsg[1200] = "";
+  if (o->werr) bd_output_failed(o, wmsg, sizeof wmsg);
+  const char *exitv = o->werr || (r->status != 0 && r->status != BD_RUN_INTERRUPTED) ? "failed"
+                      : r->status == BD_RUN_INTERRUPTED ? "interrupted" : "completed";
+  char reason[sizeof r->reason + sizeof wmsg + 16];
+  if (o->werr && r->status == 1 && !strstr(r->reason, wmsg))
+    snprintf(reason, sizeof reason, "%s; %s", r->reason, wmsg);
+  else if (o->werr && !strstr(r->reason, wmsg))
+    snprintf(reason, sizeof reason, "t = %.9g s: %s", r->t_reached, wmsg);
+  else
+    snprintf(reason, sizeof reason, "%s", r->reason);
   FILE *s = open_tmp(o, 2, "summary.json", err, errlen);
   if (s) {
     fprintf(s, "{\n  \"case\": ");
     jstr(s, m->name);
-    fprintf(s, ",\n  \"boomdyn_version\": \"%s\",\n  \"exit\": \"%s\",\n  \"reason\": ", BD_VERSION,
-            r->status == 0 ? "completed" : "failed");
-    jstr(s, r->reason);
+    fprintf(s, ",\n  \"boomdyn_version\": \"%s\",\n  \"exit\": \"%s\",\n  \"reason\": ", BD_VERSION, exitv);
+    jstr(s, reason);
     fprintf(s, ",\n  \"method\": \"%s\",\n  \"solver\": \"%s\",\n", r->method_dense ? "dense" : "ordern",
             bd_solver_name(m->run.solver));
     jnum(s, "t_start", m->t_start, 1);
@@ -187,22 +254,27 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
     }
     fprintf(s, "]\n");
     fprintf(s, "}\n");
-    if (fclose(s)) rc = -1;
+    int bad = fflush(s) || ferror(s), e = errno;
+    if (fclose(s) || bad) {
+      if (!o->werr) o->werr = bad ? (e ? e : EIO) : (errno ? errno : EIO), o->wfile = 2;
+      remove(o->tmp[2]); /* no truncated summary */
+      o->tmp[2][0] = 0;
+    }
   } else {
+    o->tmp[2][0] = 0;
     rc = -1;
   }
-  if (o->hist && fclose(o->hist)) rc = -1;
-  if (o->ev && fclose(o->ev)) rc = -1;
-  if (o->shp && fclose(o->shp)) rc = -1;
-  free(o->pos);
-  o->pos = NULL;
-  o->hist = o->ev = o->shp = NULL;
-  for (int i = 0; i < 4 && rc == 0; i++)
-    if (o->tmp[i][0])
-    if (rename(o->tmp[i], o->final[i])) {
-      snprintf(err, errlen, "%s: cannot rename: %s", o->final[i], strerror(errno));
+  /* into place: the data files (complete rows) even after a failed write */
+  for (int i = 0; i < 4; i++)
+    if (o->tmp[i][0] && rename(o->tmp[i], o->final[i])) {
+      if (!rc && !o->werr) snprintf(err, errlen, "%s: cannot rename: %s", o->final[i], strerror(errno));
+      remove(o->tmp[i]);
       rc = -1;
     }
+  if (o->werr) {
+    bd_output_failed(o, err, errlen);
+    rc = -1;
+  }
   return rc;
 }
 

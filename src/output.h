@@ -10,6 +10,7 @@ typedef struct bd_output {
   char tmp[4][1100], final[4][1100]; /* history, events, summary, shapes */
   FILE *hist, *ev, *shp;
   double *pos;           /* [3 nmax] scratch for shapes */
+  int werr, wfile;       /* the first failed write: its errno and file (index above), werr 0: none */
 } bd_output;
 
 int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, size_t errlen);
@@ -19,7 +20,12 @@ void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, d
 /* beam shape in B at one instant: every particle, the anchor A and O, with
  * the bending moment at each joint (kind: "snapshot" or "worst") */
 void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, const char *kind);
-/* write summary.json and move all files into place */
+/* The first write that failed (a full disk, a file size limit), as
+ * "DIR/history.csv: cannot write: No space left on device" in err; 0 if none. */
+int bd_output_failed(const bd_output *o, char *err, size_t errlen);
+/* write summary.json and move all files into place; a file a write failed in
+ * keeps its complete rows (cut after its last newline), no temporary file is
+ * left; -1 with err set when any write, close or rename failed */
 int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen);
 /* remove the temporary files (a run that could not start) */
 void bd_output_abort(bd_output *o);

@@ -26,6 +26,75 @@ rows_ok() {
   [ "$(tail -c 1 "$1" | od -An -c | tr -d ' ')" = '\n' ] || fail "$1: last row cut"
 }
 
+# ---- 1. disk full: every write checked -----------------------------------------------
+# files_ok DIR: no temporary left, complete rows, summary.json says "failed" (if written)
+files_ok() {
+  no_tmp "$1"
+  rows_ok "$1/history.csv"
+  [ "$(wc -l < "$1/history.csv")" -ge 2 ] || fail "$1/history.csv: no complete row kept"
+  [ ! -f "$1/summary.json" ] || grep -q '"exit": "failed"' "$1/summary.json" || fail "$1/summary.json does not say failed"
+}
+O=cases/oscillating_base.yaml
+provoked=0
+# a file size limit (any user): writes beyond 64 blocks fail with EFBIG; SIGXFSZ ignored
+if sh -c 'ulimit -f 64' 2> /dev/null; then
+  rc_of sh -c "trap '' XFSZ; ulimit -f 64; exec '$BD' run $O -o '$tmp/full' --quiet"
+  want 1 "full/history.csv: cannot write: File too large" "file size limit (ulimit -f)"
+  files_ok "$tmp/full"
+  echo "ok  history.csv kept $(($(wc -l < "$tmp/full/history.csv") - 1)) complete rows, no temporary file"
+  provoked=1
+fi
+# a full file system (root): a 64 KB tmpfs
+if [ "$(id -u)" -eq 0 ] && mkdir -p "$tmp/fs" && mount -t tmpfs -o size=64k tmpfs "$tmp/fs" 2> /dev/null; then
+  trap 'umount "$tmp/fs" 2> /dev/null || :; rm -rf "$tmp"' EXIT
+  rc_of "$BD" run $O -o "$tmp/fs/r" --quiet
+  want 1 "fs/r/history.csv: cannot write: No space left on device" "64 KB tmpfs"
+  files_ok "$tmp/fs/r"
+  echo "ok  history.csv kept $(($(wc -l < "$tmp/fs/r/history.csv") - 1)) complete rows, no temporary file"
+  umount "$tmp/fs"
+  provoked=1
+fi
+if [ $provoked = 0 ]; then echo "SKIP: neither ulimit -f nor a tmpfs to fill the disk with"; exit 77; fi
+
+# ---- 2. SIGINT, SIGTERM, SIGHUP mid-run --------------------------------------------
+d=$tmp/sig
+"$BD" run $P --set run.t_end=2 -o "$d" --quiet   # an earlier, completed run in the same folder
+grep -q '"exit": "completed"' "$d/summary.json"
+for sig in INT TERM HUP; do
+  "$BD" run cases/chain20_release.yaml --set run.t_end=1000 -o "$d" --quiet 2> "$tmp/e.txt" &
+  pid=$!
+  # wait until it is well under way: rows in the temporary history
+  i=0
+  while [ $i -lt 600 ] && kill -0 $pid 2> /dev/null && [ "$(cat "$d/.history.csv.tmp" 2> /dev/null | wc -l)" -lt 5 ]; do
+    sleep 0.05; i=$((i + 1))
+  done
+  kill -$sig $pid
+  set +e; wait $pid; rc=$?; set -e
+  case $sig in INT) n=2 ;; TERM) n=15 ;; HUP) n=1 ;; esac
+  want $((128 + n)) "interrupted by SIG$sig at t = " "SIG$sig"
+  no_tmp "$d"
+  rows_ok "$d/history.csv"
+  grep -q '"exit": "interrupted"' "$d/summary.json" || fail "SIG$sig: summary.json: $(head -c 300 "$d/summary.json")"
+  grep -q '"case": "chain20_release"' "$d/summary.json" || fail "SIG$sig: the earlier run's summary.json survived"
+  tr=$(sed -n 's/^ *"t_reached": *\([-0-9.eE+]*\).*/\1/p' "$d/summary.json")
+  last=$(tail -n 1 "$d/history.csv" | cut -d, -f1)
+  awk -v a="$tr" -v b="$last" 'BEGIN { exit !(a > 0 && a < 1000 && a == b) }' ||
+    fail "SIG$sig: t_reached $tr, last row at $last (expected the same, before t_end)"
+  [ -s "$d/events.csv" ] && [ -s "$d/case.yaml" ] || fail "SIG$sig: events.csv or case.yaml missing"
+  [ ! -e "$d/.boomdyn.lock" ] || fail "SIG$sig: lock file left"
+  echo "ok  SIG$sig: stopped at t = $tr s, $(($(wc -l < "$d/history.csv") - 1)) complete rows, summary interrupted"
+done
+# scripts/sweep runs an interrupted variant again instead of taking it as done
+sw=$tmp/sweep
+scripts/sweep $P run.t_end=1,2 -o "$sw" -j 1 > "$tmp/sw1.txt" 2>&1 || { cat "$tmp/sw1.txt"; fail "sweep failed"; }
+v=$(ls "$sw" | grep 'run.t_end=2$')
+sed -i 's/"exit": "completed"/"exit": "interrupted"/' "$sw/$v/summary.json"
+scripts/sweep $P run.t_end=1,2 -o "$sw" -j 1 > "$tmp/sw2.txt" 2>&1 || { cat "$tmp/sw2.txt"; fail "sweep rerun failed"; }
+grep -q "$v: run" "$tmp/sw2.txt" && grep -q "t_end=1: done, skipping" "$tmp/sw2.txt" ||
+  { cat "$tmp/sw2.txt"; fail "sweep did not rerun the interrupted variant (only)"; }
+grep -q '"exit": "completed"' "$sw/$v/summary.json" || fail "rerun variant not completed"
+echo "ok  sweep reruns the interrupted variant, skips the completed one"
+
 # ---- 3. one folder, one run ----------------------------------------------------
 d=$tmp/one
 mkdir -p "$d"
@@ -122,3 +191,4 @@ grep -q '^name: \.\.$' "$tmp/dots.yaml" || fail "fixture without name: .."
 echo "ok  name: .. runs with -o"
 
 echo "faults ok"
+exit 0
