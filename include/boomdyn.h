@@ -495,7 +495,7 @@ int bd_case_locate(const char *path, const char *const *sets, int nsets, const c
 /* Limits of the case reader, enforced while parsing (README, Limits). */
 #define BD_CASE_MAXBYTES (1 << 20) /* bytes in a case file */
 #define BD_CASE_MAXDEPTH 64        /* levels of nested lists and mappings */
-#define BD_CASE_MAXNODES 250000    /* YAML nodes, aliases expanded */
+#define BD_CASE_MAXNODES 100000    /* YAML nodes, aliases expanded */
 #define BD_NUMBER_MAXLEN 64        /* characters in one number */
 /* The case reader's number rule: decimal notation only (digits, sign, '.',
  * exponent: 1, -2.5, 1e10, .5; no hex, inf, nan), at most BD_NUMBER_MAXLEN

@@ -1,4 +1,4 @@
-# 10^7 copies of one number through seven levels of aliases: refused at 250000 nodes
+# 10^7 copies of one number through seven levels of aliases: refused at 100000 nodes
 a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]
 b: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a, *a]
 c: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b, *b]
