@@ -3,6 +3,7 @@
 # does nothing when everything is present.  As root it runs apt-get; otherwise
 # it names the missing packages and the command to install them, and fails.
 # Usage: scripts/deps.sh [extra-package ...]   (e.g. the benchmark's libmujoco-dev)
+# (`make bench` adds libmujoco-dev, `make fuzz` clang and libclang-rt-14-dev)
 set -eu
 PKGS="build-essential pkg-config libsundials-dev libsuitesparse-dev libyaml-dev check cmake gnuplot-nox parallel $*"
 missing=""

@@ -1559,12 +1559,13 @@ static int ld_anchor(loader *l, const yaml_char_t *name, int id) {
   return 0;
 }
 
-/* A copy of node id (and everything under it) at nesting depth depth; the new
- * id, 0 out of memory, -1 too deep, -2 too many nodes. */
+/* A copy of node id (and everything under it) under depth open collections;
+ * the new id, 0 out of memory, -1 too deep, -2 too many nodes. */
 static int ld_copy(loader *l, int id, int depth) {
-  if (depth > BD_CASE_MAXDEPTH) return -1;
-  if (ld_nodes(l) >= BD_CASE_MAXNODES) return -2;
   yaml_node_t *n = yaml_document_get_node(l->doc, id);
+  /* depth: collections open above it; a collection here is one more level */
+  if (n->type != YAML_SCALAR_NODE && depth >= BD_CASE_MAXDEPTH) return -1;
+  if (ld_nodes(l) >= BD_CASE_MAXNODES) return -2;
   yaml_mark_t sm = n->start_mark, em = n->end_mark;
   int out = 0;
   if (n->type == YAML_SCALAR_NODE) {
