@@ -207,8 +207,8 @@ void bd_model_free(bd_model *m);
  * passes can factor with finite accelerations.  0, or -1 with err starting
  * with the key path it concerns ("run.output_interval: ...",
  * "chain.bodies[2]: ..."); *body (may be NULL): the chain body index at
- * fault, or -1.  `boomdyn check`, `run` and `accel` refuse such a case
- * (exit 2), placed in the file by bd_case_locate. */
+ * fault, or -1.  `boomdyn check` and `run` refuse such a case (exit 2),
+ * placed in the file by bd_case_locate. */
 #define BD_MAXROWS 1000000
 int bd_model_validate(const bd_model *m, char *err, size_t errlen, int *body);
 

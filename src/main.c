@@ -119,8 +119,9 @@ static bd_model *load(const cli *c, char *err, size_t errlen) {
     snprintf(err, errlen, "%s: %s", file, cerr);
     return NULL;
   }
-  /* limits that need the model: history rows, a singular initial state */
-  if (bd_model_validate(m, cerr, sizeof cerr, NULL)) {
+  /* limits that need the model: history rows, a singular initial state (for
+   * check and run; accel evaluates the state it is given, whatever the run's) */
+  if (strcmp(c->cmd, "accel") && bd_model_validate(m, cerr, sizeof cerr, NULL)) {
     bd_case_locate(file, c->set, c->nset, cerr, err, errlen);
     bd_model_free(m);
     return NULL;
