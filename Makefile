@@ -28,7 +28,10 @@ TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(patsubst tests/%.c,$(BUILD)/%,$(TEST_SRC))
 BENCH_SRC = $(wildcard bench/*.c)
 
-.PHONY: all deps demo check unit regress bench fuzz clean
+PREFIX  ?= /usr/local
+DESTDIR ?=
+
+.PHONY: all deps demo check unit regress bench fuzz clean install uninstall
 all: $(BUILD)/boomdyn $(BUILD)/libboomdyn.a
 
 $(BUILD)/obj/%.o: src/%.c include/boomdyn.h $(wildcard src/*.h)
@@ -122,6 +125,25 @@ fuzz:
 	  -dict=tests/fuzz/case.dict -artifact_prefix=$(FUZZ_DIR)/crash-case- -print_final_stats=1 $(FUZZ_DIR)/corpus_case
 	$(FUZZ_DIR)/fuzz_set -max_total_time=$$(( $(FUZZ_SECONDS) / 2 )) -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
 	  -dict=tests/fuzz/case.dict -artifact_prefix=$(FUZZ_DIR)/crash-set- -print_final_stats=1 $(FUZZ_DIR)/corpus_set
+
+# make install PREFIX=...: the binary, the library, the header, the man page,
+# the scripts `boomdyn plot` runs, and boomdyn.pc for pkg-config.
+install: all
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include \
+	  $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/boomdyn/scripts
+	install -m 755 $(BUILD)/boomdyn $(DESTDIR)$(PREFIX)/bin/boomdyn
+	install -m 644 $(BUILD)/libboomdyn.a $(DESTDIR)$(PREFIX)/lib/libboomdyn.a
+	install -m 644 include/boomdyn.h $(DESTDIR)$(PREFIX)/include/boomdyn.h
+	install -m 644 boomdyn.1 $(DESTDIR)$(PREFIX)/share/man/man1/boomdyn.1
+	install -m 755 $(wildcard scripts/plot.sh scripts/converge scripts/fig3.sh) $(DESTDIR)$(PREFIX)/share/boomdyn/scripts/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(shell sed -n 's/^#define BD_VERSION "\(.*\)"/\1/p' include/boomdyn.h)|' \
+	  -e 's|@LIBS@|$(LIBS)|' boomdyn.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/boomdyn.pc
+
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/bin/boomdyn $(DESTDIR)$(PREFIX)/lib/libboomdyn.a \
+	  $(DESTDIR)$(PREFIX)/include/boomdyn.h $(DESTDIR)$(PREFIX)/share/man/man1/boomdyn.1 \
+	  $(DESTDIR)$(PREFIX)/lib/pkgconfig/boomdyn.pc
+	rm -rf $(DESTDIR)$(PREFIX)/share/boomdyn
 
 clean:
 	rm -rf build build-san build-fuzz

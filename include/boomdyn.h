@@ -127,6 +127,9 @@ typedef struct bd_run_spec {
   long max_steps;        /* per output interval, CVodeSetMaxNumSteps */
   int nprobe;
   double probe[BD_MAXPROBE]; /* material points, m from the tip (p50_y for 50 m) */
+  double vtk_interval;   /* s between ParaView frames (beams); < 0: the output interval, 0: none */
+  double t_start;        /* s; >= 0: start the run here (a restart), the state given for this instant;
+                            < 0: at the start of the deployment, or 0 */
 } bd_run_spec;
 
 typedef struct bd_spec {
@@ -188,7 +191,8 @@ typedef struct bd_model {
   bd_deploy_spec dep;
   int deploying;         /* beam with a deployment law */
   double sigma;          /* +1 extrusion, -1 retraction */
-  double t_start, t_stop;/* run start; instant the deployment motion ends */
+  double t_start, t_stop;/* the deployment's start (its law's reference); instant the motion ends */
+  double t_run;          /* the run's start: t_start, or run.t_start of a restart (>= t_start) */
   double l_stop;         /* length held after t_stop */
   int end_event;         /* extrusion stopping on a link boundary: the last link comes out at t_stop */
   bd_run_spec run;
@@ -431,6 +435,8 @@ typedef struct bd_run_result {
   double max_remap_pos, max_remap_vel;
   int nwarn;
   char warn[4][256];      /* invariants that broke (also printed on stderr) */
+  double t_last_row;      /* the last output row: its time, links out and bodies (y_last) */
+  int n_last_row, N_last_row;
 } bd_run_result;
 
 typedef struct bd_run_opts {
@@ -442,6 +448,8 @@ typedef struct bd_run_opts {
   void (*on_event)(void *ctx, double t, int kind, int n_before, int n_after, double res_pos,
                    double res_vel);  /* kind: +1 extrusion, -1 retraction */
   void *ctx;
+  /* optional: [2 nmax] filled with the state at the last output row (restart files) */
+  double *y_last;
   /* a stop request (NULL: none): when *stop is nonzero the run stops after
    * the current solver step, writes its files and returns BD_RUN_INTERRUPTED
    * (the CLI's signal handlers set it; the library keeps no global state) */
@@ -459,7 +467,8 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res);
 /* One folder, one run (outdir.c): claim DIR (created if missing) with an
  * exclusive lock on DIR/.boomdyn.lock holding "pid P, case WHO, since T",
  * then remove what an earlier run left there (history.csv, events.csv,
- * summary.json, shapes.csv, their temporaries, plot.sh's plots; case.yaml
+ * summary.json, shapes.csv, beam.pvd and vtk/beam_*, their temporaries,
+ * plot.sh's plots; case.yaml
  * is the caller's to rewrite).
  * 0, or 2 with err set: the path too long, the folder not writable, or held
  * by another run (err names it).  Release removes the lock file. */

@@ -4,9 +4,10 @@
  * The kernel drops the lock when its process ends, however it ends, so a
  * crashed run leaves no stale lock (only the file, which the next run reuses).
  * Having claimed the folder, the run removes the files an earlier run left
- * there (results, temporaries, the plots of scripts/plot.sh) so that nothing
+ * there (results, ParaView frames, temporaries, the plots of scripts/plot.sh) so that nothing
  * of it survives beside the new files; files boomdyn does not write (a
  * sweep's run.log, the user's own) are left alone. */
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -24,8 +25,9 @@
  * case.yaml, which the run rewrites next (and may be reading: a rerun of
  * DIR/case.yaml into DIR). */
 static const char *const results[] = {
-    "history.csv", "events.csv", "summary.json", "shapes.csv",
-    ".history.csv.tmp", ".events.csv.tmp", ".summary.json.tmp", ".shapes.csv.tmp", ".case.yaml.tmp",
+    "history.csv", "events.csv", "summary.json", "shapes.csv", "beam.pvd",
+    ".history.csv.tmp", ".events.csv.tmp", ".summary.json.tmp", ".shapes.csv.tmp", ".beam.pvd.tmp",
+    ".case.yaml.tmp",
 };
 static const char *const plots[] = {"deflection", "tip_xyz", "tip_path3d", "shapes", "energy", "moment"};
 
@@ -81,6 +83,24 @@ static int remove_earlier(const char *dir, char *err, size_t errlen) {
   if (rmdir(p) && errno != ENOENT && errno != ENOTEMPTY && errno != EEXIST) {
     snprintf(err, errlen, "%s: cannot remove the earlier run's folder: %s", p, strerror(errno));
     return -1;
+  }
+  /* ParaView frames: vtk/beam_NNNNN.vtp and their temporaries */
+  char v[BD_OUTDIR_MAX + 8], f[BD_OUTDIR_MAX + 8 + 256];
+  snprintf(v, sizeof v, "%s/vtk", dir);
+  DIR *dd = opendir(v);
+  if (dd) {
+    struct dirent *de;
+    while ((de = readdir(dd)))
+      if (!strncmp(de->d_name, "beam_", 5) || !strncmp(de->d_name, ".beam_", 6)) {
+        snprintf(f, sizeof f, "%s/%s", v, de->d_name);
+        if (unlink(f) && errno != ENOENT) {
+          snprintf(err, errlen, "%s: cannot remove the earlier run's file: %s", f, strerror(errno));
+          closedir(dd);
+          return -1;
+        }
+      }
+    closedir(dd);
+    rmdir(v); /* if empty */
   }
   return 0;
 }

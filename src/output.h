@@ -7,9 +7,11 @@
 
 typedef struct bd_output {
   char dir[1024];
-  char tmp[4][1100], final[4][1100]; /* history, events, summary, shapes */
-  FILE *hist, *ev, *shp;
+  char tmp[5][1100], final[5][1100]; /* history, events, summary, shapes, beam.pvd */
+  FILE *hist, *ev, *shp, *pvd;
   double *pos;           /* [3 nmax] scratch for shapes */
+  double *vel, *om, *C, *vtkbuf; /* ParaView frames (vtk.c) */
+  int nvtk;              /* frames written */
   int werr, wfile;       /* the first failed write: its errno and file (index above), werr 0: none */
 } bd_output;
 
@@ -23,6 +25,9 @@ void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, cons
 /* The first write that failed (a full disk, a file size limit), as
  * "DIR/history.csv: cannot write: No space left on device" in err; 0 if none. */
 int bd_output_failed(const bd_output *o, char *err, size_t errlen);
+/* one ParaView frame (DIR/vtk/beam_NNNNN.vtp, listed in DIR/beam.pvd); 0 or -1 with err */
+int bd_output_vtk(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, char *err, size_t errlen);
+int bd_vtk_frame(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, char *err, size_t errlen);
 /* write summary.json and move all files into place; a file a write failed in
  * keeps its complete rows (cut after its last newline), no temporary file is
  * left; -1 with err set when any write, close or rename failed */

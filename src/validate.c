@@ -12,26 +12,26 @@
 int bd_model_validate(const bd_model *m, char *err, size_t errlen, int *body) {
   if (body) *body = -1;
   /* history rows: one at the start, one per output interval, one at the end */
-  if (m->t_end > m->t_start) {
-    double dt = m->run.output_interval, span = m->t_end - m->t_start;
+  if (m->t_end > m->t_run) {
+    double dt = m->run.output_interval, span = m->t_end - m->t_run;
     double rows = floor(span / dt) + 2;
     if (rows > BD_MAXROWS) {
       snprintf(err, errlen,
                "run.output_interval: expected at most %d history rows, got %.4g rows (%.9g s from %.9g s to "
                "%.9g s every %g s): give a larger output_interval",
-               BD_MAXROWS, rows, span, m->t_start, m->t_end, dt);
+               BD_MAXROWS, rows, span, m->t_run, m->t_end, dt);
       return -1;
     }
-    if (dt < 1e-12 * fmax(fabs(m->t_start), fabs(m->t_end))) {
+    if (dt < 1e-12 * fmax(fabs(m->t_run), fabs(m->t_end))) {
       snprintf(err, errlen,
                "run.output_interval: expected at least %g s (1e-12 of the end time, %.9g s), got %g s",
-               1e-12 * fmax(fabs(m->t_start), fabs(m->t_end)), m->t_end, dt);
+               1e-12 * fmax(fabs(m->t_run), fabs(m->t_end)), m->t_end, dt);
       return -1;
     }
   }
   /* the mass matrix at the initial state */
   bd_instant in;
-  bd_instant_fixed(m, m->t_start, &in);
+  bd_instant_fixed(m, m->t_run, &in);
   const int N = in.N;
   bd_work *ws = bd_work_alloc(N);
   double *ud = malloc((size_t)(N > 0 ? N : 1) * sizeof *ud);

@@ -19,7 +19,7 @@ want() {
   echo "ok  $3 -> exit $rc: $(head -n 1 "$tmp/e.txt" | cut -c 1-160)"
 }
 # no_tmp DIR: no temporary file left in DIR
-no_tmp() { ! ls -a "$1" | grep -q '\.tmp$' || fail "temporary files left in $1: $(ls -a "$1")"; }
+no_tmp() { [ -z "$(find "$1" -name '*.tmp')" ] || fail "temporary files left in $1: $(find "$1" -name '*.tmp')"; }
 # rows_ok FILE: every row has the header's number of fields and ends with a newline
 rows_ok() {
   awk -F, 'NR == 1 { n = NF; next } NF != n { bad = 1 } END { exit bad }' "$1" || fail "$1: rows with a different field count"
@@ -48,7 +48,8 @@ fi
 if [ "$(id -u)" -eq 0 ] && mkdir -p "$tmp/fs" && mount -t tmpfs -o size=64k tmpfs "$tmp/fs" 2> /dev/null; then
   trap 'umount "$tmp/fs" 2> /dev/null || :; rm -rf "$tmp"' EXIT
   rc_of "$BD" run $O -o "$tmp/fs/r" --quiet
-  want 1 "fs/r/history.csv: cannot write: No space left on device" "64 KB tmpfs"
+  # the first file to meet the full disk: history.csv, or a ParaView frame
+  want 1 ": cannot write: No space left on device" "64 KB tmpfs"
   files_ok "$tmp/fs/r"
   echo "ok  history.csv kept $(($(wc -l < "$tmp/fs/r/history.csv") - 1)) complete rows, no temporary file"
   umount "$tmp/fs"
