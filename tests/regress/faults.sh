@@ -107,13 +107,13 @@ want 2 "in use by another run (pid 4242, case other.yaml" "lock held: second run
 # an earlier, different run (a beam: shapes.csv, plots) then a chain run into the same folder
 "$BD" run $W --set deployment.final_length=20 --set run.probes=[] -o "$d" --quiet
 mkdir -p "$d/plots"; : > "$d/plots/shapes.png"; : > "$d/plots/deflection.png"; echo mine > "$d/notes.txt"
-[ -f "$d/shapes.csv" ] || fail "the beam run wrote no shapes.csv"
+[ -f "$d/shapes.csv" ] && [ -f "$d/beam.pvd" ] || fail "the beam run wrote no shapes.csv or beam.pvd"
 "$BD" run cases/chain20_release.yaml --set run.t_end=0.5 -o "$d" --quiet
-for f in shapes.csv plots .boomdyn.lock; do [ ! -e "$d/$f" ] || fail "$d/$f of the earlier run (or the lock) survived"; done
+for f in shapes.csv beam.pvd vtk plots .boomdyn.lock; do [ ! -e "$d/$f" ] || fail "$d/$f of the earlier run (or the lock) survived"; done
 [ -f "$d/notes.txt" ] || fail "a file boomdyn does not write was removed"
 rows_ok "$d/history.csv"
 grep -q '"case": "chain20_release"' "$d/summary.json" || fail "summary.json is not the new run's"
-echo "ok  earlier run's shapes.csv and plots removed, the user's file kept, lock released"
+echo "ok  earlier run's shapes.csv, ParaView frames and plots removed, the user's file kept, lock released"
 
 # ---- 4. limits up front, at check --------------------------------------------------
 rc_of "$BD" check $P --set run.t_end=600 --set run.output_interval=1e-300
