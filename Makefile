@@ -86,13 +86,18 @@ regress: all
 # MuJoCo (Debian's libmujoco-dev) is needed by the benchmark only.
 bench: all
 	./scripts/deps.sh libmujoco-dev
-	$(MAKE) $(BUILD)/bench_rhs $(BUILD)/bench_mujoco $(BUILD)/bench_runs
+	$(MAKE) $(BUILD)/bench_rhs $(BUILD)/bench_mujoco $(BUILD)/bench_runs $(BUILD)/bench_solvers
 	$(BUILD)/bench_rhs
 	$(BUILD)/bench_mujoco
 	$(BUILD)/bench_runs
+	./bench/workprec.sh $(BUILD)
 
 $(BUILD)/bench_mujoco: bench/bench_mujoco.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -lmujoco -o $@
+
+# ARKStep experiments (issue 9): the only program that links ARKODE
+$(BUILD)/bench_solvers: bench/bench_solvers.c $(BUILD)/libboomdyn.a
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -lsundials_arkode -o $@
 
 $(BUILD)/bench_%: bench/bench_%.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -o $@

@@ -889,6 +889,15 @@ static const fld tip_tab[] = {
     BEAMF("force", h_vec3, tip_force, CN_ANY, 0, 0),
 };
 
+static const char *const mass_model_names[] = {"lumped", "distributed"};
+static int h_mass_model(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  int k;
+  UNUSED(f);
+  if (get_enum(c, v, p, mass_model_names, NF(mass_model_names), &k)) return 2;
+  ((bd_beam_spec *)b)->mass_distributed = k;
+  return 0;
+}
+
 static const fld beam_tab[] = {
     {"model", h_model, 0, CN_ANY, 0, 0, NULL, 0},
     BEAMF("links", h_links, links, CN_ANY, 0, 0), /* required without a deployment: h_beam */
@@ -901,6 +910,7 @@ static const fld beam_tab[] = {
     BEAMF("damping", h_num, damping, CN_NONNEG, 0, 0),
     BEAMF("rayleigh_beta", h_num, beta, CN_NONNEG, 0, 0),
     {"tip", h_map, 0, CN_ANY, 0, 0, tip_tab, NF(tip_tab)},
+    {"mass_model", h_mass_model, 0, CN_ANY, 0, 0, NULL, 0},
 };
 
 static int h_beam(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
@@ -1226,9 +1236,9 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
 
 /* ------------------------------------------------------------------ run --- */
 
-static const char *const solver_names[] = {"auto", "bdf-dense", "bdf-gmres", "bdf-pgmres", "adams"};
+static const char *const solver_names[] = {"auto", "bdf-dense", "bdf-gmres", "bdf-pgmres", "bdf2-pgmres", "adams"};
 static const bd_solver_kind solver_kinds[] = {BD_SOLVER_AUTO, BD_SOLVER_BDF_DENSE, BD_SOLVER_BDF_GMRES,
-                                              BD_SOLVER_BDF_PGMRES, BD_SOLVER_ADAMS};
+                                              BD_SOLVER_BDF_PGMRES, BD_SOLVER_BDF2_PGMRES, BD_SOLVER_ADAMS};
 /* Variants of `run`: what the case is. */
 enum { RV_CHAIN = 0, RV_BEAM, RV_DEPLOY };
 static const char *const run_vnames[] = {"a chain", "a case without a deployment", "a deployment"};

@@ -228,6 +228,9 @@ static int solver_build(sim *s, double t) {
   yv[n2] = yv[n2 + 1] = 0.0;
   for (int i = 0; i < n2; i++) at[i] = r->atol;
   at[n2] = at[n2 + 1] = 1e300; /* W_in, D: outside the error test */
+  /* fused vector operations: CVODE's linear combinations in one pass (its
+   * work vectors are cloned from yv) */
+  if (N_VEnableFusedOps_Serial(s->yv, SUNTRUE)) return -1;
   s->cv = CVodeCreate(r->solver == BD_SOLVER_ADAMS ? CV_ADAMS : CV_BDF, s->ctx);
   if (!s->cv) return -1;
   CVodeSetErrHandlerFn(s->cv, errh, s);
@@ -243,8 +246,11 @@ static int solver_build(sim *s, double t) {
     if (!s->A || !s->LS || CVodeSetLinearSolver(s->cv, s->LS, s->A) != CV_SUCCESS) return -1;
     break;
   case BD_SOLVER_BDF_GMRES:
+  case BD_SOLVER_BDF2_PGMRES:
   case BD_SOLVER_BDF_PGMRES: {
-    int pre = r->solver == BD_SOLVER_BDF_PGMRES;
+    int pre = r->solver != BD_SOLVER_BDF_GMRES;
+    /* order <= 2: A-stable on the undamped joint modes (issue 9) */
+    if (r->solver == BD_SOLVER_BDF2_PGMRES && CVodeSetMaxOrd(s->cv, 2) != CV_SUCCESS) return -1;
     s->LS = SUNLinSol_SPGMR(s->yv, pre ? SUN_PREC_LEFT : SUN_PREC_NONE, 30, s->ctx);
     if (!s->LS || CVodeSetLinearSolver(s->cv, s->LS, NULL) != CV_SUCCESS) return -1;
     if (pre && CVodeSetPreconditioner(s->cv, psetup, psolve) != CV_SUCCESS) return -1;

@@ -17,6 +17,7 @@ static void usage(FILE *f) {
           "usage: boomdyn run CASE.yaml [-o DIR] [--method ordern|dense] [--quiet] [--set KEY=VALUE ...]\n"
           "       boomdyn check CASE.yaml [--t T] [--set KEY=VALUE ...]\n"
           "       boomdyn plot DIR [options of scripts/plot.sh]\n"
+          "       boomdyn converge CASE.yaml [--levels K] [--at length=X|time=X ...] [-o DIR] [--set KEY=VALUE ...]\n"
           "       boomdyn accel CASE.yaml [--t T] [--method ordern|dense] < STATE\n"
           "       boomdyn --version\n"
           "STATE: 2N numbers q_1..q_N u_1..u_N (tip first); accel prints u'_1..u'_N.\n");
@@ -259,6 +260,7 @@ static int cmd_run(const bd_model *m, const cli *c) {
   o.progress = !c->quiet && isatty(fileno(stderr));
   o.stop = &stop_signal;
   bd_run_result r;
+  if (m->warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, m->warning);
   int rc = bd_run(m, &o, &r);
   if (rc == 2) {
     fprintf(stderr, "boomdyn: %s: %s\n", c->file, r.reason);
@@ -285,18 +287,20 @@ static int cmd_run(const bd_model *m, const cli *c) {
   return rc;
 }
 
-/* boomdyn plot DIR: the plotting script is found in BOOMDYN_SCRIPTS, else
- * beside the binary: ../scripts (the source tree's build/) or
- * ../share/boomdyn/scripts (make install). */
+/* boomdyn plot DIR, boomdyn converge CASE: the scripts are found in
+ * BOOMDYN_SCRIPTS, else beside the binary: ../scripts (the source tree's
+ * build/) or ../share/boomdyn/scripts (make install).  They get the binary's
+ * own path in BOOMDYN_BIN. */
 static int find_script(const char *cmd, const char *name, char *script, size_t len) {
   const char *dir = getenv("BOOMDYN_SCRIPTS");
+  char exe[1024];
+  ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n < 0) { fprintf(stderr, "boomdyn: %s: cannot locate the boomdyn binary\n", cmd); return 2; }
+  exe[n] = 0;
+  setenv("BOOMDYN_BIN", exe, 1);
   if (dir) {
     snprintf(script, len, "%s/%s", dir, name);
   } else {
-    char exe[1024];
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n < 0) { fprintf(stderr, "boomdyn: %s: cannot locate the boomdyn binary\n", cmd); return 2; }
-    exe[n] = 0;
     char *slash = strrchr(exe, '/');
     if (slash) *slash = 0;
     snprintf(script, len, "%s/../scripts/%s", exe, name);
@@ -309,23 +313,27 @@ static int find_script(const char *cmd, const char *name, char *script, size_t l
   return 0;
 }
 
-static int cmd_plot(int argc, char **argv) {
+static int cmd_script(const char *cmd, const char *name, int argc, char **argv) {
   char script[1200];
-  if (find_script("plot", "plot.sh", script, sizeof script)) return 2;
+  if (find_script(cmd, name, script, sizeof script)) return 2;
   char *args[64];
   int k = 0;
   args[k++] = script;
   for (int i = 2; i < argc && k < 63; i++) args[k++] = argv[i];
   args[k] = NULL;
   execv(script, args);
-  fprintf(stderr, "boomdyn: plot: cannot run %s\n", script);
+  fprintf(stderr, "boomdyn: %s: cannot run %s\n", cmd, script);
   return 2;
 }
 
 int main(int argc, char **argv) {
   if (argc >= 2 && !strcmp(argv[1], "plot")) {
     if (argc < 3) { usage(stderr); return 2; }
-    return cmd_plot(argc, argv);
+    return cmd_script("plot", "plot.sh", argc, argv);
+  }
+  if (argc >= 2 && !strcmp(argv[1], "converge")) {
+    if (argc < 3) { usage(stderr); return 2; }
+    return cmd_script("converge", "converge", argc, argv);
   }
   if (argc == 2 && (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version"))) {
     printf("boomdyn %s\n", BD_VERSION);

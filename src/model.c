@@ -186,14 +186,43 @@ static int compile_beam(const bd_spec *s, bd_model *m, char *err, size_t errlen)
     m3_identity(&m->C0[9 * k]);
     m->stiff[k] = m->k1; /* Eq. (2c); the root joint takes bd_instant.kroot */
     m->damp[k] = b->damping;
+    /* the body whose hinge is the joint's first (inboard) one; its r1 goes
+     * from the inboard link's mass centre to the joint (bd_r1: 0 at the root) */
+    int first = (m->dpj == 1) || (k % 2 == 1);
     if (link) {
       m->mass[k] = b->rho * b->L; /* Eq. (1): particle at the outer end */
-      v3_set(&m->r2[3 * k], -b->L, 0, 0);
       if (m->dpj == 1) v3_set(&m->axis[3 * k], 0, 0, 1);
       else v3_set(&m->axis[3 * k], 0, 1, 0); /* out-of-plane: +q turns b1 toward -b3 */
+      if (b->mass_distributed) { /* mass centre at mid-link, a slender rod's inertia */
+        double J = b->rho * b->L * b->L * b->L / 12.0;
+        v3_set(&m->r2[3 * k], -0.5 * b->L, 0, 0);
+        m->inertia[9 * k + 4] = m->inertia[9 * k + 8] = J;
+      } else {
+        v3_set(&m->r2[3 * k], -b->L, 0, 0);
+      }
     } else {
       v3_set(&m->axis[3 * k], 0, 0, 1); /* massless intermediate, in-plane hinge */
     }
+    if (first && b->mass_distributed) v3_set(&m->r1[3 * k], 0.5 * b->L, 0, 0);
+  }
+  m->distributed = b->mass_distributed;
+  if (b->mass_distributed) {
+    /* link 1 with a tip mass at its outer end: one body, the common mass
+     * centre c from hinge 1, the parallel-axis inertia; the tip force acts
+     * at the outer end, L - c outboard of that centre (a constant torque in
+     * link 1's basis, where the force is given) */
+    double mr = b->rho * b->L, mt = b->tip_mass, L = b->L;
+    double c = (mr * 0.5 * L + mt * L) / (mr + mt);
+    double J = mr * L * L / 12.0 + mr * (c - 0.5 * L) * (c - 0.5 * L) + mt * (L - c) * (L - c);
+    m->mass[0] = mr + mt;
+    v3_set(&m->r2[0], -c, 0, 0);
+    m->inertia[0] = b->tip_inertia[0];
+    m->inertia[4] = J + b->tip_inertia[1];
+    m->inertia[8] = J + b->tip_inertia[2];
+    for (int i = 0; i < 3; i++) m->force[i] = b->tip_force[i];
+    double off[3] = {L - c, 0, 0};
+    v3_cross(&m->torque[0], off, b->tip_force);
+    return 0;
   }
   m->mass[0] += b->tip_mass;
   for (int i = 0; i < 3; i++) m->force[i] = b->tip_force[i];
@@ -244,6 +273,63 @@ static int rotation_axis(const bd_rot_spec *r, double ax[3]) {
   }
   }
   return 0;
+}
+
+/* `auto` and the forced-solver warning (README, Solvers; issue 9).  BDF at
+ * orders 3-5 is not A-stable: on lightly damped oscillatory joint modes with
+ * h w in its unstable lobes it grows them and still reports success (measured:
+ * bdf-pgmres on the undamped L = 1.25 m WISP extrusion at rtol 1e-3 gives
+ * -41.9 m for -16.34 m).  Capped at order 2 it is A-stable.  Adams is no
+ * safer at loose tolerances: there it gives -16.355 m at rtol = atol = 1e-5,
+ * -16.90 at 1e-4 and +54.4 at 1e-3, all "successful".  So `auto` picks
+ *   - bdf-pgmres when every oscillatory hinge's own mode is damped at 0.62 of
+ *     critical or more (cos 51.8 deg: inside the BDF5 stability wedge;
+ *     static_tipload: 75x faster than order 2 at its rtol 1e-12);
+ *   - otherwise (undamped or lightly damped) Adams at rtol <= 1e-5 (its step
+ *     is bounded by the joint modes; the fastest at tight tolerances:
+ *     oscillating_base 20 s against 153 s for bdf2-pgmres) and bdf2-pgmres
+ *     above.
+ * A forced BDF of order up to 5 where some hinge's mode is damped below 0.62,
+ * or a forced Adams at rtol > 1e-5 there, gets a warning. */
+static void solver_choice(bd_model *m, int is_auto) {
+  int damped = m->beta > 0, oscill = 0;
+  double zeta_min = INFINITY;
+  for (int k = 0; k < m->nmax; k++) {
+    damped |= m->damp[k] > 0;
+    double kk = m->stiff[k];
+    if (!(kk > 0)) continue;
+    /* the hinge's own mode: inertia of the link outboard of it about the hinge */
+    double I = 0;
+    if (m->dpj) I = m->rho * m->L * m->L * m->L;
+    else {
+      const double *r = &m->r2[3 * k];
+      I = m->mass[k] * (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]) + m->inertia[9 * k] + m->inertia[9 * k + 4] +
+          m->inertia[9 * k + 8];
+    }
+    if (!(I > 0)) continue;
+    oscill = 1;
+    double w = m->dpj ? 2 * sqrt(kk / I) : sqrt(kk / I);
+    double zeta = (m->damp[k] + m->beta * kk) * w / (2 * kk);
+    if (zeta < zeta_min) zeta_min = zeta;
+  }
+  const double adams_rtol_max = 1e-5;
+  if (is_auto) {
+    if (damped && !(oscill && zeta_min < 0.62)) m->run.solver = BD_SOLVER_BDF_PGMRES;
+    else if (!oscill || m->run.rtol <= adams_rtol_max) m->run.solver = BD_SOLVER_ADAMS;
+    else m->run.solver = BD_SOLVER_BDF2_PGMRES;
+  }
+  int high_order_bdf = m->run.solver == BD_SOLVER_BDF_DENSE || m->run.solver == BD_SOLVER_BDF_GMRES ||
+                       m->run.solver == BD_SOLVER_BDF_PGMRES;
+  if (high_order_bdf && oscill && zeta_min < 0.62)
+    snprintf(m->warning, sizeof m->warning,
+             "solver %s: BDF orders 3-5 are unstable on oscillatory joint modes damped below 0.62 of critical "
+             "(here %.2g): the result may be wrong without a solver failure; use bdf2-pgmres or adams",
+             bd_solver_name(m->run.solver), zeta_min);
+  if (m->run.solver == BD_SOLVER_ADAMS && oscill && zeta_min < 0.62 && m->run.rtol > adams_rtol_max)
+    snprintf(m->warning, sizeof m->warning,
+             "solver adams at rtol %g > %g: Adams is unstable on lightly damped oscillatory joint modes at loose "
+             "tolerances (measured: +54 m for -16.3 m at 1e-3): the result may be wrong without a solver failure; "
+             "use bdf2-pgmres or rtol <= %g", m->run.rtol, adams_rtol_max, adams_rtol_max);
 }
 
 bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
@@ -310,14 +396,7 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
     m->deploying = 1;
     if (bd_deploy_setup(m, err, errlen)) { bd_model_free(m); return NULL; }
   }
-  if (m->run.solver == BD_SOLVER_AUTO) {
-    /* measured (README, Performance): with undamped hinges the excited joint
-     * modes bound every solver's step, and Adams is fastest; with damping
-     * they decay and BDF with the order-n preconditioner steps over them */
-    int damped = m->beta > 0;
-    for (int k = 0; k < m->nmax; k++) damped |= m->damp[k] > 0;
-    m->run.solver = damped ? BD_SOLVER_BDF_PGMRES : BD_SOLVER_ADAMS;
-  }
+  solver_choice(m, s->run.solver == BD_SOLVER_AUTO);
   m->t_end = s->run.t_end;
   if (m->t_end < 0 && m->deploying) m->t_end = m->t_stop + s->run.hold;
   m->t_run = s->run.t_start >= 0 ? fmax(s->run.t_start, m->t_start) : m->t_start;
@@ -336,7 +415,7 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
 }
 
 const char *bd_solver_name(bd_solver_kind k) {
-  static const char *names[] = {"bdf-dense", "bdf-gmres", "bdf-pgmres", "adams", "auto"};
+  static const char *names[] = {"bdf-dense", "bdf-gmres", "bdf-pgmres", "adams", "auto", "bdf2-pgmres"};
   return (unsigned)k < sizeof names / sizeof names[0] ? names[k] : "?";
 }
 

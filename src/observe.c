@@ -11,6 +11,7 @@
 struct bd_observer {
   int nmax;
   double *pos, *vel, *om, *C, *ud;
+  double *ends;          /* beams: link outer ends (bd_beam_ends) */
 };
 
 bd_observer *bd_observer_alloc(int nmax) {
@@ -23,13 +24,14 @@ bd_observer *bd_observer_alloc(int nmax) {
   o->om = malloc(3 * n * sizeof(double));
   o->C = malloc(9 * n * sizeof(double));
   o->ud = malloc(n * sizeof(double));
-  if (!o->pos || !o->vel || !o->om || !o->C || !o->ud) { bd_observer_free(o); return NULL; }
+  o->ends = malloc(3 * n * sizeof(double));
+  if (!o->pos || !o->vel || !o->om || !o->C || !o->ud || !o->ends) { bd_observer_free(o); return NULL; }
   return o;
 }
 
 void bd_observer_free(bd_observer *o) {
   if (!o) return;
-  free(o->pos); free(o->vel); free(o->om); free(o->C); free(o->ud);
+  free(o->pos); free(o->vel); free(o->om); free(o->C); free(o->ud); free(o->ends);
   free(o);
 }
 
@@ -65,7 +67,7 @@ static double power_terms(const bd_model *m, const bd_instant *in, const double 
   const int N = in->N;
   double rOH[3], vH[3];
   for (int c = 0; c < 3; c++) {
-    rOH[c] = in->d * m->anchor_dir[c] + m->r1[3 * (N - 1) + c];
+    rOH[c] = in->d * m->anchor_dir[c] + bd_r1(m, N - 1, N)[c];
     vH[c] = in->vO[c] + in->dd * m->anchor_dir[c];
   }
   v3_addcross(vH, in->w, rOH);
@@ -133,7 +135,7 @@ static int loads(const bd_model *m, bd_work *ws, bd_observer *o, int kin, const 
   /* base reaction: the beam applies -F at the root hinge H and -M about it;
    * about O: -(M + r_OH x F), r_OH = d e + r1 of the root (B basis) */
   double rOH[3];
-  for (int c = 0; c < 3; c++) rOH[c] = in->d * m->anchor_dir[c] + m->r1[3 * (N - 1) + c];
+  for (int c = 0; c < 3; c++) rOH[c] = in->d * m->anchor_dir[c] + bd_r1(m, N - 1, N)[c];
   v3_cross(ob->base_moment, rOH, F);
   for (int c = 0; c < 3; c++) {
     ob->base_moment[c] = -(ob->base_moment[c] + M[c]);
@@ -187,7 +189,7 @@ int bd_observe_loads(const bd_model *m, bd_work *ws, bd_observer *o, const bd_in
   if (m->planar && !m->force_general) { /* tip from the pass's cos q, sin q: no trigonometry */
     double c = 1, sn = 0, p[3] = {in->d * m->anchor_dir[0], in->d * m->anchor_dir[1], in->d * m->anchor_dir[2]};
     for (int k = N - 1; k >= 0; k--) {
-      const double *r1 = &m->r1[3 * k], *r2 = &m->r2[3 * k];
+      const double *r1 = bd_r1(m, k, N), *r2 = &m->r2[3 * k];
       p[0] += c * r1[0] - sn * r1[1];
       p[1] += sn * r1[0] + c * r1[1];
       double ck = ws->cs[2 * k], sk = ws->cs[2 * k + 1], c2 = c * ck - sn * sk;
@@ -197,7 +199,15 @@ int bd_observe_loads(const bd_model *m, bd_work *ws, bd_observer *o, const bd_in
       p[1] -= sn * r2[0] + c * r2[1];
       p[2] -= r2[2];
     }
+    if (m->dpj) { /* the tip is link 1's outer end: its mass centre + C (L b1 + r2) */
+      const double *r2 = &m->r2[0];
+      p[0] += c * (m->L + r2[0]) - sn * r2[1];
+      p[1] += sn * (m->L + r2[0]) + c * r2[1];
+    }
     v3_copy(ob->tip, p);
+  } else if (m->dpj) {
+    bd_beam_ends(m, in, q, NULL, o->ends, NULL);
+    v3_copy(ob->tip, &o->ends[0]);
   } else {
     bd_chain_positions(m, in, q, o->pos, NULL, NULL);
     v3_copy(ob->tip, &o->pos[0]);
@@ -217,9 +227,12 @@ int bd_observe(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant 
   ob->d = in->d;
   ob->length = m->dpj ? in->n * m->L + in->d : 0;
   bd_chain_velocities(m, in, q, u, o->pos, o->vel, o->om, o->C);
-  v3_copy(ob->tip, &o->pos[0]);
+  /* beams: tip and probes on the link ends (the particles of the lumped
+   * model; the mass centres are mid-link with beam.mass_model distributed) */
+  if (m->dpj) bd_beam_ends(m, in, q, NULL, o->ends, NULL);
+  v3_copy(ob->tip, m->dpj ? &o->ends[0] : &o->pos[0]);
   for (int i = 0; i < m->run.nprobe && i < BD_MAXPROBE; i++)
-    ob->probe_out[i] = m->dpj ? probe_position(m, in, o->pos, m->run.probe[i], ob->probe[i]) : 0;
+    ob->probe_out[i] = m->dpj ? probe_position(m, in, o->ends, m->run.probe[i], ob->probe[i]) : 0;
 
   /* energies in N: v = v_O + w_B x p + v_rel, omega = w_B + omega_rel (B basis) */
   double T = 0, Vs = 0, Vg = 0, H[3] = {0, 0, 0};

@@ -161,7 +161,7 @@ void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, d
 void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, const char *kind) {
   if (!o->shp) return;
   const int n = in->n, dpj = m->dpj, N = in->N;
-  bd_chain_positions(m, in, y, o->pos, NULL, NULL);
+  bd_beam_ends(m, in, y, NULL, o->pos, NULL); /* link outer ends (the lumped model's particles) */
   for (int j = 0; j < n; j++) { /* particle j+1, and the moment at the joint at its link's inner end */
     const double *p = &o->pos[3 * j * dpj];
     double mo = 0;
@@ -286,8 +286,9 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
     jnum(s, "max_remap_residual_pos", r->max_remap_pos, 1);
     jnum(s, "max_remap_residual_vel", r->max_remap_vel, 1);
     fprintf(s, "  \"warnings\": [");
+    if (m->warning[0]) jstr(s, m->warning); /* the forced solver (bd_model_compile) */
     for (int i = 0; i < r->nwarn; i++) {
-      fprintf(s, "%s", i ? ", " : "");
+      fprintf(s, "%s", i || m->warning[0] ? ", " : "");
       jstr(s, r->warn[i]);
     }
     fprintf(s, "]\n");
