@@ -5,7 +5,7 @@
 # Usage: scripts/deps.sh [extra-package ...]   (e.g. the benchmark's libmujoco-dev)
 # (`make bench` adds libmujoco-dev, `make fuzz` clang and libclang-rt-14-dev)
 set -eu
-PKGS="build-essential pkg-config libsundials-dev libsuitesparse-dev libyaml-dev check cmake gnuplot-nox parallel $*"
+PKGS="build-essential pkg-config libsundials-dev libsuitesparse-dev libyaml-dev liblapacke-dev check cmake gnuplot-nox parallel $*"
 missing=""
 for p in $PKGS; do
   st=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)

@@ -836,6 +836,10 @@ static int h_links(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
   return get_int(c, v, p, 1, MAXLINKS, (int *)AT(b, f));
 }
 
+static int h_modes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  return get_int(c, v, p, 1, BD_MAXMODES, (int *)AT(b, f));
+}
+
 enum { SH_TUBE = 0, SH_SOLID = 1 };
 #define BEAMF(key, fn, member, cons, app, req) \
   {key, fn, offsetof(bd_beam_spec, member), cons, app, req, NULL, 0}
@@ -909,6 +913,7 @@ static const fld beam_tab[] = {
     {"shear", h_shear, 0, CN_ANY, 0, 0, NULL, 0},
     BEAMF("damping", h_num, damping, CN_NONNEG, 0, 0),
     BEAMF("rayleigh_beta", h_num, beta, CN_NONNEG, 0, 0),
+    BEAMF("modes", h_modes, modes, CN_ANY, 0, 0),
     {"tip", h_map, 0, CN_ANY, 0, 0, tip_tab, NF(tip_tab)},
     {"mass_model", h_mass_model, 0, CN_ANY, 0, 0, NULL, 0},
 };
@@ -1236,9 +1241,11 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
 
 /* ------------------------------------------------------------------ run --- */
 
-static const char *const solver_names[] = {"auto", "bdf-dense", "bdf-gmres", "bdf-pgmres", "bdf2-pgmres", "adams"};
-static const bd_solver_kind solver_kinds[] = {BD_SOLVER_AUTO, BD_SOLVER_BDF_DENSE, BD_SOLVER_BDF_GMRES,
-                                              BD_SOLVER_BDF_PGMRES, BD_SOLVER_BDF2_PGMRES, BD_SOLVER_ADAMS};
+static const char *const solver_names[] = {"auto",        "bdf-dense", "bdf-gmres",     "bdf-pgmres",
+                                           "bdf2-pgmres", "adams",     "esdirk3-pgmres"};
+static const bd_solver_kind solver_kinds[] = {BD_SOLVER_AUTO,        BD_SOLVER_BDF_DENSE, BD_SOLVER_BDF_GMRES,
+                                              BD_SOLVER_BDF_PGMRES,  BD_SOLVER_BDF2_PGMRES, BD_SOLVER_ADAMS,
+                                              BD_SOLVER_ESDIRK3_PGMRES};
 /* Variants of `run`: what the case is. */
 enum { RV_CHAIN = 0, RV_BEAM, RV_DEPLOY };
 static const char *const run_vnames[] = {"a chain", "a case without a deployment", "a deployment"};

@@ -16,6 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <arkode/arkode_arkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -41,12 +42,14 @@ typedef struct sim {
   bd_dense *dw;
   bd_remap *rm;
   bd_observer *ob;
+  bd_modal *modal;       /* modal (issue 10): --method modal, its own rhs and observations; NULL otherwise */
   int n, N, nfinal;      /* links out, bodies, links of the final phase */
   double *y, *ynew, *arm, *tmp, *tmp2; /* [2 nmax] and [nmax] scratch */
   double gamma;
   double tseg_end;       /* the stop time ahead: the motion's left-hand limits there */
   SUNContext ctx;
-  void *cv;
+  void *cv;              /* the integrator: CVODE's memory, or ARKStep's when ark */
+  int ark;               /* run.solver esdirk3-pgmres: ARKStep ESDIRK3(2) */
   N_Vector yv, vtmp, vtmp2;   /* [2N + 2]: q, u, then W_in, D since the build */
   N_Vector atol;
   bd_observer *obr;      /* kinematics scratch of the right-hand side (applied loads) */
@@ -91,15 +94,37 @@ static void instant(const sim *s, double t, bd_instant *in) {
   bd_instant_at_side(s->m, t, s->n, t >= s->tseg_end ? -1 : +1, in);
 }
 
+/* modal (issue 10): the modal model's observation at t, the same sides */
+static int modal_observe(const sim *s, double t, const double *y, bd_obs *ob) {
+  bd_modal_instant mi;
+  bd_modal_instant_at(s->m, t, t >= s->tseg_end ? -1 : +1, &mi);
+  return bd_modal_observe(s->modal, &mi, y, ob);
+}
+
+/* the loads at a step end: order-n, or the modal model (issue 10) */
+static int observe_loads(const sim *s, double t, const double *y, bd_obs *ob) {
+  if (s->modal) return modal_observe(s, t, y, ob);
+  bd_instant in;
+  instant(s, t, &in);
+  return bd_observe_loads(s->m, s->ws, s->ob, &in, y, ob);
+}
+
 /* ---- CVODE callbacks ------------------------------------------------------ */
 
 static int rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
   sim *s = ud;
   const double *y = N_VGetArrayPointer(yv);
   double *yd = N_VGetArrayPointer(ydot);
+  const int N = s->N;
+  if (s->modal) { /* modal (issue 10): z', z''; no work/dissipation quadrature */
+    bd_modal_instant mi;
+    bd_modal_instant_at(s->m, t, t >= s->tseg_end ? -1 : +1, &mi);
+    memcpy(yd, y + N, (size_t)N * sizeof(double));
+    yd[2 * N] = yd[2 * N + 1] = 0.0;
+    return bd_modal_accel(s->modal, &mi, y, y + N, yd + N) ? 1 : 0;
+  }
   bd_instant in;
   instant(s, t, &in);
-  const int N = s->N;
   memcpy(yd, y + N, (size_t)N * sizeof(double)); /* q' = u */
   int rc = s->dw ? bd_dense_accel(s->m, s->dw, &in, y, y + N, yd + N) ||
                        bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, s->tmp) /* root wrench */
@@ -166,10 +191,50 @@ static void errh(int code, const char *module, const char *function, char *msg, 
   if (code < 0) snprintf(s->cverr, sizeof s->cverr, "%s: %s: %s", module, function, msg);
 }
 
+/* ---- one interface over CVODE and ARKStep ---------------------------------
+ * The two share the callbacks (rhs, roots, psetup, psolve have the same
+ * signatures and the same I - gamma J), the return codes of a step (0, 1 at
+ * the stop time, 2 at a root) and the dense output in the last step. */
+
+static int ode_dky(const sim *s, double t, int k, N_Vector v) {
+  return s->ark ? ARKStepGetDky(s->cv, t, k, v) : CVodeGetDky(s->cv, t, k, v);
+}
+static long ode_nsteps(const sim *s) {
+  long v = 0;
+  if (s->cv && (s->ark ? ARKStepGetNumSteps(s->cv, &v) : CVodeGetNumSteps(s->cv, &v))) v = 0;
+  return v;
+}
+static int ode_step(sim *s, double tstop, double *tret) {
+  if (s->ark) {
+    ARKStepSetStopTime(s->cv, tstop);
+    return ARKStepEvolve(s->cv, tstop, s->yv, tret, ARK_ONE_STEP);
+  }
+  CVodeSetStopTime(s->cv, tstop);
+  return CVode(s->cv, tstop, s->yv, tret, CV_ONE_STEP);
+}
+static int ode_reinit(sim *s, double t) {
+  return s->ark ? ARKStepReInit(s->cv, NULL, rhs, t, s->yv) : CVodeReInit(s->cv, t, s->yv);
+}
+
 /* ---- solver lifetime ------------------------------------------------------ */
+
+static void collect_stats_ark(sim *s) {
+  long v = 0, w = 0;
+  if (ARKStepGetNumSteps(s->cv, &v) == ARK_SUCCESS) s->st.steps += v;
+  if (ARKStepGetNumRhsEvals(s->cv, &w, &v) == ARK_SUCCESS) s->st.rhs_evals += v + w;
+  if (ARKStepGetNumNonlinSolvIters(s->cv, &v) == ARK_SUCCESS) s->st.nonlin_iters += v;
+  if (ARKStepGetNumNonlinSolvConvFails(s->cv, &v) == ARK_SUCCESS) s->st.nonlin_fails += v;
+  if (ARKStepGetNumErrTestFails(s->cv, &v) == ARK_SUCCESS) s->st.err_fails += v;
+  if (ARKStepGetNumLinIters(s->cv, &v) == ARK_SUCCESS) s->st.lin_iters += v;
+  if (ARKStepGetNumJacEvals(s->cv, &v) == ARK_SUCCESS) s->st.jac_evals += v;
+  if (ARKStepGetNumPrecEvals(s->cv, &v) == ARK_SUCCESS) s->st.prec_setups += v;
+  if (ARKStepGetNumPrecSolves(s->cv, &v) == ARK_SUCCESS) s->st.prec_solves += v;
+  if (ARKStepGetNumLinRhsEvals(s->cv, &v) == ARK_SUCCESS) s->st.rhs_evals += v;
+}
 
 static void collect_stats(sim *s) {
   if (!s->cv) return;
+  if (s->ark) { collect_stats_ark(s); return; }
   long v = 0;
   if (CVodeGetNumSteps(s->cv, &v) == CV_SUCCESS) s->st.steps += v;
   if (CVodeGetNumRhsEvals(s->cv, &v) == CV_SUCCESS) s->st.rhs_evals += v;
@@ -187,7 +252,7 @@ static void collect_stats(sim *s) {
 
 static void solver_free(sim *s) {
   collect_stats(s);
-  if (s->cv) CVodeFree(&s->cv);
+  if (s->cv) { if (s->ark) ARKStepFree(&s->cv); else CVodeFree(&s->cv); }
   if (s->LS) SUNLinSolFree(s->LS);
   if (s->A) SUNMatDestroy(s->A);
   if (s->NLS) SUNNonlinSolFree(s->NLS);
@@ -207,7 +272,7 @@ static void solver_free(sim *s) {
  * t_stop (the root function only touches zero there). */
 static int phase_has_root(const sim *s) {
   const bd_model *m = s->m;
-  if (!m->deploying) return 0;
+  if (!m->deploying || s->modal) return 0; /* modal (issue 10): l(t) is continuous, no events */
   if (m->dep.retract) return s->n > s->nfinal;
   return s->n < s->nfinal - (m->end_event ? 1 : 0);
 }
@@ -231,6 +296,30 @@ static int solver_build(sim *s, double t) {
   /* fused vector operations: CVODE's linear combinations in one pass (its
    * work vectors are cloned from yv) */
   if (N_VEnableFusedOps_Serial(s->yv, SUNTRUE)) return -1;
+  s->ark = r->solver == BD_SOLVER_ESDIRK3_PGMRES;
+  if (s->ark) { /* ARKStep, the whole right-hand side implicit */
+    s->cv = ARKStepCreate(NULL, rhs, t, s->yv, s->ctx);
+    if (!s->cv) return -1;
+    ARKStepSetErrHandlerFn(s->cv, errh, s);
+    ARKStepSetUserData(s->cv, s);
+    if (ARKStepSetTableNum(s->cv, ARKODE_ESDIRK324L2SA_4_2_3, ARKODE_ERK_NONE) != ARK_SUCCESS) return -1;
+    ARKStepSVtolerances(s->cv, r->rtol, s->atol);
+    ARKStepSetMaxNumSteps(s->cv, r->max_steps);
+    if (r->max_step > 0) ARKStepSetMaxStep(s->cv, r->max_step);
+    /* modal (issue 10): no order-n preconditioner for the modal coordinates */
+    s->LS = SUNLinSol_SPGMR(s->yv, s->modal ? SUN_PREC_NONE : SUN_PREC_LEFT, 30, s->ctx);
+    if (!s->LS || ARKStepSetLinearSolver(s->cv, s->LS, NULL) != ARK_SUCCESS) return -1;
+    if (!s->modal && ARKStepSetPreconditioner(s->cv, psetup, psolve) != ARK_SUCCESS) return -1;
+    if (phase_has_root(s)) {
+      int dir = m->dep.retract ? -1 : 1;
+      if (ARKStepRootInit(s->cv, 1, roots) != ARK_SUCCESS) return -1;
+      ARKStepSetRootDirection(s->cv, &dir);
+      ARKStepSetNoInactiveRootWarn(s->cv);
+    }
+    s->qvalid = 1;
+    s->st.reinits++;
+    return 0;
+  }
   s->cv = CVodeCreate(r->solver == BD_SOLVER_ADAMS ? CV_ADAMS : CV_BDF, s->ctx);
   if (!s->cv) return -1;
   CVodeSetErrHandlerFn(s->cv, errh, s);
@@ -239,7 +328,9 @@ static int solver_build(sim *s, double t) {
   CVodeSVtolerances(s->cv, r->rtol, s->atol);
   CVodeSetMaxNumSteps(s->cv, r->max_steps);
   if (r->max_step > 0) CVodeSetMaxStep(s->cv, r->max_step);
-  switch (r->solver) {
+  bd_solver_kind sk = r->solver;
+  if (s->modal && sk == BD_SOLVER_BDF_PGMRES) sk = BD_SOLVER_BDF_DENSE; /* modal (issue 10): no order-n preconditioner */
+  switch (sk) {
   case BD_SOLVER_BDF_DENSE:
     s->A = SUNDenseMatrix(n2 + 2, n2 + 2, s->ctx);
     s->LS = SUNLinSol_Dense(s->yv, s->A, s->ctx);
@@ -248,15 +339,17 @@ static int solver_build(sim *s, double t) {
   case BD_SOLVER_BDF_GMRES:
   case BD_SOLVER_BDF2_PGMRES:
   case BD_SOLVER_BDF_PGMRES: {
-    int pre = r->solver != BD_SOLVER_BDF_GMRES;
+    /* modal (issue 10): no order-n preconditioner for the modal coordinates */
+    int pre = sk != BD_SOLVER_BDF_GMRES && !s->modal;
     /* order <= 2: A-stable on the undamped joint modes (issue 9) */
-    if (r->solver == BD_SOLVER_BDF2_PGMRES && CVodeSetMaxOrd(s->cv, 2) != CV_SUCCESS) return -1;
+    if (sk == BD_SOLVER_BDF2_PGMRES && CVodeSetMaxOrd(s->cv, 2) != CV_SUCCESS) return -1;
     s->LS = SUNLinSol_SPGMR(s->yv, pre ? SUN_PREC_LEFT : SUN_PREC_NONE, 30, s->ctx);
     if (!s->LS || CVodeSetLinearSolver(s->cv, s->LS, NULL) != CV_SUCCESS) return -1;
     if (pre && CVodeSetPreconditioner(s->cv, psetup, psolve) != CV_SUCCESS) return -1;
     break;
   }
   case BD_SOLVER_AUTO: /* resolved by bd_model_compile */
+  case BD_SOLVER_ESDIRK3_PGMRES: /* ARKStep, above */
   case BD_SOLVER_ADAMS:
     s->NLS = SUNNonlinSol_FixedPoint(s->yv, 0, s->ctx);
     if (!s->NLS || CVodeSetNonlinearSolver(s->cv, s->NLS) != CV_SUCCESS) return -1;
@@ -279,7 +372,7 @@ static int solver_restart(sim *s, double t) {
   double *yv = N_VGetArrayPointer(s->yv);
   memcpy(yv, s->y, 2 * (size_t)s->N * sizeof(double));
   yv[2 * s->N] = yv[2 * s->N + 1] = 0.0;
-  if (CVodeReInit(s->cv, t, s->yv) != CV_SUCCESS) return -1;
+  if (ode_reinit(s, t) != CV_SUCCESS) return -1;
   s->qvalid = 1;
   s->st.reinits++;
   return 0;
@@ -293,7 +386,7 @@ static void quad_at(sim *s, double t, int interp, double *W, double *D) {
   if (!s->qvalid || !s->cv) return;
   const double *v;
   if (interp) {
-    if (CVodeGetDky(s->cv, t, 0, s->vtmp) != CV_SUCCESS) return;
+    if (ode_dky(s, t, 0, s->vtmp) != CV_SUCCESS) return;
     v = N_VGetArrayPointer(s->vtmp);
   } else {
     v = N_VGetArrayPointer(s->yv);
@@ -332,7 +425,7 @@ static void peak_offer(sim *s, int i, double f, const bd_obs *ob, const double *
   p->best = f;
   p->t_best = ob->t;
   p->len_best = ob->length;
-  if (i == s->worst_q && s->m->dpj) {
+  if (i == s->worst_q && s->m->dpj && !s->modal) { /* modal (issue 10): no chain shape */
     s->worst_moment = f;
     s->tworst = ob->t;
     s->nworst = s->n;
@@ -389,7 +482,7 @@ static void state_at(sim *s, double tau, double *y) {
   int a = (s->iring + 1) % 3, b = (s->iring + 2) % 3; /* oldest, middle (iring: newest) */
   const int n2 = 2 * s->N;
   if (tau >= s->rt[b]) {
-    if (CVodeGetDky(s->cv, tau, 0, s->vtmp) == CV_SUCCESS) {
+    if (ode_dky(s, tau, 0, s->vtmp) == CV_SUCCESS) {
       memcpy(y, N_VGetArrayPointer(s->vtmp), (size_t)n2 * sizeof(double));
       return;
     }
@@ -411,13 +504,11 @@ static void peak_refine(sim *s, int i) {
   double lo = s->rt[a], hi = s->rt[c];
   double *y = s->ynew; /* scratch of 2 nmax, free between events */
   bd_obs ob;
-  bd_instant in;
   double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo), f1, f2;
 #define EVAL(x, f)                                                         \
   do {                                                                     \
     state_at(s, (x), y);                                                   \
-    instant(s, (x), &in);                                                  \
-    if (bd_observe_loads(s->m, s->ws, s->ob, &in, y, &ob)) return;         \
+    if (observe_loads(s, (x), y, &ob)) return;                             \
     (f) = quantity(&ob, i);                                                \
     peak_offer(s, i, (f), &ob, y);                                         \
   } while (0)
@@ -435,11 +526,7 @@ static void peak_refine(sim *s, int i) {
 static int sample(sim *s, double t, const double *y, const bd_obs *ob_in, int segment_start) {
   bd_obs obl, *ob = &obl;
   if (ob_in) obl = *ob_in;
-  else {
-    bd_instant in;
-    instant(s, t, &in);
-    if (bd_observe_loads(s->m, s->ws, s->ob, &in, y, ob)) return -1;
-  }
+  else if (observe_loads(s, t, y, ob)) return -1;
   /* ring of (t, y, y') */
   const int n2 = 2 * s->N;
   s->iring = (s->iring + 1) % 3;
@@ -462,25 +549,26 @@ static int sample(sim *s, double t, const double *y, const bd_obs *ob_in, int se
 static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const double *y_or_null) {
   const double *y = y_or_null;
   if (!y) {
-    if (CVodeGetDky(s->cv, t, 0, s->vtmp) != CV_SUCCESS) return -1;
+    if (ode_dky(s, t, 0, s->vtmp) != CV_SUCCESS) return -1;
     y = N_VGetArrayPointer(s->vtmp);
   }
   bd_instant in;
   bd_obs ob;
   bd_instant_at(s->m, t, s->n, &in);
-  if (bd_observe(s->m, s->ws, s->ob, &in, y, &ob)) return -1;
+  if (s->modal ? modal_observe(s, t, y, &ob) : bd_observe(s->m, s->ws, s->ob, &in, y, &ob)) return -1;
   double W, D;
   quad_at(s, t, !y_or_null, &W, &D);
   ob.work_in = W;
   ob.dissipated = D;
   ob.energy_jumps = s->J;
+  if (s->modal) ob.work_in = ob.dissipated = ob.energy_jumps = NAN; /* modal (issue 10): no energy balance */
   invariants(s, &ob);
   bd_output_row(out, s->m, &ob);
-  if (s->m->dpj && s->isnap < s->nsnap && t >= s->tsnap0 + s->isnap * s->dtsnap - 1e-9 * s->dtsnap) {
+  if (s->m->dpj && !s->modal && s->isnap < s->nsnap && t >= s->tsnap0 + s->isnap * s->dtsnap - 1e-9 * s->dtsnap) {
     bd_output_shape(out, s->m, &in, y, "snapshot");
     s->isnap++;
   }
-  if (out->pvd && t >= s->tvtk - 1e-9 * fmax(s->dtvtk, s->m->run.output_interval)) {
+  if (out->pvd && !s->modal && t >= s->tvtk - 1e-9 * fmax(s->dtvtk, s->m->run.output_interval)) { /* modal: no chain */
     if (bd_output_vtk(out, s->m, &in, y, s->ferr, sizeof s->ferr)) return -2;
     s->kvtk++;
     s->tvtk = s->dtvtk > 0 ? s->m->t_run + s->kvtk * s->dtvtk : t;
@@ -520,7 +608,7 @@ static void progress(const sim *s, double t, double t0, double t1, double wall0,
   double l;
   bd_deploy_length(s->m, t, &l, NULL, NULL);
   long cur = 0;
-  if (s->cv) CVodeGetNumSteps(s->cv, &cur); /* steps of the solver since its last rebuild */
+  cur = ode_nsteps(s); /* steps of the solver since its last rebuild */
   double el = now() - wall0, frac = (t - t0) / (t1 - t0 > 0 ? t1 - t0 : 1);
   double left = frac > 0 ? el * (1 - frac) / frac : 0;
   fprintf(stderr, "\r  t %9.2f / %.2f s  length %8.3f m  n %4d  events %4d  steps %8ld  left %6.1f s%s",
@@ -560,6 +648,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   res->energy_drift = NAN;
   res->max_remap_pos = res->max_remap_vel = NAN;
   res->method_dense = o->method_dense;
+  res->method_modal = o->method_modal;
   double wall0 = now(), *bp = NULL;
   sim S, *s = &S;
   memset(s, 0, sizeof S);
@@ -607,6 +696,10 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     snprintf(res->reason, sizeof res->reason, "out of memory");
     goto cleanup;
   }
+  if (o->method_modal && !(s->modal = bd_modal_alloc(m, err, sizeof err))) { /* modal (issue 10) */
+    snprintf(res->reason, sizeof res->reason, "%s", err);
+    goto cleanup;
+  }
   if (o->outdir && bd_output_open(&out, m, o->outdir, err, sizeof err)) {
     snprintf(res->reason, sizeof res->reason, "%s", err);
     bd_output_abort(&out);
@@ -627,6 +720,10 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   s->nfinal = m->dpj ? bd_deploy_final_links(m) : 0;
   s->N = m->dpj ? s->n * m->dpj : nmax;
   for (int k = 0; k < s->N; k++) { s->y[k] = m->q0[k]; s->y[s->N + k] = m->u0[k]; }
+  if (s->modal) { /* modal (issue 10): undeformed, at rest */
+    s->N = bd_modal_nz(s->modal);
+    memset(s->y, 0, 2 * (size_t)s->N * sizeof(double));
+  }
   rc = 1;
   s->tseg_end = nbp > 0 && bp[0] < tend ? bp[0] : tend;
   if (solver_build(s, t)) { snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot set up CVODE: %.250s", t, s->cverr); goto finish; }
@@ -634,7 +731,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     bd_instant in;
     bd_obs ob;
     bd_instant_at(m, t, s->n, &in);
-    if (bd_observe(m, s->ws, s->ob, &in, s->y, &ob)) {
+    if (s->modal ? modal_observe(s, t, s->y, &ob) : bd_observe(m, s->ws, s->ob, &in, s->y, &ob)) {
       snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix at the initial state", t);
       goto finish;
     }
@@ -656,9 +753,8 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     while (ibp < nbp && bp[ibp] <= t) ibp++;
     double tstop = ibp < nbp && bp[ibp] < tend ? bp[ibp] : tend;
     s->tseg_end = tstop;
-    CVodeSetStopTime(s->cv, tstop);
     double tret = t;
-    int flag = CVode(s->cv, tstop, s->yv, &tret, CV_ONE_STEP);
+    int flag = ode_step(s, tstop, &tret);
     if (flag < 0) {
       snprintf(res->reason, sizeof res->reason, "t = %.9g s, n = %d: solver failure (%d): %.250s", t, s->n, flag,
                s->cverr);
@@ -725,7 +821,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
       rebuild = 1;
     } else if (t >= tstop) { /* a corner of the prescribed motion */
       quad_fold(s, t);
-      if (m->deploying && t == m->t_stop) {
+      if (m->deploying && t == m->t_stop && !s->modal) { /* modal (issue 10): no chain, no jump bookkeeping */
         /* the deployment speed may jump to zero here: an impulsive change of
          * the particles' absolute velocities, an energy jump of its own */
         double ldl, ldr, El, Er;
@@ -790,7 +886,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   snprintf(res->reason, sizeof res->reason, "completed at t = %.9g s", t);
 finish:
   collect_stats(s);
-  if (s->cv) { CVodeFree(&s->cv); s->cv = NULL; }
+  if (s->cv) { if (s->ark) ARKStepFree(&s->cv); else CVodeFree(&s->cv); s->cv = NULL; }
   res->st = s->st;
   res->status = rc;
   res->t_reached = t;
@@ -813,12 +909,15 @@ finish:
   res->max_base_moment = fmax(s->pk[PK_BMOMENT].best, 0);
   res->t_max_base_moment = s->pk[PK_BMOMENT].t_best;
   res->energy_balance = s->bal_scale > 0 ? s->bal_max / s->bal_scale : 0.0;
+  if (s->modal) res->energy_balance = res->work_in = res->dissipated = res->energy_jumps = NAN; /* issue 10 */
   res->energy_drift = s->edrift;
   res->jacobi_drift = s->jdrift;
   /* invariants that broke say so (summary.json and stderr) */
-  if (rc == 0 && !(res->energy_balance <= 1e-4))
-    warn(res, "energy balance broken: |E - E0 - W_in + D - J| reaches %.3g of the energy scale (over %.0e): "
-              "the solution is not accurate; tighten run.rtol/atol or change run.solver", res->energy_balance, 1e-4);
+  if (rc == 0 && !s->modal && !(res->energy_balance <= 1e-4))
+    warn(res, "energy balance off: |E - E0 - W_in + D - J| reaches %.3g of the energy scale (over %.0e), the "
+              "solver's error in the energy: what depends on the fast joint modes (energies, root moments) is not "
+              "accurate (a stiff solver at a loose tolerance damps the modes it steps over); tighten run.rtol/atol "
+              "for those", res->energy_balance, 1e-4);
   if (isfinite(res->max_remap_pos) && res->max_remap_pos > 1e-3 * m->L)
     warn(res, "retraction remap moved a particle by %.3g m (over %.3g m)", res->max_remap_pos, 1e-3 * m->L);
   if (o->progress) progress(s, t, m->t_run, m->t_end, wall0, 1);
@@ -847,6 +946,7 @@ cleanup:
   bd_work_free(s->ws);
   bd_work_free(s->wp);
   bd_observer_free(s->ob);
+  bd_modal_free(s->modal);
   bd_remap_free(s->rm);
   bd_dense_free(s->dw);
   free(s->y); free(s->ynew); free(s->arm); free(s->tmp); free(s->tmp2); free(s->yworst);
