@@ -109,7 +109,7 @@ static const bad_case bad[] = {
     {"alias_self.yaml", "5:7", NULL, "alias '*b' names no complete anchor before it"},
     {"alias_bomb.yaml", "6:36", NULL, "too large (more than 100000 YAML nodes with aliases expanded)"},
     {"range_rho.yaml", "4:8", "beam.rho", "expected a number from 1e-09 to 100000 kg/m, got '1e-300'"},
-    {"range_E.yaml", "5:6", "beam.E", "expected a number from 1000 to 1e+13 Pa, got '1e308'"},
+    {"range_E.yaml", "5:6", "beam.E", "expected a number from 1 to 1e+13 Pa, got '1e308'"},
     {"range_wall_subnormal.yaml", "6:48", "beam.section.wall", "got '1e-320' (beyond the range of a double)"},
     {"range_tolerances.yaml", "4:23", "run.rtol", "expected a number from 1e-15 to 0.01, got '1e308'"},
     {"number_underflow.yaml", "3:22", "chain.bodies[0].r2[0]", "got '-1e-400' (beyond the range of a double)"},

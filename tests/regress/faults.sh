@@ -127,7 +127,7 @@ want 2 "beam.rho: expected a number > 0, got '1e-320' (beyond the range of a dou
 rc_of "$BD" check $W --set beam.rho=1e-300
 want 2 "beam.rho: expected a number from 1e-09 to 100000 kg/m" "rho 1e-300"
 rc_of "$BD" check $W --set beam.E=1e308
-want 2 "beam.E: expected a number from 1000 to 1e+13 Pa" "E 1e308"
+want 2 "beam.E: expected a number from 1 to 1e+13 Pa" "E 1e308"
 rc_of "$BD" check $W --set beam.section.wall=1e-300
 want 2 "beam.section.wall: expected a number from 1e-07 to 5 m" "wall 1e-300"
 rc_of "$BD" check tests/bad/singular_point_mass.yaml
