@@ -483,7 +483,7 @@ if [ -f "$FQ" ]; then
   {
     preamble $W 700
     echo "set output \"$f\""
-    echo "set title \"$name: natural frequencies along the run (base motion frozen at each row; boomdyn modes)$exit_note\" font \",14\""
+    echo "set title \"$name: natural frequencies along the run$exit_note (base motion frozen at each row: boomdyn modes)\" font \",12\""
     echo "set xlabel \"deployed length l (m)\"; set ylabel \"frequency (Hz)\"; set logscale y; set format y \"%g\""
     echo "set key outside right top vertical"
     pl=""

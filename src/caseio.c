@@ -364,6 +364,8 @@ static const range ranges[] = {
     {"run.atol", 1e-20, 1e-2, ""},
     {"run.max_step", 1e-12, 1e9, "s"},
     {"run.probes", 0, 1e6, "m"},
+    {"run.vtk_interval", 1e-6, 1e9, "s"},
+    {"run.t_start", 0, 1e9, "s"},
     {"initial.q", 0, 1e3, "rad"},
     {"initial.u", 0, 1e4, "rad/s"},
 };
@@ -839,6 +841,10 @@ static int h_links(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
 static int h_modes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   return get_int(c, v, p, 1, BD_MAXMODES, (int *)AT(b, f));
 }
+/* run.frequencies: how many natural frequencies per row (frequencies.csv) */
+static int h_frequencies(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  return get_int(c, v, p, 1, 64, (int *)AT(b, f));
+}
 
 enum { SH_TUBE = 0, SH_SOLID = 1 };
 #define BEAMF(key, fn, member, cons, app, req) \
@@ -1307,6 +1313,7 @@ static const fld run_tab[] = {
     RF("max_steps", h_max_steps, max_steps, CN_ANY, 0),
     RF("probes", h_probes, probe, CN_ANY, V(RV_BEAM) | V(RV_DEPLOY)),
     RF("vtk_interval", h_num, vtk_interval, CN_NONNEG, V(RV_BEAM) | V(RV_DEPLOY)),
+    RF("frequencies", h_frequencies, frequencies, CN_ANY, V(RV_BEAM) | V(RV_DEPLOY)),
 };
 
 /* run: everything optional; t_end stays -1 when absent (the `run` command
