@@ -210,6 +210,7 @@ typedef struct bd_model {
   bd_run_spec run;
   double t_end;          /* resolved end time */
   double *q0, *u0;       /* [nmax] initial state (zeros unless given) */
+  int nq0, nu0;          /* how many the case gave (0: none) */
   double I_section, c_section; /* second moment of area, outer fibre distance (0: none) */
   double A_section;      /* section area (0: no section); the modal model's rotary inertia rho I/A */
   int modes;             /* beam.modes (modal model), resolved: 1..BD_MAXMODES */

@@ -1314,6 +1314,7 @@ static const fld run_tab[] = {
     RF("probes", h_probes, probe, CN_ANY, V(RV_BEAM) | V(RV_DEPLOY)),
     RF("vtk_interval", h_num, vtk_interval, CN_NONNEG, V(RV_BEAM) | V(RV_DEPLOY)),
     RF("frequencies", h_frequencies, frequencies, CN_ANY, V(RV_BEAM) | V(RV_DEPLOY)),
+    RF("t_start", h_num, t_start, CN_NONNEG, 0),
 };
 
 /* run: everything optional; t_end stays -1 when absent (the `run` command
@@ -1349,6 +1350,10 @@ static int spec_ndof(const bd_spec *s) {
 static int get_state(cx *c, yaml_node_t *v, const char *p, double **x, int *nx) {
   int n = spec_ndof(c->s);
   char g[96];
+  /* a deploying beam: the chain at the run's start follows from the law (and
+   * run.t_start of a restart), so the count is checked after compilation */
+  if (c->has_deploy && c->s->kind != BD_CHAIN && is_seq(v) && seqlen(v) >= 1 && seqlen(v) <= 2 * MAXLINKS)
+    n = (int)seqlen(v);
   if (!is_seq(v) || seqlen(v) != (size_t)n)
     return fail(c, v, p, "expected a list of %d numbers (one per hinge DOF), got %s", n,
                 got(v, g, sizeof g));

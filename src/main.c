@@ -234,6 +234,9 @@ done:
   return rc;
 }
 
+static int write_restart(const bd_model *m, const cli *c, const char *dir, const bd_run_result *r,
+                         const double *y, char *err, size_t errlen);
+
 static int cmd_run(const bd_model *m, const cli *c) {
   char dir[BD_OUTDIR_MAX + 8], err[1024];
   if (c->outdir) {
@@ -274,6 +277,8 @@ static int cmd_run(const bd_model *m, const cli *c) {
   o.method_modal = !strcmp(c->method, "modal");
   o.progress = !c->quiet && isatty(fileno(stderr));
   o.stop = &stop_signal;
+  double *ylast = o.method_modal ? NULL : calloc(2 * (size_t)m->nmax, sizeof(double));
+  o.y_last = ylast; /* for restart.yaml (a modal run's coordinates are not a case's state) */
   bd_run_result r;
   if (m->warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, m->warning);
   int rc = bd_run(m, &o, &r);
@@ -281,8 +286,12 @@ static int cmd_run(const bd_model *m, const cli *c) {
     fprintf(stderr, "boomdyn: %s: %s\n", c->file, r.reason);
     remove(cpath); /* nothing ran */
     bd_outdir_release(&od);
+    free(ylast);
     return 2;
   }
+  if (ylast && write_restart(m, c, dir, &r, ylast, err, sizeof err))
+    fprintf(stderr, "boomdyn: %s: warning: no restart.yaml: %s\n", c->file, err);
+  free(ylast);
   if (rc == BD_RUN_INTERRUPTED) {
     int sig = stop_signal ? stop_signal : SIGINT;
     fprintf(stderr, "boomdyn: %s: interrupted by %s at t = %.9g s; results up to then in %s/\n", c->file,
@@ -299,6 +308,50 @@ static int cmd_run(const bd_model *m, const cli *c) {
             c->file, rc ? "failed" : "completed", r.wall, r.st.steps, r.st.extrusions, r.st.retractions,
             r.max_tip_defl, r.t_max_tip_defl, r.energy_balance, dir);
   bd_outdir_release(&od);
+  return rc;
+}
+
+/* DIR/restart.yaml (issue 12.1): the case as run with the state at the last
+ * output row, as overrides of the file: run.t_start, initial.q, initial.u.
+ * The chain and d at that instant follow from the deployment law (the event
+ * convention), so `boomdyn run DIR/restart.yaml` continues the run.  0, or -1
+ * with err (the state does not fit an override, the chain does not match). */
+static int write_restart(const bd_model *m, const cli *c, const char *dir, const bd_run_result *r,
+                         const double *y, char *err, size_t errlen) {
+  const int N = r->N_last_row;
+  if (N <= 0) { snprintf(err, errlen, "no output row to restart from"); return -1; }
+  if (m->dpj && bd_deploy_links_at(m, r->t_last_row) != r->n_last_row) {
+    snprintf(err, errlen, "restart.yaml: the run had %d links out at t = %.17g s where the deployment law gives %d",
+             r->n_last_row, r->t_last_row, bd_deploy_links_at(m, r->t_last_row));
+    return -1;
+  }
+  int rc = -1, ns = c->nset;
+  const char **sets = malloc((size_t)(ns + 3) * sizeof *sets);
+  char *ts = malloc(64), *qs = malloc((size_t)N * 26 + 32), *us = malloc((size_t)N * 26 + 32);
+  if (!sets || !ts || !qs || !us) { snprintf(err, errlen, "out of memory"); goto done; }
+  for (int i = 0; i < ns; i++) sets[i] = c->set[i];
+  snprintf(ts, 64, "run.t_start=%.17g", r->t_last_row);
+  for (int w = 0; w < 2; w++) {
+    char *b = w ? us : qs;
+    size_t k = (size_t)sprintf(b, "initial.%c=[", w ? 'u' : 'q');
+    for (int i = 0; i < N; i++) k += (size_t)sprintf(b + k, "%s%.17g", i ? "," : "", y[w * N + i]);
+    sprintf(b + k, "]");
+  }
+  sets[ns] = ts;
+  sets[ns + 1] = qs;
+  sets[ns + 2] = us;
+  char path[BD_OUTDIR_MAX + 32], tmp[BD_OUTDIR_MAX + 40];
+  snprintf(path, sizeof path, "%s/restart.yaml", dir);
+  snprintf(tmp, sizeof tmp, "%s/.restart.yaml.tmp", dir);
+  if (bd_case_write_set(c->file, sets, ns + 3, tmp, err, errlen)) { remove(tmp); goto done; }
+  if (rename(tmp, path)) {
+    snprintf(err, errlen, "%.900s: cannot rename: %s", path, strerror(errno));
+    remove(tmp);
+    goto done;
+  }
+  rc = 0;
+done:
+  free(sets); free(ts); free(qs); free(us);
   return rc;
 }
 

@@ -33,6 +33,18 @@ int bd_model_validate(const bd_model *m, char *err, size_t errlen, int *body) {
   bd_instant in;
   bd_instant_fixed(m, m->t_run, &in);
   const int N = in.N;
+  /* a deploying beam's initial state: one number per hinge DOF of the chain
+   * out at the run's start (run.t_start of a restart, else the law's start) */
+  for (int w = 0; w < 2 && m->deploying; w++) {
+    int given = w ? m->nu0 : m->nq0;
+    if (given && given != N) {
+      snprintf(err, errlen,
+               "initial.%c: expected a list of %d numbers (the hinge DOF of the %d links out at the run's start, "
+               "t = %.9g s), got %d",
+               w ? 'u' : 'q', N, in.n, m->t_run, given);
+      return -1;
+    }
+  }
   bd_work *ws = bd_work_alloc(N);
   double *ud = malloc((size_t)(N > 0 ? N : 1) * sizeof *ud);
   int rc = 0;

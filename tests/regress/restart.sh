@@ -1,0 +1,47 @@
+#!/bin/sh
+# Restart (issue 12.1): every run folder gets restart.yaml, the case as run
+# with the state q, u at the last output row and run.t_start; the deployment
+# law gives the links out and d at that instant.  A run continued from it
+# agrees with the uninterrupted run to the solver tolerance: the WISP
+# extrusion stopped at 400 s (mid-deployment, 20 links) and continued to
+# 800 s, a fixed chain stopped half way, and a run interrupted by SIGINT.
+set -eu
+. tests/regress/lib.sh
+d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
+tmpl() { tail -n 1 "$1" > "$1.last"; echo "$1.last"; }
+# last rows of two runs: the largest difference of the tip's x, y (and z), relative to the tip's distance
+cmp_last() { { paste -d, "$1" "$2" | head -n 1; paste -d, "$(tmpl "$1")" "$(tmpl "$2")"; } | awk -F, -v what="$3" -v tol="$4" 'NR == 1 { n = NF / 2; for (i = 1; i <= n; i++) h[$i] = i; next }
+  { r = $0 } END { split(r, v, ","); m = 0; s = 0
+    for (c = 0; c < 3; c++) { i = h[c == 0 ? "tip_x" : c == 1 ? "tip_y" : "tip_z"]; a = v[i]; b = v[i + n]
+      e = a - b; if (e < 0) e = -e; if (e > m) m = e; s += a * a }
+    printf "%s: at t = %s s the continued run differs from the uninterrupted one by %.2e m (tip at %.4g m)\n", what, v[1], m, sqrt(s)
+    exit !(m <= tol * sqrt(s) && v[1] == v[1 + n]) }'; }
+sed 's/^  hold: 50/  t_end: 400/' cases/wisp_extrusion.yaml > "$d/wisp400.yaml"
+"$BD" run cases/wisp_extrusion.yaml -o "$d/full" --quiet --set run.vtk_interval=0
+"$BD" run "$d/wisp400.yaml" -o "$d/a" --quiet --set run.vtk_interval=0
+[ -s "$d/a/restart.yaml" ] || fail "no restart.yaml"
+grep -q '^  t_start: 400$' "$d/a/restart.yaml" || fail "restart.yaml does not start at 400 s"
+"$BD" check "$d/a/restart.yaml" --t 400 | grep -q '^links n: 20$' || fail "the restart's chain at 400 s is not 20 links"
+"$BD" run "$d/a/restart.yaml" -o "$d/b" --quiet --set run.t_end=800
+cmp_last "$d/full/history.csv" "$d/b/history.csv" "WISP extrusion continued at 400 s" 1e-7 || fail "the continued extrusion drifts"
+# a fixed chain, stopped half way
+"$BD" run cases/chain20_release.yaml -o "$d/c0" --quiet
+T=$(sed -n 's/^ *"t_end": \([^,]*\),*/\1/p' "$d/c0/summary.json")
+H=$(awk -v t="$T" 'BEGIN { print t / 2 }')
+"$BD" run cases/chain20_release.yaml -o "$d/c1" --quiet --set run.t_end="$H"
+"$BD" run "$d/c1/restart.yaml" -o "$d/c2" --quiet --set run.t_end="$T"
+cmp_last "$d/c0/history.csv" "$d/c2/history.csv" "chain20 continued at $H s" 1e-6 || fail "the continued chain drifts"
+# an interrupted run leaves a restart.yaml that continues it
+set +e
+timeout --preserve-status -s INT 1 "$BD" run cases/spinup_spatial.yaml -o "$d/s1" --quiet --set run.vtk_interval=0; rc=$?
+set -e
+if [ "$rc" -eq 130 ]; then
+  grep -q '"exit": "interrupted"' "$d/s1/summary.json" || fail "the interrupted run's summary"
+  [ -s "$d/s1/restart.yaml" ] || fail "the interrupted run left no restart.yaml"
+  "$BD" run "$d/s1/restart.yaml" -o "$d/s2" --quiet
+  "$BD" run cases/spinup_spatial.yaml -o "$d/s0" --quiet --set run.vtk_interval=0
+  cmp_last "$d/s0/history.csv" "$d/s2/history.csv" "spin-up interrupted at $(sed -n 's/^  t_start: //p' "$d/s1/restart.yaml") s and continued" 1e-6 \
+    || fail "the run continued after SIGINT drifts"
+else
+  echo "the spin-up ended (exit $rc) before SIGINT reached it: the interrupted restart not tried"
+fi
