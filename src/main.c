@@ -25,6 +25,61 @@ static void usage(FILE *f) {
           "modes: natural frequencies in Hz, lowest first, about q = u = 0 at T, base motion frozen.\n");
 }
 
+/* boomdyn help COMMAND, boomdyn COMMAND --help: every option of a command. */
+typedef struct help_entry { const char *cmd, *text; } help_entry;
+static const help_entry helps[] = {
+    {"run",
+     "usage: boomdyn run CASE.yaml [-o DIR] [--method ordern|dense|modal] [--quiet] [--set KEY=VALUE ...]\n"
+     "Simulate the case from its start to its end time and write the results into DIR.\n"
+     "  -o DIR             the output folder (default out/NAME, NAME the case's name); one run at a time\n"
+     "                     holds it (DIR/.boomdyn.lock), and the files of an earlier run are removed\n"
+     "  --method ordern    the O(N) recursion (default); dense: the reference formulation (slow);\n"
+     "                     modal: the time-varying modal model of Ref. 10 (planar beams)\n"
+     "  --quiet            no status line and no closing summary line; errors and warnings still\n"
+     "  --set KEY=VALUE    override a key of the case (validated like the file), e.g.\n"
+     "                     --set beam.segment_length=2.5 --set run.solver=adams; repeatable\n"
+     "Writes history.csv, events.csv, summary.json, shapes.csv, beam.pvd + vtk/, restart.yaml,\n"
+     "case.yaml (and frequencies.csv with run.frequencies). Continue a run with\n"
+     "  boomdyn run DIR/restart.yaml [--set run.t_end=T]\n"
+     "Exit: 0 completed, 1 failed (solver, remap, a write), 2 bad input or a held folder,\n"
+     "128 + signal when interrupted (SIGINT, SIGTERM, SIGHUP).\n"},
+    {"check",
+     "usage: boomdyn check CASE.yaml [--t T] [--set KEY=VALUE ...]\n"
+     "Validate the case and print the compiled model: kind, links, L, EI, k1, k2 and the root spring,\n"
+     "the deployment timing, the end time, the solver, and a table of the bodies.\n"
+     "  --t T              the chain the run has at time T (links out, d, d', d'')\n"
+     "  --set KEY=VALUE    override a key of the case; repeatable\n"
+     "Exit: 0 valid, 2 bad input (file:line:col: key: expected ..., got ...).\n"},
+    {"accel",
+     "usage: boomdyn accel CASE.yaml [--t T] [--method ordern|dense] [--set KEY=VALUE ...] < STATE\n"
+     "Read STATE, 2N numbers q_1..q_N u_1..u_N (tip first), and print the N accelerations\n"
+     "u'_1..u'_N, one per line (%.17g), for the chain the case has at T.\n"
+     "  --t T              the instant (default 0)\n"
+     "  --method ordern    the O(N) recursion (default); dense: the reference formulation\n"
+     "  --set KEY=VALUE    override a key of the case; repeatable\n"
+     "Exit: 0, 1 a singular mass matrix or a non-finite result, 2 bad input.\n"},
+    {"modes",
+     "usage: boomdyn modes CASE.yaml [--t T] [--method ordern|dense|modal] [--count K] [--set KEY=VALUE ...]\n"
+     "Print the natural frequencies in Hz, lowest first, one per line, of small motions about the\n"
+     "undeformed configuration at T with the base motion frozen there (its angular velocity held).\n"
+     "  --t T              the instant (default 0); a deploying beam keeps the chain it has at T\n"
+     "  --method M         ordern (default), dense, or modal (the modal model of Ref. 10)\n"
+     "  --count K          at most K frequencies\n"
+     "  --set KEY=VALUE    override a key of the case; repeatable\n"},
+    {"plot", NULL},     /* scripts/plot.sh --help */
+    {"converge", NULL}, /* scripts/converge --help */
+    {"help",
+     "usage: boomdyn help [COMMAND]\n"
+     "The options of COMMAND (run, check, accel, modes, plot, converge), or the list of commands.\n"
+     "Also: boomdyn COMMAND --help, boomdyn --version.\n"},
+};
+
+static const help_entry *help_of(const char *cmd) {
+  for (size_t i = 0; i < sizeof helps / sizeof helps[0]; i++)
+    if (!strcmp(helps[i].cmd, cmd)) return &helps[i];
+  return NULL;
+}
+
 /* The signal that asked the run to stop (0: none); set by on_signal only. */
 static volatile sig_atomic_t stop_signal = 0;
 
@@ -115,8 +170,8 @@ static int parse_cli(int argc, char **argv, cli *c) {
       }
       c->count = (int)k;
     } else {
-      fprintf(stderr, "boomdyn: unknown or incomplete option '%s'\n", argv[i]);
-      usage(stderr);
+      fprintf(stderr, "boomdyn: %s: unknown or incomplete option '%s' (boomdyn help %s lists the options)\n",
+              c->cmd, argv[i], help_of(c->cmd) ? c->cmd : "");
       return 2;
     }
   }
@@ -419,7 +474,35 @@ static int cmd_script(const char *cmd, const char *name, int argc, char **argv) 
   return 2;
 }
 
+static int cmd_script(const char *cmd, const char *name, int argc, char **argv);
+
+/* boomdyn help [COMMAND] */
+static int cmd_help(const char *cmd, FILE *f) {
+  if (!cmd) { usage(f); fprintf(f, "boomdyn help COMMAND: the options of one command.\n"); return 0; }
+  const help_entry *h = help_of(cmd);
+  if (!h) {
+    fprintf(stderr, "boomdyn: help: unknown command '%s' (commands: run, check, accel, modes, plot, converge)\n", cmd);
+    return 2;
+  }
+  if (!h->text) { /* the script's own usage */
+    char *args[] = {(char *)"boomdyn", (char *)cmd, (char *)"--help", NULL};
+    return cmd_script(cmd, !strcmp(cmd, "plot") ? "plot.sh" : "converge", 3, args);
+  }
+  fputs(h->text, f);
+  return 0;
+}
+
 int main(int argc, char **argv) {
+  if (argc >= 2 && !strcmp(argv[1], "help")) return cmd_help(argc >= 3 ? argv[2] : NULL, stdout);
+  /* COMMAND --help (or -h) anywhere among its arguments */
+  if (argc >= 3 && help_of(argv[1]) && help_of(argv[1])->text)
+    for (int i = 2; i < argc; i++)
+      if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) return cmd_help(argv[1], stdout);
+  if (argc == 2 && help_of(argv[1]) && help_of(argv[1])->text) { /* a command without its case */
+    fprintf(stderr, "boomdyn: %s: expected a case file\n", argv[1]);
+    fputs(help_of(argv[1])->text, stderr);
+    return 2;
+  }
   if (argc >= 2 && !strcmp(argv[1], "plot")) {
     if (argc < 3) { usage(stderr); return 2; }
     return cmd_script("plot", "plot.sh", argc, argv);
