@@ -344,7 +344,8 @@ static int cmd_run(const bd_model *m, const cli *c) {
     free(ylast);
     return 2;
   }
-  if (ylast && write_restart(m, c, dir, &r, ylast, err, sizeof err))
+  /* not after a failed write: the disk that failed would fail it too */
+  if (ylast && !(rc == 1 && strstr(r.reason, "cannot write")) && write_restart(m, c, dir, &r, ylast, err, sizeof err))
     fprintf(stderr, "boomdyn: %s: warning: no restart.yaml: %s\n", c->file, err);
   free(ylast);
   if (rc == BD_RUN_INTERRUPTED) {
