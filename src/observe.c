@@ -173,16 +173,21 @@ static int loads(const bd_model *m, bd_work *ws, bd_observer *o, int kin, const 
   return 0;
 }
 
+/* what every observation starts with: the instant's time, chain and length */
+static void obs_head(const bd_model *m, const bd_instant *in, bd_obs *ob) {
+  memset(ob, 0, sizeof *ob);
+  ob->t = in->t;
+  ob->n = in->n;
+  ob->N = in->N;
+  ob->d = in->d;
+  ob->length = m->dpj ? in->n * m->L + in->d : 0;
+}
+
 int bd_observe_loads(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
                      bd_obs *ob) {
   const int N = in->N;
   const double *q = y, *u = y + N;
-  memset(ob, 0, sizeof *ob);
-  ob->t = in->t;
-  ob->n = in->n;
-  ob->N = N;
-  ob->d = in->d;
-  ob->length = m->dpj ? in->n * m->L + in->d : 0;
+  obs_head(m, in, ob);
   ob->jacobi = ob->total = ob->kinetic = ob->spring = ob->gravity = NAN;
   int rc = loads(m, ws, o, 0, in, q, u, ob);
   if (rc) return rc;
@@ -220,12 +225,7 @@ int bd_observe(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant 
                bd_obs *ob) {
   const int N = in->N;
   const double *q = y, *u = y + N;
-  memset(ob, 0, sizeof *ob);
-  ob->t = in->t;
-  ob->n = in->n;
-  ob->N = N;
-  ob->d = in->d;
-  ob->length = m->dpj ? in->n * m->L + in->d : 0;
+  obs_head(m, in, ob);
   bd_chain_velocities(m, in, q, u, o->pos, o->vel, o->om, o->C);
   /* beams: tip and probes on the link ends (the particles of the lumped
    * model; the mass centres are mid-link with beam.mass_model distributed) */
