@@ -533,6 +533,8 @@ have_diag=0 send=""
 if [ -f "$S" ] && [ -n "$wt" ]; then
   # row k's moment acts at the joint at the inner end of link k: at row k+1's s
   awk -F, -v t="$wt" 'NR > 1 && $1 == t && $2 == "worst" { if (pm != "") print $4, pm; pm = $8 }' "$S" > "$tmp/diag.dat"
+  # spatial: the in-plane (about b3) and out-of-plane (about b2) moments apart
+  awk -F, -v t="$wt" 'NR > 1 && $1 == t && $2 == "worst" { if (pa != "") print $4, pa, pb; pa = $9; pb = $10 }' "$S" > "$tmp/diag2.dat"
   send=$(awk -F, -v t="$wt" 'NR > 1 && $1 == t && $2 == "worst" { s = $4 } END { print s }' "$S")
   [ -s "$tmp/diag.dat" ] && have_diag=1
 fi
@@ -554,7 +556,12 @@ f=$out/moment.png
     echo "set xrange [0:$send]; set yrange [*<0:0<*]; set key top left; set xzeroaxis lt -1 lw 0.8; set offsets 0, 0, graph 0.15, graph 0.05"
     # the free tip (s = 0) carries no bending moment: a dotted line to it
     awk 'NR == 1 { print 0, 0; print }' "$tmp/diag.dat" > "$tmp/diag0.dat"
-    echo "plot \"$tmp/diag0.dat\" using 1:2 with lines dt 3 lw 2 lc rgb '#1f5fa8' title 'to the free tip, M = 0', \"$tmp/diag.dat\" using 1:2 with linespoints pt 7 ps 0.9 lw 2 lc rgb '#1f5fa8' title 'at the joints'"
+    if [ $spatial = 1 ] && awk 'NF == 3 && $2 != "" { k++ } END { exit !(k > 0) }' "$tmp/diag2.dat"; then
+      echo "set ylabel \"bending moment (N m)\""
+      echo "plot \"$tmp/diag2.dat\" using 1:2 with linespoints pt 7 ps 0.9 lw 2 lc rgb '#1f5fa8' title 'in-plane (about b3)', \"$tmp/diag2.dat\" using 1:3 with linespoints pt 5 ps 0.9 lw 2 lc rgb '#c0392b' title 'out-of-plane (about b2)', \"$tmp/diag.dat\" using 1:2 with lines dt 2 lw 1.5 lc rgb '#555555' title '|M|'"
+    else
+      echo "plot \"$tmp/diag0.dat\" using 1:2 with lines dt 3 lw 2 lc rgb '#1f5fa8' title 'to the free tip, M = 0', \"$tmp/diag.dat\" using 1:2 with linespoints pt 7 ps 0.9 lw 2 lc rgb '#1f5fa8' title 'at the joints'"
+    fi
     echo "unset offsets; set yrange [*:*]"
     echo "unset xzeroaxis"
   else

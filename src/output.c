@@ -67,7 +67,7 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, 
     if (!(o->shp = open_tmp(o, 3, "shapes.csv", err, errlen))) return -1;
     o->pos = malloc(3 * (size_t)m->nmax * sizeof(double));
     if (!o->pos) { snprintf(err, errlen, "out of memory"); return -1; }
-    fprintf(o->shp, "t,kind,k,s,x,y,z,moment\n");
+    fprintf(o->shp, "t,kind,k,s,x,y,z,moment,moment_inplane,moment_outofplane\n");
   }
   if (m->dpj && m->run.frequencies > 0) { /* a Campbell diagram: frequencies along the run */
     if (!(o->frq = open_tmp(o, 5, "frequencies.csv", err, errlen))) return -1;
@@ -189,16 +189,19 @@ void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, cons
   bd_beam_ends(m, in, y, NULL, o->pos, NULL); /* link outer ends (the lumped model's particles) */
   for (int j = 0; j < n; j++) { /* particle j+1, and the moment at the joint at its link's inner end */
     const double *p = &o->pos[3 * j * dpj];
-    double mo = 0;
+    double mo = 0, ma[2] = {0, 0}; /* spatial: [0] about b2 (out of plane), [1] about b3 (in plane) */
     for (int a = 0; a < dpj; a++) {
       double t = bd_hinge_torque(m, in, j * dpj + a, y[j * dpj + a], y[N + j * dpj + a]);
       mo = dpj == 1 ? -t : mo + t * t;
+      ma[a] = -t;
     }
     if (dpj == 2) mo = sqrt(mo);
-    fprintf(o->shp, "%.12g,%s,%d,%.12g,%.12g,%.12g,%.12g,%.12g\n", in->t, kind, j + 1, j * m->L, p[0], p[1], p[2], mo);
+    fprintf(o->shp, "%.12g,%s,%d,%.12g,%.12g,%.12g,%.12g,%.12g", in->t, kind, j + 1, j * m->L, p[0], p[1], p[2], mo);
+    if (dpj == 2) fprintf(o->shp, ",%.12g,%.12g\n", ma[1], ma[0]);
+    else fprintf(o->shp, ",,\n");
   }
-  fprintf(o->shp, "%.12g,%s,%d,%.12g,%.12g,0,0,\n", in->t, kind, n + 1, n * m->L, in->d * m->anchor_dir[0]);
-  fprintf(o->shp, "%.12g,%s,%d,%.12g,0,0,0,\n", in->t, kind, n + 2, n * m->L + in->d);
+  fprintf(o->shp, "%.12g,%s,%d,%.12g,%.12g,0,0,,,\n", in->t, kind, n + 1, n * m->L, in->d * m->anchor_dir[0]);
+  fprintf(o->shp, "%.12g,%s,%d,%.12g,0,0,0,,,\n", in->t, kind, n + 2, n * m->L + in->d);
   note(o, 3, o->shp);
 }
 

@@ -57,3 +57,9 @@ grep -q ',worst,' "$d/tether/shapes.csv" && fail "a tether got a 'largest root m
 "$BD" plot "$d/tether" > "$d/tether.log" 2>&1 || { cat "$d/tether.log"; fail "plot of the failed tether run"; }
 grep -q 'tension at the root' "$d/tether/plots/moment.png.gp" 2>/dev/null && fail "gnuplot script left behind"
 echo "failed tether run: shapes at the failure and at the largest tension, figures drawn"
+# a spatial run's shapes.csv has the in-plane and out-of-plane moments apart,
+# and their magnitude is the moment column
+awk -F, 'NR > 1 && $2 == "worst" && $9 != "" { m = sqrt($9 * $9 + $10 * $10); e = m - $8; if (e < 0) e = -e
+  if (e > 1e-9 * (1 + $8)) bad = 1; k++ } END { exit !(k > 0 && !bad) }' "$d/spatial/shapes.csv" \
+  || fail "spatial shapes.csv: moment_inplane, moment_outofplane missing or not matching |M|"
+echo "spatial shapes: in-plane and out-of-plane moments apart, |M| their magnitude"
