@@ -37,3 +37,7 @@ run:
   rtol: 1.0e-9              # energy balance 2.6e-7 (at 1e-8: 2.1e-6)
   atol: 1.0e-10
   probes: [50]
+# The paper's figure, read off its plot: summary.json reports the run's value there
+# and whether it is within the band (deflection.png marks it).
+reference:
+  - {quantity: tip_y, at_length: 130.5, value: -16.1, band: 0.15, source: "Banerjee 1991, Fig. 5 (read off the plot)"}

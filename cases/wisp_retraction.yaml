@@ -33,3 +33,7 @@ run:
   rtol: 1.0e-11              # energy balance 1.9e-7 (at 1e-10: 1.4e-6; the 5 m link whipping in the hold)
   atol: 1.0e-12
   probes: [50]
+# The paper's figure, read off its plot: summary.json reports the run's value there
+# and whether it is within the band (deflection.png marks it).
+reference:
+  - {quantity: tip_y, at_length: 133, value: 23.0, band: 0.15, source: "Banerjee 1991, Fig. 6 (read off the plot)"}

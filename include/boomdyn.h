@@ -123,6 +123,18 @@ typedef enum {
 const char *bd_solver_name(bd_solver_kind k);
 
 #define BD_MAXPROBE 16
+#define BD_MAXREF 8
+
+/* A value the case is compared with (a paper's figure): `reference:` in the
+ * case file; summary.json reports the run's value there and the difference. */
+typedef enum { BD_REF_TIP_Y = 0, BD_REF_TIP_Z, BD_REF_TIP_DEFLECTION, BD_REF_ROOT_MOMENT } bd_ref_quantity;
+typedef struct bd_reference {
+  bd_ref_quantity quantity;
+  int at_length;         /* 1: where the deployed length first crosses `at`; 0: at the time `at` */
+  double at, value;      /* m or s; the reference value (SI) */
+  double band;           /* relative band the run should fall in (0: none given) */
+  char source[64];       /* where the value comes from */
+} bd_reference;
 
 /* How to run: solver, tolerances, outputs. */
 typedef struct bd_run_spec {
@@ -157,6 +169,8 @@ typedef struct bd_spec {
   double *q0, *u0;       /* N values each when given */
   bd_deploy_spec deploy; /* beams only */
   bd_run_spec run;
+  int nref;
+  bd_reference ref[BD_MAXREF];
 } bd_spec;
 
 void bd_spec_init(bd_spec *s);
@@ -211,6 +225,8 @@ typedef struct bd_model {
   double t_end;          /* resolved end time */
   double *q0, *u0;       /* [nmax] initial state (zeros unless given) */
   int nq0, nu0;          /* how many the case gave (0: none) */
+  int nref;
+  bd_reference ref[BD_MAXREF]; /* the case's reference values (copies) */
   double I_section, c_section; /* second moment of area, outer fibre distance (0: none) */
   double A_section;      /* section area (0: no section); the modal model's rotary inertia rho I/A */
   int modes;             /* beam.modes (modal model), resolved: 1..BD_MAXMODES */
@@ -511,6 +527,7 @@ typedef struct bd_run_result {
   double max_remap_pos, max_remap_vel;
   int nwarn;
   char warn[4][512];      /* invariants that broke (also printed on stderr) */
+  double ref_value[BD_MAXREF], ref_t[BD_MAXREF]; /* the run's value at each reference, and when (NaN: not reached) */
   double t_last_row;      /* the last output row: its time, links out and bodies (y_last) */
   int n_last_row, N_last_row;
 } bd_run_result;

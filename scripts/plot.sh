@@ -184,6 +184,18 @@ if [ -n "$pcol" ]; then
   if [ ! -s "$tmp/py.dat" ]; then note "the point ${pcol#p} m from the tip is never outside the base: panel (b) left out"; pcol=""; fi
 fi
 np=1; [ -n "$pcol" ] && np=$((np + 1)); [ $deploying = 1 ] && np=$((np + 1))
+# the case's reference values of the tip (reference: in the case; summary.json
+# has each at the instant the run reached it): a diamond at the reference, a
+# circle at the run's value
+refpl=""
+if [ -f "$J" ]; then
+  sed -n 's/.*{"quantity": "\(tip_[yz]\)", "at_\([a-z]*\)": \([^,]*\), "value": \([^,]*\), "source": "\([^"]*\)", "computed": \([^,]*\), "t": \([^,]*\),.*/\1 \2 \3 \4 \7 \6 \5/p' "$J" > "$tmp/refs.txt"
+  while read -r rq ra rx rv rt rc rs; do
+    [ "$rt" = null ] && continue
+    unit=$([ "$ra" = length ] && echo m || echo s)
+    refpl="$refpl, \"< echo '$rt $rv'\" using 1:2 with points pt 13 ps 2.2 lc rgb '#e67e22' title '$rq: $(fmt "$rv" %.4g) m at $ra $(fmt "$rx" %g) $unit ($rs)', \"< echo '$rt $rc'\" using 1:2 with points pt 6 ps 2 lw 2 lc rgb '#e67e22' title 'this run there: $(fmt "$rc" %.4g) m'"
+  done < "$tmp/refs.txt"
+fi
 ttl="$name: transverse deflection in B"
 [ $beam = 1 ] && [ $deploying = 0 ] && ttl="$ttl (beam $(fmt "$lmax" %g) m, $nlinks links, fixed length)"
 [ $beam = 0 ] && ttl="$name: transverse deflection of body 1 (the tip body) in B"
@@ -198,9 +210,9 @@ f=$out/deflection.png
   echo "set ylabel \"deflection (m)\"; set key top left; set offsets 0, 0, graph 0.3, 0"
   if [ $beam = 1 ]; then ptitle "(a) tip (particle 1)"; else ptitle "(a) tip body (body 1)"; fi
   if [ $spatial = 1 ]; then
-    echo "plot \"$tmp/tipy.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'tip y (in-plane)', \"$tmp/tipz.dat\" using 1:2 with lines lw 2 lc rgb '#c0392b' title 'tip z (out-of-plane)'"
+    echo "plot \"$tmp/tipy.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'tip y (in-plane)', \"$tmp/tipz.dat\" using 1:2 with lines lw 2 lc rgb '#c0392b' title 'tip z (out-of-plane)'$refpl"
   else
-    echo "plot \"$tmp/tipy.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'tip y'"
+    echo "plot \"$tmp/tipy.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'tip y'$refpl"
   fi
   if [ -n "$pcol" ]; then
     i=$((i + 1)); xaxis $([ $i = $np ] && echo 1 || echo 0)

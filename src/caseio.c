@@ -817,6 +817,70 @@ static int h_bodies(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
   return 0;
 }
 
+/* ------------------------------------------------------------ reference --- */
+
+static const char *const ref_names[] = {"tip_y", "tip_z", "tip_deflection", "root_moment"};
+static int h_ref_quantity(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  int k;
+  if (get_enum(c, v, p, ref_names, NF(ref_names), &k)) return 2;
+  *(bd_ref_quantity *)AT(b, f) = (bd_ref_quantity)k;
+  return 0;
+}
+static int h_ref_source(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  char *dst = AT(b, f), g[96];
+  size_t cap = sizeof ((bd_reference *)0)->source - 1;
+  if (!is_scalar(v) || v->data.scalar.length > cap || strlen(sval(v)) != v->data.scalar.length)
+    return fail(c, v, p, "expected a string of at most %zu characters, got %s", cap, got(v, g, sizeof g));
+  for (const char *q = sval(v); *q; q++)
+    if ((unsigned char)*q < 0x20 || *q == 0x7f || *q == '"' || *q == '\\')
+      return fail(c, v, p, "expected text without quotes, backslashes or control characters, got %s",
+                  got(v, g, sizeof g));
+  memcpy(dst, sval(v), v->data.scalar.length + 1);
+  return 0;
+}
+#define REFF(key, fn, member, cons) {key, fn, offsetof(bd_reference, member), cons, 0, 0, NULL, 0}
+static const fld ref_tab[] = {
+    REFF("quantity", h_ref_quantity, quantity, CN_ANY),
+    REFF("at_length", h_num, at, CN_POS),
+    REFF("at_time", h_num, at, CN_NONNEG),
+    REFF("value", h_num, value, CN_ANY),
+    REFF("band", h_num, band, CN_POS),
+    REFF("source", h_ref_source, source, CN_ANY),
+};
+
+/* reference: a list of at most BD_MAXREF values the run is compared with */
+static int h_reference(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_spec *s = c->s;
+  char g[96], pi[PATHMAX], pk[PATHMAX];
+  UNUSED(b), UNUSED(f);
+  if (!is_seq(v) || seqlen(v) < 1 || seqlen(v) > BD_MAXREF)
+    return fail(c, v, p, "expected a list of 1 to %d references ({quantity, at_length or at_time, value}), got %s",
+                BD_MAXREF, got(v, g, sizeof g));
+  s->nref = (int)seqlen(v);
+  for (int i = 0; i < s->nref; i++) {
+    bd_reference *R = &s->ref[i];
+    yaml_node_t *rn = seqitem(c, v, (size_t)i);
+    seen sn;
+    memset(R, 0, sizeof *R);
+    path_idx(pi, p, (size_t)i);
+    if (map_collect(c, rn, pi, ref_tab, NF(ref_tab), 1u, NULL, &sn)) return 2;
+    yaml_node_t *kl = seen_key(&sn, ref_tab, NF(ref_tab), "at_length"), *kt = seen_key(&sn, ref_tab, NF(ref_tab), "at_time");
+    if ((kl != NULL) == (kt != NULL)) {
+      path_key(pk, pi, kl ? "at_time" : "at_length");
+      return fail(c, kl && kt ? kt : rn, pk, "expected exactly one of 'at_length' (m) and 'at_time' (s)");
+    }
+    const char *need[] = {"quantity", "value"};
+    for (int k = 0; k < 2; k++)
+      if (!seen_key(&sn, ref_tab, NF(ref_tab), need[k])) {
+        path_key(pk, pi, need[k]);
+        return fail(c, rn, pk, "expected a '%s' in each reference", need[k]);
+      }
+    if (map_apply(c, pi, ref_tab, NF(ref_tab), R, &sn)) return 2;
+    R->at_length = kl != NULL;
+  }
+  return 0;
+}
+
 static const fld chain_tab[] = {
     {"bodies", h_bodies, 0, CN_ANY, 0, ALWAYS, NULL, 0},
 };
@@ -1386,6 +1450,7 @@ static const fld top_tab[] = {
     SF("deployment", h_deployment, deploy, CN_ANY), /* after beam: needs L */
     SF("run", h_run, run, CN_ANY),                  /* after deployment: probes need the length */
     {"initial", h_map, 0, CN_ANY, 0, 0, initial_tab, NF(initial_tab)}, /* last: needs the DOF */
+    {"reference", h_reference, 0, CN_ANY, 0, 0, NULL, 0},
 };
 
 /* Default name: the file's basename without .yaml / .yml. */

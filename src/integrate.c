@@ -80,6 +80,9 @@ typedef struct sim {
   long kvtk;
   char ferr[512];        /* an output file that could not be written */
   double t_row;          /* time of the last history row written */
+  /* the case's reference values: the previous row, to interpolate between rows */
+  int have_prev;
+  double prev_t, prev_len, prev_q[BD_MAXREF];
 } sim;
 
 static double now(void) {
@@ -545,6 +548,35 @@ static int sample(sim *s, double t, const double *y, const bd_obs *ob_in, int se
   return 0;
 }
 
+/* The run's value at each reference of the case (reference: in the file):
+ * linear between the two rows around the instant (the first crossing of the
+ * length, or the time). */
+static double ref_quantity(const bd_obs *ob, bd_ref_quantity q) {
+  switch (q) {
+  case BD_REF_TIP_Y: return ob->tip[1];
+  case BD_REF_TIP_Z: return ob->tip[2];
+  case BD_REF_TIP_DEFLECTION: return ob->tip_deflection;
+  default: return ob->root_moment_bending;
+  }
+}
+static void references(sim *s, bd_run_result *r, const bd_obs *ob) {
+  const bd_model *m = s->m;
+  for (int i = 0; i < m->nref; i++) {
+    const bd_reference *R = &m->ref[i];
+    double q = ref_quantity(ob, R->quantity), x0 = R->at_length ? s->prev_len : s->prev_t;
+    double x1 = R->at_length ? ob->length : ob->t;
+    if (s->have_prev && !isfinite(r->ref_value[i]) && (x0 - R->at) * (x1 - R->at) <= 0 && x1 != x0) {
+      double f = (R->at - x0) / (x1 - x0);
+      r->ref_value[i] = s->prev_q[i] + f * (q - s->prev_q[i]);
+      r->ref_t[i] = s->prev_t + f * (ob->t - s->prev_t);
+    }
+    s->prev_q[i] = q;
+  }
+  s->prev_t = ob->t;
+  s->prev_len = ob->length;
+  s->have_prev = 1;
+}
+
 /* An output row at t: the state given, or interpolated in the current step. */
 static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const double *y_or_null) {
   const double *y = y_or_null;
@@ -579,6 +611,7 @@ static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
   r->dissipated = D;
   r->energy_jumps = s->J;
   r->length_final = ob.length;
+  references(s, r, &ob);
   r->t_last_row = t;
   r->n_last_row = s->n;
   r->N_last_row = s->N;
@@ -648,6 +681,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   res->jacobi_drift = NAN;
   res->energy_drift = NAN;
   res->max_remap_pos = res->max_remap_vel = NAN;
+  for (int i = 0; i < BD_MAXREF; i++) res->ref_value[i] = res->ref_t[i] = NAN;
   res->method_dense = o->method_dense;
   res->method_modal = o->method_modal;
   double wall0 = now(), *bp = NULL;

@@ -407,6 +407,8 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
   m->q0 = calloc((size_t)m->nmax, sizeof(double));
   m->u0 = calloc((size_t)m->nmax, sizeof(double));
   if (!m->q0 || !m->u0) { snprintf(err, errlen, "out of memory"); bd_model_free(m); return NULL; }
+  m->nref = s->nref;
+  memcpy(m->ref, s->ref, sizeof m->ref);
   m->nq0 = s->nq0;
   m->nu0 = s->nu0;
   for (int k = 0; k < s->nq0 && k < m->nmax; k++) m->q0[k] = s->q0[k];

@@ -316,6 +316,23 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
     jnum(s, "jacobi_drift_rel", r->jacobi_drift, 1);
     jnum(s, "max_remap_residual_pos", r->max_remap_pos, 1);
     jnum(s, "max_remap_residual_vel", r->max_remap_vel, 1);
+    /* the case's reference values (reference: in the file), one per line */
+    fprintf(s, "  \"references\": [");
+    static const char *qn[] = {"tip_y", "tip_z", "tip_deflection", "root_moment"};
+    for (int i = 0; i < m->nref; i++) {
+      const bd_reference *R = &m->ref[i];
+      double v = r->ref_value[i], rel = isfinite(v) && R->value != 0 ? (v - R->value) / fabs(R->value) : NAN;
+      fprintf(s, "%s\n    {\"quantity\": \"%s\", \"%s\": %.12g, \"value\": %.12g, \"source\": ", i ? "," : "",
+              qn[R->quantity], R->at_length ? "at_length" : "at_time", R->at, R->value);
+      jstr(s, R->source);
+      fprintf(s, ", ");
+      if (isfinite(v)) fprintf(s, "\"computed\": %.12g, \"t\": %.12g, \"rel_diff\": %.6g", v, r->ref_t[i], rel);
+      else fprintf(s, "\"computed\": null, \"t\": null, \"rel_diff\": null");
+      if (R->band > 0 && isfinite(rel)) fprintf(s, ", \"band\": %.6g, \"within\": %s}", R->band, fabs(rel) <= R->band ? "true" : "false");
+      else if (R->band > 0) fprintf(s, ", \"band\": %.6g, \"within\": null}", R->band);
+      else fprintf(s, "}");
+    }
+    fprintf(s, "%s],\n", m->nref ? "\n  " : "");
     fprintf(s, "  \"warnings\": [");
     if (m->warning[0]) jstr(s, m->warning); /* the forced solver (bd_model_compile) */
     for (int i = 0; i < r->nwarn; i++) {

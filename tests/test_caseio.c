@@ -96,6 +96,8 @@ static const bad_case bad[] = {
      "key 'run.hold' does not apply to a case without a deployment"},
     {"run_hold_and_t_end.yaml", "13:3", "run.hold", "expected either 't_end' or 'hold', not both"},
     {"run_max_steps_fraction.yaml", "4:14", "run.max_steps", "expected an integer from 1 to 2000000000, got '1000.5'"},
+    {"reference_both_at.yaml", "4:38", "reference[0].at_time", "expected exactly one of 'at_length' (m) and 'at_time' (s)"},
+    {"reference_no_value.yaml", "4:5", "reference[0].value", "expected a 'value' in each reference"},
     {"run_unknown_solver.yaml", "4:11", "run.solver",
      "expected auto, bdf-dense, bdf-gmres, bdf-pgmres, bdf2-pgmres, adams or esdirk3-pgmres, got 'bdf-klu'"},
     {"run_too_many_probes.yaml", "4:11", "run.probes",

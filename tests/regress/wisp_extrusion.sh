@@ -16,3 +16,10 @@ ne=$(grep -c ',extrusion,' "$d/events.csv")
 grep -q '"exit": "completed"' "$d/summary.json" || fail "run did not complete"
 ls -a "$d" | grep -q '\.tmp' && fail "temporary files left behind"
 echo "wall time: $(grep wall_time_s "$d/summary.json")"
+# the case's reference (reference: in the case) in summary.json: the run's
+# value at 130.5 m is the same as read from history.csv, and within the band
+line=$(grep '"quantity": "tip_y"' "$d/summary.json") || fail "no reference in summary.json"
+echo "summary.json reference: $line"
+echo "$line" | grep -q '"within": true' || fail "the reference is not within its band"
+c=$(echo "$line" | sed -n 's/.*"computed": \([^,]*\),.*/\1/p')
+awk -v a="$c" -v b="$y" 'BEGIN{d=a-b; if(d<0)d=-d; exit !(d <= 1e-6 * (b<0?-b:b))}' || fail "summary's reference value $c differs from history.csv's $y"

@@ -16,3 +16,10 @@ ne=$(grep -c ',retraction,' "$d/events.csv")
 awk -F, 'NR>1 && $2=="retraction" { if ($6+0 > 1e-10 || $7+0 > 1e-10) { print "remap residual", $6, $7, "at t =", $1; bad=1 } }
   END { exit bad }' "$d/events.csv" || fail "remap residual above 1e-10"
 awk -F, 'NR>1 && $2=="retraction" { if ($6+0>p) p=$6+0; if ($7+0>v) v=$7+0 } END { printf "largest remap residuals: %.3g m, %.3g m/s\n", p, v }' "$d/events.csv"
+# the case's reference (reference: in the case) in summary.json: the run's
+# value at 133 m is the same as read from history.csv, and within the band
+line=$(grep '"quantity": "tip_y"' "$d/summary.json") || fail "no reference in summary.json"
+echo "summary.json reference: $line"
+echo "$line" | grep -q '"within": true' || fail "the reference is not within its band"
+c=$(echo "$line" | sed -n 's/.*"computed": \([^,]*\),.*/\1/p')
+awk -v a="$c" -v b="$y" 'BEGIN{d=a-b; if(d<0)d=-d; exit !(d <= 1e-6 * (b<0?-b:b))}' || fail "summary's reference value $c differs from history.csv's $y"
