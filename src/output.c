@@ -98,11 +98,9 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, 
     if (!(o->pvd = open_tmp(o, 4, "beam.pvd", err, errlen))) return -1;
     size_t n = (size_t)m->nmax;
     o->vel = malloc(3 * n * sizeof(double));
-    o->om = malloc(3 * n * sizeof(double));
-    o->C = malloc(9 * n * sizeof(double));
     o->vtkbuf = malloc(7 * (n + 2) * sizeof(double));
     if (!o->pos) o->pos = malloc(3 * n * sizeof(double));
-    if (!o->vel || !o->om || !o->C || !o->vtkbuf || !o->pos) { snprintf(err, errlen, "out of memory"); return -1; }
+    if (!o->vel || !o->vtkbuf || !o->pos) { snprintf(err, errlen, "out of memory"); return -1; }
     fprintf(o->pvd, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
   }
   fprintf(o->hist, "t,length,n,d,tip_x,tip_y,tip_z");
@@ -183,21 +181,27 @@ void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, d
   note(o, 1, o->ev);
 }
 
+double bd_joint_moment(const bd_model *m, const bd_instant *in, const double *y, int j, double comp[2]) {
+  const int dpj = m->dpj, k = (j - 1) * dpj;
+  double mo = 0, ma[2] = {0, 0}; /* by hinge: [0] about b2 (out of plane), [1] about b3 (in plane) */
+  for (int a = 0; a < dpj; a++) {
+    double t = bd_hinge_torque(m, in, k + a, y[k + a], y[in->N + k + a]);
+    mo = dpj == 1 ? -t : mo + t * t;
+    ma[a] = -t;
+  }
+  if (comp) { comp[0] = ma[1]; comp[1] = ma[0]; }
+  return dpj == 1 ? mo : sqrt(mo);
+}
+
 void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, const char *kind) {
   if (!o->shp) return;
-  const int n = in->n, dpj = m->dpj, N = in->N;
+  const int n = in->n, dpj = m->dpj;
   bd_beam_ends(m, in, y, NULL, o->pos, NULL); /* link outer ends (the lumped model's particles) */
   for (int j = 0; j < n; j++) { /* particle j+1, and the moment at the joint at its link's inner end */
     const double *p = &o->pos[3 * j * dpj];
-    double mo = 0, ma[2] = {0, 0}; /* spatial: [0] about b2 (out of plane), [1] about b3 (in plane) */
-    for (int a = 0; a < dpj; a++) {
-      double t = bd_hinge_torque(m, in, j * dpj + a, y[j * dpj + a], y[N + j * dpj + a]);
-      mo = dpj == 1 ? -t : mo + t * t;
-      ma[a] = -t;
-    }
-    if (dpj == 2) mo = sqrt(mo);
+    double ma[2], mo = bd_joint_moment(m, in, y, j + 1, ma);
     fprintf(o->shp, "%.12g,%s,%d,%.12g,%.12g,%.12g,%.12g,%.12g", in->t, kind, j + 1, j * m->L, p[0], p[1], p[2], mo);
-    if (dpj == 2) fprintf(o->shp, ",%.12g,%.12g\n", ma[1], ma[0]);
+    if (dpj == 2) fprintf(o->shp, ",%.12g,%.12g\n", ma[0], ma[1]);
     else fprintf(o->shp, ",,\n");
   }
   fprintf(o->shp, "%.12g,%s,%d,%.12g,%.12g,0,0,,,\n", in->t, kind, n + 1, n * m->L, in->d * m->anchor_dir[0]);
@@ -261,8 +265,8 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
   finish_file(o, 5, &o->frq);
   free(o->hz);
   o->hz = NULL;
-  free(o->pos); free(o->vel); free(o->om); free(o->C); free(o->vtkbuf);
-  o->pos = o->vel = o->om = o->C = o->vtkbuf = NULL;
+  free(o->pos); free(o->vel); free(o->vtkbuf);
+  o->pos = o->vel = o->vtkbuf = NULL;
   char wmsg[1200] = "";
   if (o->werr) bd_output_failed(o, wmsg, sizeof wmsg);
   const char *exitv = o->werr || (r->status != 0 && r->status != BD_RUN_INTERRUPTED) ? "failed"
@@ -374,8 +378,8 @@ void bd_output_abort(bd_output *o) {
   free(o->hz);
   o->hz = NULL;
   o->frq = NULL;
-  free(o->pos); free(o->vel); free(o->om); free(o->C); free(o->vtkbuf);
-  o->pos = o->vel = o->om = o->C = o->vtkbuf = NULL;
+  free(o->pos); free(o->vel); free(o->vtkbuf);
+  o->pos = o->vel = o->vtkbuf = NULL;
   o->hist = o->ev = o->shp = o->pvd = NULL;
   for (int i = 0; i < 6; i++) if (o->tmp[i][0]) remove(o->tmp[i]);
 }

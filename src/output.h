@@ -11,7 +11,7 @@ typedef struct bd_output {
   FILE *hist, *ev, *shp, *pvd, *frq;
   double *hz;            /* [frequencies] */
   double *pos;           /* [3 nmax] scratch for shapes */
-  double *vel, *om, *C, *vtkbuf; /* ParaView frames (vtk.c) */
+  double *vel, *vtkbuf;  /* ParaView frames (vtk.c) */
   int nvtk;              /* frames written */
   int werr, wfile;       /* the first failed write: its errno and file (index above), werr 0: none */
 } bd_output;
@@ -28,6 +28,10 @@ void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, cons
 int bd_output_failed(const bd_output *o, char *err, size_t errlen);
 /* one ParaView frame (DIR/vtk/beam_NNNNN.vtp, listed in DIR/beam.pvd); 0 or -1 with err */
 int bd_output_vtk(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, char *err, size_t errlen);
+/* the bending moment at beam joint j (the inner end of link j), N m: signed
+ * for a planar beam, the magnitude for a spatial one, whose in-plane (about
+ * b3) and out-of-plane (about b2) parts go to comp[0], comp[1] (may be NULL) */
+double bd_joint_moment(const bd_model *m, const bd_instant *in, const double *y, int j, double comp[2]);
 int bd_vtk_frame(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, char *err, size_t errlen);
 /* one row of frequencies.csv (run.frequencies): the natural frequencies of the
  * chain at t with the base motion frozen (bd_modes); 0 or -1 with err */

@@ -16,14 +16,13 @@
 #include <string.h>
 
 #include "boomdyn.h"
-#include "linalg.h"
 #include "output.h"
 
 /* the link ends and their velocities relative to B, [3 (n + 2)] each */
 static void link_ends(const bd_model *m, const bd_instant *in, const double *y, bd_output *o, double *P, double *V,
                       double *M) {
-  const int n = in->n, dpj = m->dpj, N = in->N;
-  bd_chain_velocities(m, in, y, y + N, o->pos, o->vel, o->om, o->C);
+  const int n = in->n, dpj = m->dpj;
+  bd_beam_ends(m, in, y, y + in->N, o->pos, o->vel);
   for (int c = 0; c < 3; c++) {
     P[c] = 0;
     V[c] = 0;
@@ -31,28 +30,11 @@ static void link_ends(const bd_model *m, const bd_instant *in, const double *y, 
     V[3 + c] = in->dd * m->anchor_dir[c];
   }
   M[0] = 0;
-  for (int j = n; j >= 1; j--) { /* link j: body (j - 1) dpj */
+  for (int j = n; j >= 1; j--) { /* link j: body (j - 1) dpj, its outer end at point pt */
     int k = (j - 1) * dpj, pt = 2 + (n - j);
-    const double *C = &o->C[9 * k], *pk = &o->pos[3 * k], *vk = &o->vel[3 * k], *wk = &o->om[3 * k];
-    /* the link's inner end is its hinge: k* - C r2; the outer end L further along b1 */
-    double inner[3], r2B[3], e[3], rel[3];
-    m3_mulv(r2B, C, &m->r2[3 * k]);
-    for (int c = 0; c < 3; c++) {
-      inner[c] = pk[c] + r2B[c];
-      e[c] = C[3 * c]; /* b1 of link j in B */
-      P[3 * pt + c] = inner[c] + m->L * e[c];
-      rel[c] = P[3 * pt + c] - pk[c];
-    }
-    double wx[3];
-    v3_cross(wx, wk, rel);
-    for (int c = 0; c < 3; c++) V[3 * pt + c] = vk[c] + wx[c];
-    /* the moment at joint j (the inner end of link j): point pt - 1 */
-    double mo = 0;
-    for (int a = 0; a < dpj; a++) {
-      double t = bd_hinge_torque(m, in, k + a, y[k + a], y[N + k + a]);
-      mo = dpj == 1 ? -t : mo + t * t;
-    }
-    M[pt - 1] = dpj == 1 ? mo : sqrt(mo);
+    memcpy(&P[3 * pt], &o->pos[3 * k], 3 * sizeof(double));
+    memcpy(&V[3 * pt], &o->vel[3 * k], 3 * sizeof(double));
+    M[pt - 1] = bd_joint_moment(m, in, y, j, NULL); /* joint j, the inner end of link j */
   }
   M[n + 1] = 0; /* the tip */
 }
