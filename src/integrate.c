@@ -35,6 +35,14 @@ typedef struct peak {
   double f[3];             /* the samples of the last three step ends (ring order) */
 } peak;
 
+/* A stretch of rows over which a quantity is conserved: its first value, the
+ * largest deviation from it and the energy scale so far; drift NaN until a
+ * span has been seen. */
+typedef struct span {
+  int open;
+  double x0, dev, scale, drift;
+} span;
+
 typedef struct sim {
   const bd_model *m;
   const bd_run_opts *o;
@@ -67,9 +75,7 @@ typedef struct sim {
    * event jumps so far, the balance and the drift spans */
   double W0, D0, J, E0, bal_max, bal_scale;
   int qvalid;            /* the solver's quadrature counts from W0, D0 (0 once folded) */
-  int espan, jspan;      /* a conserved span is open */
-  double espan0, espan_dev, espan_scale, jspan0, jspan_dev, jspan_scale;
-  double edrift, jdrift; /* NaN until a span closes */
+  span espan, jspan;     /* the energy's and the Jacobi integral's conserved spans */
   /* shapes: evenly spaced snapshots, and the state at the largest root moment */
   int nsnap, isnap;
   double tsnap0, dtsnap;
@@ -80,6 +86,7 @@ typedef struct sim {
   long kvtk;
   char ferr[512];        /* an output file that could not be written */
   double t_row;          /* time of the last history row written */
+  long nrows;            /* output rows so far */
   /* the case's reference values: the previous row, to interpolate between rows */
   int have_prev;
   double prev_t, prev_len, prev_q[BD_MAXREF];
@@ -436,6 +443,17 @@ static void peak_offer(sim *s, int i, double f, const bd_obs *ob, const double *
   }
 }
 
+/* one row of a conserved span: x while ok, of energy scale sc; a row where
+ * the quantity is not conserved closes the span */
+static void span_row(span *sp, int ok, double x, double sc) {
+  if (!ok) { sp->open = 0; return; }
+  if (!sp->open) { sp->open = 1; sp->x0 = x; sp->dev = 0; sp->scale = 0; }
+  sp->dev = fmax(sp->dev, fabs(x - sp->x0));
+  sp->scale = fmax(sp->scale, sc);
+  double d = sp->scale > 0 ? sp->dev / sp->scale : 0;
+  if (!(d <= sp->drift)) sp->drift = d;
+}
+
 /* The energy balance and the conserved-quantity drifts at one observation
  * (ob->work_in etc. already filled). */
 static void invariants(sim *s, bd_obs *ob) {
@@ -445,26 +463,10 @@ static void invariants(sim *s, bd_obs *ob) {
   if (fabs(ob->energy_residual) > s->bal_max) s->bal_max = fabs(ob->energy_residual);
   /* energy: conserved while B is inertial, the length fixed, nothing applied */
   double esc = fmax(fabs(ob->total), ob->kinetic + fabs(ob->spring) + fabs(ob->gravity));
-  if (ob->energy_ok) {
-    if (!s->espan) { s->espan = 1; s->espan0 = ob->total; s->espan_dev = 0; s->espan_scale = 0; }
-    s->espan_dev = fmax(s->espan_dev, fabs(ob->total - s->espan0));
-    s->espan_scale = fmax(s->espan_scale, esc);
-    double d = s->espan_scale > 0 ? s->espan_dev / s->espan_scale : 0;
-    if (!(d <= s->edrift)) s->edrift = d;
-  } else {
-    s->espan = 0;
-  }
+  span_row(&s->espan, ob->energy_ok, ob->total, esc);
   /* Jacobi integral: conserved while B spins steadily, the length fixed, nothing applied */
-  if (ob->jacobi_ok && ob->conservative) {
-    double jsc = fmax(fabs(ob->jacobi), esc + fabs(ob->total - ob->jacobi));
-    if (!s->jspan) { s->jspan = 1; s->jspan0 = ob->jacobi; s->jspan_dev = 0; s->jspan_scale = 0; }
-    s->jspan_dev = fmax(s->jspan_dev, fabs(ob->jacobi - s->jspan0));
-    s->jspan_scale = fmax(s->jspan_scale, jsc);
-    double d = s->jspan_scale > 0 ? s->jspan_dev / s->jspan_scale : 0;
-    if (!(d <= s->jdrift)) s->jdrift = d;
-  } else {
-    s->jspan = 0;
-  }
+  span_row(&s->jspan, ob->jacobi_ok && ob->conservative, ob->jacobi,
+           fmax(fabs(ob->jacobi), esc + fabs(ob->total - ob->jacobi)));
 }
 
 /* y' at ring entry i from the right-hand side, once */
@@ -526,10 +528,9 @@ static void peak_refine(sim *s, int i) {
 
 /* One observation of the solution at a step end or a segment start: maxima
  * (refined when the last three step ends bracket a peak), invariants. */
-static int sample(sim *s, double t, const double *y, const bd_obs *ob_in, int segment_start) {
+static int sample(sim *s, double t, const double *y, int segment_start) {
   bd_obs obl, *ob = &obl;
-  if (ob_in) obl = *ob_in;
-  else if (observe_loads(s, t, y, ob)) return -1;
+  if (observe_loads(s, t, y, ob)) return -1;
   /* ring of (t, y, y') */
   const int n2 = 2 * s->N;
   s->iring = (s->iring + 1) % 3;
@@ -594,6 +595,7 @@ static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
   ob.dissipated = D;
   ob.energy_jumps = s->J;
   if (s->modal) ob.work_in = ob.dissipated = ob.energy_jumps = NAN; /* modal (issue 10): no energy balance */
+  if (!s->nrows++) s->E0 = r->E0 = ob.total; /* the balance counts from the first row */
   invariants(s, &ob);
   bd_output_row(out, s->m, &ob);
   if (s->m->dpj && !s->modal && s->isnap < s->nsnap && t >= s->tsnap0 + s->isnap * s->dtsnap - 1e-9 * s->dtsnap) {
@@ -641,8 +643,7 @@ static void progress(const sim *s, double t, double t0, double t1, double wall0,
   if (!s->o->progress) return;
   double l;
   bd_deploy_length(s->m, t, &l, NULL, NULL);
-  long cur = 0;
-  cur = ode_nsteps(s); /* steps of the solver since its last rebuild */
+  long cur = ode_nsteps(s); /* steps of the solver since its last rebuild */
   double el = now() - wall0, frac = (t - t0) / (t1 - t0 > 0 ? t1 - t0 : 1);
   double left = frac > 0 ? el * (1 - frac) / frac : 0;
   fprintf(stderr, "\r  t %9.2f / %.2f s  length %8.3f m  n %4d  events %4d  steps %8ld  left %6.1f s%s",
@@ -689,7 +690,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   memset(s, 0, sizeof S);
   s->m = m;
   s->o = o;
-  s->edrift = s->jdrift = NAN;
+  s->espan.drift = s->jspan.drift = NAN;
   int nmax = m->nmax, rc = 2, orc;
   bd_output out;
   memset(&out, 0, sizeof out);
@@ -751,7 +752,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   const double tend = m->t_end;
   int nbp = bd_motion_breakpoints(m, t, tend, bp, capbp), ibp = 0;
   /* a restart starts with the chain the run has at t_run (the event convention) */
-  s->n = m->dpj ? (m->t_run > m->t_start ? bd_deploy_links_at(m, m->t_run) : bd_deploy_initial_links(m)) : 0;
+  s->n = m->dpj ? bd_deploy_links_at(m, m->t_run) : 0;
   s->nfinal = m->dpj ? bd_deploy_final_links(m) : 0;
   s->N = m->dpj ? s->n * m->dpj : nmax;
   for (int k = 0; k < s->N; k++) { s->y[k] = m->q0[k]; s->y[s->N + k] = m->u0[k]; }
@@ -762,21 +763,12 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   rc = 1;
   s->tseg_end = nbp > 0 && bp[0] < tend ? bp[0] : tend;
   if (solver_build(s, t)) { snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot set up CVODE: %.250s", t, s->cverr); goto finish; }
-  {
-    bd_instant in;
-    bd_obs ob;
-    bd_instant_at(m, t, s->n, &in);
-    if (s->modal ? modal_observe(s, t, s->y, &ob) : bd_observe(m, s->ws, s->ob, &in, s->y, &ob)) {
-      snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix at the initial state", t);
-      goto finish;
-    }
-    s->E0 = res->E0 = ob.total;
-  }
-  if ((orc = output_row(s, &out, res, t, s->y))) {
-    row_failed(s, res, t, orc);
+  if ((orc = output_row(s, &out, res, t, s->y))) { /* the first row: E0 */
+    if (orc == -1) snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix at the initial state", t);
+    else row_failed(s, res, t, orc);
     goto finish;
   }
-  if (sample(s, t, s->y, NULL, 1)) {
+  if (sample(s, t, s->y, 1)) {
     snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix at the initial state", t);
     goto finish;
   }
@@ -816,7 +808,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
       goto finish;
     }
     /* the step end: maxima, invariants */
-    if (sample(s, t, s->y, NULL, 0)) {
+    if (sample(s, t, s->y, 0)) {
       snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix", t);
       goto finish;
     }
@@ -886,7 +878,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
           goto finish;
         }
       }
-      if (t < tend && sample(s, t, s->y, NULL, 1)) {
+      if (t < tend && sample(s, t, s->y, 1)) {
         snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix", t);
         goto finish;
       }
@@ -945,8 +937,8 @@ finish:
   res->t_max_base_moment = s->pk[PK_BMOMENT].t_best;
   res->energy_balance = s->bal_scale > 0 ? s->bal_max / s->bal_scale : 0.0;
   if (s->modal) res->energy_balance = res->work_in = res->dissipated = res->energy_jumps = NAN; /* issue 10 */
-  res->energy_drift = s->edrift;
-  res->jacobi_drift = s->jdrift;
+  res->energy_drift = s->espan.drift;
+  res->jacobi_drift = s->jspan.drift;
   /* invariants that broke say so (summary.json and stderr) */
   if (rc == 0 && !s->modal && !(res->energy_balance <= 1e-4))
     warn(res, "energy balance off: |E - E0 - W_in + D - J| reaches %.3g of the energy scale (over %.0e), the "
