@@ -33,7 +33,16 @@ PREFIX  ?= /usr/local
 DESTDIR ?=
 
 .PHONY: all deps demo check unit regress bench fuzz clean install uninstall
-all: $(BUILD)/boomdyn $(BUILD)/libboomdyn.a
+PLUGINS = $(BUILD)/examples/libretrieval.so $(BUILD)/tests/libbad_controller.so
+all: $(BUILD)/boomdyn $(BUILD)/libboomdyn.a $(PLUGINS)
+
+# user controllers (control.plugin, issue 13): a sample, and failing ones for the tests
+$(BUILD)/examples/libretrieval.so: examples/retrieval_controller.c include/boomdyn.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -fPIC -shared $< -lm -o $@
+$(BUILD)/tests/libbad_controller.so: tests/plugins/bad_controller.c include/boomdyn.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -fPIC -shared $< -lm -o $@
 
 $(BUILD)/obj/%.o: src/%.c include/boomdyn.h $(wildcard src/*.h)
 	@mkdir -p $(dir $@)

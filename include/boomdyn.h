@@ -92,7 +92,8 @@ typedef struct bd_trans_spec {
 } bd_trans_spec;
 
 typedef enum {
-  BD_DEPLOY_NONE = 0, BD_DEPLOY_EQ20, BD_DEPLOY_EQ21, BD_DEPLOY_CONSTANT, BD_DEPLOY_TABLE
+  BD_DEPLOY_NONE = 0, BD_DEPLOY_EQ20, BD_DEPLOY_EQ21, BD_DEPLOY_CONSTANT, BD_DEPLOY_TABLE,
+  BD_DEPLOY_FEEDBACK /* l, l' integrated with the state, l'' from a control law (issue 13) */
 } bd_deploy_law;
 
 /* Prescribed deployment (docs/theory.md 5): the deployed length l(t) = n L + d moves
@@ -109,7 +110,66 @@ typedef struct bd_deploy_spec {
   double speed;          /* constant: |l'|, m/s */
   int ntab;              /* table: |l'| piecewise-linear in t */
   double *tab_t, *tab_v; /* times (strictly increasing, s) and speeds (>= 0, m/s) */
+  /* feedback: l(t_run) = start_length, l'(t_run) = start_rate; the run fails
+   * when l leaves [min_length, max_length] (the mechanism's stroke) */
+  double start_rate;     /* m/s, signed */
+  double min_length, max_length; /* m */
 } bd_deploy_spec;
+
+/* Control (issue 13; docs/theory.md 12): the l'' law of a feedback deployment,
+ * a tip thruster, or a user controller loaded from a shared library. */
+typedef enum { BD_CTL_NONE = 0, BD_CTL_RATE, BD_CTL_TENSION } bd_ctl_law;
+
+#define BD_MAXPARAM 16
+#define BD_PLUGIN_PATHMAX 1024
+
+typedef struct bd_control_spec {
+  bd_ctl_law law;        /* control.deployment.type (needs deployment.law feedback) */
+  double target_length;  /* m */
+  double length_gain;    /* rate: 1/s (v_cmd = -k_l (l - target)); tension: N/m */
+  double rate_gain;      /* rate: 1/s (l'' = k_v (v_cmd - l')); tension: N s/m */
+  double rate_limit;     /* |l'| limit, m/s (0: none) */
+  double accel_limit;    /* |l''| limit, m/s^2 (0: none) */
+  double limit_gain;     /* tension: 1/s, how hard l'' pulls l' back inside rate_limit */
+  int thruster;          /* control.thruster: PD law on the tip's transverse motion */
+  double kp, kd;         /* N/m, N s/m */
+  double max_force;      /* N, the thrust's magnitude limit (0: none) */
+  int plugin;            /* control.plugin: l'' and the tip force from a user function */
+  char plugin_path[BD_PLUGIN_PATHMAX];
+  char plugin_symbol[128];
+  int nparam;
+  double param[BD_MAXPARAM]; /* control.plugin.params, passed to the function */
+} bd_control_spec;
+
+/* What a user controller sees (read-only) and returns (docs/theory.md 12.4).
+ * Called at every right-hand-side evaluation, so it must be a pure function
+ * of the view: no state of its own between calls. */
+typedef struct bd_control_view {
+  double t;              /* s */
+  double l, ld;          /* deployed length and its rate, m, m/s */
+  int n, N;              /* links out; bodies = the length of q and u */
+  const double *q, *u;   /* joint angles (rad) and rates (rad/s), tip first */
+  double L;              /* segment length, m */
+  double tip[3];         /* the tip (link 1's outer end) from O, B basis, m */
+  double tip_vel[3];     /* its velocity relative to B, B basis, m/s */
+  double w[3];           /* w_B, B basis, rad/s */
+  /* the axial force the mechanism applies at A along e (N; < 0: tension) is
+   * affine in l'': axial = axial0 + axial_per_ldd l'' (without thrust) */
+  double axial0, axial_per_ldd;
+  double root_moment[3]; /* moment B applies at the root hinge, B basis, N m (l'' = 0, no thrust) */
+  int nparam;
+  const double *param;   /* control.plugin.params */
+} bd_control_view;
+
+typedef struct bd_control_cmd {
+  double ldd;            /* l'', m/s^2 (used with deployment.law feedback) */
+  double tip_force[3];   /* thrust at the tip, B basis, N */
+  char message[128];     /* why, when the function returns nonzero */
+} bd_control_cmd;
+
+/* The function a plugin exports (control.plugin.symbol): 0, or nonzero with
+ * cmd->message set to end the run (exit 1). */
+typedef int (*bd_controller_fn)(const bd_control_view *v, bd_control_cmd *cmd);
 
 typedef enum {
   BD_SOLVER_BDF_DENSE = 0, BD_SOLVER_BDF_GMRES, BD_SOLVER_BDF_PGMRES, BD_SOLVER_ADAMS,
@@ -168,6 +228,7 @@ typedef struct bd_spec {
   int nq0, nu0;          /* initial state given (0 = zero) */
   double *q0, *u0;       /* N values each when given */
   bd_deploy_spec deploy; /* beams only */
+  bd_control_spec control; /* beams only */
   bd_run_spec run;
   int nref;
   bd_reference ref[BD_MAXREF];
@@ -220,6 +281,9 @@ typedef struct bd_model {
   double t_start, t_stop;/* the deployment's start (its law's reference); instant the motion ends */
   double t_run;          /* the run's start: t_start, or run.t_start of a restart (>= t_start) */
   double l_stop;         /* length held after t_stop */
+  int feedback;          /* deployment.law feedback: l, l' are state (t_stop = l_stop = NAN) */
+  bd_control_spec ctl;   /* copy */
+  int controlled;        /* a control law acts (feedback deployment, thruster or plugin) */
   int end_event;         /* extrusion stopping on a link boundary: the last link comes out at t_stop */
   bd_run_spec run;
   double t_end;          /* resolved end time */
@@ -271,6 +335,8 @@ typedef struct bd_instant {
   double aO[3], vO[3];   /* acceleration, velocity of O, B basis */
   double g[3];           /* gravity, B basis */
   double kroot;          /* stiffness of the root joint's hinges (beams) */
+  int thrust;            /* tip_force/tip_torque act (a thruster or plugin, issue 13) */
+  double tip_force[3], tip_torque[3]; /* on body 1 at its mass centre, body-1 basis */
 } bd_instant;
 
 /* Base motion at t (Eq. 19 generalised). */
@@ -307,6 +373,32 @@ void bd_instant_fill(const bd_model *m, double t, int n, double d, double dd,
 /* The configuration the case gives at time t: the fixed chain, or for a
  * deploying beam the links out at t (bd_deploy_links_at) and d from l(t). */
 void bd_instant_fixed(const bd_model *m, double t, bd_instant *in);
+
+/* ------------------------------------------------------------- control --- */
+/* The control of a run (control.c, docs/theory.md 12): workspace and, with
+ * control.plugin, the loaded library (dlopen at alloc, dlclose at free). */
+typedef struct bd_control bd_control;
+/* NULL with a reason in err ("control.plugin.path: cannot load ...") */
+bd_control *bd_control_alloc(const bd_model *m, char *err, size_t errlen);
+void bd_control_free(bd_control *c);
+
+typedef struct bd_control_out {
+  double ldd;            /* l'' of the instant, m/s^2 */
+  double thrust[3];      /* the tip thrust, B basis, N */
+  double power;          /* its power on the beam, W */
+  double tension_cmd;    /* the tension law's commanded tension, N (0 otherwise) */
+} bd_control_out;
+
+struct bd_work;
+/* The instant of a controlled model at t for state q, u with n links (side as
+ * bd_instant_at_side): the deployment from lx = (l, l') for deployment.law
+ * feedback with l'' from the law, the prescribed one otherwise; the tip
+ * thrust.  udot (may be NULL): the order-n accelerations there, ws then holds
+ * their root wrench.  O(N), allocates nothing.  0; -1 a pivot not positive
+ * (recoverable); -2 the controller failed (err says why: the run ends). */
+int bd_control_instant(const bd_model *m, bd_control *c, struct bd_work *ws, double t, int n, int side,
+                       const double *q, const double *u, const double lx[2], bd_instant *in, double *udot,
+                       bd_control_out *out, char *err, size_t errlen);
 
 /* ------------------------------------------------------------- order-n ----- */
 
@@ -389,6 +481,10 @@ void bd_chain_velocities(const bd_model *m, const bd_instant *in, const double *
  * may be NULL).  What the outputs and the remap call the beam's points. */
 void bd_beam_ends(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *ends,
                   double *vends);
+/* The same (ends, vends of every link, [3N] each) with link 1's orientation
+ * C_B1 (maps link-1 to B components): what a tip controller needs. */
+void bd_beam_tip(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *ends,
+                 double *vends, double C_B1[9]);
 
 /* ------------------------------------------------------------ deployment --- */
 /* The retraction remap (Eqs. 22-25) through KLU; workspace for the largest chain. */
@@ -425,6 +521,9 @@ typedef struct bd_obs {
   double base_force[3], base_moment[3]; /* what the beam applies to B: N, and N m about O, B basis */
   double power_in;                   /* dW_in/dt: work rate of the prescribed motion and applied loads, W */
   double dissipation;                /* sum c u^2 over the hinges, W */
+  double length_rate, length_accel;  /* l', l'' (beams), m/s, m/s^2 */
+  double thrust[3], thrust_norm;     /* the tip thrust (control), B basis, N; filled by the run driver */
+  double impulse;                    /* its total impulse so far, N s; filled by the run driver */
   int energy_ok;                     /* total energy is conserved at this instant */
   int conservative;                  /* no damping and no applied loads (model) */
   /* filled by the run driver (integrate.c), J: */
@@ -530,6 +629,10 @@ typedef struct bd_run_result {
   double ref_value[BD_MAXREF], ref_t[BD_MAXREF]; /* the run's value at each reference, and when (NaN: not reached) */
   double t_last_row;      /* the last output row: its time, links out and bodies (y_last) */
   int n_last_row, N_last_row;
+  double l_last_row, ld_last_row; /* its l, l' (a feedback deployment's restart state) */
+  /* control (issue 13): the largest thrust and |l''| (over every step, refined),
+   * the thrust's total impulse, the shortest and longest length at the rows */
+  double max_thrust, t_max_thrust, max_ldd, t_max_ldd, impulse, min_length, max_length;
 } bd_run_result;
 
 typedef struct bd_run_opts {

@@ -357,6 +357,19 @@ static const range ranges[] = {
     {"deployment.speed", 1e-9, 1e3, "m/s"},
     {"deployment.times", 0, 1e9, "s"},
     {"deployment.speeds", 0, 1e3, "m/s"},
+    {"deployment.start_rate", 0, 1e3, "m/s"},
+    {"deployment.min_length", 1e-4, 1e6, "m"},
+    {"deployment.max_length", 1e-4, 1e6, "m"},
+    {"control.deployment.target_length", 1e-4, 1e6, "m"},
+    {"control.deployment.length_gain", 0, 1e9, ""},
+    {"control.deployment.rate_gain", 0, 1e9, ""},
+    {"control.deployment.rate_limit", 1e-9, 1e3, "m/s"},
+    {"control.deployment.accel_limit", 1e-9, 1e4, "m/s^2"},
+    {"control.deployment.limit_gain", 1e-6, 1e6, "1/s"},
+    {"control.thruster.kp", 0, 1e9, "N/m"},
+    {"control.thruster.kd", 0, 1e9, "N s/m"},
+    {"control.thruster.max_force", 1e-9, 1e9, "N"},
+    {"control.plugin.params", 0, 1e12, ""},
     {"run.t_end", 1e-9, 1e9, "s"},
     {"run.hold", 0, 1e9, "s"},
     {"run.output_interval", 1e-9, 1e9, "s"},
@@ -1170,10 +1183,10 @@ static const fld base_tab[] = {
 
 /* ----------------------------------------------------------- deployment --- */
 
-static const char *const law_names[] = {"eq20", "eq21", "constant", "table"};
+static const char *const law_names[] = {"eq20", "eq21", "constant", "table", "feedback"};
 static const bd_deploy_law law_kinds[] = {BD_DEPLOY_EQ20, BD_DEPLOY_EQ21, BD_DEPLOY_CONSTANT,
-                                          BD_DEPLOY_TABLE};
-enum { DL_EQ20 = 0, DL_EQ21, DL_CONSTANT, DL_TABLE };
+                                          BD_DEPLOY_TABLE, BD_DEPLOY_FEEDBACK};
+enum { DL_EQ20 = 0, DL_EQ21, DL_CONSTANT, DL_TABLE, DL_FEEDBACK };
 static const char *const mode_names[] = {"extrude", "retract"};
 
 static int h_mode(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
@@ -1216,17 +1229,21 @@ static int h_speeds(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
 #define DF(key, fn, member, cons, app, req) \
   {key, fn, offsetof(bd_deploy_spec, member), cons, app, req, NULL, 0}
 #define DL_EQ (V(DL_EQ20) | V(DL_EQ21))
+#define DL_PRESCRIBED (~V(DL_FEEDBACK))
 static const fld deploy_tab[] = {
     {"law", NULL, 0, CN_ANY, 0, 0, NULL, 0}, /* required: pick_variant */
-    DF("mode", h_mode, retract, CN_ANY, 0, V(DL_CONSTANT) | V(DL_TABLE)),
+    DF("mode", h_mode, retract, CN_ANY, DL_PRESCRIBED, V(DL_CONSTANT) | V(DL_TABLE)),
     DF("start_length", h_num, start_length, CN_POS, 0, ALWAYS),
-    DF("final_length", h_num, final_length, CN_POS, 0, ALWAYS),
+    DF("final_length", h_num, final_length, CN_POS, DL_PRESCRIBED, DL_PRESCRIBED),
     DF("v_max", h_num, v_max, CN_POS, DL_EQ, DL_EQ),
     DF("t_max", h_num, t_max, CN_POS, DL_EQ, DL_EQ),
     DF("clock_zero_length", h_clock_zero, clock_zero_length, CN_NONNEG, DL_EQ, 0),
     DF("speed", h_num, speed, CN_POS, V(DL_CONSTANT), V(DL_CONSTANT)),
     DF("times", h_dtimes, tab_t, CN_ANY, V(DL_TABLE), V(DL_TABLE)),
     DF("speeds", h_speeds, tab_v, CN_NONNEG, V(DL_TABLE), V(DL_TABLE)), /* after times */
+    DF("start_rate", h_num, start_rate, CN_ANY, V(DL_FEEDBACK), 0),
+    DF("min_length", h_num, min_length, CN_POS, V(DL_FEEDBACK), 0),
+    DF("max_length", h_num, max_length, CN_POS, V(DL_FEEDBACK), 0),
 };
 
 /* The chain at the start: l = n L + d with d in [0, L) for an extrusion (a new
@@ -1246,6 +1263,38 @@ static void deploy_start(bd_spec *s) {
   if (n < 1) n = 1, dd = fmin(fmax(l - L, 0), L); /* a retraction from just above L */
   s->beam.links = n;
   s->anchor_d = dd;
+}
+
+/* law feedback: the stroke [min_length, max_length] (defaults: one link,
+ * start_length) holds start_length; the chain at the start follows the
+ * extrusion convention (d in [0, L)); the run turns it round when the law
+ * first moves inward from d = 0 (integrate.c). */
+static int feedback_range(cx *c, const char *p, const seen *sn, bd_spec *s) {
+  bd_deploy_spec *d = &s->deploy;
+  const int nf = NF(deploy_tab);
+  const double L = s->beam.L, lmax = (double)MAXLINKS * L;
+  char pk[PATHMAX], g[96];
+  yaml_node_t *nmin = seen_val(sn, deploy_tab, nf, "min_length"), *nmax = seen_val(sn, deploy_tab, nf, "max_length");
+  if (!nmin) d->min_length = L;
+  if (!nmax) d->max_length = d->start_length;
+  path_key(pk, p, "min_length");
+  if (nmin && !(d->min_length >= L))
+    return fail(c, nmin, pk, "expected a number >= beam.segment_length (= %g: at least one link out), got %s", L,
+                got(nmin, g, sizeof g));
+  if (nmin && !(d->min_length <= d->start_length))
+    return fail(c, nmin, pk, "expected a number <= start_length (= %g), got %s", d->start_length,
+                got(nmin, g, sizeof g));
+  path_key(pk, p, "max_length");
+  if (nmax && !(d->max_length >= d->start_length))
+    return fail(c, nmax, pk, "expected a number >= start_length (= %g), got %s", d->start_length,
+                got(nmax, g, sizeof g));
+  if (nmax && d->max_length > lmax)
+    return fail(c, nmax, pk, "expected a number <= %g (%d links of beam.segment_length), got %s", lmax,
+                MAXLINKS, got(nmax, g, sizeof g));
+  d->retract = 0;
+  d->final_length = d->start_length;
+  deploy_start(s);
+  return 0;
 }
 
 static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
@@ -1274,6 +1323,7 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
   if (d->start_length > lmax)
     return fail(c, ns, pk, "expected a number <= %g (%d links of beam.segment_length), got %s", lmax,
                 MAXLINKS, got(ns, g, sizeof g));
+  if (k == DL_FEEDBACK) return feedback_range(c, p, &sn, s);
   path_key(pk, p, "final_length");
   if (!d->retract && !(d->final_length > d->start_length))
     return fail(c, nl, pk, "expected a number > start_length (= %g) for mode %s, got %s",
@@ -1340,6 +1390,7 @@ static int h_max_steps(cx *c, yaml_node_t *v, const char *p, void *b, const fld 
 
 /* The longest the beam gets, l = n L + d (after `deployment`). */
 static double beam_lmax(const bd_spec *s) {
+  if (s->deploy.law == BD_DEPLOY_FEEDBACK) return s->deploy.max_length;
   if (s->deploy.law != BD_DEPLOY_NONE) return fmax(s->deploy.start_length, s->deploy.final_length);
   return s->beam.links * s->beam.L + s->anchor_d;
 }
@@ -1399,6 +1450,137 @@ static int h_run(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   return map_apply(c, p, run_tab, nf, r, &sn);
 }
 
+/* -------------------------------------------------------------- control --- */
+/* control (issue 13, docs/theory.md 12): deployment (the l'' law of
+ * deployment.law feedback), thruster (a PD law on the tip), or plugin (a
+ * user function returning both). */
+
+static const char *const ctl_names[] = {"rate", "tension"};
+enum { CT_RATE = 0, CT_TENSION };
+#define CF(key, fn, member, cons, app, req) \
+  {key, fn, offsetof(bd_control_spec, member), cons, app, req, NULL, 0}
+static const fld ctl_dep_tab[] = {
+    {"type", NULL, 0, CN_ANY, 0, 0, NULL, 0}, /* required: pick_variant */
+    CF("target_length", h_num, target_length, CN_POS, 0, ALWAYS),
+    CF("length_gain", h_num, length_gain, CN_NONNEG, 0, ALWAYS),
+    CF("rate_gain", h_num, rate_gain, CN_NONNEG, 0, ALWAYS),
+    CF("rate_limit", h_num, rate_limit, CN_POS, 0, V(CT_RATE)),
+    CF("accel_limit", h_num, accel_limit, CN_POS, 0, 0),
+    CF("limit_gain", h_num, limit_gain, CN_POS, V(CT_TENSION), 0),
+};
+
+static int h_ctl_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_control_spec *k = b;
+  bd_deploy_spec *d = &c->s->deploy;
+  char vname[32], pk[PATHMAX], g[96];
+  int t;
+  seen sn;
+  UNUSED(f);
+  if (pick_variant(c, v, p, "type", ctl_names, NF(ctl_names), -1, &t)) return 2;
+  snprintf(vname, sizeof vname, "type %s", ctl_names[t]);
+  k->law = t == CT_RATE ? BD_CTL_RATE : BD_CTL_TENSION;
+  k->limit_gain = 1.0;
+  if (walk_map(c, v, p, ctl_dep_tab, NF(ctl_dep_tab), V(t), vname, k, &sn)) return 2;
+  if (d->law != BD_DEPLOY_FEEDBACK)
+    return fail(c, v, p, "expected deployment.law feedback with it (otherwise the length is prescribed)");
+  yaml_node_t *nt = seen_val(&sn, ctl_dep_tab, NF(ctl_dep_tab), "target_length");
+  path_key(pk, p, "target_length");
+  if (k->target_length < d->min_length || k->target_length > d->max_length)
+    return fail(c, nt, pk, "expected a number from deployment.min_length (= %g) to deployment.max_length (= %g), got %s",
+                d->min_length, d->max_length, got(nt, g, sizeof g));
+  if (t == CT_TENSION && c->s->kind == BD_BEAM_SPATIAL)
+    return fail(c, v, p, "type tension is for planar beams (beam.model planar)");
+  return 0;
+}
+
+#define TF(key, member, req) {key, h_num, offsetof(bd_control_spec, member), CN_NONNEG, 0, req, NULL, 0}
+static const fld ctl_thr_tab[] = {
+    TF("kp", kp, ALWAYS),
+    TF("kd", kd, ALWAYS),
+    {"max_force", h_num, offsetof(bd_control_spec, max_force), CN_POS, 0, 0, NULL, 0},
+};
+static int h_ctl_thruster(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  seen sn;
+  UNUSED(f);
+  ((bd_control_spec *)b)->thruster = 1;
+  return walk_map(c, v, p, ctl_thr_tab, NF(ctl_thr_tab), 1u, NULL, b, &sn);
+}
+
+/* a string of printable characters, at most cap - 1 of them */
+static int get_text(cx *c, yaml_node_t *v, const char *p, char *dst, size_t cap, const char *what) {
+  char g[96];
+  if (!is_scalar(v) || v->data.scalar.length == 0 || v->data.scalar.length > cap - 1 ||
+      strlen(sval(v)) != v->data.scalar.length)
+    return fail(c, v, p, "expected %s of 1 to %zu characters, got %s", what, cap - 1, got(v, g, sizeof g));
+  for (const char *q = sval(v); *q; q++)
+    if ((unsigned char)*q < 0x20 || *q == 0x7f)
+      return fail(c, v, p, "expected %s without control characters, got %s", what, got(v, g, sizeof g));
+  memcpy(dst, sval(v), v->data.scalar.length + 1);
+  return 0;
+}
+static int h_plugin_path(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  UNUSED(f);
+  return get_text(c, v, p, ((bd_control_spec *)b)->plugin_path, BD_PLUGIN_PATHMAX,
+                  "a path to a shared library (relative: to the working directory)");
+}
+static int h_plugin_symbol(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_control_spec *k = b;
+  char g[96];
+  UNUSED(f);
+  if (get_text(c, v, p, k->plugin_symbol, sizeof k->plugin_symbol, "a C function name")) return 2;
+  for (const char *q = k->plugin_symbol; *q; q++)
+    if (!(*q == '_' || (*q >= 'a' && *q <= 'z') || (*q >= 'A' && *q <= 'Z') || (q > k->plugin_symbol && *q >= '0' && *q <= '9')))
+      return fail(c, v, p, "expected a C identifier (letters, digits, '_'), got %s", got(v, g, sizeof g));
+  return 0;
+}
+static int h_plugin_params(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_control_spec *k = b;
+  char g[96];
+  UNUSED(f);
+  if (!is_seq(v) || seqlen(v) > BD_MAXPARAM)
+    return fail(c, v, p, "expected a list of at most %d numbers, got %s", BD_MAXPARAM, got(v, g, sizeof g));
+  k->nparam = (int)seqlen(v);
+  return get_vecn(c, v, p, seqlen(v), CN_ANY, k->param);
+}
+static const fld ctl_plugin_tab[] = {
+    {"path", h_plugin_path, 0, CN_ANY, 0, ALWAYS, NULL, 0},
+    {"symbol", h_plugin_symbol, 0, CN_ANY, 0, ALWAYS, NULL, 0},
+    {"params", h_plugin_params, 0, CN_ANY, 0, 0, NULL, 0},
+};
+static int h_ctl_plugin(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  seen sn;
+  UNUSED(f);
+  ((bd_control_spec *)b)->plugin = 1;
+  return walk_map(c, v, p, ctl_plugin_tab, NF(ctl_plugin_tab), 1u, NULL, b, &sn);
+}
+
+static const fld control_tab[] = {
+    {"deployment", h_ctl_deployment, 0, CN_ANY, 0, 0, NULL, 0},
+    {"thruster", h_ctl_thruster, 0, CN_ANY, 0, 0, NULL, 0},
+    {"plugin", h_ctl_plugin, 0, CN_ANY, 0, 0, NULL, 0},
+};
+
+static int h_control(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_spec *s = c->s;
+  bd_control_spec *k = &s->control;
+  seen sn;
+  UNUSED(b), UNUSED(f);
+  if (s->kind == BD_CHAIN) return fail(c, v, p, "key 'control' does not apply to a chain (control needs a beam)");
+  if (map_collect(c, v, p, control_tab, NF(control_tab), 1u, NULL, &sn)) return 2;
+  yaml_node_t *kp = seen_key(&sn, control_tab, NF(control_tab), "plugin");
+  yaml_node_t *kdp = seen_key(&sn, control_tab, NF(control_tab), "deployment");
+  yaml_node_t *kt = seen_key(&sn, control_tab, NF(control_tab), "thruster");
+  if (kp && (kdp || kt)) {
+    yaml_node_t *other = kdp ? kdp : kt, *later = later_of(c, kp, other);
+    char pk[PATHMAX];
+    path_key(pk, p, later == kp ? "plugin" : kdp ? "deployment" : "thruster");
+    return fail(c, later, pk, "expected either 'plugin' (it returns l'' and the tip force) or 'deployment'/'thruster', "
+                "not both");
+  }
+  if (!kp && !kdp && !kt) return fail(c, v, p, "expected at least one of 'deployment', 'thruster', 'plugin'");
+  return map_apply(c, p, control_tab, NF(control_tab), k, &sn);
+}
+
 /* -------------------------------------------------------------- initial --- */
 
 /* Total hinge DOF of the spec (the length of q). */
@@ -1448,6 +1630,7 @@ static const fld top_tab[] = {
     {"base", h_map, 0, CN_ANY, 0, 0, base_tab, NF(base_tab)},
     SF("gravity", h_vec3, gravity, CN_ANY),
     SF("deployment", h_deployment, deploy, CN_ANY), /* after beam: needs L */
+    SF("control", h_control, control, CN_ANY),      /* after deployment: its law */
     SF("run", h_run, run, CN_ANY),                  /* after deployment: probes need the length */
     {"initial", h_map, 0, CN_ANY, 0, 0, initial_tab, NF(initial_tab)}, /* last: needs the DOF */
     {"reference", h_reference, 0, CN_ANY, 0, 0, NULL, 0},
@@ -1497,6 +1680,11 @@ static int case_build(cx *c) {
   c->has_deploy = kd != NULL;
   if (map_apply(c, "", top_tab, nf, s, &sn)) return 2;
   /* cross-section checks */
+  if (s->deploy.law == BD_DEPLOY_FEEDBACK && s->control.law == BD_CTL_NONE && !s->control.plugin)
+    return fail(c, bd_case_find(c->doc, "deployment.law"), "deployment.law",
+                "law feedback needs its l'' law: control.deployment (rate or tension) or control.plugin");
+  if (s->deploy.law == BD_DEPLOY_FEEDBACK && s->run.t_end < 0)
+    return fail(c, root, "run.t_end", "missing required key (a feedback deployment has no end of its own)");
   if (s->kind != BD_CHAIN && !c->has_deploy && s->anchor_d > s->beam.L) {
     yaml_node_t *d = bd_case_find(c->doc, "base.anchor.d");
     return fail(c, d, "base.anchor.d", "expected a number <= beam.segment_length (= %g), got %s",

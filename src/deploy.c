@@ -52,7 +52,7 @@ static void table_eval(const bd_deploy_spec *d, double t, double *v, double *vd,
 static void law_eval(const bd_deploy_spec *d, double t, double *v, double *vd, double *F) {
   double T = d->t_max, vm = d->v_max, vv = 0, dv = 0, FF = 0;
   switch (d->law) {
-  case BD_DEPLOY_NONE: break;
+  case BD_DEPLOY_NONE: case BD_DEPLOY_FEEDBACK: break; /* feedback: no law of time */
   case BD_DEPLOY_EQ20: /* Eq. (20): v = vmax [1 - (t/T)^3], the motion ends at T */
     if (t <= T) {
       double x = t / T;
@@ -125,6 +125,13 @@ static double solve_F(const bd_deploy_spec *d, double a, double b, double target
 
 int bd_deploy_setup(bd_model *m, char *err, size_t errlen) {
   const bd_deploy_spec *d = &m->dep;
+  if (d->law == BD_DEPLOY_FEEDBACK) { /* no prescribed motion: l, l' are state (control.c) */
+    m->sigma = 1.0;
+    m->t_start = 0;
+    m->t_stop = m->l_stop = NAN;
+    m->end_event = 0;
+    return 0;
+  }
   m->sigma = d->retract ? -1.0 : 1.0;
   double dist = fabs(d->final_length - d->start_length);
   m->t_start = 0;
@@ -170,6 +177,13 @@ void bd_deploy_state(const bd_model *m, double t, int side, double *l, double *l
     return;
   }
   const bd_deploy_spec *d = &m->dep;
+  if (m->feedback) { /* the state at the run's start: later, only the run knows l */
+    (void)t, (void)side;
+    if (l) *l = d->start_length;
+    if (ld) *ld = d->start_rate;
+    if (ldd) *ldd = 0;
+    return;
+  }
   int before = side > 0 ? t < m->t_start : t <= m->t_start;
   int after = side > 0 ? t >= m->t_stop : t > m->t_stop;
   if (before || after) {
@@ -210,6 +224,7 @@ int bd_deploy_initial_links(const bd_model *m) {
  * there); a retraction simply stops before the event at d = 0 would fire. */
 int bd_deploy_final_links(const bd_model *m) {
   if (!m->deploying) return m->nlinks;
+  if (m->feedback) return bd_deploy_initial_links(m); /* not known before the run */
   int n = links_for(m, m->l_stop, 0);
   int n0 = bd_deploy_initial_links(m);
   return m->dep.retract ? (n > n0 ? n0 : n) : (n < n0 ? n0 : n);
@@ -217,6 +232,7 @@ int bd_deploy_final_links(const bd_model *m) {
 
 int bd_deploy_links_at(const bd_model *m, double t) {
   if (!m->deploying) return m->nlinks;
+  if (m->feedback) return bd_deploy_initial_links(m); /* at the start; later only the run knows */
   double l;
   bd_deploy_length(m, t, &l, NULL, NULL);
   int n = links_for(m, l, m->dep.retract), n0 = bd_deploy_initial_links(m), nf = bd_deploy_final_links(m);

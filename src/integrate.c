@@ -28,7 +28,14 @@
 #include "output.h"
 
 /* quantities whose maximum is tracked over every step */
-enum { PK_TIP, PK_MOMENT, PK_AXIAL, PK_BFORCE, PK_BMOMENT, PK_COUNT };
+enum { PK_TIP, PK_MOMENT, PK_AXIAL, PK_BFORCE, PK_BMOMENT, PK_THRUST, PK_LDD, PK_COUNT };
+
+/* The solver's vector: q, u (N each), W_in and D since the build, then with
+ * control (issue 13) the thrust's impulse since the build, then for a
+ * feedback deployment l and l'.  NX_MAX: the most components after q, u. */
+#define NX_MAX 5
+#define X_IMP 2 /* offsets after 2N */
+#define X_LEN 3
 
 typedef struct peak {
   double best, t_best, len_best;
@@ -51,6 +58,10 @@ typedef struct sim {
   bd_remap *rm;
   bd_observer *ob;
   bd_modal *modal;       /* modal (issue 10): --method modal, its own rhs and observations; NULL otherwise */
+  bd_control *ctl;       /* control (issue 13): NULL when the model has none */
+  double lx[2];          /* feedback: l, l' at the last step end (or event) */
+  int ctlfail;           /* the controller failed: ctlerr says why */
+  char ctlerr[600];
   int n, N, nfinal;      /* links out, bodies, links of the final phase */
   double *y, *ynew, *arm, *tmp, *tmp2; /* [2 nmax] and [nmax] scratch */
   double gamma;
@@ -73,13 +84,13 @@ typedef struct sim {
   peak pk[PK_COUNT];
   /* energy bookkeeping: work and dissipation before this solver build,
    * event jumps so far, the balance and the drift spans */
-  double W0, D0, J, E0, bal_max, bal_scale;
+  double W0, D0, I0, J, E0, bal_max, bal_scale;
   int qvalid;            /* the solver's quadrature counts from W0, D0 (0 once folded) */
   span espan, jspan;     /* the energy's and the Jacobi integral's conserved spans */
   /* shapes: evenly spaced snapshots, and the state at the largest root moment */
   int nsnap, isnap;
   double tsnap0, dtsnap;
-  double *yworst, tworst, worst_moment;
+  double *yworst, tworst, worst_moment, lworst[2];
   int nworst, worst_q;   /* the shape kept: at the largest root moment, or tension for a tether */
   /* ParaView frames: the next frame's time, the interval (0: every row) */
   double tvtk, dtvtk;
@@ -98,25 +109,76 @@ static double now(void) {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+/* components after q, u in the solver's vector, and its length */
+static int nx_of(const sim *s) { return 2 + (s->m->controlled ? 1 : 0) + (s->m->feedback ? 2 : 0); }
+static int ny_of(const sim *s) { return 2 * s->N + nx_of(s); }
+/* l, l' in a state of the solver's layout (feedback), else NULL */
+static const double *xlen(const sim *s, const double *y) { return s->m->feedback ? y + 2 * s->N + X_LEN : NULL; }
+/* s->y's l, l' from s->lx (after an event changed N, or at a start) */
+static void put_lx(sim *s) {
+  if (s->m->feedback) { s->y[2 * s->N + X_LEN] = s->lx[0]; s->y[2 * s->N + X_LEN + 1] = s->lx[1]; }
+}
+static int side_at(const sim *s, double t) { return t >= s->tseg_end ? -1 : +1; }
+
 /* The instant the dynamics sees at t: at the stop time ahead the left-hand
  * limits of the prescribed motion (the interval being integrated ends there). */
 static void instant(const sim *s, double t, bd_instant *in) {
-  bd_instant_at_side(s->m, t, s->n, t >= s->tseg_end ? -1 : +1, in);
+  bd_instant_at_side(s->m, t, s->n, side_at(s, t), in);
+}
+
+/* The chain's configuration at t for state y (solver layout) without the
+ * control's l'' and thrust: d, d' from l, l' of a feedback state, else from
+ * the prescribed law (positions, velocities, energies, the remap). */
+static void kin_instant(const sim *s, double t, const double *y, int side, bd_instant *in) {
+  if (s->m->feedback) {
+    const double *x = xlen(s, y);
+    bd_instant_fill(s->m, t, s->n, x[0] - s->n * s->m->L, x[1], 0.0, in);
+  } else {
+    bd_instant_at_side(s->m, t, s->n, side, in);
+  }
+}
+
+/* The full instant at t for state y: with control (control.c) l'' of the law
+ * and the tip thrust.  udot (may be NULL): the order-n accelerations there.
+ * 0; -1 a pivot not positive; -2 the controller failed (s->ctlerr). */
+static int sim_instant(sim *s, double t, const double *y, int side, bd_instant *in, double *udot,
+                       bd_control_out *co) {
+  if (!s->m->controlled) {
+    bd_instant_at_side(s->m, t, s->n, side, in);
+    if (co) { memset(co, 0, sizeof *co); co->ldd = in->ddd; }
+    return udot && bd_ordern_accel(s->m, s->ws, in, y, y + s->N, NULL, udot) ? -1 : 0;
+  }
+  bd_control_out tmp;
+  int rc = bd_control_instant(s->m, s->ctl, s->ws, t, s->n, side, y, y + s->N, xlen(s, y), in, udot,
+                              co ? co : &tmp, s->ctlerr, sizeof s->ctlerr);
+  if (rc == -2) s->ctlfail = 1;
+  return rc;
 }
 
 /* modal (issue 10): the modal model's observation at t, the same sides */
 static int modal_observe(const sim *s, double t, const double *y, bd_obs *ob) {
   bd_modal_instant mi;
   bd_modal_instant_at(s->m, t, t >= s->tseg_end ? -1 : +1, &mi);
-  return bd_modal_observe(s->modal, &mi, y, ob);
+  int rc = bd_modal_observe(s->modal, &mi, y, ob);
+  ob->length_rate = mi.ld;
+  ob->length_accel = mi.ldd;
+  return rc;
 }
 
 /* the loads at a step end: order-n, or the modal model (issue 10) */
-static int observe_loads(const sim *s, double t, const double *y, bd_obs *ob) {
+static int observe_loads(sim *s, double t, const double *y, bd_obs *ob) {
   if (s->modal) return modal_observe(s, t, y, ob);
   bd_instant in;
-  instant(s, t, &in);
-  return bd_observe_loads(s->m, s->ws, s->ob, &in, y, ob);
+  if (!s->m->controlled) {
+    instant(s, t, &in);
+    return bd_observe_loads(s->m, s->ws, s->ob, &in, y, ob);
+  }
+  bd_control_out co;
+  if (sim_instant(s, t, y, side_at(s, t), &in, NULL, &co)) return -1;
+  if (bd_observe_loads(s->m, s->ws, s->ob, &in, y, ob)) return -1;
+  memcpy(ob->thrust, co.thrust, sizeof ob->thrust);
+  ob->thrust_norm = sqrt(co.thrust[0] * co.thrust[0] + co.thrust[1] * co.thrust[1] + co.thrust[2] * co.thrust[2]);
+  return 0;
 }
 
 /* ---- CVODE callbacks ------------------------------------------------------ */
@@ -134,6 +196,18 @@ static int rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
     return bd_modal_accel(s->modal, &mi, y, y + N, yd + N) ? 1 : 0;
   }
   bd_instant in;
+  if (s->m->controlled) { /* control (issue 13): l'' and the thrust from the state */
+    bd_control_out co;
+    int rc = sim_instant(s, t, y, side_at(s, t), &in, s->dw ? s->tmp : yd + N, &co);
+    if (rc == -2) return -1; /* unrecoverable: the run ends with the controller's reason */
+    if (rc || (s->dw && bd_dense_accel(s->m, s->dw, &in, y, y + N, yd + N))) return 1;
+    memcpy(yd, y + N, (size_t)N * sizeof(double));
+    bd_power(s->m, s->ws, s->obr, &in, y, &yd[2 * N], &yd[2 * N + 1]);
+    yd[2 * N] += co.power;
+    yd[2 * N + X_IMP] = sqrt(co.thrust[0] * co.thrust[0] + co.thrust[1] * co.thrust[1] + co.thrust[2] * co.thrust[2]);
+    if (s->m->feedback) { yd[2 * N + X_LEN] = y[2 * N + X_LEN + 1]; yd[2 * N + X_LEN + 1] = co.ldd; }
+    return 0;
+  }
   instant(s, t, &in);
   memcpy(yd, y + N, (size_t)N * sizeof(double)); /* q' = u */
   int rc = s->dw ? bd_dense_accel(s->m, s->dw, &in, y, y + N, yd + N) ||
@@ -147,9 +221,14 @@ static int rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
 
 /* d(t) - L (extrusion: a link comes out) or d(t) (retraction: one goes in) */
 static int roots(double t, N_Vector yv, double *g, void *ud) {
-  (void)yv;
   sim *s = ud;
   double l;
+  if (s->m->feedback) { /* both ways: d - L rising (a link comes out), d falling (one goes in) */
+    double d = N_VGetArrayPointer(yv)[2 * s->N + X_LEN] - s->n * s->m->L;
+    g[0] = d - s->m->L;
+    g[1] = d;
+    return 0;
+  }
   bd_deploy_length(s->m, t, &l, NULL, NULL);
   double d = l - s->n * s->m->L;
   g[0] = s->m->dep.retract ? d : d - s->m->L;
@@ -164,7 +243,7 @@ static int psetup(double t, N_Vector yv, N_Vector fy, int jok, int *jcur, double
   sim *s = ud;
   const double *y = N_VGetArrayPointer(yv);
   bd_instant in;
-  instant(s, t, &in);
+  kin_instant(s, t, y, side_at(s, t), &in); /* the mass matrix: no l'', no thrust */
   for (int k = 0; k < s->N; k++) {
     double kk = (s->m->dpj && s->m->joint[k] == in.n) ? in.kroot : s->m->stiff[k];
     s->tmp2[k] = kk;
@@ -191,8 +270,7 @@ static int psolve(double t, N_Vector yv, N_Vector fy, N_Vector rv, N_Vector zv, 
     z[N + k] = b[N + k] - z[N + k];
     z[k] = b[k] + g * z[N + k];
   }
-  z[2 * N] = b[2 * N]; /* W_in, D: no feedback into the state */
-  z[2 * N + 1] = b[2 * N + 1];
+  for (int i = 2 * N; i < 2 * N + nx_of(s); i++) z[i] = b[i]; /* W_in, D, impulse, l, l': identity */
   return 0;
 }
 
@@ -221,6 +299,9 @@ static int ode_step(sim *s, double tstop, double *tret) {
   }
   CVodeSetStopTime(s->cv, tstop);
   return CVode(s->cv, tstop, s->yv, tret, CV_ONE_STEP);
+}
+static int ode_rootinfo(const sim *s, int *found) {
+  return s->ark ? ARKStepGetRootInfo(s->cv, found) : CVodeGetRootInfo(s->cv, found);
 }
 static int ode_reinit(sim *s, double t) {
   return s->ark ? ARKStepReInit(s->cv, NULL, rhs, t, s->yv) : CVodeReInit(s->cv, t, s->yv);
@@ -283,6 +364,7 @@ static void solver_free(sim *s) {
 static int phase_has_root(const sim *s) {
   const bd_model *m = s->m;
   if (!m->deploying || s->modal) return 0; /* modal (issue 10): l(t) is continuous, no events */
+  if (m->feedback) return 2; /* both ways, as the law moves l */
   if (m->dep.retract) return s->n > s->nfinal;
   return s->n < s->nfinal - (m->end_event ? 1 : 0);
 }
@@ -292,17 +374,20 @@ static int solver_build(sim *s, double t) {
   const bd_model *m = s->m;
   const bd_run_spec *r = &m->run;
   solver_free(s);
-  int n2 = 2 * s->N;
-  s->yv = N_VNew_Serial(n2 + 2, s->ctx);
-  s->vtmp = N_VNew_Serial(n2 + 2, s->ctx);
-  s->vtmp2 = N_VNew_Serial(n2 + 2, s->ctx);
-  s->atol = N_VNew_Serial(n2 + 2, s->ctx);
+  int n2 = 2 * s->N, ny = ny_of(s);
+  s->yv = N_VNew_Serial(ny, s->ctx);
+  s->vtmp = N_VNew_Serial(ny, s->ctx);
+  s->vtmp2 = N_VNew_Serial(ny, s->ctx);
+  s->atol = N_VNew_Serial(ny, s->ctx);
   if (!s->yv || !s->vtmp || !s->vtmp2 || !s->atol) return -1;
   double *yv = N_VGetArrayPointer(s->yv), *at = N_VGetArrayPointer(s->atol);
-  memcpy(yv, s->y, (size_t)n2 * sizeof(double));
-  yv[n2] = yv[n2 + 1] = 0.0;
-  for (int i = 0; i < n2; i++) at[i] = r->atol;
-  at[n2] = at[n2 + 1] = 1e300; /* W_in, D: outside the error test */
+  put_lx(s);
+  memcpy(yv, s->y, (size_t)ny * sizeof(double));
+  for (int i = 0; i < ny; i++) at[i] = r->atol; /* q, u; l, l' of a feedback deployment */
+  for (int i = n2; i < n2 + 2 + (m->controlled ? 1 : 0); i++) {
+    yv[i] = 0.0;
+    at[i] = 1e300; /* W_in, D, the impulse: outside the error test */
+  }
   /* fused vector operations: CVODE's linear combinations in one pass (its
    * work vectors are cloned from yv) */
   if (N_VEnableFusedOps_Serial(s->yv, SUNTRUE)) return -1;
@@ -321,9 +406,9 @@ static int solver_build(sim *s, double t) {
     if (!s->LS || ARKStepSetLinearSolver(s->cv, s->LS, NULL) != ARK_SUCCESS) return -1;
     if (!s->modal && ARKStepSetPreconditioner(s->cv, psetup, psolve) != ARK_SUCCESS) return -1;
     if (phase_has_root(s)) {
-      int dir = m->dep.retract ? -1 : 1;
-      if (ARKStepRootInit(s->cv, 1, roots) != ARK_SUCCESS) return -1;
-      ARKStepSetRootDirection(s->cv, &dir);
+      int nr = phase_has_root(s), dir[2] = {m->dep.retract ? -1 : 1, -1};
+      if (ARKStepRootInit(s->cv, nr, roots) != ARK_SUCCESS) return -1;
+      ARKStepSetRootDirection(s->cv, dir);
       ARKStepSetNoInactiveRootWarn(s->cv);
     }
     s->qvalid = 1;
@@ -342,7 +427,7 @@ static int solver_build(sim *s, double t) {
   if (s->modal && sk == BD_SOLVER_BDF_PGMRES) sk = BD_SOLVER_BDF_DENSE; /* modal (issue 10): no order-n preconditioner */
   switch (sk) {
   case BD_SOLVER_BDF_DENSE:
-    s->A = SUNDenseMatrix(n2 + 2, n2 + 2, s->ctx);
+    s->A = SUNDenseMatrix(ny, ny, s->ctx);
     s->LS = SUNLinSol_Dense(s->yv, s->A, s->ctx);
     if (!s->A || !s->LS || CVodeSetLinearSolver(s->cv, s->LS, s->A) != CV_SUCCESS) return -1;
     break;
@@ -366,9 +451,9 @@ static int solver_build(sim *s, double t) {
     break;
   }
   if (phase_has_root(s)) {
-    int dir = m->dep.retract ? -1 : 1;
-    if (CVodeRootInit(s->cv, 1, roots) != CV_SUCCESS) return -1;
-    CVodeSetRootDirection(s->cv, &dir);
+    int nr = phase_has_root(s), dir[2] = {m->dep.retract ? -1 : 1, -1};
+    if (CVodeRootInit(s->cv, nr, roots) != CV_SUCCESS) return -1;
+    CVodeSetRootDirection(s->cv, dir);
     CVodeSetNoInactiveRootWarn(s->cv);
   }
   s->qvalid = 1;
@@ -380,8 +465,9 @@ static int solver_build(sim *s, double t) {
  * history there (state and work carried over). */
 static int solver_restart(sim *s, double t) {
   double *yv = N_VGetArrayPointer(s->yv);
-  memcpy(yv, s->y, 2 * (size_t)s->N * sizeof(double));
-  yv[2 * s->N] = yv[2 * s->N + 1] = 0.0;
+  put_lx(s);
+  memcpy(yv, s->y, (size_t)ny_of(s) * sizeof(double));
+  for (int i = 2 * s->N; i < 2 * s->N + 2 + (s->m->controlled ? 1 : 0); i++) yv[i] = 0.0;
   if (ode_reinit(s, t) != CV_SUCCESS) return -1;
   s->qvalid = 1;
   s->st.reinits++;
@@ -390,9 +476,10 @@ static int solver_restart(sim *s, double t) {
 
 /* Work and dissipation at t: from the solver's last step end (interp = 0) or
  * its interpolant at t (interp = 1). */
-static void quad_at(sim *s, double t, int interp, double *W, double *D) {
+static void quad_at(sim *s, double t, int interp, double *W, double *D, double *I) {
   *W = s->W0;
   *D = s->D0;
+  *I = s->I0;
   if (!s->qvalid || !s->cv) return;
   const double *v;
   if (interp) {
@@ -403,14 +490,16 @@ static void quad_at(sim *s, double t, int interp, double *W, double *D) {
   }
   *W += v[2 * s->N];
   *D += v[2 * s->N + 1];
+  if (s->m->controlled) *I += v[2 * s->N + X_IMP];
 }
 
 /* Before a rebuild or re-init at t: fold the quadrature into W0, D0. */
 static void quad_fold(sim *s, double t) {
-  double W, D;
-  quad_at(s, t, 0, &W, &D);
+  double W, D, I;
+  quad_at(s, t, 0, &W, &D, &I);
   s->W0 = W;
   s->D0 = D;
+  s->I0 = I;
   s->qvalid = 0;
 }
 
@@ -423,6 +512,8 @@ static double quantity(const bd_obs *ob, int i) {
   case PK_AXIAL: return fabs(ob->axial_force);
   case PK_BFORCE: return sqrt(ob->base_force[0] * ob->base_force[0] + ob->base_force[1] * ob->base_force[1] +
                               ob->base_force[2] * ob->base_force[2]);
+  case PK_THRUST: return ob->thrust_norm;
+  case PK_LDD: return fabs(ob->length_accel);
   default: return sqrt(ob->base_moment[0] * ob->base_moment[0] + ob->base_moment[1] * ob->base_moment[1] +
                        ob->base_moment[2] * ob->base_moment[2]);
   }
@@ -440,6 +531,7 @@ static void peak_offer(sim *s, int i, double f, const bd_obs *ob, const double *
     s->tworst = ob->t;
     s->nworst = s->n;
     memcpy(s->yworst, y, 2 * (size_t)s->N * sizeof(double));
+    if (s->m->feedback) { const double *x = xlen(s, y); s->lworst[0] = x[0]; s->lworst[1] = x[1]; }
   }
 }
 
@@ -472,7 +564,7 @@ static void invariants(sim *s, bd_obs *ob) {
 /* y' at ring entry i from the right-hand side, once */
 static void ring_yd(sim *s, int i) {
   if (s->rydok[i]) return;
-  const int n2 = 2 * s->N;
+  const int n2 = ny_of(s);
   memcpy(N_VGetArrayPointer(s->vtmp2), s->ry[i], (size_t)n2 * sizeof(double));
   if (rhs(s->rt[i], s->vtmp2, s->vtmp, s) == 0)
     memcpy(s->ryd[i], N_VGetArrayPointer(s->vtmp), (size_t)n2 * sizeof(double));
@@ -485,7 +577,7 @@ static void ring_yd(sim *s, int i) {
  * in the current step [t_b, t_c], cubic Hermite in the previous one. */
 static void state_at(sim *s, double tau, double *y) {
   int a = (s->iring + 1) % 3, b = (s->iring + 2) % 3; /* oldest, middle (iring: newest) */
-  const int n2 = 2 * s->N;
+  const int n2 = ny_of(s); /* with l, l' of a feedback deployment */
   if (tau >= s->rt[b]) {
     if (ode_dky(s, tau, 0, s->vtmp) == CV_SUCCESS) {
       memcpy(y, N_VGetArrayPointer(s->vtmp), (size_t)n2 * sizeof(double));
@@ -532,7 +624,7 @@ static int sample(sim *s, double t, const double *y, int segment_start) {
   bd_obs obl, *ob = &obl;
   if (observe_loads(s, t, y, ob)) return -1;
   /* ring of (t, y, y') */
-  const int n2 = 2 * s->N;
+  const int n2 = ny_of(s);
   s->iring = (s->iring + 1) % 3;
   s->nring = segment_start ? 1 : s->nring + 1;
   s->rt[s->iring] = t;
@@ -587,13 +679,23 @@ static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
   }
   bd_instant in;
   bd_obs ob;
-  bd_instant_at(s->m, t, s->n, &in);
+  bd_control_out co;
+  if (!s->modal && sim_instant(s, t, y, +1, &in, NULL, &co)) return -1;
   if (s->modal ? modal_observe(s, t, y, &ob) : bd_observe(s->m, s->ws, s->ob, &in, y, &ob)) return -1;
-  double W, D;
-  quad_at(s, t, !y_or_null, &W, &D);
+  double W, D, I;
+  quad_at(s, t, !y_or_null, &W, &D, &I);
   ob.work_in = W;
   ob.dissipated = D;
   ob.energy_jumps = s->J;
+  if (!s->modal) {
+    memcpy(ob.thrust, co.thrust, sizeof ob.thrust);
+    ob.thrust_norm = sqrt(co.thrust[0] * co.thrust[0] + co.thrust[1] * co.thrust[1] + co.thrust[2] * co.thrust[2]);
+  }
+  ob.impulse = I;
+  if (s->m->dpj && !s->modal) {
+    if (!(ob.length >= r->min_length)) r->min_length = ob.length;
+    if (!(ob.length <= r->max_length)) r->max_length = ob.length;
+  }
   if (s->modal) ob.work_in = ob.dissipated = ob.energy_jumps = NAN; /* modal (issue 10): no energy balance */
   if (!s->nrows++) s->E0 = r->E0 = ob.total; /* the balance counts from the first row */
   invariants(s, &ob);
@@ -617,6 +719,9 @@ static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
   r->t_last_row = t;
   r->n_last_row = s->n;
   r->N_last_row = s->N;
+  r->l_last_row = ob.length;
+  r->ld_last_row = ob.length_rate;
+  r->impulse = I;
   if (s->o->y_last) memcpy(s->o->y_last, y, 2 * (size_t)s->N * sizeof(double));
   if (s->o->on_row) s->o->on_row(s->o->ctx, &ob, y);
   s->t_row = t;
@@ -633,7 +738,7 @@ static void row_failed(sim *s, bd_run_result *r, double t, int orc) {
 static int energy(sim *s, double t, int side, double *E) {
   bd_instant in;
   bd_obs ob;
-  bd_instant_at_side(s->m, t, s->n, side, &in);
+  kin_instant(s, t, s->y, side, &in); /* the energy needs no l'' nor thrust */
   if (bd_observe(s->m, s->ws, s->ob, &in, s->y, &ob)) return -1;
   *E = ob.total;
   return 0;
@@ -643,6 +748,7 @@ static void progress(const sim *s, double t, double t0, double t1, double wall0,
   if (!s->o->progress) return;
   double l;
   bd_deploy_length(s->m, t, &l, NULL, NULL);
+  if (s->m->feedback) l = s->lx[0];
   long cur = ode_nsteps(s); /* steps of the solver since its last rebuild */
   double el = now() - wall0, frac = (t - t0) / (t1 - t0 > 0 ? t1 - t0 : 1);
   double left = frac > 0 ? el * (1 - frac) / frac : 0;
@@ -664,16 +770,67 @@ static void extrude(sim *s, bd_output *out, double t) {
   int nb = s->n, Nb = s->N;
   double l, E0 = 0, E1 = 0;
   bd_deploy_length(s->m, t, &l, NULL, NULL);
+  if (s->m->feedback) l = s->lx[0];
   int ok = !energy(s, t, +1, &E0);
   s->n++;
   s->N = s->n * s->m->dpj;
   bd_extrude_state(Nb, s->y, s->N, s->ynew);
   memcpy(s->y, s->ynew, 2 * (size_t)s->N * sizeof(double));
+  put_lx(s);
   ok = ok && !energy(s, t, +1, &E1);
   s->J += ok ? E1 - E0 : 0.0;
   s->st.extrusions++;
   bd_output_event(out, t, "extrusion", nb, s->n, l, NAN, NAN, ok ? E1 - E0 : NAN);
   if (s->o->on_event) s->o->on_event(s->o->ctx, t, +1, nb, s->n, NAN, NAN);
+}
+
+/* Retraction at t: a link goes in (n -> n - 1, the remap of Eqs. 22-25).
+ * 0, or -1 with the reason in res (the remap cannot match). */
+static int retract(sim *s, bd_output *out, bd_run_result *res, double t) {
+  const bd_model *m = s->m;
+  const bd_run_opts *o = s->o;
+  int nb = s->n;
+  double l, E0 = 0, E1 = 0;
+  bd_deploy_length(m, t, &l, NULL, NULL);
+  if (m->feedback) l = s->lx[0];
+  if (nb <= 1) { /* feedback: a law that pulls the last link in */
+    snprintf(res->reason, sizeof res->reason, "t = %.9g s, length %.6g m: the last link would go in (the law "
+             "retracts below one link; deployment.min_length is %.6g m)", t, l, m->dep.min_length);
+    return -1;
+  }
+  bd_instant in_old, in_new;
+  kin_instant(s, t, s->y, +1, &in_old);
+  s->n--; /* the chain after: d = l - (n - 1) L = L */
+  kin_instant(s, t, s->y, +1, &in_new);
+  s->n++;
+  double rp, rv;
+  char msg[256];
+  int eok = !energy(s, t, +1, &E0);
+  if (bd_remap_retract(m, s->rm, &in_old, &in_new, s->y, s->ynew, &rp, &rv, msg, sizeof msg)) {
+    snprintf(res->reason, sizeof res->reason, "t = %.9g s, length %.6g m, retraction n = %d -> %d: %s", t, l, nb,
+             nb - 1, msg);
+    bd_output_event(out, t, "retraction_failed", nb, nb, l, NAN, NAN, NAN);
+    return -1;
+  }
+  s->n--;
+  s->N = s->n * m->dpj;
+  memcpy(s->y, s->ynew, 2 * (size_t)s->N * sizeof(double));
+  put_lx(s);
+  eok = eok && !energy(s, t, +1, &E1);
+  s->J += eok ? E1 - E0 : 0.0;
+  s->st.retractions++;
+  if (!(rp <= res->max_remap_pos)) res->max_remap_pos = rp;
+  if (!(rv <= res->max_remap_vel)) res->max_remap_vel = rv;
+  bd_output_event(out, t, "retraction", nb, s->n, l, rp, rv, eok ? E1 - E0 : NAN);
+  if (o->on_event) o->on_event(o->ctx, t, -1, nb, s->n, rp, rv);
+  return 0;
+}
+
+/* Why a step or an observation failed at t: the controller's reason, or what
+ * (a singular mass matrix) the caller names. */
+static void fail_at(sim *s, bd_run_result *res, double t, const char *what) {
+  if (s->ctlfail) snprintf(res->reason, sizeof res->reason, "t = %.9g s: %.900s", t, s->ctlerr);
+  else snprintf(res->reason, sizeof res->reason, "t = %.9g s: %s", t, what);
 }
 
 int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
@@ -682,6 +839,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   res->jacobi_drift = NAN;
   res->energy_drift = NAN;
   res->max_remap_pos = res->max_remap_vel = NAN;
+  res->min_length = res->max_length = NAN;
   for (int i = 0; i < BD_MAXREF; i++) res->ref_value[i] = res->ref_t[i] = NAN;
   res->method_dense = o->method_dense;
   res->method_modal = o->method_modal;
@@ -700,14 +858,14 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     return 2;
   }
   if (SUNContext_Create(NULL, &s->ctx)) { snprintf(res->reason, sizeof res->reason, "cannot create a SUNDIALS context"); return 2; }
-  size_t n2 = 2 * (size_t)nmax;
+  size_t n2 = 2 * (size_t)nmax, nyx = n2 + NX_MAX; /* the solver's layout at its longest */
   s->ws = bd_work_alloc(nmax);
   s->wp = bd_work_alloc(nmax);
   s->ob = bd_observer_alloc(nmax);
   s->rm = m->dpj ? bd_remap_alloc(m) : NULL;
   s->dw = o->method_dense ? bd_dense_alloc(nmax) : NULL;
-  s->y = calloc(n2, sizeof(double));
-  s->ynew = calloc(n2, sizeof(double));
+  s->y = calloc(nyx, sizeof(double));
+  s->ynew = calloc(nyx, sizeof(double));
   s->arm = calloc((size_t)nmax, sizeof(double));
   s->tmp = calloc((size_t)nmax, sizeof(double));
   s->tmp2 = calloc((size_t)nmax, sizeof(double));
@@ -715,8 +873,8 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   s->obr = bd_observer_alloc(nmax);
   int ring_ok = 1;
   for (int i = 0; i < 3; i++) {
-    s->ry[i] = calloc(n2, sizeof(double));
-    s->ryd[i] = calloc(n2, sizeof(double));
+    s->ry[i] = calloc(nyx, sizeof(double));
+    s->ryd[i] = calloc(nyx, sizeof(double));
     ring_ok &= s->ry[i] && s->ryd[i];
   }
   s->nsnap = 9;
@@ -734,6 +892,16 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   }
   if (o->method_modal && !(s->modal = bd_modal_alloc(m, err, sizeof err))) { /* modal (issue 10) */
     snprintf(res->reason, sizeof res->reason, "%s", err);
+    goto cleanup;
+  }
+  if (o->method_modal && m->controlled) {
+    snprintf(res->reason, sizeof res->reason, "--method modal: the modal model takes no control (control, "
+             "deployment.law feedback); use --method ordern");
+    goto cleanup;
+  }
+  if (m->controlled && !(s->ctl = bd_control_alloc(m, err, sizeof err))) { /* issue 13: a plugin that does not load */
+    snprintf(res->reason, sizeof res->reason, "t = %.9g s: %s", m->t_run, err);
+    rc = 1;
     goto cleanup;
   }
   if (o->outdir && bd_output_open(&out, m, o->outdir, err, sizeof err)) {
@@ -756,20 +924,35 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   s->nfinal = m->dpj ? bd_deploy_final_links(m) : 0;
   s->N = m->dpj ? s->n * m->dpj : nmax;
   for (int k = 0; k < s->N; k++) { s->y[k] = m->q0[k]; s->y[s->N + k] = m->u0[k]; }
+  s->lx[0] = m->dep.start_length; /* feedback (issue 13): the state's l, l' */
+  s->lx[1] = m->dep.start_rate;
+  put_lx(s);
   if (s->modal) { /* modal (issue 10): undeformed, at rest */
     s->N = bd_modal_nz(s->modal);
     memset(s->y, 0, 2 * (size_t)s->N * sizeof(double));
   }
   rc = 1;
   s->tseg_end = nbp > 0 && bp[0] < tend ? bp[0] : tend;
+  if (m->feedback && !s->modal && s->n > 1 && fabs(s->lx[0] - s->n * m->L) <= 1e-12 * m->L) {
+    /* on a link boundary (d = 0) with the law moving inward: the retraction
+     * convention's chain (n - 1 links, d = L) from the start, so that the
+     * root function sees d fall from L (it cannot see a zero at the start) */
+    bd_instant i0;
+    bd_control_out c0;
+    if (sim_instant(s, t, s->y, +1, &i0, NULL, &c0)) { fail_at(s, res, t, "singular mass matrix at the initial state"); goto finish; }
+    if (s->lx[1] < 0 || (s->lx[1] == 0 && c0.ldd < 0)) {
+      if (retract(s, &out, res, t)) goto finish;
+      s->J = 0; /* the balance counts from the first row, which follows this (events.csv keeps its jump) */
+    }
+  }
   if (solver_build(s, t)) { snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot set up CVODE: %.250s", t, s->cverr); goto finish; }
   if ((orc = output_row(s, &out, res, t, s->y))) { /* the first row: E0 */
-    if (orc == -1) snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix at the initial state", t);
+    if (orc == -1) fail_at(s, res, t, "singular mass matrix at the initial state");
     else row_failed(s, res, t, orc);
     goto finish;
   }
   if (sample(s, t, s->y, 1)) {
-    snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix at the initial state", t);
+    fail_at(s, res, t, "singular mass matrix at the initial state");
     goto finish;
   }
 
@@ -783,8 +966,11 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     double tret = t;
     int flag = ode_step(s, tstop, &tret);
     if (flag < 0) {
-      snprintf(res->reason, sizeof res->reason, "t = %.9g s, n = %d: solver failure (%d): %.250s", t, s->n, flag,
-               s->cverr);
+      if (s->ctlfail) fail_at(s, res, t, "");
+      else
+        snprintf(res->reason, sizeof res->reason, "t = %.9g s, n = %d: solver failure (%d): %.250s", t, s->n, flag,
+                 s->cverr);
+      s->ctlfail = 0; /* the last row may still be observed */
       output_row(s, &out, res, t, s->y);
       goto finish;
     }
@@ -798,8 +984,24 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
       steps_since_row = 0;
       tout_next = fmin(t0 + kout * dt, tend);
     }
-    memcpy(s->y, N_VGetArrayPointer(s->yv), 2 * (size_t)s->N * sizeof(double));
+    memcpy(s->y, N_VGetArrayPointer(s->yv), (size_t)ny_of(s) * sizeof(double));
     t = tret;
+    if (m->feedback) { /* issue 13: l, l' of the step; the stroke; no missed boundary */
+      const double *x = xlen(s, s->y), tol = 1e-9 * m->L;
+      s->lx[0] = x[0];
+      s->lx[1] = x[1];
+      double d = x[0] - s->n * m->L;
+      const char *why = NULL;
+      if (x[0] < m->dep.min_length - tol) why = "below deployment.min_length";
+      else if (x[0] > m->dep.max_length + tol) why = "above deployment.max_length";
+      else if (flag != CV_ROOT_RETURN && (d < -1e-6 * m->L || d > (1 + 1e-6) * m->L)) why = "off its link (a boundary crossing was missed)";
+      if (why) {
+        snprintf(res->reason, sizeof res->reason, "t = %.9g s: the deployed length %.9g m is %s (stroke [%g, %g] m)", t,
+                 x[0], why, m->dep.min_length, m->dep.max_length);
+        output_row(s, &out, res, t, s->y);
+        goto finish;
+      }
+    }
     if (++steps_since_row > m->run.max_steps) {
       snprintf(res->reason, sizeof res->reason,
                "t = %.9g s, n = %d: more than run.max_steps = %ld solver steps in one output interval", t, s->n,
@@ -809,46 +1011,33 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     }
     /* the step end: maxima, invariants */
     if (sample(s, t, s->y, 0)) {
-      snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix", t);
+      fail_at(s, res, t, "singular mass matrix");
       goto finish;
     }
     int rebuild = 0, restart = 0;
     if (flag == CV_ROOT_RETURN) { /* a link comes out or goes in at t */
-      quad_fold(s, t);
-      if (!m->dep.retract) {
-        extrude(s, &out, t);
-      } else {
-        int nb = s->n;
-        double l, E0 = 0, E1 = 0;
-        bd_deploy_length(m, t, &l, NULL, NULL);
-        bd_instant in_old, in_new;
-        bd_instant_at(m, t, nb, &in_old);
-        bd_instant_at(m, t, nb - 1, &in_new);
-        double rp, rv;
-        char msg[256];
-        int eok = !energy(s, t, +1, &E0);
-        if (bd_remap_retract(m, s->rm, &in_old, &in_new, s->y, s->ynew, &rp, &rv, msg, sizeof msg)) {
-          snprintf(res->reason, sizeof res->reason, "t = %.9g s, length %.6g m, retraction n = %d -> %d: %s", t, l, nb,
-                   nb - 1, msg);
-          bd_output_event(&out, t, "retraction_failed", nb, nb, l, NAN, NAN, NAN);
+      int found[2] = {0, 0}, out_ev = !m->dep.retract;
+      if (m->feedback) { /* which boundary: d = L rising, or d = 0 falling */
+        if (ode_rootinfo(s, found)) found[0] = found[1] = 0;
+        out_ev = found[0] != 0;
+        if (out_ev && s->n >= m->nlinks) {
+          snprintf(res->reason, sizeof res->reason, "t = %.9g s: a link would come out beyond the %d the model holds "
+                   "(deployment.max_length %g m)", t, m->nlinks, m->dep.max_length);
           output_row(s, &out, res, t, s->y);
           goto finish;
         }
-        s->n--;
-        s->N = s->n * m->dpj;
-        memcpy(s->y, s->ynew, 2 * (size_t)s->N * sizeof(double));
-        eok = eok && !energy(s, t, +1, &E1);
-        s->J += eok ? E1 - E0 : 0.0;
-        s->st.retractions++;
-        if (!(rp <= res->max_remap_pos)) res->max_remap_pos = rp;
-        if (!(rv <= res->max_remap_vel)) res->max_remap_vel = rv;
-        bd_output_event(&out, t, "retraction", nb, s->n, l, rp, rv, eok ? E1 - E0 : NAN);
-        if (o->on_event) o->on_event(o->ctx, t, -1, nb, s->n, rp, rv);
+      }
+      quad_fold(s, t);
+      if (out_ev) {
+        extrude(s, &out, t);
+      } else if (retract(s, &out, res, t)) {
+        output_row(s, &out, res, t, s->y);
+        goto finish;
       }
       rebuild = 1;
     } else if (t >= tstop) { /* a corner of the prescribed motion */
       quad_fold(s, t);
-      if (m->deploying && t == m->t_stop && !s->modal) { /* modal (issue 10): no chain, no jump bookkeeping */
+      if (m->deploying && !m->feedback && t == m->t_stop && !s->modal) { /* modal (issue 10): no chain, no jump bookkeeping */
         /* the deployment speed may jump to zero here: an impulsive change of
          * the particles' absolute velocities, an energy jump of its own */
         double ldl, ldr, El, Er;
@@ -879,7 +1068,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
         }
       }
       if (t < tend && sample(s, t, s->y, 1)) {
-        snprintf(res->reason, sizeof res->reason, "t = %.9g s: singular mass matrix", t);
+        fail_at(s, res, t, "singular mass matrix");
         goto finish;
       }
     }
@@ -935,6 +1124,10 @@ finish:
   res->t_max_base_force = s->pk[PK_BFORCE].t_best;
   res->max_base_moment = fmax(s->pk[PK_BMOMENT].best, 0);
   res->t_max_base_moment = s->pk[PK_BMOMENT].t_best;
+  res->max_thrust = fmax(s->pk[PK_THRUST].best, 0);
+  res->t_max_thrust = s->pk[PK_THRUST].t_best;
+  res->max_ldd = fmax(s->pk[PK_LDD].best, 0);
+  res->t_max_ldd = s->pk[PK_LDD].t_best;
   res->energy_balance = s->bal_scale > 0 ? s->bal_max / s->bal_scale : 0.0;
   if (s->modal) res->energy_balance = res->work_in = res->dissipated = res->energy_jumps = NAN; /* issue 10 */
   res->energy_drift = s->espan.drift;
@@ -951,11 +1144,13 @@ finish:
   if (m->dpj && s->worst_moment >= 0) {
     bd_instant iw;
     bd_instant_at(m, s->tworst, s->nworst, &iw);
+    if (m->feedback) bd_instant_fill(m, s->tworst, s->nworst, s->lworst[0] - s->nworst * m->L, s->lworst[1], 0, &iw);
     bd_output_shape(&out, m, &iw, s->yworst, s->worst_q == PK_AXIAL ? "tension" : "worst");
   }
   if (m->dpj && rc == 1) { /* the shape where the run failed */
     bd_instant ifl;
     bd_instant_at(m, t, s->n, &ifl);
+    if (m->feedback) kin_instant(s, t, s->y, +1, &ifl);
     bd_output_shape(&out, m, &ifl, s->y, "failure");
   }
   if (o->outdir && bd_output_close(&out, m, res, err, sizeof err)) {
@@ -974,6 +1169,7 @@ cleanup:
   bd_work_free(s->wp);
   bd_observer_free(s->ob);
   bd_modal_free(s->modal);
+  bd_control_free(s->ctl);
   bd_remap_free(s->rm);
   bd_dense_free(s->dw);
   free(s->y); free(s->ynew); free(s->arm); free(s->tmp); free(s->tmp2); free(s->yworst);

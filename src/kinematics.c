@@ -29,7 +29,8 @@ void bd_chain_positions(const bd_model *m, const bd_instant *in, const double *q
  * the outer end of each link (ends, vends at the link bodies' indices). u may
  * be NULL when no velocity is asked for. */
 static void chain_pass(const bd_model *m, const bd_instant *in, const double *q, const double *u,
-                       double *pos, double *vel, double *omega, double *C_Bk, double *ends, double *vends) {
+                       double *pos, double *vel, double *omega, double *C_Bk, double *ends, double *vends,
+                       double *C_tip) {
   double Ci[9], Ck[9], R[9], Cik[9], pi[3], vi[3], wi[3] = {0, 0, 0}, t[3], h[3], vh[3];
   m3_identity(Ci);
   for (int j = 0; j < 3; j++) {
@@ -67,16 +68,22 @@ static void chain_pass(const bd_model *m, const bd_instant *in, const double *q,
     if (vel) v3_copy(&vel[3 * k], vi);
     if (omega) v3_copy(&omega[3 * k], wi);
     if (C_Bk) for (int j = 0; j < 9; j++) C_Bk[9 * k + j] = Ck[j];
+    if (C_tip && k == 0) for (int j = 0; j < 9; j++) C_tip[j] = Ck[j];
     for (int j = 0; j < 9; j++) Ci[j] = Ck[j];
   }
 }
 
 void bd_chain_velocities(const bd_model *m, const bd_instant *in, const double *q, const double *u,
                          double *pos, double *vel, double *omega, double *C_Bk) {
-  chain_pass(m, in, q, u, pos, vel, omega, C_Bk, NULL, NULL);
+  chain_pass(m, in, q, u, pos, vel, omega, C_Bk, NULL, NULL, NULL);
 }
 
 void bd_beam_ends(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *ends,
                   double *vends) {
-  chain_pass(m, in, q, u, NULL, NULL, NULL, NULL, ends, u ? vends : NULL);
+  chain_pass(m, in, q, u, NULL, NULL, NULL, NULL, ends, u ? vends : NULL, NULL);
+}
+
+void bd_beam_tip(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *ends,
+                 double *vends, double C_B1[9]) {
+  chain_pass(m, in, q, u, NULL, NULL, NULL, NULL, ends, vends, C_B1);
 }

@@ -257,6 +257,29 @@ static int cmd_accel(const bd_model *m, const cli *c) {
     goto done;
   }
   int bad;
+  if (m->controlled) { /* issue 13: l'' and the tip thrust of the control at this state */
+    if (m->feedback && c->t != m->t_run) {
+      fprintf(stderr, "boomdyn: %s: --t: a feedback deployment's length is known at its start (t = %g s) only; "
+              "later it is the run's state\n", c->file, m->t_run);
+      rc = 2;
+      goto done;
+    }
+    char cerr[1024];
+    bd_control *ctl = bd_control_alloc(m, cerr, sizeof cerr);
+    bd_work *cw = bd_work_alloc(m->nmax);
+    bd_control_out co;
+    double lx[2] = {m->dep.start_length, m->dep.start_rate};
+    if (ctl && !cw) snprintf(cerr, sizeof cerr, "out of memory");
+    int crc = !ctl || !cw ? -2 : bd_control_instant(m, ctl, cw, c->t, in.n, +1, y, y + N, lx, &in, NULL, &co, cerr,
+                                                    sizeof cerr);
+    bd_control_free(ctl);
+    bd_work_free(cw);
+    if (crc == -2) {
+      fprintf(stderr, "boomdyn: %s: t = %.9g s: %s\n", c->file, c->t, cerr);
+      rc = 1;
+      goto done;
+    }
+  }
   if (!strcmp(c->method, "dense")) {
     bd_dense *dw = bd_dense_alloc(N);
     bad = !dw || bd_dense_accel(m, dw, &in, y, y + N, ud);
@@ -376,14 +399,22 @@ static int write_restart(const bd_model *m, const cli *c, const char *dir, const
                          const double *y, char *err, size_t errlen) {
   const int N = r->N_last_row;
   if (N <= 0) { snprintf(err, errlen, "no output row to restart from"); return -1; }
-  if (m->dpj && bd_deploy_links_at(m, r->t_last_row) != r->n_last_row) {
+  /* a feedback deployment (issue 13): its l, l' at the row, and the stroke as run */
+  int fb = m->feedback, nfb = (int)floor(r->l_last_row / m->L + 1e-9);
+  if (fb && (nfb < 1 ? 1 : nfb) != r->n_last_row) {
+    snprintf(err, errlen, "restart.yaml: the run had %d links out at t = %.17g s, on a link boundary (l = %.17g m) "
+             "that a restart would start with %d", r->n_last_row, r->t_last_row, r->l_last_row, nfb < 1 ? 1 : nfb);
+    return -1;
+  }
+  if (m->dpj && !fb && bd_deploy_links_at(m, r->t_last_row) != r->n_last_row) {
     snprintf(err, errlen, "restart.yaml: the run had %d links out at t = %.17g s where the deployment law gives %d",
              r->n_last_row, r->t_last_row, bd_deploy_links_at(m, r->t_last_row));
     return -1;
   }
   int rc = -1, ns = c->nset;
-  const char **sets = malloc((size_t)(ns + 3) * sizeof *sets);
+  const char **sets = malloc((size_t)(ns + 7) * sizeof *sets);
   char *ts = malloc(64), *qs = malloc((size_t)N * 26 + 32), *us = malloc((size_t)N * 26 + 32);
+  char fbs[4][80];
   if (!sets || !ts || !qs || !us) { snprintf(err, errlen, "out of memory"); goto done; }
   for (int i = 0; i < ns; i++) sets[i] = c->set[i];
   snprintf(ts, 64, "run.t_start=%.17g", r->t_last_row);
@@ -396,10 +427,18 @@ static int write_restart(const bd_model *m, const cli *c, const char *dir, const
   sets[ns] = ts;
   sets[ns + 1] = qs;
   sets[ns + 2] = us;
+  int nsets = ns + 3;
+  if (fb) {
+    snprintf(fbs[0], sizeof fbs[0], "deployment.start_length=%.17g", r->l_last_row);
+    snprintf(fbs[1], sizeof fbs[1], "deployment.start_rate=%.17g", r->ld_last_row);
+    snprintf(fbs[2], sizeof fbs[2], "deployment.min_length=%.17g", m->dep.min_length);
+    snprintf(fbs[3], sizeof fbs[3], "deployment.max_length=%.17g", m->dep.max_length);
+    for (int i = 0; i < 4; i++) sets[nsets++] = fbs[i];
+  }
   char path[BD_OUTDIR_MAX + 32], tmp[BD_OUTDIR_MAX + 40];
   snprintf(path, sizeof path, "%s/restart.yaml", dir);
   snprintf(tmp, sizeof tmp, "%s/.restart.yaml.tmp", dir);
-  if (bd_case_write_set(c->file, sets, ns + 3, tmp, err, errlen)) { remove(tmp); goto done; }
+  if (bd_case_write_set(c->file, sets, nsets, tmp, err, errlen)) { remove(tmp); goto done; }
   if (rename(tmp, path)) {
     snprintf(err, errlen, "%.900s: cannot rename: %s", path, strerror(errno));
     remove(tmp);

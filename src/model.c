@@ -152,7 +152,8 @@ static int compile_beam(const bd_spec *s, bd_model *m, char *err, size_t errlen)
   if (s->deploy.law != BD_DEPLOY_NONE) {
     /* room for the longest chain the deployment reaches, plus the link that
      * a boundary crossing at the final instant could add */
-    double lmax = fmax(s->deploy.start_length, s->deploy.final_length);
+    double lmax = s->deploy.law == BD_DEPLOY_FEEDBACK ? s->deploy.max_length
+                                                      : fmax(s->deploy.start_length, s->deploy.final_length);
     n = (int)ceil(lmax / b->L - 1e-9) + 1;
   }
   if (n < 1 || !(b->L > 0) || !(b->rho > 0)) {
@@ -397,11 +398,19 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
       memcpy(m->dep.tab_v, s->deploy.tab_v, nt * sizeof(double));
     }
     m->deploying = 1;
+    m->feedback = s->deploy.law == BD_DEPLOY_FEEDBACK;
     if (bd_deploy_setup(m, err, errlen)) { bd_model_free(m); return NULL; }
+  }
+  m->ctl = s->control;
+  m->controlled = m->dpj && (m->feedback || s->control.thruster || s->control.plugin);
+  if (!m->dpj && (s->control.thruster || s->control.plugin || s->control.law)) {
+    snprintf(err, errlen, "control needs a beam");
+    bd_model_free(m);
+    return NULL;
   }
   solver_choice(m, s->run.solver == BD_SOLVER_AUTO);
   m->t_end = s->run.t_end;
-  if (m->t_end < 0 && m->deploying) m->t_end = m->t_stop + s->run.hold;
+  if (m->t_end < 0 && m->deploying && !m->feedback) m->t_end = m->t_stop + s->run.hold;
   m->t_run = s->run.t_start >= 0 ? fmax(s->run.t_start, m->t_start) : m->t_start;
   /* initial state, zero-padded to the largest chain */
   m->q0 = calloc((size_t)m->nmax, sizeof(double));
@@ -447,11 +456,23 @@ void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {
     fprintf(out, "length: %.9g m\n", in->n * m->L + in->d);
   }
   if (m->deploying) {
-    static const char *laws[] = {"none", "eq20", "eq21", "constant", "table"};
-    fprintf(out, "deployment: %s, %s from %.9g m to %.9g m\n", laws[m->dep.law], m->dep.retract ? "retract" : "extrude",
-            m->dep.start_length, m->dep.final_length);
-    fprintf(out, "deployment starts: %.9g s; motion stops: %.9g s at %.9g m; links %d -> %d\n", m->t_start, m->t_stop,
-            m->l_stop, bd_deploy_initial_links(m), bd_deploy_final_links(m));
+    static const char *laws[] = {"none", "eq20", "eq21", "constant", "table", "feedback"};
+    if (m->feedback) {
+      static const char *ctl[] = {"plugin", "rate", "tension"};
+      fprintf(out, "deployment: feedback (%s law), from %.9g m at %.9g m/s, within [%.9g, %.9g] m\n",
+              ctl[m->ctl.law], m->dep.start_length, m->dep.start_rate, m->dep.min_length, m->dep.max_length);
+    } else {
+      fprintf(out, "deployment: %s, %s from %.9g m to %.9g m\n", laws[m->dep.law], m->dep.retract ? "retract" : "extrude",
+              m->dep.start_length, m->dep.final_length);
+      fprintf(out, "deployment starts: %.9g s; motion stops: %.9g s at %.9g m; links %d -> %d\n", m->t_start, m->t_stop,
+              m->l_stop, bd_deploy_initial_links(m), bd_deploy_final_links(m));
+    }
+  }
+  if (m->ctl.thruster)
+    fprintf(out, "tip thruster: PD kp %.9g N/m, kd %.9g N s/m, |F| <= %.9g N\n", m->ctl.kp, m->ctl.kd,
+            m->ctl.max_force > 0 ? m->ctl.max_force : INFINITY);
+  if (m->ctl.plugin) {
+    fprintf(out, "controller: %s from %s (%d parameters)\n", m->ctl.plugin_symbol, m->ctl.plugin_path, m->ctl.nparam);
   }
   if (m->t_end >= 0) fprintf(out, "run ends: %.9g s; solver: %s\n", m->t_end, bd_solver_name(m->run.solver));
   else fprintf(out, "run ends: (run.t_end not given); solver: %s\n", bd_solver_name(m->run.solver));

@@ -146,7 +146,7 @@ static int loads(const bd_model *m, bd_work *ws, bd_observer *o, int kin, const 
   double P = power_terms(m, in, q, u, F, M, kin ? o : NULL, &ob->dissipation, &applied);
   ob->power_in = (applied & 2) ? NAN : P; /* body loads need the kinematics */
   applied &= 1;
-  ob->conservative = !applied;
+  ob->conservative = !applied && !in->thrust; /* a thruster does work (issue 13) */
   ob->energy_ok = ob->conservative && v3_norm(in->w) == 0 && v3_norm(in->alpha) == 0 && v3_norm(in->aO) == 0 &&
                   v3_norm(in->vO) == 0 && in->dd == 0 && in->ddd == 0;
   if (m->dpj) { /* bending: the moment normal to the root link's axis */
@@ -181,6 +181,8 @@ static void obs_head(const bd_model *m, const bd_instant *in, bd_obs *ob) {
   ob->N = in->N;
   ob->d = in->d;
   ob->length = m->dpj ? in->n * m->L + in->d : 0;
+  ob->length_rate = m->dpj ? in->dd : 0;
+  ob->length_accel = m->dpj ? in->ddd : 0;
 }
 
 int bd_observe_loads(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,

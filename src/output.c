@@ -111,7 +111,10 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, 
   }
   fprintf(o->hist, ",kinetic,spring,gravity,total_energy,jacobi,root_moment,root_stress,axial_force"
                    ",base_fx,base_fy,base_fz,base_mx,base_my,base_mz,tip_deflection"
-                   ",work_in,dissipated,energy_jumps,energy_residual\n");
+                   ",work_in,dissipated,energy_jumps,energy_residual");
+  if (m->dpj) fprintf(o->hist, ",length_rate,length_accel"); /* l', l'' */
+  if (m->ctl.thruster || m->ctl.plugin) fprintf(o->hist, ",thrust_x,thrust_y,thrust_z,thrust,impulse"); /* issue 13 */
+  fprintf(o->hist, "\n");
   fprintf(o->ev, "t,kind,n_before,n_after,length,remap_residual_pos,remap_residual_vel,energy_jump\n");
   /* the header lines on disk now: a disk that fills later leaves files with headers */
   if (fflush(o->hist)) note(o, 0, o->hist);
@@ -145,6 +148,15 @@ void bd_output_row(bd_output *o, const bd_model *m, const bd_obs *ob) {
   fnum(f, ob->dissipated);
   fnum(f, ob->energy_jumps);
   fnum(f, ob->energy_residual);
+  if (m->dpj) {
+    fnum(f, ob->length_rate);
+    fnum(f, ob->length_accel);
+  }
+  if (m->ctl.thruster || m->ctl.plugin) {
+    for (int c = 0; c < 3; c++) fnum(f, ob->thrust[c]);
+    fnum(f, ob->thrust_norm);
+    fnum(f, ob->impulse);
+  }
   fputc('\n', f);
   note(o, 0, f);
 }
@@ -320,6 +332,17 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
     jnum(s, "jacobi_drift_rel", r->jacobi_drift, 1);
     jnum(s, "max_remap_residual_pos", r->max_remap_pos, 1);
     jnum(s, "max_remap_residual_vel", r->max_remap_vel, 1);
+    if (m->controlled) { /* issue 13: the control inputs */
+      static const char *lawn[] = {"none", "rate", "tension"};
+      fprintf(s, "  \"control\": {\"deployment\": \"%s\", \"thruster\": %s, \"plugin\": ",
+              m->feedback ? (m->ctl.plugin ? "plugin" : lawn[m->ctl.law]) : "prescribed", m->ctl.thruster ? "true" : "false");
+      if (m->ctl.plugin) jstr(s, m->ctl.plugin_symbol);
+      else fprintf(s, "null");
+      fprintf(s, ",\n    \"max_length_accel\": {\"value\": %.12g, \"t\": %.12g}", r->max_ldd, r->t_max_ldd);
+      fprintf(s, ",\n    \"max_thrust\": {\"value\": %.12g, \"t\": %.12g}", r->max_thrust, r->t_max_thrust);
+      fprintf(s, ",\n    \"impulse\": %.12g, \"min_length\": %.12g, \"max_length\": %.12g},\n", r->impulse,
+              r->min_length, r->max_length);
+    }
     /* the case's reference values (reference: in the file), one per line */
     fprintf(s, "  \"references\": [");
     static const char *qn[] = {"tip_y", "tip_z", "tip_deflection", "root_moment"};

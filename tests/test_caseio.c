@@ -78,7 +78,7 @@ static const bad_case bad[] = {
      "expected a list of 3 numbers >= 0 (one per time), got a list of 2 items"},
     {"deploy_negative_speed.yaml", "11:15", "deployment.speeds[1]", "expected a number >= 0, got '-0.2'"},
     {"deploy_unknown_law.yaml", "6:8", "deployment.law",
-     "expected eq20, eq21, constant or table, got 'eq22'"},
+     "expected eq20, eq21, constant, table or feedback, got 'eq22'"},
     {"deploy_vmax_missing.yaml", "6:3", "deployment.v_max", "missing required key (required with law eq20)"},
     {"deploy_speed_eq20.yaml", "11:3", "deployment.speed",
      "key 'deployment.speed' does not apply to law eq20"},
@@ -115,6 +115,14 @@ static const bad_case bad[] = {
     {"range_wall_subnormal.yaml", "6:48", "beam.section.wall", "got '1e-320' (beyond the range of a double)"},
     {"range_tolerances.yaml", "4:23", "run.rtol", "expected a number from 1e-15 to 0.01, got '1e308'"},
     {"number_underflow.yaml", "3:22", "chain.bodies[0].r2[0]", "got '-1e-400' (beyond the range of a double)"},
+    /* control (issue 13) */
+    {"control_not_feedback.yaml", "6:15", "control.deployment", "expected deployment.law feedback with it"},
+    {"feedback_no_law.yaml", "4:19", "deployment.law", "law feedback needs its l'' law"},
+    {"control_plugin_and_thruster.yaml", "7:3", "control.plugin", "expected either 'plugin'"},
+    {"feedback_no_t_end.yaml", "1:1", "run.t_end", "a feedback deployment has no end of its own"},
+    {"control_target_outside.yaml", "6:43", "control.deployment.target_length",
+     "expected a number from deployment.min_length (= 5) to deployment.max_length (= 160), got '170'"},
+    {"control_plugin_symbol.yaml", "6:32", "control.plugin.symbol", "expected a C identifier"},
 };
 #define NBAD ((int)(sizeof bad / sizeof bad[0]))
 

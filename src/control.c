@@ -1,0 +1,234 @@
+/* Control (issue 13, docs/theory.md 12): the l'' law of a feedback deployment
+ * (rate or tension tracking with limits), the tip thruster's PD law with
+ * saturation, and user controllers loaded from a shared library.  Everything
+ * here completes an instant: l'' and the tip thrust are functions of the
+ * state, so the instant of a controlled run depends on (q, u, l, l').
+ *
+ * The algebraic loop of a tension law (12.2): the axial force at A depends on
+ * l'' itself, affinely (every acceleration of the chain is affine in a_A,
+ * which is affine in l''), so two order-n passes (l'' = 0 and l'' = 1) give
+ * the force as T0 + c l'' and the law is solved exactly. */
+#include <dlfcn.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "boomdyn.h"
+#include "linalg.h"
+
+struct bd_control {
+  void *handle;          /* dlopen's, NULL without a plugin */
+  bd_controller_fn fn;
+  double *ends, *vends;  /* [3 nmax] link ends, their velocities (bd_beam_tip) */
+  double *u0, *u1;       /* [nmax] accelerations of the l'' = 0 and l'' = 1 passes */
+};
+
+bd_control *bd_control_alloc(const bd_model *m, char *err, size_t errlen) {
+  bd_control *c = calloc(1, sizeof *c);
+  size_t n = (size_t)(m->nmax > 0 ? m->nmax : 1);
+  if (!c || !(c->ends = calloc(3 * n, sizeof(double))) || !(c->vends = calloc(3 * n, sizeof(double))) ||
+      !(c->u0 = calloc(n, sizeof(double))) || !(c->u1 = calloc(n, sizeof(double)))) {
+    snprintf(err, errlen, "out of memory");
+    bd_control_free(c);
+    return NULL;
+  }
+  if (m->ctl.plugin) {
+    const char *path = m->ctl.plugin_path;
+    char local[BD_PLUGIN_PATHMAX + 3];
+    /* a name without '/' is a file in the working directory, not a search of
+     * the library path (docs/case-format.md, control) */
+    if (!strchr(path, '/')) { snprintf(local, sizeof local, "./%s", path); path = local; }
+    dlerror();
+    c->handle = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!c->handle) {
+      const char *e = dlerror();
+      snprintf(err, errlen, "control.plugin.path: cannot load '%.300s': %.400s", m->ctl.plugin_path,
+               e ? e : "unknown error");
+      bd_control_free(c);
+      return NULL;
+    }
+    dlerror();
+    void *sym = dlsym(c->handle, m->ctl.plugin_symbol);
+    const char *e = dlerror();
+    if (e || !sym) {
+      snprintf(err, errlen, "control.plugin.symbol: '%.100s' not found in '%.300s'%s%.300s",
+               m->ctl.plugin_symbol, m->ctl.plugin_path, e ? ": " : "", e ? e : "");
+      bd_control_free(c);
+      return NULL;
+    }
+    /* POSIX: a function pointer from dlsym's object pointer */
+    memcpy(&c->fn, &sym, sizeof c->fn);
+  }
+  return c;
+}
+
+void bd_control_free(bd_control *c) {
+  if (!c) return;
+  if (c->handle) dlclose(c->handle);
+  free(c->ends);
+  free(c->vends);
+  free(c->u0);
+  free(c->u1);
+  free(c);
+}
+
+static double clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
+
+/* The instant before the control's l'' and thrust: the deployment from the
+ * state (feedback) or its prescribed law, no thrust. */
+static void base_instant(const bd_model *m, double t, int n, int side, const double lx[2], double ldd,
+                         bd_instant *in) {
+  if (m->feedback) bd_instant_fill(m, t, n, lx[0] - n * m->L, lx[1], ldd, in);
+  else bd_instant_at_side(m, t, n, side, in);
+}
+
+/* the thrust F (B basis, at the tip) into the instant: body 1's basis, at
+ * its mass centre with the moment of the offset (the tip is L b1 + r2 from it) */
+static void put_thrust(const bd_model *m, const double C_B1[9], const double F[3], bd_instant *in) {
+  double off[3] = {m->L + m->r2[0], m->r2[1], m->r2[2]};
+  m3_tmulv(in->tip_force, C_B1, F);
+  v3_cross(in->tip_torque, off, in->tip_force);
+  in->thrust = 1;
+}
+
+/* One order-n pass; the axial force at A (along e) from its root wrench. */
+static int pass(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q, const double *u,
+                double *udot, double *axial) {
+  if (bd_ordern_accel(m, ws, in, q, u, NULL, udot)) return -1;
+  *axial = v3_dot(ws->root_force, m->anchor_dir);
+  return 0;
+}
+
+int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, int n, int side,
+                       const double *q, const double *u, const double lx[2], bd_instant *in, double *udot,
+                       bd_control_out *out, char *err, size_t errlen) {
+  const bd_control_spec *k = &m->ctl;
+  const int N = n * m->dpj;
+  base_instant(m, t, n, side, lx, 0.0, in);
+  memset(out, 0, sizeof *out);
+  double C_B1[9], F[3] = {0, 0, 0}, *tip = c->ends, *vtip = c->vends;
+  int tipk = k->thruster || k->plugin;
+  if (tipk) bd_beam_tip(m, in, q, u, c->ends, c->vends, C_B1);
+  const double *e = m->anchor_dir;
+  if (k->thruster) { /* PD on the tip's motion transverse to the axis (O, e), |F| <= max_force */
+    double te = v3_dot(tip, e), ve = v3_dot(vtip, e);
+    for (int i = 0; i < 3; i++) F[i] = -k->kp * (tip[i] - te * e[i]) - k->kd * (vtip[i] - ve * e[i]);
+    double f = v3_norm(F);
+    if (k->max_force > 0 && f > k->max_force)
+      for (int i = 0; i < 3; i++) F[i] *= k->max_force / f;
+  }
+  double ldd = in->ddd, a0 = 0, a1 = 0;
+  int combined = 0; /* udot and ws hold the final pass (the tension law's combination) */
+  if (k->plugin) {
+    bd_control_view v;
+    bd_control_cmd cmd;
+    memset(&v, 0, sizeof v);
+    memset(&cmd, 0, sizeof cmd);
+    if (pass(m, ws, in, q, u, c->u0, &a0)) return -1;
+    v3_copy(v.root_moment, ws->root_moment);
+    bd_instant i1 = *in;
+    base_instant(m, t, n, side, lx, 1.0, &i1);
+    if (m->feedback) {
+      if (pass(m, ws, &i1, q, u, c->u1, &a1)) return -1;
+    } else {
+      a1 = a0; /* prescribed: l'' is not the controller's */
+    }
+    v.t = t;
+    v.l = n * m->L + in->d;
+    v.ld = in->dd;
+    v.n = n;
+    v.N = N;
+    v.q = q;
+    v.u = u;
+    v.L = m->L;
+    v3_copy(v.tip, tip);
+    v3_copy(v.tip_vel, vtip);
+    v3_copy(v.w, in->w);
+    v.axial0 = a0;
+    v.axial_per_ldd = a1 - a0;
+    v.nparam = k->nparam;
+    v.param = k->param;
+    int rc = c->fn(&v, &cmd);
+    cmd.message[sizeof cmd.message - 1] = 0;
+    if (rc) {
+      snprintf(err, errlen, "controller %s returned %d: %s", k->plugin_symbol, rc,
+               cmd.message[0] ? cmd.message : "(no message)");
+      return -2;
+    }
+    if (!isfinite(cmd.ldd) || !isfinite(cmd.tip_force[0]) || !isfinite(cmd.tip_force[1]) ||
+        !isfinite(cmd.tip_force[2])) {
+      snprintf(err, errlen, "controller %s returned a value that is not finite (l'' %g, tip force [%g, %g, %g])",
+               k->plugin_symbol, cmd.ldd, cmd.tip_force[0], cmd.tip_force[1], cmd.tip_force[2]);
+      return -2;
+    }
+    if (fabs(cmd.ldd) > 1e4 || v3_norm(cmd.tip_force) > 1e9) {
+      snprintf(err, errlen, "controller %s returned a value out of range (|l''| %g over 1e4 m/s^2 or |tip force| %g "
+               "over 1e9 N)", k->plugin_symbol, fabs(cmd.ldd), v3_norm(cmd.tip_force));
+      return -2;
+    }
+    v3_copy(F, cmd.tip_force);
+    if (m->feedback) ldd = cmd.ldd;
+  } else if (m->feedback && k->law == BD_CTL_RATE) {
+    double l = lx[0], vc = -k->length_gain * (l - k->target_length);
+    if (k->rate_limit > 0) vc = clamp(vc, -k->rate_limit, k->rate_limit);
+    ldd = k->rate_gain * (vc - lx[1]);
+  } else if (m->feedback && k->law == BD_CTL_TENSION) {
+    /* the tension T = -axial at A with the thrust acting: T(l'') = -(a0 + c l''), solved for T = T_cmd */
+    if (tipk) put_thrust(m, C_B1, F, in);
+    if (pass(m, ws, in, q, u, c->u0, &a0)) return -1;
+    double F0[3], M0[3];
+    v3_copy(F0, ws->root_force);
+    v3_copy(M0, ws->root_moment);
+    bd_instant i1 = *in;
+    base_instant(m, t, n, side, lx, 1.0, &i1);
+    i1.thrust = in->thrust;
+    v3_copy(i1.tip_force, in->tip_force);
+    v3_copy(i1.tip_torque, in->tip_torque);
+    if (pass(m, ws, &i1, q, u, c->u1, &a1)) return -1;
+    double cgain = a1 - a0, l = lx[0], w2 = v3_dot(in->w, in->w);
+    if (!(fabs(cgain) > 0)) {
+      snprintf(err, errlen, "tension law: the axial force at A does not depend on l'' (no mass outboard of A)");
+      return -2;
+    }
+    double mt = m->mass[0] - m->rho * m->L; /* the tip mass: body 1's less its link's */
+    double Tnom = (0.5 * m->rho * l * l + (mt > 0 ? mt : 0) * l) * w2;
+    double Tcmd = Tnom + k->length_gain * (l - k->target_length) + k->rate_gain * lx[1];
+    out->tension_cmd = Tcmd;
+    ldd = -(Tcmd + a0) / cgain;
+    if (k->rate_limit > 0)
+      ldd = clamp(ldd, k->limit_gain * (-k->rate_limit - lx[1]), k->limit_gain * (k->rate_limit - lx[1]));
+    if (k->accel_limit > 0) ldd = clamp(ldd, -k->accel_limit, k->accel_limit);
+    if (udot) { /* the final accelerations and root wrench: affine in l'' */
+      for (int i = 0; i < N; i++) udot[i] = c->u0[i] + ldd * (c->u1[i] - c->u0[i]);
+      for (int i = 0; i < 3; i++) {
+        ws->root_force[i] = F0[i] + ldd * (ws->root_force[i] - F0[i]);
+        ws->root_moment[i] = M0[i] + ldd * (ws->root_moment[i] - M0[i]);
+      }
+      combined = 1;
+    }
+  }
+  if (m->feedback && k->law == BD_CTL_RATE && k->accel_limit > 0) ldd = clamp(ldd, -k->accel_limit, k->accel_limit);
+  /* the instant with l'' and the thrust */
+  if (m->feedback) {
+    int th = in->thrust;
+    double tf[3], tt[3];
+    v3_copy(tf, in->tip_force);
+    v3_copy(tt, in->tip_torque);
+    base_instant(m, t, n, side, lx, ldd, in);
+    in->thrust = th;
+    v3_copy(in->tip_force, tf);
+    v3_copy(in->tip_torque, tt);
+  }
+  if (tipk && !in->thrust) put_thrust(m, C_B1, F, in);
+  out->ldd = in->ddd;
+  v3_copy(out->thrust, F);
+  if (tipk) { /* the thrust's power: F . v_tip (absolute, B components) */
+    double v[3];
+    for (int i = 0; i < 3; i++) v[i] = in->vO[i] + vtip[i];
+    v3_addcross(v, in->w, tip);
+    out->power = v3_dot(F, v);
+  }
+  if (udot && !combined && bd_ordern_accel(m, ws, in, q, u, NULL, udot)) return -1;
+  return 0;
+}

@@ -1,0 +1,8 @@
+name: x
+beam: {model: planar, segment_length: 5, rho: 0.3644, EI: 0}
+base: {rotation: {type: constant, omega: [0, 0, 0.0174533]}}
+deployment: {law: feedback, start_length: 150}
+control:
+  thruster: {kp: 1, kd: 1}
+  plugin: {path: x.so, symbol: f}
+run: {t_end: 100}
