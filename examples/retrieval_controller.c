@@ -37,7 +37,7 @@ int retrieval_control(const bd_control_view *v, bd_control_cmd *cmd) {
   }
   cmd->ldd = a;
   /* the thruster: PD on the tip's motion transverse to the axis b1 */
-  double f[3] = {0, -kp * v->tip[1] - kd * v->tip_vel[1], -kp * v->tip[2] - kd * v->tip_vel[2]};
+  double f[3] = {0, 0.0 - kp * v->tip[1] - kd * v->tip_vel[1], 0.0 - kp * v->tip[2] - kd * v->tip_vel[2]};
   double fn = sqrt(f[1] * f[1] + f[2] * f[2]);
   if (fmax > 0 && fn > fmax)
     for (int i = 1; i < 3; i++) f[i] *= fmax / fn;

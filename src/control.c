@@ -113,7 +113,7 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
   const double *e = m->anchor_dir;
   if (k->thruster) { /* PD on the tip's motion transverse to the axis (O, e), |F| <= max_force */
     double te = v3_dot(tip, e), ve = v3_dot(vtip, e);
-    for (int i = 0; i < 3; i++) F[i] = -k->kp * (tip[i] - te * e[i]) - k->kd * (vtip[i] - ve * e[i]);
+    for (int i = 0; i < 3; i++) F[i] = 0.0 - k->kp * (tip[i] - te * e[i]) - k->kd * (vtip[i] - ve * e[i]); /* +0 along e */
     double f = v3_norm(F);
     if (k->max_force > 0 && f > k->max_force)
       for (int i = 0; i < 3; i++) F[i] *= k->max_force / f;

@@ -60,7 +60,8 @@ typedef struct sim {
   bd_modal *modal;       /* modal (issue 10): --method modal, its own rhs and observations; NULL otherwise */
   bd_control *ctl;       /* control (issue 13): NULL when the model has none */
   double lx[2];          /* feedback: l, l' at the last step end (or event) */
-  int ctlfail;           /* the controller failed: ctlerr says why */
+  int ctlfail;           /* the controller failed (at ctlfail_t): ctlerr says why */
+  double ctlfail_t;
   char ctlerr[600];
   int n, N, nfinal;      /* links out, bodies, links of the final phase */
   double *y, *ynew, *arm, *tmp, *tmp2; /* [2 nmax] and [nmax] scratch */
@@ -151,7 +152,7 @@ static int sim_instant(sim *s, double t, const double *y, int side, bd_instant *
   bd_control_out tmp;
   int rc = bd_control_instant(s->m, s->ctl, s->ws, t, s->n, side, y, y + s->N, xlen(s, y), in, udot,
                               co ? co : &tmp, s->ctlerr, sizeof s->ctlerr);
-  if (rc == -2) s->ctlfail = 1;
+  if (rc == -2 && !s->ctlfail) { s->ctlfail = 1; s->ctlfail_t = t; }
   return rc;
 }
 
@@ -199,7 +200,9 @@ static int rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
   if (s->m->controlled) { /* control (issue 13): l'' and the thrust from the state */
     bd_control_out co;
     int rc = sim_instant(s, t, y, side_at(s, t), &in, s->dw ? s->tmp : yd + N, &co);
-    if (rc == -2) return -1; /* unrecoverable: the run ends with the controller's reason */
+    /* a controller that fails (rc -2) at a trial point: recoverable, CVODE
+     * tries a shorter step; the run loop ends the run when it fails at a step
+     * end, or keeps failing just ahead of one */
     if (rc || (s->dw && bd_dense_accel(s->m, s->dw, &in, y, y + N, yd + N))) return 1;
     memcpy(yd, y + N, (size_t)N * sizeof(double));
     bd_power(s->m, s->ws, s->obr, &in, y, &yd[2 * N], &yd[2 * N + 1]);
@@ -829,7 +832,10 @@ static int retract(sim *s, bd_output *out, bd_run_result *res, double t) {
 /* Why a step or an observation failed at t: the controller's reason, or what
  * (a singular mass matrix) the caller names. */
 static void fail_at(sim *s, bd_run_result *res, double t, const char *what) {
-  if (s->ctlfail) snprintf(res->reason, sizeof res->reason, "t = %.9g s: %.900s", t, s->ctlerr);
+  if (s->ctlfail && s->ctlfail_t == t) snprintf(res->reason, sizeof res->reason, "t = %.9g s: %.900s", t, s->ctlerr);
+  else if (s->ctlfail)
+    snprintf(res->reason, sizeof res->reason, "t = %.9g s: the controller fails just ahead, at t = %.9g s: %.850s", t,
+             s->ctlfail_t, s->ctlerr);
   else snprintf(res->reason, sizeof res->reason, "t = %.9g s: %s", t, what);
 }
 
@@ -899,11 +905,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
              "deployment.law feedback); use --method ordern");
     goto cleanup;
   }
-  if (m->controlled && !(s->ctl = bd_control_alloc(m, err, sizeof err))) { /* issue 13: a plugin that does not load */
-    snprintf(res->reason, sizeof res->reason, "t = %.9g s: %s", m->t_run, err);
-    rc = 1;
-    goto cleanup;
-  }
+
   if (o->outdir && bd_output_open(&out, m, o->outdir, err, sizeof err)) {
     snprintf(res->reason, sizeof res->reason, "%s", err);
     bd_output_abort(&out);
@@ -933,6 +935,10 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   }
   rc = 1;
   s->tseg_end = nbp > 0 && bp[0] < tend ? bp[0] : tend;
+  if (m->controlled && !(s->ctl = bd_control_alloc(m, err, sizeof err))) { /* issue 13: a plugin that does not load */
+    snprintf(res->reason, sizeof res->reason, "t = %.9g s: %s", t, err);
+    goto finish;
+  }
   if (m->feedback && !s->modal && s->n > 1 && fabs(s->lx[0] - s->n * m->L) <= 1e-12 * m->L) {
     /* on a link boundary (d = 0) with the law moving inward: the retraction
      * convention's chain (n - 1 links, d = L) from the start, so that the
@@ -963,7 +969,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     while (ibp < nbp && bp[ibp] <= t) ibp++;
     double tstop = ibp < nbp && bp[ibp] < tend ? bp[ibp] : tend;
     s->tseg_end = tstop;
-    double tret = t;
+    double tret = t, tprev = t;
     int flag = ode_step(s, tstop, &tret);
     if (flag < 0) {
       if (s->ctlfail) fail_at(s, res, t, "");
@@ -1010,9 +1016,17 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
       goto finish;
     }
     /* the step end: maxima, invariants */
-    if (sample(s, t, s->y, 0)) {
+    if (sample(s, t, s->y, 0)) { /* a controller failing at the step end fails here (fail_at says so) */
       fail_at(s, res, t, "singular mass matrix");
       goto finish;
+    }
+    if (s->ctlfail) { /* it failed only at trial points ahead: fatal when the steps stall there */
+      if (tret - tprev <= 1e-9 * fmax(1.0, fabs(t))) {
+        fail_at(s, res, t, "");
+        output_row(s, &out, res, t, s->y);
+        goto finish;
+      }
+      s->ctlfail = 0;
     }
     int rebuild = 0, restart = 0;
     if (flag == CV_ROOT_RETURN) { /* a link comes out or goes in at t */

@@ -368,7 +368,7 @@ static int cmd_run(const bd_model *m, const cli *c) {
     return 2;
   }
   /* not after a failed write: the disk that failed would fail it too */
-  if (ylast && !(rc == 1 && strstr(r.reason, "cannot write")) && write_restart(m, c, dir, &r, ylast, err, sizeof err))
+  if (ylast && r.N_last_row > 0 && !(rc == 1 && strstr(r.reason, "cannot write")) && write_restart(m, c, dir, &r, ylast, err, sizeof err))
     fprintf(stderr, "boomdyn: %s: warning: no restart.yaml: %s\n", c->file, err);
   free(ylast);
   if (rc == BD_RUN_INTERRUPTED) {

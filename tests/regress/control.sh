@@ -1,0 +1,87 @@
+#!/bin/sh
+# Issue 13: closed-loop deployment.
+# 1. cases/tether_retrieval_controlled.yaml retrieves at least 100 m with the
+#    tip deflection below 10% of the length at every row, the thrust within
+#    its limit, the energy balance closed; without its thruster the same rate
+#    law flies off before 15 m is in (as the open-loop Fig. 7 run does).
+# 2. The sample controller of examples/ (a plugin) reproduces the built-in
+#    law and thruster: the same history.csv, byte for byte.
+# 3. Controllers that fail (NaN, a refusal) and one that does not load end
+#    the run with exit status 1 and the reason, the rows complete, no
+#    temporary file left.
+# 4. A restart of the closed-loop run continues it (l, l' in restart.yaml).
+set -eu
+. tests/regress/lib.sh
+d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
+BDIR=$(dirname "$BD")
+C=cases/tether_retrieval_controlled.yaml
+
+# 1. the controlled retrieval
+"$BD" run $C -o "$d/c" --quiet
+grep -q '"exit": "completed"' "$d/c/summary.json" || fail "the controlled retrieval did not complete"
+awk -F, 'NR==1{for(i=1;i<=NF;i++) h[$i]=i; next}
+  { l=$h["length"]; r=$h["tip_deflection"]/l; if (r>w) {w=r; tw=$1}; if (NR==2 || l<lmin) lmin=l;
+    f=$h["thrust"]; if (f>fm) fm=f }
+  END { printf "controlled: retrieved %.2f m (150 -> %.2f m); tip deflection at most %.2f%% of the length (t = %g s); thrust at most %.4f N\n", 150-lmin, lmin, 100*w, tw, fm;
+        if (150-lmin < 100) { print "FAIL: less than 100 m retrieved"; exit 1 }
+        if (w >= 0.10) { print "FAIL: tip deflection reached 10% of the length"; exit 1 }
+        if (fm > 0.5*(1+1e-12)) { print "FAIL: thrust above max_force"; exit 1 } }' "$d/c/history.csv"
+bal=$(sed -n 's/.*"energy_balance_rel": \([^,]*\),/\1/p' "$d/c/summary.json")
+echo "controlled: energy balance $bal"
+awk -v b="$bal" 'BEGIN{exit !(b <= 1e-6)}' || fail "energy balance $bal"
+grep -q '"control": {"deployment": "rate", "thruster": true' "$d/c/summary.json" || fail "no control section in summary.json"
+imp=$(col_last "$d/c/history.csv" impulse)
+echo "controlled: thruster impulse $imp N s"
+awk -v i="$imp" 'BEGIN{exit !(i > 10 && i < 500)}' || fail "impulse $imp N s"
+# the same law without its thruster flies off
+sed '/^  thruster:/,/max_force/d' $C > "$d/nothr.yaml"
+set +e
+"$BD" run "$d/nothr.yaml" -o "$d/n" --quiet 2>/dev/null; rc=$?
+set -e
+[ $rc -eq 1 ] || fail "without the thruster: exit $rc, expected 1 (the remap cannot match)"
+ln=$(col_last "$d/n/history.csv" length); yn=$(col_last "$d/n/history.csv" tip_deflection)
+echo "without the thruster: fails at $ln m (retrieved $(awk -v l="$ln" 'BEGIN{print 150-l}') m), tip $yn m off the axis"
+awk -v l="$ln" 'BEGIN{exit !(l >= 135 - 1e-9)}' || fail "without the thruster it retrieved more than 15 m"
+
+# 2. the plugin: the same run, byte for byte
+sed -e '/^control:/,/^run:/{/^run:/!d}' -e "s|^run:|control:\n  plugin:\n    path: $BDIR/examples/libretrieval.so\n    symbol: retrieval_control\n    params: [47.5, 0.01, 0.05, 0.08, 0.002, 0.05, 2.0, 0.5]\nrun:|" $C > "$d/plugin.yaml"
+"$BD" run "$d/plugin.yaml" -o "$d/p" --quiet
+cmp "$d/c/history.csv" "$d/p/history.csv" || fail "the plugin's run differs from the built-in law's"
+cmp "$d/c/events.csv" "$d/p/events.csv" || fail "the plugin's events differ"
+echo "plugin examples/retrieval_controller.c: history.csv and events.csv identical to the built-in law's"
+
+# 3. controllers that fail, and one that does not load
+for sym in nan_after refuse_after; do
+  sed -e "s|examples/libretrieval.so|tests/libbad_controller.so|" -e "s|retrieval_control|$sym|" \
+      -e "s|params: \[.*\]|params: [100.5]|" "$d/plugin.yaml" > "$d/$sym.yaml"
+  set +e
+  "$BD" run "$d/$sym.yaml" -o "$d/$sym" --quiet 2> "$d/$sym.err"; rc=$?
+  set -e
+  cat "$d/$sym.err"
+  [ $rc -eq 1 ] || fail "$sym: exit $rc, expected 1"
+  grep -q "t = 100\.5" "$d/$sym.err" || fail "$sym: the message does not give the time"
+  case $sym in
+    nan_after) grep -q "not finite" "$d/$sym.err" || fail "$sym: no reason" ;;
+    refuse_after) grep -q "returned 7: sensor lost" "$d/$sym.err" || fail "$sym: no reason" ;;
+  esac
+  grep -q '"exit": "failed"' "$d/$sym/summary.json" || fail "$sym: summary.json does not say failed"
+  tl=$(col_last "$d/$sym/history.csv" t)
+  awk -v t="$tl" 'BEGIN{exit !(t >= 100 && t <= 101)}' || fail "$sym: last row at t = $tl"
+  if ls -a "$d/$sym" | grep -q '\.tmp'; then fail "$sym: a temporary file is left"; fi
+done
+sed "s|$BDIR/examples/libretrieval.so|$d/missing.so|" "$d/plugin.yaml" > "$d/missing.yaml"
+set +e
+"$BD" run "$d/missing.yaml" -o "$d/m" --quiet 2> "$d/m.err"; rc=$?
+set -e
+cat "$d/m.err"
+[ $rc -eq 1 ] || fail "a plugin that does not load: exit $rc, expected 1"
+grep -q "control.plugin.path: cannot load" "$d/m.err" || fail "a plugin that does not load: no reason"
+
+# 4. restart: stop at 600 s, continue to the end
+"$BD" run $C -o "$d/r1" --quiet --set run.t_end=600
+"$BD" run "$d/r1/restart.yaml" -o "$d/r2" --quiet --set run.t_end=1200
+a=$(col_last "$d/r2/history.csv" length); b=$(awk -F, '$1==1200' "$d/c/history.csv" | cut -d, -f2)
+ya=$(col_last "$d/r2/history.csv" p50_y); yb=$(awk -F, 'NR==1{for(i=1;i<=NF;i++) if($i=="p50_y") c=i} $1==1200{print $c}' "$d/c/history.csv")
+echo "restart at 600 s: at 1200 s length $a m (uninterrupted $b m), p50_y $ya m ($yb m)"
+awk -v a="$a" -v b="$b" -v c="$ya" -v e="$yb" 'BEGIN{d=a-b; if(d<0)d=-d; f=c-e; if(f<0)f=-f; exit !(d <= 1e-6 && f <= 1e-3)}' ||
+  fail "the restarted run departs from the uninterrupted one"
