@@ -85,3 +85,11 @@ ya=$(col_last "$d/r2/history.csv" p50_y); yb=$(awk -F, 'NR==1{for(i=1;i<=NF;i++)
 echo "restart at 600 s: at 1200 s length $a m (uninterrupted $b m), p50_y $ya m ($yb m)"
 awk -v a="$a" -v b="$b" -v c="$ya" -v e="$yb" 'BEGIN{d=a-b; if(d<0)d=-d; f=c-e; if(f<0)f=-f; exit !(d <= 1e-6 && f <= 1e-3)}' ||
   fail "the restarted run departs from the uninterrupted one"
+
+# 5. the figure beside the open-loop one
+if command -v gnuplot > /dev/null 2>&1; then
+  sh scripts/retrieval.sh --bin "$BD" --out "$d/fig" > "$d/fig.txt"
+  cat "$d/fig.txt"
+  [ -s "$d/fig/retrieval.png" ] || fail "scripts/retrieval.sh drew no figure"
+  grep -q "controlled: .* 102.50 m retrieved" "$d/fig.txt" || fail "scripts/retrieval.sh: unexpected summary"
+fi
