@@ -92,7 +92,8 @@ typedef struct bd_trans_spec {
 } bd_trans_spec;
 
 typedef enum {
-  BD_DEPLOY_NONE = 0, BD_DEPLOY_EQ20, BD_DEPLOY_EQ21, BD_DEPLOY_CONSTANT, BD_DEPLOY_TABLE
+  BD_DEPLOY_NONE = 0, BD_DEPLOY_EQ20, BD_DEPLOY_EQ21, BD_DEPLOY_CONSTANT, BD_DEPLOY_TABLE,
+  BD_DEPLOY_PROFILE
 } bd_deploy_law;
 
 /* Prescribed deployment (docs/theory.md 5): the deployed length l(t) = n L + d moves
@@ -107,8 +108,13 @@ typedef struct bd_deploy_spec {
   int has_clock_zero;    /* eq20/21: the law's clock t = 0 is when l was ... */
   double clock_zero_length; /* ... this length (the run starts later, when l = start) */
   double speed;          /* constant: |l'|, m/s */
-  int ntab;              /* table: |l'| piecewise-linear in t */
+  int ntab;              /* table: |l'| piecewise-linear in t; profile: samples */
   double *tab_t, *tab_v; /* times (strictly increasing, s) and speeds (>= 0, m/s) */
+  /* profile: l(t) the Hermite interpolant of (l, l', l'') at the times tab_t
+   * (quintic; cubic in (l, l') when tab_ldd is NULL).  start_length must be
+   * tab_l[0], final_length tab_l[ntab - 1], retract = final < start (the
+   * case reader sets them so); the motion runs from tab_t[0] to tab_t[ntab - 1]. */
+  double *tab_l, *tab_ld, *tab_ldd; /* m, m/s, m/s^2 (signed) */
 } bd_deploy_spec;
 
 typedef enum {
@@ -297,6 +303,14 @@ int bd_deploy_links_at(const bd_model *m, double t);
 int bd_deploy_final_links(const bd_model *m);
 /* Resolve the deployment timing of a compiled model (t_start, t_stop, l_stop). */
 int bd_deploy_setup(bd_model *m, char *err, size_t errlen);
+/* Law profile: l, l', l'' of the interpolant at t (the knot values outside
+ * [tab_t[0], tab_t[ntab - 1]]; at a knot, the interval that starts there). */
+void bd_deploy_profile_eval(const bd_deploy_spec *d, double t, double *l, double *ld, double *ldd);
+/* Law profile: the first sample i >= 1 such that the interpolant moves against
+ * the deployment's sense by more than tol (m) between tab_t[i - 1] and
+ * tab_t[i] (checked at 64 points per interval), with the instant *t_at and
+ * the distance *back it has moved back there; 0 when it is monotone. */
+int bd_deploy_profile_backtrack(const bd_deploy_spec *d, double tol, double *t_at, double *back);
 /* Times in (t0, t1] where the prescribed motion is not smooth (rate-law ends,
  * table knots, spin-up ends, Eq. 26 end); sorted, at most cap, returns count. */
 int bd_motion_breakpoints(const bd_model *m, double t0, double t1, double *bp, int cap);

@@ -1,6 +1,7 @@
 /* Prescribed deployment (docs/theory.md 5, paper Eqs. 20-21): the deployed length
- * l(t) = n L + d in closed form, the links out at any instant under the event
- * convention, and the instants where the prescribed motion is not smooth. */
+ * l(t) = n L + d in closed form (law profile: the Hermite interpolant of
+ * samples), the links out at any instant under the event convention, and the
+ * instants where the prescribed motion is not smooth. */
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -49,6 +50,86 @@ static void table_eval(const bd_deploy_spec *d, double t, double *v, double *vd,
   *F = acc;
 }
 
+/* Law profile on its interval i (tab_t[i] <= t <= tab_t[i + 1]): the
+ * increment l(t) - tab_l[i] and l', l''.  The Hermite interpolant in
+ * s = (t - t_i)/h as a polynomial, from D = l_{i+1} - l_i, V = h l', A = h^2 l''
+ * at both ends: quintic (l, l', l'' match at both ends, C2) or, without
+ * accelerations, cubic (l, l' match, C1). */
+static void profile_piece(const bd_deploy_spec *d, int i, double t, double *dl, double *ld, double *ldd) {
+  const double t0 = d->tab_t[i], h = d->tab_t[i + 1] - t0, s = (t - t0) / h;
+  const double D = d->tab_l[i + 1] - d->tab_l[i], V0 = h * d->tab_ld[i], V1 = h * d->tab_ld[i + 1];
+  double c1 = V0, c2, c3, c4 = 0, c5 = 0;
+  if (d->tab_ldd) {
+    const double A0 = h * h * d->tab_ldd[i], A1 = h * h * d->tab_ldd[i + 1];
+    c2 = 0.5 * A0;
+    c3 = 10 * D - 6 * V0 - 4 * V1 - 1.5 * A0 + 0.5 * A1;
+    c4 = -15 * D + 8 * V0 + 7 * V1 + 1.5 * A0 - A1;
+    c5 = 6 * D - 3 * V0 - 3 * V1 - 0.5 * A0 + 0.5 * A1;
+  } else {
+    c2 = 3 * D - 2 * V0 - V1;
+    c3 = -2 * D + V0 + V1;
+  }
+  if (dl) *dl = s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))));
+  if (ld) *ld = (c1 + s * (2 * c2 + s * (3 * c3 + s * (4 * c4 + s * 5 * c5)))) / h;
+  if (ldd) *ldd = (2 * c2 + s * (6 * c3 + s * (12 * c4 + s * 20 * c5))) / (h * h);
+}
+
+/* The interval of t (binary search; a knot starts its interval), or -1 before
+ * the first sample, ntab - 1 from the last one on. */
+static int profile_interval(const bd_deploy_spec *d, double t) {
+  const double *T = d->tab_t;
+  int n = d->ntab;
+  if (t < T[0]) return -1;
+  if (t >= T[n - 1]) return n - 1;
+  int lo = 0, hi = n - 1;
+  while (hi - lo > 1) { int mid = (lo + hi) / 2; if (t >= T[mid]) lo = mid; else hi = mid; }
+  return lo;
+}
+
+/* Law profile: the increment l(t) - tab_l[0] and l', l'' (the knot values
+ * outside the samples). */
+static void profile_eval(const bd_deploy_spec *d, double t, double *dl0, double *ld, double *ldd) {
+  int i = profile_interval(d, t), n = d->ntab;
+  if (i < 0 || i == n - 1) {
+    int k = i < 0 ? 0 : n - 1;
+    if (dl0) *dl0 = d->tab_l[k] - d->tab_l[0];
+    if (ld) *ld = d->tab_ld[k];
+    if (ldd) *ldd = d->tab_ldd ? d->tab_ldd[k] : 0;
+    return;
+  }
+  double dl;
+  profile_piece(d, i, t, &dl, ld, ldd);
+  if (dl0) *dl0 = (d->tab_l[i] - d->tab_l[0]) + dl;
+}
+
+void bd_deploy_profile_eval(const bd_deploy_spec *d, double t, double *l, double *ld, double *ldd) {
+  double dl0;
+  profile_eval(d, t, &dl0, ld, ldd);
+  if (l) *l = d->tab_l[0] + dl0;
+}
+
+int bd_deploy_profile_backtrack(const bd_deploy_spec *d, double tol, double *t_at, double *back) {
+  const double sg = d->tab_l[d->ntab - 1] < d->tab_l[0] ? -1.0 : 1.0;
+  double best = 0; /* the farthest the motion has got, sg (l - l_0) */
+  enum { K = 64 };
+  for (int i = 0; i + 1 < d->ntab; i++) {
+    const double base = sg * (d->tab_l[i] - d->tab_l[0]), h = d->tab_t[i + 1] - d->tab_t[i];
+    if (base > best) best = base;
+    for (int k = 1; k <= K; k++) {
+      double t = k == K ? d->tab_t[i + 1] : d->tab_t[i] + h * k / K, dl;
+      profile_piece(d, i, t, &dl, NULL, NULL);
+      double x = base + sg * dl;
+      if (best - x > tol) {
+        if (t_at) *t_at = t;
+        if (back) *back = best - x;
+        return i + 1;
+      }
+      if (x > best) best = x;
+    }
+  }
+  return 0;
+}
+
 static void law_eval(const bd_deploy_spec *d, double t, double *v, double *vd, double *F) {
   double T = d->t_max, vm = d->v_max, vv = 0, dv = 0, FF = 0;
   switch (d->law) {
@@ -81,6 +162,14 @@ static void law_eval(const bd_deploy_spec *d, double t, double *v, double *vd, d
   case BD_DEPLOY_TABLE:
     table_eval(d, t, &vv, &dv, &FF);
     break;
+  case BD_DEPLOY_PROFILE: { /* signed samples: v = sigma l', F = sigma (l - l(t_0)) */
+    double sg = d->retract ? -1.0 : 1.0, dl0, ld, ldd;
+    profile_eval(d, t, &dl0, &ld, &ldd);
+    vv = sg * ld;
+    dv = sg * ldd;
+    FF = sg * dl0;
+    break;
+  }
   }
   if (v) *v = vv;
   if (vd) *vd = dv;
@@ -123,9 +212,36 @@ static double solve_F(const bd_deploy_spec *d, double a, double b, double target
   return b;
 }
 
-int bd_deploy_setup(bd_model *m, char *err, size_t errlen) {
+/* Law profile: the motion is the samples' own, from the first time to the
+ * last, ending exactly at the last length (no bisection: the interpolant of
+ * monotone samples may wiggle by round-off where the rate is zero). */
+static int profile_setup(bd_model *m, char *err, size_t errlen) {
   const bd_deploy_spec *d = &m->dep;
-  m->sigma = d->retract ? -1.0 : 1.0;
+  const int n = d->ntab;
+  if (n < 2 || !d->tab_t || !d->tab_l || !d->tab_ld) {
+    snprintf(err, errlen, "deployment: law profile needs at least 2 samples of times, lengths and rates");
+    return -1;
+  }
+  for (int i = 1; i < n; i++)
+    if (!(d->tab_t[i] > d->tab_t[i - 1])) {
+      snprintf(err, errlen, "deployment: profile times must increase strictly (times[%d])", i);
+      return -1;
+    }
+  if (d->start_length != d->tab_l[0] || d->final_length != d->tab_l[n - 1] ||
+      d->retract != (d->tab_l[n - 1] < d->tab_l[0]) || d->tab_l[n - 1] == d->tab_l[0]) {
+    snprintf(err, errlen, "deployment: law profile needs start_length = lengths[0], final_length = lengths[last] "
+             "(different) and the mode they give");
+    return -1;
+  }
+  m->t_start = d->tab_t[0];
+  m->t_stop = d->tab_t[n - 1];
+  m->l_stop = d->tab_l[n - 1];
+  return 0;
+}
+
+/* The other laws: t_start from the clock, t_stop by bisection on F. */
+static int law_setup(bd_model *m, char *err, size_t errlen) {
+  const bd_deploy_spec *d = &m->dep;
   double dist = fabs(d->final_length - d->start_length);
   m->t_start = 0;
   if ((d->law == BD_DEPLOY_EQ20 || d->law == BD_DEPLOY_EQ21) && d->has_clock_zero) {
@@ -151,9 +267,15 @@ int bd_deploy_setup(bd_model *m, char *err, size_t errlen) {
   /* clamp the last-bit overshoot onto final_length */
   if (m->sigma * (l_at_stop - d->final_length) > 0) l_at_stop = d->final_length;
   m->l_stop = l_at_stop;
+  return 0;
+}
+
+int bd_deploy_setup(bd_model *m, char *err, size_t errlen) {
+  m->sigma = m->dep.retract ? -1.0 : 1.0;
+  if ((m->dep.law == BD_DEPLOY_PROFILE ? profile_setup : law_setup)(m, err, errlen)) return -1;
   /* an extrusion that stops on a link boundary: the last link comes out at t_stop */
   double x = m->l_stop / m->L;
-  m->end_event = !d->retract && fabs(x - floor(x + 0.5)) <= 1e-9 && floor(x + 0.5) > bd_deploy_initial_links(m);
+  m->end_event = !m->dep.retract && fabs(x - floor(x + 0.5)) <= 1e-9 && floor(x + 0.5) > bd_deploy_initial_links(m);
   return 0;
 }
 
@@ -246,6 +368,10 @@ int bd_motion_breakpoints(const bd_model *m, double t0, double t1, double *bp, i
   if (r->kind == BD_ROT_SPINUP) { ADD(r->t0); ADD(r->t1); }
   if (r->kind == BD_ROT_EQ26) ADD(r->t1);
   if (r->kind == BD_ROT_TABLE) for (int i = 0; i < r->ntab; i++) ADD(r->tab_t[i]);
+  /* the profile's knots last: a caller's short list loses only these (the
+   * profile is C1 or C2 there, and the motion's own corners come first) */
+  if (m->deploying && m->dep.law == BD_DEPLOY_PROFILE)
+    for (int i = 0; i < m->dep.ntab; i++) if (m->dep.tab_t[i] < m->t_stop) ADD(m->dep.tab_t[i]);
 #undef ADD
   qsort(bp, (size_t)n, sizeof *bp, cmp_double);
   int u = 0;

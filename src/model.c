@@ -33,7 +33,11 @@ void bd_spec_free(bd_spec *s) {
   free(s->rot.tab_w);
   free(s->deploy.tab_t);
   free(s->deploy.tab_v);
+  free(s->deploy.tab_l);
+  free(s->deploy.tab_ld);
+  free(s->deploy.tab_ldd);
   s->deploy.tab_t = s->deploy.tab_v = NULL;
+  s->deploy.tab_l = s->deploy.tab_ld = s->deploy.tab_ldd = NULL;
   s->body = NULL;
   s->q0 = s->u0 = NULL;
   s->rot.tab_t = s->rot.tab_w = NULL;
@@ -70,7 +74,7 @@ void bd_model_free(bd_model *m) {
   free(m->C0); free(m->c0_identity); free(m->axcode); free(m->inert); free(m->noshift); free(m->stiff); free(m->damp); free(m->rest);
   free(m->force); free(m->torque); free(m->joint);
   free(m->rot.tab_t); free(m->rot.tab_w);
-  free(m->dep.tab_t); free(m->dep.tab_v);
+  free(m->dep.tab_t); free(m->dep.tab_v); free(m->dep.tab_l); free(m->dep.tab_ld); free(m->dep.tab_ldd);
   free(m->q0); free(m->u0);
   free(m);
 }
@@ -386,6 +390,7 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
   m->run = s->run;
   m->dep = s->deploy;
   m->dep.tab_t = m->dep.tab_v = NULL;
+  m->dep.tab_l = m->dep.tab_ld = m->dep.tab_ldd = NULL;
   if (s->deploy.law != BD_DEPLOY_NONE) {
     if (!m->dpj) { snprintf(err, errlen, "deployment needs a beam"); bd_model_free(m); return NULL; }
     if (s->deploy.law == BD_DEPLOY_TABLE) {
@@ -395,6 +400,17 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
       if (!m->dep.tab_t || !m->dep.tab_v) { snprintf(err, errlen, "out of memory"); bd_model_free(m); return NULL; }
       memcpy(m->dep.tab_t, s->deploy.tab_t, nt * sizeof(double));
       memcpy(m->dep.tab_v, s->deploy.tab_v, nt * sizeof(double));
+    }
+    if (s->deploy.law == BD_DEPLOY_PROFILE && s->deploy.ntab > 0) { /* bd_deploy_setup checks the samples */
+      const bd_deploy_spec *d = &s->deploy;
+      const double *src[4] = {d->tab_t, d->tab_l, d->tab_ld, d->tab_ldd};
+      double **dst[4] = {&m->dep.tab_t, &m->dep.tab_l, &m->dep.tab_ld, &m->dep.tab_ldd};
+      size_t nb = (size_t)d->ntab * sizeof(double);
+      for (int k = 0; k < 4; k++) {
+        if (!src[k]) continue;
+        if (!(*dst[k] = malloc(nb))) { snprintf(err, errlen, "out of memory"); bd_model_free(m); return NULL; }
+        memcpy(*dst[k], src[k], nb);
+      }
     }
     m->deploying = 1;
     if (bd_deploy_setup(m, err, errlen)) { bd_model_free(m); return NULL; }
@@ -447,7 +463,7 @@ void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {
     fprintf(out, "length: %.9g m\n", in->n * m->L + in->d);
   }
   if (m->deploying) {
-    static const char *laws[] = {"none", "eq20", "eq21", "constant", "table"};
+    static const char *laws[] = {"none", "eq20", "eq21", "constant", "table", "profile"};
     fprintf(out, "deployment: %s, %s from %.9g m to %.9g m\n", laws[m->dep.law], m->dep.retract ? "retract" : "extrude",
             m->dep.start_length, m->dep.final_length);
     fprintf(out, "deployment starts: %.9g s; motion stops: %.9g s at %.9g m; links %d -> %d\n", m->t_start, m->t_stop,

@@ -936,6 +936,246 @@ START_TEST(links_at_matches_run) {
 }
 END_TEST
 
+/* ------------------------------------------------ 8. law profile ---------- */
+
+/* A law profile from samples (copied; the spec owns them), start, final and
+ * mode from the lengths as the case reader sets them. */
+static void set_profile(bd_spec *s, int n, const double *t, const double *l, const double *ld, const double *ldd) {
+  bd_deploy_spec *d = &s->deploy;
+  const double *src[4] = {t, l, ld, ldd};
+  double **dst[4] = {&d->tab_t, &d->tab_l, &d->tab_ld, &d->tab_ldd};
+  d->law = BD_DEPLOY_PROFILE;
+  d->ntab = n;
+  for (int k = 0; k < 4; k++) {
+    *dst[k] = NULL;
+    if (!src[k]) continue;
+    *dst[k] = malloc((size_t)n * sizeof(double));
+    ck_assert_ptr_nonnull(*dst[k]);
+    memcpy(*dst[k], src[k], (size_t)n * sizeof(double));
+  }
+  d->start_length = l[0];
+  d->final_length = l[n - 1];
+  d->retract = l[n - 1] < l[0];
+}
+
+/* l(t) = 150 - 100 (1 - cos(pi t / T))/2, T = 1000 s: a smooth retraction from
+ * 150 m to 50 m at rest at both ends; its derivatives k = 0..6 at t. */
+#define COS_T 1000.0
+static double cos_law(int k, double t) {
+  const double w = 3.14159265358979323846 / COS_T;
+  if (k == 0) return 100 + 50 * cos(w * t);
+  double p = 50 * pow(w, k);
+  switch (k % 4) {
+  case 1: return -p * sin(w * t);
+  case 2: return -p * cos(w * t);
+  case 3: return p * sin(w * t);
+  default: return p * cos(w * t);
+  }
+}
+
+/* The profile of cos_law sampled every h s (accels: with l''). */
+static void set_profile_cos(bd_spec *s, double h, int accels) {
+  int n = (int)(COS_T / h + 0.5) + 1;
+  double *t = malloc(4 * (size_t)n * sizeof(double));
+  ck_assert_ptr_nonnull(t);
+  double *l = t + n, *ld = l + n, *ldd = ld + n;
+  for (int i = 0; i < n; i++) {
+    t[i] = i * h;
+    l[i] = cos_law(0, t[i]);
+    ld[i] = cos_law(1, t[i]);
+    ldd[i] = cos_law(2, t[i]);
+  }
+  ld[0] = ld[n - 1] = 0; /* sin(pi) is not 0 in doubles; the law is at rest there */
+  set_profile(s, n, t, l, ld, accels ? ldd : NULL);
+  free(t);
+}
+
+/* Largest errors of l, l', l'' at the mid-samples, and the largest ratio of
+ * the l error to the interpolation error's leading term there (quintic:
+ * |l^(6)| h^6 / (2^6 6!), cubic: |l^(4)| h^4 / (2^4 4!); l^(k) at the midpoint). */
+static void profile_mid_errors(const bd_spec *s, const bd_model *m, double h, int quintic, double e[3],
+                               double *ratio) {
+  const bd_deploy_spec *d = m ? &m->dep : &s->deploy;
+  e[0] = e[1] = e[2] = 0;
+  double emax = 0, lead = 0;
+  for (int i = 0; i + 1 < d->ntab; i++) {
+    double t = 0.5 * (d->tab_t[i] + d->tab_t[i + 1]), x[3];
+    if (m) bd_deploy_length(m, t, &x[0], &x[1], &x[2]);
+    else bd_deploy_profile_eval(d, t, &x[0], &x[1], &x[2]);
+    for (int k = 0; k < 3; k++) e[k] = fmax(e[k], fabs(x[k] - cos_law(k, t)));
+    double el = fabs(x[0] - cos_law(0, t)), c = quintic ? fabs(cos_law(6, t)) * pow(h, 6) / (64 * 720.0)
+                                                         : fabs(cos_law(4, t)) * pow(h, 4) / (16 * 24.0);
+    if (el > emax) emax = el, lead = c;
+  }
+  *ratio = lead > 0 ? emax / lead : 0;
+}
+
+/* The interpolant against a smooth law sampled exactly.  Every 1 s the
+ * quintic's error (|l^(6)| h^6/46080 ~ 1e-21 m) is far below the round-off of
+ * the samples (150 m to the last bit, 1.4e-14 m; differenced twice for l''),
+ * the cubic's (|l^(4)| h^4/384 = 1.3e-12 m; l'' h^2 |l^(4)|/24 = 2e-11 m/s^2)
+ * just above it.  At h = 50 and 100 s the l error is the leading term of the
+ * Hermite remainder, which checks the order and the coefficients. */
+START_TEST(profile_interpolant) {
+  /* measured: quintic 2.8e-14 m, 6.2e-14 m/s, 6.2e-16 m/s^2; cubic 1.27e-11 m, 5.3e-14 m/s, 2.03e-10 m/s^2 */
+  static const double bound5[3] = {1e-13, 2e-13, 1e-14}, bound3[3] = {1.5e-11, 2e-13, 2.5e-10};
+  for (int quintic = 1; quintic >= 0; quintic--) {
+    bd_spec s;
+    double e[3], r;
+    wisp_spec(&s, BD_BEAM_PLANAR);
+    set_profile_cos(&s, 1.0, quintic);
+    bd_model *m = compile(&s);
+    profile_mid_errors(NULL, m, 1.0, quintic, e, &r);
+    const double *b = quintic ? bound5 : bound3;
+    printf("profile %s, h = 1 s: mid-sample errors l %.3g m, l' %.3g m/s, l'' %.3g m/s^2\n",
+           quintic ? "quintic" : "cubic", e[0], e[1], e[2]);
+    for (int k = 0; k < 3; k++)
+      ck_assert_msg(e[k] <= b[k], "%s h = 1: error of l^(%d) %.3g > %.3g", quintic ? "quintic" : "cubic", k, e[k],
+                    b[k]);
+    bd_model_free(m);
+    for (double h = 50; h <= 100; h += 50) {
+      wisp_spec(&s, BD_BEAM_PLANAR);
+      set_profile_cos(&s, h, quintic);
+      profile_mid_errors(&s, NULL, h, quintic, e, &r);
+      printf("profile %s, h = %g s: mid-sample errors l %.3g m, l' %.3g m/s, l'' %.3g m/s^2; "
+             "l error / leading remainder term %.4f\n", quintic ? "quintic" : "cubic", h, e[0], e[1], e[2], r);
+      ck_assert_msg(fabs(r - 1) < 0.02, "%s h = %g: l error %.3g is %.4f of the Hermite remainder",
+                    quintic ? "quintic" : "cubic", h, e[0], r);
+      bd_spec_free(&s);
+    }
+  }
+}
+END_TEST
+
+/* Law table (|l'| piecewise linear: l piecewise quadratic) and the cubic
+ * profile of its l, l' at the knots are the same motion: the cubic Hermite
+ * reproduces a quadratic exactly.  Same l, l', l'', links out, start and
+ * stop, for an extrusion ending on a link boundary (the end event) and a
+ * retraction whose speed falls to 0 at its end (where the table's bisection
+ * stops up to 1e-6 s early and the profile stops at its last time). */
+START_TEST(profile_matches_table) {
+  static const double Tx[3] = {0, 20, 80}, Vx[3] = {0, 0.5, 0.5}, Tr[3] = {0, 60, 80}, Vr[3] = {0.5, 0.5, 0};
+  static const double Lx[3] = {5, 10, 40}, Rx[3] = {0, 0.5, 0.5}, Lr[3] = {40, 10, 5}, Rr[3] = {-0.5, -0.5, 0};
+  for (int retract = 0; retract <= 1; retract++) {
+    bd_spec a, b;
+    wisp_spec(&a, BD_BEAM_PLANAR);
+    a.deploy.law = BD_DEPLOY_TABLE;
+    a.deploy.retract = retract;
+    a.deploy.start_length = retract ? 40 : 5;
+    a.deploy.final_length = retract ? 5 : 40;
+    a.deploy.ntab = 3;
+    a.deploy.tab_t = malloc(sizeof Tx);
+    a.deploy.tab_v = malloc(sizeof Tx);
+    ck_assert(a.deploy.tab_t && a.deploy.tab_v);
+    memcpy(a.deploy.tab_t, retract ? Tr : Tx, sizeof Tx);
+    memcpy(a.deploy.tab_v, retract ? Vr : Vx, sizeof Tx);
+    wisp_spec(&b, BD_BEAM_PLANAR);
+    set_profile(&b, 3, retract ? Tr : Tx, retract ? Lr : Lx, retract ? Rr : Rx, NULL);
+    bd_model *ma = compile(&a), *mb = compile(&b);
+    const char *what = retract ? "retraction 40 -> 5 m" : "extrusion 5 -> 40 m";
+    double e[3] = {0};
+    int nl = 0;
+    for (double t = -5; t <= 100; t += 0.0625) { /* knots, boundaries (l = kL at t = 30, 40, ...) on the grid */
+      double x[3], y[3];
+      bd_deploy_length(ma, t, &x[0], &x[1], &x[2]);
+      bd_deploy_length(mb, t, &y[0], &y[1], &y[2]);
+      for (int k = 0; k < 3; k++) e[k] = fmax(e[k], fabs(x[k] - y[k]));
+      if (fabs(t - ma->t_stop) > 1e-3) {
+        ck_assert_msg(bd_deploy_links_at(ma, t) == bd_deploy_links_at(mb, t), "%s: t = %g: links %d (table) %d (profile)",
+                      what, t, bd_deploy_links_at(ma, t), bd_deploy_links_at(mb, t));
+        nl++;
+      }
+    }
+    printf("profile = table, %s: |dl| %.3g m, |dl'| %.3g m/s, |dl''| %.3g m/s^2 at 1681 instants, links out agree "
+           "at %d; t_stop %.17g s (table) %.17g s (profile)\n", what, e[0], e[1], e[2], nl, ma->t_stop, mb->t_stop);
+    for (int k = 0; k < 3; k++) ck_assert_msg(e[k] <= 1e-12, "%s: l^(%d) differs by %.3g", what, k, e[k]);
+    ck_assert_int_eq(bd_deploy_initial_links(ma), bd_deploy_initial_links(mb));
+    ck_assert_int_eq(bd_deploy_final_links(ma), bd_deploy_final_links(mb));
+    ck_assert_int_eq(ma->end_event, mb->end_event);
+    ck_assert_int_eq(mb->end_event, !retract);
+    ck_assert(mb->t_start == 0 && mb->t_stop == 80 && mb->l_stop == (retract ? 5 : 40));
+    ck_assert_double_eq_tol(ma->t_stop, 80, 1e-6);
+    ck_assert(ma->l_stop == mb->l_stop && ma->sigma == mb->sigma);
+    bd_model_free(ma);
+    bd_model_free(mb);
+  }
+  /* the run's links out (events) and bd_deploy_links_at agree */
+  static const double T2[4] = {0, 20, 110, 130}, L2[4] = {5, 10, 55, 60}, R2[4] = {0, 0.5, 0.5, 0};
+  static const double A2[4] = {0.025, 0, 0, -0.025}, L3[4] = {60, 55, 10, 5}, R3[4] = {0, -0.5, -0.5, 0};
+  static const double A3[4] = {-0.025, 0, 0, 0.025};
+  for (int retract = 0; retract <= 1; retract++) {
+    bd_spec s;
+    wisp_spec(&s, BD_BEAM_PLANAR);
+    set_profile(&s, 4, T2, retract ? L3 : L2, retract ? R3 : R2, retract ? A3 : A2);
+    s.run.hold = 20;
+    s.run.output_interval = 0.5;
+    s.run.rtol = 1e-6;
+    s.run.atol = 1e-8;
+    check_links_at(compile(&s), retract ? "profile retraction 60 -> 5 m" : "profile extrusion 5 -> 60 m");
+  }
+}
+END_TEST
+
+/* The motion's start, stop and sides exactly as the samples give them, the
+ * knots as breakpoints, and the monotonicity check of the interpolant. */
+START_TEST(profile_start_stop) {
+  static const double T[3] = {3.25, 4.5, 10.125}, L[3] = {12.5, 12.75, 23.3}, R[3] = {0, 0.4, 1.1};
+  static const double A[3] = {0.1, 0, -0.2};
+  bd_spec s;
+  wisp_spec(&s, BD_BEAM_PLANAR);
+  set_profile(&s, 3, T, L, R, A);
+  ck_assert_int_eq(bd_deploy_profile_backtrack(&s.deploy, 0, NULL, NULL), 0);
+  bd_model *m = compile(&s);
+  ck_assert(m->t_start == 3.25 && m->t_stop == 10.125 && m->l_stop == 23.3);
+  double l, ld, ldd;
+  bd_deploy_state(m, 1.0, +1, &l, &ld, &ldd); /* before the start: held */
+  ck_assert(l == 12.5 && ld == 0 && ldd == 0);
+  bd_deploy_state(m, 3.25, -1, &l, &ld, &ldd);
+  ck_assert(l == 12.5 && ld == 0 && ldd == 0);
+  bd_deploy_state(m, 3.25, +1, &l, &ld, &ldd); /* the samples' rates from the start on */
+  ck_assert(l == 12.5 && ld == 0 && ldd == 0.1);
+  bd_deploy_state(m, 4.5, +1, &l, &ld, &ldd);
+  ck_assert_double_eq_tol(l, 12.75, 4e-15);
+  ck_assert_double_eq_tol(ld, 0.4, 1e-15);
+  ck_assert_double_eq_tol(ldd, 0, 1e-15);
+  bd_deploy_state(m, 4.5, -1, &l, &ld, &ldd); /* C2 at a knot */
+  ck_assert_double_eq_tol(l, 12.75, 4e-15);
+  ck_assert_double_eq_tol(ld, 0.4, 1e-15);
+  ck_assert_double_eq_tol(ldd, 0, 1e-15);
+  double x[3];
+  bd_deploy_state(m, 4.5 - 1e-9, -1, &x[0], &x[1], &x[2]);
+  ck_assert_double_eq_tol(x[0], 12.75, 1e-9);
+  ck_assert_double_eq_tol(x[1], 0.4, 1e-8);
+  ck_assert_double_eq_tol(x[2], 0, 1e-7);
+  bd_deploy_state(m, 10.125, -1, &l, &ld, &ldd); /* the last rate: a speed jump at the stop */
+  ck_assert(l == 23.3 && ld == 1.1 && ldd == -0.2);
+  bd_deploy_state(m, 10.125, +1, &l, &ld, &ldd);
+  ck_assert(l == 23.3 && ld == 0 && ldd == 0);
+  bd_deploy_state(m, 50, +1, &l, &ld, &ldd);
+  ck_assert(l == 23.3 && ld == 0 && ldd == 0);
+  ck_assert_int_eq(bd_deploy_initial_links(m), 2);
+  ck_assert_int_eq(bd_deploy_final_links(m), 4);
+  bd_deploy_length(m, 9, &l, NULL, NULL);
+  ck_assert_int_eq(bd_deploy_links_at(m, 9), (int)floor(l / 5));
+  double bp[16];
+  int nbp = bd_motion_breakpoints(m, 0, 100, bp, 16);
+  ck_assert_int_eq(nbp, 3);
+  ck_assert(bp[0] == 3.25 && bp[1] == 4.5 && bp[2] == 10.125);
+  ck_assert_int_eq(bd_motion_breakpoints(m, 3.25, 100, bp, 16), 2); /* a restart at t_start */
+  bd_model_free(m);
+
+  /* monotone samples whose interpolant is not: a rate far above the secant */
+  static const double R2[3] = {0, 2.5, 1.1};
+  wisp_spec(&s, BD_BEAM_PLANAR);
+  set_profile(&s, 3, T, L, R2, NULL);
+  double t_at, back;
+  ck_assert_int_eq(bd_deploy_profile_backtrack(&s.deploy, 1e-9, &t_at, &back), 1);
+  printf("profile: rates [0, 2.5, 1.1] move l back %.3g m at t = %.6g s\n", back, t_at);
+  ck_assert(back > 1e-4 && t_at > 3.25 && t_at < 4.5);
+  bd_spec_free(&s);
+}
+END_TEST
+
 int main(void) {
   setvbuf(stdout, NULL, _IOLBF, 0);
   Suite *s = suite_create("deploy");
@@ -945,6 +1185,12 @@ int main(void) {
   tcase_add_test(tc, events_eq21_retraction);
   tcase_add_test(tc, events_constant_rate);
   tcase_add_test(tc, links_at_matches_run);
+  suite_add_tcase(s, tc);
+  tc = tcase_create("profile");
+  tcase_set_timeout(tc, 300);
+  tcase_add_test(tc, profile_interpolant);
+  tcase_add_test(tc, profile_matches_table);
+  tcase_add_test(tc, profile_start_stop);
   suite_add_tcase(s, tc);
   tc = tcase_create("undeformed");
   tcase_set_timeout(tc, 300);
