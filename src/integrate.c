@@ -742,8 +742,9 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     goto cleanup;
   }
 
-  /* every corner of the prescribed motion: rate-law ends, table knots, spin-up ends */
-  int capbp = 8 + (m->rot.kind == BD_ROT_TABLE ? m->rot.ntab : 0) + (m->deploying && m->dep.law == BD_DEPLOY_TABLE ? m->dep.ntab : 0);
+  /* every corner of the prescribed motion: rate-law ends, table and profile knots, spin-up ends */
+  const int dep_knots = m->deploying && (m->dep.law == BD_DEPLOY_TABLE || m->dep.law == BD_DEPLOY_PROFILE);
+  int capbp = 8 + (m->rot.kind == BD_ROT_TABLE ? m->rot.ntab : 0) + (dep_knots ? m->dep.ntab : 0);
   bp = malloc((size_t)capbp * sizeof *bp);
   if (!bp) { snprintf(res->reason, sizeof res->reason, "out of memory"); goto cleanup; }
 
