@@ -357,6 +357,9 @@ static const range ranges[] = {
     {"deployment.speed", 1e-9, 1e3, "m/s"},
     {"deployment.times", 0, 1e9, "s"},
     {"deployment.speeds", 0, 1e3, "m/s"},
+    {"deployment.lengths", 1e-4, 1e6, "m"},
+    {"deployment.rates", 0, 1e3, "m/s"},
+    {"deployment.accels", 0, 1e4, "m/s^2"},
     {"run.t_end", 1e-9, 1e9, "s"},
     {"run.hold", 0, 1e9, "s"},
     {"run.output_interval", 1e-9, 1e9, "s"},
@@ -1170,10 +1173,10 @@ static const fld base_tab[] = {
 
 /* ----------------------------------------------------------- deployment --- */
 
-static const char *const law_names[] = {"eq20", "eq21", "constant", "table"};
+static const char *const law_names[] = {"eq20", "eq21", "constant", "table", "profile"};
 static const bd_deploy_law law_kinds[] = {BD_DEPLOY_EQ20, BD_DEPLOY_EQ21, BD_DEPLOY_CONSTANT,
-                                          BD_DEPLOY_TABLE};
-enum { DL_EQ20 = 0, DL_EQ21, DL_CONSTANT, DL_TABLE };
+                                          BD_DEPLOY_TABLE, BD_DEPLOY_PROFILE};
+enum { DL_EQ20 = 0, DL_EQ21, DL_CONSTANT, DL_TABLE, DL_PROFILE };
 static const char *const mode_names[] = {"extrude", "retract"};
 
 static int h_mode(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
@@ -1213,21 +1216,120 @@ static int h_speeds(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
   return 0;
 }
 
+/* A list of numbers, one per time (after times), into a new array *x. */
+static int get_per_time(cx *c, yaml_node_t *v, const char *p, const bd_deploy_spec *d, int cons, double **x) {
+  char g[96];
+  if (!is_seq(v) || seqlen(v) != (size_t)d->ntab)
+    return fail(c, v, p, "expected a list of %d numbers%s (one per time), got %s", d->ntab, cons_text[cons],
+                got(v, g, sizeof g));
+  *x = malloc((size_t)d->ntab * sizeof **x);
+  if (!*x) return fail_mark(c, NULL, NULL, "out of memory");
+  return get_vecn(c, v, p, seqlen(v), cons, *x);
+}
+
+/* Law profile: l at each time.  They give the mode (retract: the last below
+ * the first), start_length and final_length, and move monotonically from the
+ * first to the last, each one at least one link out. */
+static int h_lengths(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_deploy_spec *d = b;
+  char g[96], pi[PATHMAX];
+  const double L = c->s->beam.L, lmax = (double)MAXLINKS * L;
+  if (get_per_time(c, v, p, d, f->cons, &d->tab_l)) return 2;
+  const int n = d->ntab;
+  const double l0 = d->tab_l[0], l1 = d->tab_l[n - 1];
+  for (int i = 0; i < n; i++) {
+    yaml_node_t *it = seqitem(c, v, (size_t)i);
+    path_idx(pi, p, (size_t)i);
+    if (!(d->tab_l[i] >= L))
+      return fail(c, it, pi, "expected a number >= beam.segment_length (= %g: at least one link out), got %s", L,
+                  got(it, g, sizeof g));
+    if (d->tab_l[i] > lmax)
+      return fail(c, it, pi, "expected a number <= %g (%d links of beam.segment_length), got %s", lmax, MAXLINKS,
+                  got(it, g, sizeof g));
+  }
+  if (l1 == l0) {
+    yaml_node_t *it = seqitem(c, v, (size_t)(n - 1));
+    path_idx(pi, p, (size_t)(n - 1));
+    return fail(c, it, pi, "expected a length other than lengths[0] (= %g: the motion must end elsewhere), got %s",
+                l0, got(it, g, sizeof g));
+  }
+  const double sg = l1 < l0 ? -1.0 : 1.0;
+  for (int i = 1; i < n - 1; i++) {
+    const double prev = d->tab_l[i - 1], x = d->tab_l[i];
+    if (!(sg * (x - prev) >= 0 && sg * (l1 - x) >= 0)) {
+      yaml_node_t *it = seqitem(c, v, (size_t)i);
+      path_idx(pi, p, (size_t)i);
+      return fail(c, it, pi,
+                  "expected a number from %g to %g (the lengths move monotonically from lengths[0] = %g to "
+                  "lengths[%d] = %g), got %s",
+                  fmin(prev, l1), fmax(prev, l1), l0, n - 1, l1, got(it, g, sizeof g));
+    }
+  }
+  d->retract = l1 < l0;
+  d->start_length = l0;
+  d->final_length = l1;
+  return 0;
+}
+
+/* Law profile: l' at each time (after lengths), with the mode's sign or 0. */
+static int h_rates(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_deploy_spec *d = b;
+  char g[96], pi[PATHMAX];
+  if (get_per_time(c, v, p, d, f->cons, &d->tab_ld)) return 2;
+  for (int i = 0; i < d->ntab; i++)
+    if (d->retract ? d->tab_ld[i] > 0 : d->tab_ld[i] < 0) {
+      yaml_node_t *it = seqitem(c, v, (size_t)i);
+      path_idx(pi, p, (size_t)i);
+      return fail(c, it, pi, "expected a number %s 0 (%s: lengths[%d] = %g %s lengths[0] = %g), got %s",
+                  d->retract ? "<=" : ">=", d->retract ? "a retraction" : "an extrusion", d->ntab - 1, d->final_length,
+                  d->retract ? "<" : ">", d->start_length, got(it, g, sizeof g));
+    }
+  return 0;
+}
+
+/* Law profile: l'' at each time (optional: without it the interpolant is cubic). */
+static int h_accels(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  return get_per_time(c, v, p, b, f->cons, &((bd_deploy_spec *)b)->tab_ldd);
+}
+
 #define DF(key, fn, member, cons, app, req) \
   {key, fn, offsetof(bd_deploy_spec, member), cons, app, req, NULL, 0}
 #define DL_EQ (V(DL_EQ20) | V(DL_EQ21))
+#define DL_GIVEN (DL_EQ | V(DL_CONSTANT) | V(DL_TABLE)) /* start, final and mode given, not from samples */
 static const fld deploy_tab[] = {
     {"law", NULL, 0, CN_ANY, 0, 0, NULL, 0}, /* required: pick_variant */
-    DF("mode", h_mode, retract, CN_ANY, 0, V(DL_CONSTANT) | V(DL_TABLE)),
-    DF("start_length", h_num, start_length, CN_POS, 0, ALWAYS),
-    DF("final_length", h_num, final_length, CN_POS, 0, ALWAYS),
+    DF("mode", h_mode, retract, CN_ANY, DL_GIVEN, V(DL_CONSTANT) | V(DL_TABLE)),
+    DF("start_length", h_num, start_length, CN_POS, DL_GIVEN, DL_GIVEN),
+    DF("final_length", h_num, final_length, CN_POS, DL_GIVEN, DL_GIVEN),
     DF("v_max", h_num, v_max, CN_POS, DL_EQ, DL_EQ),
     DF("t_max", h_num, t_max, CN_POS, DL_EQ, DL_EQ),
     DF("clock_zero_length", h_clock_zero, clock_zero_length, CN_NONNEG, DL_EQ, 0),
     DF("speed", h_num, speed, CN_POS, V(DL_CONSTANT), V(DL_CONSTANT)),
-    DF("times", h_dtimes, tab_t, CN_ANY, V(DL_TABLE), V(DL_TABLE)),
+    DF("times", h_dtimes, tab_t, CN_ANY, V(DL_TABLE) | V(DL_PROFILE), V(DL_TABLE) | V(DL_PROFILE)),
     DF("speeds", h_speeds, tab_v, CN_NONNEG, V(DL_TABLE), V(DL_TABLE)), /* after times */
+    DF("lengths", h_lengths, tab_l, CN_POS, V(DL_PROFILE), V(DL_PROFILE)), /* after times */
+    DF("rates", h_rates, tab_ld, CN_ANY, V(DL_PROFILE), V(DL_PROFILE)),    /* after lengths */
+    DF("accels", h_accels, tab_ldd, CN_ANY, V(DL_PROFILE), 0),
 };
+
+/* Law profile: the interpolant between the samples moves monotonically too
+ * (to 1e-9 L, the events' tolerance); the error marks the larger rate of the
+ * interval where it first moves back. */
+static int profile_monotone(cx *c, const char *p, const bd_deploy_spec *d, const seen *sn) {
+  double t_at, back;
+  int i = bd_deploy_profile_backtrack(d, 1e-9 * c->s->beam.L, &t_at, &back);
+  if (!i) return 0;
+  char g[96], pr[PATHMAX], pi[PATHMAX];
+  int k = fabs(d->tab_ld[i]) >= fabs(d->tab_ld[i - 1]) ? i : i - 1;
+  yaml_node_t *nr = seen_val(sn, deploy_tab, NF(deploy_tab), "rates"), *it = seqitem(c, nr, (size_t)k);
+  path_key(pr, p, "rates");
+  path_idx(pi, pr, (size_t)k);
+  return fail(c, it, pi,
+              "expected rates%s that keep the interpolated length monotone: between times[%d] = %g s and "
+              "times[%d] = %g s it moves back %.3g m (at t = %.9g s), got %s",
+              d->tab_ldd ? " and accels" : "", i - 1, d->tab_t[i - 1], i, d->tab_t[i], back, t_at,
+              got(it, g, sizeof g));
+}
 
 /* The chain at the start: l = n L + d with d in [0, L) for an extrusion (a new
  * link enters when d reaches L) and d in (0, L] for a retraction (a link goes
@@ -1262,7 +1364,24 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
   snprintf(vname, sizeof vname, "law %s", law_names[k]);
   d->law = law_kinds[k];
   d->retract = k == DL_EQ21; /* eq20: extrude, eq21: retract unless `mode` says otherwise */
+  if (k == DL_PROFILE) /* say why these do not apply */
+    for (yaml_node_pair_t *pr = v->data.mapping.pairs.start; pr < v->data.mapping.pairs.top; pr++) {
+      yaml_node_t *kn = nodeid(c, pr->key);
+      static const char *const given[] = {"mode", "start_length", "final_length"};
+      for (int i = 0; i < 3; i++)
+        if (key_is(kn, given[i], strlen(given[i]))) {
+          path_key(pk, p, given[i]);
+          return fail(c, kn, pk,
+                      "key '%s' does not apply to law profile (the mode, start and final length follow from lengths)",
+                      pk);
+        }
+    }
   if (walk_map(c, v, p, deploy_tab, nf, V(k), vname, d, &sn)) return 2;
+  if (k == DL_PROFILE) { /* the samples' own checks: h_lengths, h_rates */
+    if (profile_monotone(c, p, d, &sn)) return 2;
+    deploy_start(s);
+    return 0;
+  }
   const double L = s->beam.L, lmax = (double)MAXLINKS * L;
   const char *mode = mode_names[d->retract];
   yaml_node_t *ns = seen_val(&sn, deploy_tab, nf, "start_length");

@@ -78,7 +78,7 @@ static const bad_case bad[] = {
      "expected a list of 3 numbers >= 0 (one per time), got a list of 2 items"},
     {"deploy_negative_speed.yaml", "11:15", "deployment.speeds[1]", "expected a number >= 0, got '-0.2'"},
     {"deploy_unknown_law.yaml", "6:8", "deployment.law",
-     "expected eq20, eq21, constant or table, got 'eq22'"},
+     "expected eq20, eq21, constant, table or profile, got 'eq22'"},
     {"deploy_vmax_missing.yaml", "6:3", "deployment.v_max", "missing required key (required with law eq20)"},
     {"deploy_speed_eq20.yaml", "11:3", "deployment.speed",
      "key 'deployment.speed' does not apply to law eq20"},
@@ -86,6 +86,18 @@ static const bad_case bad[] = {
      "missing required key (required with law constant)"},
     {"deploy_clock_zero.yaml", "11:22", "deployment.clock_zero_length",
      "expected a number from 0 to start_length (= 5) for mode extrude, got '10'"},
+    {"deploy_profile_rate_sign.yaml", "9:20", "deployment.rates[2]",
+     "expected a number <= 0 (a retraction: lengths[2] = 20 < lengths[0] = 50), got '0.5'"},
+    {"deploy_profile_not_monotone.yaml", "8:17", "deployment.lengths[1]",
+     "expected a number from 20 to 50 (the lengths move monotonically from lengths[0] = 50 to lengths[2] = 20), "
+     "got '55'"},
+    {"deploy_profile_mode.yaml", "7:3", "deployment.mode",
+     "key 'deployment.mode' does not apply to law profile (the mode, start and final length follow from lengths)"},
+    {"deploy_profile_overshoot.yaml", "9:20", "deployment.rates[2]",
+     "expected rates and accels that keep the interpolated length monotone: between times[1] = 10 s and "
+     "times[2] = 20 s it moves back 0.0253 m (at t = 12.03125 s), got '-9'"},
+    {"deploy_profile_accels_count.yaml", "10:11", "deployment.accels",
+     "expected a list of 3 numbers (one per time), got a list of 2 items"},
     {"deploy_chain.yaml", "4:1", "deployment", "deployment needs a beam"},
     {"deploy_with_links.yaml", "2:3", "beam.links",
      "key 'beam.links' does not apply with a deployment (n follows from deployment.start_length)"},
@@ -606,6 +618,47 @@ START_TEST(test_deploy_table) {
 }
 END_TEST
 
+START_TEST(test_deploy_profile) {
+  static const char text[] = BEAM5
+      "deployment:\n"
+      "  law: profile\n"
+      "  times: [2, 10, 20, 30]\n"
+      "  lengths: [40, 38, 30, 25]\n" /* a retraction: the last below the first */
+      "  rates: [0, -0.4, -0.6, 0]\n"
+      "  accels: [-0.05, 0, 0, 0.1]\n"
+      "run: {probes: [40]}\n";
+  static const char cubic[] = BEAM5
+      "deployment: {law: profile, times: [0, 1], lengths: [12, 13.5], rates: [1.5, 1.5]}\n";
+  bd_spec s;
+  read_text(text, &s);
+  ck_assert_int_eq(s.deploy.law, BD_DEPLOY_PROFILE);
+  ck_assert_int_eq(s.deploy.retract, 1);
+  ck_close(s.deploy.start_length, 40.0);
+  ck_close(s.deploy.final_length, 25.0);
+  ck_assert_int_eq(s.deploy.ntab, 4);
+  ck_assert_ptr_nonnull(s.deploy.tab_ldd);
+  ck_close(s.deploy.tab_t[0], 2.0);
+  ck_close(s.deploy.tab_l[2], 30.0);
+  ck_close(s.deploy.tab_ld[2], -0.6);
+  ck_close(s.deploy.tab_ldd[3], 0.1);
+  ck_assert_ptr_null(s.deploy.tab_v);
+  ck_assert_int_eq(s.beam.links, 7); /* 40 = 8 L, retraction: 7 links and d = L */
+  ck_close(s.anchor_d, 5.0);
+  char err[ERRLEN];
+  bd_model *m = bd_model_compile(&s, err, sizeof err);
+  ck_assert_msg(m != NULL, "compile: %s", err);
+  ck_assert(m->t_start == 2 && m->t_stop == 30 && m->l_stop == 25 && m->t_end == 30);
+  bd_model_free(m);
+  bd_spec_free(&s);
+  read_text(cubic, &s);
+  ck_assert_int_eq(s.deploy.retract, 0);
+  ck_assert_ptr_null(s.deploy.tab_ldd);
+  ck_assert_int_eq(s.beam.links, 2);
+  ck_close(s.anchor_d, 2.0);
+  bd_spec_free(&s);
+}
+END_TEST
+
 START_TEST(test_run_without_deployment) {
   static const char chain[] =
       "chain: {bodies: [{mass: 1, r2: [-1, 0, 0]}]}\n"
@@ -666,6 +719,35 @@ static const bad_text bad_gen[] = {
     {BEAM5 "deployment: {law: table, mode: extrude, start_length: 5, final_length: 50, speed: 1,\n"
            "             times: [0, 1], speeds: [1, 1]}\n",
      ":2:76: deployment.speed: ", "does not apply to law table"},
+    {BEAM5 "deployment: {law: profile, times: [0, 1], lengths: [10, 20], rates: [0, 1], final_length: 20}\n",
+     ":2:77: deployment.final_length: ",
+     "key 'deployment.final_length' does not apply to law profile (the mode, start and final length follow"},
+    {BEAM5 "deployment: {law: profile, times: [0, 1], lengths: [10, 20], rates: [0, 1], mode: extrude}\n",
+     ":2:77: deployment.mode: ", "does not apply to law profile"},
+    {BEAM5 "deployment: {law: profile, times: [0, 1, 2], lengths: [10, 20, 10], rates: [0, 1, 0]}\n",
+     ":2:64: deployment.lengths[2]: ", "expected a length other than lengths[0] (= 10"},
+    {BEAM5 "deployment: {law: profile, times: [0, 1, 2], lengths: [10, 21, 20], rates: [0, 1, 0]}\n",
+     ":2:60: deployment.lengths[1]: ",
+     "expected a number from 10 to 20 (the lengths move monotonically from lengths[0] = 10 to lengths[2] = 20), "
+     "got '21'"},
+    {BEAM5 "deployment: {law: profile, times: [0, 1, 2], lengths: [10, 7, 4], rates: [0, -1, 0]}\n",
+     ":2:63: deployment.lengths[2]: ", "expected a number >= beam.segment_length (= 5: at least one link out)"},
+    {BEAM5 "deployment: {law: profile, times: [0, 1, 2], lengths: [10, 12, 14], rates: [0, 2, 2],\n"
+           "             accels: [0, 0]}\n",
+     ":3:22: deployment.accels: ", "expected a list of 3 numbers (one per time), got a list of 2 items"},
+    {BEAM5 "deployment: {law: profile, times: [0, 1, 2], lengths: [10, 12, 14], rates: [0, 2, 2000]}\n",
+     ":2:83: deployment.rates[2]: ", "expected a number from -1000 to 1000 m/s, got '2000'"},
+    {BEAM5 "deployment: {law: profile, times: [0, 1, 2], lengths: [10, 12, 14], rates: [0, 2, 2],\n"
+           "             accels: [0, 40, 0]}\n",
+     ":2:80: deployment.rates[1]: ",
+     "expected rates and accels that keep the interpolated length monotone: between times[0] = 0 s and "
+     "times[1] = 1 s it moves back 0.000711 m (at t = 0.8125 s), got '2'"},
+    {BEAM5 "deployment: {law: profile, times: [0, 1, 2], lengths: [10, 12, 14], rates: [0, 12, 2]}\n",
+     ":2:80: deployment.rates[1]: ", "expected rates that keep the interpolated length monotone: between times[0]"},
+    {BEAM5 "deployment: {law: profile, times: [0, 1], lengths: [10, 12]}\n", ":2:13: deployment.rates: ",
+     "missing required key (required with law profile)"},
+    {BEAM5 "deployment: {law: profile, times: [0, 1], lengths: [10, 12], rates: [1, 1], speeds: [1, 1]}\n",
+     ":2:77: deployment.speeds: ", "key 'deployment.speeds' does not apply to law profile"},
     {BEAM5 "deployment: {start_length: 5, final_length: 50}\n", ":2:13: deployment.law: ",
      "missing required key"},
     {BEAM5 "deployment: {law: eq20, start_length: 5, v_max: 1, t_max: 1}\n", ":2:13: deployment.final_length: ",
@@ -707,6 +789,9 @@ START_TEST(test_deploy_run_bad) {
   ck_assert_msg(strstr(err, b->msg) != NULL, "case %d: got '%s', want '%s' in it", _i, err, b->msg);
   ck_assert_ptr_null(s.deploy.tab_t);
   ck_assert_ptr_null(s.deploy.tab_v);
+  ck_assert_ptr_null(s.deploy.tab_l);
+  ck_assert_ptr_null(s.deploy.tab_ld);
+  ck_assert_ptr_null(s.deploy.tab_ldd);
   bd_spec_free(&s);
 }
 END_TEST
@@ -1072,7 +1157,13 @@ static void spec_same(const bd_spec *a, const bd_spec *b) {
   SAME(deploy.law), SAME(deploy.retract), SAME(deploy.start_length), SAME(deploy.final_length);
   SAME(deploy.v_max), SAME(deploy.t_max), SAME(deploy.has_clock_zero), SAME(deploy.clock_zero_length);
   SAME(deploy.speed), SAME(deploy.ntab);
-  if (a->deploy.ntab) SAMEN(a->deploy.tab_t, b->deploy.tab_t, a->deploy.ntab), SAMEN(a->deploy.tab_v, b->deploy.tab_v, a->deploy.ntab);
+  if (a->deploy.law == BD_DEPLOY_TABLE) SAMEN(a->deploy.tab_t, b->deploy.tab_t, a->deploy.ntab), SAMEN(a->deploy.tab_v, b->deploy.tab_v, a->deploy.ntab);
+  if (a->deploy.law == BD_DEPLOY_PROFILE) {
+    SAMEN(a->deploy.tab_t, b->deploy.tab_t, a->deploy.ntab), SAMEN(a->deploy.tab_l, b->deploy.tab_l, a->deploy.ntab);
+    SAMEN(a->deploy.tab_ld, b->deploy.tab_ld, a->deploy.ntab);
+    ck_assert(!a->deploy.tab_ldd == !b->deploy.tab_ldd);
+    if (a->deploy.tab_ldd) SAMEN(a->deploy.tab_ldd, b->deploy.tab_ldd, a->deploy.ntab);
+  }
   SAME(run.t_end), SAME(run.hold), SAME(run.output_interval), SAME(run.solver), SAME(run.rtol);
   SAME(run.atol), SAME(run.max_step), SAME(run.max_steps), SAME(run.nprobe);
   SAMEN(a->run.probe, b->run.probe, a->run.nprobe);
@@ -1135,6 +1226,8 @@ static const trip trips[] = {
     {"cases/static_tipload.yaml", {"beam.tip.force[1]=0.006"}},
     {"cases/wisp_retraction.yaml", {"deployment={law: constant, mode: retract, speed: 0.1, start_length: 100,"
                                     " final_length: 10}"}},
+    {"cases/wisp_retraction.yaml", {"deployment={law: profile, times: [0, 0.1, 10], lengths: [150, 149.99, 140.5],"
+                                    " rates: [-0.1, -0.1, -1], accels: [0, 0, -0.125]}", "run.hold=1"}},
     {NULL, {"base.anchor.d=1", "beam.tip={mass: 2}"}},
 };
 
@@ -1405,6 +1498,7 @@ static Suite *caseio_suite(void) {
   tcase_add_test(tc, test_deploy_mode_override);
   tcase_add_test(tc, test_deploy_constant);
   tcase_add_test(tc, test_deploy_table);
+  tcase_add_test(tc, test_deploy_profile);
   tcase_add_test(tc, test_run_without_deployment);
   suite_add_tcase(su, tc);
   tc = tcase_create("set");
