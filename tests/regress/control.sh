@@ -93,3 +93,22 @@ if command -v gnuplot > /dev/null 2>&1; then
   [ -s "$d/fig/retrieval.png" ] || fail "scripts/retrieval.sh drew no figure"
   grep -q "controlled: .* 102.50 m retrieved" "$d/fig.txt" || fail "scripts/retrieval.sh: unexpected summary"
 fi
+
+# 6. the closed loop replayed as a prescribed profile (law profile of its
+#    recorded l, l', l'' every 0.25 s, the same thruster): the same trajectory
+#    to the solver tolerance (p50_y moves 2.4e-4 m between rtol 1e-10 and 1e-12)
+"$BD" run $C -o "$d/rec" --quiet --set run.t_end=1500 --set run.output_interval=0.25
+awk -F, 'NR==1{for(i=1;i<=NF;i++) h[$i]=i; next}
+  { t[NR]=$1; l[NR]=$h["length"]; v[NR]=$h["length_rate"]; a[NR]=$h["length_accel"]; n=NR }
+  END { printf "deployment:\n  law: profile\n  times: ["; for(i=2;i<=n;i++) printf "%s%s", (i>2?",":""), t[i]
+        printf "]\n  lengths: ["; for(i=2;i<=n;i++) printf "%s%s", (i>2?",":""), l[i]
+        printf "]\n  rates: ["; for(i=2;i<=n;i++) { x=v[i]; if (x>0) x=0; printf "%s%s", (i>2?",":""), x }
+        printf "]\n  accels: ["; for(i=2;i<=n;i++) printf "%s%s", (i>2?",":""), a[i]; printf "]\n" }' "$d/rec/history.csv" > "$d/prof_dep.yaml"
+{ sed -n '/^name:/,/^deployment:/p' $C | sed '$d'; cat "$d/prof_dep.yaml";
+  sed -n '/^control:/,$p' $C | sed '/^  deployment:/,/accel_limit/d'; } > "$d/replay.yaml"
+"$BD" run "$d/replay.yaml" -o "$d/rp" --quiet --set run.t_end=1500 --set run.output_interval=0.25
+paste -d, "$d/rec/history.csv" "$d/rp/history.csv" | awk -F, 'NR==1{n=NF/2; for(i=1;i<=n;i++) h[$i]=i; next}
+  { for (k in q) ; dl=$h["length"]-$(n+h["length"]); dy=$h["p50_y"]-$(n+h["p50_y"]); dt=$h["tip_y"]-$(n+h["tip_y"]);
+    if(dl<0)dl=-dl; if(dy<0)dy=-dy; if(dt<0)dt=-dt; if(dl>ml)ml=dl; if(dy>my)my=dy; if(dt>mt)mt=dt }
+  END { printf "replayed as law profile: length within %.2e m, p50_y within %.2e m, tip_y within %.2e m of the closed loop\n", ml, my, mt;
+        if (ml > 1e-7 || my > 5e-4 || mt > 1e-3) { print "FAIL: the prescribed replay departs from the closed loop"; exit 1 } }'
