@@ -25,6 +25,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "boomdyn.h"
+#include "nvfast.h"
 #include "output.h"
 
 /* quantities whose maximum is tracked over every step */
@@ -306,6 +307,10 @@ static int solver_build(sim *s, double t) {
   /* fused vector operations: CVODE's linear combinations in one pass (its
    * work vectors are cloned from yv) */
   if (N_VEnableFusedOps_Serial(s->yv, SUNTRUE)) return -1;
+  /* and the library's hot vector operations compiled optimized (nvfast.c) */
+  if (bd_nvector_fast_ops(s->yv) || bd_nvector_fast_ops(s->vtmp) || bd_nvector_fast_ops(s->vtmp2) ||
+      bd_nvector_fast_ops(s->atol))
+    return -1;
   s->ark = r->solver == BD_SOLVER_ESDIRK3_PGMRES;
   if (s->ark) { /* ARKStep, the whole right-hand side implicit */
     s->cv = ARKStepCreate(NULL, rhs, t, s->yv, s->ctx);
