@@ -443,6 +443,12 @@ int bd_observe(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant 
  * loads, the base reaction and the work rate (no energies, probes or velocities). */
 int bd_observe_loads(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
                      bd_obs *ob);
+/* The same from an order-n pass already made at (in, y) (bd_ordern_accel):
+ * its root wrench F, M (ws->root_force, root_moment) and its hinge cosines and
+ * sines cs ([2N], ws->cs); no pass of its own.  The work and dissipation
+ * rates are left NaN. */
+int bd_observe_loads_of(const bd_model *m, const double *F, const double *M, const double *cs, bd_observer *o,
+                        const bd_instant *in, const double *y, bd_obs *ob);
 /* The work rate of the prescribed motion and the applied loads on the beam, and
  * the dissipation rate, at state y; ws must hold the root wrench of a
  * bd_ordern_accel call at this (in, y).  O(N), allocates nothing. */

@@ -25,6 +25,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "boomdyn.h"
+#include "linalg.h"
 #include "nvfast.h"
 #include "output.h"
 
@@ -67,6 +68,9 @@ typedef struct sim {
   SUNNonlinearSolver NLS;
   char cverr[300];
   bd_run_stats st;
+  /* the solver's last right-hand side: its time, chain, instant and state, and
+   * what a step-end observation takes from its order-n pass (step_end_loads) */
+  struct { double t, F[3], M[3], *y, *cs; int N, ok; bd_instant in; } lf;
   /* the last three step ends of this segment: t, y, y' (ring) */
   double rt[3], *ry[3], *ryd[3];
   int rydok[3];
@@ -140,9 +144,18 @@ static int rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
   int rc = s->dw ? bd_dense_accel(s->m, s->dw, &in, y, y + N, yd + N) ||
                        bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, s->tmp) /* root wrench */
                  : bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, yd + N);
-  if (rc) return 1; /* recoverable: CVODE retries with a smaller step */
+  if (rc) { s->lf.ok = 0; return 1; } /* recoverable: CVODE retries with a smaller step */
   /* W_in' and D' (docs/theory.md, Energy) from the root wrench of this pass */
   bd_power(s->m, s->ws, s->obr, &in, y, &yd[2 * N], &yd[2 * N + 1]);
+  /* kept for the observation at the step end (step_end_loads) */
+  s->lf.t = t;
+  s->lf.N = N;
+  s->lf.in = in;
+  memcpy(s->lf.y, y, 2 * (size_t)N * sizeof(double));
+  memcpy(s->lf.cs, s->ws->cs, 2 * (size_t)N * sizeof(double));
+  v3_copy(s->lf.F, s->ws->root_force);
+  v3_copy(s->lf.M, s->ws->root_moment);
+  s->lf.ok = 1;
   return 0;
 }
 
@@ -531,11 +544,36 @@ static void peak_refine(sim *s, int i) {
 #undef EVAL
 }
 
+/* Is a within the solver's tolerance of b, in its error norm (WRMS <= 1)? */
+static int within_tolerance(const sim *s, const double *a, const double *b) {
+  const double rt = s->m->run.rtol, at = s->m->run.atol;
+  double sum = 0;
+  for (int i = 0; i < 2 * s->N; i++) {
+    double r = (a[i] - b[i]) / (rt * fabs(b[i]) + at);
+    sum += r * r;
+  }
+  return sum <= 2 * s->N;
+}
+
+/* The loads at a step end (t, y).  The solver's last right-hand side of the
+ * step was at the same t and usually at a state within its tolerance of y
+ * (the fixed-point or Newton iterate before the accepted one; the last stage
+ * of an ESDIRK step): then the observation is that evaluated state's, from
+ * its order-n pass, and costs no pass of its own (issue 9).  Otherwise (a
+ * root or stop time inside the step, a rebuild, a difference-quotient call
+ * last) one order-n pass at y. */
+static int step_end_loads(sim *s, double t, const double *y, bd_obs *ob) {
+  if (!s->modal && s->lf.ok && s->lf.t == t && s->lf.N == s->N && within_tolerance(s, s->lf.y, y)) {
+    return bd_observe_loads_of(s->m, s->lf.F, s->lf.M, s->lf.cs, s->ob, &s->lf.in, s->lf.y, ob);
+  }
+  return observe_loads(s, t, y, ob);
+}
+
 /* One observation of the solution at a step end or a segment start: maxima
  * (refined when the last three step ends bracket a peak), invariants. */
 static int sample(sim *s, double t, const double *y, int segment_start) {
   bd_obs obl, *ob = &obl;
-  if (observe_loads(s, t, y, ob)) return -1;
+  if (step_end_loads(s, t, y, ob)) return -1;
   /* ring of (t, y, y') */
   const int n2 = 2 * s->N;
   s->iring = (s->iring + 1) % 3;
@@ -724,6 +762,9 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     s->ryd[i] = calloc(n2, sizeof(double));
     ring_ok &= s->ry[i] && s->ryd[i];
   }
+  s->lf.y = calloc(n2, sizeof(double));
+  s->lf.cs = calloc(n2, sizeof(double));
+  ring_ok &= s->lf.y && s->lf.cs;
   s->nsnap = 9;
   s->tsnap0 = m->t_run;
   s->dtsnap = (m->t_end - m->t_run) / (s->nsnap - 1);
@@ -984,6 +1025,7 @@ cleanup:
   free(s->y); free(s->ynew); free(s->arm); free(s->tmp); free(s->tmp2); free(s->yworst);
   bd_observer_free(s->obr);
   for (int i = 0; i < 3; i++) { free(s->ry[i]); free(s->ryd[i]); }
+  free(s->lf.y); free(s->lf.cs);
   free(bp);
   res->status = rc;
   return rc;

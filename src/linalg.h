@@ -46,12 +46,14 @@ static inline void m3_mul(double *C, const double *A, const double *B) {
 static inline void m3_identity(double *A) {
   for (int i = 0; i < 9; i++) A[i] = (i % 4 == 0) ? 1.0 : 0.0;
 }
-/* Right-handed rotation by angle q about unit axis a (Rodrigues). */
-static inline void m3_rot(double *R, const double *a, double q) {
-  double c = cos(q), s = sin(q), v = 1.0 - c;
+/* Right-handed rotation about unit axis a by the angle of cosine c, sine s (Rodrigues). */
+static inline void m3_rot_cs(double *R, const double *a, double c, double s) {
+  double v = 1.0 - c;
   double x = a[0], y = a[1], z = a[2];
   R[0] = c + x * x * v;     R[1] = x * y * v - z * s; R[2] = x * z * v + y * s;
   R[3] = y * x * v + z * s; R[4] = c + y * y * v;     R[5] = y * z * v - x * s;
   R[6] = z * x * v - y * s; R[7] = z * y * v + x * s; R[8] = c + z * z * v;
 }
+/* Right-handed rotation by angle q about unit axis a. */
+static inline void m3_rot(double *R, const double *a, double q) { m3_rot_cs(R, a, cos(q), sin(q)); }
 #endif

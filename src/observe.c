@@ -120,14 +120,12 @@ static void tip_deflection(const bd_model *m, bd_obs *ob) {
   ob->tip_deflection = v3_norm(perp);
 }
 
-/* Root loads, base reaction and the work rate, from one order-n pass. */
-static int loads(const bd_model *m, bd_work *ws, bd_observer *o, int kin, const bd_instant *in, const double *q,
-                 const double *u, bd_obs *ob) {
+/* Root loads, base reaction and (pw) the work rate from an order-n pass made
+ * at (in, q, u): its root wrench F, M and its hinge cosines and sines cs. */
+static void loads_of(const bd_model *m, const double *F, const double *M, const double *cs, bd_observer *o, int kin,
+                     int pw, const bd_instant *in, const double *q, const double *u, bd_obs *ob) {
   const int N = in->N;
-  /* root loads from the order-n pass */
-  if (bd_ordern_accel(m, ws, in, q, u, NULL, o->ud)) return -1;
   double e[3];
-  const double *F = ws->root_force, *M = ws->root_moment;
   v3_copy(ob->root_force, F);
   v3_copy(ob->root_moment, M);
   ob->axial_force = v3_dot(F, m->anchor_dir);
@@ -142,19 +140,21 @@ static int loads(const bd_model *m, bd_work *ws, bd_observer *o, int kin, const 
     ob->base_force[c] = -F[c];
   }
 
-  int applied = 0;
-  double P = power_terms(m, in, q, u, F, M, kin ? o : NULL, &ob->dissipation, &applied);
-  ob->power_in = (applied & 2) ? NAN : P; /* body loads need the kinematics */
-  applied &= 1;
-  ob->conservative = !applied;
-  ob->energy_ok = ob->conservative && v3_norm(in->w) == 0 && v3_norm(in->alpha) == 0 && v3_norm(in->aO) == 0 &&
-                  v3_norm(in->vO) == 0 && in->dd == 0 && in->ddd == 0;
+  if (pw) {
+    int applied = 0;
+    double P = power_terms(m, in, q, u, F, M, kin ? o : NULL, &ob->dissipation, &applied);
+    ob->power_in = (applied & 2) ? NAN : P; /* body loads need the kinematics */
+    applied &= 1;
+    ob->conservative = !applied;
+    ob->energy_ok = ob->conservative && v3_norm(in->w) == 0 && v3_norm(in->alpha) == 0 && v3_norm(in->aO) == 0 &&
+                    v3_norm(in->vO) == 0 && in->dd == 0 && in->ddd == 0;
+  }
   if (m->dpj) { /* bending: the moment normal to the root link's axis */
     int b = (in->n - 1) * m->dpj; /* the root link (after the spatial intermediate) */
     double C[9], R[9], T[9];
     m3_identity(C);
-    for (int k = N - 1; k >= b; k--) {
-      m3_rot(R, &m->axis[3 * k], q[k]);
+    for (int k = N - 1; k >= b; k--) { /* the pass's rotations: no trigonometry */
+      m3_rot_cs(R, &m->axis[3 * k], cs[2 * k], cs[2 * k + 1]);
       m3_mul(T, C, &m->C0[9 * k]);
       m3_mul(C, T, R);
     }
@@ -170,6 +170,13 @@ static int loads(const bd_model *m, bd_work *ws, bd_observer *o, int kin, const 
     ob->root_moment_bending = v3_norm(M);
     ob->root_stress = NAN;
   }
+}
+
+/* Root loads, base reaction and the work rate, from one order-n pass. */
+static int loads(const bd_model *m, bd_work *ws, bd_observer *o, int kin, const bd_instant *in, const double *q,
+                 const double *u, bd_obs *ob) {
+  if (bd_ordern_accel(m, ws, in, q, u, NULL, o->ud)) return -1;
+  loads_of(m, ws->root_force, ws->root_moment, ws->cs, o, kin, 1, in, q, u, ob);
   return 0;
 }
 
@@ -183,21 +190,21 @@ static void obs_head(const bd_model *m, const bd_instant *in, bd_obs *ob) {
   ob->length = m->dpj ? in->n * m->L + in->d : 0;
 }
 
-int bd_observe_loads(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
-                     bd_obs *ob) {
+static void observe_loads_of(const bd_model *m, const double *F, const double *M, const double *cs, bd_observer *o,
+                             int pw, const bd_instant *in, const double *y, bd_obs *ob) {
   const int N = in->N;
   const double *q = y, *u = y + N;
   obs_head(m, in, ob);
   ob->jacobi = ob->total = ob->kinetic = ob->spring = ob->gravity = NAN;
-  int rc = loads(m, ws, o, 0, in, q, u, ob);
-  if (rc) return rc;
+  if (!pw) ob->power_in = ob->dissipation = NAN;
+  loads_of(m, F, M, cs, o, 0, pw, in, q, u, ob);
   if (m->planar && !m->force_general) { /* tip from the pass's cos q, sin q: no trigonometry */
     double c = 1, sn = 0, p[3] = {in->d * m->anchor_dir[0], in->d * m->anchor_dir[1], in->d * m->anchor_dir[2]};
     for (int k = N - 1; k >= 0; k--) {
       const double *r1 = bd_r1(m, k, N), *r2 = &m->r2[3 * k];
       p[0] += c * r1[0] - sn * r1[1];
       p[1] += sn * r1[0] + c * r1[1];
-      double ck = ws->cs[2 * k], sk = ws->cs[2 * k + 1], c2 = c * ck - sn * sk;
+      double ck = cs[2 * k], sk = cs[2 * k + 1], c2 = c * ck - sn * sk;
       sn = sn * ck + c * sk;
       c = c2;
       p[0] -= c * r2[0] - sn * r2[1];
@@ -218,6 +225,18 @@ int bd_observe_loads(const bd_model *m, bd_work *ws, bd_observer *o, const bd_in
     v3_copy(ob->tip, &o->pos[0]);
   }
   tip_deflection(m, ob);
+}
+
+int bd_observe_loads_of(const bd_model *m, const double *F, const double *M, const double *cs, bd_observer *o,
+                        const bd_instant *in, const double *y, bd_obs *ob) {
+  observe_loads_of(m, F, M, cs, o, 0, in, y, ob);
+  return 0;
+}
+
+int bd_observe_loads(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
+                     bd_obs *ob) {
+  if (bd_ordern_accel(m, ws, in, y, y + in->N, NULL, o->ud)) return -1;
+  observe_loads_of(m, ws->root_force, ws->root_moment, ws->cs, o, 1, in, y, ob);
   return 0;
 }
 
