@@ -519,27 +519,63 @@ static void state_at(sim *s, double tau, double *y) {
     y[i] = h00 * s->ry[a][i] + h10 * h * s->ryd[a][i] + h01 * s->ry[b][i] + h11 * h * s->ryd[b][i];
 }
 
-/* The maximum of quantity i on [t_a, t_c] by golden-section search on the
- * interpolated state (the sampled peak is at t_b). */
+/* The maximum of quantity i on [t_a, t_c] by Brent's search (golden section
+ * with parabolic steps) on the interpolated state (the sampled peak is at
+ * t_b): its time to 1e-7 of the two steps, so the value to far below the
+ * solver's error, in about a third of the evaluations golden section alone
+ * took (24 iterations). */
 static void peak_refine(sim *s, int i) {
   int a = (s->iring + 1) % 3, c = s->iring;
-  const double gr = 0.5 * (sqrt(5.0) - 1.0);
+  const double cg = 0.5 * (3.0 - sqrt(5.0)); /* 1 - golden ratio */
   double lo = s->rt[a], hi = s->rt[c];
+  const double tol = 1e-7 * (hi - lo) + 1e-15 * fabs(hi);
   double *y = s->ynew; /* scratch of 2 nmax, free between events */
   bd_obs ob;
-  double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo), f1, f2;
-#define EVAL(x, f)                                                         \
+  /* minimize g = -f: x the best point, w the second best, v the previous w */
+  double x = lo + cg * (hi - lo), w = x, v = x, gx, gw, gv, d = 0, e = 0;
+#define EVAL(t, g)                                                         \
   do {                                                                     \
-    state_at(s, (x), y);                                                   \
-    if (observe_loads(s, (x), y, &ob)) return;                             \
-    (f) = quantity(&ob, i);                                                \
-    peak_offer(s, i, (f), &ob, y);                                         \
+    state_at(s, (t), y);                                                   \
+    if (observe_loads(s, (t), y, &ob)) return;                             \
+    double f_ = quantity(&ob, i);                                          \
+    peak_offer(s, i, f_, &ob, y);                                          \
+    (g) = -f_;                                                             \
   } while (0)
-  EVAL(x1, f1);
-  EVAL(x2, f2);
-  for (int it = 0; it < 24 && hi - lo > 1e-12 * fabs(hi); it++) {
-    if (f1 >= f2) { hi = x2; x2 = x1; f2 = f1; x1 = hi - gr * (hi - lo); EVAL(x1, f1); }
-    else { lo = x1; x1 = x2; f1 = f2; x2 = lo + gr * (hi - lo); EVAL(x2, f2); }
+  EVAL(x, gx);
+  gw = gv = gx;
+  for (int it = 0; it < 40; it++) {
+    double xm = 0.5 * (lo + hi), t2 = 2 * tol;
+    if (fabs(x - xm) <= t2 - 0.5 * (hi - lo)) break;
+    int golden = 1;
+    if (fabs(e) > tol) { /* a parabola through x, w, v */
+      double r = (x - w) * (gx - gv), q = (x - v) * (gx - gw), p = (x - v) * q - (x - w) * r;
+      q = 2 * (q - r);
+      if (q > 0) p = -p;
+      else q = -q;
+      if (fabs(p) < fabs(0.5 * q * e) && p > q * (lo - x) && p < q * (hi - x)) {
+        e = d;
+        d = p / q;
+        double u = x + d;
+        if (u - lo < t2 || hi - u < t2) d = xm >= x ? tol : -tol;
+        golden = 0;
+      }
+    }
+    if (golden) {
+      e = x >= xm ? lo - x : hi - x;
+      d = cg * e;
+    }
+    double u = fabs(d) >= tol ? x + d : x + (d > 0 ? tol : -tol), gu;
+    EVAL(u, gu);
+    if (gu <= gx) {
+      if (u >= x) lo = x; else hi = x;
+      v = w; gv = gw;
+      w = x; gw = gx;
+      x = u; gx = gu;
+    } else {
+      if (u < x) lo = u; else hi = u;
+      if (gu <= gw || w == x) { v = w; gv = gw; w = u; gw = gu; }
+      else if (gu <= gv || v == x || v == w) { v = u; gv = gu; }
+    }
   }
 #undef EVAL
 }
