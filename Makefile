@@ -39,6 +39,10 @@ $(BUILD)/obj/%.o: src/%.c include/boomdyn.h $(wildcard src/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc -c $< -o $@
 
+# the serial vector operations (nvfast.c): element loops vectorized (no
+# reassociation: the results stay bit for bit)
+$(BUILD)/obj/nvfast.o: CFLAGS += -O3
+
 $(BUILD)/libboomdyn.a: $(LIB_OBJ)
 	@mkdir -p $(dir $@)
 	rm -f $@
