@@ -39,9 +39,13 @@ $(BUILD)/obj/%.o: src/%.c include/boomdyn.h $(wildcard src/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc -c $< -o $@
 
-# the serial vector operations (nvfast.c): element loops vectorized (no
-# reassociation: the results stay bit for bit)
-$(BUILD)/obj/nvfast.o: CFLAGS += -O3
+# The run's inner loops at -O3: the order-n passes, the step-end observation
+# and the serial vector operations (nvfast.c), their small fixed loops
+# unrolled and vectorized.  No reassociation, so the results stay bit for bit
+# those of -O2 (history.csv byte-identical); the converged retraction about
+# 15% faster.
+HOT_OBJ = $(addprefix $(BUILD)/obj/,nvfast.o ordern_planar.o ordern.o observe.o)
+$(HOT_OBJ): CFLAGS += -O3
 
 $(BUILD)/libboomdyn.a: $(LIB_OBJ)
 	@mkdir -p $(dir $@)

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "boomdyn.h"
+#include "hinge.h"
 #include "linalg.h"
 
 void bd_spec_init(bd_spec *s) {
@@ -428,8 +429,7 @@ const char *bd_solver_name(bd_solver_kind k) {
 }
 
 double bd_hinge_torque(const bd_model *m, const bd_instant *in, int k, double q, double u) {
-  double kk = (m->dpj && m->joint[k] == in->n) ? in->kroot : m->stiff[k];
-  return -kk * (q - m->rest[k]) - (m->damp[k] + m->beta * kk) * u;
+  return hinge_torque(m, in, k, q, u);
 }
 
 void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "boomdyn.h"
+#include "hinge.h"
 #include "linalg.h"
 #include "ordern_planar.h"
 
@@ -324,7 +325,7 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     double mkk = project_z(m, k, PA, PB, PD, Y, Z) + (armature ? armature[k] : 0.0);
     if (!(mkk > 0)) return ws->pivot_fail = k, -1;
     /* Eq. (11c) with correction (d): f_k = Y^T X - tau_k, tau_k applied by i on k */
-    double fk = y_dot(m, k, Y, X) - bd_hinge_torque(m, in, k, q[k], u[k]);
+    double fk = y_dot(m, k, Y, X) - hinge_torque(m, in, k, q[k], u[k]);
     ws->dinv[k] = 1.0 / mkk;
     ws->f[k] = fk;
     if (k == N - 1) break;

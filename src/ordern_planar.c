@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "boomdyn.h"
+#include "hinge.h"
 #include "linalg.h"
 #include "ordern_planar.h"
 
@@ -129,7 +130,7 @@ int bd_planar_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     double *Z = &ws->Z[6 * k];
     double mkk = planar_z(P, r2, Z) + (armature ? armature[k] : 0.0); /* Eqs. 11a-b */
     if (!(mkk > 0)) return ws->pivot_fail = k, -1;
-    double fk = X[0] * r2[1] - X[1] * r2[0] + X[5] - bd_hinge_torque(m, in, k, q[k], u[k]); /* Eq. 11c (d) */
+    double fk = X[0] * r2[1] - X[1] * r2[0] + X[5] - hinge_torque(m, in, k, q[k], u[k]); /* Eq. 11c (d) */
     ws->dinv[k] = 1.0 / mkk;
     ws->f[k] = fk;
     if (k == N - 1) break;
