@@ -1,7 +1,7 @@
 # converge: --at length=130.5
 # WISP antenna extrusion (Banerjee 1991, Fig. 5; the case of wisp_extrusion.yaml)
 # at a discretization and solver whose tip deflection at 130.5 m is within
-# 0.5% of the converged value, in about 1.3 s here.  How that was established (README,
+# 0.5% of the converged value, in about 0.7 s here.  How that was established (README,
 # Convergence; issue 9), all with the paper's lumped mass model:
 #   - the tip deflection y at 130.5 m (read at the exact instant, bench_solvers)
 #     with Adams at rtol = atol = 1e-8 against L: -15.513 m (L = 5), -16.057
@@ -12,8 +12,9 @@
 #     1.25 m links (up to about 280 rad/s) are stepped over by ARKStep's
 #     L-stable ESDIRK3(2) with the order-n preconditioner (esdirk3-pgmres),
 #     which at rtol = atol = 1e-3 gives -16.301 m in the whole run (0.27% from
-#     -16.344) in 5,936 steps and 1.25 s, where BDF capped at order 2 needs
-#     37,491 steps and 2.3 s for -16.277 m (0.41%) and Adams about 54 s.
+#     -16.344) in 5,936 steps and 1.25 s (0.72 s since the per-step work was
+#     cut), where BDF capped at order 2 needed 37,491 steps and 2.3 s for
+#     -16.277 m (0.41%) and Adams about 54 s.
 # ESDIRK damps the joint modes it steps over: summary.json warns that the
 # energy balance is off by 1.5% of the energy scale.  That energy is in the
 # unresolved joint modes; the tip deflection is what this case is accurate for.
