@@ -25,6 +25,8 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "boomdyn.h"
+#include "linalg.h"
+#include "nvfast.h"
 #include "output.h"
 
 /* quantities whose maximum is tracked over every step */
@@ -78,6 +80,9 @@ typedef struct sim {
   SUNNonlinearSolver NLS;
   char cverr[300];
   bd_run_stats st;
+  /* the solver's last right-hand side: its time, chain, instant and state, and
+   * what a step-end observation takes from its order-n pass (step_end_loads) */
+  struct { double t, F[3], M[3], *y, *cs; int N, ok; bd_instant in; } lf;
   /* the last three step ends of this segment: t, y, y' (ring) */
   double rt[3], *ry[3], *ryd[3];
   int rydok[3];
@@ -216,9 +221,18 @@ static int rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
   int rc = s->dw ? bd_dense_accel(s->m, s->dw, &in, y, y + N, yd + N) ||
                        bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, s->tmp) /* root wrench */
                  : bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, yd + N);
-  if (rc) return 1; /* recoverable: CVODE retries with a smaller step */
+  if (rc) { s->lf.ok = 0; return 1; } /* recoverable: CVODE retries with a smaller step */
   /* W_in' and D' (docs/theory.md, Energy) from the root wrench of this pass */
   bd_power(s->m, s->ws, s->obr, &in, y, &yd[2 * N], &yd[2 * N + 1]);
+  /* kept for the observation at the step end (step_end_loads) */
+  s->lf.t = t;
+  s->lf.N = N;
+  s->lf.in = in;
+  memcpy(s->lf.y, y, 2 * (size_t)N * sizeof(double));
+  memcpy(s->lf.cs, s->ws->cs, 2 * (size_t)N * sizeof(double));
+  v3_copy(s->lf.F, s->ws->root_force);
+  v3_copy(s->lf.M, s->ws->root_moment);
+  s->lf.ok = 1;
   return 0;
 }
 
@@ -394,6 +408,10 @@ static int solver_build(sim *s, double t) {
   /* fused vector operations: CVODE's linear combinations in one pass (its
    * work vectors are cloned from yv) */
   if (N_VEnableFusedOps_Serial(s->yv, SUNTRUE)) return -1;
+  /* and the library's hot vector operations compiled optimized (nvfast.c) */
+  if (bd_nvector_fast_ops(s->yv) || bd_nvector_fast_ops(s->vtmp) || bd_nvector_fast_ops(s->vtmp2) ||
+      bd_nvector_fast_ops(s->atol))
+    return -1;
   s->ark = r->solver == BD_SOLVER_ESDIRK3_PGMRES;
   if (s->ark) { /* ARKStep, the whole right-hand side implicit */
     s->cv = ARKStepCreate(NULL, rhs, t, s->yv, s->ctx);
@@ -596,36 +614,97 @@ static void state_at(sim *s, double tau, double *y) {
     y[i] = h00 * s->ry[a][i] + h10 * h * s->ryd[a][i] + h01 * s->ry[b][i] + h11 * h * s->ryd[b][i];
 }
 
-/* The maximum of quantity i on [t_a, t_c] by golden-section search on the
- * interpolated state (the sampled peak is at t_b). */
+/* The maximum of quantity i on [t_a, t_c] by Brent's search (golden section
+ * with parabolic steps) on the interpolated state (the sampled peak is at
+ * t_b): its time to 1e-7 of the two steps, so the value to far below the
+ * solver's error, in about a third of the evaluations golden section alone
+ * took (24 iterations). */
 static void peak_refine(sim *s, int i) {
   int a = (s->iring + 1) % 3, c = s->iring;
-  const double gr = 0.5 * (sqrt(5.0) - 1.0);
+  const double cg = 0.5 * (3.0 - sqrt(5.0)); /* 1 - golden ratio */
   double lo = s->rt[a], hi = s->rt[c];
+  const double tol = 1e-7 * (hi - lo) + 1e-15 * fabs(hi);
   double *y = s->ynew; /* scratch of 2 nmax, free between events */
   bd_obs ob;
-  double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo), f1, f2;
-#define EVAL(x, f)                                                         \
+  /* minimize g = -f: x the best point, w the second best, v the previous w */
+  double x = lo + cg * (hi - lo), w = x, v = x, gx, gw, gv, d = 0, e = 0;
+#define EVAL(t, g)                                                         \
   do {                                                                     \
-    state_at(s, (x), y);                                                   \
-    if (observe_loads(s, (x), y, &ob)) return;                             \
-    (f) = quantity(&ob, i);                                                \
-    peak_offer(s, i, (f), &ob, y);                                         \
+    state_at(s, (t), y);                                                   \
+    if (observe_loads(s, (t), y, &ob)) return;                             \
+    double f_ = quantity(&ob, i);                                          \
+    peak_offer(s, i, f_, &ob, y);                                          \
+    (g) = -f_;                                                             \
   } while (0)
-  EVAL(x1, f1);
-  EVAL(x2, f2);
-  for (int it = 0; it < 24 && hi - lo > 1e-12 * fabs(hi); it++) {
-    if (f1 >= f2) { hi = x2; x2 = x1; f2 = f1; x1 = hi - gr * (hi - lo); EVAL(x1, f1); }
-    else { lo = x1; x1 = x2; f1 = f2; x2 = lo + gr * (hi - lo); EVAL(x2, f2); }
+  EVAL(x, gx);
+  gw = gv = gx;
+  for (int it = 0; it < 40; it++) {
+    double xm = 0.5 * (lo + hi), t2 = 2 * tol;
+    if (fabs(x - xm) <= t2 - 0.5 * (hi - lo)) break;
+    int golden = 1;
+    if (fabs(e) > tol) { /* a parabola through x, w, v */
+      double r = (x - w) * (gx - gv), q = (x - v) * (gx - gw), p = (x - v) * q - (x - w) * r;
+      q = 2 * (q - r);
+      if (q > 0) p = -p;
+      else q = -q;
+      if (fabs(p) < fabs(0.5 * q * e) && p > q * (lo - x) && p < q * (hi - x)) {
+        e = d;
+        d = p / q;
+        double u = x + d;
+        if (u - lo < t2 || hi - u < t2) d = xm >= x ? tol : -tol;
+        golden = 0;
+      }
+    }
+    if (golden) {
+      e = x >= xm ? lo - x : hi - x;
+      d = cg * e;
+    }
+    double u = fabs(d) >= tol ? x + d : x + (d > 0 ? tol : -tol), gu;
+    EVAL(u, gu);
+    if (gu <= gx) {
+      if (u >= x) lo = x; else hi = x;
+      v = w; gv = gw;
+      w = x; gw = gx;
+      x = u; gx = gu;
+    } else {
+      if (u < x) lo = u; else hi = u;
+      if (gu <= gw || w == x) { v = w; gv = gw; w = u; gw = gu; }
+      else if (gu <= gv || v == x || v == w) { v = u; gv = gu; }
+    }
   }
 #undef EVAL
+}
+
+/* Is a within the solver's tolerance of b, in its error norm (WRMS <= 1)? */
+static int within_tolerance(const sim *s, const double *a, const double *b) {
+  const double rt = s->m->run.rtol, at = s->m->run.atol;
+  double sum = 0;
+  for (int i = 0; i < 2 * s->N; i++) {
+    double r = (a[i] - b[i]) / (rt * fabs(b[i]) + at);
+    sum += r * r;
+  }
+  return sum <= 2 * s->N;
+}
+
+/* The loads at a step end (t, y).  The solver's last right-hand side of the
+ * step was at the same t and usually at a state within its tolerance of y
+ * (the fixed-point or Newton iterate before the accepted one; the last stage
+ * of an ESDIRK step): then the observation is that evaluated state's, from
+ * its order-n pass, and costs no pass of its own (issue 9).  Otherwise (a
+ * root or stop time inside the step, a rebuild, a difference-quotient call
+ * last) one order-n pass at y. */
+static int step_end_loads(sim *s, double t, const double *y, bd_obs *ob) {
+  if (!s->modal && s->lf.ok && s->lf.t == t && s->lf.N == s->N && within_tolerance(s, s->lf.y, y)) {
+    return bd_observe_loads_of(s->m, s->lf.F, s->lf.M, s->lf.cs, s->ob, &s->lf.in, s->lf.y, ob);
+  }
+  return observe_loads(s, t, y, ob);
 }
 
 /* One observation of the solution at a step end or a segment start: maxima
  * (refined when the last three step ends bracket a peak), invariants. */
 static int sample(sim *s, double t, const double *y, int segment_start) {
   bd_obs obl, *ob = &obl;
-  if (observe_loads(s, t, y, ob)) return -1;
+  if (step_end_loads(s, t, y, ob)) return -1;
   /* ring of (t, y, y') */
   const int n2 = ny_of(s);
   s->iring = (s->iring + 1) % 3;
@@ -883,6 +962,9 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     s->ryd[i] = calloc(nyx, sizeof(double));
     ring_ok &= s->ry[i] && s->ryd[i];
   }
+  s->lf.y = calloc(n2, sizeof(double));
+  s->lf.cs = calloc(n2, sizeof(double));
+  ring_ok &= s->lf.y && s->lf.cs;
   s->nsnap = 9;
   s->tsnap0 = m->t_run;
   s->dtsnap = (m->t_end - m->t_run) / (s->nsnap - 1);
@@ -1190,6 +1272,7 @@ cleanup:
   free(s->y); free(s->ynew); free(s->arm); free(s->tmp); free(s->tmp2); free(s->yworst);
   bd_observer_free(s->obr);
   for (int i = 0; i < 3; i++) { free(s->ry[i]); free(s->ryd[i]); }
+  free(s->lf.y); free(s->lf.cs);
   free(bp);
   res->status = rc;
   return rc;
