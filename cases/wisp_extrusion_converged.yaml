@@ -12,7 +12,7 @@
 #     1.25 m links (up to about 280 rad/s) are stepped over by ARKStep's
 #     L-stable ESDIRK3(2) with the order-n preconditioner (esdirk3-pgmres),
 #     which at rtol = atol = 1e-3 gives -16.301 m in the whole run (0.27% from
-#     -16.344) in 5,936 steps and 1.25 s (0.72 s since the per-step work was
+#     -16.344) in 5,988 steps and 1.25 s (0.72 s since the per-step work was
 #     cut), where BDF capped at order 2 needed 37,491 steps and 2.3 s for
 #     -16.277 m (0.41%) and Adams about 54 s.
 # ESDIRK damps the joint modes it steps over: summary.json warns that the

@@ -13,7 +13,7 @@
 #     at rtol = atol = 1e-5 gives 25.623 m (1e-4: 25.621, 1e-6: 25.624, so the
 #     solver error is 0.01%); BDF capped at order 2 damps this run's joint
 #     modes visibly (25.40 m at 1e-5, 24.60 at 1e-4), so it is not used here.
-#     The whole run reads 25.625 m (0.03%), 214,346 steps.
+#     The whole run reads 25.625 m (0.03%), 217,118 steps.
 # What it is accurate for: the tip deflection (the read-off; the largest,
 # 26.278 m at t = 212 s, is within 3e-5 of Adams at 1e-10).  Not the energies
 # nor the maxima the last links' whipping sets at the end of the retraction

@@ -489,6 +489,7 @@ static int solver_restart(sim *s, double t) {
   put_lx(s);
   memcpy(yv, s->y, (size_t)ny_of(s) * sizeof(double));
   for (int i = 2 * s->N; i < 2 * s->N + 2 + (s->m->controlled ? 1 : 0); i++) yv[i] = 0.0;
+  collect_stats(s); /* a re-init zeroes the solver's counters */
   if (ode_reinit(s, t) != CV_SUCCESS) return -1;
   s->qvalid = 1;
   s->st.reinits++;
