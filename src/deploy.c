@@ -384,9 +384,12 @@ int bd_motion_breakpoints(const bd_model *m, double t0, double t1, double *bp, i
   if (r->kind == BD_ROT_SPINUP) { ADD(r->t0); ADD(r->t1); }
   if (r->kind == BD_ROT_EQ26) ADD(r->t1);
   if (r->kind == BD_ROT_TABLE) for (int i = 0; i < r->ntab; i++) ADD(r->tab_t[i]);
-  /* the profile's knots last: a caller's short list loses only these (the
-   * profile is C1 or C2 there, and the motion's own corners come first) */
-  if (m->deploying && m->dep.law == BD_DEPLOY_PROFILE)
+  /* a cubic profile's knots (l'' jumps there: corners like a table's), last:
+   * a caller's short list loses only these.  A quintic profile is C2 at its
+   * knots (only l''' jumps), smooth enough for the error control: restarting
+   * CVODE at every knot cost accuracy and time (the replay of
+   * tests/regress/control.sh) */
+  if (m->deploying && m->dep.law == BD_DEPLOY_PROFILE && !m->dep.tab_ldd)
     for (int i = 0; i < m->dep.ntab; i++) if (m->dep.tab_t[i] < m->t_stop) ADD(m->dep.tab_t[i]);
 #undef ADD
   qsort(bp, (size_t)n, sizeof *bp, cmp_double);

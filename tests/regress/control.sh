@@ -96,7 +96,9 @@ fi
 
 # 6. the closed loop replayed as a prescribed profile (law profile of its
 #    recorded l, l', l'' every 0.25 s, the same thruster): the same trajectory
-#    to the solver tolerance (p50_y moves 2.4e-4 m between rtol 1e-10 and 1e-12)
+#    to the solver tolerance while the tether does not amplify differences
+#    (to 400 s); after that the lightly damped tether grows them (1e-8 m at
+#    400 s, 1.7e-5 m at 800 s, 1.4e-4 m at 1200 s), as it grows any
 "$BD" run $C -o "$d/rec" --quiet --set run.t_end=1500 --set run.output_interval=0.25
 awk -F, 'NR==1{for(i=1;i<=NF;i++) h[$i]=i; next}
   { t[NR]=$1; l[NR]=$h["length"]; v[NR]=$h["length_rate"]; a[NR]=$h["length_accel"]; n=NR }
@@ -108,7 +110,8 @@ awk -F, 'NR==1{for(i=1;i<=NF;i++) h[$i]=i; next}
   sed -n '/^control:/,$p' $C | sed '/^  deployment:/,/accel_limit/d'; } > "$d/replay.yaml"
 "$BD" run "$d/replay.yaml" -o "$d/rp" --quiet --set run.t_end=1500 --set run.output_interval=0.25
 paste -d, "$d/rec/history.csv" "$d/rp/history.csv" | awk -F, 'NR==1{n=NF/2; for(i=1;i<=n;i++) h[$i]=i; next}
-  { for (k in q) ; dl=$h["length"]-$(n+h["length"]); dy=$h["p50_y"]-$(n+h["p50_y"]); dt=$h["tip_y"]-$(n+h["tip_y"]);
-    if(dl<0)dl=-dl; if(dy<0)dy=-dy; if(dt<0)dt=-dt; if(dl>ml)ml=dl; if(dy>my)my=dy; if(dt>mt)mt=dt }
-  END { printf "replayed as law profile: length within %.2e m, p50_y within %.2e m, tip_y within %.2e m of the closed loop\n", ml, my, mt;
-        if (ml > 1e-7 || my > 5e-4 || mt > 1e-3) { print "FAIL: the prescribed replay departs from the closed loop"; exit 1 } }'
+  { dl=$h["length"]-$(n+h["length"]); dy=$h["p50_y"]-$(n+h["p50_y"]); dt=$h["tip_y"]-$(n+h["tip_y"]);
+    if(dl<0)dl=-dl; if(dy<0)dy=-dy; if(dt<0)dt=-dt; if(dl>ml)ml=dl;
+    if ($1 <= 400) { if(dy>my6)my6=dy; if(dt>mt6)mt6=dt } else { if(dy>my)my=dy; if(dt>mt)mt=dt } }
+  END { printf "replayed as law profile: length within %.2e m; p50_y within %.2e m, tip_y within %.2e m up to 400 s, then %.2e m, %.2e m by 1500 s\n", ml, my6, mt6, my, mt;
+        if (ml > 1e-7 || my6 > 1e-6 || mt6 > 1e-6 || my > 1e-3 || mt > 2e-3) { print "FAIL: the prescribed replay departs from the closed loop"; exit 1 } }'

@@ -3,11 +3,11 @@
 # (cases/wisp_retraction.yaml) sampled every 1 s from its closed form (l, l',
 # l'' at each time; the last sample where l reaches 5 m) runs as the same
 # motion.  The quintic interpolant reproduces Eq. (21)'s l(t), a quartic, to
-# round-off (5.7e-14 m), so the runs differ by the solver alone: every knot is a
-# CVODE restart, each worth about one local error at rtol = 1e-11.  Measured:
-# tip deflection at 133 m 25.1545768 m in both, apart by 6.4e-8 m (2.6e-9 of
-# it; with the knots every 0.5 s 1.3e-7 m, every 10 s 4.3e-9 m); events and
-# the stop time agree to 1.3e-11 s.  Bounds: 2e-7 m, 1e-9 s.
+# round-off (5.7e-14 m), so the runs differ by the solver alone; a quintic
+# profile's knots are not solver restarts (a restart at each of them cost
+# 6.4e-8 m here).  Measured: tip deflection at 133 m 25.1545768379656 m in
+# both, apart by 0 at the printed digits; events and the stop time agree to
+# 1.3e-11 s.  Bounds: 2e-7 m, 1e-9 s.
 set -eu
 . tests/regress/lib.sh
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
