@@ -389,8 +389,11 @@ int bd_motion_breakpoints(const bd_model *m, double t0, double t1, double *bp, i
    * knots (only l''' jumps), smooth enough for the error control: restarting
    * CVODE at every knot cost accuracy and time (the replay of
    * tests/regress/control.sh) */
-  if (m->deploying && m->dep.law == BD_DEPLOY_PROFILE && !m->dep.tab_ldd)
-    for (int i = 0; i < m->dep.ntab; i++) if (m->dep.tab_t[i] < m->t_stop) ADD(m->dep.tab_t[i]);
+  if (m->deploying && m->dep.law == BD_DEPLOY_PROFILE) {
+    ADD(m->dep.tab_t[0]); /* the start: held before it */
+    if (!m->dep.tab_ldd)
+      for (int i = 1; i < m->dep.ntab; i++) if (m->dep.tab_t[i] < m->t_stop) ADD(m->dep.tab_t[i]);
+  }
 #undef ADD
   qsort(bp, (size_t)n, sizeof *bp, cmp_double);
   int u = 0;

@@ -1159,9 +1159,9 @@ START_TEST(profile_start_stop) {
   ck_assert_int_eq(bd_deploy_links_at(m, 9), (int)floor(l / 5));
   double bp[16];
   int nbp = bd_motion_breakpoints(m, 0, 100, bp, 16);
-  ck_assert_int_eq(nbp, 3);
-  ck_assert(bp[0] == 3.25 && bp[1] == 4.5 && bp[2] == 10.125);
-  ck_assert_int_eq(bd_motion_breakpoints(m, 3.25, 100, bp, 16), 2); /* a restart at t_start */
+  ck_assert_int_eq(nbp, 2); /* the start and the stop: the quintic is C2 at its knot 4.5 s */
+  ck_assert(bp[0] == 3.25 && bp[1] == 10.125);
+  ck_assert_int_eq(bd_motion_breakpoints(m, 3.25, 100, bp, 16), 1); /* a restart at t_start */
   bd_model_free(m);
 
   /* monotone samples whose interpolant is not: a rate far above the secant */
