@@ -47,14 +47,15 @@ static const help_entry helps[] = {
      "usage: boomdyn check CASE.yaml [--t T] [--set KEY=VALUE ...]\n"
      "Validate the case and print the compiled model: kind, links, L, EI, k1, k2 and the root spring,\n"
      "the deployment timing, the end time, the solver, and a table of the bodies.\n"
-     "  --t T              the chain the run has at time T (links out, d, d', d'')\n"
+     "  --t T              the chain the run has at time T (links out, d, d', d''); default: the run's\n"
+     "                     start (run.t_start of a restart); a feedback deployment: its start only\n"
      "  --set KEY=VALUE    override a key of the case; repeatable\n"
      "Exit: 0 valid, 2 bad input (file:line:col: key: expected ..., got ...).\n"},
     {"accel",
      "usage: boomdyn accel CASE.yaml [--t T] [--method ordern|dense] [--set KEY=VALUE ...] < STATE\n"
      "Read STATE, 2N numbers q_1..q_N u_1..u_N (tip first), and print the N accelerations\n"
      "u'_1..u'_N, one per line (%.17g), for the chain the case has at T.\n"
-     "  --t T              the instant (default 0)\n"
+     "  --t T              the instant (default: the run's start; a feedback deployment: its start only)\n"
      "  --method ordern    the O(N) recursion (default); dense: the reference formulation\n"
      "  --set KEY=VALUE    override a key of the case; repeatable\n"
      "Exit: 0, 1 a singular mass matrix or a non-finite result, 2 bad input.\n"},
@@ -62,7 +63,8 @@ static const help_entry helps[] = {
      "usage: boomdyn modes CASE.yaml [--t T] [--method ordern|dense|modal] [--count K] [--set KEY=VALUE ...]\n"
      "Print the natural frequencies in Hz, lowest first, one per line, of small motions about the\n"
      "undeformed configuration at T with the base motion frozen there (its angular velocity held).\n"
-     "  --t T              the instant (default 0); a deploying beam keeps the chain it has at T\n"
+     "  --t T              the instant (default: the run's start); a deploying beam keeps the chain it has\n"
+     "                     at T (a feedback deployment: its start only)\n"
      "  --method M         ordern (default), dense, or modal (the modal model of Ref. 10)\n"
      "  --count K          at most K frequencies\n"
      "  --set KEY=VALUE    override a key of the case; repeatable\n"},
@@ -119,6 +121,7 @@ static void shown(const char *s, size_t len, char *buf, size_t cap) {
 typedef struct {
   const char *cmd, *file, *method, *outdir;
   double t;
+  int t_given;           /* --t was given; else t is the run's start (run.t_start of a restart) */
   int quiet, count;
   int nset;
   const char *set[MAXSET];
@@ -136,6 +139,7 @@ static int parse_cli(int argc, char **argv, cli *c) {
         fprintf(stderr, "boomdyn: --t: expected a finite number, got '%s'\n", argv[i]);
         return 2;
       }
+      c->t_given = 1;
     } else if (!strcmp(argv[i], "-o") && i + 1 < argc && !strcmp(c->cmd, "run")) {
       c->outdir = argv[++i];
       if (!*c->outdir || strlen(c->outdir) > BD_OUTDIR_MAX) {
@@ -258,12 +262,6 @@ static int cmd_accel(const bd_model *m, const cli *c) {
   }
   int bad;
   if (m->controlled) { /* issue 13: l'' and the tip thrust of the control at this state */
-    if (m->feedback && c->t != m->t_run) {
-      fprintf(stderr, "boomdyn: %s: --t: a feedback deployment's length is known at its start (t = %g s) only; "
-              "later it is the run's state\n", c->file, m->t_run);
-      rc = 2;
-      goto done;
-    }
     char cerr[1024];
     bd_control *ctl = bd_control_alloc(m, cerr, sizeof cerr);
     bd_work *cw = bd_work_alloc(m->nmax);
@@ -567,6 +565,13 @@ int main(int argc, char **argv) {
   char err[1024];
   bd_model *m = load(&c, err, sizeof err);
   if (!m) { fprintf(stderr, "boomdyn: %s\n", err); return 2; }
+  if (!c.t_given) c.t = m->t_run; /* the instant the run starts from */
+  if (m->feedback && strcmp(c.cmd, "run") && c.t != m->t_run) { /* issue 13 */
+    fprintf(stderr, "boomdyn: %s: --t: a feedback deployment's length is known at its start (t = %g s) only; "
+            "later it is the run's state\n", c.file, m->t_run);
+    bd_model_free(m);
+    return 2;
+  }
   if (!strcmp(c.cmd, "check")) {
     bd_instant in;
     bd_instant_fixed(m, c.t, &in);
