@@ -115,3 +115,11 @@ paste -d, "$d/rec/history.csv" "$d/rp/history.csv" | awk -F, 'NR==1{n=NF/2; for(
     if ($1 <= 400) { if(dy>my6)my6=dy; if(dt>mt6)mt6=dt } else { if(dy>my)my=dy; if(dt>mt)mt=dt } }
   END { printf "replayed as law profile: length within %.2e m; p50_y within %.2e m, tip_y within %.2e m up to 400 s, then %.2e m, %.2e m by 1500 s\n", ml, my6, mt6, my, mt;
         if (ml > 1e-7 || my6 > 1e-6 || mt6 > 1e-6 || my > 1e-3 || mt > 2e-3) { print "FAIL: the prescribed replay departs from the closed loop"; exit 1 } }'
+
+# 7. the dense formulation under the same control: the same run (200 s)
+"$BD" run $C -o "$d/od" --quiet --set run.t_end=200
+"$BD" run $C -o "$d/dd" --quiet --set run.t_end=200 --method dense
+paste -d, "$d/od/history.csv" "$d/dd/history.csv" | awk -F, 'NR==1{n=NF/2; for(i=1;i<=n;i++) h[$i]=i; next}
+  { for (j = 0; j < 3; j++) { k = j==0 ? "length" : j==1 ? "tip_y" : "thrust"; x=$h[k]-$(n+h[k]); if(x<0)x=-x; if(x>m[j])m[j]=x } }
+  END { printf "order-n against dense under control, 200 s: length %.1e m, tip_y %.1e m, thrust %.1e N\n", m[0], m[1], m[2];
+        if (m[0] > 1e-6 || m[1] > 1e-6 || m[2] > 1e-7) { print "FAIL: order-n and dense runs differ"; exit 1 } }'
