@@ -127,9 +127,9 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
     memset(&cmd, 0, sizeof cmd);
     if (pass(m, ws, in, q, u, c->u0, &a0)) return -1;
     v3_copy(v.root_moment, ws->root_moment);
-    bd_instant i1 = *in;
-    base_instant(m, t, n, side, lx, 1.0, &i1);
     if (m->feedback) {
+      bd_instant i1;
+      base_instant(m, t, n, side, lx, 1.0, &i1);
       if (pass(m, ws, &i1, q, u, c->u1, &a1)) return -1;
     } else {
       a1 = a0; /* prescribed: l'' is not the controller's */
@@ -173,18 +173,16 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
     double l = lx[0], vc = -k->length_gain * (l - k->target_length);
     if (k->rate_limit > 0) vc = clamp(vc, -k->rate_limit, k->rate_limit);
     ldd = k->rate_gain * (vc - lx[1]);
+    if (k->accel_limit > 0) ldd = clamp(ldd, -k->accel_limit, k->accel_limit);
   } else if (m->feedback && k->law == BD_CTL_TENSION) {
     /* the tension T = -axial at A with the thrust acting: T(l'') = -(a0 + c l''), solved for T = T_cmd */
-    if (tipk) put_thrust(m, C_B1, F, in);
+    bd_instant i1;
+    base_instant(m, t, n, side, lx, 1.0, &i1);
+    if (tipk) { put_thrust(m, C_B1, F, in); put_thrust(m, C_B1, F, &i1); }
     if (pass(m, ws, in, q, u, c->u0, &a0)) return -1;
     double F0[3], M0[3];
     v3_copy(F0, ws->root_force);
     v3_copy(M0, ws->root_moment);
-    bd_instant i1 = *in;
-    base_instant(m, t, n, side, lx, 1.0, &i1);
-    i1.thrust = in->thrust;
-    v3_copy(i1.tip_force, in->tip_force);
-    v3_copy(i1.tip_torque, in->tip_torque);
     if (pass(m, ws, &i1, q, u, c->u1, &a1)) return -1;
     double cgain = a1 - a0, l = lx[0], w2 = v3_dot(in->w, in->w);
     if (!(fabs(cgain) > 0)) {
@@ -208,19 +206,9 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
       combined = 1;
     }
   }
-  if (m->feedback && k->law == BD_CTL_RATE && k->accel_limit > 0) ldd = clamp(ldd, -k->accel_limit, k->accel_limit);
   /* the instant with l'' and the thrust */
-  if (m->feedback) {
-    int th = in->thrust;
-    double tf[3], tt[3];
-    v3_copy(tf, in->tip_force);
-    v3_copy(tt, in->tip_torque);
-    base_instant(m, t, n, side, lx, ldd, in);
-    in->thrust = th;
-    v3_copy(in->tip_force, tf);
-    v3_copy(in->tip_torque, tt);
-  }
-  if (tipk && !in->thrust) put_thrust(m, C_B1, F, in);
+  if (m->feedback) base_instant(m, t, n, side, lx, ldd, in);
+  if (tipk) put_thrust(m, C_B1, F, in);
   out->ldd = in->ddd;
   v3_copy(out->thrust, F);
   if (tipk) { /* the thrust's power: F . v_tip (absolute, B components) */

@@ -132,16 +132,19 @@ static void instant(const sim *s, double t, bd_instant *in) {
   bd_instant_at_side(s->m, t, s->n, side_at(s, t), in);
 }
 
-/* The chain's configuration at t for state y (solver layout) without the
- * control's l'' and thrust: d, d' from l, l' of a feedback state, else from
- * the prescribed law (positions, velocities, energies, the remap). */
-static void kin_instant(const sim *s, double t, const double *y, int side, bd_instant *in) {
-  if (s->m->feedback) {
-    const double *x = xlen(s, y);
-    bd_instant_fill(s->m, t, s->n, x[0] - s->n * s->m->L, x[1], 0.0, in);
-  } else {
-    bd_instant_at_side(s->m, t, s->n, side, in);
-  }
+/* The configuration at t of a chain of n links without the control's l''
+ * and thrust: d, d' from x = (l, l') of a feedback deployment, else from the
+ * prescribed law (x unused).  Positions, velocities, energies, the remap. */
+static void kin_instant(const sim *s, double t, int n, const double *x, int side, bd_instant *in) {
+  if (s->m->feedback) bd_instant_fill(s->m, t, n, x[0] - n * s->m->L, x[1], 0.0, in);
+  else bd_instant_at_side(s->m, t, n, side, in);
+}
+
+/* The deployed length at t: the state's (feedback), else the law's. */
+static double cur_length(const sim *s, double t) {
+  double l = s->lx[0];
+  if (!s->m->feedback) bd_deploy_length(s->m, t, &l, NULL, NULL);
+  return l;
 }
 
 /* The full instant at t for state y: with control (control.c) l'' of the law
@@ -183,7 +186,7 @@ static int observe_loads(sim *s, double t, const double *y, bd_obs *ob) {
   if (sim_instant(s, t, y, side_at(s, t), &in, NULL, &co)) return -1;
   if (bd_observe_loads(s->m, s->ws, s->ob, &in, y, ob)) return -1;
   memcpy(ob->thrust, co.thrust, sizeof ob->thrust);
-  ob->thrust_norm = sqrt(co.thrust[0] * co.thrust[0] + co.thrust[1] * co.thrust[1] + co.thrust[2] * co.thrust[2]);
+  ob->thrust_norm = v3_norm(co.thrust);
   return 0;
 }
 
@@ -212,7 +215,7 @@ static int rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
     memcpy(yd, y + N, (size_t)N * sizeof(double));
     bd_power(s->m, s->ws, s->obr, &in, y, &yd[2 * N], &yd[2 * N + 1]);
     yd[2 * N] += co.power;
-    yd[2 * N + X_IMP] = sqrt(co.thrust[0] * co.thrust[0] + co.thrust[1] * co.thrust[1] + co.thrust[2] * co.thrust[2]);
+    yd[2 * N + X_IMP] = v3_norm(co.thrust);
     if (s->m->feedback) { yd[2 * N + X_LEN] = y[2 * N + X_LEN + 1]; yd[2 * N + X_LEN + 1] = co.ldd; }
     return 0;
   }
@@ -260,7 +263,7 @@ static int psetup(double t, N_Vector yv, N_Vector fy, int jok, int *jcur, double
   sim *s = ud;
   const double *y = N_VGetArrayPointer(yv);
   bd_instant in;
-  kin_instant(s, t, y, side_at(s, t), &in); /* the mass matrix: no l'', no thrust */
+  kin_instant(s, t, s->n, xlen(s, y), side_at(s, t), &in); /* the mass matrix: no l'', no thrust */
   for (int k = 0; k < s->N; k++) {
     double kk = (s->m->dpj && s->m->joint[k] == in.n) ? in.kroot : s->m->stiff[k];
     s->tmp2[k] = kk;
@@ -772,7 +775,7 @@ static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
   ob.energy_jumps = s->J;
   if (!s->modal) {
     memcpy(ob.thrust, co.thrust, sizeof ob.thrust);
-    ob.thrust_norm = sqrt(co.thrust[0] * co.thrust[0] + co.thrust[1] * co.thrust[1] + co.thrust[2] * co.thrust[2]);
+    ob.thrust_norm = v3_norm(co.thrust);
   }
   ob.impulse = I;
   if (s->m->dpj && !s->modal) {
@@ -821,7 +824,7 @@ static void row_failed(sim *s, bd_run_result *r, double t, int orc) {
 static int energy(sim *s, double t, int side, double *E) {
   bd_instant in;
   bd_obs ob;
-  kin_instant(s, t, s->y, side, &in); /* the energy needs no l'' nor thrust */
+  kin_instant(s, t, s->n, s->lx, side, &in); /* the energy needs no l'' nor thrust */
   if (bd_observe(s->m, s->ws, s->ob, &in, s->y, &ob)) return -1;
   *E = ob.total;
   return 0;
@@ -829,9 +832,7 @@ static int energy(sim *s, double t, int side, double *E) {
 
 static void progress(const sim *s, double t, double t0, double t1, double wall0, int force) {
   if (!s->o->progress) return;
-  double l;
-  bd_deploy_length(s->m, t, &l, NULL, NULL);
-  if (s->m->feedback) l = s->lx[0];
+  double l = cur_length(s, t);
   long cur = ode_nsteps(s); /* steps of the solver since its last rebuild */
   double el = now() - wall0, frac = (t - t0) / (t1 - t0 > 0 ? t1 - t0 : 1);
   double left = frac > 0 ? el * (1 - frac) / frac : 0;
@@ -851,9 +852,7 @@ static void warn(bd_run_result *r, const char *fmt, double a, double b) {
 /* Extrusion at t: a link comes out (n -> n + 1, new root link at q = u = 0). */
 static void extrude(sim *s, bd_output *out, double t) {
   int nb = s->n, Nb = s->N;
-  double l, E0 = 0, E1 = 0;
-  bd_deploy_length(s->m, t, &l, NULL, NULL);
-  if (s->m->feedback) l = s->lx[0];
+  double l = cur_length(s, t), E0 = 0, E1 = 0;
   int ok = !energy(s, t, +1, &E0);
   s->n++;
   s->N = s->n * s->m->dpj;
@@ -873,19 +872,15 @@ static int retract(sim *s, bd_output *out, bd_run_result *res, double t) {
   const bd_model *m = s->m;
   const bd_run_opts *o = s->o;
   int nb = s->n;
-  double l, E0 = 0, E1 = 0;
-  bd_deploy_length(m, t, &l, NULL, NULL);
-  if (m->feedback) l = s->lx[0];
+  double l = cur_length(s, t), E0 = 0, E1 = 0;
   if (nb <= 1) { /* feedback: a law that pulls the last link in */
     snprintf(res->reason, sizeof res->reason, "t = %.9g s, length %.6g m: the last link would go in (the law "
              "retracts below one link; deployment.min_length is %.6g m)", t, l, m->dep.min_length);
     return -1;
   }
   bd_instant in_old, in_new;
-  kin_instant(s, t, s->y, +1, &in_old);
-  s->n--; /* the chain after: d = l - (n - 1) L = L */
-  kin_instant(s, t, s->y, +1, &in_new);
-  s->n++;
+  kin_instant(s, t, nb, s->lx, +1, &in_old);
+  kin_instant(s, t, nb - 1, s->lx, +1, &in_new); /* the chain after: d = l - (n - 1) L = L */
   double rp, rv;
   char msg[256];
   int eok = !energy(s, t, +1, &E0);
@@ -1241,14 +1236,12 @@ finish:
   if (o->progress) progress(s, t, m->t_run, m->t_end, wall0, 1);
   if (m->dpj && s->worst_moment >= 0) {
     bd_instant iw;
-    bd_instant_at(m, s->tworst, s->nworst, &iw);
-    if (m->feedback) bd_instant_fill(m, s->tworst, s->nworst, s->lworst[0] - s->nworst * m->L, s->lworst[1], 0, &iw);
+    kin_instant(s, s->tworst, s->nworst, s->lworst, +1, &iw);
     bd_output_shape(&out, m, &iw, s->yworst, s->worst_q == PK_AXIAL ? "tension" : "worst");
   }
   if (m->dpj && rc == 1) { /* the shape where the run failed */
     bd_instant ifl;
-    bd_instant_at(m, t, s->n, &ifl);
-    if (m->feedback) kin_instant(s, t, s->y, +1, &ifl);
+    kin_instant(s, t, s->n, s->lx, +1, &ifl);
     bd_output_shape(&out, m, &ifl, s->y, "failure");
   }
   if (o->outdir && bd_output_close(&out, m, res, err, sizeof err)) {
