@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "boomdyn.h"
@@ -82,19 +83,42 @@ static const help_entry *help_of(const char *cmd) {
   return NULL;
 }
 
-/* The signal that asked the run to stop (0: none); set by on_signal only. */
+/* The signal that asked the run to stop (0: none) and when it came; set by
+ * on_signal only. */
 static volatile sig_atomic_t stop_signal = 0;
+static struct timespec stop_when;
 
-static void on_signal(int sig) { stop_signal = sig; }
+/* The first stop signal asks the run to stop at its next step.  Another one
+ * within STOP_SAME_S of it is the same request delivered twice: timeout(1)
+ * signals the process and then its process group, and a batch system may do
+ * the same, so taking that second copy as "end now" would kill the run
+ * before it wrote anything.  One that comes later ends the process at once
+ * (the default action).  clock_gettime, signal and raise are
+ * async-signal-safe (POSIX.1-2008). */
+#define STOP_SAME_S 0.5
+static void on_signal(int sig) {
+  int saved = errno;
+  struct timespec now;
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  if (!stop_signal) {
+    stop_when = now;
+    stop_signal = sig;
+  } else if ((double)(now.tv_sec - stop_when.tv_sec) + 1e-9 * (double)(now.tv_nsec - stop_when.tv_nsec) >= STOP_SAME_S) {
+    signal(sig, SIG_DFL);
+    raise(sig);
+  }
+  errno = saved;
+}
 
-/* SIGINT, SIGTERM, SIGHUP stop a run at its next step; a second one of them
- * ends the process at once (SA_RESETHAND: the default action again). */
+/* SIGINT, SIGTERM, SIGHUP stop a run at its next step (on_signal). */
 static void catch_signals(void) {
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;
+  sigaddset(&sa.sa_mask, SIGINT); /* one handler at a time */
+  sigaddset(&sa.sa_mask, SIGTERM);
+  sigaddset(&sa.sa_mask, SIGHUP);
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
   sigaction(SIGHUP, &sa, NULL);

@@ -2,6 +2,8 @@
  * exit status 1 and the reason, and keep its complete rows. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
 
 #include "boomdyn.h"
 
@@ -16,6 +18,21 @@ int refuse_after(const bd_control_view *v, bd_control_cmd *cmd) {
   if (v->t > v->param[0]) {
     snprintf(cmd->message, sizeof cmd->message, "sensor lost at t = %g s", v->t);
     return 7;
+  }
+  cmd->ldd = 0.0;
+  return 0;
+}
+
+/* hangs once t passes params[0]: each call then sleeps params[1] s, whatever
+ * signals come (a run stuck in a step, for the second-signal test); on the
+ * first such call it creates the file $BD_STALL_MARK, if set */
+int stall_after(const bd_control_view *v, bd_control_cmd *cmd) {
+  if (v->t > v->param[0]) {
+    const char *mark = getenv("BD_STALL_MARK");
+    FILE *f = mark ? fopen(mark, "w") : NULL;
+    if (f) fclose(f);
+    struct timespec left = {(time_t)v->param[1], 0};
+    while (nanosleep(&left, &left) != 0) continue;
   }
   cmd->ldd = 0.0;
   return 0;

@@ -31,17 +31,21 @@ H=$(awk -v t="$T" 'BEGIN { print t / 2 }')
 "$BD" run cases/chain20_release.yaml -o "$d/c1" --quiet --set run.t_end="$H"
 "$BD" run "$d/c1/restart.yaml" -o "$d/c2" --quiet --set run.t_end="$T"
 cmp_last "$d/c0/history.csv" "$d/c2/history.csv" "chain20 continued at $H s" 1e-6 || fail "the continued chain drifts"
-# an interrupted run leaves a restart.yaml that continues it
-set +e
-timeout --preserve-status -s INT 1 "$BD" run cases/spinup_spatial.yaml -o "$d/s1" --quiet --set run.vtk_interval=0; rc=$?
-set -e
-if [ "$rc" -eq 130 ]; then
-  grep -q '"exit": "interrupted"' "$d/s1/summary.json" || fail "the interrupted run's summary"
-  [ -s "$d/s1/restart.yaml" ] || fail "the interrupted run left no restart.yaml"
-  "$BD" run "$d/s1/restart.yaml" -o "$d/s2" --quiet
-  "$BD" run cases/spinup_spatial.yaml -o "$d/s0" --quiet --set run.vtk_interval=0
-  cmp_last "$d/s0/history.csv" "$d/s2/history.csv" "spin-up interrupted at $(sed -n 's/^  t_start: //p' "$d/s1/restart.yaml") s and continued" 1e-6 \
-    || fail "the run continued after SIGINT drifts"
-else
-  echo "the spin-up ended (exit $rc) before SIGINT reached it: the interrupted restart not tried"
-fi
+# an interrupted run leaves a restart.yaml that continues it: SIGINT once the
+# run is under way (rows on disk), sent as timeout(1) sends it (to the process
+# and then to its process group: the same request twice)
+"$BD" run cases/spinup_spatial.yaml -o "$d/s1" --quiet --set run.vtk_interval=0 --set run.t_end=100000 2> "$d/s1.err" &
+pid=$!
+i=0
+while [ $i -lt 600 ] && kill -0 $pid 2> /dev/null && [ "$(cat "$d/s1/.history.csv.tmp" 2> /dev/null | wc -l)" -lt 5 ]; do sleep 0.05; i=$((i + 1)); done
+kill -INT $pid; kill -INT $pid
+rc=0; wait $pid || rc=$?
+[ "$rc" -eq 130 ] || fail "the spin-up interrupted by SIGINT: exit $rc, expected 130: $(cat "$d/s1.err")"
+grep -q '"exit": "interrupted"' "$d/s1/summary.json" || fail "the interrupted run's summary"
+[ -s "$d/s1/restart.yaml" ] || fail "the interrupted run left no restart.yaml"
+ts=$(sed -n 's/^  t_start: //p' "$d/s1/restart.yaml")
+te=$(awk -v t="$ts" 'BEGIN { print t + 50 }')
+"$BD" run "$d/s1/restart.yaml" -o "$d/s2" --quiet --set run.t_end="$te"
+"$BD" run cases/spinup_spatial.yaml -o "$d/s0" --quiet --set run.vtk_interval=0 --set run.t_end="$te"
+cmp_last "$d/s0/history.csv" "$d/s2/history.csv" "spin-up interrupted at $ts s and continued to $te s" 1e-6 \
+  || fail "the run continued after SIGINT drifts"
