@@ -17,7 +17,7 @@ int bd_model_validate(const bd_model *m, char *err, size_t errlen, int *body) {
     double rows = floor(span / dt) + 2;
     if (rows > BD_MAXROWS) {
       snprintf(err, errlen,
-               "run.output_interval: expected at most %d history rows, got %.4g rows (%.9g s from %.9g s to "
+               "run.output_interval: expected at most %d history rows, got %.15g rows (%.9g s from %.9g s to "
                "%.9g s every %g s): give a larger output_interval",
                BD_MAXROWS, rows, span, m->t_run, m->t_end, dt);
       return -1;

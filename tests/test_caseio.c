@@ -1408,7 +1408,7 @@ START_TEST(test_model_limits) {
   } lim[] = {
       {"tests/bad/singular_point_mass.yaml", "7:7", "chain.bodies[1]", "singular mass matrix at the initial state", 1},
       {"tests/bad/output_rows.yaml", "5:36", "run.output_interval",
-       "expected at most 1000000 history rows, got 1e+08 rows", -1},
+       "expected at most 1000000 history rows, got 100000002 rows", -1},
   };
   for (size_t i = 0; i < sizeof lim / sizeof lim[0]; i++) {
     char err[ERRLEN], msg[ERRLEN], want[ERRLEN];

@@ -119,7 +119,7 @@ echo "ok  earlier run's shapes.csv, ParaView frames and plots removed, the user'
 rc_of "$BD" check $P --set run.t_end=600 --set run.output_interval=1e-300
 want 2 "run.output_interval: expected a number from 1e-09" "output_interval 1e-300"
 rc_of "$BD" check $P --set run.t_end=100 --set run.output_interval=1e-6
-want 2 "expected at most 1000000 history rows, got 1e+08 rows" "output rows capped, count named"
+want 2 "expected at most 1000000 history rows, got 100000002 rows" "output rows capped, count named"
 rc_of "$BD" check $W --set run.rtol=1e308 --set run.atol=1e308
 want 2 "run.rtol: expected a number from 1e-15 to 0.01" "tolerances 1e308"
 rc_of "$BD" check $W --set beam.rho=1e-320
