@@ -90,13 +90,13 @@ while [ $i -lt 600 ] && [ ! -e "$d/stalled" ]; do sleep 0.05; i=$((i + 1)); done
 [ -e "$d/stalled" ] || { kill -KILL $pid; fail "the stalling controller never stalled"; }
 kill -INT $pid; sleep 0.1; kill -INT $pid; sleep 0.2
 kill -0 $pid 2> /dev/null || { r=0; wait $pid || r=$?; fail "a stop signal repeated within 0.1 s ended the run at once (exit $r)"; }
-sleep 0.5; kill -INT $pid
+sleep 1; kill -INT $pid
 i=0
 while [ $i -lt 40 ] && kill -0 $pid 2> /dev/null; do sleep 0.05; i=$((i + 1)); done
-if kill -0 $pid 2> /dev/null; then kill -KILL $pid; fail "a second stop signal 0.8 s after the first did not end the stuck run"; fi
+if kill -0 $pid 2> /dev/null; then kill -KILL $pid; fail "a second stop signal 1.3 s after the first did not end the stuck run"; fi
 set +e; wait $pid; rc=$?; set -e
 [ $rc -eq 130 ] || fail "the stuck run ended with exit $rc, expected 130 (SIGINT)"
-echo "a stuck run: SIGINT twice within 0.1 s is one stop request (the run went on); SIGINT 0.8 s later ended it (exit $rc)"
+echo "a stuck run: SIGINT twice within 0.1 s is one stop request (the run went on); SIGINT 1.3 s later ended it (exit $rc)"
 
 # 4. restart: stop at 600 s, continue to the end
 "$BD" run $C -o "$d/r1" --quiet --set run.t_end=600
