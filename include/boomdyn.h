@@ -363,6 +363,10 @@ int bd_deploy_initial_links(const bd_model *m);
  * Right-hand limits of the deployment rates (bd_instant_at_side: either side). */
 void bd_instant_at(const bd_model *m, double t, int n, bd_instant *in);
 void bd_instant_at_side(const bd_model *m, double t, int n, int side, bd_instant *in);
+/* The same for a run's state: with deployment.law feedback d, d' from
+ * lx = (l, l') and d'' = ldd, otherwise the prescribed law's (lx, ldd unused). */
+void bd_instant_of_state(const bd_model *m, double t, int n, int side, const double *lx, double ldd,
+                         bd_instant *in);
 /* Links out at time t as the run's events give them (for accel/check --t). */
 int bd_deploy_links_at(const bd_model *m, double t);
 /* Links in the phase that contains the final length (no event fires in it). */

@@ -75,14 +75,6 @@ void bd_control_free(bd_control *c) {
 
 static double clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
 
-/* The instant before the control's l'' and thrust: the deployment from the
- * state (feedback) or its prescribed law, no thrust. */
-static void base_instant(const bd_model *m, double t, int n, int side, const double lx[2], double ldd,
-                         bd_instant *in) {
-  if (m->feedback) bd_instant_fill(m, t, n, lx[0] - n * m->L, lx[1], ldd, in);
-  else bd_instant_at_side(m, t, n, side, in);
-}
-
 /* the thrust F (B basis, at the tip) into the instant: body 1's basis, at
  * its mass centre with the moment of the offset (the tip is L b1 + r2 from it) */
 static void put_thrust(const bd_model *m, const double C_B1[9], const double F[3], bd_instant *in) {
@@ -105,7 +97,7 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
                        bd_control_out *out, char *err, size_t errlen) {
   const bd_control_spec *k = &m->ctl;
   const int N = n * m->dpj;
-  base_instant(m, t, n, side, lx, 0.0, in);
+  bd_instant_of_state(m, t, n, side, lx, 0.0, in); /* before the law's l'' and thrust */
   memset(out, 0, sizeof *out);
   double C_B1[9], F[3] = {0, 0, 0}, *tip = c->ends, *vtip = c->vends;
   int tipk = k->thruster || k->plugin;
@@ -129,7 +121,7 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
     v3_copy(v.root_moment, ws->root_moment);
     if (m->feedback) {
       bd_instant i1;
-      base_instant(m, t, n, side, lx, 1.0, &i1);
+      bd_instant_of_state(m, t, n, side, lx, 1.0, &i1);
       if (pass(m, ws, &i1, q, u, c->u1, &a1)) return -1;
     } else {
       a1 = a0; /* prescribed: l'' is not the controller's */
@@ -177,7 +169,7 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
   } else if (m->feedback && k->law == BD_CTL_TENSION) {
     /* the tension T = -axial at A with the thrust acting: T(l'') = -(a0 + c l''), solved for T = T_cmd */
     bd_instant i1;
-    base_instant(m, t, n, side, lx, 1.0, &i1);
+    bd_instant_of_state(m, t, n, side, lx, 1.0, &i1);
     if (tipk) { put_thrust(m, C_B1, F, in); put_thrust(m, C_B1, F, &i1); }
     if (pass(m, ws, in, q, u, c->u0, &a0)) return -1;
     double F0[3], M0[3];
@@ -207,7 +199,7 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
     }
   }
   /* the instant with l'' and the thrust */
-  if (m->feedback) base_instant(m, t, n, side, lx, ldd, in);
+  if (m->feedback) bd_instant_of_state(m, t, n, side, lx, ldd, in);
   if (tipk) put_thrust(m, C_B1, F, in);
   out->ldd = in->ddd;
   v3_copy(out->thrust, F);

@@ -58,6 +58,12 @@ void bd_instant_at_side(const bd_model *m, double t, int n, int side, bd_instant
   bd_instant_fill(m, t, n, l - n * m->L, ld, ldd, in);
 }
 
+void bd_instant_of_state(const bd_model *m, double t, int n, int side, const double *lx, double ldd,
+                         bd_instant *in) {
+  if (m->feedback) bd_instant_fill(m, t, n, lx[0] - n * m->L, lx[1], ldd, in);
+  else bd_instant_at_side(m, t, n, side, in);
+}
+
 void bd_instant_at(const bd_model *m, double t, int n, bd_instant *in) {
   bd_instant_at_side(m, t, n, +1, in);
 }

@@ -115,14 +115,24 @@ static double now(void) {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* components after q, u in the solver's vector, and its length */
-static int nx_of(const sim *s) { return 2 + (s->m->controlled ? 1 : 0) + (s->m->feedback ? 2 : 0); }
+/* components after q, u in the solver's vector: the integrals outside the
+ * error test (W_in, D, the impulse), then l, l'; and the vector's length */
+static int nquad_of(const sim *s) { return 2 + (s->m->controlled ? 1 : 0); }
+static int nx_of(const sim *s) { return nquad_of(s) + (s->m->feedback ? 2 : 0); }
 static int ny_of(const sim *s) { return 2 * s->N + nx_of(s); }
 /* l, l' in a state of the solver's layout (feedback), else NULL */
 static const double *xlen(const sim *s, const double *y) { return s->m->feedback ? y + 2 * s->N + X_LEN : NULL; }
 /* s->y's l, l' from s->lx (after an event changed N, or at a start) */
 static void put_lx(sim *s) {
   if (s->m->feedback) { s->y[2 * s->N + X_LEN] = s->lx[0]; s->y[2 * s->N + X_LEN + 1] = s->lx[1]; }
+}
+/* The solver's vector from s->y and s->lx, the integrals from zero (a build
+ * or re-init: they count from W0, D0, I0) */
+static void load_solver_vector(sim *s) {
+  double *yv = N_VGetArrayPointer(s->yv);
+  put_lx(s);
+  memcpy(yv, s->y, (size_t)ny_of(s) * sizeof(double));
+  for (int i = 2 * s->N; i < 2 * s->N + nquad_of(s); i++) yv[i] = 0.0;
 }
 static int side_at(const sim *s, double t) { return t >= s->tseg_end ? -1 : +1; }
 
@@ -136,8 +146,7 @@ static void instant(const sim *s, double t, bd_instant *in) {
  * and thrust: d, d' from x = (l, l') of a feedback deployment, else from the
  * prescribed law (x unused).  Positions, velocities, energies, the remap. */
 static void kin_instant(const sim *s, double t, int n, const double *x, int side, bd_instant *in) {
-  if (s->m->feedback) bd_instant_fill(s->m, t, n, x[0] - n * s->m->L, x[1], 0.0, in);
-  else bd_instant_at_side(s->m, t, n, side, in);
+  bd_instant_of_state(s->m, t, n, side, x, 0.0, in);
 }
 
 /* The deployed length at t: the state's (feedback), else the law's. */
@@ -400,14 +409,10 @@ static int solver_build(sim *s, double t) {
   s->vtmp2 = N_VNew_Serial(ny, s->ctx);
   s->atol = N_VNew_Serial(ny, s->ctx);
   if (!s->yv || !s->vtmp || !s->vtmp2 || !s->atol) return -1;
-  double *yv = N_VGetArrayPointer(s->yv), *at = N_VGetArrayPointer(s->atol);
-  put_lx(s);
-  memcpy(yv, s->y, (size_t)ny * sizeof(double));
+  double *at = N_VGetArrayPointer(s->atol);
+  load_solver_vector(s);
   for (int i = 0; i < ny; i++) at[i] = r->atol; /* q, u; l, l' of a feedback deployment */
-  for (int i = n2; i < n2 + 2 + (m->controlled ? 1 : 0); i++) {
-    yv[i] = 0.0;
-    at[i] = 1e300; /* W_in, D, the impulse: outside the error test */
-  }
+  for (int i = n2; i < n2 + nquad_of(s); i++) at[i] = 1e300; /* W_in, D, the impulse: outside the error test */
   /* fused vector operations: CVODE's linear combinations in one pass (its
    * work vectors are cloned from yv) */
   if (N_VEnableFusedOps_Serial(s->yv, SUNTRUE)) return -1;
@@ -488,10 +493,7 @@ static int solver_build(sim *s, double t) {
 /* A corner of the prescribed motion with the same chain: restart CVODE's
  * history there (state and work carried over). */
 static int solver_restart(sim *s, double t) {
-  double *yv = N_VGetArrayPointer(s->yv);
-  put_lx(s);
-  memcpy(yv, s->y, (size_t)ny_of(s) * sizeof(double));
-  for (int i = 2 * s->N; i < 2 * s->N + 2 + (s->m->controlled ? 1 : 0); i++) yv[i] = 0.0;
+  load_solver_vector(s);
   collect_stats(s); /* a re-init zeroes the solver's counters */
   if (ode_reinit(s, t) != CV_SUCCESS) return -1;
   s->qvalid = 1;
