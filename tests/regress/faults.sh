@@ -64,11 +64,7 @@ grep -q '"exit": "completed"' "$d/summary.json"
 for sig in INT TERM HUP; do
   "$BD" run cases/chain20_release.yaml --set run.t_end=1000 -o "$d" --quiet 2> "$tmp/e.txt" &
   pid=$!
-  # wait until it is well under way: rows in the temporary history
-  i=0
-  while [ $i -lt 600 ] && kill -0 $pid 2> /dev/null && [ "$(cat "$d/.history.csv.tmp" 2> /dev/null | wc -l)" -lt 5 ]; do
-    sleep 0.05; i=$((i + 1))
-  done
+  wait_rows "$d" $pid # until it is well under way
   kill -$sig $pid
   set +e; wait $pid; rc=$?; set -e
   case $sig in INT) n=2 ;; TERM) n=15 ;; HUP) n=1 ;; esac

@@ -17,4 +17,12 @@ col_last() { awk -F, -v name="$2" 'NR==1{for(i=1;i<=NF;i++) if($i==name) c=i; ne
 # max |column NAME| over rows with column T in [t0, t1]
 col_absmax() { awk -F, -v name="$2" -v t0="$3" -v t1="$4" 'NR==1{for(i=1;i<=NF;i++) if($i==name) c=i; next}
   $1>=t0 && $1<=t1 && $c!="" {v=$c<0?-$c:$c; if(v>m)m=v} END{printf "%.9g\n", m}' "$1"; }
+# wait, at most 30 s, while the run PID goes on and its DIR/.history.csv.tmp
+# has fewer than 5 lines (a run well under way, rows on disk)
+wait_rows() { # dir pid
+  _i=0
+  while [ $_i -lt 600 ] && kill -0 "$2" 2> /dev/null && [ "$(cat "$1/.history.csv.tmp" 2> /dev/null | wc -l)" -lt 5 ]; do
+    sleep 0.05; _i=$((_i + 1))
+  done
+}
 within() { awk -v a="$1" -v b="$2" -v tol="$3" 'BEGIN{d=(a-b)/b; if(d<0)d=-d; exit !(d<=tol)}'; }

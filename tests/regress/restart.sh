@@ -36,8 +36,7 @@ cmp_last "$d/c0/history.csv" "$d/c2/history.csv" "chain20 continued at $H s" 1e-
 # and then to its process group: the same request twice)
 "$BD" run cases/spinup_spatial.yaml -o "$d/s1" --quiet --set run.vtk_interval=0 --set run.t_end=100000 2> "$d/s1.err" &
 pid=$!
-i=0
-while [ $i -lt 600 ] && kill -0 $pid 2> /dev/null && [ "$(cat "$d/s1/.history.csv.tmp" 2> /dev/null | wc -l)" -lt 5 ]; do sleep 0.05; i=$((i + 1)); done
+wait_rows "$d/s1" $pid
 kill -INT $pid; kill -INT $pid
 rc=0; wait $pid || rc=$?
 [ "$rc" -eq 130 ] || fail "the spin-up interrupted by SIGINT: exit $rc, expected 130: $(cat "$d/s1.err")"
