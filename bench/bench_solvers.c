@@ -74,7 +74,7 @@ static int psetup(double t, N_Vector yv, N_Vector fy, int jok, int *jcur, double
   bd_instant in;
   bd_instant_at(s->m, t, s->n, &in);
   for (int k = 0; k < s->N; k++) {
-    double kk = (s->m->joint[k] == in.n) ? in.kroot : s->m->stiff[k];
+    double kk = bd_joint_stiffness(s->m, &in, k);
     s->kk[k] = kk;
     s->arm[k] = gamma * (s->m->damp[k] + s->m->beta * kk) + gamma * gamma * kk;
   }

@@ -3,6 +3,8 @@
 name: beam_static
 beam:
   model: planar
+  mass_model: lumped      # the paper's model (Eq. 1); the default is distributed
+  root_segment: paper     # OA massless, root spring Eq. 2d; the default is smooth (docs/theory.md 5.4)
   links: 5
   segment_length: 1.0
   rho: 0.1

@@ -29,6 +29,8 @@
 name: oscillating_base
 beam:
   model: planar
+  mass_model: lumped      # the paper's model (Eq. 1); the default is distributed
+  root_segment: paper     # OA massless, root spring Eq. 2d; the default is smooth (docs/theory.md 5.4)
   segment_length: 0.1
   rho: 0.2
   EI: 295

@@ -8,6 +8,8 @@
 name: spatial_deployment
 beam:
   model: spatial
+  mass_model: lumped      # the paper's model (Eq. 1); the default is distributed
+  root_segment: paper     # OA massless, root spring Eq. 2d; the default is smooth (docs/theory.md 5.4)
   segment_length: 5.0
   rho: 0.3644
   E: 1.96491e10

@@ -60,7 +60,10 @@ typedef struct bd_beam_spec {
   double tip_inertia[3]; /* its central principal inertia (b1, b2, b3 of link 1), kg m^2 */
   double tip_force[3];   /* constant force on the tip, link 1's basis (a follower load), N */
   int mass_distributed;  /* beam.mass_model: 0 lumped (the paper's particle at each link's
-                          * outer end), 1 distributed (mass centre at mid-link, rho L^3/12) */
+                          * outer end), 1 distributed (mass centre at mid-link, rho L^3/12; the default) */
+  int root_paper;        /* beam.root_segment: 0 smooth (the default: OA carries rho d, the exiting
+                          * link's compliance grows from zero, loads at the exit O; docs/theory.md 5.4),
+                          * 1 paper (OA massless, the root spring of Eq. 2d, loads at the root hinge) */
   int modes;             /* --method modal: shape functions per field (Eq. 17), 1..BD_MAXMODES, 0: 3 */
 } bd_beam_spec;
 
@@ -270,6 +273,8 @@ typedef struct bd_model {
   double L, rho, EI, k1, shear_flex; /* shear_flex = 1/(kappa A G), 0 without shear */
   double beta;           /* stiffness-proportional hinge damping (s): c = damp + beta k */
   int distributed;       /* beam.mass_model distributed: link mass centres at mid-link */
+  int smooth;            /* beam.root_segment smooth on a deploying beam (docs/theory.md 5.4) */
+  double tip_mass, tip_inertia[3]; /* the beam's tip body (beam.tip), as given */
   double r1_root[3];     /* beams: r1 of the root body (k = N - 1), always 0: the root
                           * hinge is at A whichever body is the root (bd_r1) */
   /* base */
@@ -326,7 +331,12 @@ int bd_model_validate(const bd_model *m, char *err, size_t errlen, int *body);
 
 /* Beam stiffness (docs/theory.md 2, Eqs. 2 and 18 with the derived k2). */
 double bd_beam_k2(const bd_model *m, int n);
+/* Stiffness of the root joint n (which = 0) and of joint n - 1 (which = 1) at
+ * anchor distance d, and its derivative in d (kd, may be NULL).  Paper: Eq. 2d
+ * and k1.  Smooth root: the C1 compliance law of docs/theory.md 5.4. */
 double bd_beam_root_stiffness(const bd_model *m, int n, double d);
+double bd_beam_joint_stiffness_d(const bd_model *m, int n, double d, int which, double *kd);
+#define BD_BIRTH_EPS 1e-3 /* smooth root: the compliance a joint is born with at the exit, eps L/EI */
 
 /* ------------------------------------------------------------- the instant --- */
 /* Everything the right-hand side needs about time t besides the state. */
@@ -341,6 +351,8 @@ typedef struct bd_instant {
   double aO[3], vO[3];   /* acceleration, velocity of O, B basis */
   double g[3];           /* gravity, B basis */
   double kroot;          /* stiffness of the root joint's hinges (beams) */
+  double knext;          /* stiffness of joint n - 1's hinges (beams; k1 but with the smooth root) */
+  double kroot_dot, knext_dot; /* their rates, d/dt through d' (the energy balance) */
   int thrust;            /* tip_force/tip_torque act (a thruster or plugin, issue 13) */
   double tip_force[3], tip_torque[3]; /* on body 1 at its mass centre, body-1 basis */
 } bd_instant;
@@ -455,6 +467,20 @@ int bd_ordern_factor(const bd_model *m, bd_work *ws, const bd_instant *in, const
                      const double *armature);
 void bd_ordern_solve(const bd_model *m, bd_work *ws, int N, const double *tau, double *x);
 
+/* Stiffness of body k's hinge at the instant: a beam's root joint n and
+ * joint n - 1 depend on d (bd_beam_joint_stiffness_d), the others are fixed. */
+static inline double bd_joint_stiffness(const bd_model *m, const bd_instant *in, int k) {
+  if (!m->dpj) return m->stiff[k];
+  int j = m->joint[k];
+  return j == in->n ? in->kroot : j == in->n - 1 ? in->knext : m->stiff[k];
+}
+/* its rate d/dt (through d') */
+static inline double bd_joint_stiffness_rate(const bd_model *m, const bd_instant *in, int k) {
+  if (!m->dpj) return 0.0;
+  int j = m->joint[k];
+  return j == in->n ? in->kroot_dot : j == in->n - 1 ? in->knext_dot : 0.0;
+}
+
 /* Hinge torque applied by i on k (docs/theory.md 1.2): -k (q - rest) - c u. */
 double bd_hinge_torque(const bd_model *m, const bd_instant *in, int k,
                        double q, double u);
@@ -551,6 +577,11 @@ typedef struct bd_obs {
   double energy_residual;            /* E - E(t0) - work_in + dissipated - energy_jumps */
 } bd_obs;
 
+/* The wrench the base applies at the exit O on the beam outside it, from the
+ * wrench F, M (at the root hinge A, B basis) on the chain: adds the inertia and
+ * weight of the segment OA, rho d (docs/theory.md 5.4).  B basis, about O. */
+void bd_exit_wrench(const bd_model *m, const bd_instant *in, const double F[3], const double M[3], double FO[3],
+                    double MO[3]);
 typedef struct bd_observer bd_observer;
 bd_observer *bd_observer_alloc(int nmax);
 void bd_observer_free(bd_observer *o);

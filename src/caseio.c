@@ -988,6 +988,15 @@ static int h_mass_model(cx *c, yaml_node_t *v, const char *p, void *b, const fld
   return 0;
 }
 
+static const char *const root_segment_names[] = {"smooth", "paper"};
+static int h_root_segment(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  int k;
+  UNUSED(f);
+  if (get_enum(c, v, p, root_segment_names, NF(root_segment_names), &k)) return 2;
+  ((bd_beam_spec *)b)->root_paper = k;
+  return 0;
+}
+
 static const fld beam_tab[] = {
     {"model", h_model, 0, CN_ANY, 0, 0, NULL, 0},
     BEAMF("links", h_links, links, CN_ANY, 0, 0), /* required without a deployment: h_beam */
@@ -1002,6 +1011,7 @@ static const fld beam_tab[] = {
     BEAMF("modes", h_modes, modes, CN_ANY, 0, 0),
     {"tip", h_map, 0, CN_ANY, 0, 0, tip_tab, NF(tip_tab)},
     {"mass_model", h_mass_model, 0, CN_ANY, 0, 0, NULL, 0},
+    {"root_segment", h_root_segment, 0, CN_ANY, 0, 0, NULL, 0},
 };
 
 static int h_beam(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {

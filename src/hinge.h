@@ -5,7 +5,7 @@
 #define BD_HINGE_H
 #include "boomdyn.h"
 static inline double hinge_torque(const bd_model *m, const bd_instant *in, int k, double q, double u) {
-  double kk = (m->dpj && m->joint[k] == in->n) ? in->kroot : m->stiff[k];
+  double kk = bd_joint_stiffness(m, in, k);
   return -kk * (q - m->rest[k]) - (m->damp[k] + m->beta * kk) * u;
 }
 #endif

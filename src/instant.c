@@ -43,7 +43,13 @@ void bd_instant_fill(const bd_model *m, double t, int n, double d, double dd, do
     double C[9];
     if (bd_base_attitude(m, t, C) == 0) m3_tmulv(in->g, C, m->gravity);
   }
-  in->kroot = m->dpj ? bd_beam_root_stiffness(m, n, d) : 0.0;
+  if (m->dpj) { /* the springs that depend on d (Eq. 2d, or the smooth root) */
+    double kd;
+    in->kroot = bd_beam_joint_stiffness_d(m, n, d, 0, &kd);
+    in->kroot_dot = kd * dd;
+    in->knext = bd_beam_joint_stiffness_d(m, n, d, 1, &kd);
+    in->knext_dot = kd * dd;
+  }
 }
 
 void bd_instant_fixed(const bd_model *m, double t, bd_instant *in) {

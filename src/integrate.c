@@ -274,7 +274,7 @@ static int psetup(double t, N_Vector yv, N_Vector fy, int jok, int *jcur, double
   bd_instant in;
   kin_instant(s, t, s->n, xlen(s, y), side_at(s, t), &in); /* the mass matrix: no l'', no thrust */
   for (int k = 0; k < s->N; k++) {
-    double kk = (s->m->dpj && s->m->joint[k] == in.n) ? in.kroot : s->m->stiff[k];
+    double kk = bd_joint_stiffness(s->m, &in, k);
     s->tmp2[k] = kk;
     s->arm[k] = gamma * (s->m->damp[k] + s->m->beta * kk) + gamma * gamma * kk;
   }
@@ -851,6 +851,32 @@ static void warn(bd_run_result *r, const char *fmt, double a, double b) {
 
 /* ---- the run ---------------------------------------------------------------- */
 
+/* The smooth root (docs/theory.md 5.4): the joint born at the exit takes the
+ * moment the exit held the beam with, at its (stiff) birth stiffness: its
+ * angle q = -M_O . lambda / k, and joint n's angle gives it back, so every
+ * link but the new one keeps its direction (the old links move by L q, at
+ * most 1.5 eps L^2 |M_O| / EI).  s->y holds the state before the event (nb
+ * links, Nb bodies), s->ynew the state after it. */
+static void birth(sim *s, double t, int nb, int Nb) {
+  const bd_model *m = s->m;
+  bd_instant in;
+  s->n = nb; /* the instant and pass of the chain before the event */
+  s->N = Nb;
+  int rc = sim_instant(s, t, s->y, +1, &in, s->tmp, NULL);
+  s->n = nb + 1;
+  s->N = s->n * m->dpj;
+  double k = bd_beam_joint_stiffness_d(m, s->n, 0.0, 0, NULL);
+  if (rc || !(k > 0)) return; /* a tether, or no pass: the paper's q = 0 */
+  double FO[3], MO[3];
+  bd_exit_wrench(m, &in, s->ws->root_force, s->ws->root_moment, FO, MO);
+  for (int a = 0; a < m->dpj; a++) { /* the new root hinges, axes in B at zero angles */
+    int kn = s->N - 1 - a, ko = Nb - 1 - a;
+    double qb = -v3_dot(MO, &m->axis[3 * kn]) / k;
+    s->ynew[kn] = qb;
+    s->ynew[ko] -= qb;
+  }
+}
+
 /* Extrusion at t: a link comes out (n -> n + 1, new root link at q = u = 0). */
 static void extrude(sim *s, bd_output *out, double t) {
   int nb = s->n, Nb = s->N;
@@ -859,6 +885,7 @@ static void extrude(sim *s, bd_output *out, double t) {
   s->n++;
   s->N = s->n * s->m->dpj;
   bd_extrude_state(Nb, s->y, s->N, s->ynew);
+  if (s->m->smooth) birth(s, t, nb, Nb);
   memcpy(s->y, s->ynew, 2 * (size_t)s->N * sizeof(double));
   put_lx(s);
   ok = ok && !energy(s, t, +1, &E1);

@@ -98,9 +98,9 @@ bd_modal *bd_modal_alloc(const bd_model *m, char *err, size_t errlen) {
   md->nz = md->shear ? 2 * md->n : md->n;
   md->mu = m->rho;
   md->muI = m->A_section > 0 ? m->rho * m->I_section / m->A_section : 0.0;
-  md->Mt = m->mass[0] - m->rho * m->L; /* the tip body added to particle 1 (model.c) */
+  md->Mt = m->tip_mass; /* the tip body (beam.tip) */
   if (md->Mt < 0) md->Mt = 0;
-  md->Jt = m->inertia[8];
+  md->Jt = m->tip_inertia[2];
   md->ft = m->force[1];
   md->EI = m->EI;
   md->kGA = md->shear ? 1.0 / m->shear_flex : 0.0;

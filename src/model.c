@@ -13,6 +13,7 @@ void bd_spec_init(bd_spec *s) {
   memset(s, 0, sizeof *s);
   s->kind = BD_CHAIN;
   s->beam.EI = -1.0; /* not given */
+  s->beam.mass_distributed = 1; /* the defaults: the second-order model (docs/theory.md 5.4) */
   s->rot.omega[2] = 1.0;
   s->anchor_dir[0] = 1.0;
   m3_identity(s->C_NB0);
@@ -101,10 +102,45 @@ double bd_beam_k2(const bd_model *m, int n) {
   return n * L / (L * L * (3.0 * n - 1.0) / (6.0 * m->EI) + m->shear_flex);
 }
 
-/* Eq. (2d): the root spring interpolated in d. */
+/* Stiffness of the root joint (which = 0) or of joint n - 1 (which = 1) at
+ * anchor distance d, and its derivative in d.
+ * Paper (Eq. 2d): k_n = k2 + (k1 - k2) d / L, joint n - 1 keeps k1.
+ * Smooth root (docs/theory.md 5.4), compliances c = 1/k in units L/EI, x = d/L:
+ *   c_n     = eps (1 - 3x^2 + 2x^3) + 3.5 x^2 - 2 x^3     (n >= 2)
+ *   c_{n-1} = 1.5 + x - 3.5 x^2 + 2 x^3
+ *   c_1     = 1/3 + 4x/3 - x^2/6                           (n = 1)
+ * The joint born at the exit starts stiff (c = eps) with zero rate, c_n and
+ * c_{n-1} join each other and k1 with their slopes at d = 0 and d = L (no
+ * kink in the stiffness across a link event), and c_n + c_{n-1} = x + 1.5
+ * (+ eps near the birth): the compliance of the material from O to the
+ * middle of link n - 1. */
+double bd_beam_joint_stiffness_d(const bd_model *m, int n, double d, int which, double *kd) {
+  if (kd) *kd = 0.0;
+  if (!m->smooth) {
+    if (which) return m->k1;
+    double k2 = bd_beam_k2(m, n);
+    if (kd) *kd = (m->k1 - k2) / m->L;
+    return k2 + (m->k1 - k2) * d / m->L;
+  }
+  if (m->EI <= 0.0) return 0.0; /* a tether: no springs */
+  const double L = m->L, x = d / L, e = BD_BIRTH_EPS;
+  double c, cx; /* compliance in L/EI and its x-derivative */
+  if (which && n <= 1) return m->k1;
+  if (n <= 1) {
+    c = 1.0 / 3.0 + 4.0 / 3.0 * x - x * x / 6.0, cx = 4.0 / 3.0 - x / 3.0;
+  } else if (which) {
+    c = 1.5 + x - 3.5 * x * x + 2.0 * x * x * x, cx = 1.0 - 7.0 * x + 6.0 * x * x;
+  } else {
+    c = e * (1.0 - 3.0 * x * x + 2.0 * x * x * x) + 3.5 * x * x - 2.0 * x * x * x;
+    cx = (7.0 - 6.0 * e) * x - (6.0 - 6.0 * e) * x * x;
+  }
+  double k = m->EI / (L * c);
+  if (kd) *kd = -k * cx / (c * L); /* dk/dd = -(EI/L) c_x / (L c^2) */
+  return k;
+}
+
 double bd_beam_root_stiffness(const bd_model *m, int n, double d) {
-  double k2 = bd_beam_k2(m, n);
-  return k2 + (m->k1 - k2) * d / m->L;
+  return bd_beam_joint_stiffness_d(m, n, d, 0, NULL);
 }
 
 static int compile_chain(const bd_spec *s, bd_model *m, char *err, size_t errlen) {
@@ -215,6 +251,15 @@ static int compile_beam(const bd_spec *s, bd_model *m, char *err, size_t errlen)
     if (first && b->mass_distributed) v3_set(&m->r1[3 * k], 0.5 * b->L, 0, 0);
   }
   m->distributed = b->mass_distributed;
+  m->tip_mass = b->tip_mass;
+  for (int i = 0; i < 3; i++) m->tip_inertia[i] = b->tip_inertia[i];
+  /* the smooth root concerns the exit: a beam that deploys (a fixed-length
+   * beam keeps the tip-load-exact k2 of Eq. 18b at its root) */
+  m->smooth = !b->root_paper && s->deploy.law != BD_DEPLOY_NONE;
+  if (m->smooth && m->shear_flex > 0) {
+    snprintf(err, errlen, "beam.shear needs beam.root_segment: paper (the smooth root has no shear law yet)");
+    return -1;
+  }
   if (b->mass_distributed) {
     /* link 1 with a tip mass at its outer end: one body, the common mass
      * centre c from hinge 1, the parallel-axis inertia; the tip force acts
@@ -467,8 +512,12 @@ void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {
             in->n, m->L, m->rho, m->EI);
     fprintf(out, "k1 = EI/L: %.9g N m/rad\nk2 (derived, Eq. 18b): %.9g N m/rad\n", m->k1, bd_beam_k2(m, in->n));
     if (m->shear_flex > 0) fprintf(out, "shear flexibility 1/(kappa A G): %.9g 1/N\n", m->shear_flex);
-    fprintf(out, "d: %.9g m  d': %.9g m/s  d'': %.9g m/s^2\nroot stiffness k_n (Eq. 2d): %.9g N m/rad\n",
-            in->d, in->dd, in->ddd, in->kroot);
+    fprintf(out, "mass model: %s; root segment: %s\n", m->distributed ? "distributed" : "lumped",
+            m->smooth ? "smooth (OA carries rho d; the exiting joint grows compliant; loads at O)"
+                      : "paper (OA massless; Eq. 2d; loads at the root hinge)");
+    fprintf(out, "d: %.9g m  d': %.9g m/s  d'': %.9g m/s^2\nroot stiffness k_n (%s): %.9g N m/rad\n",
+            in->d, in->dd, in->ddd, m->smooth ? "smooth root" : "Eq. 2d", in->kroot);
+    if (m->smooth && in->n > 1) fprintf(out, "joint n-1 stiffness: %.9g N m/rad\n", in->knext);
     fprintf(out, "length: %.9g m\n", in->n * m->L + in->d);
   }
   if (m->deploying) {
@@ -496,7 +545,7 @@ void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {
   fprintf(out, "%5s %5s %12s %24s %14s %12s\n", "body", "joint", "mass", "axis", "stiffness", "damping");
   for (int k = 0; k < in->N; k++) {
     const double *a = &m->axis[3 * k];
-    double kk = (m->dpj && m->joint[k] == in->n) ? in->kroot : m->stiff[k];
+    double kk = bd_joint_stiffness(m, in, k);
     fprintf(out, "%5d %5d %12.6g  [%6.3f %6.3f %6.3f] %14.6g %12.6g\n", k + 1, m->joint[k], m->mass[k],
             a[0], a[1], a[2], kk, m->damp[k]);
   }

@@ -59,7 +59,9 @@ static int probe_position(const bd_model *m, const bd_instant *in, const double 
 
 /* Work rate of the prescribed motion and the applied loads on the beam, and
  * the dissipation rate (docs/theory.md, Energy):
- *   dE/dt = F.v_H + M.w_B + 1/2 k_n' sum_root (q - rest)^2 + P_applied + m g.v_O - sum c u^2
+ *   dE/dt = F.v_H + M.w_B + 1/2 sum_k k_k' (q - rest)^2 + P_applied + m g.v_O - sum c u^2
+ * (k_k' nonzero at the joints whose springs depend on d: the root, and joint
+ * n - 1 with the smooth root)
  * F, M: the wrench B applies on the root body at its hinge H (B basis);
  * o->pos, vel, om, C must hold the chain's kinematics when loads are applied. */
 static double power_terms(const bd_model *m, const bd_instant *in, const double *q, const double *u,
@@ -72,14 +74,12 @@ static double power_terms(const bd_model *m, const bd_instant *in, const double 
   }
   v3_addcross(vH, in->w, rOH);
   double P = v3_dot(F, vH) + v3_dot(M, in->w), Dis = 0, mtot = 0;
-  double kdot = m->dpj ? (m->k1 - bd_beam_k2(m, in->n)) * in->dd / m->L : 0.0;
   *applied = 0;
   for (int k = 0; k < N; k++) {
-    int root = m->dpj && m->joint[k] == in->n;
-    double kk = root ? in->kroot : m->stiff[k];
+    double kk = bd_joint_stiffness(m, in, k), kdot = bd_joint_stiffness_rate(m, in, k);
     double c = m->damp[k] + m->beta * kk, dq = q[k] - m->rest[k];
     Dis += c * u[k] * u[k];
-    if (root) P += 0.5 * kdot * dq * dq;
+    if (kdot != 0.0) P += 0.5 * kdot * dq * dq;
     mtot += m->mass[k];
     if (c != 0) *applied |= 1;
     const double *fk = &m->force[3 * k], *tk = &m->torque[3 * k];
@@ -120,6 +120,36 @@ static void tip_deflection(const bd_model *m, bd_obs *ob) {
   ob->tip_deflection = v3_norm(perp);
 }
 
+/* The wrench the base applies at the exit O on the beam outside it (the
+ * chain and the segment OA), from the wrench F, M it applies on the chain at
+ * the root hinge A (docs/theory.md 5.4): OA's material, rho per length, moves
+ * rigidly with B and outward at d' along e, with acceleration
+ *   a(x) = a_O + alpha x (x e) + w x (w x (x e)) + 2 w x (d' e) + d'' e,
+ * so  F_O = F + int_0^d rho (a - g) dx,
+ *     M_O = M + d e x F + int_0^d x e x rho (a - g) dx   (about O, B basis). */
+void bd_exit_wrench(const bd_model *m, const bd_instant *in, const double F[3], const double M[3], double FO[3],
+                    double MO[3]) {
+  const double *e = m->anchor_dir, d = in->d, rho = m->rho;
+  double a0[3], a1[3], ww[3], t[3];
+  /* a(x) = a0 + x a1 - g */
+  v3_cross(t, in->w, e);
+  v3_cross(ww, in->w, t);
+  v3_cross(a1, in->alpha, e);
+  for (int c = 0; c < 3; c++) {
+    a1[c] += ww[c];
+    a0[c] = in->aO[c] + in->ddd * e[c] - in->g[c] + 2.0 * in->dd * t[c];
+  }
+  double i0 = rho * d, i1 = rho * d * d / 2.0, i2 = rho * d * d * d / 3.0, s[3], r[3];
+  for (int c = 0; c < 3; c++) {
+    FO[c] = F[c] + i0 * a0[c] + i1 * a1[c];
+    s[c] = i1 * a0[c] + i2 * a1[c];
+    r[c] = d * e[c];
+  }
+  v3_cross(MO, r, F);
+  v3_addcross(MO, e, s);
+  for (int c = 0; c < 3; c++) MO[c] += M[c];
+}
+
 /* Root loads, base reaction and (pw) the work rate from an order-n pass made
  * at (in, q, u): its root wrench F, M and its hinge cosines and sines cs. */
 static void loads_of(const bd_model *m, const double *F, const double *M, const double *cs, bd_observer *o, int kin,
@@ -149,7 +179,22 @@ static void loads_of(const bd_model *m, const double *F, const double *M, const 
     ob->energy_ok = ob->conservative && v3_norm(in->w) == 0 && v3_norm(in->alpha) == 0 && v3_norm(in->aO) == 0 &&
                     v3_norm(in->vO) == 0 && in->dd == 0 && in->ddd == 0;
   }
-  if (m->dpj) { /* bending: the moment normal to the root link's axis */
+  if (m->smooth) { /* the loads at the exit O, where the deployer holds the beam */
+    double FO[3], MO[3];
+    bd_exit_wrench(m, in, F, M, FO, MO);
+    v3_copy(ob->root_force, FO);
+    v3_copy(ob->root_moment, MO);
+    ob->axial_force = v3_dot(FO, m->anchor_dir);
+    const double *ax = m->anchor_dir;
+    double Mt = v3_dot(MO, ax), Mb[3];
+    for (int c = 0; c < 3; c++) {
+      ob->base_force[c] = -FO[c];
+      ob->base_moment[c] = -MO[c];
+      Mb[c] = MO[c] - Mt * ax[c];
+    }
+    ob->root_moment_bending = v3_norm(Mb);
+    ob->root_stress = m->I_section > 0 ? ob->root_moment_bending * m->c_section / m->I_section : NAN;
+  } else if (m->dpj) { /* bending: the moment normal to the root link's axis */
     int b = (in->n - 1) * m->dpj; /* the root link (after the spatial intermediate) */
     double C[9], R[9], T[9];
     m3_identity(C);
@@ -272,7 +317,7 @@ int bd_observe(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant 
     double pv[3];
     v3_cross(pv, p, v);
     for (int c = 0; c < 3; c++) H[c] += mk * pv[c] + Jw[c];
-    double dq = q[k] - m->rest[k], kk = (m->dpj && m->joint[k] == in->n) ? in->kroot : m->stiff[k];
+    double dq = q[k] - m->rest[k], kk = bd_joint_stiffness(m, in, k);
     Vs += 0.5 * kk * dq * dq;
   }
   ob->kinetic = T;

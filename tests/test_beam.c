@@ -22,6 +22,7 @@ static bd_model *make_beam(int n, double L, double EI, double P, double kappa, d
   s.beam.kappa = kappa;
   s.beam.G = G;
   s.beam.area = area;
+  s.beam.mass_distributed = 0; /* the load on particle 1 is a tip load (statics: any mass model) */
   char err[256];
   bd_model *m = bd_model_compile(&s, err, sizeof err);
   ck_assert_msg(m != NULL, "%s", err);
@@ -82,6 +83,115 @@ START_TEST(k2_values) {
   ck_assert_double_eq_tol(bd_beam_root_stiffness(m, 3, 0.0), bd_beam_k2(m, 3), 1e-12);
   ck_assert_double_eq_tol(bd_beam_root_stiffness(m, 3, 2.0), 10.0 / 2.0, 1e-12); /* d = L: k1 */
   ck_assert_double_eq_tol(bd_beam_root_stiffness(m, 3, 1.0), 0.5 * (bd_beam_k2(m, 3) + 5.0), 1e-12);
+  bd_model_free(m);
+}
+END_TEST
+
+/* The smooth root (docs/theory.md 5.4) on a deploying beam: n links out and a
+ * rigid segment OA of length d, under a tip load, against Bernoulli-Euler for
+ * the whole length l = n L + d.  Worst relative deflection error over the
+ * particles and over d = 0, L/4, ..., L.  It must fall as 1/n^2; the paper's
+ * Eq. 2d root (massless OA, k_n from k2 to k1) falls as 1/n, its error being
+ * largest at d = L where OA's compliance is missing. */
+static double deploying_static_error(int n, int paper, double *worst_d) {
+  const double L = 0.8, EI = 250.0;
+  bd_spec s;
+  bd_spec_init(&s);
+  s.kind = BD_BEAM_PLANAR;
+  s.beam.L = L;
+  s.beam.rho = 0.7;
+  s.beam.EI = EI;
+  s.beam.mass_distributed = 0;
+  s.beam.root_paper = paper;
+  s.deploy.law = BD_DEPLOY_CONSTANT;
+  s.deploy.speed = 0.01;
+  s.deploy.start_length = n * L;
+  s.deploy.final_length = (n + 2) * L;
+  s.run.t_end = 1.0;
+  char err[256];
+  bd_model *m = bd_model_compile(&s, err, sizeof err);
+  ck_assert_msg(m != NULL, "%s", err);
+  bd_spec_free(&s);
+  double worst = 0;
+  for (int i = 0; i <= 4; i++) {
+    double d = 0.25 * i * L, l = n * L + d, P = 1e-5 * 3 * EI / (l * l);
+    m->force[1] = P;
+    bd_instant in;
+    bd_instant_fill(m, 0.0, n, d, 0.0, 0.0, &in);
+    double *q = calloc((size_t)n, sizeof *q), *pos = calloc(3 * (size_t)n, sizeof *pos);
+    tu_equilibrium(m, &in, q);
+    bd_chain_positions(m, &in, q, pos, NULL, NULL);
+    double tipb = P * l * l * l / (3 * EI);
+    for (int k = 0; k < n; k++) {
+      double x = d + (n - k) * L, yb = P * x * x * (3 * l - x) / (6 * EI);
+      double e = fabs(pos[3 * k + 1] - yb) / tipb; /* relative to the tip's deflection */
+      if (e > worst) { worst = e; *worst_d = d / L; }
+    }
+    free(q); free(pos);
+  }
+  bd_model_free(m);
+  return worst;
+}
+
+START_TEST(static_deploying_second_order) {
+  static const int ns[] = {4, 8, 16, 32};
+  double es[4], ep[4];
+  for (int i = 0; i < 4; i++) {
+    double ds, dp;
+    es[i] = deploying_static_error(ns[i], 0, &ds);
+    ep[i] = deploying_static_error(ns[i], 1, &dp);
+    printf("static tip load, deploying, n = %2d: smooth root %.3e (worst at d = %.2f L), paper Eq. 2d %.3e "
+           "(at d = %.2f L)\n", ns[i], es[i], ds, ep[i], dp);
+  }
+  double ps = log2(es[2] / es[3]), pp = log2(ep[2] / ep[3]);
+  printf("observed order (n = 16, 32): smooth %.2f, paper %.2f\n", ps, pp);
+  ck_assert_msg(ps > 1.8, "smooth root: observed order %.2f, expected 2", ps);
+  ck_assert_msg(pp < 1.2, "paper root: observed order %.2f, expected 1", pp);
+  ck_assert_msg(es[3] < 0.2 * ep[3], "smooth %.3g against paper %.3g at n = 32", es[3], ep[3]);
+}
+END_TEST
+
+/* The smooth root's springs across a link event: joint n of n links at d = L
+ * is joint n - 1 of n + 1 links at d = 0, joint n - 1 becomes an interior
+ * joint (k1): equal stiffness and equal d-slope on both sides (C1), and the
+ * root's two compliances add up to (d + 1.5 L)/EI. */
+START_TEST(smooth_root_continuity) {
+  bd_spec s;
+  bd_spec_init(&s);
+  s.kind = BD_BEAM_PLANAR;
+  s.beam.L = 2.0;
+  s.beam.rho = 0.7;
+  s.beam.EI = 10.0;
+  s.deploy.law = BD_DEPLOY_CONSTANT;
+  s.deploy.speed = 0.1;
+  s.deploy.start_length = 2.0;
+  s.deploy.final_length = 20.0;
+  s.run.t_end = 1.0;
+  char err[256];
+  bd_model *m = bd_model_compile(&s, err, sizeof err);
+  ck_assert_msg(m != NULL, "%s", err);
+  bd_spec_free(&s);
+  const double L = 2.0, EI = 10.0, k1 = EI / L;
+  for (int n = 1; n <= 5; n++) {
+    double kd0, kd1, kdn0, kdn1;
+    double kr = bd_beam_joint_stiffness_d(m, n, L, 0, &kd0);      /* joint n before the event */
+    double kb = bd_beam_joint_stiffness_d(m, n + 1, 0.0, 1, &kd1); /* the same joint after it */
+    ck_assert_double_eq_tol(kr, kb, 1e-12 * kr);
+    ck_assert_double_eq_tol(kd0, kd1, 1e-12 * fabs(kr));
+    double kn = bd_beam_joint_stiffness_d(m, n, L, 1, &kdn0);     /* joint n - 1 hands over to k1 */
+    ck_assert_double_eq_tol(kn, k1, 1e-12 * k1);
+    ck_assert(fabs(kdn0) <= 1e-12 * k1);
+    double knew = bd_beam_joint_stiffness_d(m, n + 1, 0.0, 0, &kdn1); /* born stiff, at rest */
+    ck_assert_double_eq_tol(knew, EI / (BD_BIRTH_EPS * L), 1e-9 * knew);
+    ck_assert(fabs(kdn1) <= 1e-12 * knew);
+    if (n >= 2)
+      for (int i = 1; i < 8; i++) {
+        double d = i * L / 8, c = 1 / bd_beam_joint_stiffness_d(m, n, d, 0, NULL) +
+                                  1 / bd_beam_joint_stiffness_d(m, n, d, 1, NULL);
+        double x = d / L, want = (d + 1.5 * L + BD_BIRTH_EPS * L * (1 - 3 * x * x + 2 * x * x * x)) / EI;
+        ck_assert_double_eq_tol(c, want, 1e-12 * want);
+      }
+  }
   bd_model_free(m);
 }
 END_TEST
@@ -173,6 +283,8 @@ int main(void) {
   tcase_add_test(tc, static_bernoulli_euler);
   tcase_add_test(tc, static_timoshenko);
   tcase_add_test(tc, k2_values);
+  tcase_add_test(tc, static_deploying_second_order);
+  tcase_add_test(tc, smooth_root_continuity);
   tcase_add_test(tc, no_shared_state);
   tcase_add_test(tc, distributed_mass);
   suite_add_tcase(s, tc);

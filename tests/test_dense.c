@@ -359,6 +359,17 @@ static void beam_case(tu_rng *r, bd_kind kind, int n, int base, double qamp, int
     for (int i = 0; i < 3; i++) s.beam.tip_inertia[i] = tu_range(r, 0, 2);
   }
   s.anchor_d = tu_range(r, 0, s.beam.L);
+  /* either mass model; a moving anchor is a deployment, with either root
+   * segment (the smooth root's springs at joints n and n - 1 depend on d) */
+  s.beam.mass_distributed = tu_uniform(r) < 0.7;
+  if (moving) {
+    s.beam.root_paper = tu_uniform(r) < 0.3;
+    s.deploy.law = BD_DEPLOY_CONSTANT;
+    s.deploy.speed = 0.3;
+    s.deploy.start_length = n * s.beam.L;
+    s.deploy.final_length = (n + 3) * s.beam.L;
+    s.run.t_end = 1;
+  }
   double t = tu_range(r, 0, 10);
   switch (base) {
   case 0: /* spinning, gravity */
@@ -410,9 +421,10 @@ static void beam_case(tu_rng *r, bd_kind kind, int n, int base, double qamp, int
     q[k] = tu_range(r, -qamp, qamp);
     u[k] = tu_range(r, -1, 1);
   }
-  char what[96];
-  snprintf(what, sizeof what, "%s beam n = %d base %d qamp %g moving %d",
-           kind == BD_BEAM_SPATIAL ? "spatial" : "planar", n, base, qamp, moving);
+  char what[128];
+  snprintf(what, sizeof what, "%s beam n = %d base %d qamp %g moving %d (%s mass, %s root)",
+           kind == BD_BEAM_SPATIAL ? "spatial" : "planar", n, base, qamp, moving,
+           s.beam.mass_distributed ? "distributed" : "lumped", m->smooth ? "smooth" : "paper");
   /* Joint angles up to 1 rad on a 100-link spatial beam make a crumpled coil
    * with cond(M) ~ 1e12: the strictest case, still held to TOL_ORDERN. */
   compare(m, &in, q, u, st, what, TOL_ORDERN);

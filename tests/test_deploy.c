@@ -101,6 +101,8 @@ static void wisp_spec(bd_spec *s, bd_kind kind) {
   s->beam.L = WISP_L;
   s->beam.rho = WISP_RHO;
   s->beam.EI = WISP_EI;
+  s->beam.mass_distributed = 0; /* the paper's model: particles (the closed forms below use them) */
+  s->beam.root_paper = 1;
   s->rot.kind = BD_ROT_CONSTANT;
   s->rot.omega[0] = s->rot.omega[1] = 0;
   s->rot.omega[2] = WISP_SPIN;
@@ -517,6 +519,24 @@ START_TEST(remap_continuity_in_runs) {
   set_constant(&s, 1, 60.0, 20.0, 0.25);
   s.run.hold = 5;
   check_remap_run(compile(&s), 7, "spatial retraction 60 -> 20 m at 0.25 m/s, w_B = [0.002, 0.001, 0.0174533]");
+
+  /* the default model (distributed mass, smooth root): a link goes in nearly
+   * straight, and the remap still matches (docs/theory.md 5.4) */
+  wisp_spec(&s, BD_BEAM_PLANAR);
+  s.beam.mass_distributed = 1;
+  s.beam.root_paper = 0;
+  set_eq21_retraction(&s, 150.0, 5.0);
+  s.run.hold = 5;
+  check_remap_run(compile(&s), 28, "planar WISP retraction 150 -> 5 m (eq21), smooth root, distributed mass");
+  wisp_spec(&s, BD_BEAM_SPATIAL);
+  s.beam.mass_distributed = 1;
+  s.beam.root_paper = 0;
+  s.rot.omega[0] = 0.002;
+  s.rot.omega[1] = 0.001;
+  s.rot.omega[2] = WISP_SPIN;
+  set_constant(&s, 1, 60.0, 20.0, 0.25);
+  s.run.hold = 5;
+  check_remap_run(compile(&s), 7, "spatial retraction 60 -> 20 m at 0.25 m/s, smooth root, distributed mass");
 }
 END_TEST
 

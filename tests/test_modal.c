@@ -139,7 +139,7 @@ static double kane_residual(const bd_model *m, double t0, unsigned seed) {
   bd_modal_instant mi;
   bd_modal_instant_at(m, t0, +1, &mi);
   ck_assert_int_eq(bd_modal_accel(md, &mi, c.z0, c.zd0, c.zdd0), 0);
-  double Mt = m->mass[0] - m->rho * m->L, Jt = m->inertia[8], Ft = m->force[1], g2 = mi.g[1];
+  double Mt = m->tip_mass, Jt = m->tip_inertia[2], Ft = m->force[1], g2 = mi.g[1];
   double worst = 0;
   for (int i = 0; i < c.nz; i++) {
     double inert = 0, scale = 0;
@@ -220,6 +220,7 @@ START_TEST(kane_timoshenko_translating_base) {
   s.beam.kappa = 0.8;
   s.beam.G = 2000;
   s.beam.area = 1;
+  s.beam.root_paper = 1; /* the chain's root with shear: Eq. 18 (the modal model has its own) */
   s.deploy.law = BD_DEPLOY_CONSTANT;
   s.deploy.speed = 0.1;
   s.deploy.start_length = 1.0;

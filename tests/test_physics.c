@@ -86,6 +86,10 @@ static void wisp_beam(bd_spec *s, double L) {
 START_TEST(extrusion_to_a_boundary_ends_flexible) {
   bd_spec s;
   wisp_beam(&s, 5.0);
+  /* the paper's model: its root spring k2 at d = 0 matches a tip load exactly
+   * (the smooth root is second order: tests/test_beam.c) */
+  s.beam.mass_distributed = 0;
+  s.beam.root_paper = 1;
   s.deploy.law = BD_DEPLOY_CONSTANT;
   s.deploy.start_length = 5;
   s.deploy.final_length = 20;
@@ -180,6 +184,44 @@ static void momenta(const bd_model *m, const bd_instant *in, const double *q, co
   }
 }
 
+/* The external loads besides the base's on the chain: gravity and the body
+ * forces and torques (the tip force; with distributed mass, its offset from
+ * link 1's mass centre is the body torque), with pos, C from momenta(). */
+static void body_loads(const bd_model *m, const bd_instant *in, const double *pos, const double *C, double F[3],
+                       double M[3]) {
+  for (int i = 0; i < 3; i++) F[i] = M[i] = 0;
+  for (int k = 0; k < in->N; k++) {
+    const double *p = &pos[3 * k], *Ck = &C[9 * k], mk = m->mass[k], *fk = &m->force[3 * k], *tk = &m->torque[3 * k];
+    double f[3];
+    for (int i = 0; i < 3; i++) {
+      f[i] = mk * in->g[i] + Ck[3 * i] * fk[0] + Ck[3 * i + 1] * fk[1] + Ck[3 * i + 2] * fk[2];
+      F[i] += f[i];
+      M[i] += Ck[3 * i] * tk[0] + Ck[3 * i + 1] * tk[1] + Ck[3 * i + 2] * tk[2];
+    }
+    M[0] += p[1] * f[2] - p[2] * f[1];
+    M[1] += p[2] * f[0] - p[0] * f[2];
+    M[2] += p[0] * f[1] - p[1] * f[0];
+  }
+}
+
+/* The balance dP/dt = -F_base + F, dH_O/dt = -M_base + M (N-derivatives in B
+ * components: central differences of P, H at t -+ h, plus w x): the largest
+ * residual, and in *scale the largest rate. */
+static double balance(const double w[3], const double *Pm, const double *P0, const double *Pp, const double *Hm,
+                      const double *H0, const double *Hp, double h, const bd_obs *o, const double F[3],
+                      const double M[3], double *scale) {
+  double e = 0, sc = 0;
+  for (int i = 0; i < 3; i++) {
+    int j = (i + 1) % 3, k = (i + 2) % 3;
+    double dP = (Pp[i] - Pm[i]) / (2 * h) + w[j] * P0[k] - w[k] * P0[j];
+    double dH = (Hp[i] - Hm[i]) / (2 * h) + w[j] * H0[k] - w[k] * H0[j];
+    e = fmax(e, fmax(fabs(dP - (-o->base_force[i] + F[i])), fabs(dH - (-o->base_moment[i] + M[i]))));
+    sc = fmax(sc, fmax(fabs(dP), fabs(dH)));
+  }
+  *scale = sc;
+  return e;
+}
+
 START_TEST(base_reaction_momentum_balance) {
   tu_rng rng = {2718};
   double worst = 0;
@@ -218,41 +260,111 @@ START_TEST(base_reaction_momentum_balance) {
     bd_obs o;
     ck_assert_int_eq(bd_observe(m, ws, ob, &in, y, &o), 0);
     /* d/dt of the momenta along the motion, by central differences */
-    const double h = 1e-5; /* the difference error is O(h^2): 1e-8 here */
+    const double h = 3e-6; /* the difference error is O(h^2), its round-off ~1e-16/h: both ~1e-9 here */
     double Pp[3], Hp[3], Pm[3], Hm[3], P0[3], H0[3];
     for (int sg = -1; sg <= 1; sg += 2) {
       for (int k = 0; k < N; k++) { qp[k] = q[k] + sg * h * u[k] + 0.5 * h * h * a[k]; up[k] = u[k] + sg * h * a[k]; }
       momenta(m, &in, qp, up, sg > 0 ? Pp : Pm, sg > 0 ? Hp : Hm, pos, vel, om, C);
     }
     momenta(m, &in, q, u, P0, H0, pos, vel, om, C);
-    /* external loads on the beam besides B's wrench: gravity, the tip force (link 1 basis) */
-    double mt = 0, Fg[3] = {0, 0, 0}, Mg[3] = {0, 0, 0}, Ft[3];
-    for (int k = 0; k < N; k++) {
-      mt += m->mass[k];
-      const double *p = &pos[3 * k], mk = m->mass[k];
-      Mg[0] += mk * (p[1] * in.g[2] - p[2] * in.g[1]);
-      Mg[1] += mk * (p[2] * in.g[0] - p[0] * in.g[2]);
-      Mg[2] += mk * (p[0] * in.g[1] - p[1] * in.g[0]);
-    }
-    for (int i = 0; i < 3; i++) {
-      Fg[i] = mt * in.g[i];
-      Ft[i] = C[3 * i] * m->force[0] + C[3 * i + 1] * m->force[1] + C[3 * i + 2] * m->force[2];
-    }
-    const double *p1 = &pos[0];
-    double Mt[3] = {p1[1] * Ft[2] - p1[2] * Ft[1], p1[2] * Ft[0] - p1[0] * Ft[2], p1[0] * Ft[1] - p1[1] * Ft[0]};
-    double e = 0, sc = 0;
-    for (int i = 0; i < 3; i++) {
-      int j = (i + 1) % 3, k2 = (i + 2) % 3;
-      /* N-derivative in B components: d/dt|B + w_B x */
-      double dP = (Pp[i] - Pm[i]) / (2 * h) + in.w[j] * P0[k2] - in.w[k2] * P0[j];
-      double dH = (Hp[i] - Hm[i]) / (2 * h) + in.w[j] * H0[k2] - in.w[k2] * H0[j];
-      double rP = dP - (-o.base_force[i] + Fg[i] + Ft[i]);
-      double rH = dH - (-o.base_moment[i] + Mg[i] + Mt[i]);
-      e = fmax(e, fmax(fabs(rP), fabs(rH)));
-      sc = fmax(sc, fmax(fabs(dP), fabs(dH)));
-    }
+    double F[3], M[3], sc;
+    body_loads(m, &in, pos, C, F, M);
+    double e = balance(in.w, Pm, P0, Pp, Hm, H0, Hp, h, &o, F, M, &sc);
     printf("momentum balance, %s beam with tip body, spin, gravity, tip load: residual %.2e of %.3e\n",
            trial % 2 ? "spatial" : "planar", e, sc);
+    worst = fmax(worst, e / sc);
+    free(q); free(u); free(a); free(qp); free(up); free(pos); free(vel); free(om); free(C); free(y);
+    bd_work_free(ws);
+    bd_observer_free(ob);
+    bd_model_free(m);
+  }
+  ck_assert_msg(worst <= 1e-7, "momentum balance residual %.3g", worst);
+}
+END_TEST
+
+/* ---- the smooth root's loads at the exit O: the momentum of beam and OA ----
+ * A deploying beam (Eq. 20: d' and d'' nonzero) with the smooth root: the
+ * wrench the base applies at O (bd_observe: base_force = -F_O, base_moment =
+ * -M_O) changes the momenta of the chain and of the segment OA, whose
+ * material (rho d) moves rigidly with B and outward at d' along e:
+ *   P_OA = rho d (w x (d/2) e + d' e),  H_OA,O = rho (d^3/3) e x (w x e),
+ * both along the motion, d(t) from the law; gravity acts on both.  The beam
+ * outside O gains mass at the rate rho d' with the exit velocity d' e: its
+ * momentum grows by rho d'^2 e more than the forces on it give (without that
+ * term the axial component is off by exactly rho d'^2). */
+static void oa_momenta(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *P,
+                       double *H, double *pos, double *vel, double *om, double *C) {
+  momenta(m, in, q, u, P, H, pos, vel, om, C);
+  /* OA along e = b1, w = w3 b3: w x (x e) = w3 x b2, e x (w x e) = w3 b3 */
+  P[0] += m->rho * in->d * in->dd;
+  P[1] += m->rho * in->d * in->w[2] * in->d / 2;
+  H[2] += m->rho * in->d * in->d * in->d / 3 * in->w[2];
+}
+
+START_TEST(exit_wrench_momentum_balance) {
+  tu_rng rng = {31415};
+  double worst = 0;
+  for (int trial = 0; trial < 4; trial++) {
+    bd_spec s;
+    bd_spec_init(&s); /* distributed mass, smooth root */
+    s.kind = trial % 2 ? BD_BEAM_SPATIAL : BD_BEAM_PLANAR;
+    s.beam.L = 0.7;
+    s.beam.rho = 0.9;
+    s.beam.EI = 3.0;
+    s.beam.damping = 0.05;
+    s.beam.tip_mass = 0.4;
+    s.beam.tip_force[1] = 0.3;
+    s.rot.kind = BD_ROT_CONSTANT;
+    s.rot.omega[0] = 0; s.rot.omega[1] = 0; s.rot.omega[2] = 0.8;
+    s.gravity[2] = trial % 2 ? 0.5 : 0; /* along the spin: steady in B */
+    s.gravity[0] = 0.3;
+    s.deploy.law = BD_DEPLOY_EQ20;
+    s.deploy.v_max = 0.3;
+    s.deploy.t_max = 20;
+    s.deploy.start_length = 2.1;
+    s.deploy.final_length = 6;
+    s.run.hold = 1;
+    bd_model *m = compile(&s);
+    ck_assert(m->smooth && m->distributed);
+    double t = tu_range(&rng, 1, 10);
+    int n = bd_deploy_links_at(m, t);
+    bd_instant in, ip, im;
+    bd_instant_at(m, t, n, &in);
+    ck_assert(in.d > 0.01 && in.d < 0.69 && in.ddd != 0);
+    const double h = 3e-6;
+    bd_instant_at(m, t + h, n, &ip);
+    bd_instant_at(m, t - h, n, &im);
+    const int N = in.N;
+    double *q = calloc((size_t)N, sizeof *q), *u = calloc((size_t)N, sizeof *u);
+    double *a = calloc((size_t)N, sizeof *a), *qp = calloc((size_t)N, sizeof *qp), *up = calloc((size_t)N, sizeof *up);
+    double *pos = calloc(3 * (size_t)N, sizeof *pos), *vel = calloc(3 * (size_t)N, sizeof *vel);
+    double *om = calloc(3 * (size_t)N, sizeof *om), *C = calloc(9 * (size_t)N, sizeof *C);
+    double *y = calloc(2 * (size_t)N, sizeof *y);
+    for (int k = 0; k < N; k++) { q[k] = tu_range(&rng, -0.4, 0.4); u[k] = tu_range(&rng, -0.5, 0.5); }
+    bd_work *ws = bd_work_alloc(N);
+    bd_observer *ob = bd_observer_alloc(N);
+    ck_assert_int_eq(bd_ordern_accel(m, ws, &in, q, u, NULL, a), 0);
+    memcpy(y, q, (size_t)N * sizeof *q);
+    memcpy(y + N, u, (size_t)N * sizeof *u);
+    bd_obs o;
+    ck_assert_int_eq(bd_observe(m, ws, ob, &in, y, &o), 0);
+    double Pp[3], Hp[3], Pm[3], Hm[3], Pc[3], Hc[3];
+    for (int sg = -1; sg <= 1; sg += 2) {
+      for (int k = 0; k < N; k++) { qp[k] = q[k] + sg * h * u[k] + 0.5 * h * h * a[k]; up[k] = u[k] + sg * h * a[k]; }
+      oa_momenta(m, sg > 0 ? &ip : &im, qp, up, sg > 0 ? Pp : Pm, sg > 0 ? Hp : Hm, pos, vel, om, C);
+    }
+    oa_momenta(m, &in, q, u, Pc, Hc, pos, vel, om, C); /* last: pos, C at t for the loads below */
+    /* besides the chain's: OA's weight (rho d g, rho d^2/2 e x g about O) and
+     * the momentum the mass flow brings in, rho d' (d' e) */
+    double F[3], M[3], sc, w = m->rho * in.d, r2 = m->rho * in.d * in.d / 2;
+    body_loads(m, &in, pos, C, F, M);
+    for (int i = 0; i < 3; i++) F[i] += w * in.g[i];
+    M[1] += -r2 * in.g[2];
+    M[2] += r2 * in.g[1];
+    F[0] += m->rho * in.dd * in.dd;
+    double e = balance(in.w, Pm, Pc, Pp, Hm, Hc, Hp, h, &o, F, M, &sc);
+    printf("exit wrench: momentum balance of chain and OA, %s smooth root, n = %d, d = %.3f m, d' = %.3f, "
+           "d'' = %.3g: residual %.2e of %.3e\n", trial % 2 ? "spatial" : "planar", n, in.d, in.dd, in.ddd, e, sc);
     worst = fmax(worst, e / sc);
     free(q); free(u); free(a); free(qp); free(up); free(pos); free(vel); free(om); free(C); free(y);
     bd_work_free(ws);
@@ -314,6 +426,7 @@ int main(void) {
   tcase_add_test(tc, eq26_matches_the_paper);
   tcase_add_test(tc, extrusion_to_a_boundary_ends_flexible);
   tcase_add_test(tc, base_reaction_momentum_balance);
+  tcase_add_test(tc, exit_wrench_momentum_balance);
   tcase_add_test(tc, rates_at_the_first_instant);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);
