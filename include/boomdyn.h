@@ -307,6 +307,7 @@ typedef struct bd_model {
   int modes;             /* beam.modes (modal model), resolved: 1..BD_MAXMODES */
   char name[128];
   char warning[512];     /* "" or why the forced solver may give a wrong answer */
+  double omega_max;      /* estimated fastest joint mode, rad/s (the `auto` choice; 0: none) */
 } bd_model;
 
 /* r1 of body k in a chain of N bodies (DESIGN.md 1): the model's, except a

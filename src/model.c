@@ -329,9 +329,9 @@ static int rotation_axis(const bd_rot_spec *r, double ax[3]) {
   return 0;
 }
 
-/* `auto` and the forced-solver warning (README, Solvers; issue 9).  BDF at
- * orders 3-5 is not A-stable: on lightly damped oscillatory joint modes with
- * h w in its unstable lobes it grows them and still reports success (measured:
+/* `auto` and the forced-solver warning (README, Solvers).  BDF at orders 3-5
+ * is not A-stable: on lightly damped oscillatory joint modes with h w in its
+ * unstable lobes it grows them and still reports success (measured:
  * bdf-pgmres on the undamped L = 1.25 m WISP extrusion at rtol 1e-3 gives
  * -41.9 m for -16.34 m).  Capped at order 2 it is A-stable.  Adams is no
  * safer at loose tolerances: there it gives -16.355 m at rtol = atol = 1e-5,
@@ -339,15 +339,28 @@ static int rotation_axis(const bd_rot_spec *r, double ax[3]) {
  *   - bdf-pgmres when every oscillatory hinge's own mode is damped at 0.62 of
  *     critical or more (cos 51.8 deg: inside the BDF5 stability wedge;
  *     static_tipload: 75x faster than order 2 at its rtol 1e-12);
- *   - otherwise (undamped or lightly damped) Adams at rtol <= 1e-5 (its step
- *     is bounded by the joint modes; the fastest at tight tolerances:
- *     oscillating_base 20 s against 153 s for bdf2-pgmres) and bdf2-pgmres
- *     above.
+ *   - otherwise (undamped or lightly damped) bdf2-pgmres at rtol > 1e-5, and
+ *     at tighter tolerances by the stiffness: Adams' step is bounded by the
+ *     fastest joint mode, 2.8 steps per radian of omega_max (the spin-up
+ *     cantilever, 80 links: 2.65 million steps in 20 s, omega_max 4.8e4
+ *     rad/s), BDF2's is not.  A beam that does not deploy, with
+ *     S = omega_max (t_end - t_start) above 2e4, gets bdf2-pgmres (the
+ *     cantilever: 0.76 s against 51 s at 80 links, 0.33 s against 1.4 s at
+ *     20, S = 9.6e5 and 4.2e4; at 10 links, S = 1.5e4, Adams 0.34 s, BDF2
+ *     0.25 s).  A deployment keeps Adams: its link events restart the
+ *     solver every L/v, its response keeps Adams' steps near their accuracy
+ *     limit, and BDF2 at the case's tight tolerance takes many more (WISP
+ *     extrusion at rtol 1e-9: Adams 0.5 s and 6.6 s at L = 5 and 2.5 m,
+ *     BDF2 4.6 s and 47 s); so does a short or soft fixed beam (S <= 2e4).
+ * omega_max: a beam's zig-zag mode, sqrt(48 k1 / (rho L^3)) with rod links,
+ * sqrt(16 k1 / (rho L^3)) with particles (boomdyn modes: 7617 Hz and
+ * 4399 Hz for the cantilever at 80 links, the formula 7620 and 4401 Hz); a
+ * chain's fastest hinge, sqrt(k / I).
  * A forced BDF of order up to 5 where some hinge's mode is damped below 0.62,
  * or a forced Adams at rtol > 1e-5 there, gets a warning. */
-static void solver_choice(bd_model *m, int is_auto) {
+static void solver_choice(bd_model *m, int is_auto, double span) {
   int damped = m->beta > 0, oscill = 0;
-  double zeta_min = INFINITY;
+  double zeta_min = INFINITY, wmax = 0;
   for (int k = 0; k < m->nmax; k++) {
     damped |= m->damp[k] > 0;
     double kk = m->stiff[k];
@@ -365,12 +378,16 @@ static void solver_choice(bd_model *m, int is_auto) {
     double w = m->dpj ? 2 * sqrt(kk / I) : sqrt(kk / I);
     double zeta = (m->damp[k] + m->beta * kk) * w / (2 * kk);
     if (zeta < zeta_min) zeta_min = zeta;
+    double wz = m->dpj ? sqrt((m->distributed ? 48.0 : 16.0) * kk / I) : w;
+    if (wz > wmax) wmax = wz;
   }
-  const double adams_rtol_max = 1e-5;
+  const double adams_rtol_max = 1e-5, stiff_ratio = 2e4;
+  m->omega_max = wmax;
   if (is_auto) {
     if (damped && !(oscill && zeta_min < 0.62)) m->run.solver = BD_SOLVER_BDF_PGMRES;
-    else if (!oscill || m->run.rtol <= adams_rtol_max) m->run.solver = BD_SOLVER_ADAMS;
-    else m->run.solver = BD_SOLVER_BDF2_PGMRES;
+    else if (oscill && m->run.rtol > adams_rtol_max) m->run.solver = BD_SOLVER_BDF2_PGMRES;
+    else if (oscill && !m->deploying && wmax * span > stiff_ratio) m->run.solver = BD_SOLVER_BDF2_PGMRES;
+    else m->run.solver = BD_SOLVER_ADAMS;
   }
   int high_order_bdf = m->run.solver == BD_SOLVER_BDF_DENSE || m->run.solver == BD_SOLVER_BDF_GMRES ||
                        m->run.solver == BD_SOLVER_BDF_PGMRES;
@@ -470,10 +487,10 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
     bd_model_free(m);
     return NULL;
   }
-  solver_choice(m, s->run.solver == BD_SOLVER_AUTO);
   m->t_end = s->run.t_end;
   if (m->t_end < 0 && m->deploying && !m->feedback) m->t_end = m->t_stop + s->run.hold;
   m->t_run = s->run.t_start >= 0 ? fmax(s->run.t_start, m->t_start) : m->t_start;
+  solver_choice(m, s->run.solver == BD_SOLVER_AUTO, m->t_end >= 0 ? m->t_end - m->t_run : INFINITY);
   /* initial state, zero-padded to the largest chain */
   m->q0 = calloc((size_t)m->nmax, sizeof(double));
   m->u0 = calloc((size_t)m->nmax, sizeof(double));
@@ -513,8 +530,9 @@ void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {
     fprintf(out, "k1 = EI/L: %.9g N m/rad\nk2 (derived, Eq. 18b): %.9g N m/rad\n", m->k1, bd_beam_k2(m, in->n));
     if (m->shear_flex > 0) fprintf(out, "shear flexibility 1/(kappa A G): %.9g 1/N\n", m->shear_flex);
     fprintf(out, "mass model: %s; root segment: %s\n", m->distributed ? "distributed" : "lumped",
-            m->smooth ? "smooth (OA carries rho d; the exiting joint grows compliant; loads at O)"
-                      : "paper (OA massless; Eq. 2d; loads at the root hinge)");
+            !m->deploying ? "fixed length (the root spring k2 of Eq. 18b)"
+            : m->smooth   ? "smooth (OA carries rho d; the exiting joint grows compliant; loads at O)"
+                          : "paper (OA massless; Eq. 2d; loads at the root hinge)");
     fprintf(out, "d: %.9g m  d': %.9g m/s  d'': %.9g m/s^2\nroot stiffness k_n (%s): %.9g N m/rad\n",
             in->d, in->dd, in->ddd, m->smooth ? "smooth root" : "Eq. 2d", in->kroot);
     if (m->smooth && in->n > 1) fprintf(out, "joint n-1 stiffness: %.9g N m/rad\n", in->knext);
@@ -539,6 +557,9 @@ void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {
   if (m->ctl.plugin) {
     fprintf(out, "controller: %s from %s (%d parameters)\n", m->ctl.plugin_symbol, m->ctl.plugin_path, m->ctl.nparam);
   }
+  if (m->omega_max > 0)
+    fprintf(out, "fastest joint mode (estimate): %.6g rad/s, %.6g rad over the run\n", m->omega_max,
+            m->t_end >= 0 ? m->omega_max * (m->t_end - m->t_run) : INFINITY);
   if (m->t_end >= 0) fprintf(out, "run ends: %.9g s; solver: %s\n", m->t_end, bd_solver_name(m->run.solver));
   else fprintf(out, "run ends: (run.t_end not given); solver: %s\n", bd_solver_name(m->run.solver));
   fprintf(out, "bodies N (DOF): %d\ntotal mass: %.9g kg\n", in->N, mt);
