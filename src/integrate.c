@@ -91,6 +91,7 @@ typedef struct sim {
   /* energy bookkeeping: work and dissipation before this solver build,
    * event jumps so far, the balance and the drift spans */
   double W0, D0, I0, J, E0, bal_max, bal_scale;
+  double wscale;         /* the energy scale of the work integrals' error test (J) */
   int qvalid;            /* the solver's quadrature counts from W0, D0 (0 once folded) */
   span espan, jspan;     /* the energy's and the Jacobi integral's conserved spans */
   /* shapes: evenly spaced snapshots, and the state at the largest root moment */
@@ -398,6 +399,41 @@ static int phase_has_root(const sim *s) {
   return s->n < s->nfinal - (m->end_event ? 1 : 0);
 }
 
+static int energy(sim *s, double t, int side, double *E);
+
+/* The energy scale of the work integrals' error test: the larger of the
+ * initial energy and what the prescribed motion can give the beam, 1/2 m V^2
+ * + m |g| l with V the largest |w_B| l + |l'| + |v_O| at 64 instants over the
+ * run (a feedback deployment: its longest length and its rate limit). */
+static double energy_scale(sim *s, double t0, double t1) {
+  const bd_model *m = s->m;
+  double mt = 0, ext = 0, V = 0, E0 = 0, g = v3_norm(m->gravity);
+  for (int k = 0; k < m->nmax; k++) {
+    mt += m->mass[k];
+    if (!m->dpj) ext += v3_norm(&m->r1[3 * k]) + v3_norm(&m->r2[3 * k]);
+  }
+  for (int i = 0; i <= 64; i++) {
+    double t = t1 > t0 ? t0 + (t1 - t0) * i / 64.0 : t0, l = ext, ld = 0;
+    bd_instant in;
+    if (m->feedback) {
+      bd_instant_fill(m, t, s->n, s->lx[0] - s->n * m->L, s->lx[1], 0.0, &in);
+      l = m->dep.max_length;
+      ld = fabs(s->lx[1]) + m->ctl.rate_limit;
+    } else {
+      bd_instant_at(m, t, m->deploying ? bd_deploy_links_at(m, t) : m->nlinks, &in);
+      if (m->dpj) l = in.n * m->L + in.d;
+      ld = fabs(in.dd);
+    }
+    double v = v3_norm(in.w) * l + ld + v3_norm(in.vO);
+    if (v > V) V = v;
+    if (m->dpj && m->deploying && !m->feedback) ext = fmax(ext, l);
+  }
+  if (m->dpj) ext = fmax(ext, m->nlinks * m->L);
+  double S = 0.5 * mt * V * V + mt * g * ext;
+  if (!s->modal && !energy(s, t0, +1, &E0)) S = fmax(S, fabs(E0));
+  return S > 0 ? S : 1.0;
+}
+
 /* (Re)build CVODE for the current size at time t from s->y. */
 static int solver_build(sim *s, double t) {
   const bd_model *m = s->m;
@@ -412,7 +448,10 @@ static int solver_build(sim *s, double t) {
   double *at = N_VGetArrayPointer(s->atol);
   load_solver_vector(s);
   for (int i = 0; i < ny; i++) at[i] = r->atol; /* q, u; l, l' of a feedback deployment */
-  for (int i = n2; i < n2 + nquad_of(s); i++) at[i] = 1e300; /* W_in, D, the impulse: outside the error test */
+  /* W_in and D are error-tested like the state (docs/theory.md 8.4): their
+   * error then follows the tolerance, not the step count; the impulse stays
+   * outside the error test */
+  for (int i = n2; i < n2 + nquad_of(s); i++) at[i] = i < n2 + 2 ? r->rtol * s->wscale : 1e300;
   /* fused vector operations: CVODE's linear combinations in one pass (its
    * work vectors are cloned from yv) */
   if (N_VEnableFusedOps_Serial(s->yv, SUNTRUE)) return -1;
@@ -1059,6 +1098,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
       s->J = 0; /* the balance counts from the first row, which follows this (events.csv keeps its jump) */
     }
   }
+  s->wscale = energy_scale(s, t, tend);
   if (solver_build(s, t)) { snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot set up CVODE: %.250s", t, s->cverr); goto finish; }
   if ((orc = output_row(s, &out, res, t, s->y))) { /* the first row: E0 */
     if (orc == -1) fail_at(s, res, t, "singular mass matrix at the initial state");

@@ -7,8 +7,8 @@
 #    reference runs listed in the README (Convergence), written below.
 # 2. `boomdyn converge` on the extrusion with the converged case's solver at
 #    L = 5, 2.5, 1.25 m (a few seconds): it writes converge.csv and the figure,
-#    its finest level reads the same value as the converged case's own run, and
-#    the reference value lies inside its error estimate.
+#    its L = 2.5 m level reads the same value as the converged case's own run,
+#    and the reference value lies inside its error estimate.
 # 3. The undamped L = 1.25 m extrusion under every solver `auto` picks for it
 #    (bdf2-pgmres at rtol > 1e-5, adams at rtol <= 1e-5) is within 1% of the
 #    converged value; bdf-pgmres (orders up to 5, -41.9 m at rtol 1e-3) is
@@ -38,9 +38,10 @@ for k in e r; do grep -q '"exit": "completed"' "$d/$k/summary.json" || fail "$k:
 "$BD" converge cases/wisp_extrusion_converged.yaml --set beam.segment_length=5 --levels 3 -o "$d/cv" > "$d/cv.txt"
 cat "$d/cv.txt"
 [ -s "$d/cv/converge.png" ] || fail "converge: no figure"
-line=$(grep '^tip_y_at_length_130.5,1.25,' "$d/cv/converge.csv") || fail "converge: no L = 1.25 m row"
+line=$(grep '^tip_y_at_length_130.5,2.5,' "$d/cv/converge.csv") || fail "converge: no L = 2.5 m row"
 v=$(echo "$line" | cut -d, -f3)
-awk -v a="$v" -v b="$y_ext" 'BEGIN{d=a-b; if(d<0)d=-d; exit !(d <= 1e-8 * (b<0?-b:b))}' || fail "converge: its L = 1.25 m value $v differs from the converged case's run ($y_ext)"
+awk -v a="$v" -v b="$y_ext" 'BEGIN{d=a-b; if(d<0)d=-d; exit !(d <= 1e-8 * (b<0?-b:b))}' || fail "converge: its L = 2.5 m value $v differs from the converged case's run ($y_ext)"
+line=$(grep '^tip_y_at_length_130.5,1.25,' "$d/cv/converge.csv") || fail "converge: no L = 1.25 m row"
 echo "$line" | awk -F, -v ref="$REF_EXT" '{ x=$5; e=$6; if (x == "nan" || e == "nan") exit 1;
   d = x - ref; if (d < 0) d = -d; exit !(d <= e) }' || fail "converge: reference $REF_EXT outside its estimate ($line)"
 grep -q '^max_root_moment,' "$d/cv/converge.csv" || fail "converge: no summary maxima"
