@@ -1,3 +1,4 @@
+# converge: --at length=130.5
 # WISP antenna extrusion: Banerjee (1991), "Numerical Simulation", Fig. 5.
 # A tube 0.0635 m in diameter with a 0.00254 m wall, rho = 0.3644 kg/m,
 # E = 1.96491e10 N/m^2 (I = pi/64 (D^4 - (D - 2t)^4)), in links of L = 5 m, is

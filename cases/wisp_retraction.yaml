@@ -1,3 +1,4 @@
+# converge: --at length=133
 # WISP antenna retraction: Banerjee (1991), "Numerical Simulation", Fig. 6.
 # The beam of wisp_extrusion.yaml (tube 0.0635 m x 0.00254 m, rho = 0.3644 kg/m,
 # E = 1.96491e10 N/m^2, L = 5 m), initially straight and 150 m long, is

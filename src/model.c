@@ -560,6 +560,7 @@ void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {
   if (m->omega_max > 0)
     fprintf(out, "fastest joint mode (estimate): %.6g rad/s, %.6g rad over the run\n", m->omega_max,
             m->t_end >= 0 ? m->omega_max * (m->t_end - m->t_run) : INFINITY);
+  fprintf(out, "tolerances: rtol %.9g atol %.9g\n", m->run.rtol, m->run.atol);
   if (m->t_end >= 0) fprintf(out, "run ends: %.9g s; solver: %s\n", m->t_end, bd_solver_name(m->run.solver));
   else fprintf(out, "run ends: (run.t_end not given); solver: %s\n", bd_solver_name(m->run.solver));
   fprintf(out, "bodies N (DOF): %d\ntotal mass: %.9g kg\n", in->N, mt);

@@ -35,7 +35,7 @@ within "$y" "$REF_RET" 0.005 || fail "retraction: $y m not within 0.5% of $REF_R
 for k in e r; do grep -q '"exit": "completed"' "$d/$k/summary.json" || fail "$k: run did not complete"; done
 
 # 2. the converge script, on the extrusion case with the converged case's solver settings
-"$BD" converge cases/wisp_extrusion_converged.yaml --set beam.segment_length=5 --levels 3 -o "$d/cv" > "$d/cv.txt"
+"$BD" converge cases/wisp_extrusion_converged.yaml --set beam.segment_length=5 --levels 3 -o "$d/cv" > "$d/cv.txt" 2> "$d/cv.err"
 cat "$d/cv.txt"
 [ -s "$d/cv/converge.png" ] || fail "converge: no figure"
 line=$(grep '^tip_y_at_length_130.5,2.5,' "$d/cv/converge.csv") || fail "converge: no L = 2.5 m row"
@@ -45,6 +45,19 @@ line=$(grep '^tip_y_at_length_130.5,1.25,' "$d/cv/converge.csv") || fail "conver
 echo "$line" | awk -F, -v ref="$REF_EXT" '{ x=$5; e=$6; if (x == "nan" || e == "nan") exit 1;
   d = x - ref; if (d < 0) d = -d; exit !(d <= e) }' || fail "converge: reference $REF_EXT outside its estimate ($line)"
 grep -q '^max_root_moment,' "$d/cv/converge.csv" || fail "converge: no summary maxima"
+# the finest level's solver error (its run at rtol / 10) is reported beside
+# the discretization estimate, and every level's warnings are carried along
+se=$(echo "$line" | cut -d, -f8)
+echo "converge: solver error of the L = 1.25 m read-off: $se m"
+awk -v e="$se" 'BEGIN{exit !(e != "" && e != "nan" && e >= 0 && e < 0.05)}' || fail "converge: no solver error ($line)"
+# at rtol 1e-6 the L = 1.25 m base force is mostly solver error (1.552 N,
+# 1.459 N at rtol 1e-7): the study must say so
+grep -q '^max_base_force,1.25,.*solver error not small' "$d/cv/converge.csv" ||
+  fail "converge: the base force's solver error is not flagged ($(grep '^max_base_force,1.25,' "$d/cv/converge.csv"))"
+"$BD" converge cases/spinup_cantilever.yaml --set beam.links=10 --set beam.segment_length=1 \
+  --set run.solver=bdf-pgmres --levels 2 -o "$d/cw" > /dev/null 2> "$d/cw.err"
+grep -q 'L = 0.5 m: warning: solver bdf-pgmres' "$d/cw.err" || fail "converge: a level's warning is not on stderr"
+grep -q '^max_tip_deflection,0.5,.*"solver bdf-pgmres' "$d/cw/converge.csv" || fail "converge: a level's warning is not in converge.csv"
 
 # 3. every solver auto can pick, on the undamped L = 1.25 m extrusion: bdf2-pgmres at
 # rtol 1e-3 and adams at 1e-5 (where auto switches; Adams at 1e-4 is 3.4% off, at
