@@ -399,26 +399,25 @@ static int phase_has_root(const sim *s) {
   return s->n < s->nfinal - (m->end_event ? 1 : 0);
 }
 
-static int energy(sim *s, double t, int side, double *E);
-
-/* The energy scale of the work integrals' error test: the larger of the
- * initial energy and what the prescribed motion can give the beam, 1/2 m V^2
- * + m |g| l with V the largest |w_B| l + |l'| + |v_O| at 64 instants over the
- * run (a feedback deployment: its longest length and its rate limit). */
-static double energy_scale(sim *s, double t0, double t1) {
-  const bd_model *m = s->m;
-  double mt = 0, ext = 0, V = 0, E0 = 0, g = v3_norm(m->gravity);
+/* The energy scale of the work integrals' error test, from the model alone
+ * (so a restart, or a plugin that is the built-in law, steps the same): what
+ * the prescribed motion can give the beam, 1/2 m V^2 + m |g| l, V the largest
+ * |w_B| l + |l'| + |v_O| at 64 instants from the deployment's start to the
+ * end (a feedback deployment: at its longest length).  0 where nothing moves
+ * the beam (a free release): the integrals then stay outside the error test. */
+static double energy_scale(const bd_model *m) {
+  double mt = 0, ext = 0, V = 0, g = v3_norm(m->gravity);
   for (int k = 0; k < m->nmax; k++) {
     mt += m->mass[k];
     if (!m->dpj) ext += v3_norm(&m->r1[3 * k]) + v3_norm(&m->r2[3 * k]);
   }
+  if (m->dpj) ext = m->feedback ? m->dep.max_length : m->nlinks * m->L;
+  double t0 = m->t_start, t1 = m->t_end >= t0 ? m->t_end : t0;
   for (int i = 0; i <= 64; i++) {
-    double t = t1 > t0 ? t0 + (t1 - t0) * i / 64.0 : t0, l = ext, ld = 0;
+    double t = t0 + (t1 - t0) * i / 64.0, l = ext, ld = 0;
     bd_instant in;
     if (m->feedback) {
-      bd_instant_fill(m, t, s->n, s->lx[0] - s->n * m->L, s->lx[1], 0.0, &in);
-      l = m->dep.max_length;
-      ld = fabs(s->lx[1]) + m->ctl.rate_limit;
+      bd_instant_fill(m, t, m->nlinks, 0.0, 0.0, 0.0, &in);
     } else {
       bd_instant_at(m, t, m->deploying ? bd_deploy_links_at(m, t) : m->nlinks, &in);
       if (m->dpj) l = in.n * m->L + in.d;
@@ -426,12 +425,24 @@ static double energy_scale(sim *s, double t0, double t1) {
     }
     double v = v3_norm(in.w) * l + ld + v3_norm(in.vO);
     if (v > V) V = v;
-    if (m->dpj && m->deploying && !m->feedback) ext = fmax(ext, l);
   }
-  if (m->dpj) ext = fmax(ext, m->nlinks * m->L);
-  double S = 0.5 * mt * V * V + mt * g * ext;
-  if (!s->modal && !energy(s, t0, +1, &E0)) S = fmax(S, fabs(E0));
-  return S > 0 ? S : 1.0;
+  return 0.5 * mt * V * V + mt * g * ext;
+}
+
+/* The solver's error weights: the state's 1/(rtol |y| + atol); W_in and D
+ * with the absolute part rtol times the energy scale alone, so their test
+ * does not depend on what they have summed since the solver was built; the
+ * thrust's impulse (and W_in, D where no energy scale) weight 0. */
+static int ewt_fn(N_Vector y, N_Vector w, void *ud) {
+  const sim *s = ud;
+  const double *yy = N_VGetArrayPointer(y), *at = N_VGetArrayPointer(s->atol), rt = s->m->run.rtol;
+  double *ww = N_VGetArrayPointer(w);
+  const int n2 = 2 * s->N, nq = nquad_of(s), ny = ny_of(s);
+  for (int i = 0; i < ny; i++) {
+    if (i >= n2 && i < n2 + nq) ww[i] = (i < n2 + 2 && s->wscale > 0) ? 1.0 / (rt * s->wscale) : 0.0;
+    else ww[i] = 1.0 / (rt * fabs(yy[i]) + at[i]);
+  }
+  return 0;
 }
 
 /* (Re)build CVODE for the current size at time t from s->y. */
@@ -448,10 +459,9 @@ static int solver_build(sim *s, double t) {
   double *at = N_VGetArrayPointer(s->atol);
   load_solver_vector(s);
   for (int i = 0; i < ny; i++) at[i] = r->atol; /* q, u; l, l' of a feedback deployment */
-  /* W_in and D are error-tested like the state (docs/theory.md 8.4): their
-   * error then follows the tolerance, not the step count; the impulse stays
-   * outside the error test */
-  for (int i = n2; i < n2 + nquad_of(s); i++) at[i] = i < n2 + 2 ? r->rtol * s->wscale : 1e300;
+  /* W_in and D are error-tested like the state (docs/theory.md 8.4; ewt_fn):
+   * their error then follows the tolerance, not the step count */
+  for (int i = n2; i < n2 + nquad_of(s); i++) at[i] = 1e300;
   /* fused vector operations: CVODE's linear combinations in one pass (its
    * work vectors are cloned from yv) */
   if (N_VEnableFusedOps_Serial(s->yv, SUNTRUE)) return -1;
@@ -466,7 +476,7 @@ static int solver_build(sim *s, double t) {
     ARKStepSetErrHandlerFn(s->cv, errh, s);
     ARKStepSetUserData(s->cv, s);
     if (ARKStepSetTableNum(s->cv, ARKODE_ESDIRK324L2SA_4_2_3, ARKODE_ERK_NONE) != ARK_SUCCESS) return -1;
-    ARKStepSVtolerances(s->cv, r->rtol, s->atol);
+    if (ARKStepWFtolerances(s->cv, ewt_fn) != ARK_SUCCESS) return -1;
     ARKStepSetMaxNumSteps(s->cv, r->max_steps);
     if (r->max_step > 0) ARKStepSetMaxStep(s->cv, r->max_step);
     /* modal (issue 10): no order-n preconditioner for the modal coordinates */
@@ -488,7 +498,7 @@ static int solver_build(sim *s, double t) {
   CVodeSetErrHandlerFn(s->cv, errh, s);
   if (CVodeInit(s->cv, rhs, t, s->yv) != CV_SUCCESS) return -1;
   CVodeSetUserData(s->cv, s);
-  CVodeSVtolerances(s->cv, r->rtol, s->atol);
+  if (CVodeWFtolerances(s->cv, ewt_fn) != CV_SUCCESS) return -1;
   CVodeSetMaxNumSteps(s->cv, r->max_steps);
   if (r->max_step > 0) CVodeSetMaxStep(s->cv, r->max_step);
   bd_solver_kind sk = r->solver;
@@ -1098,7 +1108,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
       s->J = 0; /* the balance counts from the first row, which follows this (events.csv keeps its jump) */
     }
   }
-  s->wscale = energy_scale(s, t, tend);
+  s->wscale = s->modal ? 0.0 : energy_scale(m);
   if (solver_build(s, t)) { snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot set up CVODE: %.250s", t, s->cverr); goto finish; }
   if ((orc = output_row(s, &out, res, t, s->y))) { /* the first row: E0 */
     if (orc == -1) fail_at(s, res, t, "singular mass matrix at the initial state");

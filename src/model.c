@@ -343,22 +343,25 @@ static int rotation_axis(const bd_rot_spec *r, double ax[3]) {
  *     at tighter tolerances by the stiffness: Adams' step is bounded by the
  *     fastest joint mode, 2.8 steps per radian of omega_max (the spin-up
  *     cantilever, 80 links: 2.65 million steps in 20 s, omega_max 4.8e4
- *     rad/s), BDF2's is not.  A beam that does not deploy, with
- *     S = omega_max (t_end - t_start) above 2e4, gets bdf2-pgmres (the
- *     cantilever: 0.76 s against 51 s at 80 links, 0.33 s against 1.4 s at
- *     20, S = 9.6e5 and 4.2e4; at 10 links, S = 1.5e4, Adams 0.34 s, BDF2
- *     0.25 s).  A deployment keeps Adams: its link events restart the
- *     solver every L/v, its response keeps Adams' steps near their accuracy
- *     limit, and BDF2 at the case's tight tolerance takes many more (WISP
- *     extrusion at rtol 1e-9: Adams 0.5 s and 6.6 s at L = 5 and 2.5 m,
- *     BDF2 4.6 s and 47 s); so does a short or soft fixed beam (S <= 2e4).
+ *     rad/s), BDF2's is not.  A beam that does not deploy and whose fastest
+ *     joint mode is above 1000 rad/s gets bdf2-pgmres (the cantilever:
+ *     0.76 s against 51 s at 80 links, omega_max 4.8e4 rad/s; 0.33 s against
+ *     1.4 s at 20 links, 2.1e3 rad/s; at 10 links, 748 rad/s, Adams 0.34 s
+ *     and BDF2 0.25 s).  The rule does not depend on the run's span, so a
+ *     restart (run.t_start) or a longer t_end keeps the solver.  A
+ *     deployment keeps Adams: its link events restart the solver every L/v,
+ *     its response keeps Adams' steps near their accuracy limit, and BDF2 at
+ *     the case's tight tolerance takes many more (WISP extrusion at rtol
+ *     1e-9: Adams 0.5 s and 6.6 s at L = 5 and 2.5 m, BDF2 4.6 s and 47 s);
+ *     so does a slow fixed beam (the 150 m spin-up, 17.5 rad/s: BDF2 at
+ *     rtol 1e-8 is 2.5e-3 m off at 417 s where Adams is 5e-6 m off).
  * omega_max: a beam's zig-zag mode, sqrt(48 k1 / (rho L^3)) with rod links,
  * sqrt(16 k1 / (rho L^3)) with particles (boomdyn modes: 7617 Hz and
  * 4399 Hz for the cantilever at 80 links, the formula 7620 and 4401 Hz); a
  * chain's fastest hinge, sqrt(k / I).
  * A forced BDF of order up to 5 where some hinge's mode is damped below 0.62,
  * or a forced Adams at rtol > 1e-5 there, gets a warning. */
-static void solver_choice(bd_model *m, int is_auto, double span) {
+static void solver_choice(bd_model *m, int is_auto) {
   int damped = m->beta > 0, oscill = 0;
   double zeta_min = INFINITY, wmax = 0;
   for (int k = 0; k < m->nmax; k++) {
@@ -381,12 +384,12 @@ static void solver_choice(bd_model *m, int is_auto, double span) {
     double wz = m->dpj ? sqrt((m->distributed ? 48.0 : 16.0) * kk / I) : w;
     if (wz > wmax) wmax = wz;
   }
-  const double adams_rtol_max = 1e-5, stiff_ratio = 2e4;
+  const double adams_rtol_max = 1e-5, stiff_wmax = 1000.0;
   m->omega_max = wmax;
   if (is_auto) {
     if (damped && !(oscill && zeta_min < 0.62)) m->run.solver = BD_SOLVER_BDF_PGMRES;
     else if (oscill && m->run.rtol > adams_rtol_max) m->run.solver = BD_SOLVER_BDF2_PGMRES;
-    else if (oscill && !m->deploying && wmax * span > stiff_ratio) m->run.solver = BD_SOLVER_BDF2_PGMRES;
+    else if (oscill && !m->deploying && wmax > stiff_wmax) m->run.solver = BD_SOLVER_BDF2_PGMRES;
     else m->run.solver = BD_SOLVER_ADAMS;
   }
   int high_order_bdf = m->run.solver == BD_SOLVER_BDF_DENSE || m->run.solver == BD_SOLVER_BDF_GMRES ||
@@ -490,7 +493,7 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
   m->t_end = s->run.t_end;
   if (m->t_end < 0 && m->deploying && !m->feedback) m->t_end = m->t_stop + s->run.hold;
   m->t_run = s->run.t_start >= 0 ? fmax(s->run.t_start, m->t_start) : m->t_start;
-  solver_choice(m, s->run.solver == BD_SOLVER_AUTO, m->t_end >= 0 ? m->t_end - m->t_run : INFINITY);
+  solver_choice(m, s->run.solver == BD_SOLVER_AUTO);
   /* initial state, zero-padded to the largest chain */
   m->q0 = calloc((size_t)m->nmax, sizeof(double));
   m->u0 = calloc((size_t)m->nmax, sizeof(double));
@@ -558,8 +561,7 @@ void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {
     fprintf(out, "controller: %s from %s (%d parameters)\n", m->ctl.plugin_symbol, m->ctl.plugin_path, m->ctl.nparam);
   }
   if (m->omega_max > 0)
-    fprintf(out, "fastest joint mode (estimate): %.6g rad/s, %.6g rad over the run\n", m->omega_max,
-            m->t_end >= 0 ? m->omega_max * (m->t_end - m->t_run) : INFINITY);
+    fprintf(out, "fastest joint mode (estimate): %.6g rad/s\n", m->omega_max);
   fprintf(out, "tolerances: rtol %.9g atol %.9g\n", m->run.rtol, m->run.atol);
   if (m->t_end >= 0) fprintf(out, "run ends: %.9g s; solver: %s\n", m->t_end, bd_solver_name(m->run.solver));
   else fprintf(out, "run ends: (run.t_end not given); solver: %s\n", bd_solver_name(m->run.solver));

@@ -46,5 +46,15 @@ ts=$(sed -n 's/^  t_start: //p' "$d/s1/restart.yaml")
 te=$(awk -v t="$ts" 'BEGIN { print t + 50 }')
 "$BD" run "$d/s1/restart.yaml" -o "$d/s2" --quiet --set run.t_end="$te"
 "$BD" run cases/spinup_spatial.yaml -o "$d/s0" --quiet --set run.vtk_interval=0 --set run.t_end="$te"
-cmp_last "$d/s0/history.csv" "$d/s2/history.csv" "spin-up interrupted at $ts s and continued to $te s" 1e-6 \
+# the swinging, undamped spin-up (tip +-18 m) accumulates solver error; the
+# interruption falls wherever the machine's load puts it (600 to 1600 s), and
+# a continuation restarts the solver there: it must agree to 1e-6 or to ten
+# times the run's own solver error at te (its difference from a run at rtol / 10)
+"$BD" run cases/spinup_spatial.yaml -o "$d/s0t" --quiet --set run.vtk_interval=0 --set run.t_end="$te" \
+  --set run.rtol=1e-9 --set run.atol=1e-10
+tol=$(paste -d, "$d/s0/history.csv" "$d/s0t/history.csv" | awk -F, 'NR==1{n=NF/2; for(i=1;i<=n;i++) h[$i]=i; next} {r=$0}
+  END{split(r, v, ","); m=0; s=0; for(c=0;c<3;c++){i=h[c==0?"tip_x":c==1?"tip_y":"tip_z"]; e=v[i]-v[i+n]; if(e<0)e=-e; if(e>m)m=e; s+=v[i]*v[i]}
+    t=10*m/sqrt(s); if (t < 1e-6) t = 1e-6; printf "%.3e\n", t}')
+echo "spin-up to $te s: the run's solver error, times ten, is $tol of the tip's distance"
+cmp_last "$d/s0/history.csv" "$d/s2/history.csv" "spin-up interrupted at $ts s and continued to $te s" "$tol" \
   || fail "the run continued after SIGINT drifts"
