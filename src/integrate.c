@@ -432,14 +432,15 @@ static double energy_scale(const bd_model *m) {
 /* The solver's error weights: the state's 1/(rtol |y| + atol); W_in and D
  * with the absolute part rtol times the energy scale alone, so their test
  * does not depend on what they have summed since the solver was built; the
- * thrust's impulse (and W_in, D where no energy scale) weight 0. */
+ * thrust's impulse (and W_in, D where no energy scale) a vanishing weight. */
 static int ewt_fn(N_Vector y, N_Vector w, void *ud) {
   const sim *s = ud;
   const double *yy = N_VGetArrayPointer(y), *at = N_VGetArrayPointer(s->atol), rt = s->m->run.rtol;
   double *ww = N_VGetArrayPointer(w);
   const int n2 = 2 * s->N, nq = nquad_of(s), ny = ny_of(s);
   for (int i = 0; i < ny; i++) {
-    if (i >= n2 && i < n2 + nq) ww[i] = (i < n2 + 2 && s->wscale > 0) ? 1.0 / (rt * s->wscale) : 0.0;
+    if (i >= n2 && i < n2 + nq) /* outside the test: a vanishing weight (GMRES scales by the weights: not 0) */
+      ww[i] = (i < n2 + 2 && s->wscale > 0) ? 1.0 / (rt * s->wscale) : 1.0 / (rt * fabs(yy[i]) + 1e300);
     else ww[i] = 1.0 / (rt * fabs(yy[i]) + at[i]);
   }
   return 0;
