@@ -52,6 +52,10 @@ H=$dir/history.csv
 [ -f "$H" ] || die "$dir has no history.csv: give the folder that 'boomdyn run CASE.yaml -o DIR' wrote"
 [ "$(awk 'END{print NR}' "$H")" -ge 2 ] || die "$H has no data rows"
 isnum() { awk -v x="$1" 'BEGIN{exit !(x ~ /^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$/)}'; }
+# Text from the run folder (the case's name, a reference's source) is data,
+# never gnuplot code: only these characters reach a gnuplot string, the
+# others print as '?' (no quote, backquote, backslash, newline, @ or $).
+safe_text() { printf '%s' "$1" | LC_ALL=C tr -c 'A-Za-z0-9 _.,:;()+=/%#[]-' '?'; }
 if [ -n "$probe" ]; then isnum "$probe" || die "--probe: expected a distance in m, got '$probe'"; fi
 if [ -n "$snaps" ]; then
   for s in $(echo "$snaps" | tr ',' ' '); do isnum "$s" || die "--snapshots: expected times in s separated by commas, got '$s'"; done
@@ -98,12 +102,15 @@ json() {
          -e "s/.*\"$1\": *\([-0-9.eE+]*\),*$/\1/p" "$J" | head -n 1
 }
 json_t() { [ -f "$J" ] || return 0; sed -n "s/.*\"$1\": *{\"value\": *[^,]*, *\"t\": *\([^,}]*\).*/\1/p" "$J" | head -n 1; }
+# numbers from summary.json enter gnuplot and awk code: only real numbers
+jnum() { _v=$(json "$1"); if isnum "$_v"; then printf '%s' "$_v"; fi; }
+jnum_t() { _v=$(json_t "$1"); if isnum "$_v"; then printf '%s' "$_v"; fi; }
 fmt() { awk -v x="$1" -v f="$2" 'BEGIN{printf f, x}'; }
 calc() { awk "BEGIN { printf \"%.10g\", $* }"; }
 
-name=$(json case); [ -n "$name" ] || name=$(basename "$dir")
+name=$(safe_text "$(json case)"); [ -n "$name" ] || name=$(safe_text "$(basename "$dir")")
 exit_note=""
-if [ "$(json exit)" = failed ]; then exit_note=" - run FAILED at t = $(fmt "$(json t_reached)" %.4g) s"; fi
+if [ "$(json exit)" = failed ]; then exit_note=" - run FAILED at t = $(fmt "$(jnum t_reached)" %.4g) s"; fi
 set -- $(stat t); tmin=$2 tmax=$3
 [ "$tmin" != "$tmax" ] || tmax=$(calc "$tmin + 1")
 
@@ -136,15 +143,16 @@ EOF
 nev_x=0 nev_r=0
 if [ -f "$E" ]; then
   awk -F, 'NR > 1 && $1 != "" { col = $2 == "retraction" ? "#f5d3b0" : "#d3dbe8"
-      printf "set arrow from first %s, graph 0 to first %s, graph 1 nohead back lc rgb \"%s\" lw 1\n", $1, $1, col }' "$E" > "$tmp/events.gp"
+      printf "set arrow from first %.10g, graph 0 to first %.10g, graph 1 nohead back lc rgb \"%s\" lw 1\n", $1 + 0, $1 + 0, col }' "$E" > "$tmp/events.gp"
   nev_x=$(grep -c ',extrusion,' "$E" || true); nev_r=$(grep -c ',retraction,' "$E" || true)
 else : > "$tmp/events.gp"; fi
 evkey=""
 [ "$nev_x" -gt 0 ] && evkey="$evkey, keyentry with lines lc rgb '#b4c2d8' lw 3 title 'extrusion events ($nev_x)'"
 [ "$nev_r" -gt 0 ] && evkey="$evkey, keyentry with lines lc rgb '#f0b37a' lw 3 title 'retraction events ($nev_r)'"
 
-run_gp() { # script png
-  if ! gnuplot "$1" 2> "$tmp/gp.err"; then
+run_gp() { # script png: gnuplot writes $tmp/plot.png (no path from the folder in its code), moved to png
+  rm -f "$tmp/plot.png"
+  if ! gnuplot "$1" 2> "$tmp/gp.err" || ! mv -f "$tmp/plot.png" "$2"; then
     cat "$tmp/gp.err" >&2; echo "$me: gnuplot failed on $2 (script kept in $2.gp)" >&2
     cp "$1" "$2.gp"; exit 1
   fi
@@ -190,10 +198,16 @@ np=1; [ -n "$pcol" ] && np=$((np + 1)); [ $deploying = 1 ] && np=$((np + 1))
 refpl=""
 if [ -f "$J" ]; then
   sed -n 's/.*{"quantity": "\(tip_[yz]\)", "at_\([a-z]*\)": \([^,]*\), "value": \([^,]*\), "source": "\([^"]*\)", "computed": \([^,]*\), "t": \([^,]*\),.*/\1 \2 \3 \4 \7 \6 \5/p' "$J" > "$tmp/refs.txt"
+  nref=0
   while read -r rq ra rx rv rt rc rs; do
     [ "$rt" = null ] && continue
+    isnum "$rt" && isnum "$rv" && isnum "$rc" && isnum "$rx" || continue
+    case $rq in tip_y|tip_z) ;; *) continue ;; esac
+    case $ra in length|time) ;; *) continue ;; esac
+    rs=$(safe_text "$rs"); nref=$((nref + 1))
+    echo "$rt $rv" > "$tmp/ref$nref.dat"; echo "$rt $rc" > "$tmp/refc$nref.dat"
     unit=$([ "$ra" = length ] && echo m || echo s)
-    refpl="$refpl, \"< echo '$rt $rv'\" using 1:2 with points pt 13 ps 2.2 lc rgb '#e67e22' title '$rq: $(fmt "$rv" %.4g) m at $ra $(fmt "$rx" %g) $unit ($rs)', \"< echo '$rt $rc'\" using 1:2 with points pt 6 ps 2 lw 2 lc rgb '#e67e22' title 'this run there: $(fmt "$rc" %.4g) m'"
+    refpl="$refpl, \"$tmp/ref$nref.dat\" using 1:2 with points pt 13 ps 2.2 lc rgb '#e67e22' title '$rq: $(fmt "$rv" %.4g) m at $ra $(fmt "$rx" %g) $unit ($rs)', \"$tmp/refc$nref.dat\" using 1:2 with points pt 6 ps 2 lw 2 lc rgb '#e67e22' title 'this run there: $(fmt "$rc" %.4g) m'"
   done < "$tmp/refs.txt"
 fi
 ttl="$name: transverse deflection in B"
@@ -202,7 +216,7 @@ ttl="$name: transverse deflection in B"
 f=$out/deflection.png
 {
   preamble $W $HT
-  echo "set output \"$f\""
+  echo "set output \"$tmp/plot.png\""
   cat "$tmp/events.gp"
   stack_begin $np "$ttl$exit_note"
   i=1
@@ -253,7 +267,7 @@ if [ $spatial = 1 ]; then
   f=$out/tip_xyz.png
   {
     preamble $W $HT
-    echo "set output \"$f\""
+    echo "set output \"$tmp/plot.png\""
     cat "$tmp/events.gp"
     stack_begin 3 "$name: tip position in B$exit_note"
     echo 'set key off'
@@ -275,7 +289,7 @@ if [ $spatial = 1 ]; then
   z0=$1 z1=$2
   {
     preamble $W $HT
-    echo "set output \"$f\""
+    echo "set output \"$tmp/plot.png\""
     cat <<EOF
 set title "$name: path of the tip in B (colour: time; axes not to scale)$exit_note" font ",15"
 set view 62, 36, 0.95, 1
@@ -377,7 +391,7 @@ elif [ -f "$S" ]; then
   f=$out/shapes.png
   {
     preamble $W "$hh"
-    echo "set output \"$f\""
+    echo "set output \"$tmp/plot.png\""
     echo "$layout" | awk '$1 == "X" { printf "set xrange [%s:%s]\n", $2, $3 } $1 == "L" { printf "set lmargin at screen %s; set rmargin at screen %s\n", $2, $3 }'
     echo "set multiplot title \"$name: shape of the beam in B, from the tip to A and the base point O$exit_note\" font \",15\""
     echo 'set xlabel "x (m)" offset 0,0.4; set key off'
@@ -441,7 +455,7 @@ npe=2; [ $bal = 1 ] && [ -s "$tmp/jacobi.dat" ] && npe=3
 f=$out/energy.png
 {
   preamble $W $([ $npe = 3 ] && echo 1100 || echo $HT)
-  echo "set output \"$f\""
+  echo "set output \"$tmp/plot.png\""
   cat "$tmp/events.gp"
   stack_begin $npe "$name: energy$exit_note" | sed "s/margins 0.105/margins 0.125/"
   xaxis 0
@@ -461,7 +475,7 @@ f=$out/energy.png
     # E - E0 - W_in + D - J, relative to the energy scale (summary.json)
     xaxis $([ -s "$tmp/jacobi.dat" ] && echo 0 || echo 1)
     echo 'set format y "%.1e"'
-    ptitle "(b) energy balance: (E - E0 - W_in + D - J) / $(fmt "$bscale" %.3g) J, the solver error in the energy (max $(fmt "$(json energy_balance_rel)" %.2g))"
+    ptitle "(b) energy balance: (E - E0 - W_in + D - J) / $(fmt "$bscale" %.3g) J, the solver error in the energy (max $(fmt "$(jnum energy_balance_rel)" %.2g))"
     echo 'set ylabel "residual / energy scale"'
     echo "plot \"$tmp/balance.dat\" using 1:2 with lines lw 2 lc rgb '#7a4f9a' title 'energy residual'"
   fi
@@ -494,7 +508,7 @@ if [ -f "$FQ" ]; then
   f=$out/campbell.png
   {
     preamble $W 700
-    echo "set output \"$f\""
+    echo "set output \"$tmp/plot.png\""
     echo "set title \"$name: natural frequencies along the run$exit_note (base motion frozen at each row: boomdyn modes)\" font \",12\""
     echo "set xlabel \"deployed length l (m)\"; set ylabel \"frequency (Hz)\"; set logscale y; set format y \"%g\""
     echo "set key outside right top vertical"
@@ -519,21 +533,21 @@ if [ $beam = 1 ]; then
 fi
 if [ $tether = 1 ]; then
   cols "$H" t axial_force > "$tmp/axial.dat"
-  set -- $(stat axial_force); amax=$4; amt=$(json_t max_axial_force)
-  [ -n "$(json max_axial_force)" ] && amax=$(json max_axial_force)
+  set -- $(stat axial_force); amax=$4; amt=$(jnum_t max_axial_force)
+  [ -n "$(jnum max_axial_force)" ] && amax=$(jnum max_axial_force)
   # the largest |axial force| carries the sign of the rows around it
   [ -n "$amt" ] && amax=$(awk -v t="$amt" -v a="$amax" 'NF { d = $1 - t; if (d < 0) d = -d; if (!k++ || d < bd) { bd = d; v = $2 } }
     END { printf "%.10g\n", (v < 0 ? -a : a) }' "$tmp/axial.dat")
   f=$out/moment.png
   {
     preamble $W 600
-    echo "set output \"$f\""
+    echo "set output \"$tmp/plot.png\""
     echo "set multiplot layout 1,1 title \"$name: tension at the root (no bending stiffness)$exit_note\" font \",15\" margins 0.105,0.895,0.12,0.86"
     echo "set xrange [$tmin:$tmax]; set xlabel \"t (s)\"; set ylabel \"axial force at A (N)\"; set key top left"
     cat "$tmp/events.gp"
     echo "set xzeroaxis lt -1 lw 0.8; set offsets 0, 0, graph 0.25, graph 0.05"
     ptitle "the force the deployment mechanism applies to the tether at A along the axis (negative: it holds the tether in, tension)"
-    mk=""; [ -n "$amt" ] && mk=", \"< echo '$amt $amax'\" using 1:2 with points pt 6 ps 2.2 lw 2 lc rgb '#c0392b' title 'largest |axial force| (over every solver step): $(fmt "$amax" %.4g) N at t = $(fmt "$amt" %.4g) s'"
+    mk=""; [ -n "$amt" ] && isnum "$amax" && echo "$amt $amax" > "$tmp/amax.dat" && mk=", \"$tmp/amax.dat\" using 1:2 with points pt 6 ps 2.2 lw 2 lc rgb '#c0392b' title 'largest |axial force| (over every solver step): $(fmt "$amax" %.4g) N at t = $(fmt "$amt" %.4g) s'"
     echo "plot \"$tmp/axial.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'axial force'$mk$evkey"
     echo "unset multiplot"
   } > "$tmp/moment.gp"
@@ -547,11 +561,11 @@ if [ -f "$S" ] && [ -n "$wt" ]; then
   awk -F, -v t="$wt" 'NR > 1 && $1 == t && $2 == "worst" { if (pm != "") print $4, pm; pm = $8 }' "$S" > "$tmp/diag.dat"
   # spatial: the in-plane (about b3) and out-of-plane (about b2) moments apart
   awk -F, -v t="$wt" 'NR > 1 && $1 == t && $2 == "worst" { if (pa != "") print $4, pa, pb; pa = $9; pb = $10 }' "$S" > "$tmp/diag2.dat"
-  send=$(awk -F, -v t="$wt" 'NR > 1 && $1 == t && $2 == "worst" { s = $4 } END { print s }' "$S")
+  send=$(awk -F, -v t="$wt" 'NR > 1 && $1 == t && $2 == "worst" { s = $4 + 0 } END { printf "%.10g", s }' "$S")
   [ -s "$tmp/diag.dat" ] && have_diag=1
 fi
-set -- $(stat root_moment); mmax=$4; mt=$(json_t max_root_moment)
-[ -n "$(json max_root_moment)" ] && mmax=$(json max_root_moment)
+set -- $(stat root_moment); mmax=$4; mt=$(jnum_t max_root_moment)
+[ -n "$(jnum max_root_moment)" ] && mmax=$(jnum max_root_moment)
 [ -n "$mt" ] || mt=$(awk -v m="$mmax" '$2 == m { print $1; exit }' "$tmp/rootm.dat")
 # the root stress per unit moment (c / I, in MPa per N m), for a second axis
 cI=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "root_moment") a = i; if ($i == "root_stress") b = i }; next }
@@ -559,7 +573,7 @@ cI=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "root_moment") a =
 f=$out/moment.png
 {
   preamble $W $HT
-  echo "set output \"$f\""
+  echo "set output \"$tmp/plot.png\""
   if [ $have_diag = 1 ]; then
     echo "set multiplot layout 2,1 title \"$name: bending moment$exit_note\" font \",15\" margins 0.105,0.895,0.075,0.92 spacing 0,0.12"
     if [ $spatial = 1 ]; then yl="|M| (N m)"; else yl="M (N m)"; fi
@@ -586,7 +600,7 @@ f=$out/moment.png
   ytop=$(awk -v m="$mmax" 'BEGIN { print (m > 0 ? 1.3 * m : 1) }')
   echo "set yrange [0:$ytop]"
   [ -n "$cI" ] && echo "set y2label \"root bending stress (MPa)\"; set y2tics; set my2tics; set y2range [0:$(calc "$ytop * $cI")]"
-  mk=""; [ -n "$mt" ] && mk=", \"< echo '$mt $mmax'\" using 1:2 with points pt 6 ps 2.2 lw 2 lc rgb '#c0392b' title 'largest (over every solver step): $(fmt "$mmax" %.4g) N m at t = $(fmt "$mt" %.4g) s'"
+  mk=""; [ -n "$mt" ] && isnum "$mmax" && echo "$mt $mmax" > "$tmp/mmax.dat" && mk=", \"$tmp/mmax.dat\" using 1:2 with points pt 6 ps 2.2 lw 2 lc rgb '#c0392b' title 'largest (over every solver step): $(fmt "$mmax" %.4g) N m at t = $(fmt "$mt" %.4g) s'"
   echo "plot \"$tmp/rootm.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'root moment'$mk$evkey"
   echo "unset multiplot"
 } > "$tmp/moment.gp"
