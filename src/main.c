@@ -39,6 +39,9 @@ static const help_entry helps[] = {
      "  --quiet            no status line and no closing summary line; errors and warnings still\n"
      "  --set KEY=VALUE    override a key of the case (validated like the file), e.g.\n"
      "                     --set beam.segment_length=2.5 --set run.solver=adams; repeatable\n"
+     "  --allow-plugin     allow the case's control.plugin to be loaded: a plugin is native code\n"
+     "                     that runs with your rights (also: BOOMDYN_ALLOW_PLUGIN=1); without it a\n"
+     "                     case that names one is refused, exit 2\n"
      "Writes history.csv, events.csv, summary.json, shapes.csv, beam.pvd + vtk/, restart.yaml,\n"
      "case.yaml (and frequencies.csv with run.frequencies). Continue a run with\n"
      "  boomdyn run DIR/restart.yaml [--set run.t_end=T]\n"
@@ -51,6 +54,8 @@ static const help_entry helps[] = {
      "  --t T              the chain the run has at time T (links out, d, d', d''); default: the run's\n"
      "                     start (run.t_start of a restart); a feedback deployment: its start only\n"
      "  --set KEY=VALUE    override a key of the case; repeatable\n"
+     "  --allow-plugin     load the case's control.plugin to see that it loads (without it, check\n"
+     "                     only names the library: a plugin is native code)\n"
      "Exit: 0 valid, 2 bad input (file:line:col: key: expected ..., got ...).\n"},
     {"accel",
      "usage: boomdyn accel CASE.yaml [--t T] [--method ordern|dense] [--set KEY=VALUE ...] < STATE\n"
@@ -59,6 +64,7 @@ static const help_entry helps[] = {
      "  --t T              the instant (default: the run's start; a feedback deployment: its start only)\n"
      "  --method ordern    the O(N) recursion (default); dense: the reference formulation\n"
      "  --set KEY=VALUE    override a key of the case; repeatable\n"
+     "  --allow-plugin     allow the case's control.plugin (native code) to be loaded\n"
      "Exit: 0, 1 a singular mass matrix or a non-finite result, 2 bad input.\n"},
     {"modes",
      "usage: boomdyn modes CASE.yaml [--t T] [--method ordern|dense|modal] [--count K] [--set KEY=VALUE ...]\n"
@@ -68,7 +74,8 @@ static const help_entry helps[] = {
      "                     at T (a feedback deployment: its start only)\n"
      "  --method M         ordern (default), dense, or modal (the modal model of Ref. 10)\n"
      "  --count K          at most K frequencies\n"
-     "  --set KEY=VALUE    override a key of the case; repeatable\n"},
+     "  --set KEY=VALUE    override a key of the case; repeatable\n"
+     "  --allow-plugin     allow the case's control.plugin (native code) to be loaded\n"},
     {"plot", NULL},     /* scripts/plot.sh --help */
     {"converge", NULL}, /* scripts/converge --help */
     {"help",
@@ -147,6 +154,7 @@ typedef struct {
   double t;
   int t_given;           /* --t was given; else t is the run's start (run.t_start of a restart) */
   int quiet, count;
+  int allow_plugin;      /* --allow-plugin, or BOOMDYN_ALLOW_PLUGIN=1: a case's control.plugin may be loaded */
   int nset;
   const char *set[MAXSET];
 } cli;
@@ -154,6 +162,8 @@ typedef struct {
 static int parse_cli(int argc, char **argv, cli *c) {
   memset(c, 0, sizeof *c);
   c->method = "ordern";
+  const char *ap = getenv("BOOMDYN_ALLOW_PLUGIN");
+  c->allow_plugin = ap && !strcmp(ap, "1");
   if (argc < 3) { usage(stderr); return 2; }
   c->cmd = argv[1];
   c->file = argv[2];
@@ -177,6 +187,8 @@ static int parse_cli(int argc, char **argv, cli *c) {
     } else if (!strncmp(argv[i], "--set=", 6)) {
       if (c->nset == MAXSET) { fprintf(stderr, "boomdyn: more than %d --set options\n", MAXSET); return 2; }
       c->set[c->nset++] = argv[i] + 6;
+    } else if (!strcmp(argv[i], "--allow-plugin")) {
+      c->allow_plugin = 1;
     } else if (!strcmp(argv[i], "--quiet") && !strcmp(c->cmd, "run")) {
       c->quiet = 1;
     } else if (!strcmp(argv[i], "--method") && i + 1 < argc &&
@@ -589,6 +601,29 @@ int main(int argc, char **argv) {
   char err[1024];
   bd_model *m = load(&c, err, sizeof err);
   if (!m) { fprintf(stderr, "boomdyn: %s\n", err); return 2; }
+  if (m->ctl.plugin) { /* a plugin is native code: loaded only when the user says so */
+    char pe[BD_PLUGIN_PATHMAX + 256], le[2 * BD_PLUGIN_PATHMAX + 512];
+    if (!c.allow_plugin && strcmp(c.cmd, "check")) {
+      snprintf(pe, sizeof pe, "control.plugin.path: loading '%s' would run its code: give --allow-plugin (or set "
+               "BOOMDYN_ALLOW_PLUGIN=1) to allow it; nothing was loaded", m->ctl.plugin_path);
+      bd_case_locate(c.file, c.set, c.nset, pe, le, sizeof le);
+      fprintf(stderr, "boomdyn: %s\n", le);
+      bd_model_free(m);
+      return 2;
+    }
+    if (c.allow_plugin && !strcmp(c.cmd, "check")) { /* check with the opt-in: does it load? */
+      char cerr[1024];
+      bd_control *ctl = bd_control_alloc(m, cerr, sizeof cerr);
+      if (!ctl) {
+        snprintf(pe, sizeof pe, "%.1000s", cerr);
+        bd_case_locate(c.file, c.set, c.nset, pe, le, sizeof le);
+        fprintf(stderr, "boomdyn: %s\n", le);
+        bd_model_free(m);
+        return 2;
+      }
+      bd_control_free(ctl);
+    }
+  }
   if (!c.t_given) c.t = m->t_run; /* the instant the run starts from */
   if (m->feedback && strcmp(c.cmd, "run") && c.t != m->t_run) { /* issue 13 */
     fprintf(stderr, "boomdyn: %s: --t: a feedback deployment's length is known at its start (t = %g s) only; "
@@ -601,6 +636,11 @@ int main(int argc, char **argv) {
     bd_instant_fixed(m, c.t, &in);
     printf("%s: ok\n", c.file);
     bd_model_print(m, &in, stdout);
+    if (m->ctl.plugin)
+      printf("plugin: %s, symbol %s: %s\n", m->ctl.plugin_path, m->ctl.plugin_symbol,
+             c.allow_plugin ? "loads (--allow-plugin)"
+                            : "native code, not loaded: run, accel and modes need --allow-plugin (or "
+                              "BOOMDYN_ALLOW_PLUGIN=1)");
     rc = 0;
   } else if (!strcmp(c.cmd, "run")) {
     catch_signals();

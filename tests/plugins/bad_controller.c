@@ -37,3 +37,15 @@ int stall_after(const bd_control_view *v, bd_control_cmd *cmd) {
   cmd->ldd = 0.0;
   return 0;
 }
+
+/* Code that runs when the library is loaded, before any symbol is looked up
+ * (an ELF constructor): it creates the file $BD_LOAD_MARK, if set, so that a
+ * test sees whether boomdyn loaded the library at all. */
+static void on_load(void) __attribute__((constructor));
+static void on_load(void) {
+  const char *p = getenv("BD_LOAD_MARK");
+  if (p && *p) {
+    FILE *f = fopen(p, "w");
+    if (f) fclose(f);
+  }
+}

@@ -45,6 +45,43 @@ awk -v l="$ln" 'BEGIN{exit !(l >= 135 - 1e-9)}' || fail "without the thruster it
 
 # 2. the plugin: the same run, byte for byte
 sed -e '/^control:/,/^run:/{/^run:/!d}' -e "s|^run:|control:\n  plugin:\n    path: $BDIR/examples/libretrieval.so\n    symbol: retrieval_control\n    params: [47.5, 0.01, 0.05, 0.08, 0.002, 0.05, 2.0, 0.5]\nrun:|" $C > "$d/plugin.yaml"
+# a plugin is native code: without --allow-plugin (or BOOMDYN_ALLOW_PLUGIN=1)
+# run, accel, modes, converge and sweep refuse (exit 2, the library named, the
+# key placed in the file) and load nothing: the test library's ELF constructor
+# would create $BD_LOAD_MARK; check says what would be loaded
+sed -e "s|$BDIR/examples/libretrieval.so|$BDIR/tests/libbad_controller.so|" -e "s|retrieval_control|nan_after|" "$d/plugin.yaml" > "$d/ctor.yaml"
+export BD_LOAD_MARK="$d/loaded"
+for cmd in run accel modes; do
+  set +e
+  case $cmd in
+    accel) "$BD" accel "$d/ctor.yaml" < /dev/null > /dev/null 2> "$d/ref.err"; rc=$? ;;
+    run) "$BD" run "$d/ctor.yaml" -o "$d/ref" > /dev/null 2> "$d/ref.err"; rc=$? ;;
+    *) "$BD" $cmd "$d/ctor.yaml" > /dev/null 2> "$d/ref.err"; rc=$? ;;
+  esac
+  set -e
+  [ "$rc" -eq 2 ] || fail "$cmd without --allow-plugin: exit $rc, expected 2"
+  grep -q "ctor.yaml:[0-9]*:[0-9]*: control.plugin.path: loading '$BDIR/tests/libbad_controller.so' would run its code: give --allow-plugin" "$d/ref.err" ||
+    fail "$cmd without --allow-plugin: message $(cat "$d/ref.err")"
+  [ ! -e "$d/loaded" ] || fail "$cmd without --allow-plugin loaded the library"
+done
+[ ! -e "$d/ref" ] || fail "a refused run created its folder"
+for script in converge sweep; do
+  set +e
+  if [ $script = converge ]; then "$BD" converge "$d/ctor.yaml" -o "$d/refc" > /dev/null 2> "$d/ref.err"; rc=$?
+  else scripts/sweep "$d/ctor.yaml" run.output_interval=1,2 -o "$d/refs" > /dev/null 2> "$d/ref.err"; rc=$?; fi
+  set -e
+  [ "$rc" -eq 2 ] || fail "$script without --allow-plugin: exit $rc, expected 2"
+  grep -q "would run its code: give --allow-plugin" "$d/ref.err" || fail "$script: message $(cat "$d/ref.err")"
+  [ ! -e "$d/loaded" ] || fail "$script without --allow-plugin loaded the library"
+done
+"$BD" check "$d/ctor.yaml" | grep -q "^plugin: $BDIR/tests/libbad_controller.so, symbol nan_after: native code, not loaded" ||
+  fail "check does not say what it would load"
+[ ! -e "$d/loaded" ] || fail "check without --allow-plugin loaded the library"
+"$BD" check "$d/ctor.yaml" --allow-plugin | grep -q '^plugin: .*: loads' || fail "check --allow-plugin"
+[ -e "$d/loaded" ] || fail "check --allow-plugin did not load the library"
+echo "plugin opt-in: run, accel, modes, converge, sweep refuse without --allow-plugin (exit 2, nothing loaded); check reports"
+unset BD_LOAD_MARK
+export BOOMDYN_ALLOW_PLUGIN=1 # the rest of this script runs plugins on purpose
 "$BD" run "$d/plugin.yaml" -o "$d/p" --quiet
 cmp "$d/c/history.csv" "$d/p/history.csv" || fail "the plugin's run differs from the built-in law's"
 cmp "$d/c/events.csv" "$d/p/events.csv" || fail "the plugin's events differ"
