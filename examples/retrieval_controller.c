@@ -17,6 +17,8 @@
 
 static double clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
 
+BD_PLUGIN_ABI_EXPORT; /* the plugin interface this library was built for */
+
 int retrieval_control(const bd_control_view *v, bd_control_cmd *cmd) {
   if (v->nparam < 8) {
     snprintf(cmd->message, sizeof cmd->message, "expected 8 or 9 params, got %d", v->nparam);

@@ -177,8 +177,16 @@ typedef struct bd_control_cmd {
 } bd_control_cmd;
 
 /* The function a plugin exports (control.plugin.symbol): 0, or nonzero with
- * cmd->message set to end the run (exit 1). */
+ * cmd->message set to end the run (exit 1).  The view's arrays are copies
+ * made for this call: what a controller writes there reaches nothing. */
 typedef int (*bd_controller_fn)(const bd_control_view *v, bd_control_cmd *cmd);
+
+/* The plugin ABI: a plugin states the version of this interface it was built
+ * against by putting BD_PLUGIN_ABI_EXPORT; in one of its files (it defines
+ * the symbol boomdyn_plugin_abi).  A library without it, or of another
+ * version, is refused at load (the run ends with exit 1 and the reason). */
+#define BD_PLUGIN_ABI 1
+#define BD_PLUGIN_ABI_EXPORT const int boomdyn_plugin_abi = BD_PLUGIN_ABI
 
 typedef enum {
   BD_SOLVER_BDF_DENSE = 0, BD_SOLVER_BDF_GMRES, BD_SOLVER_BDF_PGMRES, BD_SOLVER_ADAMS,
@@ -758,6 +766,7 @@ int bd_case_locate(const char *path, const char *const *sets, int nsets, const c
 #define BD_CASE_MAXBYTES (1 << 20) /* bytes in a case file */
 #define BD_CASE_MAXDEPTH 64        /* levels of nested lists and mappings */
 #define BD_CASE_MAXNODES 100000    /* YAML nodes, aliases expanded */
+#define BD_CASE_MAXTEXT (4 << 20)  /* bytes of scalar text, aliases expanded */
 #define BD_NUMBER_MAXLEN 64        /* characters in one number */
 /* The case reader's number rule: decimal notation only (digits, sign, '.',
  * exponent: 1, -2.5, 1e10, .5; no hex, inf, nan), at most BD_NUMBER_MAXLEN

@@ -1862,8 +1862,10 @@ yaml_node_t *bd_case_find(yaml_document_t *doc, const char *dotted) {
 /* ------------------------------------------------------------ loading --- */
 /* The document is built from libyaml's event stream (not yaml_parser_load) so
  * that hostile input costs little and the tree is plain:
- *  - at most BD_CASE_MAXBYTES bytes, BD_CASE_MAXDEPTH levels of nesting and
- *    BD_CASE_MAXNODES nodes, enforced while parsing (libyaml's own scanner is
+ *  - at most BD_CASE_MAXBYTES bytes, BD_CASE_MAXDEPTH levels of nesting,
+ *    BD_CASE_MAXNODES nodes and BD_CASE_MAXTEXT bytes of scalar text (aliases
+ *    expanded: one large anchored scalar aliased many times), enforced while
+ *    parsing (libyaml's own scanner is
  *    quadratic in the nesting depth, so the depth cap keeps rejection fast);
  *  - no tags: `!!str 1.0e-12` is refused, as a quoted '1.0e-12' is;
  *  - an alias is expanded into a copy of its anchor's node, so an override
@@ -1895,6 +1897,7 @@ typedef struct loader {
   int depth;
   ldanchor *anc;
   int nanc, capanc;
+  size_t text;       /* bytes of scalar text so far, aliases expanded */
   lderr *e;
 } loader;
 
@@ -1980,6 +1983,7 @@ static int ld_copy(loader *l, int id, int depth) {
   yaml_mark_t sm = n->start_mark, em = n->end_mark;
   int out = 0;
   if (n->type == YAML_SCALAR_NODE) {
+    if ((l->text += n->data.scalar.length) > BD_CASE_MAXTEXT) return -3;
     out = yaml_document_add_scalar(l->doc, NULL, n->data.scalar.value, (int)n->data.scalar.length,
                                    n->data.scalar.style);
   } else if (n->type == YAML_SEQUENCE_NODE) {
@@ -2079,6 +2083,9 @@ static int ld_run(yaml_parser_t *ps, yaml_document_t *doc, lderr *e) {
       else if (id == -2)
         rc = ld_fail(l, &ev.start_mark, "too large (more than %d YAML nodes with aliases expanded)",
                      BD_CASE_MAXNODES);
+      else if (id == -3)
+        rc = ld_fail(l, &ev.start_mark, "too large (more than %d bytes of text with aliases expanded)",
+                     BD_CASE_MAXTEXT);
       else if (id == 0)
         rc = ld_fail(l, &ev.start_mark, "out of memory reading YAML");
       else
@@ -2089,6 +2096,11 @@ static int ld_run(yaml_parser_t *ps, yaml_document_t *doc, lderr *e) {
       if ((rc = ld_tag(l, &ev, ev.data.scalar.tag))) break;
       if (ld_nodes(l) >= BD_CASE_MAXNODES) {
         rc = ld_fail(l, &ev.start_mark, "too large (more than %d YAML nodes)", BD_CASE_MAXNODES);
+        break;
+      }
+      if ((l->text += ev.data.scalar.length) > BD_CASE_MAXTEXT) {
+        rc = ld_fail(l, &ev.start_mark, "too large (more than %d bytes of text with aliases expanded)",
+                     BD_CASE_MAXTEXT);
         break;
       }
       if (ev.data.scalar.length > INT_MAX ||

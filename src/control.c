@@ -22,13 +22,16 @@ struct bd_control {
   bd_controller_fn fn;
   double *ends, *vends;  /* [3 nmax] link ends, their velocities (bd_beam_tip) */
   double *u0, *u1;       /* [nmax] accelerations of the l'' = 0 and l'' = 1 passes */
+  double *qv, *uv;       /* [nmax] the plugin's copies of q and u (its view writes nothing of ours) */
+  double pv[BD_MAXPARAM];/* and of the parameters */
 };
 
 bd_control *bd_control_alloc(const bd_model *m, char *err, size_t errlen) {
   bd_control *c = calloc(1, sizeof *c);
   size_t n = (size_t)(m->nmax > 0 ? m->nmax : 1);
   if (!c || !(c->ends = calloc(3 * n, sizeof(double))) || !(c->vends = calloc(3 * n, sizeof(double))) ||
-      !(c->u0 = calloc(n, sizeof(double))) || !(c->u1 = calloc(n, sizeof(double)))) {
+      !(c->u0 = calloc(n, sizeof(double))) || !(c->u1 = calloc(n, sizeof(double))) ||
+      !(c->qv = calloc(n, sizeof(double))) || !(c->uv = calloc(n, sizeof(double)))) {
     snprintf(err, errlen, "out of memory");
     bd_control_free(c);
     return NULL;
@@ -45,6 +48,17 @@ bd_control *bd_control_alloc(const bd_model *m, char *err, size_t errlen) {
       const char *e = dlerror();
       snprintf(err, errlen, "control.plugin.path: cannot load '%.300s': %.400s", m->ctl.plugin_path,
                e ? e : "unknown error");
+      bd_control_free(c);
+      return NULL;
+    }
+    dlerror();
+    const int *abi = dlsym(c->handle, "boomdyn_plugin_abi");
+    if (!abi || *abi != BD_PLUGIN_ABI) {
+      if (abi) snprintf(err, errlen, "control.plugin.path: '%.300s' was built for plugin ABI %d, this boomdyn's is %d "
+                        "(rebuild it against this boomdyn.h)", m->ctl.plugin_path, *abi, BD_PLUGIN_ABI);
+      else snprintf(err, errlen, "control.plugin.path: '%.300s' is not a boomdyn plugin: it exports no "
+                    "boomdyn_plugin_abi (put BD_PLUGIN_ABI_EXPORT; in its source, include/boomdyn.h)",
+                    m->ctl.plugin_path);
       bd_control_free(c);
       return NULL;
     }
@@ -68,6 +82,8 @@ void bd_control_free(bd_control *c) {
   if (c->handle) dlclose(c->handle);
   free(c->ends);
   free(c->vends);
+  free(c->qv);
+  free(c->uv);
   free(c->u0);
   free(c->u1);
   free(c);
@@ -131,8 +147,10 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
     v.ld = in->dd;
     v.n = n;
     v.N = N;
-    v.q = q;
-    v.u = u;
+    memcpy(c->qv, q, (size_t)N * sizeof *q); /* copies: the view is read-only in fact, not only in type */
+    memcpy(c->uv, u, (size_t)N * sizeof *u);
+    v.q = c->qv;
+    v.u = c->uv;
     v.L = m->L;
     v3_copy(v.tip, tip);
     v3_copy(v.tip_vel, vtip);
@@ -140,7 +158,8 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
     v.axial0 = a0;
     v.axial_per_ldd = a1 - a0;
     v.nparam = k->nparam;
-    v.param = k->param;
+    memcpy(c->pv, k->param, sizeof c->pv);
+    v.param = c->pv;
     int rc = c->fn(&v, &cmd);
     cmd.message[sizeof cmd.message - 1] = 0;
     if (rc) {

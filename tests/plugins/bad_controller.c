@@ -7,6 +7,26 @@
 
 #include "boomdyn.h"
 
+BD_PLUGIN_ABI_EXPORT;
+
+/* writes through the view (casting its const away): q, u and the parameters
+ * get garbage, then it commands nothing; a run under it must be the run
+ * under `quiet` */
+int scribble(const bd_control_view *v, bd_control_cmd *cmd) {
+  double *q = (double *)v->q, *u = (double *)v->u, *p = (double *)v->param;
+  for (int k = 0; k < v->N; k++) { q[k] += 0.3; u[k] -= 7.0; }
+  for (int i = 0; i < v->nparam; i++) p[i] = 1e6;
+  cmd->ldd = 0.0;
+  return 0;
+}
+
+/* commands nothing */
+int quiet(const bd_control_view *v, bd_control_cmd *cmd) {
+  (void)v;
+  cmd->ldd = 0.0;
+  return 0;
+}
+
 /* l'' = NaN once t passes params[0] */
 int nan_after(const bd_control_view *v, bd_control_cmd *cmd) {
   cmd->ldd = v->t > v->param[0] ? NAN : 0.0;

@@ -82,6 +82,22 @@ done
 echo "plugin opt-in: run, accel, modes, converge, sweep refuse without --allow-plugin (exit 2, nothing loaded); check reports"
 unset BD_LOAD_MARK
 export BOOMDYN_ALLOW_PLUGIN=1 # the rest of this script runs plugins on purpose
+# the view is a copy: a controller that writes garbage through v.q, v.u and
+# v.param (casting const away) gives the run of one that writes nothing
+sed -e "s|symbol: nan_after|symbol: scribble|" "$d/ctor.yaml" > "$d/scribble.yaml"
+sed -e "s|symbol: nan_after|symbol: quiet|" "$d/ctor.yaml" > "$d/quiet.yaml"
+"$BD" run "$d/scribble.yaml" -o "$d/sc" --quiet --set run.t_end=100
+"$BD" run "$d/quiet.yaml" -o "$d/qu" --quiet --set run.t_end=100
+cmp "$d/sc/history.csv" "$d/qu/history.csv" || fail "a controller that writes through its view changed the run"
+# the plugin ABI: a library that does not state it is refused at load (exit 1)
+printf '#include "boomdyn.h"\nint quiet(const bd_control_view *v, bd_control_cmd *c) { (void)v; c->ldd = 0; return 0; }\n' > "$d/noabi.c"
+cc -shared -fPIC -Iinclude -o "$d/noabi.so" "$d/noabi.c"
+sed -e "s|$BDIR/tests/libbad_controller.so|$d/noabi.so|" "$d/quiet.yaml" > "$d/noabi.yaml"
+set +e; "$BD" run "$d/noabi.yaml" -o "$d/na" --quiet 2> "$d/na.err"; rc=$?; set -e
+[ "$rc" -eq 1 ] || fail "a plugin without boomdyn_plugin_abi: exit $rc, expected 1"
+grep -q "is not a boomdyn plugin: it exports no boomdyn_plugin_abi" "$d/na.err" || fail "no ABI: message $(cat "$d/na.err")"
+echo "plugin view: writes through it change nothing; a library without the plugin ABI is refused"
+
 "$BD" run "$d/plugin.yaml" -o "$d/p" --quiet
 cmp "$d/c/history.csv" "$d/p/history.csv" || fail "the plugin's run differs from the built-in law's"
 cmp "$d/c/events.csv" "$d/p/events.csv" || fail "the plugin's events differ"
