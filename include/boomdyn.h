@@ -727,18 +727,20 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res);
 /* ------------------------------------------------------- output folder --- */
 /* One folder, one run (outdir.c): claim DIR (created if missing) with an
  * exclusive lock on DIR/.boomdyn.lock holding "pid P, case WHO, since T",
- * then remove what an earlier run left there (history.csv, events.csv,
- * summary.json, shapes.csv, beam.pvd and vtk/beam_*, their temporaries,
- * plot.sh's plots; case.yaml
- * is the caller's to rewrite).
- * 0, or 2 with err set: the path too long, the folder not writable, or held
- * by another run (err names it).  Release removes the lock file. */
+ * mark it a run folder (DIR/.boomdyn), then remove what an earlier run left
+ * there (history.csv, events.csv, summary.json, shapes.csv, beam.pvd and
+ * vtk/beam_*, their temporaries, plot.sh's plots; case.yaml is the caller's
+ * to rewrite).  A folder that is neither new, nor empty, nor marked is
+ * refused unless force; so is a symbolic link where the run would write or
+ * remove (the lock, the mark, vtk/, plots/).
+ * 0, or 2 with err set: the path too long, the folder not writable, held by
+ * another run (err names it), unmarked, or a link.  Release removes the lock. */
 #define BD_OUTDIR_MAX 1000 /* characters in an output folder path */
 typedef struct bd_outdir {
   int fd;
   char lock[BD_OUTDIR_MAX + 32];
 } bd_outdir;
-int bd_outdir_claim(const char *dir, const char *who, bd_outdir *od, char *err, size_t errlen);
+int bd_outdir_claim(const char *dir, const char *who, int force, bd_outdir *od, char *err, size_t errlen);
 void bd_outdir_release(bd_outdir *od);
 
 /* ------------------------------------------------------------- case io ----- */

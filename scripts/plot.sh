@@ -65,6 +65,7 @@ gnuplot -e 'set terminal pngcairo' >/dev/null 2>&1 || die "this gnuplot has no p
 
 E=$dir/events.csv S=$dir/shapes.csv J=$dir/summary.json
 out=$dir/plots
+[ ! -L "$out" ] || die "$out is a symbolic link: plot.sh does not follow links in a run folder (remove it)"
 mkdir -p "$out"
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/bdplot.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT INT TERM

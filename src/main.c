@@ -2,6 +2,7 @@
  * that failed, 2 bad input, 128 + signal a run stopped by SIGINT, SIGTERM or
  * SIGHUP (its files written up to then, summary.json "exit": "interrupted"). */
 #include <ctype.h>
+#include <limits.h>
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
@@ -15,7 +16,8 @@
 
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: boomdyn run CASE.yaml [-o DIR] [--method ordern|dense|modal] [--quiet] [--set KEY=VALUE ...]\n"
+          "usage: boomdyn run CASE.yaml [-o DIR] [--method ordern|dense|modal] [--quiet] [--force] [--allow-plugin]\n"
+          "                   [--set KEY=VALUE ...]\n"
           "       boomdyn check CASE.yaml [--t T] [--set KEY=VALUE ...]\n"
           "       boomdyn plot DIR [options of scripts/plot.sh]\n"
           "       boomdyn converge CASE.yaml [--levels K] [--at length=X|time=X ...] [-o DIR] [--set KEY=VALUE ...]\n"
@@ -30,7 +32,8 @@ static void usage(FILE *f) {
 typedef struct help_entry { const char *cmd, *text; } help_entry;
 static const help_entry helps[] = {
     {"run",
-     "usage: boomdyn run CASE.yaml [-o DIR] [--method ordern|dense|modal] [--quiet] [--set KEY=VALUE ...]\n"
+     "usage: boomdyn run CASE.yaml [-o DIR] [--method ordern|dense|modal] [--quiet] [--force] [--allow-plugin]\n"
+     "                   [--set KEY=VALUE ...]\n"
      "Simulate the case from its start to its end time and write the results into DIR.\n"
      "  -o DIR             the output folder (default out/NAME, NAME the case's name); one run at a time\n"
      "                     holds it (DIR/.boomdyn.lock), and the files of an earlier run are removed\n"
@@ -39,6 +42,8 @@ static const help_entry helps[] = {
      "  --quiet            no status line and no closing summary line; errors and warnings still\n"
      "  --set KEY=VALUE    override a key of the case (validated like the file), e.g.\n"
      "                     --set beam.segment_length=2.5 --set run.solver=adams; repeatable\n"
+     "  --force            use DIR even if it holds files and is not a boomdyn run folder (no\n"
+     "                     DIR/.boomdyn): files there named like the results are replaced\n"
      "  --allow-plugin     allow the case's control.plugin to be loaded: a plugin is native code\n"
      "                     that runs with your rights (also: BOOMDYN_ALLOW_PLUGIN=1); without it a\n"
      "                     case that names one is refused, exit 2\n"
@@ -155,6 +160,7 @@ typedef struct {
   int t_given;           /* --t was given; else t is the run's start (run.t_start of a restart) */
   int quiet, count;
   int allow_plugin;      /* --allow-plugin, or BOOMDYN_ALLOW_PLUGIN=1: a case's control.plugin may be loaded */
+  int force;             /* run --force: an unmarked, non-empty output folder may be used */
   int nset;
   const char *set[MAXSET];
 } cli;
@@ -187,6 +193,8 @@ static int parse_cli(int argc, char **argv, cli *c) {
     } else if (!strncmp(argv[i], "--set=", 6)) {
       if (c->nset == MAXSET) { fprintf(stderr, "boomdyn: more than %d --set options\n", MAXSET); return 2; }
       c->set[c->nset++] = argv[i] + 6;
+    } else if (!strcmp(argv[i], "--force") && !strcmp(c->cmd, "run")) {
+      c->force = 1;
     } else if (!strcmp(argv[i], "--allow-plugin")) {
       c->allow_plugin = 1;
     } else if (!strcmp(argv[i], "--quiet") && !strcmp(c->cmd, "run")) {
@@ -367,18 +375,36 @@ static int cmd_run(const bd_model *m, const cli *c) {
     fprintf(stderr, "boomdyn: %s: run.t_end: expected an end time in s (required without a deployment)\n", c->file);
     return 2;
   }
+  /* a restart.yaml run into its own folder would delete the results it
+   * continues (the claim removes them): refused */
+  {
+    char cdir[PATH_MAX], odir[PATH_MAX], cf[BD_OUTDIR_MAX + 8];
+    snprintf(cf, sizeof cf, "%s", c->file);
+    char *slash = strrchr(cf, '/');
+    const char *base = slash ? slash + 1 : cf;
+    if (slash) *slash = 0;
+    if (!strcmp(base, "restart.yaml") && realpath(slash ? (cf[0] ? cf : "/") : ".", cdir) &&
+        realpath(dir, odir) && !strcmp(cdir, odir)) {
+      fprintf(stderr, "boomdyn: %s: continuing a run into its own folder %s would delete the results it continues: "
+              "give another -o\n", c->file, dir);
+      return 2;
+    }
+  }
   /* one folder, one run: the lock, then nothing of an earlier run is left */
   bd_outdir od;
-  if (bd_outdir_claim(dir, c->file, &od, err, sizeof err)) {
+  if (bd_outdir_claim(dir, c->file, c->force, &od, err, sizeof err)) {
     fprintf(stderr, "boomdyn: %s\n", err);
     return 2;
   }
   /* the exact case as run, overrides applied: rerunning it reproduces the
    * results (written first: it is there however the run ends) */
-  char cpath[BD_OUTDIR_MAX + 32];
+  char cpath[BD_OUTDIR_MAX + 32], ctmp[BD_OUTDIR_MAX + 32];
   snprintf(cpath, sizeof cpath, "%s/case.yaml", dir);
-  if (bd_case_write_set(c->file, c->set, c->nset, cpath, err, sizeof err)) {
+  snprintf(ctmp, sizeof ctmp, "%s/.case.yaml.tmp", dir); /* then renamed: a link there is replaced, not followed */
+  if (bd_case_write_set(c->file, c->set, c->nset, ctmp, err, sizeof err) || rename(ctmp, cpath)) {
+    if (!err[0]) snprintf(err, sizeof err, "%.900s: cannot write: %s", cpath, strerror(errno));
     fprintf(stderr, "boomdyn: run failed: %s\n", err);
+    remove(ctmp);
     bd_outdir_release(&od);
     return 1;
   }

@@ -20,6 +20,7 @@
 #include "boomdyn.h"
 
 #define LOCKNAME ".boomdyn.lock"
+#define MARKNAME ".boomdyn" /* a run folder's mark: boomdyn cleans only such a folder */
 
 /* What a run (boomdyn run, scripts/plot.sh) writes into its folder; not
  * case.yaml, which the run rewrites next (and may be reading: a rerun of
@@ -62,8 +63,40 @@ static void holder(int fd, char *buf, size_t len) {
     if ((unsigned char)*p < 0x20 || *p == 0x7f) *p = '?';
 }
 
+/* 1 when DIR/name is a symbolic link (the run never follows one in its folder) */
+static int is_link(const char *dir, const char *name) {
+  char p[BD_OUTDIR_MAX + 64];
+  struct stat st;
+  snprintf(p, sizeof p, "%s/%s", dir, name);
+  return lstat(p, &st) == 0 && S_ISLNK(st.st_mode);
+}
+
+/* The folder's state: 1 marked (DIR/.boomdyn), 0 new or empty (nothing but
+ * the lock), -1 holding other files; -2 it cannot be read. */
+static int folder_state(const char *dir) {
+  char p[BD_OUTDIR_MAX + 64];
+  struct stat st;
+  snprintf(p, sizeof p, "%s/%s", dir, MARKNAME);
+  if (lstat(p, &st) == 0 && S_ISREG(st.st_mode)) return 1;
+  DIR *dd = opendir(dir);
+  if (!dd) return -2;
+  struct dirent *de;
+  int other = 0;
+  while ((de = readdir(dd)))
+    if (strcmp(de->d_name, ".") && strcmp(de->d_name, "..") && strcmp(de->d_name, LOCKNAME)) other = 1;
+  closedir(dd);
+  return other ? -1 : 0;
+}
+
 static int remove_earlier(const char *dir, char *err, size_t errlen) {
   char p[BD_OUTDIR_MAX + 64];
+  static const char *const nolinks[] = {"vtk", "plots"};
+  for (int i = 0; i < 2; i++) /* never clean through a link into another folder */
+    if (is_link(dir, nolinks[i])) {
+      snprintf(err, errlen, "%s/%s is a symbolic link: boomdyn does not follow links in its run folder (remove it)",
+               dir, nolinks[i]);
+      return -1;
+    }
   for (size_t i = 0; i < sizeof results / sizeof results[0]; i++) {
     snprintf(p, sizeof p, "%s/%s", dir, results[i]);
     if (unlink(p) && errno != ENOENT) {
@@ -105,7 +138,7 @@ static int remove_earlier(const char *dir, char *err, size_t errlen) {
   return 0;
 }
 
-int bd_outdir_claim(const char *dir, const char *who, bd_outdir *od, char *err, size_t errlen) {
+int bd_outdir_claim(const char *dir, const char *who, int force, bd_outdir *od, char *err, size_t errlen) {
   od->fd = -1;
   od->lock[0] = 0;
   if (strlen(dir) > BD_OUTDIR_MAX) {
@@ -117,11 +150,25 @@ int bd_outdir_claim(const char *dir, const char *who, bd_outdir *od, char *err, 
     snprintf(err, errlen, "%s: cannot create the output folder: %s", dir, strerror(errno));
     return 2;
   }
+  /* a folder that holds files and no mark may be the user's own: a run would
+   * replace and remove files named like its results there */
+  int state = folder_state(dir);
+  if (state == -2) {
+    snprintf(err, errlen, "%s: cannot read the output folder: %s", dir, strerror(errno));
+    return 2;
+  }
+  if (state == -1 && !force) {
+    snprintf(err, errlen, "%s holds files and is not a boomdyn run folder (no %s/%s): a run would replace or "
+             "remove files there named like its results; give a new or empty folder, or --force", dir, dir, MARKNAME);
+    return 2;
+  }
   snprintf(od->lock, sizeof od->lock, "%s/%s", dir, LOCKNAME);
   for (int tries = 0;; tries++) {
-    int fd = open(od->lock, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    int fd = open(od->lock, O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
     if (fd < 0) {
-      snprintf(err, errlen, "%s: cannot create the lock file: %s", od->lock, strerror(errno));
+      if (errno == ELOOP) snprintf(err, errlen, "%s is a symbolic link: boomdyn does not follow links in its run "
+                                   "folder (remove it)", od->lock);
+      else snprintf(err, errlen, "%s: cannot create the lock file: %s", od->lock, strerror(errno));
       return 2;
     }
     if (flock(fd, LOCK_EX | LOCK_NB)) {
@@ -157,6 +204,26 @@ int bd_outdir_claim(const char *dir, const char *who, bd_outdir *od, char *err, 
   if (n > (int)sizeof line - 1) n = (int)sizeof line - 1;
   if (ftruncate(od->fd, 0) || pwrite(od->fd, line, (size_t)n, 0) != n) {
     snprintf(err, errlen, "%s: cannot write: %s", od->lock, strerror(errno));
+    bd_outdir_release(od);
+    return 2;
+  }
+  /* the mark: this folder is a run's (written under the lock, not through a link) */
+  char mark[BD_OUTDIR_MAX + 32];
+  snprintf(mark, sizeof mark, "%s/%s", dir, MARKNAME);
+  int mfd = open(mark, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (mfd < 0) {
+    if (errno == ELOOP) snprintf(err, errlen, "%s is a symbolic link: boomdyn does not follow links in its run "
+                                 "folder (remove it)", mark);
+    else snprintf(err, errlen, "%s: cannot write: %s", mark, strerror(errno));
+    bd_outdir_release(od);
+    return 2;
+  }
+  n = snprintf(line, sizeof line, "boomdyn %s run folder; last run: case %s, since %s\n", BD_VERSION, who ? who : "?",
+               when);
+  if (n > (int)sizeof line - 1) n = (int)sizeof line - 1;
+  int wok = write(mfd, line, (size_t)n) == n;
+  if (close(mfd) || !wok) {
+    snprintf(err, errlen, "%s: cannot write: %s", mark, strerror(errno));
     bd_outdir_release(od);
     return 2;
   }

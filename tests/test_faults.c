@@ -103,7 +103,7 @@ START_TEST(test_outdir_lock) {
   char dir[128], err[1024], p[256], want[64];
   snprintf(dir, sizeof dir, "%s/lock", tmpdir);
   bd_outdir a, b;
-  ck_assert_int_eq(bd_outdir_claim(dir, "cases/a.yaml", &a, err, sizeof err), 0);
+  ck_assert_int_eq(bd_outdir_claim(dir, "cases/a.yaml", 0, &a, err, sizeof err), 0);
   /* an earlier run's files, and one of the user's */
   static const char *const earlier[] = {"history.csv", "summary.json", "shapes.csv", ".events.csv.tmp", "notes.txt"};
   for (size_t i = 0; i < sizeof earlier / sizeof earlier[0]; i++) {
@@ -114,14 +114,14 @@ START_TEST(test_outdir_lock) {
     fclose(f);
   }
   /* held: a second claim (another open file description) is refused, naming the holder */
-  ck_assert_int_eq(bd_outdir_claim(dir, "cases/b.yaml", &b, err, sizeof err), 2);
+  ck_assert_int_eq(bd_outdir_claim(dir, "cases/b.yaml", 0, &b, err, sizeof err), 2);
   snprintf(want, sizeof want, "(pid %ld, case cases/a.yaml, since ", (long)getpid());
   ck_assert_msg(strstr(err, "is in use by another run") && strstr(err, want), "%s", err);
   ck_assert(exists(dir, "history.csv")); /* the refused claim removed nothing */
   bd_outdir_release(&a);
   ck_assert(!exists(dir, ".boomdyn.lock"));
   /* free again: the claim takes it and removes the earlier run's files only */
-  ck_assert_msg(bd_outdir_claim(dir, "cases/b.yaml", &b, err, sizeof err) == 0, "%s", err);
+  ck_assert_msg(bd_outdir_claim(dir, "cases/b.yaml", 0, &b, err, sizeof err) == 0, "%s", err);
   ck_assert(!exists(dir, "history.csv") && !exists(dir, "summary.json") && !exists(dir, "shapes.csv") &&
             !exists(dir, ".events.csv.tmp"));
   ck_assert(exists(dir, "notes.txt"));
@@ -130,7 +130,7 @@ START_TEST(test_outdir_lock) {
   char lng[1200];
   memset(lng, 'a', sizeof lng - 1);
   lng[sizeof lng - 1] = 0;
-  ck_assert_int_eq(bd_outdir_claim(lng, "x", &a, err, sizeof err), 2);
+  ck_assert_int_eq(bd_outdir_claim(lng, "x", 0, &a, err, sizeof err), 2);
   ck_assert_msg(strstr(err, "at most 1000 characters"), "%s", err);
 }
 END_TEST
