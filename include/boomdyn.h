@@ -730,9 +730,9 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res);
  * mark it a run folder (DIR/.boomdyn), then remove what an earlier run left
  * there (history.csv, events.csv, summary.json, shapes.csv, beam.pvd and
  * vtk/beam_*, their temporaries, plot.sh's plots; case.yaml is the caller's
- * to rewrite).  A folder that is neither new, nor empty, nor marked is
- * refused unless force; so is a symbolic link where the run would write or
- * remove (the lock, the mark, vtk/, plots/).
+ * to rewrite).  An unmarked folder that holds a file the run would replace
+ * or remove is refused unless force; so is a symbolic link where the run
+ * would write or remove (the lock, the mark, vtk/, plots/).
  * 0, or 2 with err set: the path too long, the folder not writable, held by
  * another run (err names it), unmarked, or a link.  Release removes the lock. */
 #define BD_OUTDIR_MAX 1000 /* characters in an output folder path */

@@ -71,21 +71,36 @@ static int is_link(const char *dir, const char *name) {
   return lstat(p, &st) == 0 && S_ISLNK(st.st_mode);
 }
 
-/* The folder's state: 1 marked (DIR/.boomdyn), 0 new or empty (nothing but
- * the lock), -1 holding other files; -2 it cannot be read. */
+/* The folder's state: 1 marked (DIR/.boomdyn), 0 unmarked but holding no
+ * file the run would replace or remove (new, empty, or only others' files,
+ * such as a log the shell opened there), -1 unmarked and holding such a file
+ * (the user's own history.csv, plots/energy.png, vtk/beam_00001.vtp, ...). */
 static int folder_state(const char *dir) {
-  char p[BD_OUTDIR_MAX + 64];
+  char p[BD_OUTDIR_MAX + 300];
   struct stat st;
   snprintf(p, sizeof p, "%s/%s", dir, MARKNAME);
   if (lstat(p, &st) == 0 && S_ISREG(st.st_mode)) return 1;
-  DIR *dd = opendir(dir);
-  if (!dd) return -2;
-  struct dirent *de;
-  int other = 0;
-  while ((de = readdir(dd)))
-    if (strcmp(de->d_name, ".") && strcmp(de->d_name, "..") && strcmp(de->d_name, LOCKNAME)) other = 1;
-  closedir(dd);
-  return other ? -1 : 0;
+  for (size_t i = 0; i < sizeof results / sizeof results[0]; i++) {
+    snprintf(p, sizeof p, "%s/%s", dir, results[i]);
+    if (lstat(p, &st) == 0) return -1;
+  }
+  snprintf(p, sizeof p, "%s/case.yaml", dir);
+  if (lstat(p, &st) == 0) return -1;
+  for (size_t i = 0; i < sizeof plots / sizeof plots[0]; i++)
+    for (int gp = 0; gp < 2; gp++) {
+      snprintf(p, sizeof p, "%s/plots/%s.png%s", dir, plots[i], gp ? ".gp" : "");
+      if (lstat(p, &st) == 0) return -1;
+    }
+  snprintf(p, sizeof p, "%s/vtk", dir);
+  DIR *dd = opendir(p);
+  if (dd) {
+    struct dirent *de;
+    int hit = 0;
+    while (!hit && (de = readdir(dd))) hit = !strncmp(de->d_name, "beam_", 5) || !strncmp(de->d_name, ".beam_", 6);
+    closedir(dd);
+    if (hit) return -1;
+  }
+  return 0;
 }
 
 static int remove_earlier(const char *dir, char *err, size_t errlen) {
@@ -152,14 +167,9 @@ int bd_outdir_claim(const char *dir, const char *who, int force, bd_outdir *od, 
   }
   /* a folder that holds files and no mark may be the user's own: a run would
    * replace and remove files named like its results there */
-  int state = folder_state(dir);
-  if (state == -2) {
-    snprintf(err, errlen, "%s: cannot read the output folder: %s", dir, strerror(errno));
-    return 2;
-  }
-  if (state == -1 && !force) {
-    snprintf(err, errlen, "%s holds files and is not a boomdyn run folder (no %s/%s): a run would replace or "
-             "remove files there named like its results; give a new or empty folder, or --force", dir, dir, MARKNAME);
+  if (folder_state(dir) == -1 && !force) {
+    snprintf(err, errlen, "%s is not a boomdyn run folder (no %s/%s) and holds files named like a run's results, "
+             "which a run would replace or remove: give a new or empty folder, or --force", dir, dir, MARKNAME);
     return 2;
   }
   snprintf(od->lock, sizeof od->lock, "%s/%s", dir, LOCKNAME);

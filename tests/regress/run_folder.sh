@@ -1,8 +1,9 @@
 #!/bin/sh
 # A run touches nothing outside its folder and deletes nothing it did not
 # write (the untrusted-input issue, items 5-7):
-# - a folder that holds files and no DIR/.boomdyn mark (the user's own) is
-#   refused, its files intact; --force uses it;
+# - a folder with no DIR/.boomdyn mark that holds files named like a run's
+#   results (the user's own) is refused, its files intact; --force uses it;
+#   one that holds only other files (a log the shell opened there) is used;
 # - symbolic links planted in a run folder are not followed: the lock, the
 #   mark, vtk/ and plots/ as links are refused (exit 2), the victims intact;
 #   case.yaml as a link is replaced by the run's file, its target intact;
@@ -21,14 +22,17 @@ refused() { # dir what [--force]: a run into dir exits 2 with what in its messag
 # 6. the user's folder
 u="$d/mine"; mkdir -p "$u/plots" "$u/vtk"
 for f in history.csv summary.json plots/energy.png vtk/beam_00001.vtp notes.txt; do echo mine > "$u/$f"; done
-refused "$u" "holds files and is not a boomdyn run folder"
+refused "$u" "is not a boomdyn run folder"
 for f in history.csv summary.json plots/energy.png vtk/beam_00001.vtp notes.txt; do
   [ "$(cat "$u/$f")" = mine ] || fail "the refused run touched $f"
 done
 "$BD" run "$C" --set run.t_end=0.2 -o "$u" --quiet --force
 [ -f "$u/.boomdyn" ] && grep -q '"case": "chain20_release"' "$u/summary.json" || fail "--force did not run"
 [ "$(cat "$u/notes.txt")" = mine ] || fail "--force removed a file boomdyn does not write"
-echo "ok  an unmarked folder with files is refused, intact; --force uses it"
+l="$d/logged"; mkdir "$l"; echo log > "$l/run.log"
+"$BD" run "$C" --set run.t_end=0.2 -o "$l" --quiet || fail "a folder holding only a log was refused"
+[ "$(cat "$l/run.log")" = log ] || fail "the log was touched"
+echo "ok  an unmarked folder with results-like files is refused, intact; --force uses it; a log alone is fine"
 # 5. links planted in a run folder
 r="$d/run"; "$BD" run "$C" --set run.t_end=0.2 -o "$r" --quiet
 echo victim > "$d/victim"; mkdir "$d/elsewhere"; echo theirs > "$d/elsewhere/beam_00001.vtp"
