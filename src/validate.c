@@ -29,6 +29,31 @@ int bd_model_validate(const bd_model *m, char *err, size_t errlen, int *body) {
       return -1;
     }
   }
+  /* a solver that cannot handle the problem is refused, not run: ESDIRK3(2)
+   * on the undamped joint modes of a beam that does not deploy fails its error
+   * test (the spin-up cantilever, 80 links: at rtol 1e-3 and 1e-6) */
+  if (m->run.solver == BD_SOLVER_ESDIRK3_PGMRES && m->dpj && !m->deploying && !(m->beta > 0)) {
+    int damped = 0;
+    for (int k = 0; k < m->nmax; k++) damped |= m->damp[k] > 0;
+    if (!damped) {
+      snprintf(err, errlen,
+               "run.solver: esdirk3-pgmres fails its error test on the undamped joint modes of a beam that does not "
+               "deploy (measured: cases/spinup_cantilever.yaml at 80 links, rtol 1e-3 and 1e-6): use bdf2-pgmres, "
+               "or auto");
+      return -1;
+    }
+  }
+  /* GMRES without a preconditioner cannot solve the Newton systems once the
+   * step is long against the fastest joint mode (the spin-up cantilever, 80
+   * links, omega_max 4.8e4 rad/s: 60 s and 7% off at rtol 1e-3, a failure at
+   * 1e-6): refused on a beam whose fastest mode is above auto's 1000 rad/s */
+  if (m->run.solver == BD_SOLVER_BDF_GMRES && m->dpj && m->omega_max > 1000.0) {
+    snprintf(err, errlen,
+             "run.solver: bdf-gmres (no preconditioner) cannot solve the Newton systems of this stiff beam (fastest "
+             "joint mode %.3g rad/s, over 1000; measured: cases/spinup_cantilever.yaml at 80 links fails at rtol "
+             "1e-6): use bdf-pgmres or bdf2-pgmres, or auto", m->omega_max);
+    return -1;
+  }
   /* the mass matrix at the initial state */
   bd_instant in;
   bd_instant_fixed(m, m->t_run, &in);

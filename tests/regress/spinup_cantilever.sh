@@ -32,4 +32,14 @@ for n in 10 40; do
   want=bdf2-pgmres; [ $n -eq 10 ] && want=adams
   [ "$s" = "$want" ] || fail "auto at $n links: $s, expected $want"
 done
+# solvers that cannot handle this beam are refused with a reason (exit 2),
+# not run: ESDIRK3(2) fails its error test here, unpreconditioned GMRES fails
+for s in esdirk3-pgmres bdf-gmres; do
+  set +e
+  "$BD" check cases/spinup_cantilever.yaml --set beam.links=80 --set beam.segment_length=0.125 \
+    --set run.solver=$s > /dev/null 2> "$d/err"; rc=$?
+  set -e
+  [ "$rc" -eq 2 ] && grep -q "run.solver: $s" "$d/err" || fail "$s on the stiff cantilever: exit $rc, $(cat "$d/err")"
+  echo "refused: $(cat "$d/err" | cut -c1-120)..."
+done
 echo "spinup_cantilever: OK"
