@@ -51,7 +51,7 @@ static const help_entry helps[] = {
      "case.yaml (and frequencies.csv with run.frequencies). Continue a run with\n"
      "  boomdyn run DIR/restart.yaml [--set run.t_end=T]\n"
      "Exit: 0 completed, 1 failed (solver, remap, a write), 2 bad input or a held folder,\n"
-     "128 + signal when interrupted (SIGINT, SIGTERM, SIGHUP).\n"},
+     "128 + signal when interrupted (SIGINT, SIGTERM, SIGHUP, SIGUSR1, SIGUSR2, SIGXCPU, SIGALRM).\n"},
     {"check",
      "usage: boomdyn check CASE.yaml [--t T] [--set KEY=VALUE ...]\n"
      "Validate the case and print the compiled model: kind, links, L, EI, k1, k2 and the root spring,\n"
@@ -122,22 +122,33 @@ static void on_signal(int sig) {
   errno = saved;
 }
 
-/* SIGINT, SIGTERM, SIGHUP stop a run at its next step (on_signal). */
+/* The signals that stop a run at its next step (on_signal): the terminal's
+ * and the batch systems' (Slurm's --signal, e.g. SIGUSR1 or SIGUSR2; ulimit -t
+ * sends SIGXCPU; an alarm SIGALRM).  A closed stdout (| head) is not one:
+ * SIGPIPE is ignored, and a write that fails does not end the run. */
+static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP, SIGUSR1, SIGUSR2, SIGXCPU, SIGALRM};
+#define NSTOP ((int)(sizeof stop_signals / sizeof stop_signals[0]))
 static void catch_signals(void) {
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
-  sigaddset(&sa.sa_mask, SIGINT); /* one handler at a time */
-  sigaddset(&sa.sa_mask, SIGTERM);
-  sigaddset(&sa.sa_mask, SIGHUP);
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
-  sigaction(SIGHUP, &sa, NULL);
+  for (int i = 0; i < NSTOP; i++) sigaddset(&sa.sa_mask, stop_signals[i]); /* one handler at a time */
+  for (int i = 0; i < NSTOP; i++) sigaction(stop_signals[i], &sa, NULL);
+  signal(SIGPIPE, SIG_IGN);
 }
 
 static const char *signal_name(int sig) {
-  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : sig == SIGHUP ? "SIGHUP" : "a signal";
+  switch (sig) {
+  case SIGINT: return "SIGINT";
+  case SIGTERM: return "SIGTERM";
+  case SIGHUP: return "SIGHUP";
+  case SIGUSR1: return "SIGUSR1";
+  case SIGUSR2: return "SIGUSR2";
+  case SIGXCPU: return "SIGXCPU";
+  case SIGALRM: return "SIGALRM";
+  default: return "a signal";
+  }
 }
 
 /* The case reader's number rule (bd_parse_number). */
