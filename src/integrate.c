@@ -460,8 +460,9 @@ static int solver_build(sim *s, double t) {
   double *at = N_VGetArrayPointer(s->atol);
   load_solver_vector(s);
   for (int i = 0; i < ny; i++) at[i] = r->atol; /* q, u; l, l' of a feedback deployment */
-  /* W_in and D are error-tested like the state (docs/theory.md 8.4; ewt_fn):
-   * their error then follows the tolerance, not the step count */
+  /* the state's absolute tolerances; W_in and D are error-tested through
+   * ewt_fn on the energy scale (docs/theory.md 8.4), so their error follows
+   * the tolerance, not the step count; 1e300 here marks them */
   for (int i = n2; i < n2 + nquad_of(s); i++) at[i] = 1e300;
   /* fused vector operations: CVODE's linear combinations in one pass (its
    * work vectors are cloned from yv) */
@@ -905,7 +906,7 @@ static void warn(bd_run_result *r, const char *fmt, double a, double b) {
  * moment the exit held the beam with, at its (stiff) birth stiffness: its
  * angle q = -M_O . lambda / k, and joint n's angle gives it back, so every
  * link but the new one keeps its direction (the old links move by L q, at
- * most 1.5 eps L^2 |M_O| / EI).  s->y holds the state before the event (nb
+ * most eps L^2 |M_O| / EI: the born compliance is eps L / EI).  s->y holds the state before the event (nb
  * links, Nb bodies), s->ynew the state after it. */
 static void birth(sim *s, double t, int nb, int Nb) {
   const bd_model *m = s->m;
