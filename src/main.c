@@ -4,6 +4,7 @@
 #include <ctype.h>
 #include <limits.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -368,6 +369,100 @@ done:
 static int write_restart(const bd_model *m, const cli *c, const char *dir, const bd_run_result *r,
                          const double *y, char *err, size_t errlen);
 
+/* A run that the process leaves without returning: a controller plugin that
+ * calls exit() (its status would be the run's), or a crash (SIGSEGV,
+ * SIGABRT, SIGBUS, SIGFPE, SIGILL).  What the run has on disk is kept:
+ * history.csv, events.csv, shapes.csv and frequencies.csv up to their last
+ * complete row under their final names, and a summary.json that says how
+ * the run ended; the exit status is then 1 (exit) or 128 + the signal.  The
+ * paths are made before the run, and the crash path uses only
+ * async-signal-safe calls (open, pread, ftruncate, rename, write, close). */
+#define NSALV 4
+static struct {
+  volatile sig_atomic_t active;
+  char tmp[NSALV][BD_OUTDIR_MAX + 32], fin[NSALV][BD_OUTDIR_MAX + 32];
+  char sum[BD_OUTDIR_MAX + 32], head[512];
+  size_t headlen;
+} salv;
+
+static void salvage_prepare(const char *dir, const char *name) {
+  static const char *const files[NSALV] = {"history.csv", "events.csv", "shapes.csv", "frequencies.csv"};
+  for (int i = 0; i < NSALV; i++) {
+    snprintf(salv.tmp[i], sizeof salv.tmp[i], "%s/.%s.tmp", dir, files[i]);
+    snprintf(salv.fin[i], sizeof salv.fin[i], "%s/%s", dir, files[i]);
+  }
+  snprintf(salv.sum, sizeof salv.sum, "%s/summary.json", dir);
+  size_t j = (size_t)snprintf(salv.head, sizeof salv.head, "{\n  \"case\": \"");
+  for (const char *p = name; *p && j + 8 < sizeof salv.head; p++) { /* a name has no control characters */
+    if (*p == '"' || *p == '\\') salv.head[j++] = '\\';
+    salv.head[j++] = *p;
+  }
+  j += (size_t)snprintf(salv.head + j, sizeof salv.head - j, "\",\n  \"exit\": \"failed\",\n  \"reason\": \"");
+  salv.headlen = j < sizeof salv.head ? j : sizeof salv.head - 1;
+}
+
+static void salvage(const char *why) {
+  for (int i = 0; i < NSALV; i++) {
+    int fd = open(salv.tmp[i], O_RDWR | O_CLOEXEC);
+    if (fd < 0) continue;
+    off_t end = lseek(fd, 0, SEEK_END), keep = 0;
+    char buf[4096];
+    for (off_t at = end; at > 0 && !keep;) { /* complete rows only */
+      off_t from = at > (off_t)sizeof buf ? at - (off_t)sizeof buf : 0;
+      ssize_t n = pread(fd, buf, (size_t)(at - from), from);
+      if (n <= 0) break;
+      for (ssize_t k = n - 1; k >= 0; k--)
+        if (buf[k] == '\n') { keep = from + k + 1; break; }
+      at = from;
+    }
+    if (ftruncate(fd, keep)) { /* the file as it is */ }
+    close(fd);
+    rename(salv.tmp[i], salv.fin[i]);
+  }
+  int fd = open(salv.sum, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd < 0) return;
+  size_t wl = strlen(why);
+  ssize_t w = write(fd, salv.head, salv.headlen);
+  w = write(fd, why, wl);
+  w = write(fd, "\"\n}\n", 4);
+  (void)w;
+  close(fd);
+}
+
+static void on_exit_during_run(void) {
+  if (!salv.active) return;
+  salv.active = 0;
+  fflush(NULL); /* the rows in the output buffers are complete: exit() came from inside a step */
+  salvage("the process was ended by a call to exit() during the run (a controller plugin?); the rows are those "
+          "written up to then");
+  _exit(1);
+}
+
+static void on_crash(int sig) {
+  if (salv.active) {
+    salv.active = 0;
+    salvage(sig == SIGSEGV ? "the process crashed (SIGSEGV) during the run (a controller plugin?); the rows are "
+                             "those on disk then"
+            : sig == SIGABRT ? "the process aborted (SIGABRT) during the run (a controller plugin?); the rows are "
+                               "those on disk then"
+                             : "the process crashed during the run (a controller plugin?); the rows are those on "
+                               "disk then");
+  }
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+static void catch_crashes(void) {
+  static const int crash[] = {SIGSEGV, SIGABRT, SIGBUS, SIGFPE, SIGILL};
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_crash;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND | SA_NODEFER;
+  for (size_t i = 0; i < sizeof crash / sizeof crash[0]; i++) sigaction(crash[i], &sa, NULL);
+  atexit(on_exit_during_run);
+}
+
 static int cmd_run(const bd_model *m, const cli *c) {
   char dir[BD_OUTDIR_MAX + 8], err[1024];
   if (c->outdir) {
@@ -430,7 +525,13 @@ static int cmd_run(const bd_model *m, const cli *c) {
   o.y_last = ylast; /* for restart.yaml (a modal run's coordinates are not a case's state) */
   bd_run_result r;
   if (m->warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, m->warning);
+  if (m->ctl.plugin) { /* a plugin's code runs inside the steps: keep what is on disk if it ends the process */
+    salvage_prepare(dir, m->name);
+    catch_crashes();
+    salv.active = 1;
+  }
   int rc = bd_run(m, &o, &r);
+  salv.active = 0;
   if (rc == 2) {
     fprintf(stderr, "boomdyn: %s: %s\n", c->file, r.reason);
     remove(cpath); /* nothing ran */

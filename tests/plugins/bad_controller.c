@@ -1,6 +1,7 @@
 /* Controllers that fail (tests/regress/control.sh): the run must end with
  * exit status 1 and the reason, and keep its complete rows. */
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -68,4 +69,23 @@ static void on_load(void) {
     FILE *f = fopen(p, "w");
     if (f) fclose(f);
   }
+}
+
+/* End the process once t passes params[0]: exit(0) (a status that would say
+ * "success"), abort(), or a segmentation fault (raised, not provoked: the
+ * same signal, deterministic).  The run must keep its rows and say so. */
+int exit_after(const bd_control_view *v, bd_control_cmd *cmd) {
+  if (v->t > v->param[0]) exit(0);
+  cmd->ldd = 0.0;
+  return 0;
+}
+int abort_after(const bd_control_view *v, bd_control_cmd *cmd) {
+  if (v->t > v->param[0]) abort();
+  cmd->ldd = 0.0;
+  return 0;
+}
+int segv_after(const bd_control_view *v, bd_control_cmd *cmd) {
+  if (v->t > v->param[0]) raise(SIGSEGV);
+  cmd->ldd = 0.0;
+  return 0;
 }

@@ -97,6 +97,20 @@ set +e; "$BD" run "$d/noabi.yaml" -o "$d/na" --quiet 2> "$d/na.err"; rc=$?; set 
 [ "$rc" -eq 1 ] || fail "a plugin without boomdyn_plugin_abi: exit $rc, expected 1"
 grep -q "is not a boomdyn plugin: it exports no boomdyn_plugin_abi" "$d/na.err" || fail "no ABI: message $(cat "$d/na.err")"
 echo "plugin view: writes through it change nothing; a library without the plugin ABI is refused"
+# a plugin that ends the process: exit(0), abort(), SIGSEGV.  The status is
+# never 0, the rows computed so far are kept (complete rows under the final
+# names), and summary.json says how the run ended
+for sym in exit_after:1 abort_after:134 segv_after:139; do
+  f=${sym%%:*} want=${sym#*:}
+  sed -e "s|symbol: quiet|symbol: $f|" -e "s|params: \[.*\]|params: [30.5]|" "$d/quiet.yaml" > "$d/$f.yaml"
+  set +e; "$BD" run "$d/$f.yaml" -o "$d/$f" --quiet --set run.t_end=100 2> "$d/$f.err"; rc=$?; set -e
+  [ "$rc" -eq "$want" ] || fail "$f: exit $rc, expected $want"
+  grep -q '"exit": "failed"' "$d/$f/summary.json" || fail "$f: summary.json $(cat "$d/$f/summary.json" 2>&1)"
+  grep -q '"reason": "the process' "$d/$f/summary.json" || fail "$f: no reason in summary.json"
+  [ -s "$d/$f/history.csv" ] || fail "$f: no history.csv"
+  awk -F, 'NR == 1 { n = NF; next } NF != n { bad = 1 } END { exit bad }' "$d/$f/history.csv" || fail "$f: a cut row"
+  echo "ok  $f: exit $rc, $(($(wc -l < "$d/$f/history.csv") - 1)) complete rows, summary: $(sed -n 's/.*"reason": "\(.\{0,60\}\).*/\1/p' "$d/$f/summary.json")..."
+done
 
 "$BD" run "$d/plugin.yaml" -o "$d/p" --quiet
 cmp "$d/c/history.csv" "$d/p/history.csv" || fail "the plugin's run differs from the built-in law's"
