@@ -8,7 +8,9 @@
  * l'' itself, affinely (every acceleration of the chain is affine in a_A,
  * which is affine in l''), so two order-n passes (l'' = 0 and l'' = 1) give
  * the force as T0 + c l'' and the law is solved exactly. */
+#define _GNU_SOURCE /* dladdr1: is the symbol a function? */
 #include <dlfcn.h>
+#include <link.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -70,6 +72,18 @@ bd_control *bd_control_alloc(const bd_model *m, char *err, size_t errlen) {
                m->ctl.plugin_symbol, m->ctl.plugin_path, e ? ": " : "", e ? e : "");
       bd_control_free(c);
       return NULL;
+    }
+    /* a symbol that names data, not code, would be called as a function */
+    Dl_info info;
+    const ElfW(Sym) *ent = NULL;
+    if (dladdr1(sym, &info, (void **)&ent, RTLD_DL_SYMENT) && ent) {
+      int type = ent->st_info & 0xf; /* ELF ST_TYPE */
+      if (type != STT_FUNC && type != STT_GNU_IFUNC) {
+        snprintf(err, errlen, "control.plugin.symbol: '%.100s' in '%.300s' is not a function (it names data)",
+                 m->ctl.plugin_symbol, m->ctl.plugin_path);
+        bd_control_free(c);
+        return NULL;
+      }
     }
     /* POSIX: a function pointer from dlsym's object pointer */
     memcpy(&c->fn, &sym, sizeof c->fn);

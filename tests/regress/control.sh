@@ -97,6 +97,11 @@ set +e; "$BD" run "$d/noabi.yaml" -o "$d/na" --quiet 2> "$d/na.err"; rc=$?; set 
 [ "$rc" -eq 1 ] || fail "a plugin without boomdyn_plugin_abi: exit $rc, expected 1"
 grep -q "is not a boomdyn plugin: it exports no boomdyn_plugin_abi" "$d/na.err" || fail "no ABI: message $(cat "$d/na.err")"
 echo "plugin view: writes through it change nothing; a library without the plugin ABI is refused"
+# a symbol that names data (the plugin's ABI constant), not a function: refused at load
+sed -e "s|symbol: quiet|symbol: boomdyn_plugin_abi|" "$d/quiet.yaml" > "$d/data.yaml"
+set +e; "$BD" run "$d/data.yaml" -o "$d/da" --quiet --set run.t_end=100 2> "$d/da.err"; rc=$?; set -e
+[ "$rc" -eq 1 ] && grep -q "'boomdyn_plugin_abi' in '.*' is not a function" "$d/da.err" || fail "a data symbol: exit $rc, $(cat "$d/da.err")"
+echo "ok  a symbol that names data is refused"
 # a plugin that ends the process: exit(0), abort(), SIGSEGV.  The status is
 # never 0, the rows computed so far are kept (complete rows under the final
 # names), and summary.json says how the run ended
