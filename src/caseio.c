@@ -2486,6 +2486,24 @@ static int apply_set(cx *c, int k) {
         cur = n->data.sequence.items.start[sg[i].idx];
     }
   }
+  /* run.t_end and run.hold say the same thing two ways: an override of one
+   * replaces the other (a finished run extended with --set run.t_end=T, a
+   * case given a hold instead of its end time) */
+  if (ns == 2 && !sg[0].is_idx && !sg[1].is_idx && sg[0].len == 3 && !strncmp(sg[0].name, "run", 3)) {
+    const char *other = sg[1].len == 5 && !strncmp(sg[1].name, "t_end", 5) ? "hold"
+                        : sg[1].len == 4 && !strncmp(sg[1].name, "hold", 4) ? "t_end"
+                                                                              : NULL;
+    yaml_node_t *root = yaml_document_get_node(doc, 1), *run = NULL;
+    for (yaml_node_pair_t *p = root->data.mapping.pairs.start; other && p < root->data.mapping.pairs.top; p++)
+      if (key_is(yaml_document_get_node(doc, p->key), "run", 3)) run = yaml_document_get_node(doc, p->value);
+    if (other && run && is_map(run))
+      for (yaml_node_pair_t *p = run->data.mapping.pairs.start; p < run->data.mapping.pairs.top; p++)
+        if (key_is(yaml_document_get_node(doc, p->key), other, strlen(other))) {
+          memmove(p, p + 1, (size_t)(run->data.mapping.pairs.top - p - 1) * sizeof *p);
+          run->data.mapping.pairs.top--;
+          break;
+        }
+  }
   return 0;
 }
 

@@ -1043,7 +1043,6 @@ static const bad_set bad_sets[] = {
      "key 'base.rotation.omega1' does not apply to type constant"},
     {"cases/wisp_extrusion.yaml", {"beam.links=5"}, "beam.links",
      "key 'beam.links' does not apply with a deployment"},
-    {"cases/wisp_extrusion.yaml", {"run.t_end=100"}, "run.t_end", "expected either 't_end' or 'hold', not both"},
     {"cases/chain_random.yaml", {"beam.links=5"}, "beam", "expected exactly one of 'chain' or 'beam', got both"},
     {"cases/beam_static.yaml", {"base.translation.type=sine"}, "base.translation.direction",
      "missing required key (required with type sine)"},

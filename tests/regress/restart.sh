@@ -16,6 +16,13 @@ cmp_last() { { paste -d, "$1" "$2" | head -n 1; paste -d, "$(tmpl "$1")" "$(tmpl
       e = a - b; if (e < 0) e = -e; if (e > m) m = e; s += a * a }
     printf "%s: at t = %s s the continued run differs from the uninterrupted one by %.2e m (tip at %.4g m)\n", what, v[1], m, sqrt(s)
     exit !(m <= tol * sqrt(s) && v[1] == v[1 + n]) }'; }
+# an override of run.t_end replaces the case's run.hold (and the other way):
+# extending a finished run is one --set, and case.yaml then holds only t_end
+"$BD" check cases/wisp_extrusion.yaml --set run.t_end=1200 | grep -q '^run ends: 1200 s' ||
+  fail "--set run.t_end on a case with run.hold"
+"$BD" run cases/wisp_extrusion.yaml --set run.t_end=30 -o "$d/te" --quiet --set run.vtk_interval=0
+grep -q '^  t_end: 30$' "$d/te/case.yaml" && ! grep -q '^  hold:' "$d/te/case.yaml" || fail "case.yaml keeps run.hold beside t_end"
+echo "ok  --set run.t_end replaces run.hold"
 sed 's/^  hold: 50/  t_end: 400/' cases/wisp_extrusion.yaml > "$d/wisp400.yaml"
 "$BD" run cases/wisp_extrusion.yaml -o "$d/full" --quiet --set run.vtk_interval=0
 "$BD" run "$d/wisp400.yaml" -o "$d/a" --quiet --set run.vtk_interval=0
