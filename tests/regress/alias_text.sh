@@ -1,5 +1,5 @@
 #!/bin/sh
-# An alias bomb by bytes (the untrusted-input issue, item 9): one 500 KB
+# An alias bomb by bytes (case files are untrusted input): one 500 KB
 # anchored scalar aliased 130,000 times in a 1 MB file is 65 GB of text once
 # expanded.  The node cap does not see it (few nodes); the text cap does: the
 # reader refuses it (exit 2, the place of the alias that crosses the cap)

@@ -1,6 +1,6 @@
 #!/bin/sh
-# Text from a case or a run folder never runs as code in gnuplot (the
-# untrusted-input issue, item 1): a case name, a reference's source, a sweep's
+# Text from a case or a run folder never runs as code in gnuplot (both are
+# untrusted input): a case name, a reference's source, a sweep's
 # case file name and the output folder's name holding backquotes, both quote
 # kinds, system(...), `$(...)` and backslashes reach the plots as text.
 # `boomdyn plot`, `boomdyn converge` and scripts/sweep must create none of the

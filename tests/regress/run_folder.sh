@@ -1,6 +1,6 @@
 #!/bin/sh
 # A run touches nothing outside its folder and deletes nothing it did not
-# write (the untrusted-input issue, items 5-7):
+# write (a run folder may be shared or planted with links):
 # - a folder with no DIR/.boomdyn mark that holds files named like a run's
 #   results (the user's own) is refused, its files intact; --force uses it;
 #   one that holds only other files (a log the shell opened there) is used;

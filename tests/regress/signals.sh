@@ -1,6 +1,6 @@
 #!/bin/sh
 # The catchable signals a batch system or a shell sends end a run like SIGTERM
-# (the untrusted-input issue, item 8, in part): SIGUSR1, SIGUSR2 (Slurm's
+# (so that a batch job's end keeps its results): SIGUSR1, SIGUSR2 (Slurm's
 # --signal), SIGXCPU (ulimit -t) and SIGALRM leave complete rows, a summary
 # that says "interrupted", a restart.yaml, and exit 128 + the signal.  A
 # closed output (2>&1 | head: its closing line then meets a closed pipe) does
