@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "boomdyn.h"
+#include "output.h"
 
 static void usage(FILE *f) {
   fprintf(f,
@@ -403,20 +404,7 @@ static void salvage_prepare(const char *dir, const char *name) {
 
 static void salvage(const char *why) {
   for (int i = 0; i < NSALV; i++) {
-    int fd = open(salv.tmp[i], O_RDWR | O_CLOEXEC);
-    if (fd < 0) continue;
-    off_t end = lseek(fd, 0, SEEK_END), keep = 0;
-    char buf[4096];
-    for (off_t at = end; at > 0 && !keep;) { /* complete rows only */
-      off_t from = at > (off_t)sizeof buf ? at - (off_t)sizeof buf : 0;
-      ssize_t n = pread(fd, buf, (size_t)(at - from), from);
-      if (n <= 0) break;
-      for (ssize_t k = n - 1; k >= 0; k--)
-        if (buf[k] == '\n') { keep = from + k + 1; break; }
-      at = from;
-    }
-    if (ftruncate(fd, keep)) { /* the file as it is */ }
-    close(fd);
+    bd_keep_complete_rows(salv.tmp[i]); /* complete rows only (a missing file: nothing) */
     rename(salv.tmp[i], salv.fin[i]);
   }
   int fd = open(salv.sum, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);

@@ -247,7 +247,11 @@ static void finish_file(bd_output *o, int i, FILE **fp) {
   if (fclose(f) && !o->werr) o->werr = errno ? errno : e ? e : EIO, o->wfile = i;
   *fp = NULL;
   if (!(o->werr && o->wfile == i)) return;
-  int fd = open(o->tmp[i], O_RDWR | O_CLOEXEC);
+  bd_keep_complete_rows(o->tmp[i]);
+}
+
+void bd_keep_complete_rows(const char *path) {
+  int fd = open(path, O_RDWR | O_CLOEXEC);
   if (fd < 0) return;
   off_t end = lseek(fd, 0, SEEK_END), keep = 0;
   char buf[4096];

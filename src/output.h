@@ -26,6 +26,10 @@ void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, cons
 /* The first write that failed (a full disk, a file size limit), as
  * "DIR/history.csv: cannot write: No space left on device" in err; 0 if none. */
 int bd_output_failed(const bd_output *o, char *err, size_t errlen);
+/* Cut the file at path after its last newline: only complete rows remain.
+ * Async-signal-safe (open, lseek, pread, ftruncate, close): the crash path
+ * of boomdyn run uses it too. */
+void bd_keep_complete_rows(const char *path);
 /* one ParaView frame (DIR/vtk/beam_NNNNN.vtp, listed in DIR/beam.pvd); 0 or -1 with err */
 int bd_output_vtk(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, char *err, size_t errlen);
 /* the bending moment at beam joint j (the inner end of link j), N m: signed
