@@ -156,21 +156,30 @@ static void loads_of(const bd_model *m, const double *F, const double *M, const 
                      int pw, const bd_instant *in, const double *q, const double *u, bd_obs *ob) {
   const int N = in->N;
   double e[3];
-  v3_copy(ob->root_force, F);
-  v3_copy(ob->root_moment, M);
-  ob->axial_force = v3_dot(F, m->anchor_dir);
+  /* the loads reported: the root wrench at the hinge H, or with the smooth
+   * root the wrench at the exit O, where the deployer holds the beam */
+  double Fr[3], Mr[3], rOH[3];
+  if (m->smooth) {
+    bd_exit_wrench(m, in, F, M, Fr, Mr);
+    v3_set(rOH, 0, 0, 0);
+  } else {
+    v3_copy(Fr, F);
+    v3_copy(Mr, M);
+    for (int c = 0; c < 3; c++) rOH[c] = in->d * m->anchor_dir[c] + bd_r1(m, N - 1, N)[c];
+  }
+  v3_copy(ob->root_force, Fr);
+  v3_copy(ob->root_moment, Mr);
+  ob->axial_force = v3_dot(Fr, m->anchor_dir);
 
-  /* base reaction: the beam applies -F at the root hinge H and -M about it;
-   * about O: -(M + r_OH x F), r_OH = d e + r1 of the root (B basis) */
-  double rOH[3];
-  for (int c = 0; c < 3; c++) rOH[c] = in->d * m->anchor_dir[c] + bd_r1(m, N - 1, N)[c];
-  v3_cross(ob->base_moment, rOH, F);
+  /* base reaction: the beam applies -F at that point and -M about it;
+   * about O: -(M + r_OH x F), r_OH = d e + r1 of the root (B basis; 0 at O) */
+  v3_cross(ob->base_moment, rOH, Fr);
   for (int c = 0; c < 3; c++) {
-    ob->base_moment[c] = -(ob->base_moment[c] + M[c]);
-    ob->base_force[c] = -F[c];
+    ob->base_moment[c] = -(ob->base_moment[c] + Mr[c]);
+    ob->base_force[c] = -Fr[c];
   }
 
-  if (pw) {
+  if (pw) { /* the power of the wrench on the chain, at its hinge */
     int applied = 0;
     double P = power_terms(m, in, q, u, F, M, kin ? o : NULL, &ob->dissipation, &applied);
     ob->power_in = (applied & 2) ? NAN : P; /* body loads need the kinematics */
@@ -179,36 +188,25 @@ static void loads_of(const bd_model *m, const double *F, const double *M, const 
     ob->energy_ok = ob->conservative && v3_norm(in->w) == 0 && v3_norm(in->alpha) == 0 && v3_norm(in->aO) == 0 &&
                     v3_norm(in->vO) == 0 && in->dd == 0 && in->ddd == 0;
   }
-  if (m->smooth) { /* the loads at the exit O, where the deployer holds the beam */
-    double FO[3], MO[3];
-    bd_exit_wrench(m, in, F, M, FO, MO);
-    v3_copy(ob->root_force, FO);
-    v3_copy(ob->root_moment, MO);
-    ob->axial_force = v3_dot(FO, m->anchor_dir);
-    const double *ax = m->anchor_dir;
-    double Mt = v3_dot(MO, ax), Mb[3];
-    for (int c = 0; c < 3; c++) {
-      ob->base_force[c] = -FO[c];
-      ob->base_moment[c] = -MO[c];
-      Mb[c] = MO[c] - Mt * ax[c];
+  if (m->dpj) { /* bending: the moment normal to the beam's axis there */
+    if (m->smooth) {
+      v3_copy(e, m->anchor_dir); /* at the exit, the axis is e */
+    } else { /* at the root hinge, the root link's axis */
+      int b = (in->n - 1) * m->dpj; /* the root link (after the spatial intermediate) */
+      double C[9], R[9], T[9];
+      m3_identity(C);
+      for (int k = N - 1; k >= b; k--) { /* the pass's rotations: no trigonometry */
+        m3_rot_cs(R, &m->axis[3 * k], cs[2 * k], cs[2 * k + 1]);
+        m3_mul(T, C, &m->C0[9 * k]);
+        m3_mul(C, T, R);
+      }
+      m3_mulv(e, C, &m->r2[3 * b]); /* the link's mass centre to its inner hinge */
+      for (int c = 0; c < 3; c++) e[c] = -e[c];
+      double en = v3_norm(e);
+      for (int c = 0; c < 3; c++) e[c] /= en;
     }
-    ob->root_moment_bending = v3_norm(Mb);
-    ob->root_stress = m->I_section > 0 ? ob->root_moment_bending * m->c_section / m->I_section : NAN;
-  } else if (m->dpj) { /* bending: the moment normal to the root link's axis */
-    int b = (in->n - 1) * m->dpj; /* the root link (after the spatial intermediate) */
-    double C[9], R[9], T[9];
-    m3_identity(C);
-    for (int k = N - 1; k >= b; k--) { /* the pass's rotations: no trigonometry */
-      m3_rot_cs(R, &m->axis[3 * k], cs[2 * k], cs[2 * k + 1]);
-      m3_mul(T, C, &m->C0[9 * k]);
-      m3_mul(C, T, R);
-    }
-    m3_mulv(e, C, &m->r2[3 * b]); /* the link's mass centre to its inner hinge */
-    for (int c = 0; c < 3; c++) e[c] = -e[c];
-    double en = v3_norm(e);
-    for (int c = 0; c < 3; c++) e[c] /= en;
-    double Mt = v3_dot(M, e), Mb[3];
-    for (int c = 0; c < 3; c++) Mb[c] = M[c] - Mt * e[c];
+    double Mt = v3_dot(Mr, e), Mb[3];
+    for (int c = 0; c < 3; c++) Mb[c] = Mr[c] - Mt * e[c];
     ob->root_moment_bending = v3_norm(Mb);
     ob->root_stress = m->I_section > 0 ? ob->root_moment_bending * m->c_section / m->I_section : NAN;
   } else {
