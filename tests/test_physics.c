@@ -222,6 +222,47 @@ static double balance(const double w[3], const double *Pm, const double *P0, con
   return e;
 }
 
+/* A random state of a model at an instant with its accelerations and its
+ * observation (the base reaction), and the buffers the momenta need. */
+typedef struct mstate {
+  int N;
+  double *q, *u, *a, *qp, *up, *pos, *vel, *om, *C, *y;
+  bd_work *ws;
+  bd_observer *ob;
+  bd_obs o;
+} mstate;
+
+static void mstate_init(mstate *st, const bd_model *m, const bd_instant *in, tu_rng *rng) {
+  const int N = st->N = in->N;
+  size_t n = (size_t)N;
+  st->q = calloc(n, sizeof(double)), st->u = calloc(n, sizeof(double)), st->a = calloc(n, sizeof(double));
+  st->qp = calloc(n, sizeof(double)), st->up = calloc(n, sizeof(double)), st->y = calloc(2 * n, sizeof(double));
+  st->pos = calloc(3 * n, sizeof(double)), st->vel = calloc(3 * n, sizeof(double));
+  st->om = calloc(3 * n, sizeof(double)), st->C = calloc(9 * n, sizeof(double));
+  for (int k = 0; k < N; k++) { st->q[k] = tu_range(rng, -0.4, 0.4); st->u[k] = tu_range(rng, -0.5, 0.5); }
+  st->ws = bd_work_alloc(N);
+  st->ob = bd_observer_alloc(N);
+  ck_assert_int_eq(bd_ordern_accel(m, st->ws, in, st->q, st->u, NULL, st->a), 0);
+  memcpy(st->y, st->q, n * sizeof(double));
+  memcpy(st->y + N, st->u, n * sizeof(double));
+  ck_assert_int_eq(bd_observe(m, st->ws, st->ob, in, st->y, &st->o), 0);
+}
+
+/* the state a time sg h along the motion (second order): qp, up */
+static void mstate_shift(mstate *st, int sg, double h) {
+  for (int k = 0; k < st->N; k++) {
+    st->qp[k] = st->q[k] + sg * h * st->u[k] + 0.5 * h * h * st->a[k];
+    st->up[k] = st->u[k] + sg * h * st->a[k];
+  }
+}
+
+static void mstate_free(mstate *st) {
+  free(st->q); free(st->u); free(st->a); free(st->qp); free(st->up); free(st->pos); free(st->vel); free(st->om);
+  free(st->C); free(st->y);
+  bd_work_free(st->ws);
+  bd_observer_free(st->ob);
+}
+
 START_TEST(base_reaction_momentum_balance) {
   tu_rng rng = {2718};
   double worst = 0;
@@ -243,39 +284,26 @@ START_TEST(base_reaction_momentum_balance) {
     s.gravity[0] = 0.3; s.gravity[1] = -1.1; s.gravity[2] = trial % 2 ? 0.5 : 0;
     s.run.t_end = 1;
     bd_model *m = compile(&s);
-    const int N = m->nmax;
-    double t = tu_range(&rng, 0, 3), *q = calloc((size_t)N, sizeof *q), *u = calloc((size_t)N, sizeof *u);
-    double *a = calloc((size_t)N, sizeof *a), *qp = calloc((size_t)N, sizeof *qp), *up = calloc((size_t)N, sizeof *up);
-    double *pos = calloc(3 * (size_t)N, sizeof *pos), *vel = calloc(3 * (size_t)N, sizeof *vel);
-    double *om = calloc(3 * (size_t)N, sizeof *om), *C = calloc(9 * (size_t)N, sizeof *C);
-    double *y = calloc(2 * (size_t)N, sizeof *y);
-    for (int k = 0; k < N; k++) { q[k] = tu_range(&rng, -0.4, 0.4); u[k] = tu_range(&rng, -0.5, 0.5); }
-    bd_work *ws = bd_work_alloc(N);
-    bd_observer *ob = bd_observer_alloc(N);
+    double t = tu_range(&rng, 0, 3);
     bd_instant in;
     bd_instant_at(m, t, 0, &in);
-    ck_assert_int_eq(bd_ordern_accel(m, ws, &in, q, u, NULL, a), 0);
-    memcpy(y, q, (size_t)N * sizeof *q);
-    memcpy(y + N, u, (size_t)N * sizeof *u);
-    bd_obs o;
-    ck_assert_int_eq(bd_observe(m, ws, ob, &in, y, &o), 0);
+    mstate st;
+    mstate_init(&st, m, &in, &rng);
     /* d/dt of the momenta along the motion, by central differences */
     const double h = 3e-6; /* the difference error is O(h^2), its round-off ~1e-16/h: both ~1e-9 here */
     double Pp[3], Hp[3], Pm[3], Hm[3], P0[3], H0[3];
     for (int sg = -1; sg <= 1; sg += 2) {
-      for (int k = 0; k < N; k++) { qp[k] = q[k] + sg * h * u[k] + 0.5 * h * h * a[k]; up[k] = u[k] + sg * h * a[k]; }
-      momenta(m, &in, qp, up, sg > 0 ? Pp : Pm, sg > 0 ? Hp : Hm, pos, vel, om, C);
+      mstate_shift(&st, sg, h);
+      momenta(m, &in, st.qp, st.up, sg > 0 ? Pp : Pm, sg > 0 ? Hp : Hm, st.pos, st.vel, st.om, st.C);
     }
-    momenta(m, &in, q, u, P0, H0, pos, vel, om, C);
+    momenta(m, &in, st.q, st.u, P0, H0, st.pos, st.vel, st.om, st.C);
     double F[3], M[3], sc;
-    body_loads(m, &in, pos, C, F, M);
-    double e = balance(in.w, Pm, P0, Pp, Hm, H0, Hp, h, &o, F, M, &sc);
+    body_loads(m, &in, st.pos, st.C, F, M);
+    double e = balance(in.w, Pm, P0, Pp, Hm, H0, Hp, h, &st.o, F, M, &sc);
     printf("momentum balance, %s beam with tip body, spin, gravity, tip load: residual %.2e of %.3e\n",
            trial % 2 ? "spatial" : "planar", e, sc);
     worst = fmax(worst, e / sc);
-    free(q); free(u); free(a); free(qp); free(up); free(pos); free(vel); free(om); free(C); free(y);
-    bd_work_free(ws);
-    bd_observer_free(ob);
+    mstate_free(&st);
     bd_model_free(m);
   }
   ck_assert_msg(worst <= 1e-7, "momentum balance residual %.3g", worst);
@@ -334,41 +362,28 @@ START_TEST(exit_wrench_momentum_balance) {
     const double h = 3e-6;
     bd_instant_at(m, t + h, n, &ip);
     bd_instant_at(m, t - h, n, &im);
-    const int N = in.N;
-    double *q = calloc((size_t)N, sizeof *q), *u = calloc((size_t)N, sizeof *u);
-    double *a = calloc((size_t)N, sizeof *a), *qp = calloc((size_t)N, sizeof *qp), *up = calloc((size_t)N, sizeof *up);
-    double *pos = calloc(3 * (size_t)N, sizeof *pos), *vel = calloc(3 * (size_t)N, sizeof *vel);
-    double *om = calloc(3 * (size_t)N, sizeof *om), *C = calloc(9 * (size_t)N, sizeof *C);
-    double *y = calloc(2 * (size_t)N, sizeof *y);
-    for (int k = 0; k < N; k++) { q[k] = tu_range(&rng, -0.4, 0.4); u[k] = tu_range(&rng, -0.5, 0.5); }
-    bd_work *ws = bd_work_alloc(N);
-    bd_observer *ob = bd_observer_alloc(N);
-    ck_assert_int_eq(bd_ordern_accel(m, ws, &in, q, u, NULL, a), 0);
-    memcpy(y, q, (size_t)N * sizeof *q);
-    memcpy(y + N, u, (size_t)N * sizeof *u);
-    bd_obs o;
-    ck_assert_int_eq(bd_observe(m, ws, ob, &in, y, &o), 0);
+    mstate st;
+    mstate_init(&st, m, &in, &rng);
     double Pp[3], Hp[3], Pm[3], Hm[3], Pc[3], Hc[3];
     for (int sg = -1; sg <= 1; sg += 2) {
-      for (int k = 0; k < N; k++) { qp[k] = q[k] + sg * h * u[k] + 0.5 * h * h * a[k]; up[k] = u[k] + sg * h * a[k]; }
-      oa_momenta(m, sg > 0 ? &ip : &im, qp, up, sg > 0 ? Pp : Pm, sg > 0 ? Hp : Hm, pos, vel, om, C);
+      mstate_shift(&st, sg, h);
+      oa_momenta(m, sg > 0 ? &ip : &im, st.qp, st.up, sg > 0 ? Pp : Pm, sg > 0 ? Hp : Hm, st.pos, st.vel, st.om,
+                 st.C);
     }
-    oa_momenta(m, &in, q, u, Pc, Hc, pos, vel, om, C); /* last: pos, C at t for the loads below */
+    oa_momenta(m, &in, st.q, st.u, Pc, Hc, st.pos, st.vel, st.om, st.C); /* last: pos, C at t for the loads below */
     /* besides the chain's: OA's weight (rho d g, rho d^2/2 e x g about O) and
      * the momentum the mass flow brings in, rho d' (d' e) */
     double F[3], M[3], sc, w = m->rho * in.d, r2 = m->rho * in.d * in.d / 2;
-    body_loads(m, &in, pos, C, F, M);
+    body_loads(m, &in, st.pos, st.C, F, M);
     for (int i = 0; i < 3; i++) F[i] += w * in.g[i];
     M[1] += -r2 * in.g[2];
     M[2] += r2 * in.g[1];
     F[0] += m->rho * in.dd * in.dd;
-    double e = balance(in.w, Pm, Pc, Pp, Hm, Hc, Hp, h, &o, F, M, &sc);
+    double e = balance(in.w, Pm, Pc, Pp, Hm, Hc, Hp, h, &st.o, F, M, &sc);
     printf("exit wrench: momentum balance of chain and OA, %s smooth root, n = %d, d = %.3f m, d' = %.3f, "
            "d'' = %.3g: residual %.2e of %.3e\n", trial % 2 ? "spatial" : "planar", n, in.d, in.dd, in.ddd, e, sc);
     worst = fmax(worst, e / sc);
-    free(q); free(u); free(a); free(qp); free(up); free(pos); free(vel); free(om); free(C); free(y);
-    bd_work_free(ws);
-    bd_observer_free(ob);
+    mstate_free(&st);
     bd_model_free(m);
   }
   ck_assert_msg(worst <= 1e-7, "momentum balance residual %.3g", worst);
