@@ -228,6 +228,8 @@ typedef struct bd_run_spec {
   int frequencies;       /* beams: K > 0 writes frequencies.csv, the K lowest natural frequencies at each row */
   double t_start;        /* s; >= 0: start the run here (a restart), the state given for this instant;
                             < 0: at the start of the deployment, or 0 */
+  double checkpoint_interval; /* wall-clock s between checkpoints of boomdyn run (the files so far under
+                            their final names, summary.json "running", restart.yaml); 0: none */
 } bd_run_spec;
 
 typedef struct bd_spec {
@@ -591,6 +593,10 @@ typedef struct bd_obs {
  * weight of the segment OA, rho d (docs/theory.md 5.4).  B basis, about O. */
 void bd_exit_wrench(const bd_model *m, const bd_instant *in, const double F[3], const double M[3], double FO[3],
                     double MO[3]);
+/* The bending moment at beam joint j (the inner end of link j), N m: signed
+ * for a planar beam, the magnitude for a spatial one, whose in-plane (about
+ * b3) and out-of-plane (about b2) parts go to comp[0], comp[1] (may be NULL). */
+double bd_joint_moment(const bd_model *m, const bd_instant *in, const double *y, int j, double comp[2]);
 typedef struct bd_observer bd_observer;
 bd_observer *bd_observer_alloc(int nmax);
 void bd_observer_free(bd_observer *o);
@@ -715,6 +721,17 @@ typedef struct bd_run_opts {
    * the current solver step, writes its files and returns BD_RUN_INTERRUPTED
    * (the CLI's signal handlers set it; the library keeps no global state) */
   volatile sig_atomic_t *stop;
+  /* the folder outdir as claimed (bd_outdir_claim: every file is made
+   * relative to its descriptor); NULL: outdir is created and opened here */
+  const struct bd_outdir *claim;
+  /* Checkpoints (README, Faults): every checkpoint_interval wall seconds
+   * (<= 0: none), after an output row, the files so far go under their final
+   * names with a summary.json that says "running" (bd_output_checkpoint);
+   * then on_checkpoint (may be NULL) gets the run so far (r->t_reached: the
+   * row's time) and the state at that row (y_last), for a restart file.  The
+   * first checkpoint is at the first row. */
+  double checkpoint_interval;
+  void (*on_checkpoint)(void *ctx, const bd_run_result *r, const double *y_last);
 } bd_run_opts;
 
 #define BD_RUN_INTERRUPTED 3 /* bd_run's status after a stop request */
@@ -737,7 +754,8 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res);
  * another run (err names it), unmarked, or a link.  Release removes the lock. */
 #define BD_OUTDIR_MAX 1000 /* characters in an output folder path */
 typedef struct bd_outdir {
-  int fd;
+  int fd;                /* the lock file */
+  int dfd;               /* the folder (O_DIRECTORY): the run's files are made relative to it */
   char lock[BD_OUTDIR_MAX + 32];
 } bd_outdir;
 int bd_outdir_claim(const char *dir, const char *who, int force, bd_outdir *od, char *err, size_t errlen);

@@ -382,6 +382,7 @@ static const range ranges[] = {
     {"run.probes", 0, 1e6, "m"},
     {"run.vtk_interval", 1e-6, 1e9, "s"},
     {"run.t_start", 0, 1e9, "s"},
+    {"run.checkpoint_interval", 0, 1e7, "s"},
     {"initial.q", 0, 1e3, "rad"},
     {"initial.u", 0, 1e4, "rad/s"},
 };
@@ -1558,6 +1559,7 @@ static const fld run_tab[] = {
     RF("vtk_interval", h_num, vtk_interval, CN_NONNEG, V(RV_BEAM) | V(RV_DEPLOY)),
     RF("frequencies", h_frequencies, frequencies, CN_ANY, V(RV_BEAM) | V(RV_DEPLOY)),
     RF("t_start", h_num, t_start, CN_NONNEG, 0),
+    RF("checkpoint_interval", h_num, checkpoint_interval, CN_NONNEG, 0),
 };
 
 /* run: everything optional; t_end stays -1 when absent (the `run` command

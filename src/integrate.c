@@ -867,6 +867,53 @@ static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
   return 0;
 }
 
+/* The run's maxima (over every step) and energy invariants so far, into res. */
+static void result_maxima(const sim *s, bd_run_result *res) {
+  const bd_model *m = s->m;
+  res->max_tip_defl = fmax(s->pk[PK_TIP].best, 0);
+  res->t_max_tip_defl = s->pk[PK_TIP].t_best;
+  res->len_max_tip_defl = s->pk[PK_TIP].len_best;
+  res->max_root_moment = fmax(s->pk[PK_MOMENT].best, 0);
+  res->t_max_root_moment = s->pk[PK_MOMENT].t_best;
+  if (m->dpj && m->I_section > 0) {
+    res->max_root_stress = res->max_root_moment * m->c_section / m->I_section;
+    res->t_max_root_stress = res->t_max_root_moment;
+  }
+  res->max_axial = fmax(s->pk[PK_AXIAL].best, 0);
+  res->t_max_axial = s->pk[PK_AXIAL].t_best;
+  res->max_base_force = fmax(s->pk[PK_BFORCE].best, 0);
+  res->t_max_base_force = s->pk[PK_BFORCE].t_best;
+  res->max_base_moment = fmax(s->pk[PK_BMOMENT].best, 0);
+  res->t_max_base_moment = s->pk[PK_BMOMENT].t_best;
+  res->max_thrust = fmax(s->pk[PK_THRUST].best, 0);
+  res->t_max_thrust = s->pk[PK_THRUST].t_best;
+  res->max_ldd = fmax(s->pk[PK_LDD].best, 0);
+  res->t_max_ldd = s->pk[PK_LDD].t_best;
+  res->energy_balance = s->bal_scale > 0 ? s->bal_max / s->bal_scale : 0.0;
+  if (s->modal) res->energy_balance = res->work_in = res->dissipated = res->energy_jumps = NAN; /* issue 10 */
+  res->energy_drift = s->espan.drift;
+  res->jacobi_drift = s->jspan.drift;
+}
+
+/* A checkpoint after the row at s->t_row (bd_run_opts.checkpoint_interval):
+ * the files so far under their final names, summary.json "running", then the
+ * caller's restart file.  0, or -1 (a failed write, in out's werr). */
+static int checkpoint(sim *s, bd_output *out, bd_run_result *res, double wall0) {
+  bd_run_stats keep = s->st;
+  collect_stats(s); /* the counts so far (collect_stats adds the current solver's) */
+  res->st = s->st;
+  s->st = keep;
+  res->status = 0;
+  res->t_reached = res->t_last_row;
+  res->n_final = res->n_last_row;
+  res->wall = now() - wall0;
+  result_maxima(s, res);
+  char err[1200];
+  if (bd_output_checkpoint(out, s->m, res, err, sizeof err)) return -1;
+  if (s->o->on_checkpoint) s->o->on_checkpoint(s->o->ctx, res, s->o->y_last);
+  return 0;
+}
+
 /* why an output row failed: -1 a singular mass matrix, -2 a file not written */
 static void row_failed(sim *s, bd_run_result *r, double t, int orc) {
   if (orc == -2) snprintf(r->reason, sizeof r->reason, "t = %.9g s: %.900s", t, s->ferr);
@@ -1064,7 +1111,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     goto cleanup;
   }
 
-  if (o->outdir && bd_output_open(&out, m, o->outdir, err, sizeof err)) {
+  if (o->outdir && bd_output_open(&out, m, o->outdir, o->claim ? o->claim->dfd : -1, err, sizeof err)) {
     snprintf(res->reason, sizeof res->reason, "%s", err);
     bd_output_abort(&out);
     goto cleanup;
@@ -1124,7 +1171,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
 
   const double dt = m->run.output_interval, t0 = t;
   long kout = 1, steps_since_row = 0;
-  double tout_next = fmin(t0 + dt, tend), last_prog = now();
+  double tout_next = fmin(t0 + dt, tend), last_prog = now(), t_ckpt = NAN, wall_ckpt = now();
   for (;;) {
     while (ibp < nbp && bp[ibp] <= t) ibp++;
     double tstop = ibp < nbp && bp[ibp] < tend ? bp[ibp] : tend;
@@ -1264,6 +1311,15 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
       snprintf(res->reason, sizeof res->reason, "t = %.9g s: %s", t, err);
       goto finish;
     }
+    if (o->outdir && o->checkpoint_interval > 0 && s->nrows > 0 && s->t_row != t_ckpt &&
+        (isnan(t_ckpt) || now() - wall_ckpt >= o->checkpoint_interval)) {
+      if (checkpoint(s, &out, res, wall0) && bd_output_failed(&out, err, sizeof err)) {
+        snprintf(res->reason, sizeof res->reason, "t = %.9g s: %s", t, err);
+        goto finish;
+      }
+      t_ckpt = s->t_row;
+      wall_ckpt = now();
+    }
     if (o->stop && *o->stop) {
       snprintf(res->reason, sizeof res->reason, "interrupted at t = %.9g s (a stop request, e.g. a signal)", t);
       if (s->t_row != t) output_row(s, &out, res, t, s->y);
@@ -1282,30 +1338,7 @@ finish:
   res->t_reached = t;
   res->n_final = s->n;
   res->wall = now() - wall0;
-  /* maxima over every step */
-  res->max_tip_defl = fmax(s->pk[PK_TIP].best, 0);
-  res->t_max_tip_defl = s->pk[PK_TIP].t_best;
-  res->len_max_tip_defl = s->pk[PK_TIP].len_best;
-  res->max_root_moment = fmax(s->pk[PK_MOMENT].best, 0);
-  res->t_max_root_moment = s->pk[PK_MOMENT].t_best;
-  if (m->dpj && m->I_section > 0) {
-    res->max_root_stress = res->max_root_moment * m->c_section / m->I_section;
-    res->t_max_root_stress = res->t_max_root_moment;
-  }
-  res->max_axial = fmax(s->pk[PK_AXIAL].best, 0);
-  res->t_max_axial = s->pk[PK_AXIAL].t_best;
-  res->max_base_force = fmax(s->pk[PK_BFORCE].best, 0);
-  res->t_max_base_force = s->pk[PK_BFORCE].t_best;
-  res->max_base_moment = fmax(s->pk[PK_BMOMENT].best, 0);
-  res->t_max_base_moment = s->pk[PK_BMOMENT].t_best;
-  res->max_thrust = fmax(s->pk[PK_THRUST].best, 0);
-  res->t_max_thrust = s->pk[PK_THRUST].t_best;
-  res->max_ldd = fmax(s->pk[PK_LDD].best, 0);
-  res->t_max_ldd = s->pk[PK_LDD].t_best;
-  res->energy_balance = s->bal_scale > 0 ? s->bal_max / s->bal_scale : 0.0;
-  if (s->modal) res->energy_balance = res->work_in = res->dissipated = res->energy_jumps = NAN; /* issue 10 */
-  res->energy_drift = s->espan.drift;
-  res->jacobi_drift = s->jspan.drift;
+  result_maxima(s, res);
   /* invariants that broke say so (summary.json and stderr) */
   if (rc == 0 && !s->modal && !(res->energy_balance <= 1e-4))
     warn(res, "energy balance off: |E - E0 - W_in + D - J| reaches %.3g of the energy scale (over %.0e), the "

@@ -381,18 +381,16 @@ static int write_restart(const bd_model *m, const cli *c, const char *dir, const
 #define NSALV 4
 static struct {
   volatile sig_atomic_t active;
-  char tmp[NSALV][BD_OUTDIR_MAX + 32], fin[NSALV][BD_OUTDIR_MAX + 32];
-  char sum[BD_OUTDIR_MAX + 32], head[512];
+  int dfd;               /* the run folder */
+  char head[512];
   size_t headlen;
 } salv;
+static const char *const salv_tmp[NSALV] = {".history.csv.tmp", ".events.csv.tmp", ".shapes.csv.tmp",
+                                            ".frequencies.csv.tmp"};
+static const char *const salv_fin[NSALV] = {"history.csv", "events.csv", "shapes.csv", "frequencies.csv"};
 
-static void salvage_prepare(const char *dir, const char *name) {
-  static const char *const files[NSALV] = {"history.csv", "events.csv", "shapes.csv", "frequencies.csv"};
-  for (int i = 0; i < NSALV; i++) {
-    snprintf(salv.tmp[i], sizeof salv.tmp[i], "%s/.%s.tmp", dir, files[i]);
-    snprintf(salv.fin[i], sizeof salv.fin[i], "%s/%s", dir, files[i]);
-  }
-  snprintf(salv.sum, sizeof salv.sum, "%s/summary.json", dir);
+static void salvage_prepare(int dfd, const char *name) {
+  salv.dfd = dfd;
   size_t j = (size_t)snprintf(salv.head, sizeof salv.head, "{\n  \"case\": \"");
   for (const char *p = name; *p && j + 8 < sizeof salv.head; p++) { /* a name has no control characters */
     if (*p == '"' || *p == '\\') salv.head[j++] = '\\';
@@ -404,10 +402,10 @@ static void salvage_prepare(const char *dir, const char *name) {
 
 static void salvage(const char *why) {
   for (int i = 0; i < NSALV; i++) {
-    bd_keep_complete_rows(salv.tmp[i]); /* complete rows only (a missing file: nothing) */
-    rename(salv.tmp[i], salv.fin[i]);
+    bd_keep_complete_rows(salv.dfd, salv_tmp[i]); /* complete rows only (a missing file: nothing) */
+    renameat(salv.dfd, salv_tmp[i], salv.dfd, salv_fin[i]);
   }
-  int fd = open(salv.sum, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
+  int fd = bd_create_at(salv.dfd, ".summary.json.tmp"); /* then renamed: never a truncated summary */
   if (fd < 0) return;
   size_t wl = strlen(why);
   ssize_t w = write(fd, salv.head, salv.headlen);
@@ -415,6 +413,7 @@ static void salvage(const char *why) {
   w = write(fd, "\"\n}\n", 4);
   (void)w;
   close(fd);
+  renameat(salv.dfd, ".summary.json.tmp", salv.dfd, "summary.json");
 }
 
 static void on_exit_during_run(void) {
@@ -449,6 +448,25 @@ static void catch_crashes(void) {
   sa.sa_flags = SA_RESETHAND | SA_NODEFER;
   for (size_t i = 0; i < sizeof crash / sizeof crash[0]; i++) sigaction(crash[i], &sa, NULL);
   atexit(on_exit_during_run);
+}
+
+/* A checkpoint's restart.yaml (bd_run_opts.on_checkpoint): the run can go on
+ * from the last checkpoint whatever ends the process. */
+typedef struct ckpt_ctx {
+  const bd_model *m;
+  const cli *c;
+  const char *dir;
+  int warned;
+} ckpt_ctx;
+
+static void on_checkpoint(void *ctx, const bd_run_result *r, const double *y_last) {
+  ckpt_ctx *k = ctx;
+  char err[1024];
+  if (y_last && r->N_last_row > 0 && write_restart(k->m, k->c, k->dir, r, y_last, err, sizeof err) && !k->warned) {
+    fprintf(stderr, "boomdyn: %s: warning: no checkpoint restart.yaml at t = %.9g s: %s\n", k->c->file,
+            r->t_last_row, err);
+    k->warned = 1;
+  }
 }
 
 static int cmd_run(const bd_model *m, const cli *c) {
@@ -509,12 +527,17 @@ static int cmd_run(const bd_model *m, const cli *c) {
   o.method_modal = !strcmp(c->method, "modal");
   o.progress = !c->quiet && isatty(fileno(stderr));
   o.stop = &stop_signal;
+  o.claim = &od;
+  o.checkpoint_interval = m->run.checkpoint_interval;
+  ckpt_ctx ck = {m, c, dir, 0};
+  o.on_checkpoint = on_checkpoint;
+  o.ctx = &ck;
   double *ylast = o.method_modal ? NULL : calloc(2 * (size_t)m->nmax, sizeof(double));
   o.y_last = ylast; /* for restart.yaml (a modal run's coordinates are not a case's state) */
   bd_run_result r;
   if (m->warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, m->warning);
   if (m->ctl.plugin) { /* a plugin's code runs inside the steps: keep what is on disk if it ends the process */
-    salvage_prepare(dir, m->name);
+    salvage_prepare(od.dfd, m->name);
     catch_crashes();
     salv.active = 1;
   }

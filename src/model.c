@@ -19,6 +19,7 @@ void bd_spec_init(bd_spec *s) {
   m3_identity(s->C_NB0);
   s->run.t_end = -1.0; /* required without deployment */
   s->run.output_interval = 1.0;
+  s->run.checkpoint_interval = 60.0;
   s->run.solver = BD_SOLVER_AUTO;
   s->run.rtol = 1e-8;
   s->run.atol = 1e-10;

@@ -333,3 +333,15 @@ int bd_observe(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant 
   tip_deflection(m, ob);
   return loads(m, ws, o, 1, in, q, u, ob);
 }
+
+double bd_joint_moment(const bd_model *m, const bd_instant *in, const double *y, int j, double comp[2]) {
+  const int dpj = m->dpj, k = (j - 1) * dpj;
+  double mo = 0, ma[2] = {0, 0}; /* by hinge: [0] about b2 (out of plane), [1] about b3 (in plane) */
+  for (int a = 0; a < dpj; a++) {
+    double t = bd_hinge_torque(m, in, k + a, y[k + a], y[in->N + k + a]);
+    mo = dpj == 1 ? -t : mo + t * t;
+    ma[a] = -t;
+  }
+  if (comp) { comp[0] = ma[1]; comp[1] = ma[0]; }
+  return dpj == 1 ? mo : sqrt(mo);
+}

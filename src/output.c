@@ -1,6 +1,17 @@
-/* Result files of a run: DIR/history.csv, DIR/events.csv, DIR/summary.json.
- * Each is written under a temporary name and renamed into place when the run
- * ends (completed, failed or interrupted), so no truncated file is ever left.
+/* The writer of a run's result files: DIR/history.csv, events.csv,
+ * shapes.csv, frequencies.csv, beam.pvd with vtk/beam_NNNNN.vtp (vtk.c), and
+ * summary.json.
+ *
+ * Every file is made relative to the folder's descriptor (openat, renameat,
+ * unlinkat), fresh (O_CREAT | O_EXCL after removing what had the name) and
+ * never through a symbolic link (O_NOFOLLOW): a link or another's file
+ * planted in the folder is neither followed nor written (README, Faults).
+ * Rows go to hidden temporaries (.NAME.tmp) while the run goes on.  At a
+ * checkpoint (bd_output_checkpoint) the complete rows so far are copied under
+ * the final names, each through its own temporary and a rename, with a
+ * summary.json that says "running"; at the end the temporaries are renamed
+ * into place.  So whatever ends the process, SIGKILL included, every file
+ * under a final name is complete: the last checkpoint's, or the run's.
  * Every write is checked: the first that fails (a full disk) is kept in
  * werr/wfile for the driver, which stops the run; the file keeps its
  * complete rows (it is cut after its last newline at the end). */
@@ -17,6 +28,11 @@
 
 #include "boomdyn.h"
 #include "output.h"
+#include "vtk.h"
+
+static const char *const fname[BD_NOUT] = {"history.csv", "events.csv",  "summary.json",
+                                           "shapes.csv",  "beam.pvd",    "frequencies.csv"};
+static const char pvd_end[] = "  </Collection>\n</VTKFile>\n";
 
 static int mkdir_p(const char *dir) {
   char buf[1024];
@@ -36,6 +52,17 @@ static void fnum(FILE *f, double v) {
   else fputc(',', f);
 }
 
+static FILE **stream(bd_output *o, int i) {
+  switch (i) {
+  case BD_OUT_HIST: return &o->hist;
+  case BD_OUT_EV: return &o->ev;
+  case BD_OUT_SHP: return &o->shp;
+  case BD_OUT_PVD: return &o->pvd;
+  case BD_OUT_FRQ: return &o->frq;
+  default: return NULL;
+  }
+}
+
 /* Remember the first failed write (stdio's error flag on stream f, file i). */
 static void note(bd_output *o, int i, FILE *f) {
   if (!o->werr && f && ferror(f)) o->werr = errno ? errno : EIO, o->wfile = i;
@@ -43,34 +70,60 @@ static void note(bd_output *o, int i, FILE *f) {
 
 int bd_output_failed(const bd_output *o, char *err, size_t errlen) {
   if (!o->werr) return 0;
-  snprintf(err, errlen, "%s: cannot write: %s", o->final[o->wfile], strerror(o->werr));
+  snprintf(err, errlen, "%s/%s: cannot write: %s", o->dir, fname[o->wfile], strerror(o->werr));
   return 1;
 }
 
-static FILE *open_tmp(bd_output *o, int i, const char *name, char *err, size_t errlen) {
-  char dir[sizeof o->dir];
-  memcpy(dir, o->dir, sizeof dir);
-  snprintf(o->final[i], sizeof o->final[i], "%s/%s", dir, name);
-  snprintf(o->tmp[i], sizeof o->tmp[i], "%s/.%s.tmp", dir, name);
-  FILE *f = fopen(o->tmp[i], "w");
-  if (!f) snprintf(err, errlen, "%s: cannot write: %s", o->tmp[i], strerror(errno));
+int bd_create_at(int dfd, const char *name) {
+  struct stat st;
+  if (fstatat(dfd, name, &st, AT_SYMLINK_NOFOLLOW) == 0 && S_ISLNK(st.st_mode)) return errno = ELOOP, -1;
+  if (unlinkat(dfd, name, 0) && errno != ENOENT) return -1;
+  return openat(dfd, name, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+}
+
+/* "DIR/.NAME.tmp" style names: kind 't' the rows as they come, 'c' a checkpoint's copy */
+static void hidden(char *buf, size_t len, int i, int kind) {
+  snprintf(buf, len, ".%s.%s", fname[i], kind == 't' ? "tmp" : "ckpt");
+}
+
+static FILE *open_tmp(bd_output *o, int i, char *err, size_t errlen) {
+  char t[64];
+  hidden(t, sizeof t, i, 't');
+  int fd = bd_create_at(o->dfd, t);
+  FILE *f = fd < 0 ? NULL : fdopen(fd, "w");
+  if (!f) {
+    snprintf(err, errlen, "%s/%s: cannot write: %s%s", o->dir, t, strerror(errno),
+             errno == EEXIST || errno == ELOOP ? " (a link or another file in the way: boomdyn does not follow links "
+                                                 "in its run folder)" : "");
+    if (fd >= 0) close(fd);
+    return NULL;
+  }
+  o->used[i] = 1;
   return f;
 }
 
-int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, size_t errlen) {
+int bd_output_open(bd_output *o, const bd_model *m, const char *dir, int dfd, char *err, size_t errlen) {
   memset(o, 0, sizeof *o);
+  o->dfd = o->vfd = -1;
   snprintf(o->dir, sizeof o->dir, "%s", dir);
-  if (mkdir_p(dir)) { snprintf(err, errlen, "%s: cannot create directory: %s", dir, strerror(errno)); return -1; }
-  if (!(o->hist = open_tmp(o, 0, "history.csv", err, errlen))) return -1;
-  if (!(o->ev = open_tmp(o, 1, "events.csv", err, errlen))) return -1;
+  if (dfd >= 0) {
+    o->dfd = dfd;
+  } else {
+    if (mkdir_p(dir)) { snprintf(err, errlen, "%s: cannot create directory: %s", dir, strerror(errno)); return -1; }
+    o->dfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (o->dfd < 0) { snprintf(err, errlen, "%s: cannot open directory: %s", dir, strerror(errno)); return -1; }
+    o->own_dfd = 1;
+  }
+  if (!(o->hist = open_tmp(o, BD_OUT_HIST, err, errlen))) return -1;
+  if (!(o->ev = open_tmp(o, BD_OUT_EV, err, errlen))) return -1;
   if (m->dpj) {
-    if (!(o->shp = open_tmp(o, 3, "shapes.csv", err, errlen))) return -1;
+    if (!(o->shp = open_tmp(o, BD_OUT_SHP, err, errlen))) return -1;
     o->pos = malloc(3 * (size_t)m->nmax * sizeof(double));
     if (!o->pos) { snprintf(err, errlen, "out of memory"); return -1; }
     fprintf(o->shp, "t,kind,k,s,x,y,z,moment,moment_inplane,moment_outofplane\n");
   }
   if (m->dpj && m->run.frequencies > 0) { /* a Campbell diagram: frequencies along the run */
-    if (!(o->frq = open_tmp(o, 5, "frequencies.csv", err, errlen))) return -1;
+    if (!(o->frq = open_tmp(o, BD_OUT_FRQ, err, errlen))) return -1;
     o->hz = malloc((size_t)m->run.frequencies * sizeof(double));
     if (!o->hz) { snprintf(err, errlen, "out of memory"); return -1; }
     fprintf(o->frq, "t,length,n,spin_hz,base_hz");
@@ -78,29 +131,31 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, 
     fprintf(o->frq, "\n");
   }
   if (m->dpj && m->run.vtk_interval != 0) { /* ParaView: DIR/beam.pvd and DIR/vtk/ */
-    char vd[1100];
-    snprintf(vd, sizeof vd, "%s/vtk", o->dir);
-    if (mkdir(vd, 0777) && errno != EEXIST) {
-      snprintf(err, errlen, "%s: cannot create directory: %s", vd, strerror(errno));
+    snprintf(o->vdir, sizeof o->vdir, "%s/vtk", o->dir);
+    if (mkdirat(o->dfd, "vtk", 0777) && errno != EEXIST) {
+      snprintf(err, errlen, "%s: cannot create directory: %s", o->vdir, strerror(errno));
       return -1;
     }
-    DIR *dd = opendir(vd); /* an earlier run's frames are not this run's */
+    o->vfd = openat(o->dfd, "vtk", O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    if (o->vfd < 0) {
+      snprintf(err, errlen, "%s: %s", o->vdir,
+               errno == ELOOP || errno == ENOTDIR ? "not a folder (a symbolic link?): boomdyn does not follow links "
+                                                    "in its run folder (remove it)" : strerror(errno));
+      return -1;
+    }
+    int cfd = dup(o->vfd);
+    DIR *dd = cfd < 0 ? NULL : fdopendir(cfd); /* an earlier run's frames are not this run's */
     if (dd) {
       struct dirent *de;
-      char f[1400];
       while ((de = readdir(dd)))
-        if (!strncmp(de->d_name, "beam_", 5) || !strncmp(de->d_name, ".beam_", 6)) {
-          snprintf(f, sizeof f, "%s/%s", vd, de->d_name);
-          remove(f);
-        }
+        if (!strncmp(de->d_name, "beam_", 5) || !strncmp(de->d_name, ".beam_", 6)) unlinkat(o->vfd, de->d_name, 0);
       closedir(dd);
+    } else if (cfd >= 0) {
+      close(cfd);
     }
-    if (!(o->pvd = open_tmp(o, 4, "beam.pvd", err, errlen))) return -1;
-    size_t n = (size_t)m->nmax;
-    o->vel = malloc(3 * n * sizeof(double));
-    o->vtkbuf = malloc(7 * (n + 2) * sizeof(double));
-    if (!o->pos) o->pos = malloc(3 * n * sizeof(double));
-    if (!o->vel || !o->vtkbuf || !o->pos) { snprintf(err, errlen, "out of memory"); return -1; }
+    if (!(o->pvd = open_tmp(o, BD_OUT_PVD, err, errlen))) return -1;
+    o->vtkbuf = malloc(bd_vtk_scratch(m->nmax) * sizeof(double));
+    if (!o->vtkbuf) { snprintf(err, errlen, "out of memory"); return -1; }
     fprintf(o->pvd, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
   }
   fprintf(o->hist, "t,length,n,d,tip_x,tip_y,tip_z");
@@ -113,13 +168,13 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, char *err, 
                    ",base_fx,base_fy,base_fz,base_mx,base_my,base_mz,tip_deflection"
                    ",work_in,dissipated,energy_jumps,energy_residual");
   if (m->dpj) fprintf(o->hist, ",length_rate,length_accel"); /* l', l'' */
-  if (m->ctl.thruster || m->ctl.plugin) fprintf(o->hist, ",thrust_x,thrust_y,thrust_z,thrust,impulse"); /* issue 13 */
+  if (m->ctl.thruster || m->ctl.plugin) fprintf(o->hist, ",thrust_x,thrust_y,thrust_z,thrust,impulse");
   fprintf(o->hist, "\n");
   fprintf(o->ev, "t,kind,n_before,n_after,length,remap_residual_pos,remap_residual_vel,energy_jump\n");
   /* the header lines on disk now: a disk that fills later leaves files with headers */
-  if (fflush(o->hist)) note(o, 0, o->hist);
-  if (fflush(o->ev)) note(o, 1, o->ev);
-  if (o->shp && fflush(o->shp)) note(o, 3, o->shp);
+  if (fflush(o->hist)) note(o, BD_OUT_HIST, o->hist);
+  if (fflush(o->ev)) note(o, BD_OUT_EV, o->ev);
+  if (o->shp && fflush(o->shp)) note(o, BD_OUT_SHP, o->shp);
   return 0;
 }
 
@@ -158,7 +213,7 @@ void bd_output_row(bd_output *o, const bd_model *m, const bd_obs *ob) {
     fnum(f, ob->impulse);
   }
   fputc('\n', f);
-  note(o, 0, f);
+  note(o, BD_OUT_HIST, f);
 }
 
 int bd_output_frequencies(bd_output *o, const bd_model *m, const bd_instant *in, char *err, size_t errlen) {
@@ -173,13 +228,18 @@ int bd_output_frequencies(bd_output *o, const bd_model *m, const bd_instant *in,
   fnum(o->frq, m->trans.kind == BD_TRANS_SINE ? m->trans.frequency : NAN);
   for (int i = 0; i < K; i++) fnum(o->frq, i < nf ? o->hz[i] : NAN);
   fputc('\n', o->frq);
-  note(o, 5, o->frq);
+  note(o, BD_OUT_FRQ, o->frq);
   return 0;
 }
 
 int bd_output_vtk(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, char *err, size_t errlen) {
   if (!o->pvd) return 0;
-  return bd_vtk_frame(o, m, in, y, err, errlen);
+  if (bd_vtk_write(o->vfd, o->vdir, o->nvtk, m, in, y, o->vtkbuf, err, errlen)) return -1;
+  fprintf(o->pvd, "    <DataSet timestep=\"%.12g\" group=\"\" part=\"0\" file=\"vtk/beam_%05d.vtp\"/>\n", in->t,
+          o->nvtk);
+  note(o, BD_OUT_PVD, o->pvd);
+  o->nvtk++;
+  return 0;
 }
 
 void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, double length, double rp,
@@ -190,19 +250,7 @@ void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, d
   fnum(o->ev, rv);
   fnum(o->ev, energy_jump);
   fputc('\n', o->ev);
-  note(o, 1, o->ev);
-}
-
-double bd_joint_moment(const bd_model *m, const bd_instant *in, const double *y, int j, double comp[2]) {
-  const int dpj = m->dpj, k = (j - 1) * dpj;
-  double mo = 0, ma[2] = {0, 0}; /* by hinge: [0] about b2 (out of plane), [1] about b3 (in plane) */
-  for (int a = 0; a < dpj; a++) {
-    double t = bd_hinge_torque(m, in, k + a, y[k + a], y[in->N + k + a]);
-    mo = dpj == 1 ? -t : mo + t * t;
-    ma[a] = -t;
-  }
-  if (comp) { comp[0] = ma[1]; comp[1] = ma[0]; }
-  return dpj == 1 ? mo : sqrt(mo);
+  note(o, BD_OUT_EV, o->ev);
 }
 
 void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, const char *kind) {
@@ -218,7 +266,78 @@ void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, cons
   }
   fprintf(o->shp, "%.12g,%s,%d,%.12g,%.12g,0,0,,,\n", in->t, kind, n + 1, n * m->L, in->d * m->anchor_dir[0]);
   fprintf(o->shp, "%.12g,%s,%d,%.12g,0,0,0,,,\n", in->t, kind, n + 2, n * m->L + in->d);
-  note(o, 3, o->shp);
+  note(o, BD_OUT_SHP, o->shp);
+}
+
+
+/* The end of the complete rows of the open file fd: after its last newline. */
+static off_t complete_end(int fd) {
+  off_t end = lseek(fd, 0, SEEK_END), keep = 0;
+  char buf[4096];
+  for (off_t at = end; at > 0 && !keep;) {
+    off_t from = at > (off_t)sizeof buf ? at - (off_t)sizeof buf : 0;
+    ssize_t n = pread(fd, buf, (size_t)(at - from), from);
+    if (n <= 0) break;
+    for (ssize_t k = n - 1; k >= 0; k--)
+      if (buf[k] == '\n') { keep = from + k + 1; break; }
+    at = from;
+  }
+  return keep;
+}
+
+void bd_keep_complete_rows(int dfd, const char *name) {
+  int fd = openat(dfd, name, O_RDWR | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return;
+  if (ftruncate(fd, complete_end(fd))) { /* keep the file as it is: rename still drops the temporary name */ }
+  close(fd);
+}
+
+/* Close data file i; after a failed write, cut it after its last newline so
+ * that only complete rows remain (what a failed flush left is dropped). */
+static void finish_file(bd_output *o, int i) {
+  FILE **fp = stream(o, i), *f = fp ? *fp : NULL;
+  if (!f) return;
+  if (fflush(f)) note(o, i, f);
+  note(o, i, f);
+  int e = errno;
+  if (fclose(f) && !o->werr) o->werr = errno ? errno : e ? e : EIO, o->wfile = i;
+  *fp = NULL;
+  if (!(o->werr && o->wfile == i)) return;
+  char t[64];
+  hidden(t, sizeof t, i, 't');
+  bd_keep_complete_rows(o->dfd, t);
+}
+
+/* A copy of file i's complete rows so far, and then tail, under its final
+ * name: written as .NAME.ckpt, synced, renamed.  0, or an errno. */
+static int copy_complete(bd_output *o, int i, const char *tail) {
+  char t[64], c[64];
+  hidden(t, sizeof t, i, 't');
+  hidden(c, sizeof c, i, 'c');
+  int in = openat(o->dfd, t, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (in < 0) return errno;
+  off_t keep = complete_end(in), at = 0;
+  int out = bd_create_at(o->dfd, c), e = out < 0 ? errno : 0;
+  char buf[1 << 16];
+  while (!e && at < keep) {
+    size_t want = keep - at < (off_t)sizeof buf ? (size_t)(keep - at) : sizeof buf;
+    ssize_t n = pread(in, buf, want, at);
+    if (n <= 0) { e = n < 0 ? errno : EIO; break; }
+    for (ssize_t w = 0; w < n && !e;) {
+      ssize_t k = write(out, buf + w, (size_t)(n - w));
+      if (k < 0) e = errno;
+      else w += k;
+    }
+    at += n;
+  }
+  size_t tl = tail ? strlen(tail) : 0;
+  if (!e && tl && write(out, tail, tl) != (ssize_t)tl) e = errno ? errno : EIO;
+  if (!e && fsync(out)) e = errno;
+  close(in);
+  if (out >= 0 && close(out) && !e) e = errno;
+  if (!e && renameat(o->dfd, c, o->dfd, fname[i])) e = errno;
+  if (e && out >= 0) unlinkat(o->dfd, c, 0);
+  return e;
 }
 
 static void jnum(FILE *f, const char *key, double v, int comma) {
@@ -236,53 +355,142 @@ static void jstr(FILE *f, const char *s) {
   fputc('"', f);
 }
 
-/* Close data file i; after a failed write, cut it after its last newline so
- * that only complete rows remain (what a failed flush left is dropped). */
-static void finish_file(bd_output *o, int i, FILE **fp) {
-  FILE *f = *fp;
-  if (!f) return;
-  if (fflush(f)) note(o, i, f);
-  note(o, i, f);
-  int e = errno;
-  if (fclose(f) && !o->werr) o->werr = errno ? errno : e ? e : EIO, o->wfile = i;
-  *fp = NULL;
-  if (!(o->werr && o->wfile == i)) return;
-  bd_keep_complete_rows(o->tmp[i]);
+static void summary_body(FILE *s, const bd_model *m, const bd_run_result *r, const char *exitv, const char *reason) {
+  fprintf(s, "{\n  \"case\": ");
+  jstr(s, m->name);
+  fprintf(s, ",\n  \"boomdyn_version\": \"%s\",\n  \"exit\": \"%s\",\n  \"reason\": ", BD_VERSION, exitv);
+  jstr(s, reason);
+  fprintf(s, ",\n  \"method\": \"%s\",\n  \"solver\": \"%s\",\n", r->method_modal ? "modal" : r->method_dense ? "dense" : "ordern",
+          bd_solver_name(m->run.solver));
+  jnum(s, "t_start", m->t_run, 1);
+  jnum(s, "t_end", m->t_end, 1);
+  jnum(s, "t_reached", r->t_reached, 1);
+  fprintf(s, "  \"n_final\": %d,\n", r->n_final);
+  jnum(s, "length_final", r->length_final, 1);
+  jnum(s, "wall_time_s", r->wall, 1);
+  fprintf(s, "  \"solver_stats\": {\"steps\": %ld, \"rhs_evals\": %ld, \"lin_iters\": %ld, "
+             "\"jac_evals\": %ld, \"prec_setups\": %ld, \"prec_solves\": %ld, \"nonlin_iters\": %ld, "
+             "\"nonlin_conv_fails\": %ld, \"err_test_fails\": %ld, \"reinits\": %d},\n",
+          r->st.steps, r->st.rhs_evals, r->st.lin_iters, r->st.jac_evals, r->st.prec_setups,
+          r->st.prec_solves, r->st.nonlin_iters, r->st.nonlin_fails, r->st.err_fails, r->st.reinits);
+  fprintf(s, "  \"events\": {\"extrusions\": %d, \"retractions\": %d},\n", r->st.extrusions,
+          r->st.retractions);
+  fprintf(s, "  \"max_tip_deflection\": {\"value\": %.12g, \"t\": %.12g, \"length\": %.12g},\n",
+          r->max_tip_defl, r->t_max_tip_defl, r->len_max_tip_defl);
+  fprintf(s, "  \"max_root_moment\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_root_moment, r->t_max_root_moment);
+  if (isfinite(r->max_root_stress))
+    fprintf(s, "  \"max_root_stress\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_root_stress, r->t_max_root_stress);
+  else
+    fprintf(s, "  \"max_root_stress\": null,\n");
+  fprintf(s, "  \"max_axial_force\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_axial, r->t_max_axial);
+  fprintf(s, "  \"max_base_force\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_base_force, r->t_max_base_force);
+  fprintf(s, "  \"max_base_moment\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_base_moment,
+          r->t_max_base_moment);
+  jnum(s, "energy_initial", r->E0, 1);
+  jnum(s, "energy_final", r->E1, 1);
+  jnum(s, "work_in", r->work_in, 1);
+  jnum(s, "dissipated", r->dissipated, 1);
+  jnum(s, "energy_jumps", r->energy_jumps, 1);
+  jnum(s, "energy_balance_rel", r->energy_balance, 1);
+  jnum(s, "energy_drift_rel", r->energy_drift, 1);
+  jnum(s, "jacobi_drift_rel", r->jacobi_drift, 1);
+  jnum(s, "max_remap_residual_pos", r->max_remap_pos, 1);
+  jnum(s, "max_remap_residual_vel", r->max_remap_vel, 1);
+  if (m->controlled) { /* issue 13: the control inputs */
+    static const char *lawn[] = {"none", "rate", "tension"};
+    fprintf(s, "  \"control\": {\"deployment\": \"%s\", \"thruster\": %s, \"plugin\": ",
+            m->feedback ? (m->ctl.plugin ? "plugin" : lawn[m->ctl.law]) : "prescribed", m->ctl.thruster ? "true" : "false");
+    if (m->ctl.plugin) jstr(s, m->ctl.plugin_symbol);
+    else fprintf(s, "null");
+    fprintf(s, ",\n    \"max_length_accel\": {\"value\": %.12g, \"t\": %.12g}", r->max_ldd, r->t_max_ldd);
+    fprintf(s, ",\n    \"max_thrust\": {\"value\": %.12g, \"t\": %.12g}", r->max_thrust, r->t_max_thrust);
+    fprintf(s, ",\n    \"impulse\": %.12g, \"min_length\": %.12g, \"max_length\": %.12g},\n", r->impulse,
+            r->min_length, r->max_length);
+  }
+  /* the case's reference values (reference: in the file), one per line */
+  fprintf(s, "  \"references\": [");
+  static const char *qn[] = {"tip_y", "tip_z", "tip_deflection", "root_moment"};
+  for (int i = 0; i < m->nref; i++) {
+    const bd_reference *R = &m->ref[i];
+    double v = r->ref_value[i], rel = isfinite(v) && R->value != 0 ? (v - R->value) / fabs(R->value) : NAN;
+    fprintf(s, "%s\n    {\"quantity\": \"%s\", \"%s\": %.12g, \"value\": %.12g, \"source\": ", i ? "," : "",
+            qn[R->quantity], R->at_length ? "at_length" : "at_time", R->at, R->value);
+    jstr(s, R->source);
+    fprintf(s, ", ");
+    if (isfinite(v)) fprintf(s, "\"computed\": %.12g, \"t\": %.12g, \"rel_diff\": %.6g", v, r->ref_t[i], rel);
+    else fprintf(s, "\"computed\": null, \"t\": null, \"rel_diff\": null");
+    if (R->band > 0 && isfinite(rel)) fprintf(s, ", \"band\": %.6g, \"within\": %s}", R->band, fabs(rel) <= R->band ? "true" : "false");
+    else if (R->band > 0) fprintf(s, ", \"band\": %.6g, \"within\": null}", R->band);
+    else fprintf(s, "}");
+  }
+  fprintf(s, "%s],\n", m->nref ? "\n  " : "");
+  fprintf(s, "  \"warnings\": [");
+  if (m->warning[0]) jstr(s, m->warning); /* the forced solver (bd_model_compile) */
+  for (int i = 0; i < r->nwarn; i++) {
+    fprintf(s, "%s", i || m->warning[0] ? ", " : "");
+    jstr(s, r->warn[i]);
+  }
+  fprintf(s, "]\n");
+  fprintf(s, "}\n");
 }
 
-void bd_keep_complete_rows(const char *path) {
-  int fd = open(path, O_RDWR | O_CLOEXEC);
-  if (fd < 0) return;
-  off_t end = lseek(fd, 0, SEEK_END), keep = 0;
-  char buf[4096];
-  for (off_t at = end; at > 0 && !keep;) {
-    off_t from = at > (off_t)sizeof buf ? at - (off_t)sizeof buf : 0;
-    ssize_t n = pread(fd, buf, (size_t)(at - from), from);
-    if (n <= 0) break;
-    for (ssize_t k = n - 1; k >= 0; k--)
-      if (buf[k] == '\n') { keep = from + k + 1; break; }
-    at = from;
+/* summary.json through .summary.json.tmp and a rename (never truncated): 0,
+ * or -1 with the failure in werr (a write) or err (the file not made) */
+static int write_summary(bd_output *o, const bd_model *m, const bd_run_result *r, const char *exitv,
+                         const char *reason, char *err, size_t errlen) {
+  char t[64];
+  hidden(t, sizeof t, BD_OUT_SUM, 't');
+  FILE *s = open_tmp(o, BD_OUT_SUM, err, errlen);
+  if (!s) return -1;
+  summary_body(s, m, r, exitv, reason);
+  int bad = fflush(s) || ferror(s) || fsync(fileno(s)), e = errno;
+  if (fclose(s) || bad) {
+    if (!o->werr) o->werr = bad ? (e ? e : EIO) : (errno ? errno : EIO), o->wfile = BD_OUT_SUM;
+    unlinkat(o->dfd, t, 0); /* no truncated summary */
+    return -1;
   }
-  if (ftruncate(fd, keep)) { /* keep the file as it is: rename still drops the temporary name */ }
-  close(fd);
+  if (renameat(o->dfd, t, o->dfd, fname[BD_OUT_SUM])) {
+    if (!o->werr) o->werr = errno ? errno : EIO, o->wfile = BD_OUT_SUM;
+    unlinkat(o->dfd, t, 0);
+    return -1;
+  }
+  o->used[BD_OUT_SUM] = 0;
+  return 0;
+}
+
+int bd_output_checkpoint(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen) {
+  if (o->werr) return bd_output_failed(o, err, errlen) ? -1 : -1;
+  for (int i = 0; i < BD_NOUT; i++) {
+    FILE **fp = stream(o, i);
+    if (!fp || !*fp) continue;
+    if (fflush(*fp)) { note(o, i, *fp); break; }
+    int e = copy_complete(o, i, i == BD_OUT_PVD ? pvd_end : NULL);
+    if (e) { o->werr = e, o->wfile = i; break; }
+  }
+  if (!o->werr) {
+    char reason[256];
+    snprintf(reason, sizeof reason, "running: the files hold the rows up to t = %.9g s (a checkpoint)", r->t_reached);
+    write_summary(o, m, r, "running", reason, err, errlen);
+  }
+  if (!o->werr && fsync(o->dfd) && errno != EINVAL) o->werr = errno, o->wfile = BD_OUT_SUM;
+  if (o->werr) { bd_output_failed(o, err, errlen); return -1; }
+  return 0;
+}
+
+static void release(bd_output *o) {
+  free(o->hz); free(o->pos); free(o->vtkbuf);
+  o->hz = o->pos = o->vtkbuf = NULL;
+  if (o->vfd >= 0) close(o->vfd);
+  if (o->own_dfd && o->dfd >= 0) close(o->dfd);
+  o->vfd = o->dfd = -1;
 }
 
 int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen) {
   int rc = 0;
   /* the data files first: a write that fails while they are flushed is a
    * failed run, and summary.json must say so */
-  finish_file(o, 0, &o->hist);
-  finish_file(o, 1, &o->ev);
-  finish_file(o, 3, &o->shp);
-  if (o->pvd) {
-    fprintf(o->pvd, "  </Collection>\n</VTKFile>\n");
-    finish_file(o, 4, &o->pvd);
-  }
-  finish_file(o, 5, &o->frq);
-  free(o->hz);
-  o->hz = NULL;
-  free(o->pos); free(o->vel); free(o->vtkbuf);
-  o->pos = o->vel = o->vtkbuf = NULL;
+  if (o->pvd) fputs(pvd_end, o->pvd);
+  for (int i = 0; i < BD_NOUT; i++) finish_file(o, i);
   char wmsg[1200] = "";
   if (o->werr) bd_output_failed(o, wmsg, sizeof wmsg);
   const char *exitv = o->werr || (r->status != 0 && r->status != BD_RUN_INTERRUPTED) ? "failed"
@@ -294,119 +502,48 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
     snprintf(reason, sizeof reason, "t = %.9g s: %s", r->t_reached, wmsg);
   else
     snprintf(reason, sizeof reason, "%s", r->reason);
-  FILE *s = open_tmp(o, 2, "summary.json", err, errlen);
-  if (s) {
-    fprintf(s, "{\n  \"case\": ");
-    jstr(s, m->name);
-    fprintf(s, ",\n  \"boomdyn_version\": \"%s\",\n  \"exit\": \"%s\",\n  \"reason\": ", BD_VERSION, exitv);
-    jstr(s, reason);
-    fprintf(s, ",\n  \"method\": \"%s\",\n  \"solver\": \"%s\",\n", r->method_modal ? "modal" : r->method_dense ? "dense" : "ordern",
-            bd_solver_name(m->run.solver));
-    jnum(s, "t_start", m->t_run, 1);
-    jnum(s, "t_end", m->t_end, 1);
-    jnum(s, "t_reached", r->t_reached, 1);
-    fprintf(s, "  \"n_final\": %d,\n", r->n_final);
-    jnum(s, "length_final", r->length_final, 1);
-    jnum(s, "wall_time_s", r->wall, 1);
-    fprintf(s, "  \"solver_stats\": {\"steps\": %ld, \"rhs_evals\": %ld, \"lin_iters\": %ld, "
-               "\"jac_evals\": %ld, \"prec_setups\": %ld, \"prec_solves\": %ld, \"nonlin_iters\": %ld, "
-               "\"nonlin_conv_fails\": %ld, \"err_test_fails\": %ld, \"reinits\": %d},\n",
-            r->st.steps, r->st.rhs_evals, r->st.lin_iters, r->st.jac_evals, r->st.prec_setups,
-            r->st.prec_solves, r->st.nonlin_iters, r->st.nonlin_fails, r->st.err_fails, r->st.reinits);
-    fprintf(s, "  \"events\": {\"extrusions\": %d, \"retractions\": %d},\n", r->st.extrusions,
-            r->st.retractions);
-    fprintf(s, "  \"max_tip_deflection\": {\"value\": %.12g, \"t\": %.12g, \"length\": %.12g},\n",
-            r->max_tip_defl, r->t_max_tip_defl, r->len_max_tip_defl);
-    fprintf(s, "  \"max_root_moment\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_root_moment, r->t_max_root_moment);
-    if (isfinite(r->max_root_stress))
-      fprintf(s, "  \"max_root_stress\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_root_stress, r->t_max_root_stress);
-    else
-      fprintf(s, "  \"max_root_stress\": null,\n");
-    fprintf(s, "  \"max_axial_force\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_axial, r->t_max_axial);
-    fprintf(s, "  \"max_base_force\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_base_force, r->t_max_base_force);
-    fprintf(s, "  \"max_base_moment\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_base_moment,
-            r->t_max_base_moment);
-    jnum(s, "energy_initial", r->E0, 1);
-    jnum(s, "energy_final", r->E1, 1);
-    jnum(s, "work_in", r->work_in, 1);
-    jnum(s, "dissipated", r->dissipated, 1);
-    jnum(s, "energy_jumps", r->energy_jumps, 1);
-    jnum(s, "energy_balance_rel", r->energy_balance, 1);
-    jnum(s, "energy_drift_rel", r->energy_drift, 1);
-    jnum(s, "jacobi_drift_rel", r->jacobi_drift, 1);
-    jnum(s, "max_remap_residual_pos", r->max_remap_pos, 1);
-    jnum(s, "max_remap_residual_vel", r->max_remap_vel, 1);
-    if (m->controlled) { /* issue 13: the control inputs */
-      static const char *lawn[] = {"none", "rate", "tension"};
-      fprintf(s, "  \"control\": {\"deployment\": \"%s\", \"thruster\": %s, \"plugin\": ",
-              m->feedback ? (m->ctl.plugin ? "plugin" : lawn[m->ctl.law]) : "prescribed", m->ctl.thruster ? "true" : "false");
-      if (m->ctl.plugin) jstr(s, m->ctl.plugin_symbol);
-      else fprintf(s, "null");
-      fprintf(s, ",\n    \"max_length_accel\": {\"value\": %.12g, \"t\": %.12g}", r->max_ldd, r->t_max_ldd);
-      fprintf(s, ",\n    \"max_thrust\": {\"value\": %.12g, \"t\": %.12g}", r->max_thrust, r->t_max_thrust);
-      fprintf(s, ",\n    \"impulse\": %.12g, \"min_length\": %.12g, \"max_length\": %.12g},\n", r->impulse,
-              r->min_length, r->max_length);
-    }
-    /* the case's reference values (reference: in the file), one per line */
-    fprintf(s, "  \"references\": [");
-    static const char *qn[] = {"tip_y", "tip_z", "tip_deflection", "root_moment"};
-    for (int i = 0; i < m->nref; i++) {
-      const bd_reference *R = &m->ref[i];
-      double v = r->ref_value[i], rel = isfinite(v) && R->value != 0 ? (v - R->value) / fabs(R->value) : NAN;
-      fprintf(s, "%s\n    {\"quantity\": \"%s\", \"%s\": %.12g, \"value\": %.12g, \"source\": ", i ? "," : "",
-              qn[R->quantity], R->at_length ? "at_length" : "at_time", R->at, R->value);
-      jstr(s, R->source);
-      fprintf(s, ", ");
-      if (isfinite(v)) fprintf(s, "\"computed\": %.12g, \"t\": %.12g, \"rel_diff\": %.6g", v, r->ref_t[i], rel);
-      else fprintf(s, "\"computed\": null, \"t\": null, \"rel_diff\": null");
-      if (R->band > 0 && isfinite(rel)) fprintf(s, ", \"band\": %.6g, \"within\": %s}", R->band, fabs(rel) <= R->band ? "true" : "false");
-      else if (R->band > 0) fprintf(s, ", \"band\": %.6g, \"within\": null}", R->band);
-      else fprintf(s, "}");
-    }
-    fprintf(s, "%s],\n", m->nref ? "\n  " : "");
-    fprintf(s, "  \"warnings\": [");
-    if (m->warning[0]) jstr(s, m->warning); /* the forced solver (bd_model_compile) */
-    for (int i = 0; i < r->nwarn; i++) {
-      fprintf(s, "%s", i || m->warning[0] ? ", " : "");
-      jstr(s, r->warn[i]);
-    }
-    fprintf(s, "]\n");
-    fprintf(s, "}\n");
-    int bad = fflush(s) || ferror(s), e = errno;
-    if (fclose(s) || bad) {
-      if (!o->werr) o->werr = bad ? (e ? e : EIO) : (errno ? errno : EIO), o->wfile = 2;
-      remove(o->tmp[2]); /* no truncated summary */
-      o->tmp[2][0] = 0;
-    }
-  } else {
-    o->tmp[2][0] = 0;
-    rc = -1;
-  }
-  /* into place: the data files (complete rows) even after a failed write */
-  for (int i = 0; i < 6; i++)
-    if (o->tmp[i][0] && rename(o->tmp[i], o->final[i])) {
-      if (!rc && !o->werr) snprintf(err, errlen, "%s: cannot rename: %s", o->final[i], strerror(errno));
-      remove(o->tmp[i]);
+  /* into place: the data files (complete rows) even after a failed write;
+   * first, so that the checkpoint copies they replace free their space for
+   * the summary on a full disk */
+  for (int i = 0; i < BD_NOUT; i++) {
+    if (!o->used[i] || i == BD_OUT_SUM) continue;
+    char t[64];
+    hidden(t, sizeof t, i, 't');
+    if (renameat(o->dfd, t, o->dfd, fname[i])) {
+      if (!rc && !o->werr) snprintf(err, errlen, "%s/%s: cannot rename: %s", o->dir, fname[i], strerror(errno));
+      unlinkat(o->dfd, t, 0);
       rc = -1;
     }
+    o->used[i] = 0;
+  }
+  int keep = o->werr, kf = o->wfile; /* the run's own first failure, if any */
+  if (write_summary(o, m, r, exitv, reason, err, errlen)) {
+    /* a full disk: the checkpoint's "running" summary must not outlive the
+     * run; removed, its space may take the final one */
+    unlinkat(o->dfd, fname[BD_OUT_SUM], 0);
+    o->werr = 0;
+    if (write_summary(o, m, r, exitv, reason, err, errlen) && !keep && !o->werr) rc = -1;
+    if (keep) o->werr = keep, o->wfile = kf;
+  }
   if (o->werr) {
     bd_output_failed(o, err, errlen);
     rc = -1;
   }
+  release(o);
   return rc;
 }
 
 void bd_output_abort(bd_output *o) {
-  if (o->hist) fclose(o->hist);
-  if (o->ev) fclose(o->ev);
-  if (o->shp) fclose(o->shp);
-  if (o->pvd) fclose(o->pvd);
-  if (o->frq) fclose(o->frq);
-  free(o->hz);
-  o->hz = NULL;
-  o->frq = NULL;
-  free(o->pos); free(o->vel); free(o->vtkbuf);
-  o->pos = o->vel = o->vtkbuf = NULL;
-  o->hist = o->ev = o->shp = o->pvd = NULL;
-  for (int i = 0; i < 6; i++) if (o->tmp[i][0]) remove(o->tmp[i]);
+  for (int i = 0; i < BD_NOUT; i++) {
+    FILE **fp = stream(o, i);
+    if (fp && *fp) fclose(*fp), *fp = NULL;
+  }
+  for (int i = 0; i < BD_NOUT; i++)
+    if (o->used[i] && o->dfd >= 0) {
+      char t[64];
+      hidden(t, sizeof t, i, 't');
+      unlinkat(o->dfd, t, 0);
+      o->used[i] = 0;
+    }
+  release(o);
 }

@@ -1,6 +1,7 @@
-/* ParaView output of a beam run (internal to the library, output.c owns the
- * files): DIR/vtk/beam_NNNNN.vtp, one VTK XML PolyData file per frame, and
- * DIR/beam.pvd, the collection that gives each frame its time.
+/* ParaView frames of a beam run (a format, internal to the library): one VTK
+ * XML PolyData file per frame, DIR/vtk/beam_NNNNN.vtp.  The writer (output.c)
+ * calls it and lists each frame with its time in DIR/beam.pvd; it calls
+ * nothing above the model and the observation.
  *
  * A frame is the beam in the base frame B as one polyline: O, the anchor A,
  * then the outer end of every link from the root link to the tip (n + 2
@@ -10,19 +11,21 @@
  * spatial one; 0 at O and at the tip), and `velocity`, the point's velocity
  * relative to B (m/s, B components; d' e at A). */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "boomdyn.h"
-#include "output.h"
+#include "vtk.h"
 
 /* the link ends and their velocities relative to B, [3 (n + 2)] each */
-static void link_ends(const bd_model *m, const bd_instant *in, const double *y, bd_output *o, double *P, double *V,
-                      double *M) {
+static void link_ends(const bd_model *m, const bd_instant *in, const double *y, double *pos, double *vel, double *P,
+                      double *V, double *M) {
   const int n = in->n, dpj = m->dpj;
-  bd_beam_ends(m, in, y, y + in->N, o->pos, o->vel);
+  bd_beam_ends(m, in, y, y + in->N, pos, vel);
   for (int c = 0; c < 3; c++) {
     P[c] = 0;
     V[c] = 0;
@@ -32,8 +35,8 @@ static void link_ends(const bd_model *m, const bd_instant *in, const double *y, 
   M[0] = 0;
   for (int j = n; j >= 1; j--) { /* link j: body (j - 1) dpj, its outer end at point pt */
     int k = (j - 1) * dpj, pt = 2 + (n - j);
-    memcpy(&P[3 * pt], &o->pos[3 * k], 3 * sizeof(double));
-    memcpy(&V[3 * pt], &o->vel[3 * k], 3 * sizeof(double));
+    memcpy(&P[3 * pt], &pos[3 * k], 3 * sizeof(double));
+    memcpy(&V[3 * pt], &vel[3 * k], 3 * sizeof(double));
     M[pt - 1] = bd_joint_moment(m, in, y, j, NULL); /* joint j, the inner end of link j */
   }
   M[n + 1] = 0; /* the tip */
@@ -46,16 +49,29 @@ static void darray(FILE *f, const char *name, int ncomp, const double *v, int co
   fprintf(f, "\n        </DataArray>\n");
 }
 
-int bd_vtk_frame(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, char *err, size_t errlen) {
+size_t bd_vtk_scratch(int nmax) { return 6 * (size_t)nmax + 7 * ((size_t)nmax + 2); }
+
+int bd_vtk_write(int vfd, const char *vdir, int index, const bd_model *m, const bd_instant *in, const double *y,
+                 double *scratch, char *err, size_t errlen) {
   const int np = in->n + 2;
-  double *P = o->vtkbuf, *V = P + 3 * (size_t)np, *M = V + 3 * (size_t)np;
-  link_ends(m, in, y, o, P, V, M);
-  char name[64], path[1200], tmp[1200];
-  snprintf(name, sizeof name, "vtk/beam_%05d.vtp", o->nvtk);
-  snprintf(path, sizeof path, "%s/%s", o->dir, name);
-  snprintf(tmp, sizeof tmp, "%s/vtk/.beam_%05d.vtp.tmp", o->dir, o->nvtk);
-  FILE *f = fopen(tmp, "w");
-  if (!f) { snprintf(err, errlen, "%s: cannot write: %s", tmp, strerror(errno)); return -1; }
+  double *pos = scratch, *vel = pos + 3 * (size_t)m->nmax, *P = vel + 3 * (size_t)m->nmax;
+  double *V = P + 3 * (size_t)np, *M = V + 3 * (size_t)np;
+  link_ends(m, in, y, pos, vel, P, V, M);
+  char name[64], tmp[64];
+  snprintf(name, sizeof name, "beam_%05d.vtp", index);
+  snprintf(tmp, sizeof tmp, ".beam_%05d.vtp.tmp", index);
+  /* a fresh file, never through a link or into another's file (O_EXCL) */
+  if (unlinkat(vfd, tmp, 0) && errno != ENOENT) {
+    snprintf(err, errlen, "%s/%s: cannot write: %s", vdir, tmp, strerror(errno));
+    return -1;
+  }
+  int fd = openat(vfd, tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  FILE *f = fd < 0 ? NULL : fdopen(fd, "w");
+  if (!f) {
+    snprintf(err, errlen, "%s/%s: cannot write: %s", vdir, tmp, strerror(errno));
+    if (fd >= 0) close(fd);
+    return -1;
+  }
   fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
              "  <PolyData>\n    <Piece NumberOfPoints=\"%d\" NumberOfVerts=\"0\" NumberOfLines=\"1\" "
              "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n      <PointData Scalars=\"moment\" Vectors=\"velocity\">\n",
@@ -70,12 +86,10 @@ int bd_vtk_frame(bd_output *o, const bd_model *m, const bd_instant *in, const do
              "          %d\n        </DataArray>\n      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n",
           np);
   int bad = ferror(f);
-  if (fclose(f) || bad || rename(tmp, path)) {
-    snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno ? errno : EIO));
-    remove(tmp);
+  if (fclose(f) || bad || renameat(vfd, tmp, vfd, name)) {
+    snprintf(err, errlen, "%s/%s: cannot write: %s", vdir, name, strerror(errno ? errno : EIO));
+    unlinkat(vfd, tmp, 0);
     return -1;
   }
-  fprintf(o->pvd, "    <DataSet timestep=\"%.12g\" group=\"\" part=\"0\" file=\"%s\"/>\n", in->t, name);
-  o->nvtk++;
   return 0;
 }
