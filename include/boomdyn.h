@@ -302,6 +302,9 @@ typedef struct bd_model {
   double t_start, t_stop;/* the deployment's start (its law's reference); instant the motion ends */
   double t_run;          /* the run's start: t_start, or run.t_start of a restart (>= t_start) */
   double l_stop;         /* length held after t_stop */
+  double ld_start, ld_stop; /* l' just after t_start and just before t_stop (nonzero: a jump in rate) */
+  char dep_warning[512]; /* "" or how the prescribed deployment really ends: short of final_length, or
+                            stopping with a jump in rate (check, run, summary.json warnings) */
   int feedback;          /* deployment.law feedback: l, l' are state (t_stop = l_stop = NAN) */
   bd_control_spec ctl;   /* copy */
   int controlled;        /* a control law acts (feedback deployment, thruster or plugin) */

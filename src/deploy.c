@@ -270,6 +270,43 @@ static int law_setup(bd_model *m, char *err, size_t errlen) {
   return 0;
 }
 
+/* How the prescribed deployment really ends (check, run and summary.json say
+ * so): the length and rate at the stop, and a warning when the law stops
+ * short of final_length by more than 0.1% of the distance (an eq20 or eq21 whose t_max ends its
+ * motion first), or stops with a jump in rate (an impulsive load: the beam
+ * is stopped at once from l'), more than 0.1% of the law's mean rate. */
+static void end_report(bd_model *m) {
+  const bd_deploy_spec *d = &m->dep;
+  bd_deploy_state(m, m->t_start, +1, NULL, &m->ld_start, NULL);
+  bd_deploy_state(m, m->t_stop, -1, NULL, &m->ld_stop, NULL);
+  double span = m->t_stop - m->t_start, mean = span > 0 ? fabs(m->l_stop - d->start_length) / span : 0;
+  /* short: by more than 0.1% of the distance (not the rounding of a v_max) */
+  int short_ = m->sigma * (d->final_length - m->l_stop) > 1e-3 * fabs(d->final_length - d->start_length);
+  int jump = fabs(m->ld_stop) > 1e-3 * mean;
+  size_t k = 0;
+  m->dep_warning[0] = 0;
+  if (short_)
+    k += (size_t)snprintf(m->dep_warning, sizeof m->dep_warning,
+                          "deployment: the law stops short of final_length %.6g m: its motion ends at t = %.6g s with "
+                          "l = %.6g m%s", d->final_length, m->t_stop, m->l_stop,
+                          d->law == BD_DEPLOY_EQ20 || d->law == BD_DEPLOY_EQ21 ? " (t_max ends the law)" : "");
+  if (jump && k < sizeof m->dep_warning) {
+    char hint[160] = "";
+    if (d->law == BD_DEPLOY_EQ20)
+      snprintf(hint, sizeof hint, "; Eq. 20 stops smoothly when 0.75 v_max t_max = final_length - clock_zero_length "
+               "(here %.6g m for %.6g m)", 0.75 * d->v_max * d->t_max,
+               fabs(d->final_length - (d->has_clock_zero ? d->clock_zero_length : d->start_length)));
+    else if (d->law == BD_DEPLOY_EQ21)
+      snprintf(hint, sizeof hint, "; Eq. 21's rate grows towards v_max, so it always stops at speed (law profile "
+               "can end at rest)");
+    else if (d->law == BD_DEPLOY_CONSTANT)
+      snprintf(hint, sizeof hint, "; a constant rate starts and stops at speed");
+    snprintf(m->dep_warning + k, sizeof m->dep_warning - k,
+             "%sdeployment: the motion stops with a jump in rate, from %.4g m/s to 0 at t = %.6g s (l = %.6g m): "
+             "an impulsive load on the beam%s", k ? "; " : "", fabs(m->ld_stop), m->t_stop, m->l_stop, hint);
+  }
+}
+
 int bd_deploy_setup(bd_model *m, char *err, size_t errlen) {
   if (m->dep.law == BD_DEPLOY_FEEDBACK) { /* no prescribed motion: l, l' are state (control.c) */
     m->sigma = 1.0;
@@ -280,6 +317,7 @@ int bd_deploy_setup(bd_model *m, char *err, size_t errlen) {
   }
   m->sigma = m->dep.retract ? -1.0 : 1.0;
   if ((m->dep.law == BD_DEPLOY_PROFILE ? profile_setup : law_setup)(m, err, errlen)) return -1;
+  end_report(m);
   /* an extrusion that stops on a link boundary: the last link comes out at t_stop */
   double x = m->l_stop / m->L;
   m->end_event = !m->dep.retract && fabs(x - floor(x + 0.5)) <= 1e-9 && floor(x + 0.5) > bd_deploy_initial_links(m);

@@ -536,6 +536,7 @@ static int cmd_run(const bd_model *m, const cli *c) {
   o.y_last = ylast; /* for restart.yaml (a modal run's coordinates are not a case's state) */
   bd_run_result r;
   if (m->warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, m->warning);
+  if (m->dep_warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, m->dep_warning);
   if (m->ctl.plugin) { /* a plugin's code runs inside the steps: keep what is on disk if it ends the process */
     salvage_prepare(od.dfd, m->name);
     catch_crashes();
@@ -785,6 +786,8 @@ int main(int argc, char **argv) {
     bd_instant_fixed(m, c.t, &in);
     printf("%s: ok\n", c.file);
     bd_model_print(m, &in, stdout);
+    if (m->warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c.file, m->warning);
+    if (m->dep_warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c.file, m->dep_warning);
     if (m->ctl.plugin)
       printf("plugin: %s, symbol %s: %s\n", m->ctl.plugin_path, m->ctl.plugin_symbol,
              c.allow_plugin ? "loads (--allow-plugin)"

@@ -551,8 +551,9 @@ void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out) {
     } else {
       fprintf(out, "deployment: %s, %s from %.9g m to %.9g m\n", laws[m->dep.law], m->dep.retract ? "retract" : "extrude",
               m->dep.start_length, m->dep.final_length);
-      fprintf(out, "deployment starts: %.9g s; motion stops: %.9g s at %.9g m; links %d -> %d\n", m->t_start, m->t_stop,
-              m->l_stop, bd_deploy_initial_links(m), bd_deploy_final_links(m));
+      fprintf(out, "deployment starts: %.9g s at %.6g m/s; motion stops: %.9g s at %.9g m, from %.6g m/s; links %d -> %d\n",
+              m->t_start, fabs(m->ld_start), m->t_stop, m->l_stop, fabs(m->ld_stop), bd_deploy_initial_links(m),
+              bd_deploy_final_links(m));
     }
   }
   if (m->ctl.thruster)

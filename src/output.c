@@ -386,6 +386,10 @@ static void summary_body(FILE *s, const bd_model *m, const bd_run_result *r, con
   fprintf(s, "  \"max_base_force\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_base_force, r->t_max_base_force);
   fprintf(s, "  \"max_base_moment\": {\"value\": %.12g, \"t\": %.12g},\n", r->max_base_moment,
           r->t_max_base_moment);
+  if (m->deploying && !m->feedback) /* how the prescribed deployment really ends (bd_deploy_setup) */
+    fprintf(s, "  \"deployment\": {\"t_start\": %.12g, \"start_rate\": %.12g, \"t_stop\": %.12g, "
+               "\"end_length\": %.12g, \"stop_rate\": %.12g, \"final_length\": %.12g},\n",
+            m->t_start, fabs(m->ld_start), m->t_stop, m->l_stop, fabs(m->ld_stop), m->dep.final_length);
   jnum(s, "energy_initial", r->E0, 1);
   jnum(s, "energy_final", r->E1, 1);
   jnum(s, "work_in", r->work_in, 1);
@@ -425,9 +429,11 @@ static void summary_body(FILE *s, const bd_model *m, const bd_run_result *r, con
   }
   fprintf(s, "%s],\n", m->nref ? "\n  " : "");
   fprintf(s, "  \"warnings\": [");
-  if (m->warning[0]) jstr(s, m->warning); /* the forced solver (bd_model_compile) */
+  int nw = 0;
+  if (m->warning[0]) jstr(s, m->warning), nw++; /* the forced solver (bd_model_compile) */
+  if (m->dep_warning[0]) fprintf(s, "%s", nw ? ", " : ""), jstr(s, m->dep_warning), nw++; /* bd_deploy_setup */
   for (int i = 0; i < r->nwarn; i++) {
-    fprintf(s, "%s", i || m->warning[0] ? ", " : "");
+    fprintf(s, "%s", i || nw ? ", " : "");
     jstr(s, r->warn[i]);
   }
   fprintf(s, "]\n");

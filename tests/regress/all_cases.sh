@@ -1,9 +1,9 @@
 #!/bin/sh
-# Every file in cases/ runs (issue 8): each completes (the tether case fails
+# Every file in cases/ runs: each completes (the tether case fails
 # by design: it flies off, tests/regress/tether.sh), leaves no temporary file,
-# reports no warning, and its energy balance |E - E0 - W_in + D - J| is at most
+# reports no warning (but how its deployment law stops), and its energy balance |E - E0 - W_in + D - J| is at most
 # 1e-6 of the run's energy scale at the case's own tolerances.
-# Except the *_converged cases (issue 9): they step over the unresolved joint
+# Except the *_converged cases: they step over the unresolved joint
 # modes (BDF2, or Adams at rtol 1e-5), whose energy the integrator dissipates,
 # so their balance is off by 1-2% and they carry that warning; they are
 # accurate for the tip deflection, checked in converged_cases.sh.  For them
@@ -27,13 +27,16 @@ for f in cases/*.yaml; do
   ls -a "$d/$c" | grep -q '\.tmp' && { echo "  temporary files left in $c"; bad=1; }
   [ "$want" -eq 1 ] && continue
   grep -q '"exit": "completed"' "$j" || { echo "  $c did not complete"; bad=1; }
+  # the warnings but those that say how a law stops (the paper's Eq. 21 and the
+  # constant rate stop at speed, by design: tests/regress/deployment_end.sh)
+  w=$(grep -o '"warnings": \[.*\]' "$j" | sed 's/"warnings": //; s/"deployment: [^"]*"//g; s/^\[[ ,]*/[/')
   case $c in
   *_converged)
-    grep -q '"warnings": \[\]' "$j" || grep -q '"warnings": \["energy balance off[^"]*"\]' "$j" ||
+    [ "$w" = "[]" ] || echo "$w" | grep -q '^\["energy balance off[^"]*"\]$' ||
       { echo "  $c has warnings: $(grep warnings "$j")"; bad=1; }
     awk -v b="$bal" 'BEGIN{exit !(b != "" && b <= 0.05)}' || { echo "  $c: energy balance $bal above 0.05"; bad=1; } ;;
   *)
-    grep -q '"warnings": \[\]' "$j" || { echo "  $c has warnings: $(grep warnings "$j")"; bad=1; }
+    [ "$w" = "[]" ] || { echo "  $c has warnings: $(grep warnings "$j")"; bad=1; }
     awk -v b="$bal" 'BEGIN{exit !(b != "" && b <= 1e-6)}' || { echo "  $c: energy balance $bal above 1e-6"; bad=1; } ;;
   esac
   # one tip-deflection definition (the distance from the axis O-b1), beams

@@ -35,6 +35,8 @@ for tol in default 1e-10; do
   echo "3-knot table extrusion, rtol $tol: energy balance $b in $st steps"
   lim=1e-6; [ "$tol" = default ] || lim=1e-8
   awk -v b="$b" -v l="$lim" 'BEGIN{exit !(b <= l)}' || fail "rtol $tol: energy balance $b over $lim"
-  grep -q '"warnings": \[\]' "$d/r$tol/summary.json" || fail "rtol $tol: warnings in summary.json"
+  # no invariant warning (the table stops at speed: that warning is the deployment's)
+  w=$(grep -o '"warnings": \[.*\]' "$d/r$tol/summary.json" | sed 's/"warnings": //; s/"deployment: [^"]*"//g; s/[][ ,]//g')
+  [ -z "$w" ] || fail "rtol $tol: warnings in summary.json: $w"
 done
 echo "energy_balance: OK"

@@ -15,7 +15,7 @@ rc_of() { set +e; "$@" > "$tmp/o.txt" 2> "$tmp/e.txt"; rc=$?; set -e; }
 want() {
   [ "$rc" -eq "$1" ] || fail "$3: exit $rc, expected $1: $(head -c 400 "$tmp/e.txt")"
   grep -qF -- "$2" "$tmp/e.txt" || fail "$3: message lacks '$2': $(head -c 400 "$tmp/e.txt")"
-  [ "$(wc -l < "$tmp/e.txt")" -le 2 ] || fail "$3: more than the message: $(head -c 400 "$tmp/e.txt")"
+  [ "$(grep -vc ': warning: ' "$tmp/e.txt")" -le 2 ] || fail "$3: more than the message: $(head -c 400 "$tmp/e.txt")"
   echo "ok  $3 -> exit $rc: $(head -n 1 "$tmp/e.txt" | cut -c 1-160)"
 }
 # no_tmp DIR: no temporary file left in DIR
