@@ -22,12 +22,15 @@ static void usage(FILE *f) {
           "                   [--set KEY=VALUE ...]\n"
           "       boomdyn check CASE.yaml [--t T] [--set KEY=VALUE ...]\n"
           "       boomdyn plot DIR [options of scripts/plot.sh]\n"
-          "       boomdyn converge CASE.yaml [--levels K] [--at length=X|time=X ...] [-o DIR] [--set KEY=VALUE ...]\n"
-          "       boomdyn accel CASE.yaml [--t T] [--method ordern|dense] < STATE\n"
+          "       boomdyn converge CASE.yaml [--levels K] [--at length=X|time=X ...] [-o DIR] [-j JOBS]\n"
+          "                   [--set KEY=VALUE ...]\n"
+          "       boomdyn accel CASE.yaml [--t T] [--method ordern|dense] [--set KEY=VALUE ...] < STATE\n"
           "       boomdyn modes CASE.yaml [--t T] [--method ordern|dense|modal] [--count K] [--set KEY=VALUE ...]\n"
+          "       boomdyn help [COMMAND]\n"
           "       boomdyn --version\n"
           "STATE: 2N numbers q_1..q_N u_1..u_N (tip first); accel prints u'_1..u'_N.\n"
-          "modes: natural frequencies in Hz, lowest first, about q = u = 0 at T, base motion frozen.\n");
+          "modes: natural frequencies in Hz, lowest first, about q = u = 0 at T, base motion frozen.\n"
+          "Exit: 0 done, 1 a run or computation failed, 2 bad input or usage; boomdyn help COMMAND for more.\n");
 }
 
 /* boomdyn help COMMAND, boomdyn COMMAND --help: every option of a command. */
@@ -82,13 +85,15 @@ static const help_entry helps[] = {
      "  --method M         ordern (default), dense, or modal (the modal model of Ref. 10)\n"
      "  --count K          at most K frequencies\n"
      "  --set KEY=VALUE    override a key of the case; repeatable\n"
-     "  --allow-plugin     allow the case's control.plugin (native code) to be loaded\n"},
+     "  --allow-plugin     allow the case's control.plugin (native code) to be loaded\n"
+     "Exit: 0, 1 the eigenvalue computation failed, 2 bad input.\n"},
     {"plot", NULL},     /* scripts/plot.sh --help */
     {"converge", NULL}, /* scripts/converge --help */
     {"help",
      "usage: boomdyn help [COMMAND]\n"
      "The options of COMMAND (run, check, accel, modes, plot, converge), or the list of commands.\n"
-     "Also: boomdyn COMMAND --help, boomdyn --version.\n"},
+     "Also: boomdyn COMMAND --help, boomdyn --version.\n"
+     "Exit: 0, 2 an unknown command.\n"},
 };
 
 static const help_entry *help_of(const char *cmd) {
@@ -185,9 +190,15 @@ static int parse_cli(int argc, char **argv, cli *c) {
   c->allow_plugin = ap && !strcmp(ap, "1");
   if (argc < 3) { usage(stderr); return 2; }
   c->cmd = argv[1];
-  c->file = argv[2];
-  for (int i = 3; i < argc; i++) {
-    if (!strcmp(argv[i], "--t") && i + 1 < argc) {
+  c->file = NULL; /* the one argument that is not an option, before or after them */
+  for (int i = 2; i < argc; i++) {
+    if (argv[i][0] != '-' || !argv[i][1]) {
+      if (c->file) {
+        fprintf(stderr, "boomdyn: %s: expected one case file, got '%s' and '%s'\n", c->cmd, c->file, argv[i]);
+        return 2;
+      }
+      c->file = argv[i];
+    } else if (!strcmp(argv[i], "--t") && i + 1 < argc) {
       if (parse_time(argv[++i], &c->t)) {
         fprintf(stderr, "boomdyn: --t: expected a finite number, got '%s'\n", argv[i]);
         return 2;
@@ -235,6 +246,10 @@ static int parse_cli(int argc, char **argv, cli *c) {
               c->cmd, argv[i], help_of(c->cmd) ? c->cmd : "");
       return 2;
     }
+  }
+  if (!c->file) {
+    fprintf(stderr, "boomdyn: %s: expected a case file\n", c->cmd);
+    return 2;
   }
   return 0;
 }
@@ -740,6 +755,12 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (argc == 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) { usage(stdout); return 0; }
+  if (argc >= 2 && !(help_of(argv[1]) && help_of(argv[1])->text)) {
+    fprintf(stderr, "boomdyn: unknown command '%s' (expected run, check, plot, converge, accel, modes, help or "
+            "--version)\n", argv[1]);
+    usage(stderr);
+    return 2;
+  }
   cli c;
   int rc = parse_cli(argc, argv, &c);
   if (rc) return rc;
