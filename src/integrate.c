@@ -1094,7 +1094,11 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   s->worst_moment = -1;
   s->worst_q = m->dpj && !(m->EI > 0) ? PK_AXIAL : PK_MOMENT; /* a tether does not bend */
   for (int i = 0; i < PK_COUNT; i++) s->pk[i].best = -1;
+  /* ParaView frames: every vtk_interval s, or by default at every k-th output
+   * row so that a run writes at most about 200 of them */
   s->dtvtk = m->run.vtk_interval > 0 ? m->run.vtk_interval : 0;
+  if (m->run.vtk_interval < 0 && m->t_end > m->t_run)
+    s->dtvtk = m->run.output_interval * ceil((m->t_end - m->t_run) / (200 * m->run.output_interval) - 1e-9);
   s->tvtk = m->t_run;
   if (!s->ws || !s->wp || !s->ob || (m->dpj && !s->rm) || (o->method_dense && !s->dw) || !s->y || !s->ynew ||
       !s->arm || !s->tmp || !s->tmp2 || !s->yworst || !s->obr || !ring_ok) {
