@@ -153,12 +153,16 @@ fuzz:
 # the scripts `boomdyn plot` runs, and boomdyn.pc for pkg-config.
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include \
-	  $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/boomdyn/scripts
+	  $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/boomdyn/scripts \
+	  $(DESTDIR)$(PREFIX)/share/boomdyn/cases $(DESTDIR)$(PREFIX)/share/boomdyn/examples
 	install -m 755 $(BUILD)/boomdyn $(DESTDIR)$(PREFIX)/bin/boomdyn
 	install -m 644 $(BUILD)/libboomdyn.a $(DESTDIR)$(PREFIX)/lib/libboomdyn.a
 	install -m 644 include/boomdyn.h $(DESTDIR)$(PREFIX)/include/boomdyn.h
 	install -m 644 boomdyn.1 $(DESTDIR)$(PREFIX)/share/man/man1/boomdyn.1
-	install -m 755 $(wildcard scripts/plot.sh scripts/converge scripts/fig3.sh) $(DESTDIR)$(PREFIX)/share/boomdyn/scripts/
+	install -m 755 scripts/plot.sh scripts/converge scripts/fig3.sh scripts/sweep scripts/sweep.sbatch \
+	  scripts/retrieval.sh $(DESTDIR)$(PREFIX)/share/boomdyn/scripts/
+	install -m 644 cases/*.yaml $(DESTDIR)$(PREFIX)/share/boomdyn/cases/
+	install -m 644 examples/*.c $(DESTDIR)$(PREFIX)/share/boomdyn/examples/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(shell sed -n 's/^#define BD_VERSION "\(.*\)"/\1/p' include/boomdyn.h)|' \
 	  -e 's|@LIBS@|$(LIBS)|' boomdyn.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/boomdyn.pc
 

@@ -20,6 +20,17 @@
 set -eu
 me=fig3.sh
 die() { echo "$me: $*" >&2; exit 2; }
+here=$(cd "$(dirname "$0")" && pwd)
+# the binary: the one that ran us, the source tree's build/, an installed
+# PREFIX/bin beside PREFIX/share/boomdyn/scripts, or PATH
+find_bin() {
+  for c in "${BOOMDYN_BIN:-}" "$here/../build/boomdyn" "$here/../../../bin/boomdyn" "$(command -v boomdyn || true)"; do
+    [ -n "$c" ] && [ -x "$c" ] && { echo "$c"; return; }
+  done
+  echo build/boomdyn
+}
+# a shipped case: ./cases/NAME, else the source tree's or the installed cases/
+case_of() { for c in "cases/$1" "$here/../cases/$1"; do [ -f "$c" ] && { echo "$c"; return; }; done; echo "cases/$1"; }
 
 stats() { # ORDERN_DIR MODAL_DIR
   for f in "$1/history.csv" "$2/history.csv"; do [ -f "$f" ] || die "$f not found"; done
@@ -61,12 +72,13 @@ if [ "${1:-}" = "--stats" ]; then
   stats "$2" "$3"
   exit 0
 fi
-bin=build/boomdyn case=cases/oscillating_base.yaml out=out/fig3
+bin=$(find_bin) case=$(case_of oscillating_base.yaml) out=out/fig3
 while [ $# -gt 0 ]; do
   case $1 in
     --bin) bin=$2; shift 2 ;;
     --case) case=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
+    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option '$1' (scripts/fig3.sh [--bin B] [--case C] [--out DIR] | --stats D1 D2)" ;;
   esac
 done

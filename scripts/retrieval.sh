@@ -11,7 +11,18 @@
 set -eu
 me=retrieval.sh
 die() { echo "$me: $*" >&2; exit 2; }
-bin=build/boomdyn out=out/retrieval
+here=$(cd "$(dirname "$0")" && pwd)
+# the binary: the one that ran us, the source tree's build/, an installed
+# PREFIX/bin beside PREFIX/share/boomdyn/scripts, or PATH
+find_bin() {
+  for c in "${BOOMDYN_BIN:-}" "$here/../build/boomdyn" "$here/../../../bin/boomdyn" "$(command -v boomdyn || true)"; do
+    [ -n "$c" ] && [ -x "$c" ] && { echo "$c"; return; }
+  done
+  echo build/boomdyn
+}
+# a shipped case: ./cases/NAME, else the source tree's or the installed cases/
+case_of() { for c in "cases/$1" "$here/../cases/$1"; do [ -f "$c" ] && { echo "$c"; return; }; done; echo "cases/$1"; }
+bin=$(find_bin) out=out/retrieval
 while [ $# -gt 0 ]; do
   case $1 in
     --bin) [ $# -ge 2 ] || die "--bin needs a path"; bin=$2; shift 2 ;;
@@ -23,8 +34,8 @@ done
 [ -x "$bin" ] || die "$bin not found (make builds it)"
 command -v gnuplot >/dev/null 2>&1 || die "gnuplot not found: run scripts/deps.sh (Debian package gnuplot-nox)"
 mkdir -p "$out"
-"$bin" run cases/tether_retrieval.yaml -o "$out/open" --quiet 2>/dev/null || true # fails at 135 m: expected
-"$bin" run cases/tether_retrieval_controlled.yaml -o "$out/controlled" --quiet
+"$bin" run "$(case_of tether_retrieval.yaml)" -o "$out/open" --quiet 2>/dev/null || true # fails at 135 m: expected
+"$bin" run "$(case_of tether_retrieval_controlled.yaml)" -o "$out/controlled" --quiet
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 # t, length, tip deflection / length (%), thrust, l''
 for k in open controlled; do

@@ -24,6 +24,7 @@ static void usage(FILE *f) {
           "       boomdyn plot DIR [options of scripts/plot.sh]\n"
           "       boomdyn converge CASE.yaml [--levels K] [--at length=X|time=X ...] [-o DIR] [-j JOBS]\n"
           "                   [--set KEY=VALUE ...]\n"
+          "       boomdyn sweep CASE.yaml KEY=V1,V2,... [KEY=...] [--set KEY=VALUE] [-o OUT] [-j JOBS] [--slurm]\n"
           "       boomdyn accel CASE.yaml [--t T] [--method ordern|dense] [--set KEY=VALUE ...] < STATE\n"
           "       boomdyn modes CASE.yaml [--t T] [--method ordern|dense|modal] [--count K] [--set KEY=VALUE ...]\n"
           "       boomdyn help [COMMAND]\n"
@@ -89,9 +90,10 @@ static const help_entry helps[] = {
      "Exit: 0, 1 the eigenvalue computation failed, 2 bad input.\n"},
     {"plot", NULL},     /* scripts/plot.sh --help */
     {"converge", NULL}, /* scripts/converge --help */
+    {"sweep", NULL},    /* scripts/sweep --help */
     {"help",
      "usage: boomdyn help [COMMAND]\n"
-     "The options of COMMAND (run, check, accel, modes, plot, converge), or the list of commands.\n"
+     "The options of COMMAND (run, check, accel, modes, plot, converge, sweep), or the list of commands.\n"
      "Also: boomdyn COMMAND --help, boomdyn --version.\n"
      "Exit: 0, 2 an unknown command.\n"},
 };
@@ -720,12 +722,12 @@ static int cmd_help(const char *cmd, FILE *f) {
   if (!cmd) { usage(f); fprintf(f, "boomdyn help COMMAND: the options of one command.\n"); return 0; }
   const help_entry *h = help_of(cmd);
   if (!h) {
-    fprintf(stderr, "boomdyn: help: unknown command '%s' (commands: run, check, accel, modes, plot, converge)\n", cmd);
+    fprintf(stderr, "boomdyn: help: unknown command '%s' (commands: run, check, accel, modes, plot, converge, sweep)\n", cmd);
     return 2;
   }
   if (!h->text) { /* the script's own usage */
     char *args[] = {(char *)"boomdyn", (char *)cmd, (char *)"--help", NULL};
-    return cmd_script(cmd, !strcmp(cmd, "plot") ? "plot.sh" : "converge", 3, args);
+    return cmd_script(cmd, !strcmp(cmd, "plot") ? "plot.sh" : cmd, 3, args);
   }
   fputs(h->text, f);
   return 0;
@@ -750,13 +752,17 @@ int main(int argc, char **argv) {
     if (argc < 3) { usage(stderr); return 2; }
     return cmd_script("converge", "converge", argc, argv);
   }
+  if (argc >= 2 && !strcmp(argv[1], "sweep")) {
+    if (argc < 3) { usage(stderr); return 2; }
+    return cmd_script("sweep", "sweep", argc, argv);
+  }
   if (argc == 2 && (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version"))) {
     printf("boomdyn %s\n", BD_VERSION);
     return 0;
   }
   if (argc == 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) { usage(stdout); return 0; }
   if (argc >= 2 && !(help_of(argv[1]) && help_of(argv[1])->text)) {
-    fprintf(stderr, "boomdyn: unknown command '%s' (expected run, check, plot, converge, accel, modes, help or "
+    fprintf(stderr, "boomdyn: unknown command '%s' (expected run, check, plot, converge, sweep, accel, modes, help or "
             "--version)\n", argv[1]);
     usage(stderr);
     return 2;

@@ -5,7 +5,8 @@
 # and a restart.yaml.  20 runs of the converged WISP extrusion are killed with
 # kill -9 at random instants; in each, every file under a final name must be
 # complete (CSV: every row has the header's fields and ends with a newline;
-# JSON: it parses; the summary says "running"), the rows must be those of the
+# JSON: it parses; the summary says "running", or "completed" when the run
+# ended before the kill), the rows must be those of the
 # uninterrupted run, a new run into the folder must refuse to delete it
 # without --force, and its restart.yaml must continue to the uninterrupted
 # run's end state within the solver's tolerance.
@@ -52,12 +53,13 @@ for f in sorted(os.listdir(r)):
             assert text.splitlines() == full[: len(rows)], f"{f}: rows differ from the uninterrupted run's"
     elif f.endswith(".json"):
         s = json.loads(text)
-        assert s["exit"] == "running", f"{f}: exit {s['exit']!r} after kill -9"
+        # running: killed; completed: it ended before the kill came (a fast run)
+        assert s["exit"] in ("running", "completed"), f"{f}: exit {s['exit']!r} after kill -9"
     elif f == "beam.pvd":
         import xml.etree.ElementTree as ET
         ET.fromstring(text)
 PY
-  if [ -s "$r/restart.yaml" ]; then
+  if [ -s "$r/restart.yaml" ] && grep -q '"exit": "running"' "$r/summary.json"; then
     rc=0; "$BD" run "$case" -o "$r" --quiet 2> "$r.refuse" || rc=$?
     [ "$rc" -eq 2 ] && grep -q "did not finish" "$r.refuse" || fail "try $i: a new run into the killed run's folder did not refuse (exit $rc)"
     "$BD" run "$r/restart.yaml" -o "$r.c" --quiet
