@@ -1349,6 +1349,12 @@ finish:
               "solver's error in the energy: what depends on the fast joint modes (energies, root moments) is not "
               "accurate (a stiff solver at a loose tolerance damps the modes it steps over); tighten run.rtol/atol "
               "for those", res->energy_balance, 1e-4);
+  /* the modal model of Ref. 10 is linear in the deflection: far outside its
+   * range it still runs, and its answer is not the beam's */
+  if (s->modal && res->max_tip_defl > 0.2 * res->len_max_tip_defl)
+    warn(res, "--method modal: the tip deflects by %.3g of the length (over 0.2): the modal model's small-"
+              "deflection assumption does not hold here and its answer is not the beam's; use --method ordern",
+         res->max_tip_defl / res->len_max_tip_defl, 0);
   if (isfinite(res->max_remap_pos) && res->max_remap_pos > 1e-3 * m->L)
     warn(res, "retraction remap moved a particle by %.3g m (over %.3g m)", res->max_remap_pos, 1e-3 * m->L);
   if (o->progress) progress(s, t, m->t_run, m->t_end, wall0, 1);

@@ -581,12 +581,14 @@ static int cmd_run(const bd_model *m, const cli *c) {
   }
   if (rc == 1) fprintf(stderr, "boomdyn: run failed: %s\n", r.reason);
   for (int i = 0; i < r.nwarn; i++) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, r.warn[i]);
+  char bal[64] = "no energy balance (the modal model has none)";
+  if (!isnan(r.energy_balance)) snprintf(bal, sizeof bal, "energy balance %.1e", r.energy_balance);
   if (!c->quiet || rc)
     fprintf(stderr,
             "boomdyn: %s: %s in %.2f s wall, %ld steps, %d extrusions, %d retractions, max tip deflection "
-            "%.4g m at t = %.6g s, energy balance %.1e; results in %s/\n",
+            "%.4g m at t = %.6g s, %s; results in %s/\n",
             c->file, rc ? "failed" : "completed", r.wall, r.st.steps, r.st.extrusions, r.st.retractions,
-            r.max_tip_defl, r.t_max_tip_defl, r.energy_balance, dir);
+            r.max_tip_defl, r.t_max_tip_defl, bal, dir);
   bd_outdir_release(&od);
   return rc;
 }

@@ -21,3 +21,8 @@ awk -v a="$fo" -v b="$fo0" 'BEGIN{exit !(a > 1.02*b)}' || fail "order-n: no cent
 awk -v a="$fm" -v b="$fm0" 'BEGIN{exit !(a < 0.8*b)}' || fail "modal: no centrifugal softening"
 within "$fm0" "$fo0" 0.05 || fail "without spin the two models should agree within 5%"
 awk -v a="$ym" -v b="$yo" 'BEGIN{exit !(a*b > 0 && a/b > 1.5)}' || fail "modal deflection not well above the order-n one"
+# far outside the linear model's range (the tip deflects by more than the
+# length at the end), the run says so; the order-n run does not
+grep -q '"--method modal: the tip deflects by' "$d/m/summary.json" || fail "modal: no small-deflection warning in summary.json"
+if grep -q 'the modal model.s small-deflection' "$d/o/summary.json"; then fail "order-n run warned as modal"; fi
+echo "  the modal run warns that its small-deflection assumption does not hold"
