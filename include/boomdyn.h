@@ -706,6 +706,8 @@ typedef struct bd_run_result {
   /* control (issue 13): the largest thrust and |l''| (over every step, refined),
    * the thrust's total impulse, the shortest and longest length at the rows */
   double max_thrust, t_max_thrust, max_ldd, t_max_ldd, impulse, min_length, max_length;
+  double t_begin;         /* the whole run's start: m->t_run, or the first segment's (a continued run) */
+  int segments;           /* 1, or the segments of a continued run (boomdyn continue) */
 } bd_run_result;
 
 typedef struct bd_run_opts {
@@ -735,6 +737,15 @@ typedef struct bd_run_opts {
    * first checkpoint is at the first row. */
   double checkpoint_interval;
   void (*on_checkpoint)(void *ctx, const bd_run_result *r, const double *y_last);
+  /* Continue an earlier run in the same folder (boomdyn continue; NULL: a
+   * new run).  prior holds what the earlier segments reached: E0, the
+   * integrals work_in, dissipated, energy_jumps and impulse at the restart
+   * instant m->t_run, the maxima with their times, the references, the
+   * lengths, the counts, energy_balance and the drifts, t_begin and
+   * segments.  The run starts from them, writes no row at t_run (the
+   * earlier run's last row), and appends to the folder's files their rows
+   * up to t_run (bd_output_open). */
+  const bd_run_result *prior;
 } bd_run_opts;
 
 #define BD_RUN_INTERRUPTED 3 /* bd_run's status after a stop request */
@@ -762,6 +773,24 @@ typedef struct bd_outdir {
   char lock[BD_OUTDIR_MAX + 32];
 } bd_outdir;
 int bd_outdir_claim(const char *dir, const char *who, int force, bd_outdir *od, char *err, size_t errlen);
+/* Claim the run folder DIR to continue the run in it (boomdyn continue): the
+ * same lock, but DIR must exist and be marked, and nothing is removed.  0, or
+ * 2 with err set. */
+int bd_outdir_claim_existing(const char *dir, const char *who, bd_outdir *od, char *err, size_t errlen);
+
+/* ------------------------------------------------------ continuing a run --- */
+/* What the run in the folder dfd (path dir, for messages) reached by the
+ * instant m->t_run its restart.yaml starts from, for bd_run_opts.prior
+ * (continue.c): the maxima, energies, counts and references of its
+ * summary.json, and work_in, dissipated, energy_jumps and impulse of its
+ * history.csv row at m->t_run.  0, or 2 with err (a file missing or not
+ * boomdyn's), 1 out of memory. */
+int bd_run_prior_read(int dfd, const char *dir, const bd_model *m, bd_run_result *p, char *err, size_t errlen);
+/* Add the segment r (which continued prior from prior->t_reached, started
+ * from `from`) to dir/segments.csv, written whole and renamed; the first
+ * continuation also records the first segment.  0, or -1 with err. */
+int bd_segments_record(int dfd, const char *dir, const bd_run_result *prior, const bd_run_result *r,
+                       const char *from, char *err, size_t errlen);
 void bd_outdir_release(bd_outdir *od);
 
 /* ------------------------------------------------------------- case io ----- */

@@ -105,6 +105,7 @@ typedef struct sim {
   char ferr[512];        /* an output file that could not be written */
   double t_row;          /* time of the last history row written */
   long nrows;            /* output rows so far */
+  int skip_row;          /* a continued run: its first row is the earlier run's last, already written */
   /* the case's reference values: the previous row, to interpolate between rows */
   int have_prev;
   double prev_t, prev_len, prev_q[BD_MAXREF];
@@ -835,19 +836,21 @@ static int output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
     if (!(ob.length >= r->min_length)) r->min_length = ob.length;
     if (!(ob.length <= r->max_length)) r->max_length = ob.length;
   }
-  if (s->modal) ob.work_in = ob.dissipated = ob.energy_jumps = NAN; /* modal (issue 10): no energy balance */
-  if (!s->nrows++) s->E0 = r->E0 = ob.total; /* the balance counts from the first row */
+  if (s->modal) ob.work_in = ob.dissipated = ob.energy_jumps = NAN; /* the modal model: no energy balance */
+  if (!s->nrows++ && !s->o->prior) s->E0 = r->E0 = ob.total; /* the balance counts from the first row */
   invariants(s, &ob);
-  bd_output_row(out, s->m, &ob);
+  int skip = s->skip_row; /* a continued run's first row: the earlier run's last, on disk */
+  s->skip_row = 0;
+  if (!skip) bd_output_row(out, s->m, &ob);
   if (s->m->dpj && !s->modal && s->isnap < s->nsnap && t >= s->tsnap0 + s->isnap * s->dtsnap - 1e-9 * s->dtsnap) {
-    bd_output_shape(out, s->m, &in, y, "snapshot");
+    if (!skip) bd_output_shape(out, s->m, &in, y, "snapshot");
     s->isnap++;
   }
-  if (out->frq && !s->modal && bd_output_frequencies(out, s->m, &in, s->ferr, sizeof s->ferr)) return -2;
-  if (out->pvd && !s->modal && t >= s->tvtk - 1e-9 * fmax(s->dtvtk, s->m->run.output_interval)) { /* modal: no chain */
+  if (out->frq && !s->modal && !skip && bd_output_frequencies(out, s->m, &in, s->ferr, sizeof s->ferr)) return -2;
+  if (out->pvd && !s->modal && !skip && t >= s->tvtk - 1e-9 * fmax(s->dtvtk, s->m->run.output_interval)) { /* modal: no chain */
     if (bd_output_vtk(out, s->m, &in, y, s->ferr, sizeof s->ferr)) return -2;
     s->kvtk++;
-    s->tvtk = s->dtvtk > 0 ? s->m->t_run + s->kvtk * s->dtvtk : t;
+    s->tvtk = s->dtvtk > 0 ? s->tsnap0 + s->kvtk * s->dtvtk : t;
   }
   r->E1 = ob.total;
   r->work_in = W;
@@ -893,6 +896,59 @@ static void result_maxima(const sim *s, bd_run_result *res) {
   if (s->modal) res->energy_balance = res->work_in = res->dissipated = res->energy_jumps = NAN; /* issue 10 */
   res->energy_drift = s->espan.drift;
   res->jacobi_drift = s->jspan.drift;
+  const bd_run_result *p = s->o->prior; /* a continued run: over the whole run */
+  if (p) {
+    if (!(res->energy_balance >= p->energy_balance)) res->energy_balance = p->energy_balance;
+    if (!(res->energy_drift >= p->energy_drift)) res->energy_drift = p->energy_drift;
+    if (!(res->jacobi_drift >= p->jacobi_drift)) res->jacobi_drift = p->jacobi_drift;
+  }
+}
+
+/* The counts of a continued run are the whole run's. */
+static void whole_run(const sim *s, bd_run_result *res) {
+  const bd_run_result *p = s->o->prior;
+  res->t_begin = p ? p->t_begin : s->m->t_run;
+  res->segments = p ? p->segments + 1 : 1;
+  if (!p) return;
+  bd_run_stats *a = &res->st;
+  const bd_run_stats *b = &p->st;
+  a->steps += b->steps, a->rhs_evals += b->rhs_evals, a->lin_iters += b->lin_iters, a->jac_evals += b->jac_evals;
+  a->prec_setups += b->prec_setups, a->prec_solves += b->prec_solves, a->nonlin_iters += b->nonlin_iters;
+  a->nonlin_fails += b->nonlin_fails, a->err_fails += b->err_fails, a->reinits += b->reinits;
+  a->extrusions += b->extrusions, a->retractions += b->retractions;
+}
+
+/* A continued run (bd_run_opts.prior) starts from what the earlier segments
+ * reached: the integrals at t_run, the energy reference, the maxima, the
+ * references already read off, the lengths. */
+static void continue_from(sim *s, const bd_run_result *p, bd_run_result *res) {
+  s->W0 = p->work_in;
+  s->D0 = p->dissipated;
+  s->I0 = p->impulse;
+  s->J = p->energy_jumps;
+  s->E0 = res->E0 = p->E0;
+  s->skip_row = 1;
+  const double best[PK_COUNT][3] = {
+      [PK_TIP] = {p->max_tip_defl, p->t_max_tip_defl, p->len_max_tip_defl},
+      [PK_MOMENT] = {p->max_root_moment, p->t_max_root_moment, NAN},
+      [PK_AXIAL] = {p->max_axial, p->t_max_axial, NAN},
+      [PK_BFORCE] = {p->max_base_force, p->t_max_base_force, NAN},
+      [PK_BMOMENT] = {p->max_base_moment, p->t_max_base_moment, NAN},
+      [PK_THRUST] = {p->max_thrust, p->t_max_thrust, NAN},
+      [PK_LDD] = {p->max_ldd, p->t_max_ldd, NAN},
+  };
+  for (int i = 0; i < PK_COUNT; i++)
+    if (isfinite(best[i][0]) && best[i][0] > 0) {
+      s->pk[i].best = best[i][0];
+      s->pk[i].t_best = best[i][1];
+      s->pk[i].len_best = best[i][2];
+    }
+  memcpy(res->ref_value, p->ref_value, sizeof res->ref_value);
+  memcpy(res->ref_t, p->ref_t, sizeof res->ref_t);
+  res->min_length = p->min_length;
+  res->max_length = p->max_length;
+  res->max_remap_pos = p->max_remap_pos;
+  res->max_remap_vel = p->max_remap_vel;
 }
 
 /* A checkpoint after the row at s->t_row (bd_run_opts.checkpoint_interval):
@@ -903,6 +959,7 @@ static int checkpoint(sim *s, bd_output *out, bd_run_result *res, double wall0) 
   collect_stats(s); /* the counts so far (collect_stats adds the current solver's) */
   res->st = s->st;
   s->st = keep;
+  whole_run(s, res);
   res->status = 0;
   res->t_reached = res->t_last_row;
   res->n_final = res->n_last_row;
@@ -1088,18 +1145,29 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   s->lf.y = calloc(n2, sizeof(double));
   s->lf.cs = calloc(n2, sizeof(double));
   ring_ok &= s->lf.y && s->lf.cs;
+  /* the snapshots and ParaView frames are on the whole run's grid (from the
+   * first segment's start, for a continued run: those up to t_run are on disk) */
+  const double t_first = o->prior ? o->prior->t_begin : m->t_run;
   s->nsnap = 9;
-  s->tsnap0 = m->t_run;
-  s->dtsnap = (m->t_end - m->t_run) / (s->nsnap - 1);
+  s->tsnap0 = t_first;
+  s->dtsnap = (m->t_end - t_first) / (s->nsnap - 1);
   s->worst_moment = -1;
   s->worst_q = m->dpj && !(m->EI > 0) ? PK_AXIAL : PK_MOMENT; /* a tether does not bend */
   for (int i = 0; i < PK_COUNT; i++) s->pk[i].best = -1;
+  if (o->prior) continue_from(s, o->prior, res);
   /* ParaView frames: every vtk_interval s, or by default at every k-th output
    * row so that a run writes at most about 200 of them */
   s->dtvtk = m->run.vtk_interval > 0 ? m->run.vtk_interval : 0;
-  if (m->run.vtk_interval < 0 && m->t_end > m->t_run)
-    s->dtvtk = m->run.output_interval * ceil((m->t_end - m->t_run) / (200 * m->run.output_interval) - 1e-9);
-  s->tvtk = m->t_run;
+  if (m->run.vtk_interval < 0 && m->t_end > t_first)
+    s->dtvtk = m->run.output_interval * ceil((m->t_end - t_first) / (200 * m->run.output_interval) - 1e-9);
+  s->tvtk = t_first;
+  if (o->prior) { /* the first of each after t_run */
+    while (s->isnap < s->nsnap && s->tsnap0 + s->isnap * s->dtsnap <= m->t_run + 1e-9 * s->dtsnap) s->isnap++;
+    if (s->dtvtk > 0) {
+      while (t_first + s->kvtk * s->dtvtk <= m->t_run + 1e-9 * s->dtvtk) s->kvtk++;
+      s->tvtk = t_first + s->kvtk * s->dtvtk;
+    }
+  }
   if (!s->ws || !s->wp || !s->ob || (m->dpj && !s->rm) || (o->method_dense && !s->dw) || !s->y || !s->ynew ||
       !s->arm || !s->tmp || !s->tmp2 || !s->yworst || !s->obr || !ring_ok) {
     snprintf(res->reason, sizeof res->reason, "out of memory");
@@ -1115,7 +1183,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     goto cleanup;
   }
 
-  if (o->outdir && bd_output_open(&out, m, o->outdir, o->claim ? o->claim->dfd : -1, err, sizeof err)) {
+  if (o->outdir && bd_output_open(&out, m, o->outdir, o->claim ? o->claim->dfd : -1, o->prior ? m->t_run : NAN, err, sizeof err)) {
     snprintf(res->reason, sizeof res->reason, "%s", err);
     bd_output_abort(&out);
     goto cleanup;
@@ -1158,7 +1226,8 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     if (sim_instant(s, t, s->y, +1, &i0, NULL, &c0)) { fail_at(s, res, t, "singular mass matrix at the initial state"); goto finish; }
     if (s->lx[1] < 0 || (s->lx[1] == 0 && c0.ldd < 0)) {
       if (retract(s, &out, res, t)) goto finish;
-      s->J = 0; /* the balance counts from the first row, which follows this (events.csv keeps its jump) */
+      /* the balance counts from the first row, which follows this (events.csv keeps its jump) */
+      s->J = o->prior ? o->prior->energy_jumps : 0;
     }
   }
   s->wscale = s->modal ? 0.0 : energy_scale(m);
@@ -1338,6 +1407,7 @@ finish:
   collect_stats(s);
   if (s->cv) { if (s->ark) ARKStepFree(&s->cv); else CVodeFree(&s->cv); s->cv = NULL; }
   res->st = s->st;
+  whole_run(s, res);
   res->status = rc;
   res->t_reached = t;
   res->n_final = s->n;

@@ -20,6 +20,7 @@ static void usage(FILE *f) {
   fprintf(f,
           "usage: boomdyn run CASE.yaml [-o DIR] [--method ordern|dense|modal] [--quiet] [--force] [--allow-plugin]\n"
           "                   [--set KEY=VALUE ...]\n"
+          "       boomdyn continue DIR [--t-end T] [--set KEY=VALUE ...]\n"
           "       boomdyn check CASE.yaml [--t T] [--set KEY=VALUE ...]\n"
           "       boomdyn plot DIR [options of scripts/plot.sh]\n"
           "       boomdyn converge CASE.yaml [--levels K] [--at length=X|time=X ...] [-o DIR] [-j JOBS]\n"
@@ -54,8 +55,8 @@ static const help_entry helps[] = {
      "                     that runs with your rights (also: BOOMDYN_ALLOW_PLUGIN=1); without it a\n"
      "                     case that names one is refused, exit 2\n"
      "Writes history.csv, events.csv, summary.json, shapes.csv, beam.pvd + vtk/, restart.yaml,\n"
-     "case.yaml (and frequencies.csv with run.frequencies). Continue a run with\n"
-     "  boomdyn run DIR/restart.yaml [--set run.t_end=T]\n"
+     "case.yaml (and frequencies.csv with run.frequencies). Continue a run in place with\n"
+     "  boomdyn continue DIR [--t-end T]   (or into a new folder: boomdyn run DIR/restart.yaml -o DIR2)\n"
      "Exit: 0 completed, 1 failed (solver, remap, a write), 2 bad input or a held folder,\n"
      "128 + signal when interrupted (SIGINT, SIGTERM, SIGHUP, SIGUSR1, SIGUSR2, SIGXCPU, SIGALRM).\n"},
     {"check",
@@ -88,6 +89,17 @@ static const help_entry helps[] = {
      "  --set KEY=VALUE    override a key of the case; repeatable\n"
      "  --allow-plugin     allow the case's control.plugin (native code) to be loaded\n"
      "Exit: 0, 1 the eigenvalue computation failed, 2 bad input.\n"},
+    {"continue",
+     "usage: boomdyn continue DIR [--t-end T] [--set KEY=VALUE ...] [--quiet] [--allow-plugin]\n"
+     "Go on with the run in DIR from its restart.yaml (the last row of a finished or interrupted\n"
+     "run, or the last checkpoint of a killed one) to T, in place: the rows and events are appended\n"
+     "to DIR's files (those after the restart instant, of a killed run, are dropped), the maxima,\n"
+     "the energy balance and the counts in summary.json cover the whole run, and DIR/segments.csv\n"
+     "records each segment: its span, how it ended, when and from which restart it was continued.\n"
+     "  --t-end T          the new end time, s (default: the restart.yaml's, e.g. after a kill)\n"
+     "  --set KEY=VALUE    override a key of the restart case (a tolerance, the solver); repeatable\n"
+     "  --quiet, --allow-plugin   as for run\n"
+     "Exit: as for run; 2 also when DIR holds no run to continue.\n"},
     {"plot", NULL},     /* scripts/plot.sh --help */
     {"converge", NULL}, /* scripts/converge --help */
     {"sweep", NULL},    /* scripts/sweep --help */
@@ -181,6 +193,9 @@ typedef struct {
   int quiet, count;
   int allow_plugin;      /* --allow-plugin, or BOOMDYN_ALLOW_PLUGIN=1: a case's control.plugin may be loaded */
   int force;             /* run --force: an unmarked, non-empty output folder may be used */
+  const char *dir;       /* continue: the run folder (file is then DIR/restart.yaml) */
+  char tset[64];         /* continue --t-end T, as the override run.t_end=T */
+  char rfile[BD_OUTDIR_MAX + 32];
   int nset;
   const char *set[MAXSET];
 } cli;
@@ -219,11 +234,18 @@ static int parse_cli(int argc, char **argv, cli *c) {
     } else if (!strncmp(argv[i], "--set=", 6)) {
       if (c->nset == MAXSET) { fprintf(stderr, "boomdyn: more than %d --set options\n", MAXSET); return 2; }
       c->set[c->nset++] = argv[i] + 6;
+    } else if (!strcmp(argv[i], "--t-end") && i + 1 < argc && !strcmp(c->cmd, "continue")) {
+      double te;
+      if (parse_time(argv[++i], &te) || !(te > 0)) {
+        fprintf(stderr, "boomdyn: --t-end: expected an end time > 0 in s, got '%s'\n", argv[i]);
+        return 2;
+      }
+      snprintf(c->tset, sizeof c->tset, "run.t_end=%.17g", te);
     } else if (!strcmp(argv[i], "--force") && !strcmp(c->cmd, "run")) {
       c->force = 1;
     } else if (!strcmp(argv[i], "--allow-plugin")) {
       c->allow_plugin = 1;
-    } else if (!strcmp(argv[i], "--quiet") && !strcmp(c->cmd, "run")) {
+    } else if (!strcmp(argv[i], "--quiet") && (!strcmp(c->cmd, "run") || !strcmp(c->cmd, "continue"))) {
       c->quiet = 1;
     } else if (!strcmp(argv[i], "--method") && i + 1 < argc &&
                (!strcmp(c->cmd, "accel") || !strcmp(c->cmd, "run") || !strcmp(c->cmd, "modes"))) {
@@ -250,8 +272,21 @@ static int parse_cli(int argc, char **argv, cli *c) {
     }
   }
   if (!c->file) {
-    fprintf(stderr, "boomdyn: %s: expected a case file\n", c->cmd);
+    fprintf(stderr, "boomdyn: %s: expected a %s\n", c->cmd, strcmp(c->cmd, "continue") ? "case file" : "run folder");
     return 2;
+  }
+  if (!strcmp(c->cmd, "continue")) { /* the case is the folder's restart.yaml, its end time --t-end's */
+    c->dir = c->file;
+    if (strlen(c->dir) > BD_OUTDIR_MAX) {
+      fprintf(stderr, "boomdyn: continue: expected a folder path of at most %d characters\n", BD_OUTDIR_MAX);
+      return 2;
+    }
+    snprintf(c->rfile, sizeof c->rfile, "%s/restart.yaml", c->dir);
+    c->file = c->rfile;
+    if (c->tset[0]) {
+      if (c->nset == MAXSET) { fprintf(stderr, "boomdyn: more than %d --set options\n", MAXSET); return 2; }
+      c->set[c->nset++] = c->tset;
+    }
   }
   return 0;
 }
@@ -486,6 +521,98 @@ static void on_checkpoint(void *ctx, const bd_run_result *r, const double *y_las
   }
 }
 
+/* The run itself, into the claimed folder od (dir): a new run (prior NULL;
+ * cpath its case.yaml, removed if the run cannot start) or a continued one;
+ * restart.yaml, the closing messages, the exit status. */
+static int run_in(const bd_model *m, const cli *c, const char *dir, bd_outdir *od, const bd_run_result *prior,
+                  const char *cpath) {
+  char err[1024];
+  bd_run_opts o;
+  memset(&o, 0, sizeof o);
+  o.prior = prior;
+  o.outdir = dir;
+  o.method_dense = !strcmp(c->method, "dense");
+  o.method_modal = !strcmp(c->method, "modal");
+  o.progress = !c->quiet && isatty(fileno(stderr));
+  o.stop = &stop_signal;
+  o.claim = od;
+  o.checkpoint_interval = m->run.checkpoint_interval;
+  ckpt_ctx ck = {m, c, dir, 0};
+  o.on_checkpoint = on_checkpoint;
+  o.ctx = &ck;
+  double *ylast = o.method_modal ? NULL : calloc(2 * (size_t)m->nmax, sizeof(double));
+  o.y_last = ylast; /* for restart.yaml (a modal run's coordinates are not a case's state) */
+  bd_run_result r;
+  if (m->warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, m->warning);
+  if (m->dep_warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, m->dep_warning);
+  if (m->ctl.plugin) { /* a plugin's code runs inside the steps: keep what is on disk if it ends the process */
+    salvage_prepare(od->dfd, m->name);
+    catch_crashes();
+    salv.active = 1;
+  }
+  int rc = bd_run(m, &o, &r);
+  salv.active = 0;
+  if (rc == 2) {
+    fprintf(stderr, "boomdyn: %s: %s\n", c->file, r.reason);
+    if (cpath) remove(cpath); /* nothing ran */
+    bd_outdir_release(od);
+    free(ylast);
+    return 2;
+  }
+  /* not after a failed write: the disk that failed would fail it too */
+  if (ylast && r.N_last_row > 0 && !(rc == 1 && strstr(r.reason, "cannot write")) && write_restart(m, c, dir, &r, ylast, err, sizeof err))
+    fprintf(stderr, "boomdyn: %s: warning: no restart.yaml: %s\n", c->file, err);
+  free(ylast);
+  if (prior) { /* the segment's record (a continued run) */
+    char from[128];
+    snprintf(from, sizeof from, "restart.yaml at t = %.9g s", prior->t_reached);
+    if (bd_segments_record(od->dfd, dir, prior, &r, from, err, sizeof err))
+      fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, err);
+  }
+  if (rc == BD_RUN_INTERRUPTED) {
+    int sig = stop_signal ? stop_signal : SIGINT;
+    fprintf(stderr, "boomdyn: %s: interrupted by %s at t = %.9g s; results up to then in %s/\n", c->file,
+            signal_name(sig), r.t_reached, dir);
+    bd_outdir_release(od);
+    return 128 + sig;
+  }
+  if (rc == 1) fprintf(stderr, "boomdyn: run failed: %s\n", r.reason);
+  for (int i = 0; i < r.nwarn; i++) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, r.warn[i]);
+  char bal[64] = "no energy balance (the modal model has none)";
+  if (!isnan(r.energy_balance)) snprintf(bal, sizeof bal, "energy balance %.1e", r.energy_balance);
+  if (!c->quiet || rc)
+    fprintf(stderr,
+            "boomdyn: %s: %s in %.2f s wall, %ld steps, %d extrusions, %d retractions, max tip deflection "
+            "%.4g m at t = %.6g s, %s; results in %s/\n",
+            c->file, rc ? "failed" : "completed", r.wall, r.st.steps, r.st.extrusions, r.st.retractions,
+            r.max_tip_defl, r.t_max_tip_defl, bal, dir);
+  bd_outdir_release(od);
+  return rc;
+}
+
+/* boomdyn continue DIR: the run in DIR goes on from its restart.yaml, in place. */
+static int cmd_continue(const bd_model *m, const cli *c) {
+  char err[1024];
+  if (!(m->t_end > m->t_run)) {
+    fprintf(stderr, "boomdyn: continue: %s starts at t = %.9g s and ends at t = %.9g s: give --t-end T beyond it\n",
+            c->file, m->t_run, m->t_end);
+    return 2;
+  }
+  bd_outdir od;
+  if (bd_outdir_claim_existing(c->dir, c->file, &od, err, sizeof err)) {
+    fprintf(stderr, "boomdyn: %s\n", err);
+    return 2;
+  }
+  bd_run_result prior;
+  int rc = bd_run_prior_read(od.dfd, c->dir, m, &prior, err, sizeof err);
+  if (rc) {
+    fprintf(stderr, "boomdyn: continue: %s\n", err);
+    bd_outdir_release(&od);
+    return rc;
+  }
+  return run_in(m, c, c->dir, &od, &prior, NULL);
+}
+
 static int cmd_run(const bd_model *m, const cli *c) {
   char dir[BD_OUTDIR_MAX + 8], err[1024];
   if (c->outdir) {
@@ -515,7 +642,7 @@ static int cmd_run(const bd_model *m, const cli *c) {
     if (!strcmp(base, "restart.yaml") && realpath(slash ? (cf[0] ? cf : "/") : ".", cdir) &&
         realpath(dir, odir) && !strcmp(cdir, odir)) {
       fprintf(stderr, "boomdyn: %s: continuing a run into its own folder %s would delete the results it continues: "
-              "give another -o\n", c->file, dir);
+              "continue it in place with `boomdyn continue %s`, or give another -o\n", c->file, dir, dir);
       return 2;
     }
   }
@@ -537,60 +664,7 @@ static int cmd_run(const bd_model *m, const cli *c) {
     bd_outdir_release(&od);
     return 1;
   }
-  bd_run_opts o;
-  memset(&o, 0, sizeof o);
-  o.outdir = dir;
-  o.method_dense = !strcmp(c->method, "dense");
-  o.method_modal = !strcmp(c->method, "modal");
-  o.progress = !c->quiet && isatty(fileno(stderr));
-  o.stop = &stop_signal;
-  o.claim = &od;
-  o.checkpoint_interval = m->run.checkpoint_interval;
-  ckpt_ctx ck = {m, c, dir, 0};
-  o.on_checkpoint = on_checkpoint;
-  o.ctx = &ck;
-  double *ylast = o.method_modal ? NULL : calloc(2 * (size_t)m->nmax, sizeof(double));
-  o.y_last = ylast; /* for restart.yaml (a modal run's coordinates are not a case's state) */
-  bd_run_result r;
-  if (m->warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, m->warning);
-  if (m->dep_warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, m->dep_warning);
-  if (m->ctl.plugin) { /* a plugin's code runs inside the steps: keep what is on disk if it ends the process */
-    salvage_prepare(od.dfd, m->name);
-    catch_crashes();
-    salv.active = 1;
-  }
-  int rc = bd_run(m, &o, &r);
-  salv.active = 0;
-  if (rc == 2) {
-    fprintf(stderr, "boomdyn: %s: %s\n", c->file, r.reason);
-    remove(cpath); /* nothing ran */
-    bd_outdir_release(&od);
-    free(ylast);
-    return 2;
-  }
-  /* not after a failed write: the disk that failed would fail it too */
-  if (ylast && r.N_last_row > 0 && !(rc == 1 && strstr(r.reason, "cannot write")) && write_restart(m, c, dir, &r, ylast, err, sizeof err))
-    fprintf(stderr, "boomdyn: %s: warning: no restart.yaml: %s\n", c->file, err);
-  free(ylast);
-  if (rc == BD_RUN_INTERRUPTED) {
-    int sig = stop_signal ? stop_signal : SIGINT;
-    fprintf(stderr, "boomdyn: %s: interrupted by %s at t = %.9g s; results up to then in %s/\n", c->file,
-            signal_name(sig), r.t_reached, dir);
-    bd_outdir_release(&od);
-    return 128 + sig;
-  }
-  if (rc == 1) fprintf(stderr, "boomdyn: run failed: %s\n", r.reason);
-  for (int i = 0; i < r.nwarn; i++) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, r.warn[i]);
-  char bal[64] = "no energy balance (the modal model has none)";
-  if (!isnan(r.energy_balance)) snprintf(bal, sizeof bal, "energy balance %.1e", r.energy_balance);
-  if (!c->quiet || rc)
-    fprintf(stderr,
-            "boomdyn: %s: %s in %.2f s wall, %ld steps, %d extrusions, %d retractions, max tip deflection "
-            "%.4g m at t = %.6g s, %s; results in %s/\n",
-            c->file, rc ? "failed" : "completed", r.wall, r.st.steps, r.st.extrusions, r.st.retractions,
-            r.max_tip_defl, r.t_max_tip_defl, bal, dir);
-  bd_outdir_release(&od);
-  return rc;
+  return run_in(m, c, dir, &od, NULL, cpath);
 }
 
 /* DIR/restart.yaml (issue 12.1): the case as run with the state at the last
@@ -772,7 +846,8 @@ int main(int argc, char **argv) {
   cli c;
   int rc = parse_cli(argc, argv, &c);
   if (rc) return rc;
-  if (strcmp(c.cmd, "check") && strcmp(c.cmd, "accel") && strcmp(c.cmd, "run") && strcmp(c.cmd, "modes")) {
+  if (strcmp(c.cmd, "check") && strcmp(c.cmd, "accel") && strcmp(c.cmd, "run") && strcmp(c.cmd, "modes") &&
+      strcmp(c.cmd, "continue")) {
     fprintf(stderr, "boomdyn: unknown command '%s'\n", c.cmd);
     usage(stderr);
     return 2;
@@ -826,6 +901,9 @@ int main(int argc, char **argv) {
   } else if (!strcmp(c.cmd, "run")) {
     catch_signals();
     rc = cmd_run(m, &c);
+  } else if (!strcmp(c.cmd, "continue")) {
+    catch_signals();
+    rc = cmd_continue(m, &c);
   } else if (!strcmp(c.cmd, "modes")) {
     rc = cmd_modes(m, &c);
   } else {

@@ -33,6 +33,7 @@ static const char *const results[] = {
     ".history.csv.tmp", ".events.csv.tmp", ".summary.json.tmp", ".shapes.csv.tmp", ".beam.pvd.tmp",
     ".frequencies.csv.tmp", ".restart.yaml.tmp", ".case.yaml.tmp",
     ".history.csv.ckpt", ".events.csv.ckpt", ".shapes.csv.ckpt", ".beam.pvd.ckpt", ".frequencies.csv.ckpt",
+    "segments.csv", ".segments.csv.tmp",
 };
 static const char *const plots[] = {"deflection", "tip_xyz", "tip_path3d", "shapes", "energy", "moment", "campbell"};
 
@@ -284,8 +285,7 @@ int bd_outdir_claim(const char *dir, const char *who, int force, bd_outdir *od, 
   char tck[64];
   if (!force && unfinished(od->dfd, tck, sizeof tck)) {
     snprintf(err, errlen, "%s holds a run that did not finish (summary.json says \"running\"; its last checkpoint "
-             "is at t = %s s): continue it with `boomdyn run %s/restart.yaml -o ANOTHER_DIR`, or give --force to "
-             "replace it", dir, tck, dir);
+             "is at t = %s s): continue it with `boomdyn continue %s`, or give --force to replace it", dir, tck, dir);
     bd_outdir_release(od);
     return 2;
   }
@@ -310,6 +310,35 @@ int bd_outdir_claim(const char *dir, const char *who, int force, bd_outdir *od, 
     return 2;
   }
   if (remove_earlier(od->dfd, dir, err, errlen)) {
+    bd_outdir_release(od);
+    return 2;
+  }
+  return 0;
+}
+
+int bd_outdir_claim_existing(const char *dir, const char *who, bd_outdir *od, char *err, size_t errlen) {
+  od->fd = od->dfd = -1;
+  od->lock[0] = 0;
+  if (strlen(dir) > BD_OUTDIR_MAX || (od->dfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC)) < 0) {
+    snprintf(err, errlen, "%s: cannot open the run folder: %s", dir, strlen(dir) > BD_OUTDIR_MAX ? "path too long"
+             : strerror(errno));
+    return 2;
+  }
+  if (folder_state(od->dfd) != 1) {
+    snprintf(err, errlen, "%s is not a boomdyn run folder (no %s/%s): nothing to continue", dir, dir, MARKNAME);
+    bd_outdir_release(od);
+    return 2;
+  }
+  snprintf(od->lock, sizeof od->lock, "%s/%s", dir, LOCKNAME);
+  if (lock_folder(dir, od, err, errlen)) {
+    bd_outdir_release(od);
+    return 2;
+  }
+  char line[600];
+  int n = snprintf(line, sizeof line, "pid %ld, continuing with %s\n", (long)getpid(), who ? who : "?");
+  if (n > (int)sizeof line - 1) n = (int)sizeof line - 1;
+  if (ftruncate(od->fd, 0) || pwrite(od->fd, line, (size_t)n, 0) != n) {
+    snprintf(err, errlen, "%s: cannot write: %s", od->lock, strerror(errno));
     bd_outdir_release(od);
     return 2;
   }

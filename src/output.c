@@ -78,7 +78,7 @@ int bd_create_at(int dfd, const char *name) {
   struct stat st;
   if (fstatat(dfd, name, &st, AT_SYMLINK_NOFOLLOW) == 0 && S_ISLNK(st.st_mode)) return errno = ELOOP, -1;
   if (unlinkat(dfd, name, 0) && errno != ENOENT) return -1;
-  return openat(dfd, name, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  return openat(dfd, name, O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644); /* read too: a continued run reads back its headers */
 }
 
 /* "DIR/.NAME.tmp" style names: kind 't' the rows as they come, 'c' a checkpoint's copy */
@@ -102,7 +102,78 @@ static FILE *open_tmp(bd_output *o, int i, char *err, size_t errlen) {
   return f;
 }
 
-int bd_output_open(bd_output *o, const bd_model *m, const char *dir, int dfd, char *err, size_t errlen) {
+/* The rows of the earlier run's file i with t <= cont_t, after the header
+ * this run has written (which the old file's must equal), into this run's
+ * temporary; shapes.csv's worst/tension rows go to o->oldworst instead, its
+ * failure rows nowhere.  0, or -1 with err. */
+static int copy_prior(bd_output *o, int i, double cont_t, char *err, size_t errlen) {
+  FILE *f = *stream(o, i);
+  if (fflush(f)) { snprintf(err, errlen, "%s/.%s.tmp: cannot write: %s", o->dir, fname[i], strerror(errno)); return -1; }
+  char head[8192];
+  ssize_t hn = pread(fileno(f), head, sizeof head - 1, 0);
+  head[hn > 0 ? hn : 0] = 0;
+  char *nl = strchr(head, '\n'); /* its first line */
+  if (nl) nl[1] = 0;
+  int fd = openat(o->dfd, fname[i], O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  FILE *in = fd < 0 ? NULL : fdopen(fd, "r");
+  if (!in) {
+    if (fd >= 0) close(fd);
+    if (errno == ENOENT && i != BD_OUT_HIST) return 0; /* written by this run only */
+    snprintf(err, errlen, "%s/%s: cannot continue it: %s", o->dir, fname[i], strerror(errno));
+    return -1;
+  }
+  char *line = NULL;
+  size_t cap = 0, nold = 0, capold = 0;
+  ssize_t n = getline(&line, &cap, in);
+  int rc = 0;
+  if (n <= 0 || (size_t)n != strlen(head) || memcmp(line, head, (size_t)n)) {
+    snprintf(err, errlen, "%s/%s: its columns are not those of the continued run (an override that changes the "
+             "outputs, such as run.probes?)", o->dir, fname[i]);
+    rc = -1;
+  }
+  int skip_header = i == BD_OUT_PVD; /* the collection's own header lines are written fresh */
+  while (!rc && (n = getline(&line, &cap, in)) > 0) {
+    if (line[n - 1] != '\n') break; /* a row cut short: not a row */
+    if (i == BD_OUT_PVD) {
+      const char *ts = strstr(line, "timestep=\"");
+      if (skip_header && !ts) continue;
+      skip_header = 0;
+      if (!ts) break; /* the closing lines */
+      if (!(strtod(ts + 10, NULL) <= cont_t * (1 + 1e-12) + 1e-300)) break;
+      fputs(line, f);
+      o->nvtk++;
+      continue;
+    }
+    char *end;
+    double t = strtod(line, &end);
+    if (end == line || *end != ',' || !(t <= cont_t + 1e-12 * fmax(1.0, fabs(cont_t)))) continue;
+    if (i == BD_OUT_SHP) {
+      if (strstr(line, ",failure,")) continue;
+      if (strstr(line, ",worst,") || strstr(line, ",tension,")) {
+        if (nold + (size_t)n + 1 > capold) {
+          capold = 2 * (nold + (size_t)n + 1);
+          char *b = realloc(o->oldworst, capold);
+          if (!b) { snprintf(err, errlen, "out of memory"); rc = -1; break; }
+          o->oldworst = b;
+        }
+        memcpy(o->oldworst + nold, line, (size_t)n + 1);
+        nold += (size_t)n;
+        continue;
+      }
+    }
+    fputs(line, f);
+  }
+  free(line);
+  fclose(in);
+  if (!rc && ferror(f)) {
+    snprintf(err, errlen, "%s/.%s.tmp: cannot write: %s", o->dir, fname[i], strerror(errno ? errno : EIO));
+    rc = -1;
+  }
+  return rc;
+}
+
+int bd_output_open(bd_output *o, const bd_model *m, const char *dir, int dfd, double cont_t, char *err,
+                   size_t errlen) {
   memset(o, 0, sizeof *o);
   o->dfd = o->vfd = -1;
   snprintf(o->dir, sizeof o->dir, "%s", dir);
@@ -143,20 +214,25 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, int dfd, ch
                                                     "in its run folder (remove it)" : strerror(errno));
       return -1;
     }
-    int cfd = dup(o->vfd);
-    DIR *dd = cfd < 0 ? NULL : fdopendir(cfd); /* an earlier run's frames are not this run's */
-    if (dd) {
-      struct dirent *de;
-      while ((de = readdir(dd)))
-        if (!strncmp(de->d_name, "beam_", 5) || !strncmp(de->d_name, ".beam_", 6)) unlinkat(o->vfd, de->d_name, 0);
-      closedir(dd);
-    } else if (cfd >= 0) {
-      close(cfd);
-    }
     if (!(o->pvd = open_tmp(o, BD_OUT_PVD, err, errlen))) return -1;
     o->vtkbuf = malloc(bd_vtk_scratch(m->nmax) * sizeof(double));
     if (!o->vtkbuf) { snprintf(err, errlen, "out of memory"); return -1; }
     fprintf(o->pvd, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
+    if (!isnan(cont_t) && copy_prior(o, BD_OUT_PVD, cont_t, err, errlen)) return -1;
+    /* an earlier run's frames are not this run's (a continued run's: those after cont_t) */
+    int cfd = dup(o->vfd);
+    DIR *dd = cfd < 0 ? NULL : fdopendir(cfd);
+    if (dd) {
+      struct dirent *de;
+      while ((de = readdir(dd))) {
+        int tmpf = !strncmp(de->d_name, ".beam_", 6);
+        if (!tmpf && strncmp(de->d_name, "beam_", 5)) continue;
+        if (tmpf || atoi(de->d_name + 5) >= o->nvtk) unlinkat(o->vfd, de->d_name, 0);
+      }
+      closedir(dd);
+    } else if (cfd >= 0) {
+      close(cfd);
+    }
   }
   fprintf(o->hist, "t,length,n,d,tip_x,tip_y,tip_z");
   for (int i = 0; i < m->run.nprobe; i++) {
@@ -171,6 +247,11 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, int dfd, ch
   if (m->ctl.thruster || m->ctl.plugin) fprintf(o->hist, ",thrust_x,thrust_y,thrust_z,thrust,impulse");
   fprintf(o->hist, "\n");
   fprintf(o->ev, "t,kind,n_before,n_after,length,remap_residual_pos,remap_residual_vel,energy_jump\n");
+  if (!isnan(cont_t)) { /* a continued run: the earlier rows first */
+    static const int cont[] = {BD_OUT_HIST, BD_OUT_EV, BD_OUT_SHP, BD_OUT_FRQ};
+    for (size_t k = 0; k < sizeof cont / sizeof cont[0]; k++)
+      if (*stream(o, cont[k]) && copy_prior(o, cont[k], cont_t, err, errlen)) return -1;
+  }
   /* the header lines on disk now: a disk that fills later leaves files with headers */
   if (fflush(o->hist)) note(o, BD_OUT_HIST, o->hist);
   if (fflush(o->ev)) note(o, BD_OUT_EV, o->ev);
@@ -255,6 +336,7 @@ void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, d
 
 void bd_output_shape(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, const char *kind) {
   if (!o->shp) return;
+  if (!strcmp(kind, "worst") || !strcmp(kind, "tension")) o->wrote_worst = 1;
   const int n = in->n, dpj = m->dpj;
   bd_beam_ends(m, in, y, NULL, o->pos, NULL); /* link outer ends (the lumped model's particles) */
   for (int j = 0; j < n; j++) { /* particle j+1, and the moment at the joint at its link's inner end */
@@ -362,9 +444,10 @@ static void summary_body(FILE *s, const bd_model *m, const bd_run_result *r, con
   jstr(s, reason);
   fprintf(s, ",\n  \"method\": \"%s\",\n  \"solver\": \"%s\",\n", r->method_modal ? "modal" : r->method_dense ? "dense" : "ordern",
           bd_solver_name(m->run.solver));
-  jnum(s, "t_start", m->t_run, 1);
+  jnum(s, "t_start", r->segments ? r->t_begin : m->t_run, 1);
   jnum(s, "t_end", m->t_end, 1);
   jnum(s, "t_reached", r->t_reached, 1);
+  if (r->segments > 1) fprintf(s, "  \"segments\": %d,\n", r->segments); /* a continued run (segments.csv) */
   fprintf(s, "  \"n_final\": %d,\n", r->n_final);
   jnum(s, "length_final", r->length_final, 1);
   jnum(s, "wall_time_s", r->wall, 1);
@@ -470,7 +553,7 @@ int bd_output_checkpoint(bd_output *o, const bd_model *m, const bd_run_result *r
     FILE **fp = stream(o, i);
     if (!fp || !*fp) continue;
     if (fflush(*fp)) { note(o, i, *fp); break; }
-    int e = copy_complete(o, i, i == BD_OUT_PVD ? pvd_end : NULL);
+    int e = copy_complete(o, i, i == BD_OUT_PVD ? pvd_end : i == BD_OUT_SHP && !o->wrote_worst ? o->oldworst : NULL);
     if (e) { o->werr = e, o->wfile = i; break; }
   }
   if (!o->werr) {
@@ -484,8 +567,9 @@ int bd_output_checkpoint(bd_output *o, const bd_model *m, const bd_run_result *r
 }
 
 static void release(bd_output *o) {
-  free(o->hz); free(o->pos); free(o->vtkbuf);
+  free(o->hz); free(o->pos); free(o->vtkbuf); free(o->oldworst);
   o->hz = o->pos = o->vtkbuf = NULL;
+  o->oldworst = NULL;
   if (o->vfd >= 0) close(o->vfd);
   if (o->own_dfd && o->dfd >= 0) close(o->dfd);
   o->vfd = o->dfd = -1;
@@ -496,6 +580,7 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
   /* the data files first: a write that fails while they are flushed is a
    * failed run, and summary.json must say so */
   if (o->pvd) fputs(pvd_end, o->pvd);
+  if (o->shp && o->oldworst && !o->wrote_worst) fputs(o->oldworst, o->shp); /* the earlier segment's was worse */
   for (int i = 0; i < BD_NOUT; i++) finish_file(o, i);
   char wmsg[1200] = "";
   if (o->werr) bd_output_failed(o, wmsg, sizeof wmsg);

@@ -16,13 +16,20 @@ typedef struct bd_output {
   double *hz;            /* [frequencies] */
   double *pos;           /* [3 nmax] scratch for shapes */
   double *vtkbuf;        /* ParaView frames (vtk.c) */
-  int nvtk;              /* frames written */
+  int nvtk;              /* frames written (a continued run: with the earlier run's) */
+  char *oldworst;        /* a continued run: the earlier run's worst-shape rows of shapes.csv */
+  int wrote_worst;       /* this run wrote a worst (or tension) shape */
   int werr, wfile;       /* the first failed write: its errno and file (BD_OUT_*), werr 0: none */
 } bd_output;
 
 /* Open the files in dir: dfd its descriptor (a claimed folder, bd_outdir), or
- * -1 to create dir and open it here.  0, or -1 with err set. */
-int bd_output_open(bd_output *o, const bd_model *m, const char *dir, int dfd, char *err, size_t errlen);
+ * -1 to create dir and open it here.  cont_t: NaN for a new run; for a run
+ * that continues the one in dir from cont_t (boomdyn continue), each file
+ * starts with that run's rows up to cont_t (the header must be the same),
+ * its ParaView frames up to cont_t are kept and numbered on, and its worst
+ * shape is kept unless this run finds a worse one.  0, or -1 with err set. */
+int bd_output_open(bd_output *o, const bd_model *m, const char *dir, int dfd, double cont_t, char *err,
+                   size_t errlen);
 void bd_output_row(bd_output *o, const bd_model *m, const bd_obs *ob);
 void bd_output_event(bd_output *o, double t, const char *kind, int nb, int na, double length, double rp,
                      double rv, double energy_jump);

@@ -15,7 +15,7 @@ rc=0; "$BD" run cases/beam_static.yaml cases/static_tipload.yaml 2> "$d/e" || rc
 "$BD" run --quiet -o "$d/r" cases/beam_static.yaml
 grep -q '"exit": "completed"' "$d/r/summary.json" || fail "options before the case file"
 echo "ok  unknown command and option named (exit 2); the case file after the options"
-for c in run check accel modes plot converge sweep help; do
+for c in run continue check accel modes plot converge sweep help; do
   "$BD" help $c > "$d/h" 2>&1 || fail "boomdyn help $c failed"
   grep -q "Exit" "$d/h" || fail "boomdyn help $c gives no exit statuses"
   [ "$c" = help ] || "$BD" 2>&1 | grep -q "boomdyn $c" || fail "the top-level usage lacks $c"
