@@ -450,16 +450,15 @@ if has energy_residual && has work_in; then
   # a --method modal run leaves the balance columns empty
   [ -s "$tmp/balance.dat" ] || { bal=0; note "$H has no energy balance (a --method modal run): its panel left out of energy.png"; }
 fi
-jt0=$(awk 'NF { print $1; exit }' "$tmp/jacobi.dat"); jt1=$(awk 'NF { t = $1 } END { print t }' "$tmp/jacobi.dat")
-[ -n "$jt0" ] && [ "$jt0" != "$jt1" ] || jt1=$(calc "${jt0:-0} + 1")
 npe=2; [ $bal = 1 ] && [ -s "$tmp/jacobi.dat" ] && npe=3
 f=$out/energy.png
 {
   preamble $W $([ $npe = 3 ] && echo 1100 || echo $HT)
   echo "set output \"$tmp/plot.png\""
   cat "$tmp/events.gp"
-  stack_begin $npe "$name: energy$exit_note" | sed "s/margins 0.105/margins 0.125/"
-  xaxis 0
+  # every panel labels its time axis, and all share the run's span
+  stack_begin $npe "$name: energy$exit_note" | sed "s/margins 0.105/margins 0.125/; s/spacing 0,0.06/spacing 0,0.095/"
+  xaxis 1
   ptitle "(a) kinetic energy (in the inertial frame N), energy of the hinge springs, their total"
   echo "set ylabel \"energy (J)\"; set key top left; set offsets 0, 0, graph 0.3, 0"
   g=""; [ $grav = 1 ] && g=", \"$tmp/grav.dat\" using 1:2 with lines lw 2 lc rgb '#8e44ad' title 'gravity'"
@@ -474,18 +473,17 @@ f=$out/energy.png
   if [ $bal = 1 ]; then
     # (b) the energy balance over the whole run: what is left of
     # E - E0 - W_in + D - J, relative to the energy scale (summary.json)
-    xaxis $([ -s "$tmp/jacobi.dat" ] && echo 0 || echo 1)
+    xaxis 1
     echo 'set format y "%.1e"'
     ptitle "(b) energy balance: (E - E0 - W_in + D - J) / $(fmt "$bscale" %.3g) J, the solver error in the energy (max $(fmt "$(jnum energy_balance_rel)" %.2g))"
     echo 'set ylabel "residual / energy scale"'
     echo "plot \"$tmp/balance.dat\" using 1:2 with lines lw 2 lc rgb '#7a4f9a' title 'energy residual'"
   fi
   if [ -s "$tmp/jacobi.dat" ]; then
-    # (c) the Jacobi integral, drawn only over the span where it is conserved
+    # (c) the Jacobi integral on the run's time axis, drawn only where it is conserved
     xaxis 1
-    echo "set xrange [$jt0:$jt1]"
     echo 'set format y "%.1e"'
-    ptitle "($([ $bal = 1 ] && echo c || echo b)) drift of the Jacobi integral J = T - w_B . H_O + V, only where it is conserved: $jranges"
+    ptitle "($([ $bal = 1 ] && echo c || echo b)) drift of the Jacobi integral J = T - w_B . H_O + V, drawn only where it is conserved: $jranges"
     echo 'set ylabel "(J - J0) / |J0|"'
     echo "plot \"$tmp/jacobi.dat\" using 1:2 with lines lw 2 lc rgb '#c0392b' title 'relative drift from the start of each stretch'"
   elif [ $bal = 0 ]; then

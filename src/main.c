@@ -508,17 +508,15 @@ typedef struct ckpt_ctx {
   const bd_model *m;
   const cli *c;
   const char *dir;
-  int warned;
 } ckpt_ctx;
 
 static void on_checkpoint(void *ctx, const bd_run_result *r, const double *y_last) {
   ckpt_ctx *k = ctx;
   char err[1024];
-  if (y_last && r->N_last_row > 0 && write_restart(k->m, k->c, k->dir, r, y_last, err, sizeof err) && !k->warned) {
-    fprintf(stderr, "boomdyn: %s: warning: no checkpoint restart.yaml at t = %.9g s: %s\n", k->c->file,
-            r->t_last_row, err);
-    k->warned = 1;
-  }
+  /* a row a restart cannot start from (a feedback deployment on a link
+   * boundary) keeps the previous checkpoint's restart.yaml: boomdyn continue
+   * drops the rows after it */
+  if (y_last && r->N_last_row > 0) (void)write_restart(k->m, k->c, k->dir, r, y_last, err, sizeof err);
 }
 
 /* The run itself, into the claimed folder od (dir): a new run (prior NULL;
@@ -537,7 +535,7 @@ static int run_in(const bd_model *m, const cli *c, const char *dir, bd_outdir *o
   o.stop = &stop_signal;
   o.claim = od;
   o.checkpoint_interval = m->run.checkpoint_interval;
-  ckpt_ctx ck = {m, c, dir, 0};
+  ckpt_ctx ck = {m, c, dir};
   o.on_checkpoint = on_checkpoint;
   o.ctx = &ck;
   double *ylast = o.method_modal ? NULL : calloc(2 * (size_t)m->nmax, sizeof(double));

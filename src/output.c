@@ -252,6 +252,7 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, int dfd, do
     for (size_t k = 0; k < sizeof cont / sizeof cont[0]; k++)
       if (*stream(o, cont[k]) && copy_prior(o, cont[k], cont_t, err, errlen)) return -1;
   }
+  if (bd_write_units(o->dfd, o->dir, m, err, errlen)) return -1; /* units.csv (units.c) */
   /* the header lines on disk now: a disk that fills later leaves files with headers */
   if (fflush(o->hist)) note(o, BD_OUT_HIST, o->hist);
   if (fflush(o->ev)) note(o, BD_OUT_EV, o->ev);

@@ -62,6 +62,8 @@ int bd_output_checkpoint(bd_output *o, const bd_model *m, const bd_run_result *r
  * keeps its complete rows (cut after its last newline), no temporary file is
  * left; -1 with err set when any write, close or rename failed */
 int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen);
+/* DIR/units.csv: the unit of every column and summary value (units.c); 0, or -1 with err */
+int bd_write_units(int dfd, const char *dir, const bd_model *m, char *err, size_t errlen);
 /* remove the temporary files (a run that could not start) */
 void bd_output_abort(bd_output *o);
 #endif

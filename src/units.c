@@ -1,0 +1,97 @@
+/* The units of every result (README, Outputs): DIR/units.csv, one row per
+ * column of history.csv, events.csv, shapes.csv and frequencies.csv and per
+ * value of summary.json, as `file,column,unit` (SI; "1" for a ratio or a
+ * count, "" for text).  A sidecar rather than a units row, so that every CSV
+ * stays one header and numbers.  tests/regress/units.sh checks that every
+ * column of every file written has its row here. */
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "boomdyn.h"
+#include "output.h"
+
+typedef struct unit_row { const char *col, *unit; } unit_row;
+
+static const unit_row hist_head[] = {
+    {"t", "s"}, {"length", "m"}, {"n", "1"}, {"d", "m"}, {"tip_x", "m"}, {"tip_y", "m"}, {"tip_z", "m"},
+};
+static const unit_row hist_body[] = {
+    {"kinetic", "J"},        {"spring", "J"},       {"gravity", "J"},      {"total_energy", "J"},
+    {"jacobi", "J"},         {"root_moment", "N m"}, {"root_stress", "Pa"}, {"axial_force", "N"},
+    {"base_fx", "N"},        {"base_fy", "N"},      {"base_fz", "N"},      {"base_mx", "N m"},
+    {"base_my", "N m"},      {"base_mz", "N m"},    {"tip_deflection", "m"}, {"work_in", "J"},
+    {"dissipated", "J"},     {"energy_jumps", "J"}, {"energy_residual", "J"},
+};
+static const unit_row hist_beam[] = {{"length_rate", "m/s"}, {"length_accel", "m/s^2"}};
+static const unit_row hist_ctl[] = {
+    {"thrust_x", "N"}, {"thrust_y", "N"}, {"thrust_z", "N"}, {"thrust", "N"}, {"impulse", "N s"},
+};
+static const unit_row events[] = {
+    {"t", "s"}, {"kind", ""}, {"n_before", "1"}, {"n_after", "1"}, {"length", "m"},
+    {"remap_residual_pos", "m"}, {"remap_residual_vel", "m/s"}, {"energy_jump", "J"},
+};
+static const unit_row shapes[] = {
+    {"t", "s"}, {"kind", ""}, {"k", "1"}, {"s", "m"}, {"x", "m"}, {"y", "m"}, {"z", "m"},
+    {"moment", "N m"}, {"moment_inplane", "N m"}, {"moment_outofplane", "N m"},
+};
+static const unit_row freq_head[] = {{"t", "s"}, {"length", "m"}, {"n", "1"}, {"spin_hz", "Hz"}, {"base_hz", "Hz"}};
+static const unit_row summary[] = {
+    {"t_start", "s"}, {"t_end", "s"}, {"t_reached", "s"}, {"segments", "1"}, {"n_final", "1"},
+    {"length_final", "m"}, {"wall_time_s", "s"}, {"solver_stats", "1"}, {"events", "1"},
+    {"max_tip_deflection.value", "m"}, {"max_tip_deflection.t", "s"}, {"max_tip_deflection.length", "m"},
+    {"max_root_moment.value", "N m"}, {"max_root_moment.t", "s"},
+    {"max_root_stress.value", "Pa"}, {"max_root_stress.t", "s"},
+    {"max_axial_force.value", "N"}, {"max_axial_force.t", "s"},
+    {"max_base_force.value", "N"}, {"max_base_force.t", "s"},
+    {"max_base_moment.value", "N m"}, {"max_base_moment.t", "s"},
+    {"deployment.t_start", "s"}, {"deployment.start_rate", "m/s"}, {"deployment.t_stop", "s"},
+    {"deployment.end_length", "m"}, {"deployment.stop_rate", "m/s"}, {"deployment.final_length", "m"},
+    {"energy_initial", "J"}, {"energy_final", "J"}, {"work_in", "J"}, {"dissipated", "J"},
+    {"energy_jumps", "J"}, {"energy_balance_rel", "1"}, {"energy_drift_rel", "1"}, {"jacobi_drift_rel", "1"},
+    {"max_remap_residual_pos", "m"}, {"max_remap_residual_vel", "m/s"},
+    {"control.max_length_accel.value", "m/s^2"}, {"control.max_length_accel.t", "s"},
+    {"control.max_thrust.value", "N"}, {"control.max_thrust.t", "s"}, {"control.impulse", "N s"},
+    {"control.min_length", "m"}, {"control.max_length", "m"},
+    {"references.at_length", "m"}, {"references.at_time", "s"},
+    {"references.value", "m (N m for root_moment)"}, {"references.computed", "m (N m for root_moment)"},
+    {"references.t", "s"},
+    {"references.rel_diff", "1"}, {"references.band", "1"},
+};
+
+static void rows(FILE *f, const char *file, const unit_row *r, size_t n) {
+  for (size_t i = 0; i < n; i++) fprintf(f, "%s,%s,%s\n", file, r[i].col, r[i].unit);
+}
+#define ROWS(f, file, tab) rows(f, file, tab, sizeof tab / sizeof tab[0])
+
+int bd_write_units(int dfd, const char *dir, const bd_model *m, char *err, size_t errlen) {
+  int fd = bd_create_at(dfd, ".units.csv.tmp");
+  FILE *f = fd < 0 ? NULL : fdopen(fd, "w");
+  if (!f) {
+    if (fd >= 0) close(fd);
+    snprintf(err, errlen, "%s/.units.csv.tmp: cannot write: %s", dir, strerror(errno));
+    return -1;
+  }
+  fprintf(f, "file,column,unit\n");
+  ROWS(f, "history.csv", hist_head);
+  for (int i = 0; i < m->run.nprobe; i++)
+    for (int c = 0; c < 3; c++) fprintf(f, "history.csv,p%g_%c,m\n", m->run.probe[i], "xyz"[c]);
+  ROWS(f, "history.csv", hist_body);
+  if (m->dpj) ROWS(f, "history.csv", hist_beam);
+  if (m->ctl.thruster || m->ctl.plugin) ROWS(f, "history.csv", hist_ctl);
+  ROWS(f, "events.csv", events);
+  if (m->dpj) ROWS(f, "shapes.csv", shapes);
+  if (m->dpj && m->run.frequencies > 0) {
+    ROWS(f, "frequencies.csv", freq_head);
+    for (int i = 1; i <= m->run.frequencies; i++) fprintf(f, "frequencies.csv,f%d,Hz\n", i);
+  }
+  ROWS(f, "summary.json", summary);
+  int bad = fflush(f) || ferror(f);
+  if (fclose(f) || bad || renameat(dfd, ".units.csv.tmp", dfd, "units.csv")) {
+    snprintf(err, errlen, "%s/units.csv: cannot write: %s", dir, strerror(errno ? errno : EIO));
+    unlinkat(dfd, ".units.csv.tmp", 0);
+    return -1;
+  }
+  return 0;
+}
