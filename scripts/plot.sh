@@ -17,6 +17,8 @@
 #   energy.png      kinetic, spring, total energy; the energy balance residual;
 #                   drift of the Jacobi integral over the span where it is conserved
 #                   (or change of the total energy where it does not apply)
+#   control.png     a controlled run: the length and the control law's length
+#                   command, l' and l'', and the tip thrust with its impulse
 #   moment.png      bending moment along the beam at the worst instant (beams
 #                   only), and the root moment against t
 #
@@ -521,6 +523,43 @@ if [ -f "$FQ" ]; then
     echo "plot ${pl#, }"
   } > "$tmp/campbell.gp"
   if [ -n "$pl" ] || [ "$nfq" -gt 0 ]; then run_gp "$tmp/campbell.gp" "$f"; fi
+fi
+
+# ---- control.png (a controlled run) ----------------------------------------------
+if grep -q '"control": {' "$J" 2> /dev/null && has length_accel; then
+  cols "$H" t length > "$tmp/c_len.dat"
+  cols "$H" t length_rate length_accel > "$tmp/c_rate.dat"
+  thr=0; has thrust && [ "$(count thrust)" -gt 0 ] && thr=1
+  [ $thr = 1 ] && cols "$H" t thrust impulse > "$tmp/c_thr.dat"
+  tgt=""; isnum "$(sed -n 's/.*"target_length": \([^,}]*\).*/\1/p' "$J" | head -n 1)" &&
+    tgt=$(sed -n 's/.*"target_length": \([^,}]*\).*/\1/p' "$J" | head -n 1)
+  np=2; [ $thr = 1 ] && np=3
+  f=$out/control.png
+  {
+    preamble $W $([ $np = 3 ] && echo 1100 || echo $HT)
+    echo "set output \"$tmp/plot.png\""
+    cat "$tmp/events.gp"
+    stack_begin $np "$name: control$exit_note" | sed "s/spacing 0,0.06/spacing 0,0.095/"
+    xaxis 1
+    ptitle "(a) deployed length l$([ -n "$tgt" ] && echo " and the length command of the control law")"
+    echo "set ylabel \"length (m)\"; set key top right"
+    tl=""; [ -n "$tgt" ] && tl=", $tgt with lines dt 2 lw 2 lc rgb '#c0392b' title 'target length $(fmt "$tgt" %.4g) m'"
+    echo "plot \"$tmp/c_len.dat\" using 1:2 with lines lw 2.5 lc rgb '#1f5fa8' title 'length l'$tl"
+    xaxis 1
+    ptitle "(b) rate l' and acceleration l'' of the length (the control input)"
+    echo "set ylabel \"l' (m/s)\"; set y2label \"l'' (m/s^2)\" textcolor rgb '#2e8b57'; set y2tics textcolor rgb '#2e8b57'; set key top right"
+    echo "plot \"$tmp/c_rate.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title \"l'\", \"$tmp/c_rate.dat\" using 1:3 axes x1y2 with lines lw 1.5 lc rgb '#2e8b57' title \"l'' (right axis)\""
+    echo "unset y2tics; unset y2label"
+    if [ $thr = 1 ]; then
+      xaxis 1
+      ptitle "(c) tip thrust |F| and its total impulse"
+      echo "set ylabel \"thrust (N)\"; set y2label \"impulse (N s)\" textcolor rgb '#8e44ad'; set y2tics textcolor rgb '#8e44ad'; set key top right"
+      echo "plot \"$tmp/c_thr.dat\" using 1:2 with lines lw 2 lc rgb '#c0392b' title '|F|', \"$tmp/c_thr.dat\" using 1:3 axes x1y2 with lines lw 2 lc rgb '#8e44ad' title 'impulse (right axis)'"
+      echo "unset y2tics; unset y2label"
+    fi
+    echo "unset multiplot"
+  } > "$tmp/control.gp"
+  run_gp "$tmp/control.gp" "$f"
 fi
 
 # ---- moment.png ----------------------------------------------------------------

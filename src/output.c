@@ -490,6 +490,8 @@ static void summary_body(FILE *s, const bd_model *m, const bd_run_result *r, con
             m->feedback ? (m->ctl.plugin ? "plugin" : lawn[m->ctl.law]) : "prescribed", m->ctl.thruster ? "true" : "false");
     if (m->ctl.plugin) jstr(s, m->ctl.plugin_symbol);
     else fprintf(s, "null");
+    if (m->feedback && !m->ctl.plugin && m->ctl.law) /* the built-in laws' length command */
+      fprintf(s, ",\n    \"target_length\": %.12g", m->ctl.target_length);
     fprintf(s, ",\n    \"max_length_accel\": {\"value\": %.12g, \"t\": %.12g}", r->max_ldd, r->t_max_ldd);
     fprintf(s, ",\n    \"max_thrust\": {\"value\": %.12g, \"t\": %.12g}", r->max_thrust, r->t_max_thrust);
     fprintf(s, ",\n    \"impulse\": %.12g, \"min_length\": %.12g, \"max_length\": %.12g},\n", r->impulse,

@@ -53,7 +53,7 @@ static const unit_row summary[] = {
     {"max_remap_residual_pos", "m"}, {"max_remap_residual_vel", "m/s"},
     {"control.max_length_accel.value", "m/s^2"}, {"control.max_length_accel.t", "s"},
     {"control.max_thrust.value", "N"}, {"control.max_thrust.t", "s"}, {"control.impulse", "N s"},
-    {"control.min_length", "m"}, {"control.max_length", "m"},
+    {"control.min_length", "m"}, {"control.max_length", "m"}, {"control.target_length", "m"},
     {"references.at_length", "m"}, {"references.at_time", "s"},
     {"references.value", "m (N m for root_moment)"}, {"references.computed", "m (N m for root_moment)"},
     {"references.t", "s"},

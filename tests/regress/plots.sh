@@ -57,6 +57,13 @@ grep -q ',worst,' "$d/tether/shapes.csv" && fail "a tether got a 'largest root m
 "$BD" plot "$d/tether" > "$d/tether.log" 2>&1 || { cat "$d/tether.log"; fail "plot of the failed tether run"; }
 grep -q 'tension at the root' "$d/tether/plots/moment.png.gp" 2>/dev/null && fail "gnuplot script left behind"
 echo "failed tether run: shapes at the failure and at the largest tension, figures drawn"
+# a controlled run gets the control figure: its length panel draws the
+# control law's target length, and the thrust with its impulse
+"$BD" run cases/tether_retrieval_controlled.yaml --set run.t_end=300 -o "$d/ctl" --quiet
+check_plots "$d/ctl" "deflection.png shapes.png energy.png control.png moment.png" "$spatial"
+sh scripts/plot.sh "$d/ctl" > /dev/null 2>&1
+grep -q '"target_length": 47.5' "$d/ctl/summary.json" || fail "summary.json has no target_length for the rate law"
+echo "controlled run: control.png drawn"
 # a spatial run's shapes.csv has the in-plane and out-of-plane moments apart,
 # and their magnitude is the moment column
 awk -F, 'NR > 1 && $2 == "worst" && $9 != "" { m = sqrt($9 * $9 + $10 * $10); e = m - $8; if (e < 0) e = -e
