@@ -54,6 +54,37 @@ int bd_model_validate(const bd_model *m, char *err, size_t errlen, int *body) {
              "1e-6): use bdf-pgmres or bdf2-pgmres, or auto", m->omega_max);
     return -1;
   }
+  /* Adams, and BDF at orders up to 5 at a tight tolerance, step at the
+   * period of the fastest joint mode of an undamped beam that does not deploy
+   * (BDF 3-5 are unstable on such modes: its error test keeps the steps
+   * short): the spin-up cantilever, 80 links (4.8e4 rad/s), in 27-77 s with
+   * Adams at rtol 1e-3 .. 1e-10 and 40-111 s with bdf-pgmres/bdf-dense at
+   * 1e-8 .. 1e-10 (0.18 s at 1e-7), against 0.2-0.4 s with bdf2-pgmres; at 30
+   * links (6.7e3 rad/s), 5 s against 0.3 s.  Refused above auto's 1000 rad/s. */
+  if (m->dpj && !m->deploying && m->omega_max > 1000.0 && !(m->beta > 0)) {
+    int damped = 0;
+    for (int k = 0; k < m->nmax; k++) damped |= m->damp[k] > 0;
+    int bdf5 = m->run.solver == BD_SOLVER_BDF_DENSE || m->run.solver == BD_SOLVER_BDF_PGMRES;
+    /* and BDF 3-5 with the dense Newton solver at a loose tolerance grows the
+     * modes it steps over: 0.73011 m for 0.57379 m at rtol 1e-3 (27% off) */
+    if (!damped && m->run.solver == BD_SOLVER_BDF_DENSE && m->run.rtol > 1e-5) {
+      snprintf(err, errlen,
+               "run.solver: bdf-dense at rtol above 1e-5 grows the undamped joint modes of this beam (%.3g rad/s) "
+               "and completes with a wrong answer (measured: cases/spinup_cantilever.yaml at 80 links, rtol 1e-3: "
+               "27%% off): use bdf2-pgmres, or auto", m->omega_max);
+      return -1;
+    }
+    if (!damped && (m->run.solver == BD_SOLVER_ADAMS || (bdf5 && m->run.rtol < 1e-7))) {
+      snprintf(err, errlen,
+               "run.solver: %s %s the fastest joint mode of this undamped beam (%.3g rad/s, over 1000) and takes "
+               "10-300 times as long as bdf2-pgmres (measured: cases/spinup_cantilever.yaml at 80 links, %s): use "
+               "bdf2-pgmres, or auto%s", bd_solver_name(m->run.solver),
+               bdf5 ? "at rtol below 1e-7 steps at the period of" : "steps at the period of", m->omega_max,
+               bdf5 ? "40-111 s at rtol 1e-8 .. 1e-10 against 0.3 s" : "27-77 s at rtol 1e-3 .. 1e-10 against 0.3 s",
+               bdf5 ? " (or rtol >= 1e-7)" : "");
+      return -1;
+    }
+  }
   /* the mass matrix at the initial state */
   bd_instant in;
   bd_instant_fixed(m, m->t_run, &in);

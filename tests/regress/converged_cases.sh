@@ -55,7 +55,7 @@ awk -v e="$se" 'BEGIN{exit !(e != "" && e != "nan" && e >= 0 && e < 0.05)}' || f
 grep -q '^max_base_force,1.25,.*solver error not small' "$d/cv/converge.csv" ||
   fail "converge: the base force's solver error is not flagged ($(grep '^max_base_force,1.25,' "$d/cv/converge.csv"))"
 "$BD" converge cases/spinup_cantilever.yaml --set beam.links=10 --set beam.segment_length=1 \
-  --set run.solver=bdf-pgmres --levels 2 -o "$d/cw" > /dev/null 2> "$d/cw.err"
+  --set run.solver=bdf-pgmres --set run.rtol=1e-6 --levels 2 -o "$d/cw" > /dev/null 2> "$d/cw.err"
 grep -q 'L = 0.5 m: warning: solver bdf-pgmres' "$d/cw.err" || fail "converge: a level's warning is not on stderr"
 grep -q '^max_tip_deflection,0.5,.*"solver bdf-pgmres' "$d/cw/converge.csv" || fail "converge: a level's warning is not in converge.csv"
 

@@ -33,8 +33,9 @@ for n in 10 40; do
   [ "$s" = "$want" ] || fail "auto at $n links: $s, expected $want"
 done
 # solvers that cannot handle this beam are refused with a reason (exit 2),
-# not run: ESDIRK3(2) fails its error test here, unpreconditioned GMRES fails
-for s in esdirk3-pgmres bdf-gmres; do
+# not run: ESDIRK3(2) fails its error test here, unpreconditioned GMRES fails,
+# Adams and BDF 1-5 at rtol 1e-8 (the default) stall at the fastest mode
+for s in esdirk3-pgmres bdf-gmres adams bdf-pgmres bdf-dense; do
   set +e
   "$BD" check cases/spinup_cantilever.yaml --set beam.links=80 --set beam.segment_length=0.125 \
     --set run.solver=$s > /dev/null 2> "$d/err"; rc=$?
@@ -42,4 +43,7 @@ for s in esdirk3-pgmres bdf-gmres; do
   [ "$rc" -eq 2 ] && grep -q "run.solver: $s" "$d/err" || fail "$s on the stiff cantilever: exit $rc, $(cat "$d/err")"
   echo "refused: $(cat "$d/err" | cut -c1-120)..."
 done
+# and the ones that do handle it are not refused: bdf-pgmres at rtol 1e-6
+"$BD" check cases/spinup_cantilever.yaml --set beam.links=80 --set beam.segment_length=0.125 \
+  --set run.solver=bdf-pgmres --set run.rtol=1e-6 > /dev/null || fail "bdf-pgmres at rtol 1e-6 refused"
 echo "spinup_cantilever: OK"
