@@ -84,10 +84,10 @@ done
 # scripts/sweep runs an interrupted variant again instead of taking it as done
 sw=$tmp/sweep
 scripts/sweep $P run.t_end=1,2 -o "$sw" -j 1 > "$tmp/sw1.txt" 2>&1 || { cat "$tmp/sw1.txt"; fail "sweep failed"; }
-v=$(ls "$sw" | grep 'run.t_end=2$')
+v=v002  # run.t_end=2
 sed -i 's/"exit": "completed"/"exit": "interrupted"/' "$sw/$v/summary.json"
 scripts/sweep $P run.t_end=1,2 -o "$sw" -j 1 > "$tmp/sw2.txt" 2>&1 || { cat "$tmp/sw2.txt"; fail "sweep rerun failed"; }
-grep -q "$v: run" "$tmp/sw2.txt" && grep -q "t_end=1: done, skipping" "$tmp/sw2.txt" ||
+grep -q "$v (run.t_end=2): run" "$tmp/sw2.txt" && grep -q "v001 (run.t_end=1): done, skipping" "$tmp/sw2.txt" ||
   { cat "$tmp/sw2.txt"; fail "sweep did not rerun the interrupted variant (only)"; }
 grep -q '"exit": "completed"' "$sw/$v/summary.json" || fail "rerun variant not completed"
 echo "ok  sweep reruns the interrupted variant, skips the completed one"

@@ -18,9 +18,10 @@ rows() { awk 'END { print NR - 1 }' "$o/summary.csv"; }
 [ "$(rows)" -eq 4 ] || fail "summary.csv has $(rows) rows, expected 4"
 [ "$(grep -c ': run$' "$d/log1")" -eq 4 ] || fail "the first sweep should run 4 variants"
 [ "$(awk -F, 'NR > 1 && $4 == "completed"' "$o/summary.csv" | wc -l)" -eq 4 ] || fail "not all 4 variants completed"
-head -n 1 "$o/summary.csv" | grep -q '^variant,deployment.v_max,beam.segment_length,exit,max_tip_deflection,t_of_max_tip,max_root_moment,max_root_stress,energy_drift_rel,jacobi_drift_rel,wall_time_s$' ||
+# the columns of old readers first, in their places
+head -n 1 "$o/summary.csv" | grep -q '^variant,deployment.v_max,beam.segment_length,exit,max_tip_deflection,t_of_max_tip,max_root_moment,max_root_stress,energy_drift_rel,jacobi_drift_rel,wall_time_s,' ||
   fail "summary.csv header: $(head -n 1 "$o/summary.csv")"
-v=deployment.v_max=0.4__beam.segment_length=2.5
+v=v003  # deployment.v_max=0.4, beam.segment_length=2.5
 [ -f "$o/$v/summary.json" ] || fail "no folder $v"
 [ "$(od -An -tx1 -N16 "$o/sweep.png" | tr -d ' \n')" = 89504e470d0a1a0a0000000d49484452 ] || fail "sweep.png is not a PNG"
 # resume: delete one variant, rerun
@@ -31,7 +32,7 @@ cat "$d/log2"
 for f in "$o"/*/summary.json; do [ "$f" = "$o/$v/summary.json" ] || ls -i --full-time "$f"; done > "$d/after"
 cmp -s "$d/before" "$d/after" || { diff "$d/before" "$d/after"; fail "a variant that was done was run again"; }
 [ "$(grep -c ': run$' "$d/log2")" -eq 1 ] || fail "the rerun should run exactly 1 variant"
-grep -q "\] $v: run\$" "$d/log2" || fail "the rerun did not run $v"
+grep -q "\] $v (deployment.v_max=0.4 beam.segment_length=2.5): run\$" "$d/log2" || fail "the rerun did not run $v"
 [ "$(grep -c ': done, skipping$' "$d/log2")" -eq 3 ] || fail "the rerun should skip 3 variants"
 [ -f "$o/$v/summary.json" ] || fail "$v was not redone"
 [ "$(rows)" -eq 4 ] || fail "after the rerun summary.csv has $(rows) rows, expected 4"
