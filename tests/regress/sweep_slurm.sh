@@ -4,7 +4,9 @@
 # temporary folder (own ports and sockets, no systemd, no cgroups:
 # proctrack/linuxproc, task/none), then a 2x2 sweep submitted as a job array
 # with a collection job after it.  Checks the 4 rows of summary.csv written by
-# that collection job, and that a resubmission finds nothing left to run.
+# that collection job (variants v001..v004, the heat map of the
+# --plot-quantity given at submission), and that a resubmission finds nothing
+# left to run.
 # Skips (exit 77) when not root or when slurmctld, slurmd, sbatch or munged
 # are not installed (Debian: slurmctld slurmd slurm-client munge).
 set -eu
@@ -73,7 +75,7 @@ done
 echo "slurm up: $(sinfo -h -o '%P %D %T %N')"
 o=$d/sw
 sweep() { BD_BIN="$BD" bash scripts/sweep cases/wisp_extrusion.yaml deployment.v_max=0.2,0.4 beam.segment_length=2.5,5 \
-  --set deployment.final_length=40 --set 'run.probes=[20]' -o "$o" --slurm -j 2; }
+  --set deployment.final_length=40 --set 'run.probes=[20]' --plot-quantity max_axial_force -o "$o" --slurm -j 2; }
 sweep | tee "$d/log1"
 grep -q 'submitted job array' "$d/log1" || fail "no job array submitted"
 i=0; until [ -z "$(squeue -h 2> /dev/null)" ] && [ -f "$o/summary.csv" ]; do
@@ -85,6 +87,10 @@ cat "$o"/slurm/*.out
 rows=$(awk 'END { print NR - 1 }' "$o/summary.csv")
 [ "$rows" -eq 4 ] || fail "summary.csv has $rows rows, expected 4"
 [ "$(awk -F, 'NR > 1 && $4 == "completed"' "$o/summary.csv" | wc -l)" -eq 4 ] || fail "not all 4 variants completed"
+# the short names, and the plot quantity the collection job found in sweep.conf
+[ "$(awk -F, 'NR > 1 { printf "%s ", $1 }' "$o/summary.csv")" = "v001 v002 v003 v004 " ] || fail "summary.csv variants: $(cut -d, -f1 "$o/summary.csv")"
+[ "$(wc -l < "$o/variants.csv")" -eq 5 ] || fail "variants.csv: $(cat "$o/variants.csv")"
+grep -qx '# q1: max_axial_force: max axial force (N)' "$o/sweep.dat" || fail "the collection job's sweep.dat: $(sed -n 4p "$o/sweep.dat")"
 # everything done: a resubmission runs nothing
 sweep | tee "$d/log2"
 grep -q 'nothing to run' "$d/log2" || fail "the resubmission should find nothing to run"
