@@ -23,7 +23,8 @@ LIBS = -lsundials_cvode -lsundials_arkode -lsundials_nvecserial -lsundials_sunli
        -lsundials_sunlinsolklu -lsundials_sunmatrixsparse -lklu -lyaml \
        -llapacke -llapack -lblas -lm
 
-LIB_SRC  = $(filter-out src/main.c,$(wildcard src/*.c))
+LIB_SRC  = $(filter-out src/main.c src/cli_%.c,$(wildcard src/*.c))
+CLI_SRC  = src/main.c $(wildcard src/cli_*.c)
 LIB_OBJ  = $(patsubst src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(patsubst tests/%.c,$(BUILD)/%,$(TEST_SRC))
@@ -61,8 +62,8 @@ $(BUILD)/libboomdyn.a: $(LIB_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
-$(BUILD)/boomdyn: src/main.c $(BUILD)/libboomdyn.a
-	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -o $@
+$(BUILD)/boomdyn: $(CLI_SRC) src/cli.h $(BUILD)/libboomdyn.a
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $(CLI_SRC) $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -o $@
 
 $(BUILD)/test_%: tests/test_%.c $(wildcard tests/*.h) src/dense.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc -Itests $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) $(CHECK_LIBS) -lquadmath -o $@
@@ -161,6 +162,7 @@ install: all
 	install -m 644 boomdyn.1 $(DESTDIR)$(PREFIX)/share/man/man1/boomdyn.1
 	install -m 755 scripts/plot.sh scripts/converge scripts/fig3.sh scripts/sweep scripts/sweep.sbatch \
 	  scripts/retrieval.sh $(DESTDIR)$(PREFIX)/share/boomdyn/scripts/
+	install -m 644 scripts/bdlib.sh $(DESTDIR)$(PREFIX)/share/boomdyn/scripts/
 	install -m 644 cases/*.yaml $(DESTDIR)$(PREFIX)/share/boomdyn/cases/
 	install -m 644 examples/*.c $(DESTDIR)$(PREFIX)/share/boomdyn/examples/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(shell sed -n 's/^#define BD_VERSION "\(.*\)"/\1/p' include/boomdyn.h)|' \

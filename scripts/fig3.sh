@@ -21,16 +21,7 @@ set -eu
 me=fig3.sh
 die() { echo "$me: $*" >&2; exit 2; }
 here=$(cd "$(dirname "$0")" && pwd)
-# the binary: the one that ran us, the source tree's build/, an installed
-# PREFIX/bin beside PREFIX/share/boomdyn/scripts, or PATH
-find_bin() {
-  for c in "${BOOMDYN_BIN:-}" "$here/../build/boomdyn" "$here/../../../bin/boomdyn" "$(command -v boomdyn || true)"; do
-    [ -n "$c" ] && [ -x "$c" ] && { echo "$c"; return; }
-  done
-  echo build/boomdyn
-}
-# a shipped case: ./cases/NAME, else the source tree's or the installed cases/
-case_of() { for c in "cases/$1" "$here/../cases/$1"; do [ -f "$c" ] && { echo "$c"; return; }; done; echo "cases/$1"; }
+. "$here/bdlib.sh" # find_bin, case_of
 
 stats() { # ORDERN_DIR MODAL_DIR
   for f in "$1/history.csv" "$2/history.csv"; do [ -f "$f" ] || die "$f not found"; done

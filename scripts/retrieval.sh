@@ -12,16 +12,7 @@ set -eu
 me=retrieval.sh
 die() { echo "$me: $*" >&2; exit 2; }
 here=$(cd "$(dirname "$0")" && pwd)
-# the binary: the one that ran us, the source tree's build/, an installed
-# PREFIX/bin beside PREFIX/share/boomdyn/scripts, or PATH
-find_bin() {
-  for c in "${BOOMDYN_BIN:-}" "$here/../build/boomdyn" "$here/../../../bin/boomdyn" "$(command -v boomdyn || true)"; do
-    [ -n "$c" ] && [ -x "$c" ] && { echo "$c"; return; }
-  done
-  echo build/boomdyn
-}
-# a shipped case: ./cases/NAME, else the source tree's or the installed cases/
-case_of() { for c in "cases/$1" "$here/../cases/$1"; do [ -f "$c" ] && { echo "$c"; return; }; done; echo "cases/$1"; }
+. "$here/bdlib.sh" # find_bin, case_of
 bin=$(find_bin) out=out/retrieval
 while [ $# -gt 0 ]; do
   case $1 in

@@ -1,4 +1,4 @@
-/* Control (issue 13, docs/theory.md 12): the l'' law of a feedback deployment
+/* Control (docs/theory.md 12): the l'' law of a feedback deployment
  * (rate or tension tracking with limits), the tip thruster's PD law with
  * saturation, and user controllers loaded from a shared library.  Everything
  * here completes an instant: l'' and the tip thrust are functions of the

@@ -214,7 +214,7 @@ static int system_r(const bd_model *m, DTYPE *dw, const bd_instant *in, const do
     ld(Ib, m->inertia + 9 * k, 9);
     ld(fb, m->force + 3 * k, 3);
     ld(tb, m->torque + 3 * k, 3);
-    if (k == 0 && in->thrust) /* the tip thrust of a controller (issue 13) */
+    if (k == 0 && in->thrust) /* the tip thrust of a controller (docs/theory.md 12.3) */
       for (int c = 0; c < 3; c++) { fb[c] += (dreal)in->tip_force[c]; tb[c] += (dreal)in->tip_torque[c]; }
     for (int a = 0; a < 3; a++)
       for (int b = 0; b < 3; b++) {

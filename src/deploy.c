@@ -327,7 +327,7 @@ int bd_deploy_setup(bd_model *m, char *err, size_t errlen) {
 /* l(t), l'(t), l''(t).  side > 0: right-hand limits (the values an interval
  * starting at t sees), side < 0: left-hand limits.  They differ only where the
  * law jumps: at t_start (before it nothing moves; at it the law's rates, so a
- * law that moves at once has l' != 0 there, issue 8.6) and at t_stop (a law
+ * law that moves at once has l' != 0 there) and at t_stop (a law
  * stopped with a nonzero speed). */
 void bd_deploy_state(const bd_model *m, double t, int side, double *l, double *ld, double *ldd) {
   if (!m->deploying) {
@@ -379,7 +379,7 @@ int bd_deploy_initial_links(const bd_model *m) {
 
 /* The phase the run ends in.  A deployment that ends on a link boundary
  * (final length kL within 1e-9 L) ends with every link out flexible: k links
- * and d = 0 (issue 8.2).  An extrusion gets there by an event fired when the
+ * and d = 0 (docs/theory.md 5.3).  An extrusion gets there by an event fired when the
  * motion stops (m->end_event: the root function d - L only touches zero
  * there); a retraction simply stops before the event at d = 0 would fire. */
 int bd_deploy_final_links(const bd_model *m) {

@@ -184,7 +184,7 @@ static void loads_of(const bd_model *m, const double *F, const double *M, const 
     double P = power_terms(m, in, q, u, F, M, kin ? o : NULL, &ob->dissipation, &applied);
     ob->power_in = (applied & 2) ? NAN : P; /* body loads need the kinematics */
     applied &= 1;
-    ob->conservative = !applied && !in->thrust; /* a thruster does work (issue 13) */
+    ob->conservative = !applied && !in->thrust; /* a thruster does work */
     ob->energy_ok = ob->conservative && v3_norm(in->w) == 0 && v3_norm(in->alpha) == 0 && v3_norm(in->aO) == 0 &&
                     v3_norm(in->vO) == 0 && in->dd == 0 && in->ddd == 0;
   }

@@ -319,7 +319,7 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
       }
       v3_addcross(X + 3, wk, Iw);
     }
-    if (k == 0 && in->thrust) /* the tip thrust of a controller (issue 13), body 1 */
+    if (k == 0 && in->thrust) /* the tip thrust of a controller (docs/theory.md 12.3), body 1 */
       for (int j = 0; j < 3; j++) { X[j] -= in->tip_force[j]; X[3 + j] -= in->tip_torque[j]; }
     /* Eq. (11a-b), plus joint armature if asked (preconditioner, docs/theory.md 7.3) */
     const double *Y = &ws->Y[6 * k];

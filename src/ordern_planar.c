@@ -127,7 +127,7 @@ int bd_planar_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
       }
       v3_addcross(X + 3, wk, Iw);
     }
-    if (k == 0 && in->thrust) /* the tip thrust of a controller (issue 13), body 1 */
+    if (k == 0 && in->thrust) /* the tip thrust of a controller (docs/theory.md 12.3), body 1 */
       for (int j = 0; j < 3; j++) { X[j] -= in->tip_force[j]; X[3 + j] -= in->tip_torque[j]; }
     double *Z = &ws->Z[6 * k];
     double mkk = planar_z(P, r2, Z) + (armature ? armature[k] : 0.0); /* Eqs. 11a-b */

@@ -215,6 +215,25 @@ static void link_msg(char *err, size_t errlen, const char *dir, const char *name
     snprintf(err, errlen, "%s/%s: %s: %s", dir, name, what, strerror(errno));
 }
 
+static int lock_folder(const char *dir, bd_outdir *od, char *err, size_t errlen);
+
+/* The exclusive lock on DIR/.boomdyn.lock (od->fd), with the holder's line
+ * written into it.  0, or 2 with err and od released. */
+static int take_lock(const char *dir, bd_outdir *od, const char *line, char *err, size_t errlen) {
+  snprintf(od->lock, sizeof od->lock, "%s/%s", dir, LOCKNAME);
+  size_t n = strlen(line);
+  if (lock_folder(dir, od, err, errlen)) {
+    bd_outdir_release(od);
+    return 2;
+  }
+  if (ftruncate(od->fd, 0) || pwrite(od->fd, line, n, 0) != (ssize_t)n) {
+    snprintf(err, errlen, "%s: cannot write: %s", od->lock, strerror(errno));
+    bd_outdir_release(od);
+    return 2;
+  }
+  return 0;
+}
+
 /* The exclusive lock on DIR/.boomdyn.lock (od->fd).  0, or 2 with err. */
 static int lock_folder(const char *dir, bd_outdir *od, char *err, size_t errlen) {
   for (int tries = 0;; tries++) {
@@ -276,11 +295,12 @@ int bd_outdir_claim(const char *dir, const char *who, int force, bd_outdir *od, 
     bd_outdir_release(od);
     return 2;
   }
-  snprintf(od->lock, sizeof od->lock, "%s/%s", dir, LOCKNAME);
-  if (lock_folder(dir, od, err, errlen)) {
-    bd_outdir_release(od);
-    return 2;
-  }
+  char line[600], when[32] = "";
+  time_t now = time(NULL);
+  struct tm tmv;
+  if (gmtime_r(&now, &tmv)) strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tmv);
+  snprintf(line, sizeof line, "pid %ld, case %s, since %s\n", (long)getpid(), who ? who : "?", when);
+  if (take_lock(dir, od, line, err, errlen)) return 2;
   /* a run that was killed left its last checkpoint: not deleted unasked */
   char tck[64];
   if (!force && unfinished(od->dfd, tck, sizeof tck)) {
@@ -289,19 +309,8 @@ int bd_outdir_claim(const char *dir, const char *who, int force, bd_outdir *od, 
     bd_outdir_release(od);
     return 2;
   }
-  char line[600], when[32] = "";
-  time_t now = time(NULL);
-  struct tm tmv;
-  if (gmtime_r(&now, &tmv)) strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tmv);
-  int n = snprintf(line, sizeof line, "pid %ld, case %s, since %s\n", (long)getpid(), who ? who : "?", when);
-  if (n > (int)sizeof line - 1) n = (int)sizeof line - 1;
-  if (ftruncate(od->fd, 0) || pwrite(od->fd, line, (size_t)n, 0) != n) {
-    snprintf(err, errlen, "%s: cannot write: %s", od->lock, strerror(errno));
-    bd_outdir_release(od);
-    return 2;
-  }
   /* the mark: this folder is a run's (written under the lock, not through a link) */
-  n = snprintf(line, sizeof line, "boomdyn %s run folder; last run: case %s, since %s\n", BD_VERSION, who ? who : "?",
+  int n = snprintf(line, sizeof line, "boomdyn %s run folder; last run: case %s, since %s\n", BD_VERSION, who ? who : "?",
                when);
   if (n > (int)sizeof line - 1) n = (int)sizeof line - 1;
   if (write_line(od->dfd, MARKNAME, line, (size_t)n)) {
@@ -329,20 +338,9 @@ int bd_outdir_claim_existing(const char *dir, const char *who, bd_outdir *od, ch
     bd_outdir_release(od);
     return 2;
   }
-  snprintf(od->lock, sizeof od->lock, "%s/%s", dir, LOCKNAME);
-  if (lock_folder(dir, od, err, errlen)) {
-    bd_outdir_release(od);
-    return 2;
-  }
   char line[600];
-  int n = snprintf(line, sizeof line, "pid %ld, continuing with %s\n", (long)getpid(), who ? who : "?");
-  if (n > (int)sizeof line - 1) n = (int)sizeof line - 1;
-  if (ftruncate(od->fd, 0) || pwrite(od->fd, line, (size_t)n, 0) != n) {
-    snprintf(err, errlen, "%s: cannot write: %s", od->lock, strerror(errno));
-    bd_outdir_release(od);
-    return 2;
-  }
-  return 0;
+  snprintf(line, sizeof line, "pid %ld, continuing with %s\n", (long)getpid(), who ? who : "?");
+  return take_lock(dir, od, line, err, errlen);
 }
 
 void bd_outdir_release(bd_outdir *od) {

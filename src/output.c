@@ -484,7 +484,7 @@ static void summary_body(FILE *s, const bd_model *m, const bd_run_result *r, con
   jnum(s, "jacobi_drift_rel", r->jacobi_drift, 1);
   jnum(s, "max_remap_residual_pos", r->max_remap_pos, 1);
   jnum(s, "max_remap_residual_vel", r->max_remap_vel, 1);
-  if (m->controlled) { /* issue 13: the control inputs */
+  if (m->controlled) { /* the control inputs (docs/theory.md 12) */
     static const char *lawn[] = {"none", "rate", "tension"};
     fprintf(s, "  \"control\": {\"deployment\": \"%s\", \"thruster\": %s, \"plugin\": ",
             m->feedback ? (m->ctl.plugin ? "plugin" : lawn[m->ctl.law]) : "prescribed", m->ctl.thruster ? "true" : "false");

@@ -1,0 +1,29 @@
+/* The command line's shared parts (internal to the boomdyn binary): the
+ * parsed command line, and the run commands (cli_run.c) main.c dispatches. */
+#ifndef BD_CLI_H
+#define BD_CLI_H
+#include "boomdyn.h"
+
+#define MAXSET 256
+typedef struct {
+  const char *cmd, *file, *method, *outdir;
+  double t;
+  int t_given;           /* --t was given; else t is the run's start (run.t_start of a restart) */
+  int quiet, count;
+  int allow_plugin;      /* --allow-plugin, or BOOMDYN_ALLOW_PLUGIN=1: a case's control.plugin may be loaded */
+  int force;             /* run --force: an unmarked, non-empty output folder may be used */
+  const char *dir;       /* continue: the run folder (file is then DIR/restart.yaml) */
+  char tset[64];         /* continue --t-end T, as the override run.t_end=T */
+  char rfile[BD_OUTDIR_MAX + 32];
+  int nset;
+  const char *set[MAXSET];
+} cli;
+
+/* The stop signals (SIGINT, SIGTERM, SIGHUP, SIGUSR1, SIGUSR2, SIGXCPU,
+ * SIGALRM) end a run after its current step; SIGPIPE is ignored. */
+void bd_cli_catch_signals(void);
+/* boomdyn run CASE: the run into its folder, restart.yaml, the messages; the exit status */
+int cmd_run(const bd_model *m, const cli *c);
+/* boomdyn continue DIR: the run in DIR goes on from its restart.yaml, in place */
+int cmd_continue(const bd_model *m, const cli *c);
+#endif
