@@ -778,6 +778,20 @@ int bd_outdir_claim(const char *dir, const char *who, int force, bd_outdir *od, 
  * 2 with err set. */
 int bd_outdir_claim_existing(const char *dir, const char *who, bd_outdir *od, char *err, size_t errlen);
 
+/* ------------------------------------------------------- restart state --- */
+/* A restart's state beside its restart.yaml, for a chain too large for the
+ * case file's initial.q/u (restart.c): written as dfd/name (a temporary,
+ * synced, renamed), read back as the case's initial.state_file (a plain
+ * name beside case_path, not a link, at most BD_STATE_MAXBYTES, its instant
+ * equal to t_start).  The state y is [q_1..q_N, u_1..u_N]; read gives two
+ * malloc'd arrays of n numbers.  0, or -1 with err. */
+#define BD_STATE_MAXBYTES (256L << 20)
+#define BD_RESTART_INLINE 2000 /* DOF up to which restart.yaml holds the state itself */
+int bd_state_write(int dfd, const char *dir, const char *name, double t, int N, const double *y, char *err,
+                   size_t errlen);
+int bd_state_read(const char *case_path, const char *name, double t_start, double **q, double **u, int *n,
+                  char *err, size_t errlen);
+
 /* ------------------------------------------------------ continuing a run --- */
 /* What the run in the folder dfd (path dir, for messages) reached by the
  * instant m->t_run its restart.yaml starts from, for bd_run_opts.prior
