@@ -574,24 +574,43 @@ static int get_enum(cx *c, const yaml_node_t *n, const char *path, const char *c
  * mappings without variants use variant 1): a key outside `applies` is an
  * error ("does not apply to type X"), a key in `req` must be present.  The
  * handler gets the value node, its path and the base pointer of the struct
- * the table's offsets refer to; fn == NULL: the parent handles that key. */
+ * the table's offsets refer to; fn == NULL: the parent handles that key.
+ * Entries are written with designated initializers: a field left out is 0
+ * (cons CN_ANY, applies to every variant, not required). */
 
 typedef struct fld fld;
+typedef struct keytab keytab;
 typedef int (*fld_fn)(cx *c, yaml_node_t *v, const char *path, void *base, const fld *f);
 struct fld {
   const char *key;
   fld_fn fn;
-  size_t off;      /* into the base struct */
-  int cons;        /* CN_* for numbers */
-  unsigned applies; /* 0: every variant */
-  unsigned req;     /* variants where required */
-  const fld *sub;   /* h_map: the nested table */
-  int nsub;
+  size_t off;               /* into the base struct */
+  int cons;                 /* CN_* for numbers */
+  unsigned applies;         /* 0: every variant */
+  unsigned req;             /* variants where required */
+  const keytab *sub;        /* h_map: the nested table */
+  const char *const *names; /* h_enum: the values allowed, the index stored as an int */
+  int nnames;
+  int lo, hi;               /* h_int: the integers allowed */
+};
+
+/* A mapping's keys; with variants, their names (bit 1u << index) and the key
+ * that picks one (selector; NULL: the parent handler picks it). */
+struct keytab {
+  const fld *f;
+  int n;
+  const char *selector;
+  const char *const *variants;
+  int nvariants;
+  int required; /* the selector must be given (else absent means variants[0]) */
 };
 #define ALWAYS (~0u)
 #define V(k) (1u << (k))
 #define NF(tab) ((int)(sizeof(tab) / sizeof((tab)[0])))
 #define AT(base, f) ((void *)((char *)(base) + (f)->off))
+#define KEYS(list) .f = (list), .n = NF(list)
+#define ENUM(list) .names = (list), .nnames = NF(list)
+#define VARIANTS(key, list) .selector = (key), .variants = (list), .nvariants = NF(list)
 
 typedef struct seen {
   yaml_node_t *key[MAXF], *val[MAXF];
@@ -600,9 +619,11 @@ typedef struct seen {
 static int applies(const fld *f, unsigned variant) { return f->applies == 0 || (f->applies & variant); }
 
 /* Phase 1: the keys (unknown, duplicate, not applicable, missing). */
-static int map_collect(cx *c, yaml_node_t *map, const char *path, const fld *tab, int nf,
-                       unsigned variant, const char *vname, seen *sn) {
+static int map_collect(cx *c, yaml_node_t *map, const char *path, const keytab *t, unsigned variant,
+                       const char *vname, seen *sn) {
   char g[96], p[PATHMAX], kt[64];
+  const fld *tab = t->f;
+  const int nf = t->n;
   memset(sn, 0, sizeof *sn);
   if (!is_map(map)) return fail(c, map, path, "expected a mapping, got %s", got(map, g, sizeof g));
   for (yaml_node_pair_t *pr = map->data.mapping.pairs.start; pr < map->data.mapping.pairs.top; pr++) {
@@ -643,46 +664,46 @@ static int map_collect(cx *c, yaml_node_t *map, const char *path, const fld *tab
 }
 
 /* Phase 2: the values, in table order (so a handler may use earlier keys). */
-static int map_apply(cx *c, const char *path, const fld *tab, int nf, void *base, const seen *sn) {
+static int map_apply(cx *c, const char *path, const keytab *t, void *base, const seen *sn) {
   char p[PATHMAX];
-  for (int i = 0; i < nf; i++)
-    if (sn->val[i] && tab[i].fn) {
-      path_key(p, path, tab[i].key);
-      if (tab[i].fn(c, sn->val[i], p, base, &tab[i])) return 2;
+  for (int i = 0; i < t->n; i++)
+    if (sn->val[i] && t->f[i].fn) {
+      path_key(p, path, t->f[i].key);
+      if (t->f[i].fn(c, sn->val[i], p, base, &t->f[i])) return 2;
     }
   return 0;
 }
 
-static int walk_map(cx *c, yaml_node_t *map, const char *path, const fld *tab, int nf,
-                    unsigned variant, const char *vname, void *base, seen *sn) {
-  if (map_collect(c, map, path, tab, nf, variant, vname, sn)) return 2;
-  return map_apply(c, path, tab, nf, base, sn);
+static int walk_map(cx *c, yaml_node_t *map, const char *path, const keytab *t, unsigned variant,
+                    const char *vname, void *base, seen *sn) {
+  if (map_collect(c, map, path, t, variant, vname, sn)) return 2;
+  return map_apply(c, path, t, base, sn);
 }
 
-static yaml_node_t *seen_val(const seen *sn, const fld *tab, int nf, const char *key) {
-  for (int i = 0; i < nf; i++)
-    if (!strcmp(tab[i].key, key)) return sn->val[i];
+static yaml_node_t *seen_val(const seen *sn, const keytab *t, const char *key) {
+  for (int i = 0; i < t->n; i++)
+    if (!strcmp(t->f[i].key, key)) return sn->val[i];
   return NULL;
 }
-static yaml_node_t *seen_key(const seen *sn, const fld *tab, int nf, const char *key) {
-  for (int i = 0; i < nf; i++)
-    if (!strcmp(tab[i].key, key)) return sn->key[i];
+static yaml_node_t *seen_key(const seen *sn, const keytab *t, const char *key) {
+  for (int i = 0; i < t->n; i++)
+    if (!strcmp(t->f[i].key, key)) return sn->key[i];
   return NULL;
 }
 
-/* The variant of a mapping from its selector key (type, shape); def < 0: required. */
-static int pick_variant(cx *c, yaml_node_t *map, const char *path, const char *key,
-                        const char *const *names, int nn, int def, int *idx) {
+/* The variant of a mapping from its selector key (type, shape, law) into
+ * *idx, and its name for messages ("type constant") into vname. */
+static int pick_variant(cx *c, yaml_node_t *map, const char *path, const keytab *t, int *idx, char *vname,
+                        size_t vlen) {
   char g[96], p[PATHMAX];
   if (!is_map(map)) return fail(c, map, path, "expected a mapping, got %s", got(map, g, sizeof g));
-  path_key(p, path, key);
-  yaml_node_t *v = map_lookup(c, map, key);
-  if (!v) {
-    if (def < 0) return fail(c, map, p, "missing required key");
-    *idx = def;
-    return 0;
-  }
-  return get_enum(c, v, p, names, nn, idx);
+  path_key(p, path, t->selector);
+  yaml_node_t *v = map_lookup(c, map, t->selector);
+  if (!v && t->required) return fail(c, map, p, "missing required key");
+  *idx = 0;
+  if (v && get_enum(c, v, p, t->variants, t->nvariants, idx)) return 2;
+  snprintf(vname, vlen, "%s %s", t->selector, t->variants[*idx]);
+  return 0;
 }
 
 /* ----------------------------------------------------- plain handlers --- */
@@ -722,7 +743,16 @@ static int h_diag3(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
 /* A nested mapping described entirely by f->sub (same base pointer). */
 static int h_map(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   seen sn;
-  return walk_map(c, v, p, f->sub, f->nsub, 1u, NULL, AT(b, f), &sn);
+  return walk_map(c, v, p, f->sub, 1u, NULL, AT(b, f), &sn);
+}
+
+/* One of f->names; its index into an int. */
+static int h_enum(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  return get_enum(c, v, p, f->names, f->nnames, (int *)AT(b, f));
+}
+/* An integer from f->lo to f->hi into an int. */
+static int h_int(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  return get_int(c, v, p, f->lo, f->hi, (int *)AT(b, f));
 }
 
 /* ---------------------------------------------------------- top level --- */
@@ -781,21 +811,22 @@ static int h_peraxis(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
               cons_text[f->cons], B->ndof, got(v, g, sizeof g));
 }
 
-#define BF(key, fn, member, cons) {key, fn, offsetof(bd_body_spec, member), cons, 0, 0, NULL, 0}
-static const fld body_tab[] = {
-    BF("mass", h_num, mass, CN_NONNEG),
-    BF("inertia", h_inertia, inertia, CN_ANY),
-    BF("r1", h_vec3, r1, CN_ANY),
-    BF("r2", h_vec3, r2, CN_ANY),
-    BF("C0", h_rot3, C0, CN_ANY),
-    BF("axis", h_axis, axis, CN_ANY),
-    BF("axes", h_axes, axis, CN_ANY),
-    BF("stiffness", h_peraxis, stiffness, CN_NONNEG),
-    BF("damping", h_peraxis, damping, CN_NONNEG),
-    BF("rest", h_peraxis, rest, CN_ANY),
-    BF("force", h_vec3, force, CN_ANY),
-    BF("torque", h_vec3, torque, CN_ANY),
+#define BODY(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_body_spec, m)
+static const fld body_keys[] = {
+    {BODY("mass", h_num, mass), .cons = CN_NONNEG},
+    {BODY("inertia", h_inertia, inertia)},
+    {BODY("r1", h_vec3, r1)},
+    {BODY("r2", h_vec3, r2)},
+    {BODY("C0", h_rot3, C0)},
+    {BODY("axis", h_axis, axis)},
+    {BODY("axes", h_axes, axis)},
+    {BODY("stiffness", h_peraxis, stiffness), .cons = CN_NONNEG},
+    {BODY("damping", h_peraxis, damping), .cons = CN_NONNEG},
+    {BODY("rest", h_peraxis, rest)},
+    {BODY("force", h_vec3, force)},
+    {BODY("torque", h_vec3, torque)},
 };
+static const keytab body_tab = {KEYS(body_keys)};
 
 static void body_defaults(bd_body_spec *B) {
   memset(B, 0, sizeof *B);
@@ -821,14 +852,14 @@ static int h_bodies(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
     seen sn;
     body_defaults(B);
     path_idx(pi, p, i);
-    if (map_collect(c, bn, pi, body_tab, NF(body_tab), 1u, NULL, &sn)) return 2;
-    if (seen_val(&sn, body_tab, NF(body_tab), "axis") && seen_val(&sn, body_tab, NF(body_tab), "axes")) {
+    if (map_collect(c, bn, pi, &body_tab, 1u, NULL, &sn)) return 2;
+    if (seen_val(&sn, &body_tab, "axis") && seen_val(&sn, &body_tab, "axes")) {
       char pk[PATHMAX];
       path_key(pk, pi, "axes");
-      return fail(c, seen_key(&sn, body_tab, NF(body_tab), "axes"), pk,
+      return fail(c, seen_key(&sn, &body_tab, "axes"), pk,
                   "expected either 'axis' or 'axes', not both");
     }
-    if (map_apply(c, pi, body_tab, NF(body_tab), B, &sn)) return 2;
+    if (map_apply(c, pi, &body_tab, B, &sn)) return 2;
   }
   return 0;
 }
@@ -854,15 +885,16 @@ static int h_ref_source(cx *c, yaml_node_t *v, const char *p, void *b, const fld
   memcpy(dst, sval(v), v->data.scalar.length + 1);
   return 0;
 }
-#define REFF(key, fn, member, cons) {key, fn, offsetof(bd_reference, member), cons, 0, 0, NULL, 0}
-static const fld ref_tab[] = {
-    REFF("quantity", h_ref_quantity, quantity, CN_ANY),
-    REFF("at_length", h_num, at, CN_POS),
-    REFF("at_time", h_num, at, CN_NONNEG),
-    REFF("value", h_num, value, CN_ANY),
-    REFF("band", h_num, band, CN_POS),
-    REFF("source", h_ref_source, source, CN_ANY),
+#define REF(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_reference, m)
+static const fld ref_keys[] = {
+    {REF("quantity", h_ref_quantity, quantity)},
+    {REF("at_length", h_num, at), .cons = CN_POS},
+    {REF("at_time", h_num, at), .cons = CN_NONNEG},
+    {REF("value", h_num, value)},
+    {REF("band", h_num, band), .cons = CN_POS},
+    {REF("source", h_ref_source, source)},
 };
+static const keytab ref_tab = {KEYS(ref_keys)};
 
 /* reference: a list of at most BD_MAXREF values the run is compared with */
 static int h_reference(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
@@ -879,27 +911,28 @@ static int h_reference(cx *c, yaml_node_t *v, const char *p, void *b, const fld 
     seen sn;
     memset(R, 0, sizeof *R);
     path_idx(pi, p, (size_t)i);
-    if (map_collect(c, rn, pi, ref_tab, NF(ref_tab), 1u, NULL, &sn)) return 2;
-    yaml_node_t *kl = seen_key(&sn, ref_tab, NF(ref_tab), "at_length"), *kt = seen_key(&sn, ref_tab, NF(ref_tab), "at_time");
+    if (map_collect(c, rn, pi, &ref_tab, 1u, NULL, &sn)) return 2;
+    yaml_node_t *kl = seen_key(&sn, &ref_tab, "at_length"), *kt = seen_key(&sn, &ref_tab, "at_time");
     if ((kl != NULL) == (kt != NULL)) {
       path_key(pk, pi, kl ? "at_time" : "at_length");
       return fail(c, kl && kt ? kt : rn, pk, "expected exactly one of 'at_length' (m) and 'at_time' (s)");
     }
     const char *need[] = {"quantity", "value"};
     for (int k = 0; k < 2; k++)
-      if (!seen_key(&sn, ref_tab, NF(ref_tab), need[k])) {
+      if (!seen_key(&sn, &ref_tab, need[k])) {
         path_key(pk, pi, need[k]);
         return fail(c, rn, pk, "expected a '%s' in each reference", need[k]);
       }
-    if (map_apply(c, pi, ref_tab, NF(ref_tab), R, &sn)) return 2;
+    if (map_apply(c, pi, &ref_tab, R, &sn)) return 2;
     R->at_length = kl != NULL;
   }
   return 0;
 }
 
-static const fld chain_tab[] = {
-    {"bodies", h_bodies, 0, CN_ANY, 0, ALWAYS, NULL, 0},
+static const fld chain_keys[] = {
+    {.key = "bodies", .fn = h_bodies, .req = ALWAYS},
 };
+static const keytab chain_tab = {KEYS(chain_keys)};
 
 /* ----------------------------------------------------------------- beam --- */
 
@@ -914,26 +947,14 @@ static int h_model(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
   return 0;
 }
 
-static int h_links(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
-  return get_int(c, v, p, 1, MAXLINKS, (int *)AT(b, f));
-}
-
-static int h_modes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
-  return get_int(c, v, p, 1, BD_MAXMODES, (int *)AT(b, f));
-}
-/* run.frequencies: how many natural frequencies per row (frequencies.csv) */
-static int h_frequencies(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
-  return get_int(c, v, p, 1, 64, (int *)AT(b, f));
-}
-
 enum { SH_TUBE = 0, SH_SOLID = 1 };
-#define BEAMF(key, fn, member, cons, app, req) \
-  {key, fn, offsetof(bd_beam_spec, member), cons, app, req, NULL, 0}
-static const fld section_tab[] = {
-    {"shape", NULL, 0, CN_ANY, 0, ALWAYS, NULL, 0},
-    BEAMF("diameter", h_num, diameter, CN_POS, 0, ALWAYS),
-    BEAMF("wall", h_num, wall, CN_POS, V(SH_TUBE), V(SH_TUBE)),
+#define BEAM(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_beam_spec, m)
+static const fld section_keys[] = {
+    {.key = "shape", .req = ALWAYS},
+    {BEAM("diameter", h_num, diameter), .cons = CN_POS, .req = ALWAYS},
+    {BEAM("wall", h_num, wall), .cons = CN_POS, .applies = V(SH_TUBE), .req = V(SH_TUBE)},
 };
+static const keytab section_tab = {KEYS(section_keys), VARIANTS("shape", shape_names), .required = 1};
 
 static int h_section(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_beam_spec *bm = b;
@@ -941,12 +962,11 @@ static int h_section(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
   int k;
   seen sn;
   UNUSED(f);
-  if (pick_variant(c, v, p, "shape", shape_names, 2, -1, &k)) return 2;
-  snprintf(vname, sizeof vname, "shape %s", shape_names[k]);
+  if (pick_variant(c, v, p, &section_tab, &k, vname, sizeof vname)) return 2;
   bm->section = k == SH_TUBE ? BD_SECTION_TUBE : BD_SECTION_SOLID;
-  if (walk_map(c, v, p, section_tab, NF(section_tab), V(k), vname, bm, &sn)) return 2;
+  if (walk_map(c, v, p, &section_tab, V(k), vname, bm, &sn)) return 2;
   if (k == SH_TUBE && bm->wall > bm->diameter / 2) {
-    yaml_node_t *w = seen_val(&sn, section_tab, NF(section_tab), "wall");
+    yaml_node_t *w = seen_val(&sn, &section_tab, "wall");
     path_key(pw, p, "wall");
     return fail(c, w, pw, "expected a number > 0 and <= diameter/2 (= %g), got %s", bm->diameter / 2,
                 got(w, g, sizeof g));
@@ -954,74 +974,61 @@ static int h_section(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
   return 0;
 }
 
-static const fld shear_tab[] = {
-    BEAMF("kappa", h_num, kappa, CN_POS, 0, ALWAYS),
-    BEAMF("G", h_num, G, CN_POS, 0, ALWAYS),
-    BEAMF("area", h_num, area, CN_POS, 0, 0),
+static const fld shear_keys[] = {
+    {BEAM("kappa", h_num, kappa), .cons = CN_POS, .req = ALWAYS},
+    {BEAM("G", h_num, G), .cons = CN_POS, .req = ALWAYS},
+    {BEAM("area", h_num, area), .cons = CN_POS},
 };
+static const keytab shear_tab = {KEYS(shear_keys)};
 
 static int h_shear(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_beam_spec *bm = b;
   seen sn;
   UNUSED(f);
-  if (map_collect(c, v, p, shear_tab, NF(shear_tab), 1u, NULL, &sn)) return 2;
-  if (!seen_val(&sn, shear_tab, NF(shear_tab), "area") && bm->section == BD_SECTION_NONE) {
+  if (map_collect(c, v, p, &shear_tab, 1u, NULL, &sn)) return 2;
+  if (!seen_val(&sn, &shear_tab, "area") && bm->section == BD_SECTION_NONE) {
     char pa[PATHMAX];
     path_key(pa, p, "area");
     return fail(c, v, pa, "missing required key (required without beam.section)");
   }
-  return map_apply(c, p, shear_tab, NF(shear_tab), bm, &sn);
+  return map_apply(c, p, &shear_tab, bm, &sn);
 }
 
-static const fld tip_tab[] = {
-    BEAMF("mass", h_num, tip_mass, CN_NONNEG, 0, 0),
-    BEAMF("inertia", h_diag3, tip_inertia, CN_NONNEG, 0, 0),
-    BEAMF("force", h_vec3, tip_force, CN_ANY, 0, 0),
+static const fld tip_keys[] = {
+    {BEAM("mass", h_num, tip_mass), .cons = CN_NONNEG},
+    {BEAM("inertia", h_diag3, tip_inertia), .cons = CN_NONNEG},
+    {BEAM("force", h_vec3, tip_force)},
 };
+static const keytab tip_tab = {KEYS(tip_keys)};
 
 static const char *const mass_model_names[] = {"lumped", "distributed"};
-static int h_mass_model(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
-  int k;
-  UNUSED(f);
-  if (get_enum(c, v, p, mass_model_names, NF(mass_model_names), &k)) return 2;
-  ((bd_beam_spec *)b)->mass_distributed = k;
-  return 0;
-}
-
 static const char *const root_segment_names[] = {"smooth", "paper"};
-static int h_root_segment(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
-  int k;
-  UNUSED(f);
-  if (get_enum(c, v, p, root_segment_names, NF(root_segment_names), &k)) return 2;
-  ((bd_beam_spec *)b)->root_paper = k;
-  return 0;
-}
 
-static const fld beam_tab[] = {
-    {"model", h_model, 0, CN_ANY, 0, 0, NULL, 0},
-    BEAMF("links", h_links, links, CN_ANY, 0, 0), /* required without a deployment: h_beam */
-    BEAMF("segment_length", h_num, L, CN_POS, 0, ALWAYS),
-    BEAMF("rho", h_num, rho, CN_POS, 0, ALWAYS),
-    BEAMF("EI", h_num, EI, CN_NONNEG, 0, 0),
-    BEAMF("E", h_num, E, CN_POS, 0, 0),
-    {"section", h_section, 0, CN_ANY, 0, 0, NULL, 0}, /* before shear: it needs to know */
-    {"shear", h_shear, 0, CN_ANY, 0, 0, NULL, 0},
-    BEAMF("damping", h_num, damping, CN_NONNEG, 0, 0),
-    BEAMF("rayleigh_beta", h_num, beta, CN_NONNEG, 0, 0),
-    BEAMF("modes", h_modes, modes, CN_ANY, 0, 0),
-    {"tip", h_map, 0, CN_ANY, 0, 0, tip_tab, NF(tip_tab)},
-    {"mass_model", h_mass_model, 0, CN_ANY, 0, 0, NULL, 0},
-    {"root_segment", h_root_segment, 0, CN_ANY, 0, 0, NULL, 0},
+static const fld beam_keys[] = {
+    {.key = "model", .fn = h_model},
+    {BEAM("links", h_int, links), .lo = 1, .hi = MAXLINKS}, /* required without a deployment: h_beam */
+    {BEAM("segment_length", h_num, L), .cons = CN_POS, .req = ALWAYS},
+    {BEAM("rho", h_num, rho), .cons = CN_POS, .req = ALWAYS},
+    {BEAM("EI", h_num, EI), .cons = CN_NONNEG},
+    {BEAM("E", h_num, E), .cons = CN_POS},
+    {.key = "section", .fn = h_section}, /* before shear: it needs to know */
+    {.key = "shear", .fn = h_shear},
+    {BEAM("damping", h_num, damping), .cons = CN_NONNEG},
+    {BEAM("rayleigh_beta", h_num, beta), .cons = CN_NONNEG},
+    {BEAM("modes", h_int, modes), .lo = 1, .hi = BD_MAXMODES},
+    {.key = "tip", .fn = h_map, .sub = &tip_tab},
+    {BEAM("mass_model", h_enum, mass_distributed), ENUM(mass_model_names)},
+    {BEAM("root_segment", h_enum, root_paper), ENUM(root_segment_names)},
 };
+static const keytab beam_tab = {KEYS(beam_keys)};
 
 static int h_beam(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_beam_spec *bm = AT(b, f);
   char pk[PATHMAX];
   seen sn;
-  const int nf = NF(beam_tab);
   c->s->kind = BD_BEAM_PLANAR;
-  if (map_collect(c, v, p, beam_tab, nf, 1u, NULL, &sn)) return 2;
-  yaml_node_t *kl = seen_key(&sn, beam_tab, nf, "links");
+  if (map_collect(c, v, p, &beam_tab, 1u, NULL, &sn)) return 2;
+  yaml_node_t *kl = seen_key(&sn, &beam_tab, "links");
   path_key(pk, p, "links");
   if (kl && c->has_deploy)
     return fail(c, kl, pk,
@@ -1029,7 +1036,7 @@ static int h_beam(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
                 pk);
   if (!kl && !c->has_deploy)
     return fail(c, v, pk, "missing required key (required without a deployment)");
-  yaml_node_t *kei = seen_key(&sn, beam_tab, nf, "EI"), *ke = seen_key(&sn, beam_tab, nf, "E");
+  yaml_node_t *kei = seen_key(&sn, &beam_tab, "EI"), *ke = seen_key(&sn, &beam_tab, "E");
   if (kei && ke) {
     yaml_node_t *later = later_of(c, kei, ke);
     path_key(pk, p, later == ke ? "E" : "EI");
@@ -1039,11 +1046,11 @@ static int h_beam(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
     path_key(pk, p, "EI");
     return fail(c, v, pk, "missing required key (give 'EI', or 'E' with 'section')");
   }
-  if (ke && !seen_val(&sn, beam_tab, nf, "section")) {
+  if (ke && !seen_val(&sn, &beam_tab, "section")) {
     path_key(pk, p, "section");
     return fail(c, v, pk, "missing required key (required with 'E')");
   }
-  if (map_apply(c, p, beam_tab, nf, bm, &sn)) return 2;
+  if (map_apply(c, p, &beam_tab, bm, &sn)) return 2;
   if (!kei) bm->EI = -1;
   return 0;
 }
@@ -1099,20 +1106,20 @@ static int h_omegas(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
   return 0;
 }
 
-#define ROTF(key, fn, member, cons, app, req) \
-  {key, fn, offsetof(bd_rot_spec, member), cons, app, req, NULL, 0}
-static const fld rot_tab[] = {
-    {"type", NULL, 0, CN_ANY, 0, 0, NULL, 0},
-    ROTF("omega", h_vec3, omega, CN_ANY, V(RT_CONSTANT), V(RT_CONSTANT)),
-    ROTF("axis", h_dir3, omega, CN_ANY, V(RT_SPINUP) | V(RT_EQ26), 0),
-    ROTF("omega0", h_num, omega0, CN_ANY, V(RT_SPINUP), 0),
-    ROTF("omega1", h_num, omega1, CN_ANY, V(RT_SPINUP) | V(RT_EQ26), V(RT_SPINUP)),
-    ROTF("t0", h_num, t0, CN_ANY, V(RT_SPINUP), 0),
-    ROTF("t1", h_num, t1, CN_ANY, V(RT_SPINUP) | V(RT_EQ26), V(RT_SPINUP)),
-    ROTF("bias", h_vec3, bias, CN_ANY, V(RT_EQ26), 0),
-    ROTF("times", h_times, tab_t, CN_ANY, V(RT_TABLE), V(RT_TABLE)),
-    ROTF("omegas", h_omegas, tab_w, CN_ANY, V(RT_TABLE), V(RT_TABLE)), /* after times */
+#define ROT(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_rot_spec, m)
+static const fld rot_keys[] = {
+    {.key = "type"},
+    {ROT("omega", h_vec3, omega), .applies = V(RT_CONSTANT), .req = V(RT_CONSTANT)},
+    {ROT("axis", h_dir3, omega), .applies = V(RT_SPINUP) | V(RT_EQ26)},
+    {ROT("omega0", h_num, omega0), .applies = V(RT_SPINUP)},
+    {ROT("omega1", h_num, omega1), .applies = V(RT_SPINUP) | V(RT_EQ26), .req = V(RT_SPINUP)},
+    {ROT("t0", h_num, t0), .applies = V(RT_SPINUP)},
+    {ROT("t1", h_num, t1), .applies = V(RT_SPINUP) | V(RT_EQ26), .req = V(RT_SPINUP)},
+    {ROT("bias", h_vec3, bias), .applies = V(RT_EQ26)},
+    {ROT("times", h_times, tab_t), .applies = V(RT_TABLE), .req = V(RT_TABLE)},
+    {ROT("omegas", h_omegas, tab_w), .applies = V(RT_TABLE), .req = V(RT_TABLE)}, /* after times */
 };
+static const keytab rot_tab = {KEYS(rot_keys), VARIANTS("type", rot_names)};
 
 static int h_rotation(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_rot_spec *r = &c->s->rot;
@@ -1120,8 +1127,7 @@ static int h_rotation(cx *c, yaml_node_t *v, const char *p, void *b, const fld *
   int k;
   seen sn;
   UNUSED(b), UNUSED(f);
-  if (pick_variant(c, v, p, "type", rot_names, NF(rot_names), RT_NONE, &k)) return 2;
-  snprintf(vname, sizeof vname, "type %s", rot_names[k]);
+  if (pick_variant(c, v, p, &rot_tab, &k, vname, sizeof vname)) return 2;
   r->kind = rot_kinds[k];
   if (k == RT_SPINUP || k == RT_EQ26) {
     r->omega[0] = r->omega[1] = 0, r->omega[2] = 1; /* axis b3 */
@@ -1131,8 +1137,8 @@ static int h_rotation(cx *c, yaml_node_t *v, const char *p, void *b, const fld *
     r->t1 = 600;
     r->bias[0] = 0.001, r->bias[1] = r->bias[2] = 0;
   }
-  if (walk_map(c, v, p, rot_tab, NF(rot_tab), V(k), vname, r, &sn)) return 2;
-  yaml_node_t *t1 = seen_val(&sn, rot_tab, NF(rot_tab), "t1");
+  if (walk_map(c, v, p, &rot_tab, V(k), vname, r, &sn)) return 2;
+  yaml_node_t *t1 = seen_val(&sn, &rot_tab, "t1");
   path_key(pk, p, "t1");
   if (k == RT_SPINUP && !(r->t1 > r->t0))
     return fail(c, t1, pk, "expected a number > t0 (= %g), got %s", r->t0, got(t1, g, sizeof g));
@@ -1143,15 +1149,15 @@ static int h_rotation(cx *c, yaml_node_t *v, const char *p, void *b, const fld *
 
 static const char *const trans_names[] = {"none", "sine"};
 enum { TT_NONE = 0, TT_SINE };
-#define TRF(key, fn, member, cons, req) \
-  {key, fn, offsetof(bd_trans_spec, member), cons, V(TT_SINE), req, NULL, 0}
-static const fld trans_tab[] = {
-    {"type", NULL, 0, CN_ANY, 0, 0, NULL, 0},
-    TRF("direction", h_dir3, direction, CN_ANY, V(TT_SINE)),
-    TRF("amplitude", h_num, amplitude, CN_NONNEG, V(TT_SINE)),
-    TRF("frequency", h_num, frequency, CN_POS, V(TT_SINE)),
-    TRF("phase", h_num, phase, CN_ANY, 0),
+#define TRANS(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_trans_spec, m)
+static const fld trans_keys[] = {
+    {.key = "type"},
+    {TRANS("direction", h_dir3, direction), .applies = V(TT_SINE), .req = V(TT_SINE)},
+    {TRANS("amplitude", h_num, amplitude), .cons = CN_NONNEG, .applies = V(TT_SINE), .req = V(TT_SINE)},
+    {TRANS("frequency", h_num, frequency), .cons = CN_POS, .applies = V(TT_SINE), .req = V(TT_SINE)},
+    {TRANS("phase", h_num, phase), .applies = V(TT_SINE)},
 };
+static const keytab trans_tab = {KEYS(trans_keys), VARIANTS("type", trans_names)};
 
 static int h_translation(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_trans_spec *t = &c->s->trans;
@@ -1159,24 +1165,24 @@ static int h_translation(cx *c, yaml_node_t *v, const char *p, void *b, const fl
   int k;
   seen sn;
   UNUSED(b), UNUSED(f);
-  if (pick_variant(c, v, p, "type", trans_names, NF(trans_names), TT_NONE, &k)) return 2;
-  snprintf(vname, sizeof vname, "type %s", trans_names[k]);
+  if (pick_variant(c, v, p, &trans_tab, &k, vname, sizeof vname)) return 2;
   t->kind = k == TT_SINE ? BD_TRANS_SINE : BD_TRANS_NONE;
-  return walk_map(c, v, p, trans_tab, NF(trans_tab), V(k), vname, t, &sn);
+  return walk_map(c, v, p, &trans_tab, V(k), vname, t, &sn);
 }
 
-#define SF(key, fn, member, cons) {key, fn, offsetof(bd_spec, member), cons, 0, 0, NULL, 0}
-static const fld anchor_tab[] = {
-    SF("direction", h_dir3, anchor_dir, CN_ANY),
-    SF("d", h_num, anchor_d, CN_NONNEG),
+#define SPEC(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_spec, m)
+static const fld anchor_keys[] = {
+    {SPEC("direction", h_dir3, anchor_dir)},
+    {SPEC("d", h_num, anchor_d), .cons = CN_NONNEG},
 };
+static const keytab anchor_tab = {KEYS(anchor_keys)};
 
 /* base.anchor: d does not apply with a deployment (it follows from start_length). */
 static int h_anchor(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   seen sn;
   UNUSED(f);
-  if (map_collect(c, v, p, anchor_tab, NF(anchor_tab), 1u, NULL, &sn)) return 2;
-  yaml_node_t *kd = seen_key(&sn, anchor_tab, NF(anchor_tab), "d");
+  if (map_collect(c, v, p, &anchor_tab, 1u, NULL, &sn)) return 2;
+  yaml_node_t *kd = seen_key(&sn, &anchor_tab, "d");
   if (kd && c->has_deploy) {
     char pk[PATHMAX];
     path_key(pk, p, "d");
@@ -1184,15 +1190,16 @@ static int h_anchor(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
                 "key '%s' does not apply with a deployment (d follows from deployment.start_length)",
                 pk);
   }
-  return map_apply(c, p, anchor_tab, NF(anchor_tab), b, &sn);
+  return map_apply(c, p, &anchor_tab, b, &sn);
 }
 
-static const fld base_tab[] = {
-    {"rotation", h_rotation, 0, CN_ANY, 0, 0, NULL, 0},
-    {"translation", h_translation, 0, CN_ANY, 0, 0, NULL, 0},
-    {"anchor", h_anchor, 0, CN_ANY, 0, 0, NULL, 0},
-    SF("attitude", h_rot3, C_NB0, CN_ANY),
+static const fld base_keys[] = {
+    {.key = "rotation", .fn = h_rotation},
+    {.key = "translation", .fn = h_translation},
+    {.key = "anchor", .fn = h_anchor},
+    {SPEC("attitude", h_rot3, C_NB0)},
 };
+static const keytab base_tab = {KEYS(base_keys)};
 
 /* ----------------------------------------------------------- deployment --- */
 
@@ -1201,14 +1208,6 @@ static const bd_deploy_law law_kinds[] = {BD_DEPLOY_EQ20, BD_DEPLOY_EQ21, BD_DEP
                                           BD_DEPLOY_TABLE, BD_DEPLOY_FEEDBACK, BD_DEPLOY_PROFILE};
 enum { DL_EQ20 = 0, DL_EQ21, DL_CONSTANT, DL_TABLE, DL_FEEDBACK, DL_PROFILE };
 static const char *const mode_names[] = {"extrude", "retract"};
-
-static int h_mode(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
-  int k;
-  UNUSED(f);
-  if (get_enum(c, v, p, mode_names, NF(mode_names), &k)) return 2;
-  ((bd_deploy_spec *)b)->retract = k;
-  return 0;
-}
 
 static int h_clock_zero(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_deploy_spec *d = b;
@@ -1315,28 +1314,33 @@ static int h_accels(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
   return get_per_time(c, v, p, b, f->cons, &((bd_deploy_spec *)b)->tab_ldd);
 }
 
-#define DF(key, fn, member, cons, app, req) \
-  {key, fn, offsetof(bd_deploy_spec, member), cons, app, req, NULL, 0}
+#define DEPLOY(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_deploy_spec, m)
 #define DL_EQ (V(DL_EQ20) | V(DL_EQ21))
 #define DL_GIVEN (DL_EQ | V(DL_CONSTANT) | V(DL_TABLE)) /* start, final and mode given, not from samples */
-static const fld deploy_tab[] = {
-    {"law", NULL, 0, CN_ANY, 0, 0, NULL, 0}, /* required: pick_variant */
-    DF("mode", h_mode, retract, CN_ANY, DL_GIVEN, V(DL_CONSTANT) | V(DL_TABLE)),
-    DF("start_length", h_num, start_length, CN_POS, DL_GIVEN | V(DL_FEEDBACK), DL_GIVEN | V(DL_FEEDBACK)),
-    DF("final_length", h_num, final_length, CN_POS, DL_GIVEN, DL_GIVEN),
-    DF("v_max", h_num, v_max, CN_POS, DL_EQ, DL_EQ),
-    DF("t_max", h_num, t_max, CN_POS, DL_EQ, DL_EQ),
-    DF("clock_zero_length", h_clock_zero, clock_zero_length, CN_NONNEG, DL_EQ, 0),
-    DF("speed", h_num, speed, CN_POS, V(DL_CONSTANT), V(DL_CONSTANT)),
-    DF("times", h_dtimes, tab_t, CN_ANY, V(DL_TABLE) | V(DL_PROFILE), V(DL_TABLE) | V(DL_PROFILE)),
-    DF("speeds", h_speeds, tab_v, CN_NONNEG, V(DL_TABLE), V(DL_TABLE)), /* after times */
-    DF("start_rate", h_num, start_rate, CN_ANY, V(DL_FEEDBACK), 0),
-    DF("min_length", h_num, min_length, CN_POS, V(DL_FEEDBACK), 0),
-    DF("max_length", h_num, max_length, CN_POS, V(DL_FEEDBACK), 0),
-    DF("lengths", h_lengths, tab_l, CN_POS, V(DL_PROFILE), V(DL_PROFILE)), /* after times */
-    DF("rates", h_rates, tab_ld, CN_ANY, V(DL_PROFILE), V(DL_PROFILE)),    /* after lengths */
-    DF("accels", h_accels, tab_ldd, CN_ANY, V(DL_PROFILE), 0),
+static const fld deploy_keys[] = {
+    {.key = "law"}, /* required: pick_variant */
+    {DEPLOY("mode", h_enum, retract), ENUM(mode_names), .applies = DL_GIVEN,
+     .req = V(DL_CONSTANT) | V(DL_TABLE)},
+    {DEPLOY("start_length", h_num, start_length), .cons = CN_POS, .applies = DL_GIVEN | V(DL_FEEDBACK),
+     .req = DL_GIVEN | V(DL_FEEDBACK)},
+    {DEPLOY("final_length", h_num, final_length), .cons = CN_POS, .applies = DL_GIVEN, .req = DL_GIVEN},
+    {DEPLOY("v_max", h_num, v_max), .cons = CN_POS, .applies = DL_EQ, .req = DL_EQ},
+    {DEPLOY("t_max", h_num, t_max), .cons = CN_POS, .applies = DL_EQ, .req = DL_EQ},
+    {DEPLOY("clock_zero_length", h_clock_zero, clock_zero_length), .cons = CN_NONNEG, .applies = DL_EQ},
+    {DEPLOY("speed", h_num, speed), .cons = CN_POS, .applies = V(DL_CONSTANT), .req = V(DL_CONSTANT)},
+    {DEPLOY("times", h_dtimes, tab_t), .applies = V(DL_TABLE) | V(DL_PROFILE),
+     .req = V(DL_TABLE) | V(DL_PROFILE)},
+    {DEPLOY("speeds", h_speeds, tab_v), .cons = CN_NONNEG, .applies = V(DL_TABLE),
+     .req = V(DL_TABLE)}, /* after times */
+    {DEPLOY("start_rate", h_num, start_rate), .applies = V(DL_FEEDBACK)},
+    {DEPLOY("min_length", h_num, min_length), .cons = CN_POS, .applies = V(DL_FEEDBACK)},
+    {DEPLOY("max_length", h_num, max_length), .cons = CN_POS, .applies = V(DL_FEEDBACK)},
+    {DEPLOY("lengths", h_lengths, tab_l), .cons = CN_POS, .applies = V(DL_PROFILE),
+     .req = V(DL_PROFILE)}, /* after times */
+    {DEPLOY("rates", h_rates, tab_ld), .applies = V(DL_PROFILE), .req = V(DL_PROFILE)}, /* after lengths */
+    {DEPLOY("accels", h_accels, tab_ldd), .applies = V(DL_PROFILE)},
 };
+static const keytab deploy_tab = {KEYS(deploy_keys), VARIANTS("law", law_names), .required = 1};
 
 /* Law profile: the interpolant between the samples moves monotonically too
  * (to 1e-9 L, the events' tolerance); the error marks the larger rate of the
@@ -1347,7 +1351,7 @@ static int profile_monotone(cx *c, const char *p, const bd_deploy_spec *d, const
   if (!i) return 0;
   char g[96], pr[PATHMAX], pi[PATHMAX];
   int k = fabs(d->tab_ld[i]) >= fabs(d->tab_ld[i - 1]) ? i : i - 1;
-  yaml_node_t *nr = seen_val(sn, deploy_tab, NF(deploy_tab), "rates"), *it = seqitem(c, nr, (size_t)k);
+  yaml_node_t *nr = seen_val(sn, &deploy_tab, "rates"), *it = seqitem(c, nr, (size_t)k);
   path_key(pr, p, "rates");
   path_idx(pi, pr, (size_t)k);
   return fail(c, it, pi,
@@ -1382,10 +1386,9 @@ static void deploy_start(bd_spec *s) {
  * first moves inward from d = 0 (integrate.c). */
 static int feedback_range(cx *c, const char *p, const seen *sn, bd_spec *s) {
   bd_deploy_spec *d = &s->deploy;
-  const int nf = NF(deploy_tab);
   const double L = s->beam.L, lmax = (double)MAXLINKS * L;
   char pk[PATHMAX], g[96];
-  yaml_node_t *nmin = seen_val(sn, deploy_tab, nf, "min_length"), *nmax = seen_val(sn, deploy_tab, nf, "max_length");
+  yaml_node_t *nmin = seen_val(sn, &deploy_tab, "min_length"), *nmax = seen_val(sn, &deploy_tab, "max_length");
   if (!nmin) d->min_length = L;
   if (!nmax) d->max_length = d->start_length;
   path_key(pk, p, "min_length");
@@ -1414,12 +1417,10 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
   char vname[32], pk[PATHMAX], g[96];
   int k;
   seen sn;
-  const int nf = NF(deploy_tab);
   UNUSED(b), UNUSED(f);
   if (s->kind == BD_CHAIN) /* case_build catches this first */
     return fail(c, v, p, "key 'deployment' does not apply to a chain (deployment needs a beam)");
-  if (pick_variant(c, v, p, "law", law_names, NF(law_names), -1, &k)) return 2;
-  snprintf(vname, sizeof vname, "law %s", law_names[k]);
+  if (pick_variant(c, v, p, &deploy_tab, &k, vname, sizeof vname)) return 2;
   d->law = law_kinds[k];
   d->retract = k == DL_EQ21; /* eq20: extrude, eq21: retract unless `mode` says otherwise */
   if (k == DL_PROFILE) /* say why these do not apply */
@@ -1434,7 +1435,7 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
                       pk);
         }
     }
-  if (walk_map(c, v, p, deploy_tab, nf, V(k), vname, d, &sn)) return 2;
+  if (walk_map(c, v, p, &deploy_tab, V(k), vname, d, &sn)) return 2;
   if (k == DL_PROFILE) { /* the samples' own checks: h_lengths, h_rates */
     if (profile_monotone(c, p, d, &sn)) return 2;
     deploy_start(s);
@@ -1442,8 +1443,8 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
   }
   const double L = s->beam.L, lmax = (double)MAXLINKS * L;
   const char *mode = mode_names[d->retract];
-  yaml_node_t *ns = seen_val(&sn, deploy_tab, nf, "start_length");
-  yaml_node_t *nl = seen_val(&sn, deploy_tab, nf, "final_length");
+  yaml_node_t *ns = seen_val(&sn, &deploy_tab, "start_length");
+  yaml_node_t *nl = seen_val(&sn, &deploy_tab, "final_length");
   path_key(pk, p, "start_length");
   if (!(d->start_length >= L))
     return fail(c, ns, pk, "expected a number >= beam.segment_length (= %g: at least one link out), got %s",
@@ -1466,7 +1467,7 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
     return fail(c, nl, pk, "expected a number <= %g (%d links of beam.segment_length), got %s", lmax,
                 MAXLINKS, got(nl, g, sizeof g));
   if (d->has_clock_zero) {
-    yaml_node_t *nz = seen_val(&sn, deploy_tab, nf, "clock_zero_length");
+    yaml_node_t *nz = seen_val(&sn, &deploy_tab, "clock_zero_length");
     path_key(pk, p, "clock_zero_length");
     if (!d->retract && d->clock_zero_length > d->start_length)
       return fail(c, nz, pk, "expected a number from 0 to start_length (= %g) for mode %s, got %s",
@@ -1543,39 +1544,40 @@ static int h_probes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
   return 0;
 }
 
-#define RF(key, fn, member, cons, app) \
-  {key, fn, offsetof(bd_run_spec, member), cons, app, 0, NULL, 0}
-static const fld run_tab[] = {
-    RF("t_end", h_num, t_end, CN_POS, 0),
-    RF("hold", h_num, hold, CN_NONNEG, V(RV_DEPLOY)),
-    RF("output_interval", h_num, output_interval, CN_POS, 0),
-    RF("solver", h_solver, solver, CN_ANY, 0),
-    RF("rtol", h_num, rtol, CN_POS, 0),
-    RF("atol", h_num, atol, CN_POS, 0),
-    RF("max_step", h_num, max_step, CN_NONNEG, 0),
-    RF("max_steps", h_max_steps, max_steps, CN_ANY, 0),
-    RF("probes", h_probes, probe, CN_ANY, V(RV_BEAM) | V(RV_DEPLOY)),
-    RF("vtk_interval", h_num, vtk_interval, CN_NONNEG, V(RV_BEAM) | V(RV_DEPLOY)),
-    RF("frequencies", h_frequencies, frequencies, CN_ANY, V(RV_BEAM) | V(RV_DEPLOY)),
-    RF("t_start", h_num, t_start, CN_NONNEG, 0),
+#define RUN(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_run_spec, m)
+static const fld run_keys[] = {
+    {RUN("t_end", h_num, t_end), .cons = CN_POS},
+    {RUN("hold", h_num, hold), .cons = CN_NONNEG, .applies = V(RV_DEPLOY)},
+    {RUN("output_interval", h_num, output_interval), .cons = CN_POS},
+    {RUN("solver", h_solver, solver)},
+    {RUN("rtol", h_num, rtol), .cons = CN_POS},
+    {RUN("atol", h_num, atol), .cons = CN_POS},
+    {RUN("max_step", h_num, max_step), .cons = CN_NONNEG},
+    {RUN("max_steps", h_max_steps, max_steps)},
+    {RUN("probes", h_probes, probe), .applies = V(RV_BEAM) | V(RV_DEPLOY)},
+    {RUN("vtk_interval", h_num, vtk_interval), .cons = CN_NONNEG, .applies = V(RV_BEAM) | V(RV_DEPLOY)},
+    /* how many natural frequencies per row of frequencies.csv */
+    {RUN("frequencies", h_int, frequencies), .lo = 1, .hi = 64, .applies = V(RV_BEAM) | V(RV_DEPLOY)},
+    {RUN("t_start", h_num, t_start), .cons = CN_NONNEG},
 };
+/* its variants are what the case is (h_run picks one) */
+static const keytab run_tab = {KEYS(run_keys), VARIANTS(NULL, run_vnames)};
 
 /* run: everything optional; t_end stays -1 when absent (the `run` command
  * checks that a case without a deployment has one). */
 static int h_run(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_run_spec *r = AT(b, f);
-  const int nf = NF(run_tab);
   int k = c->s->kind == BD_CHAIN ? RV_CHAIN : c->has_deploy ? RV_DEPLOY : RV_BEAM;
   seen sn;
-  if (map_collect(c, v, p, run_tab, nf, V(k), run_vnames[k], &sn)) return 2;
-  yaml_node_t *kt = seen_key(&sn, run_tab, nf, "t_end"), *kh = seen_key(&sn, run_tab, nf, "hold");
+  if (map_collect(c, v, p, &run_tab, V(k), run_tab.variants[k], &sn)) return 2;
+  yaml_node_t *kt = seen_key(&sn, &run_tab, "t_end"), *kh = seen_key(&sn, &run_tab, "hold");
   if (kt && kh) {
     char pk[PATHMAX];
     yaml_node_t *later = later_of(c, kt, kh);
     path_key(pk, p, later == kh ? "hold" : "t_end");
     return fail(c, later, pk, "expected either 't_end' or 'hold', not both");
   }
-  return map_apply(c, p, run_tab, nf, r, &sn);
+  return map_apply(c, p, &run_tab, r, &sn);
 }
 
 /* -------------------------------------------------------------- control --- */
@@ -1585,17 +1587,17 @@ static int h_run(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
 
 static const char *const ctl_names[] = {"rate", "tension"};
 enum { CT_RATE = 0, CT_TENSION };
-#define CF(key, fn, member, cons, app, req) \
-  {key, fn, offsetof(bd_control_spec, member), cons, app, req, NULL, 0}
-static const fld ctl_dep_tab[] = {
-    {"type", NULL, 0, CN_ANY, 0, 0, NULL, 0}, /* required: pick_variant */
-    CF("target_length", h_num, target_length, CN_POS, 0, ALWAYS),
-    CF("length_gain", h_num, length_gain, CN_NONNEG, 0, ALWAYS),
-    CF("rate_gain", h_num, rate_gain, CN_NONNEG, 0, ALWAYS),
-    CF("rate_limit", h_num, rate_limit, CN_POS, 0, V(CT_RATE)),
-    CF("accel_limit", h_num, accel_limit, CN_POS, 0, 0),
-    CF("limit_gain", h_num, limit_gain, CN_POS, V(CT_TENSION), 0),
+#define CTL(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_control_spec, m)
+static const fld ctl_dep_keys[] = {
+    {.key = "type"}, /* required: pick_variant */
+    {CTL("target_length", h_num, target_length), .cons = CN_POS, .req = ALWAYS},
+    {CTL("length_gain", h_num, length_gain), .cons = CN_NONNEG, .req = ALWAYS},
+    {CTL("rate_gain", h_num, rate_gain), .cons = CN_NONNEG, .req = ALWAYS},
+    {CTL("rate_limit", h_num, rate_limit), .cons = CN_POS, .req = V(CT_RATE)},
+    {CTL("accel_limit", h_num, accel_limit), .cons = CN_POS},
+    {CTL("limit_gain", h_num, limit_gain), .cons = CN_POS, .applies = V(CT_TENSION)},
 };
+static const keytab ctl_dep_tab = {KEYS(ctl_dep_keys), VARIANTS("type", ctl_names), .required = 1};
 
 static int h_ctl_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_control_spec *k = b;
@@ -1604,14 +1606,13 @@ static int h_ctl_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const
   int t;
   seen sn;
   UNUSED(f);
-  if (pick_variant(c, v, p, "type", ctl_names, NF(ctl_names), -1, &t)) return 2;
-  snprintf(vname, sizeof vname, "type %s", ctl_names[t]);
+  if (pick_variant(c, v, p, &ctl_dep_tab, &t, vname, sizeof vname)) return 2;
   k->law = t == CT_RATE ? BD_CTL_RATE : BD_CTL_TENSION;
   k->limit_gain = 1.0;
-  if (walk_map(c, v, p, ctl_dep_tab, NF(ctl_dep_tab), V(t), vname, k, &sn)) return 2;
+  if (walk_map(c, v, p, &ctl_dep_tab, V(t), vname, k, &sn)) return 2;
   if (d->law != BD_DEPLOY_FEEDBACK)
     return fail(c, v, p, "expected deployment.law feedback with it (otherwise the length is prescribed)");
-  yaml_node_t *nt = seen_val(&sn, ctl_dep_tab, NF(ctl_dep_tab), "target_length");
+  yaml_node_t *nt = seen_val(&sn, &ctl_dep_tab, "target_length");
   path_key(pk, p, "target_length");
   if (k->target_length < d->min_length || k->target_length > d->max_length)
     return fail(c, nt, pk, "expected a number from deployment.min_length (= %g) to deployment.max_length (= %g), got %s",
@@ -1621,17 +1622,17 @@ static int h_ctl_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const
   return 0;
 }
 
-#define TF(key, member, req) {key, h_num, offsetof(bd_control_spec, member), CN_NONNEG, 0, req, NULL, 0}
-static const fld ctl_thr_tab[] = {
-    TF("kp", kp, ALWAYS),
-    TF("kd", kd, ALWAYS),
-    {"max_force", h_num, offsetof(bd_control_spec, max_force), CN_POS, 0, 0, NULL, 0},
+static const fld ctl_thr_keys[] = {
+    {CTL("kp", h_num, kp), .cons = CN_NONNEG, .req = ALWAYS},
+    {CTL("kd", h_num, kd), .cons = CN_NONNEG, .req = ALWAYS},
+    {CTL("max_force", h_num, max_force), .cons = CN_POS},
 };
+static const keytab ctl_thr_tab = {KEYS(ctl_thr_keys)};
 static int h_ctl_thruster(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   seen sn;
   UNUSED(f);
   ((bd_control_spec *)b)->thruster = 1;
-  return walk_map(c, v, p, ctl_thr_tab, NF(ctl_thr_tab), 1u, NULL, b, &sn);
+  return walk_map(c, v, p, &ctl_thr_tab, 1u, NULL, b, &sn);
 }
 
 /* a string of printable characters, at most cap - 1 of them */
@@ -1670,23 +1671,25 @@ static int h_plugin_params(cx *c, yaml_node_t *v, const char *p, void *b, const 
   k->nparam = (int)seqlen(v);
   return get_vecn(c, v, p, seqlen(v), CN_ANY, k->param);
 }
-static const fld ctl_plugin_tab[] = {
-    {"path", h_plugin_path, 0, CN_ANY, 0, ALWAYS, NULL, 0},
-    {"symbol", h_plugin_symbol, 0, CN_ANY, 0, ALWAYS, NULL, 0},
-    {"params", h_plugin_params, 0, CN_ANY, 0, 0, NULL, 0},
+static const fld ctl_plugin_keys[] = {
+    {.key = "path", .fn = h_plugin_path, .req = ALWAYS},
+    {.key = "symbol", .fn = h_plugin_symbol, .req = ALWAYS},
+    {.key = "params", .fn = h_plugin_params},
 };
+static const keytab ctl_plugin_tab = {KEYS(ctl_plugin_keys)};
 static int h_ctl_plugin(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   seen sn;
   UNUSED(f);
   ((bd_control_spec *)b)->plugin = 1;
-  return walk_map(c, v, p, ctl_plugin_tab, NF(ctl_plugin_tab), 1u, NULL, b, &sn);
+  return walk_map(c, v, p, &ctl_plugin_tab, 1u, NULL, b, &sn);
 }
 
-static const fld control_tab[] = {
-    {"deployment", h_ctl_deployment, 0, CN_ANY, 0, 0, NULL, 0},
-    {"thruster", h_ctl_thruster, 0, CN_ANY, 0, 0, NULL, 0},
-    {"plugin", h_ctl_plugin, 0, CN_ANY, 0, 0, NULL, 0},
+static const fld control_keys[] = {
+    {.key = "deployment", .fn = h_ctl_deployment},
+    {.key = "thruster", .fn = h_ctl_thruster},
+    {.key = "plugin", .fn = h_ctl_plugin},
 };
+static const keytab control_tab = {KEYS(control_keys)};
 
 static int h_control(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_spec *s = c->s;
@@ -1694,10 +1697,10 @@ static int h_control(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
   seen sn;
   UNUSED(b), UNUSED(f);
   if (s->kind == BD_CHAIN) return fail(c, v, p, "key 'control' does not apply to a chain (control needs a beam)");
-  if (map_collect(c, v, p, control_tab, NF(control_tab), 1u, NULL, &sn)) return 2;
-  yaml_node_t *kp = seen_key(&sn, control_tab, NF(control_tab), "plugin");
-  yaml_node_t *kdp = seen_key(&sn, control_tab, NF(control_tab), "deployment");
-  yaml_node_t *kt = seen_key(&sn, control_tab, NF(control_tab), "thruster");
+  if (map_collect(c, v, p, &control_tab, 1u, NULL, &sn)) return 2;
+  yaml_node_t *kp = seen_key(&sn, &control_tab, "plugin");
+  yaml_node_t *kdp = seen_key(&sn, &control_tab, "deployment");
+  yaml_node_t *kt = seen_key(&sn, &control_tab, "thruster");
   if (kp && (kdp || kt)) {
     yaml_node_t *other = kdp ? kdp : kt, *later = later_of(c, kp, other);
     char pk[PATHMAX];
@@ -1706,7 +1709,7 @@ static int h_control(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
                 "not both");
   }
   if (!kp && !kdp && !kt) return fail(c, v, p, "expected at least one of 'deployment', 'thruster', 'plugin'");
-  return map_apply(c, p, control_tab, NF(control_tab), k, &sn);
+  return map_apply(c, p, &control_tab, k, &sn);
 }
 
 /* -------------------------------------------------------------- initial --- */
@@ -1744,25 +1747,27 @@ static int h_u(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   UNUSED(b), UNUSED(f);
   return get_state(c, v, p, &c->s->u0, &c->s->nu0);
 }
-static const fld initial_tab[] = {
-    {"q", h_q, 0, CN_ANY, 0, 0, NULL, 0},
-    {"u", h_u, 0, CN_ANY, 0, 0, NULL, 0},
+static const fld initial_keys[] = {
+    {.key = "q", .fn = h_q},
+    {.key = "u", .fn = h_u},
 };
+static const keytab initial_tab = {KEYS(initial_keys)};
 
 /* ------------------------------------------------------------ the case --- */
 
-static const fld top_tab[] = {
-    SF("name", h_name, name, CN_ANY),
-    {"chain", h_map, 0, CN_ANY, 0, 0, chain_tab, NF(chain_tab)},
-    SF("beam", h_beam, beam, CN_ANY),
-    {"base", h_map, 0, CN_ANY, 0, 0, base_tab, NF(base_tab)},
-    SF("gravity", h_vec3, gravity, CN_ANY),
-    SF("deployment", h_deployment, deploy, CN_ANY), /* after beam: needs L */
-    SF("control", h_control, control, CN_ANY),      /* after deployment: its law */
-    SF("run", h_run, run, CN_ANY),                  /* after deployment: probes need the length */
-    {"initial", h_map, 0, CN_ANY, 0, 0, initial_tab, NF(initial_tab)}, /* last: needs the DOF */
-    {"reference", h_reference, 0, CN_ANY, 0, 0, NULL, 0},
+static const fld top_keys[] = {
+    {SPEC("name", h_name, name)},
+    {.key = "chain", .fn = h_map, .sub = &chain_tab},
+    {SPEC("beam", h_beam, beam)},
+    {.key = "base", .fn = h_map, .sub = &base_tab},
+    {SPEC("gravity", h_vec3, gravity)},
+    {SPEC("deployment", h_deployment, deploy)}, /* after beam: needs L */
+    {SPEC("control", h_control, control)},      /* after deployment: its law */
+    {SPEC("run", h_run, run)},                  /* after deployment: probes need the length */
+    {.key = "initial", .fn = h_map, .sub = &initial_tab}, /* last: needs the DOF */
+    {.key = "reference", .fn = h_reference},
 };
+static const keytab top_tab = {KEYS(top_keys)};
 
 /* Default name: the file's basename without .yaml / .yml. */
 static void default_name(const char *path, char *name, size_t cap) {
@@ -1784,7 +1789,6 @@ static int case_build(cx *c) {
   yaml_node_t *root = yaml_document_get_root_node(c->doc);
   char g[96];
   seen sn;
-  const int nf = NF(top_tab);
   if (!root || (is_scalar(root) && root->data.scalar.length == 0)) {
     yaml_mark_t m = {0, 0, 0};
     return fail_mark(c, &m, NULL, "expected a YAML mapping at top level");
@@ -1792,8 +1796,8 @@ static int case_build(cx *c) {
   if (!is_map(root))
     return fail(c, root, NULL, "expected a YAML mapping at top level, got %s", got(root, g, sizeof g));
   default_name(c->file, s->name, sizeof s->name);
-  if (map_collect(c, root, "", top_tab, nf, 1u, NULL, &sn)) return 2;
-  yaml_node_t *kc = seen_key(&sn, top_tab, nf, "chain"), *kb = seen_key(&sn, top_tab, nf, "beam");
+  if (map_collect(c, root, "", &top_tab, 1u, NULL, &sn)) return 2;
+  yaml_node_t *kc = seen_key(&sn, &top_tab, "chain"), *kb = seen_key(&sn, &top_tab, "beam");
   if (kc && kb) {
     yaml_node_t *later = later_of(c, kc, kb);
     return fail(c, later, later == kb ? "beam" : "chain",
@@ -1801,12 +1805,12 @@ static int case_build(cx *c) {
   }
   if (!kc && !kb)
     return fail(c, root, "chain", "missing required key (give exactly one of 'chain' or 'beam')");
-  yaml_node_t *kd = seen_key(&sn, top_tab, nf, "deployment");
+  yaml_node_t *kd = seen_key(&sn, &top_tab, "deployment");
   if (kd && kc)
     return fail(c, kd, "deployment",
                 "key 'deployment' does not apply to a chain (deployment needs a beam)");
   c->has_deploy = kd != NULL;
-  if (map_apply(c, "", top_tab, nf, s, &sn)) return 2;
+  if (map_apply(c, "", &top_tab, s, &sn)) return 2;
   /* cross-section checks */
   if (s->deploy.law == BD_DEPLOY_FEEDBACK && s->control.law == BD_CTL_NONE && !s->control.plugin)
     return fail(c, bd_case_find(c->doc, "deployment.law"), "deployment.law",
