@@ -1222,22 +1222,6 @@ static int h_dtimes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
   return get_times(c, v, p, 1, &d->tab_t, &d->ntab);
 }
 
-/* One speed >= 0 per time (after times), not all zero. */
-static int h_speeds(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
-  bd_deploy_spec *d = b;
-  char g[96];
-  if (!is_seq(v) || seqlen(v) != (size_t)d->ntab)
-    return fail(c, v, p, "expected a list of %d numbers%s (one per time), got %s", d->ntab,
-                cons_text[f->cons], got(v, g, sizeof g));
-  d->tab_v = malloc((size_t)d->ntab * sizeof *d->tab_v);
-  if (!d->tab_v) return fail_mark(c, NULL, NULL, "out of memory");
-  if (get_vecn(c, v, p, seqlen(v), f->cons, d->tab_v)) return 2;
-  double vmax = 0;
-  for (int i = 0; i < d->ntab; i++) vmax = fmax(vmax, d->tab_v[i]);
-  if (!(vmax > 0)) return fail(c, v, p, "expected at least one speed > 0, got all zero");
-  return 0;
-}
-
 /* A list of numbers, one per time (after times), into a new array *x. */
 static int get_per_time(cx *c, yaml_node_t *v, const char *p, const bd_deploy_spec *d, int cons, double **x) {
   char g[96];
@@ -1247,6 +1231,29 @@ static int get_per_time(cx *c, yaml_node_t *v, const char *p, const bd_deploy_sp
   *x = malloc((size_t)d->ntab * sizeof **x);
   if (!*x) return fail_mark(c, NULL, NULL, "out of memory");
   return get_vecn(c, v, p, seqlen(v), cons, *x);
+}
+
+/* Law table: one speed >= 0 per time (after times), not all zero. */
+static int h_speeds(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_deploy_spec *d = b;
+  if (get_per_time(c, v, p, d, f->cons, &d->tab_v)) return 2;
+  double vmax = 0;
+  for (int i = 0; i < d->ntab; i++) vmax = fmax(vmax, d->tab_v[i]);
+  if (!(vmax > 0)) return fail(c, v, p, "expected at least one speed > 0, got all zero");
+  return 0;
+}
+
+/* The limits of every deployed length: at least one link out, at most
+ * MAXLINKS links (the messages; the checks stay with their keys). */
+static int fail_short(cx *c, const yaml_node_t *n, const char *path, double L) {
+  char g[96];
+  return fail(c, n, path, "expected a number >= beam.segment_length (= %g: at least one link out), got %s", L,
+              got(n, g, sizeof g));
+}
+static int fail_long(cx *c, const yaml_node_t *n, const char *path, double lmax) {
+  char g[96];
+  return fail(c, n, path, "expected a number <= %g (%d links of beam.segment_length), got %s", lmax, MAXLINKS,
+              got(n, g, sizeof g));
 }
 
 /* Law profile: l at each time.  They give the mode (retract: the last below
@@ -1262,12 +1269,8 @@ static int h_lengths(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
   for (int i = 0; i < n; i++) {
     yaml_node_t *it = seqitem(c, v, (size_t)i);
     path_idx(pi, p, (size_t)i);
-    if (!(d->tab_l[i] >= L))
-      return fail(c, it, pi, "expected a number >= beam.segment_length (= %g: at least one link out), got %s", L,
-                  got(it, g, sizeof g));
-    if (d->tab_l[i] > lmax)
-      return fail(c, it, pi, "expected a number <= %g (%d links of beam.segment_length), got %s", lmax, MAXLINKS,
-                  got(it, g, sizeof g));
+    if (!(d->tab_l[i] >= L)) return fail_short(c, it, pi, L);
+    if (d->tab_l[i] > lmax) return fail_long(c, it, pi, lmax);
   }
   if (l1 == l0) {
     yaml_node_t *it = seqitem(c, v, (size_t)(n - 1));
@@ -1392,9 +1395,7 @@ static int feedback_range(cx *c, const char *p, const seen *sn, bd_spec *s) {
   if (!nmin) d->min_length = L;
   if (!nmax) d->max_length = d->start_length;
   path_key(pk, p, "min_length");
-  if (nmin && !(d->min_length >= L))
-    return fail(c, nmin, pk, "expected a number >= beam.segment_length (= %g: at least one link out), got %s", L,
-                got(nmin, g, sizeof g));
+  if (nmin && !(d->min_length >= L)) return fail_short(c, nmin, pk, L);
   if (nmin && !(d->min_length <= d->start_length))
     return fail(c, nmin, pk, "expected a number <= start_length (= %g), got %s", d->start_length,
                 got(nmin, g, sizeof g));
@@ -1402,9 +1403,7 @@ static int feedback_range(cx *c, const char *p, const seen *sn, bd_spec *s) {
   if (nmax && !(d->max_length >= d->start_length))
     return fail(c, nmax, pk, "expected a number >= start_length (= %g), got %s", d->start_length,
                 got(nmax, g, sizeof g));
-  if (nmax && d->max_length > lmax)
-    return fail(c, nmax, pk, "expected a number <= %g (%d links of beam.segment_length), got %s", lmax,
-                MAXLINKS, got(nmax, g, sizeof g));
+  if (nmax && d->max_length > lmax) return fail_long(c, nmax, pk, lmax);
   d->retract = 0;
   d->final_length = d->start_length;
   deploy_start(s);
@@ -1446,26 +1445,18 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
   yaml_node_t *ns = seen_val(&sn, &deploy_tab, "start_length");
   yaml_node_t *nl = seen_val(&sn, &deploy_tab, "final_length");
   path_key(pk, p, "start_length");
-  if (!(d->start_length >= L))
-    return fail(c, ns, pk, "expected a number >= beam.segment_length (= %g: at least one link out), got %s",
-                L, got(ns, g, sizeof g));
-  if (d->start_length > lmax)
-    return fail(c, ns, pk, "expected a number <= %g (%d links of beam.segment_length), got %s", lmax,
-                MAXLINKS, got(ns, g, sizeof g));
+  if (!(d->start_length >= L)) return fail_short(c, ns, pk, L);
+  if (d->start_length > lmax) return fail_long(c, ns, pk, lmax);
   if (k == DL_FEEDBACK) return feedback_range(c, p, &sn, s);
   path_key(pk, p, "final_length");
   if (!d->retract && !(d->final_length > d->start_length))
     return fail(c, nl, pk, "expected a number > start_length (= %g) for mode %s, got %s",
                 d->start_length, mode, got(nl, g, sizeof g));
-  if (d->retract && !(d->final_length >= L))
-    return fail(c, nl, pk, "expected a number >= beam.segment_length (= %g: at least one link out), got %s",
-                L, got(nl, g, sizeof g));
+  if (d->retract && !(d->final_length >= L)) return fail_short(c, nl, pk, L);
   if (d->retract && !(d->final_length < d->start_length))
     return fail(c, nl, pk, "expected a number < start_length (= %g) for mode %s, got %s",
                 d->start_length, mode, got(nl, g, sizeof g));
-  if (d->final_length > lmax)
-    return fail(c, nl, pk, "expected a number <= %g (%d links of beam.segment_length), got %s", lmax,
-                MAXLINKS, got(nl, g, sizeof g));
+  if (d->final_length > lmax) return fail_long(c, nl, pk, lmax);
   if (d->has_clock_zero) {
     yaml_node_t *nz = seen_val(&sn, &deploy_tab, "clock_zero_length");
     path_key(pk, p, "clock_zero_length");
@@ -1581,9 +1572,9 @@ static int h_run(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
 }
 
 /* -------------------------------------------------------------- control --- */
-/* control (issue 13, docs/theory.md 12): deployment (the l'' law of
- * deployment.law feedback), thruster (a PD law on the tip), or plugin (a
- * user function returning both). */
+/* control (docs/theory.md 12): deployment (the l'' law of deployment.law
+ * feedback, 12.2), thruster (a PD law on the tip, 12.3), or plugin (a user
+ * function returning both, 12.4). */
 
 static const char *const ctl_names[] = {"rate", "tension"};
 enum { CT_RATE = 0, CT_TENSION };
@@ -2545,30 +2536,29 @@ static int load_set(const char *path, const char *buf, size_t len, const char *c
   return 0;
 }
 
-int bd_case_read_buffer(const char *name, const char *buf, size_t len, const char *const *sets, int nsets,
-                        bd_spec *s, char *err, size_t errlen) {
+/* A case (the file path, or buf: its text, named path in messages) with the
+ * overrides applied, into s. */
+static int read_case(const char *path, const char *buf, size_t len, const char *const *sets, int nsets,
+                     bd_spec *s, char *err, size_t errlen) {
   yaml_document_t doc;
   graft gr;
   if (err && errlen) err[0] = 0;
   bd_spec_init(s);
-  if (load_set(name, buf ? buf : "", buf ? len : 0, sets, nsets, &doc, &gr, err, errlen)) return 2;
-  int rc = from_doc(&doc, name, &gr, s, err, errlen);
+  if (load_set(path, buf, len, sets, nsets, &doc, &gr, err, errlen)) return 2;
+  int rc = from_doc(&doc, path, &gr, s, err, errlen);
   yaml_document_delete(&doc);
   free(gr.first);
   return rc;
 }
 
+int bd_case_read_buffer(const char *name, const char *buf, size_t len, const char *const *sets, int nsets,
+                        bd_spec *s, char *err, size_t errlen) {
+  return read_case(name, buf ? buf : "", buf ? len : 0, sets, nsets, s, err, errlen);
+}
+
 int bd_case_read_set(const char *path, const char *const *sets, int nsets, bd_spec *s, char *err,
                      size_t errlen) {
-  yaml_document_t doc;
-  graft gr;
-  if (err && errlen) err[0] = 0;
-  bd_spec_init(s);
-  if (load_set(path, NULL, 0, sets, nsets, &doc, &gr, err, errlen)) return 2;
-  int rc = from_doc(&doc, path, &gr, s, err, errlen);
-  yaml_document_delete(&doc);
-  free(gr.first);
-  return rc;
+  return read_case(path, NULL, 0, sets, nsets, s, err, errlen);
 }
 
 int bd_case_read(const char *path, bd_spec *s, char *err, size_t errlen) {
