@@ -302,114 +302,22 @@ static int parse_number(const yaml_node_t *n, double *x) {
   return bd_parse_number(sval(n), n->data.scalar.length, x);
 }
 
-/* Physically meaningful ranges (docs/case-format.md, Limits), by key path
- * with list indices dropped: a nonzero value must have lo <= |x| <= hi (the
- * sign and whether 0 is allowed are the key's own rule).  They exclude values
- * no real boom, tether or base has and that make the run meaningless
- * (rho = 1e-300, rtol = 1e308), not merely unusual ones. */
+/* Physically meaningful ranges (docs/case-format.md, Limits), one per
+ * number key, in its table entry: a nonzero value must have lo <= |x| <= hi
+ * (the sign and whether 0 is allowed are the key's own rule, cons), every
+ * number of a list alike.  They exclude values no real boom, tether or base
+ * has and that make the run meaningless (rho = 1e-300, rtol = 1e308), not
+ * merely unusual ones.  hi == 0: no range. */
 typedef struct range {
-  const char *path;
   double lo, hi;
   const char *unit;
 } range;
-static const range ranges[] = {
-    {"gravity", 0, 1e4, "m/s^2"},
-    {"chain.bodies.mass", 1e-9, 1e9, "kg"},
-    {"chain.bodies.inertia", 0, 1e12, "kg m^2"},
-    {"chain.bodies.r1", 0, 1e4, "m"},
-    {"chain.bodies.r2", 0, 1e4, "m"},
-    {"chain.bodies.stiffness", 0, 1e12, "N m/rad"},
-    {"chain.bodies.damping", 0, 1e12, "N m s/rad"},
-    {"chain.bodies.rest", 0, 1e3, "rad"},
-    {"chain.bodies.force", 0, 1e9, "N"},
-    {"chain.bodies.torque", 0, 1e9, "N m"},
-    {"beam.segment_length", 1e-4, 1e3, "m"},
-    {"beam.rho", 1e-9, 1e5, "kg/m"},
-    {"beam.EI", 1e-12, 1e14, "N m^2"},
-    {"beam.E", 1, 1e13, "Pa"},
-    {"beam.section.diameter", 1e-6, 10, "m"},
-    {"beam.section.wall", 1e-7, 5, "m"},
-    {"beam.shear.kappa", 1e-3, 2, ""},
-    {"beam.shear.G", 1, 1e13, "Pa"},
-    {"beam.shear.area", 1e-12, 100, "m^2"},
-    {"beam.damping", 0, 1e12, "N m s/rad"},
-    {"beam.rayleigh_beta", 0, 1e3, "s"},
-    {"beam.tip.mass", 1e-9, 1e9, "kg"},
-    {"beam.tip.inertia", 0, 1e12, "kg m^2"},
-    {"beam.tip.force", 0, 1e9, "N"},
-    {"base.rotation.omega", 0, 1e3, "rad/s"},
-    {"base.rotation.omega0", 0, 1e3, "rad/s"},
-    {"base.rotation.omega1", 0, 1e3, "rad/s"},
-    {"base.rotation.t0", 0, 1e9, "s"},
-    {"base.rotation.t1", 0, 1e9, "s"},
-    {"base.rotation.bias", 0, 1e3, "rad/s"},
-    {"base.rotation.times", 0, 1e9, "s"},
-    {"base.rotation.omegas", 0, 1e3, "rad/s"},
-    {"base.translation.amplitude", 0, 1e3, "m"},
-    {"base.translation.frequency", 1e-9, 1e4, "Hz"},
-    {"base.translation.phase", 0, 1e3, "rad"},
-    {"base.anchor.d", 0, 1e3, "m"},
-    {"deployment.start_length", 1e-4, 1e6, "m"},
-    {"deployment.final_length", 1e-4, 1e6, "m"},
-    {"deployment.v_max", 1e-9, 1e3, "m/s"},
-    {"deployment.t_max", 1e-6, 1e9, "s"},
-    {"deployment.clock_zero_length", 0, 1e6, "m"},
-    {"deployment.speed", 1e-9, 1e3, "m/s"},
-    {"deployment.times", 0, 1e9, "s"},
-    {"deployment.speeds", 0, 1e3, "m/s"},
-    {"deployment.start_rate", 0, 1e3, "m/s"},
-    {"deployment.min_length", 1e-4, 1e6, "m"},
-    {"deployment.max_length", 1e-4, 1e6, "m"},
-    {"control.deployment.target_length", 1e-4, 1e6, "m"},
-    {"control.deployment.length_gain", 0, 1e9, ""},
-    {"control.deployment.rate_gain", 0, 1e9, ""},
-    {"control.deployment.rate_limit", 1e-9, 1e3, "m/s"},
-    {"control.deployment.accel_limit", 1e-9, 1e4, "m/s^2"},
-    {"control.deployment.limit_gain", 1e-6, 1e6, "1/s"},
-    {"control.thruster.kp", 0, 1e9, "N/m"},
-    {"control.thruster.kd", 0, 1e9, "N s/m"},
-    {"control.thruster.max_force", 1e-9, 1e9, "N"},
-    {"control.plugin.params", 0, 1e12, ""},
-    {"deployment.lengths", 1e-4, 1e6, "m"},
-    {"deployment.rates", 0, 1e3, "m/s"},
-    {"deployment.accels", 0, 1e4, "m/s^2"},
-    {"run.t_end", 1e-9, 1e9, "s"},
-    {"run.hold", 0, 1e9, "s"},
-    {"run.output_interval", 1e-9, 1e9, "s"},
-    {"run.rtol", 1e-15, 1e-2, ""},
-    {"run.atol", 1e-20, 1e-2, ""},
-    {"run.max_step", 1e-12, 1e9, "s"},
-    {"run.probes", 0, 1e6, "m"},
-    {"run.vtk_interval", 1e-6, 1e9, "s"},
-    {"run.t_start", 0, 1e9, "s"},
-    {"initial.q", 0, 1e3, "rad"},
-    {"initial.u", 0, 1e4, "rad/s"},
-};
 
-/* The range of a key path (list indices dropped), or NULL. */
-static const range *range_of(const char *path) {
-  char p[PATHMAX];
-  size_t j = 0;
-  for (const char *q = path; *q && j + 1 < sizeof p; q++) {
-    if (*q == '[') {
-      while (*q && *q != ']') q++;
-      if (!*q) break;
-      continue;
-    }
-    p[j++] = *q;
-  }
-  p[j] = 0;
-  for (size_t i = 0; i < sizeof ranges / sizeof ranges[0]; i++)
-    if (!strcmp(ranges[i].path, p)) return &ranges[i];
-  return NULL;
-}
-
-/* x against its key's range; cons: may it be 0, may it be negative. */
-static int range_check(cx *c, const yaml_node_t *n, const char *path, int cons, double x) {
-  const range *r = range_of(path);
+/* x against its key's range r (NULL: none); cons: may it be 0, may it be negative. */
+static int range_check(cx *c, const yaml_node_t *n, const char *path, int cons, const range *r, double x) {
   char g[96], u[24] = "";
-  if (!r || x == 0 || (fabs(x) >= r->lo && fabs(x) <= r->hi)) return 0;
-  if (*r->unit) snprintf(u, sizeof u, " %s", r->unit);
+  if (!r || r->hi == 0 || x == 0 || (fabs(x) >= r->lo && fabs(x) <= r->hi)) return 0;
+  if (r->unit && *r->unit) snprintf(u, sizeof u, " %s", r->unit);
   if (cons == CN_ANY && r->lo == 0)
     return fail(c, n, path, "expected a number from %g to %g%s, got %s", -r->hi, r->hi, u, got(n, g, sizeof g));
   if (cons == CN_ANY)
@@ -421,14 +329,14 @@ static int range_check(cx *c, const yaml_node_t *n, const char *path, int cons, 
   return fail(c, n, path, "expected a number from %g to %g%s, got %s", r->lo, r->hi, u, got(n, g, sizeof g));
 }
 
-static int get_number(cx *c, const yaml_node_t *n, const char *path, int cons, double *x) {
+static int get_number(cx *c, const yaml_node_t *n, const char *path, int cons, const range *r, double *x) {
   double d;
   char g[96];
   int pr = parse_number(n, &d);
   if (pr || !cons_ok(d, cons))
     return fail(c, n, path, "expected a number%s, got %s%s", cons_text[cons], got(n, g, sizeof g),
                 pr == -2 ? " (beyond the range of a double)" : "");
-  if (range_check(c, n, path, cons, d)) return 2;
+  if (range_check(c, n, path, cons, r, d)) return 2;
   *x = d;
   return 0;
 }
@@ -442,14 +350,15 @@ static int get_int(cx *c, const yaml_node_t *n, const char *path, int lo, int hi
   return 0;
 }
 
-static int get_vecn(cx *c, const yaml_node_t *n, const char *path, size_t k, int cons, double *out) {
+static int get_vecn(cx *c, const yaml_node_t *n, const char *path, size_t k, int cons, const range *r,
+                    double *out) {
   char g[96], p[PATHMAX];
   if (!is_seq(n) || seqlen(n) != k)
     return fail(c, n, path, "expected a list of %zu numbers%s, got %s", k, cons_text[cons],
                 got(n, g, sizeof g));
   for (size_t i = 0; i < k; i++) {
     path_idx(p, path, i);
-    if (get_number(c, seqitem(c, n, i), p, cons, &out[i])) return 2;
+    if (get_number(c, seqitem(c, n, i), p, cons, r, &out[i])) return 2;
   }
   return 0;
 }
@@ -457,7 +366,7 @@ static int get_vecn(cx *c, const yaml_node_t *n, const char *path, size_t k, int
 /* A nonzero vector, normalised. */
 static int get_dir3(cx *c, const yaml_node_t *n, const char *path, double out[3]) {
   double v[3], m = 0, r = 0;
-  if (get_vecn(c, n, path, 3, CN_ANY, v)) return 2;
+  if (get_vecn(c, n, path, 3, CN_ANY, NULL, v)) return 2;
   for (int i = 0; i < 3; i++) m = fmax(m, fabs(v[i]));
   if (m == 0) return fail(c, n, path, "expected a nonzero direction vector, got [0, 0, 0]");
   for (int i = 0; i < 3; i++) r += (v[i] / m) * (v[i] / m);
@@ -467,7 +376,7 @@ static int get_dir3(cx *c, const yaml_node_t *n, const char *path, double out[3]
 }
 
 /* A 3x3 nested list, row-major into m[9]. */
-static int get_mat3(cx *c, const yaml_node_t *n, const char *path, double m[9]) {
+static int get_mat3(cx *c, const yaml_node_t *n, const char *path, const range *lim, double m[9]) {
   char g[96], p[PATHMAX];
   if (!is_seq(n) || seqlen(n) != 3)
     return fail(c, n, path, "expected a 3x3 matrix (a list of 3 rows of 3 numbers), got %s",
@@ -477,7 +386,7 @@ static int get_mat3(cx *c, const yaml_node_t *n, const char *path, double m[9]) 
     yaml_node_t *row = seqitem(c, n, r);
     if (!is_seq(row) || seqlen(row) != 3)
       return fail(c, row, p, "expected a matrix row of 3 numbers, got %s", got(row, g, sizeof g));
-    if (get_vecn(c, row, p, 3, CN_ANY, m + 3 * r)) return 2;
+    if (get_vecn(c, row, p, 3, CN_ANY, lim, m + 3 * r)) return 2;
   }
   return 0;
 }
@@ -490,7 +399,7 @@ static double det3(const double a[9]) {
 /* A proper rotation matrix: C C^T = I and det C = +1 within ROT_TOL. */
 static int get_rot3(cx *c, const yaml_node_t *n, const char *path, double out[9]) {
   double m[9], e = 0;
-  if (get_mat3(c, n, path, m)) return 2;
+  if (get_mat3(c, n, path, NULL, m)) return 2;
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) {
       double d = (i == j) ? -1.0 : 0.0;
@@ -522,11 +431,11 @@ static double eig_min_sym3(const double a[9]) {
 
 /* Central inertia: principal [I1, I2, I3] (each >= 0) or a symmetric positive
  * semidefinite 3x3 nested list. */
-static int get_inertia(cx *c, const yaml_node_t *n, const char *path, double I[9]) {
+static int get_inertia(cx *c, const yaml_node_t *n, const char *path, const range *r, double I[9]) {
   char g[96];
   if (is_seq(n) && seqlen(n) == 3 && !is_seq(seqitem(c, n, 0))) {
     double d[3];
-    if (get_vecn(c, n, path, 3, CN_NONNEG, d)) return 2;
+    if (get_vecn(c, n, path, 3, CN_NONNEG, r, d)) return 2;
     memset(I, 0, 9 * sizeof *I);
     I[0] = d[0], I[4] = d[1], I[8] = d[2];
     return 0;
@@ -535,7 +444,7 @@ static int get_inertia(cx *c, const yaml_node_t *n, const char *path, double I[9
     return fail(c, n, path, "expected principal moments [I1, I2, I3] or a 3x3 matrix, got %s",
                 got(n, g, sizeof g));
   double m[9], s = 0;
-  if (get_mat3(c, n, path, m)) return 2;
+  if (get_mat3(c, n, path, r, m)) return 2;
   for (int i = 0; i < 9; i++) s = fmax(s, fabs(m[i]));
   for (int i = 0; i < 3; i++)
     for (int j = i + 1; j < 3; j++)
@@ -592,6 +501,7 @@ struct fld {
   const char *const *names; /* h_enum: the values allowed, the index stored as an int */
   int nnames;
   int lo, hi;               /* h_int: the integers allowed */
+  range lim;                /* numbers: the range (hi == 0: none) */
 };
 
 /* A mapping's keys; with variants, their names (bit 1u << index) and the key
@@ -610,6 +520,7 @@ struct keytab {
 #define AT(base, f) ((void *)((char *)(base) + (f)->off))
 #define KEYS(list) .f = (list), .n = NF(list)
 #define ENUM(list) .names = (list), .nnames = NF(list)
+#define RANGE(lo, hi, unit) .lim = {(lo), (hi), (unit)}
 #define VARIANTS(key, list) .selector = (key), .variants = (list), .nvariants = NF(list)
 
 typedef struct seen {
@@ -711,10 +622,10 @@ static int pick_variant(cx *c, yaml_node_t *map, const char *path, const keytab 
 #define UNUSED(x) (void)(x)
 
 static int h_num(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
-  return get_number(c, v, p, f->cons, (double *)AT(b, f));
+  return get_number(c, v, p, f->cons, &f->lim, (double *)AT(b, f));
 }
 static int h_vec3(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
-  return get_vecn(c, v, p, 3, f->cons, (double *)AT(b, f));
+  return get_vecn(c, v, p, 3, f->cons, &f->lim, (double *)AT(b, f));
 }
 static int h_dir3(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   return get_dir3(c, v, p, (double *)AT(b, f));
@@ -723,7 +634,7 @@ static int h_rot3(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   return get_rot3(c, v, p, (double *)AT(b, f));
 }
 static int h_inertia(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
-  return get_inertia(c, v, p, (double *)AT(b, f));
+  return get_inertia(c, v, p, &f->lim, (double *)AT(b, f));
 }
 /* A scalar for all three, or a list of 3 (f->cons applies to each). */
 static int h_diag3(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
@@ -734,11 +645,11 @@ static int h_diag3(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
     if (parse_number(v, &x) || !cons_ok(x, f->cons))
       return fail(c, v, p, "expected a number%s or a list of 3, got %s", cons_text[f->cons],
                   got(v, g, sizeof g));
-    if (range_check(c, v, p, f->cons, x)) return 2;
+    if (range_check(c, v, p, f->cons, &f->lim, x)) return 2;
     d[0] = d[1] = d[2] = x;
     return 0;
   }
-  return get_vecn(c, v, p, 3, f->cons, d);
+  return get_vecn(c, v, p, 3, f->cons, &f->lim, d);
 }
 /* A nested mapping described entirely by f->sub (same base pointer). */
 static int h_map(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
@@ -801,9 +712,9 @@ static int h_peraxis(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
   bd_body_spec *B = b;
   double *d = AT(b, f), x;
   char g[96];
-  if (is_seq(v) && seqlen(v) == (size_t)B->ndof) return get_vecn(c, v, p, seqlen(v), f->cons, d);
+  if (is_seq(v) && seqlen(v) == (size_t)B->ndof) return get_vecn(c, v, p, seqlen(v), f->cons, &f->lim, d);
   if (is_scalar(v) && !parse_number(v, &x) && cons_ok(x, f->cons)) {
-    if (range_check(c, v, p, f->cons, x)) return 2;
+    if (range_check(c, v, p, f->cons, &f->lim, x)) return 2;
     for (int i = 0; i < B->ndof; i++) d[i] = x;
     return 0;
   }
@@ -813,18 +724,18 @@ static int h_peraxis(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
 
 #define BODY(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_body_spec, m)
 static const fld body_keys[] = {
-    {BODY("mass", h_num, mass), .cons = CN_NONNEG},
-    {BODY("inertia", h_inertia, inertia)},
-    {BODY("r1", h_vec3, r1)},
-    {BODY("r2", h_vec3, r2)},
+    {BODY("mass", h_num, mass), .cons = CN_NONNEG, RANGE(1e-9, 1e9, "kg")},
+    {BODY("inertia", h_inertia, inertia), RANGE(0, 1e12, "kg m^2")},
+    {BODY("r1", h_vec3, r1), RANGE(0, 1e4, "m")},
+    {BODY("r2", h_vec3, r2), RANGE(0, 1e4, "m")},
     {BODY("C0", h_rot3, C0)},
     {BODY("axis", h_axis, axis)},
     {BODY("axes", h_axes, axis)},
-    {BODY("stiffness", h_peraxis, stiffness), .cons = CN_NONNEG},
-    {BODY("damping", h_peraxis, damping), .cons = CN_NONNEG},
-    {BODY("rest", h_peraxis, rest)},
-    {BODY("force", h_vec3, force)},
-    {BODY("torque", h_vec3, torque)},
+    {BODY("stiffness", h_peraxis, stiffness), .cons = CN_NONNEG, RANGE(0, 1e12, "N m/rad")},
+    {BODY("damping", h_peraxis, damping), .cons = CN_NONNEG, RANGE(0, 1e12, "N m s/rad")},
+    {BODY("rest", h_peraxis, rest), RANGE(0, 1e3, "rad")},
+    {BODY("force", h_vec3, force), RANGE(0, 1e9, "N")},
+    {BODY("torque", h_vec3, torque), RANGE(0, 1e9, "N m")},
 };
 static const keytab body_tab = {KEYS(body_keys)};
 
@@ -951,8 +862,9 @@ enum { SH_TUBE = 0, SH_SOLID = 1 };
 #define BEAM(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_beam_spec, m)
 static const fld section_keys[] = {
     {.key = "shape", .req = ALWAYS},
-    {BEAM("diameter", h_num, diameter), .cons = CN_POS, .req = ALWAYS},
-    {BEAM("wall", h_num, wall), .cons = CN_POS, .applies = V(SH_TUBE), .req = V(SH_TUBE)},
+    {BEAM("diameter", h_num, diameter), .cons = CN_POS, .req = ALWAYS, RANGE(1e-6, 10, "m")},
+    {BEAM("wall", h_num, wall), .cons = CN_POS, .applies = V(SH_TUBE), .req = V(SH_TUBE),
+     RANGE(1e-7, 5, "m")},
 };
 static const keytab section_tab = {KEYS(section_keys), VARIANTS("shape", shape_names), .required = 1};
 
@@ -975,9 +887,9 @@ static int h_section(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
 }
 
 static const fld shear_keys[] = {
-    {BEAM("kappa", h_num, kappa), .cons = CN_POS, .req = ALWAYS},
-    {BEAM("G", h_num, G), .cons = CN_POS, .req = ALWAYS},
-    {BEAM("area", h_num, area), .cons = CN_POS},
+    {BEAM("kappa", h_num, kappa), .cons = CN_POS, .req = ALWAYS, RANGE(1e-3, 2, "")},
+    {BEAM("G", h_num, G), .cons = CN_POS, .req = ALWAYS, RANGE(1, 1e13, "Pa")},
+    {BEAM("area", h_num, area), .cons = CN_POS, RANGE(1e-12, 100, "m^2")},
 };
 static const keytab shear_tab = {KEYS(shear_keys)};
 
@@ -995,9 +907,9 @@ static int h_shear(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
 }
 
 static const fld tip_keys[] = {
-    {BEAM("mass", h_num, tip_mass), .cons = CN_NONNEG},
-    {BEAM("inertia", h_diag3, tip_inertia), .cons = CN_NONNEG},
-    {BEAM("force", h_vec3, tip_force)},
+    {BEAM("mass", h_num, tip_mass), .cons = CN_NONNEG, RANGE(1e-9, 1e9, "kg")},
+    {BEAM("inertia", h_diag3, tip_inertia), .cons = CN_NONNEG, RANGE(0, 1e12, "kg m^2")},
+    {BEAM("force", h_vec3, tip_force), RANGE(0, 1e9, "N")},
 };
 static const keytab tip_tab = {KEYS(tip_keys)};
 
@@ -1007,14 +919,14 @@ static const char *const root_segment_names[] = {"smooth", "paper"};
 static const fld beam_keys[] = {
     {.key = "model", .fn = h_model},
     {BEAM("links", h_int, links), .lo = 1, .hi = MAXLINKS}, /* required without a deployment: h_beam */
-    {BEAM("segment_length", h_num, L), .cons = CN_POS, .req = ALWAYS},
-    {BEAM("rho", h_num, rho), .cons = CN_POS, .req = ALWAYS},
-    {BEAM("EI", h_num, EI), .cons = CN_NONNEG},
-    {BEAM("E", h_num, E), .cons = CN_POS},
+    {BEAM("segment_length", h_num, L), .cons = CN_POS, .req = ALWAYS, RANGE(1e-4, 1e3, "m")},
+    {BEAM("rho", h_num, rho), .cons = CN_POS, .req = ALWAYS, RANGE(1e-9, 1e5, "kg/m")},
+    {BEAM("EI", h_num, EI), .cons = CN_NONNEG, RANGE(1e-12, 1e14, "N m^2")},
+    {BEAM("E", h_num, E), .cons = CN_POS, RANGE(1, 1e13, "Pa")},
     {.key = "section", .fn = h_section}, /* before shear: it needs to know */
     {.key = "shear", .fn = h_shear},
-    {BEAM("damping", h_num, damping), .cons = CN_NONNEG},
-    {BEAM("rayleigh_beta", h_num, beta), .cons = CN_NONNEG},
+    {BEAM("damping", h_num, damping), .cons = CN_NONNEG, RANGE(0, 1e12, "N m s/rad")},
+    {BEAM("rayleigh_beta", h_num, beta), .cons = CN_NONNEG, RANGE(0, 1e3, "s")},
     {BEAM("modes", h_int, modes), .lo = 1, .hi = BD_MAXMODES},
     {.key = "tip", .fn = h_map, .sub = &tip_tab},
     {BEAM("mass_model", h_enum, mass_distributed), ENUM(mass_model_names)},
@@ -1065,7 +977,7 @@ enum { RT_NONE = 0, RT_CONSTANT, RT_SPINUP, RT_EQ26, RT_TABLE };
 /* A list of at least 2 strictly increasing times into a new array *t (*n of
  * them); nonneg_first: the first must be >= 0.  The error names the first
  * element out of order. */
-static int get_times(cx *c, yaml_node_t *v, const char *p, int nonneg_first, double **t, int *n) {
+static int get_times(cx *c, yaml_node_t *v, const char *p, int nonneg_first, const range *r, double **t, int *n) {
   char g[96], pi[PATHMAX];
   if (!is_seq(v) || seqlen(v) < 2)
     return fail(c, v, p, "expected a list of at least 2 times, got %s", got(v, g, sizeof g));
@@ -1076,7 +988,7 @@ static int get_times(cx *c, yaml_node_t *v, const char *p, int nonneg_first, dou
   for (size_t i = 0; i < k; i++) {
     yaml_node_t *it = seqitem(c, v, i);
     path_idx(pi, p, i);
-    if (get_number(c, it, pi, i == 0 && nonneg_first ? CN_NONNEG : CN_ANY, &(*t)[i])) return 2;
+    if (get_number(c, it, pi, i == 0 && nonneg_first ? CN_NONNEG : CN_ANY, r, &(*t)[i])) return 2;
     if (i > 0 && !((*t)[i] > (*t)[i - 1]))
       return fail(c, it, pi, "expected a time > %g (strictly increasing), got %s", (*t)[i - 1],
                   got(it, g, sizeof g));
@@ -1086,14 +998,12 @@ static int get_times(cx *c, yaml_node_t *v, const char *p, int nonneg_first, dou
 
 static int h_times(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_rot_spec *r = b;
-  UNUSED(f);
-  return get_times(c, v, p, 0, &r->tab_t, &r->ntab);
+  return get_times(c, v, p, 0, &f->lim, &r->tab_t, &r->ntab);
 }
 
 static int h_omegas(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_rot_spec *r = b;
   char g[96], pi[PATHMAX];
-  UNUSED(f);
   if (!is_seq(v) || seqlen(v) != (size_t)r->ntab)
     return fail(c, v, p, "expected a list of %d vectors (one per time), got %s", r->ntab,
                 got(v, g, sizeof g));
@@ -1101,7 +1011,7 @@ static int h_omegas(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
   if (!r->tab_w) return fail_mark(c, NULL, NULL, "out of memory");
   for (size_t i = 0; i < seqlen(v); i++) {
     path_idx(pi, p, i);
-    if (get_vecn(c, seqitem(c, v, i), pi, 3, CN_ANY, r->tab_w + 3 * i)) return 2;
+    if (get_vecn(c, seqitem(c, v, i), pi, 3, CN_ANY, &f->lim, r->tab_w + 3 * i)) return 2;
   }
   return 0;
 }
@@ -1109,15 +1019,17 @@ static int h_omegas(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
 #define ROT(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_rot_spec, m)
 static const fld rot_keys[] = {
     {.key = "type"},
-    {ROT("omega", h_vec3, omega), .applies = V(RT_CONSTANT), .req = V(RT_CONSTANT)},
+    {ROT("omega", h_vec3, omega), .applies = V(RT_CONSTANT), .req = V(RT_CONSTANT), RANGE(0, 1e3, "rad/s")},
     {ROT("axis", h_dir3, omega), .applies = V(RT_SPINUP) | V(RT_EQ26)},
-    {ROT("omega0", h_num, omega0), .applies = V(RT_SPINUP)},
-    {ROT("omega1", h_num, omega1), .applies = V(RT_SPINUP) | V(RT_EQ26), .req = V(RT_SPINUP)},
-    {ROT("t0", h_num, t0), .applies = V(RT_SPINUP)},
-    {ROT("t1", h_num, t1), .applies = V(RT_SPINUP) | V(RT_EQ26), .req = V(RT_SPINUP)},
-    {ROT("bias", h_vec3, bias), .applies = V(RT_EQ26)},
-    {ROT("times", h_times, tab_t), .applies = V(RT_TABLE), .req = V(RT_TABLE)},
-    {ROT("omegas", h_omegas, tab_w), .applies = V(RT_TABLE), .req = V(RT_TABLE)}, /* after times */
+    {ROT("omega0", h_num, omega0), .applies = V(RT_SPINUP), RANGE(0, 1e3, "rad/s")},
+    {ROT("omega1", h_num, omega1), .applies = V(RT_SPINUP) | V(RT_EQ26), .req = V(RT_SPINUP),
+     RANGE(0, 1e3, "rad/s")},
+    {ROT("t0", h_num, t0), .applies = V(RT_SPINUP), RANGE(0, 1e9, "s")},
+    {ROT("t1", h_num, t1), .applies = V(RT_SPINUP) | V(RT_EQ26), .req = V(RT_SPINUP), RANGE(0, 1e9, "s")},
+    {ROT("bias", h_vec3, bias), .applies = V(RT_EQ26), RANGE(0, 1e3, "rad/s")},
+    {ROT("times", h_times, tab_t), .applies = V(RT_TABLE), .req = V(RT_TABLE), RANGE(0, 1e9, "s")},
+    {ROT("omegas", h_omegas, tab_w), .applies = V(RT_TABLE), .req = V(RT_TABLE),
+     RANGE(0, 1e3, "rad/s")}, /* after times */
 };
 static const keytab rot_tab = {KEYS(rot_keys), VARIANTS("type", rot_names)};
 
@@ -1153,9 +1065,11 @@ enum { TT_NONE = 0, TT_SINE };
 static const fld trans_keys[] = {
     {.key = "type"},
     {TRANS("direction", h_dir3, direction), .applies = V(TT_SINE), .req = V(TT_SINE)},
-    {TRANS("amplitude", h_num, amplitude), .cons = CN_NONNEG, .applies = V(TT_SINE), .req = V(TT_SINE)},
-    {TRANS("frequency", h_num, frequency), .cons = CN_POS, .applies = V(TT_SINE), .req = V(TT_SINE)},
-    {TRANS("phase", h_num, phase), .applies = V(TT_SINE)},
+    {TRANS("amplitude", h_num, amplitude), .cons = CN_NONNEG, .applies = V(TT_SINE), .req = V(TT_SINE),
+     RANGE(0, 1e3, "m")},
+    {TRANS("frequency", h_num, frequency), .cons = CN_POS, .applies = V(TT_SINE), .req = V(TT_SINE),
+     RANGE(1e-9, 1e4, "Hz")},
+    {TRANS("phase", h_num, phase), .applies = V(TT_SINE), RANGE(0, 1e3, "rad")},
 };
 static const keytab trans_tab = {KEYS(trans_keys), VARIANTS("type", trans_names)};
 
@@ -1173,7 +1087,7 @@ static int h_translation(cx *c, yaml_node_t *v, const char *p, void *b, const fl
 #define SPEC(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_spec, m)
 static const fld anchor_keys[] = {
     {SPEC("direction", h_dir3, anchor_dir)},
-    {SPEC("d", h_num, anchor_d), .cons = CN_NONNEG},
+    {SPEC("d", h_num, anchor_d), .cons = CN_NONNEG, RANGE(0, 1e3, "m")},
 };
 static const keytab anchor_tab = {KEYS(anchor_keys)};
 
@@ -1211,32 +1125,32 @@ static const char *const mode_names[] = {"extrude", "retract"};
 
 static int h_clock_zero(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_deploy_spec *d = b;
-  if (get_number(c, v, p, f->cons, &d->clock_zero_length)) return 2;
+  if (get_number(c, v, p, f->cons, &f->lim, &d->clock_zero_length)) return 2;
   d->has_clock_zero = 1;
   return 0;
 }
 
 static int h_dtimes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_deploy_spec *d = b;
-  UNUSED(f);
-  return get_times(c, v, p, 1, &d->tab_t, &d->ntab);
+  return get_times(c, v, p, 1, &f->lim, &d->tab_t, &d->ntab);
 }
 
 /* A list of numbers, one per time (after times), into a new array *x. */
-static int get_per_time(cx *c, yaml_node_t *v, const char *p, const bd_deploy_spec *d, int cons, double **x) {
+static int get_per_time(cx *c, yaml_node_t *v, const char *p, const bd_deploy_spec *d, const fld *f, double **x) {
+  const int cons = f->cons;
   char g[96];
   if (!is_seq(v) || seqlen(v) != (size_t)d->ntab)
     return fail(c, v, p, "expected a list of %d numbers%s (one per time), got %s", d->ntab, cons_text[cons],
                 got(v, g, sizeof g));
   *x = malloc((size_t)d->ntab * sizeof **x);
   if (!*x) return fail_mark(c, NULL, NULL, "out of memory");
-  return get_vecn(c, v, p, seqlen(v), cons, *x);
+  return get_vecn(c, v, p, seqlen(v), cons, &f->lim, *x);
 }
 
 /* Law table: one speed >= 0 per time (after times), not all zero. */
 static int h_speeds(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_deploy_spec *d = b;
-  if (get_per_time(c, v, p, d, f->cons, &d->tab_v)) return 2;
+  if (get_per_time(c, v, p, d, f, &d->tab_v)) return 2;
   double vmax = 0;
   for (int i = 0; i < d->ntab; i++) vmax = fmax(vmax, d->tab_v[i]);
   if (!(vmax > 0)) return fail(c, v, p, "expected at least one speed > 0, got all zero");
@@ -1263,7 +1177,7 @@ static int h_lengths(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
   bd_deploy_spec *d = b;
   char g[96], pi[PATHMAX];
   const double L = c->s->beam.L, lmax = (double)MAXLINKS * L;
-  if (get_per_time(c, v, p, d, f->cons, &d->tab_l)) return 2;
+  if (get_per_time(c, v, p, d, f, &d->tab_l)) return 2;
   const int n = d->ntab;
   const double l0 = d->tab_l[0], l1 = d->tab_l[n - 1];
   for (int i = 0; i < n; i++) {
@@ -1300,7 +1214,7 @@ static int h_lengths(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
 static int h_rates(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_deploy_spec *d = b;
   char g[96], pi[PATHMAX];
-  if (get_per_time(c, v, p, d, f->cons, &d->tab_ld)) return 2;
+  if (get_per_time(c, v, p, d, f, &d->tab_ld)) return 2;
   for (int i = 0; i < d->ntab; i++)
     if (d->retract ? d->tab_ld[i] > 0 : d->tab_ld[i] < 0) {
       yaml_node_t *it = seqitem(c, v, (size_t)i);
@@ -1314,7 +1228,7 @@ static int h_rates(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
 
 /* Law profile: l'' at each time (optional: without it the interpolant is cubic). */
 static int h_accels(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
-  return get_per_time(c, v, p, b, f->cons, &((bd_deploy_spec *)b)->tab_ldd);
+  return get_per_time(c, v, p, b, f, &((bd_deploy_spec *)b)->tab_ldd);
 }
 
 #define DEPLOY(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_deploy_spec, m)
@@ -1325,23 +1239,29 @@ static const fld deploy_keys[] = {
     {DEPLOY("mode", h_enum, retract), ENUM(mode_names), .applies = DL_GIVEN,
      .req = V(DL_CONSTANT) | V(DL_TABLE)},
     {DEPLOY("start_length", h_num, start_length), .cons = CN_POS, .applies = DL_GIVEN | V(DL_FEEDBACK),
-     .req = DL_GIVEN | V(DL_FEEDBACK)},
-    {DEPLOY("final_length", h_num, final_length), .cons = CN_POS, .applies = DL_GIVEN, .req = DL_GIVEN},
-    {DEPLOY("v_max", h_num, v_max), .cons = CN_POS, .applies = DL_EQ, .req = DL_EQ},
-    {DEPLOY("t_max", h_num, t_max), .cons = CN_POS, .applies = DL_EQ, .req = DL_EQ},
-    {DEPLOY("clock_zero_length", h_clock_zero, clock_zero_length), .cons = CN_NONNEG, .applies = DL_EQ},
-    {DEPLOY("speed", h_num, speed), .cons = CN_POS, .applies = V(DL_CONSTANT), .req = V(DL_CONSTANT)},
+     .req = DL_GIVEN | V(DL_FEEDBACK), RANGE(1e-4, 1e6, "m")},
+    {DEPLOY("final_length", h_num, final_length), .cons = CN_POS, .applies = DL_GIVEN, .req = DL_GIVEN,
+     RANGE(1e-4, 1e6, "m")},
+    {DEPLOY("v_max", h_num, v_max), .cons = CN_POS, .applies = DL_EQ, .req = DL_EQ, RANGE(1e-9, 1e3, "m/s")},
+    {DEPLOY("t_max", h_num, t_max), .cons = CN_POS, .applies = DL_EQ, .req = DL_EQ, RANGE(1e-6, 1e9, "s")},
+    {DEPLOY("clock_zero_length", h_clock_zero, clock_zero_length), .cons = CN_NONNEG, .applies = DL_EQ,
+     RANGE(0, 1e6, "m")},
+    {DEPLOY("speed", h_num, speed), .cons = CN_POS, .applies = V(DL_CONSTANT), .req = V(DL_CONSTANT),
+     RANGE(1e-9, 1e3, "m/s")},
     {DEPLOY("times", h_dtimes, tab_t), .applies = V(DL_TABLE) | V(DL_PROFILE),
-     .req = V(DL_TABLE) | V(DL_PROFILE)},
+     .req = V(DL_TABLE) | V(DL_PROFILE), RANGE(0, 1e9, "s")},
     {DEPLOY("speeds", h_speeds, tab_v), .cons = CN_NONNEG, .applies = V(DL_TABLE),
-     .req = V(DL_TABLE)}, /* after times */
-    {DEPLOY("start_rate", h_num, start_rate), .applies = V(DL_FEEDBACK)},
-    {DEPLOY("min_length", h_num, min_length), .cons = CN_POS, .applies = V(DL_FEEDBACK)},
-    {DEPLOY("max_length", h_num, max_length), .cons = CN_POS, .applies = V(DL_FEEDBACK)},
+     .req = V(DL_TABLE), RANGE(0, 1e3, "m/s")}, /* after times */
+    {DEPLOY("start_rate", h_num, start_rate), .applies = V(DL_FEEDBACK), RANGE(0, 1e3, "m/s")},
+    {DEPLOY("min_length", h_num, min_length), .cons = CN_POS, .applies = V(DL_FEEDBACK),
+     RANGE(1e-4, 1e6, "m")},
+    {DEPLOY("max_length", h_num, max_length), .cons = CN_POS, .applies = V(DL_FEEDBACK),
+     RANGE(1e-4, 1e6, "m")},
     {DEPLOY("lengths", h_lengths, tab_l), .cons = CN_POS, .applies = V(DL_PROFILE),
-     .req = V(DL_PROFILE)}, /* after times */
-    {DEPLOY("rates", h_rates, tab_ld), .applies = V(DL_PROFILE), .req = V(DL_PROFILE)}, /* after lengths */
-    {DEPLOY("accels", h_accels, tab_ldd), .applies = V(DL_PROFILE)},
+     .req = V(DL_PROFILE), RANGE(1e-4, 1e6, "m")}, /* after times */
+    {DEPLOY("rates", h_rates, tab_ld), .applies = V(DL_PROFILE), .req = V(DL_PROFILE),
+     RANGE(0, 1e3, "m/s")}, /* after lengths */
+    {DEPLOY("accels", h_accels, tab_ldd), .applies = V(DL_PROFILE), RANGE(0, 1e4, "m/s^2")},
 };
 static const keytab deploy_tab = {KEYS(deploy_keys), VARIANTS("law", law_names), .required = 1};
 
@@ -1519,14 +1439,13 @@ static int h_probes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
   bd_run_spec *r = b;
   char g[96], pi[PATHMAX];
   double lmax = beam_lmax(c->s);
-  UNUSED(f);
   if (!is_seq(v) || seqlen(v) > BD_MAXPROBE)
     return fail(c, v, p, "expected a list of at most %d numbers >= 0 (m from the tip), got %s",
                 BD_MAXPROBE, got(v, g, sizeof g));
   for (size_t i = 0; i < seqlen(v); i++) {
     yaml_node_t *it = seqitem(c, v, i);
     path_idx(pi, p, i);
-    if (get_number(c, it, pi, CN_NONNEG, &r->probe[i])) return 2;
+    if (get_number(c, it, pi, CN_NONNEG, &f->lim, &r->probe[i])) return 2;
     if (r->probe[i] > lmax)
       return fail(c, it, pi, "expected a number from 0 to %g (the longest the beam gets), got %s",
                   lmax, got(it, g, sizeof g));
@@ -1537,19 +1456,20 @@ static int h_probes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
 
 #define RUN(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_run_spec, m)
 static const fld run_keys[] = {
-    {RUN("t_end", h_num, t_end), .cons = CN_POS},
-    {RUN("hold", h_num, hold), .cons = CN_NONNEG, .applies = V(RV_DEPLOY)},
-    {RUN("output_interval", h_num, output_interval), .cons = CN_POS},
+    {RUN("t_end", h_num, t_end), .cons = CN_POS, RANGE(1e-9, 1e9, "s")},
+    {RUN("hold", h_num, hold), .cons = CN_NONNEG, .applies = V(RV_DEPLOY), RANGE(0, 1e9, "s")},
+    {RUN("output_interval", h_num, output_interval), .cons = CN_POS, RANGE(1e-9, 1e9, "s")},
     {RUN("solver", h_solver, solver)},
-    {RUN("rtol", h_num, rtol), .cons = CN_POS},
-    {RUN("atol", h_num, atol), .cons = CN_POS},
-    {RUN("max_step", h_num, max_step), .cons = CN_NONNEG},
+    {RUN("rtol", h_num, rtol), .cons = CN_POS, RANGE(1e-15, 1e-2, "")},
+    {RUN("atol", h_num, atol), .cons = CN_POS, RANGE(1e-20, 1e-2, "")},
+    {RUN("max_step", h_num, max_step), .cons = CN_NONNEG, RANGE(1e-12, 1e9, "s")},
     {RUN("max_steps", h_max_steps, max_steps)},
-    {RUN("probes", h_probes, probe), .applies = V(RV_BEAM) | V(RV_DEPLOY)},
-    {RUN("vtk_interval", h_num, vtk_interval), .cons = CN_NONNEG, .applies = V(RV_BEAM) | V(RV_DEPLOY)},
+    {RUN("probes", h_probes, probe), .applies = V(RV_BEAM) | V(RV_DEPLOY), RANGE(0, 1e6, "m")},
+    {RUN("vtk_interval", h_num, vtk_interval), .cons = CN_NONNEG, .applies = V(RV_BEAM) | V(RV_DEPLOY),
+     RANGE(1e-6, 1e9, "s")},
     /* how many natural frequencies per row of frequencies.csv */
     {RUN("frequencies", h_int, frequencies), .lo = 1, .hi = 64, .applies = V(RV_BEAM) | V(RV_DEPLOY)},
-    {RUN("t_start", h_num, t_start), .cons = CN_NONNEG},
+    {RUN("t_start", h_num, t_start), .cons = CN_NONNEG, RANGE(0, 1e9, "s")},
 };
 /* its variants are what the case is (h_run picks one) */
 static const keytab run_tab = {KEYS(run_keys), VARIANTS(NULL, run_vnames)};
@@ -1581,12 +1501,12 @@ enum { CT_RATE = 0, CT_TENSION };
 #define CTL(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_control_spec, m)
 static const fld ctl_dep_keys[] = {
     {.key = "type"}, /* required: pick_variant */
-    {CTL("target_length", h_num, target_length), .cons = CN_POS, .req = ALWAYS},
-    {CTL("length_gain", h_num, length_gain), .cons = CN_NONNEG, .req = ALWAYS},
-    {CTL("rate_gain", h_num, rate_gain), .cons = CN_NONNEG, .req = ALWAYS},
-    {CTL("rate_limit", h_num, rate_limit), .cons = CN_POS, .req = V(CT_RATE)},
-    {CTL("accel_limit", h_num, accel_limit), .cons = CN_POS},
-    {CTL("limit_gain", h_num, limit_gain), .cons = CN_POS, .applies = V(CT_TENSION)},
+    {CTL("target_length", h_num, target_length), .cons = CN_POS, .req = ALWAYS, RANGE(1e-4, 1e6, "m")},
+    {CTL("length_gain", h_num, length_gain), .cons = CN_NONNEG, .req = ALWAYS, RANGE(0, 1e9, "")},
+    {CTL("rate_gain", h_num, rate_gain), .cons = CN_NONNEG, .req = ALWAYS, RANGE(0, 1e9, "")},
+    {CTL("rate_limit", h_num, rate_limit), .cons = CN_POS, .req = V(CT_RATE), RANGE(1e-9, 1e3, "m/s")},
+    {CTL("accel_limit", h_num, accel_limit), .cons = CN_POS, RANGE(1e-9, 1e4, "m/s^2")},
+    {CTL("limit_gain", h_num, limit_gain), .cons = CN_POS, .applies = V(CT_TENSION), RANGE(1e-6, 1e6, "1/s")},
 };
 static const keytab ctl_dep_tab = {KEYS(ctl_dep_keys), VARIANTS("type", ctl_names), .required = 1};
 
@@ -1614,9 +1534,9 @@ static int h_ctl_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const
 }
 
 static const fld ctl_thr_keys[] = {
-    {CTL("kp", h_num, kp), .cons = CN_NONNEG, .req = ALWAYS},
-    {CTL("kd", h_num, kd), .cons = CN_NONNEG, .req = ALWAYS},
-    {CTL("max_force", h_num, max_force), .cons = CN_POS},
+    {CTL("kp", h_num, kp), .cons = CN_NONNEG, .req = ALWAYS, RANGE(0, 1e9, "N/m")},
+    {CTL("kd", h_num, kd), .cons = CN_NONNEG, .req = ALWAYS, RANGE(0, 1e9, "N s/m")},
+    {CTL("max_force", h_num, max_force), .cons = CN_POS, RANGE(1e-9, 1e9, "N")},
 };
 static const keytab ctl_thr_tab = {KEYS(ctl_thr_keys)};
 static int h_ctl_thruster(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
@@ -1656,16 +1576,15 @@ static int h_plugin_symbol(cx *c, yaml_node_t *v, const char *p, void *b, const 
 static int h_plugin_params(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_control_spec *k = b;
   char g[96];
-  UNUSED(f);
   if (!is_seq(v) || seqlen(v) > BD_MAXPARAM)
     return fail(c, v, p, "expected a list of at most %d numbers, got %s", BD_MAXPARAM, got(v, g, sizeof g));
   k->nparam = (int)seqlen(v);
-  return get_vecn(c, v, p, seqlen(v), CN_ANY, k->param);
+  return get_vecn(c, v, p, seqlen(v), CN_ANY, &f->lim, k->param);
 }
 static const fld ctl_plugin_keys[] = {
     {.key = "path", .fn = h_plugin_path, .req = ALWAYS},
     {.key = "symbol", .fn = h_plugin_symbol, .req = ALWAYS},
-    {.key = "params", .fn = h_plugin_params},
+    {.key = "params", .fn = h_plugin_params, RANGE(0, 1e12, "")},
 };
 static const keytab ctl_plugin_tab = {KEYS(ctl_plugin_keys)};
 static int h_ctl_plugin(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
@@ -1715,7 +1634,7 @@ static int spec_ndof(const bd_spec *s) {
   return n;
 }
 
-static int get_state(cx *c, yaml_node_t *v, const char *p, double **x, int *nx) {
+static int get_state(cx *c, yaml_node_t *v, const char *p, const range *r, double **x, int *nx) {
   int n = spec_ndof(c->s);
   char g[96];
   /* a deploying beam: the chain at the run's start follows from the law (and
@@ -1728,19 +1647,19 @@ static int get_state(cx *c, yaml_node_t *v, const char *p, double **x, int *nx) 
   *x = calloc((size_t)n, sizeof **x);
   if (!*x) return fail_mark(c, NULL, NULL, "out of memory");
   *nx = n;
-  return get_vecn(c, v, p, (size_t)n, CN_ANY, *x);
+  return get_vecn(c, v, p, (size_t)n, CN_ANY, r, *x);
 }
 static int h_q(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
-  UNUSED(b), UNUSED(f);
-  return get_state(c, v, p, &c->s->q0, &c->s->nq0);
+  UNUSED(b);
+  return get_state(c, v, p, &f->lim, &c->s->q0, &c->s->nq0);
 }
 static int h_u(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
-  UNUSED(b), UNUSED(f);
-  return get_state(c, v, p, &c->s->u0, &c->s->nu0);
+  UNUSED(b);
+  return get_state(c, v, p, &f->lim, &c->s->u0, &c->s->nu0);
 }
 static const fld initial_keys[] = {
-    {.key = "q", .fn = h_q},
-    {.key = "u", .fn = h_u},
+    {.key = "q", .fn = h_q, RANGE(0, 1e3, "rad")},
+    {.key = "u", .fn = h_u, RANGE(0, 1e4, "rad/s")},
 };
 static const keytab initial_tab = {KEYS(initial_keys)};
 
@@ -1751,7 +1670,7 @@ static const fld top_keys[] = {
     {.key = "chain", .fn = h_map, .sub = &chain_tab},
     {SPEC("beam", h_beam, beam)},
     {.key = "base", .fn = h_map, .sub = &base_tab},
-    {SPEC("gravity", h_vec3, gravity)},
+    {SPEC("gravity", h_vec3, gravity), RANGE(0, 1e4, "m/s^2")},
     {SPEC("deployment", h_deployment, deploy)}, /* after beam: needs L */
     {SPEC("control", h_control, control)},      /* after deployment: its law */
     {SPEC("run", h_run, run)},                  /* after deployment: probes need the length */
