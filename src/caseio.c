@@ -280,23 +280,7 @@ static int cons_ok(double x, int cons) {
   return cons == CN_ANY || (cons == CN_NONNEG ? x >= 0 : x > 0);
 }
 
-/* The number rule (boomdyn.h): decimal notation, whole text, finite, in range. */
-int bd_parse_number(const char *text, size_t len, double *x) {
-  char buf[BD_NUMBER_MAXLEN + 1], *end;
-  if (!text || len == 0 || len > BD_NUMBER_MAXLEN) return -1;
-  for (size_t i = 0; i < len; i++)
-    if (!text[i] || !strchr("0123456789+-.eE", text[i])) return -1; /* no hex, inf, nan */
-  memcpy(buf, text, len);
-  buf[len] = 0;
-  errno = 0;
-  double d = strtod(buf, &end);
-  if (end != buf + len) return -1;
-  if (!isfinite(d) || errno == ERANGE) return -2;
-  *x = d;
-  return 0;
-}
-
-/* A plain (untagged, unquoted) scalar that follows the number rule. */
+/* A plain (untagged, unquoted) scalar that follows the number rule (number.c). */
 static int parse_number(const yaml_node_t *n, double *x) {
   if (!is_scalar(n) || n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) return -1;
   return bd_parse_number(sval(n), n->data.scalar.length, x);
