@@ -26,13 +26,13 @@
  *
  * bd_case_write_set emits the edited document (the case as run) as YAML.
  * bd_case_load, bd_case_from_doc and bd_case_find are not in boomdyn.h;
- * their prototypes are below.
+ * their prototypes are in caseio.h.
  *
  * Adding a key: one line in the mapping's table (a plain number, vector,
  * direction or rotation matrix needs no new code), plus a default in
  * bd_spec_init() or the parent handler, plus a row in docs/case-format.md.
  */
-#include "boomdyn.h"
+#include "caseio.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -46,231 +46,10 @@
 #include <sys/stat.h>
 #include <yaml.h>
 
-/* Candidates for boomdyn.h (with `struct yaml_document_s;` forward-declared). */
-int bd_case_load(const char *path, yaml_document_t *doc, char *err, size_t errlen);
-int bd_case_from_doc(yaml_document_t *doc, const char *path, bd_spec *s, char *err,
-                     size_t errlen);
-yaml_node_t *bd_case_find(yaml_document_t *doc, const char *dotted);
-
-#define PATHMAX 256      /* a dotted key path */
-#define MAXF 24          /* keys in one mapping table */
-#define MAXLINKS 1000000 /* beam.links upper bound (also the longest deployment, in links) */
-#define MAXSTEPS 2000000000L /* run.max_steps upper bound (fits a 32-bit long) */
 #define SNAP_TOL 1e-9    /* relative: a deployment length this close to a multiple of L is one */
 #define ROT_TOL 1e-9     /* C0 / attitude: orthonormality and det */
 #define INERTIA_TOL 1e-9 /* relative: symmetry and PSD of an inertia matrix */
 #define PI 3.14159265358979323846
-
-/* ------------------------------------------------------------ context --- */
-
-/* Command-line overrides applied to a document: the nodes that sets[k] added
- * have ids first[k] .. first[k + 1] - 1 (first[nsets]: one past the last
- * grafted node); every node below first[0] came from the file. */
-typedef struct graft {
-  const char *const *sets;
-  int nsets;
-  int *first; /* [nsets + 1] */
-} graft;
-
-typedef struct cx {
-  const char *file;
-  yaml_document_t *doc;
-  bd_spec *s;
-  char *err;
-  size_t errlen;
-  int has_deploy; /* the case has a top-level `deployment` (set before the values are read) */
-  const graft *gr; /* NULL: no overrides */
-} cx;
-
-#if defined(__GNUC__)
-#define PRINTF_LIKE(f, a) __attribute__((format(printf, f, a)))
-#else
-#define PRINTF_LIKE(f, a)
-#endif
-
-#define SETSHOW 160 /* characters of an override shown in a message */
-
-/* An override as shown in messages and comments: control characters as '?',
- * at most max characters (then "..."; max == 0: all). */
-static void set_text(const char *set, size_t max, char *buf, size_t len) {
-  size_t j = 0;
-  if (len == 0) return;
-  for (size_t i = 0; set[i] && j + 4 < len; i++) {
-    if (max && i == max) {
-      memcpy(buf + j, "...", 3);
-      j += 3;
-      break;
-    }
-    unsigned char ch = (unsigned char)set[i];
-    buf[j++] = (ch < 0x20 || ch == 0x7f) ? '?' : (char)ch;
-  }
-  buf[j] = 0;
-}
-
-/* The override that made node n, or -1 (a node of the file, or no node). */
-static int node_set(const cx *c, const yaml_node_t *n) {
-  if (!c->gr || !n || !c->doc || n < c->doc->nodes.start || n >= c->doc->nodes.top) return -1;
-  ptrdiff_t id = n - c->doc->nodes.start + 1;
-  if (id < c->gr->first[0]) return -1;
-  for (int k = 0; k < c->gr->nsets; k++)
-    if (id < c->gr->first[k + 1]) return k;
-  return -1;
-}
-
-/* Document order: grafted nodes come after the whole file, in override order. */
-static size_t node_pos(const cx *c, const yaml_node_t *n) {
-  if (node_set(c, n) >= 0) return SIZE_MAX / 2 + (size_t)(n - c->doc->nodes.start);
-  return n->start_mark.index;
-}
-/* The one of two nodes given later (for "not both" messages). */
-static yaml_node_t *later_of(const cx *c, yaml_node_t *a, yaml_node_t *b) {
-  return node_pos(c, b) > node_pos(c, a) ? b : a;
-}
-/* Where node n was given: "line L" or "--set KEY=VALUE". */
-static const char *node_where(const cx *c, const yaml_node_t *n, char *buf, size_t len) {
-  int k = node_set(c, n);
-  if (k >= 0) {
-    char t[SETSHOW + 8];
-    set_text(c->gr->sets[k], SETSHOW, t, sizeof t);
-    snprintf(buf, len, "--set %s", t);
-  } else {
-    snprintf(buf, len, "line %zu", n->start_mark.line + 1);
-  }
-  return buf;
-}
-
-/* FILE[:LINE:COL | : --set KEY=VALUE]: [PATH: ]MSG.  set >= 0: override set. */
-static int vfail(cx *c, const yaml_mark_t *m, int set, const char *path, const char *fmt, va_list ap) {
-  char msg[512], where[SETSHOW + 16] = "";
-  if (!c->err || c->errlen == 0) return 2;
-  vsnprintf(msg, sizeof msg, fmt, ap);
-  if (set >= 0 && c->gr) {
-    char t[SETSHOW + 8];
-    set_text(c->gr->sets[set] ? c->gr->sets[set] : "(null)", SETSHOW, t, sizeof t);
-    snprintf(where, sizeof where, ": --set %s", t);
-  } else if (m) {
-    snprintf(where, sizeof where, ":%zu:%zu", m->line + 1, m->column + 1);
-  }
-  if (path && *path)
-    snprintf(c->err, c->errlen, "%s%s: %s: %s", c->file, where, path, msg);
-  else
-    snprintf(c->err, c->errlen, "%s%s: %s", c->file, where, msg);
-  return 2;
-}
-
-static int fail_mark(cx *c, const yaml_mark_t *m, const char *path, const char *fmt, ...) PRINTF_LIKE(4, 5);
-static int fail_mark(cx *c, const yaml_mark_t *m, const char *path, const char *fmt, ...) {
-  va_list ap;
-  va_start(ap, fmt);
-  vfail(c, m, -1, path, fmt, ap);
-  va_end(ap);
-  return 2;
-}
-
-/* At node n (NULL: no position): its mark, or the override that made it. */
-static int fail_node(cx *c, const yaml_node_t *n, const char *path, const char *fmt, ...) PRINTF_LIKE(4, 5);
-static int fail_node(cx *c, const yaml_node_t *n, const char *path, const char *fmt, ...) {
-  va_list ap;
-  va_start(ap, fmt);
-  vfail(c, n ? &n->start_mark : NULL, node_set(c, n), path, fmt, ap);
-  va_end(ap);
-  return 2;
-}
-
-/* In override set (before its nodes exist). */
-static int fail_set(cx *c, int set, const char *path, const char *fmt, ...) PRINTF_LIKE(4, 5);
-static int fail_set(cx *c, int set, const char *path, const char *fmt, ...) {
-  va_list ap;
-  va_start(ap, fmt);
-  vfail(c, NULL, set, path, fmt, ap);
-  va_end(ap);
-  return 2;
-}
-
-#define fail(c, n, path, ...) fail_node((c), (n), (path), __VA_ARGS__)
-
-/* ------------------------------------------------------- node helpers --- */
-
-static yaml_node_t *nodeid(const cx *c, int id) { return yaml_document_get_node(c->doc, id); }
-static const char *sval(const yaml_node_t *n) { return (const char *)n->data.scalar.value; }
-static int is_scalar(const yaml_node_t *n) { return n && n->type == YAML_SCALAR_NODE; }
-static int is_seq(const yaml_node_t *n) { return n && n->type == YAML_SEQUENCE_NODE; }
-static int is_map(const yaml_node_t *n) { return n && n->type == YAML_MAPPING_NODE; }
-static size_t seqlen(const yaml_node_t *n) {
-  return (size_t)(n->data.sequence.items.top - n->data.sequence.items.start);
-}
-static yaml_node_t *seqitem(const cx *c, const yaml_node_t *n, size_t i) {
-  return nodeid(c, n->data.sequence.items.start[i]);
-}
-static int key_is(const yaml_node_t *k, const char *name, size_t len) {
-  return is_scalar(k) && k->data.scalar.length == len && memcmp(k->data.scalar.value, name, len) == 0;
-}
-/* First value of key `name` in mapping n (NULL: absent). */
-static yaml_node_t *map_lookup(const cx *c, const yaml_node_t *n, const char *name) {
-  for (yaml_node_pair_t *p = n->data.mapping.pairs.start; p < n->data.mapping.pairs.top; p++)
-    if (key_is(nodeid(c, p->key), name, strlen(name))) return nodeid(c, p->value);
-  return NULL;
-}
-
-/* Dotted paths: parent.key and parent[i] (silently cut at PATHMAX - 1). */
-static void path_cat(char *out, size_t *j, const char *t) {
-  while (*t && *j + 1 < PATHMAX) out[(*j)++] = *t++;
-  out[*j] = 0;
-}
-static void path_key(char *out, const char *parent, const char *key) {
-  size_t j = 0;
-  out[0] = 0;
-  if (parent && *parent) {
-    path_cat(out, &j, parent);
-    path_cat(out, &j, ".");
-  }
-  path_cat(out, &j, key);
-}
-static void path_idx(char *out, const char *parent, size_t i) {
-  char t[32];
-  size_t j = 0;
-  out[0] = 0;
-  snprintf(t, sizeof t, "[%zu]", i);
-  path_cat(out, &j, parent);
-  path_cat(out, &j, t);
-}
-
-/* A scalar's text, printable, one line, at most 40 characters shown. */
-static void scalar_text(const yaml_node_t *n, char *buf, size_t len) {
-  size_t j = 0, L = n->data.scalar.length;
-  const unsigned char *v = n->data.scalar.value;
-  for (size_t i = 0; i < L && j + 4 < len; i++) {
-    if (i == 40) {
-      memcpy(buf + j, "...", 3);
-      j += 3;
-      break;
-    }
-    buf[j++] = (v[i] < 0x20 || v[i] == 0x7f) ? '?' : (char)v[i];
-  }
-  buf[j] = 0;
-}
-
-/* "what we got", for the end of a message. */
-static const char *got(const yaml_node_t *n, char *buf, size_t len) {
-  char t[64];
-  if (!n) {
-    snprintf(buf, len, "nothing");
-  } else if (n->type == YAML_SCALAR_NODE) {
-    scalar_text(n, t, sizeof t);
-    if (n->data.scalar.style == YAML_PLAIN_SCALAR_STYLE)
-      snprintf(buf, len, "'%s'", t);
-    else
-      snprintf(buf, len, "a quoted string '%s'", t);
-  } else if (n->type == YAML_SEQUENCE_NODE) {
-    size_t k = seqlen(n);
-    snprintf(buf, len, "a list of %zu item%s", k, k == 1 ? "" : "s");
-  } else if (n->type == YAML_MAPPING_NODE) {
-    snprintf(buf, len, "a mapping");
-  } else {
-    snprintf(buf, len, "nothing");
-  }
-  return buf;
-}
 
 /* ---------------------------------------------------- value helpers --- */
 
@@ -303,14 +82,14 @@ static int range_check(cx *c, const yaml_node_t *n, const char *path, int cons, 
   if (!r || r->hi == 0 || x == 0 || (fabs(x) >= r->lo && fabs(x) <= r->hi)) return 0;
   if (r->unit && *r->unit) snprintf(u, sizeof u, " %s", r->unit);
   if (cons == CN_ANY && r->lo == 0)
-    return fail(c, n, path, "expected a number from %g to %g%s, got %s", -r->hi, r->hi, u, got(n, g, sizeof g));
+    return fail(c, n, path, "expected a number from %g to %g%s, got %s", -r->hi, r->hi, u, bd_got(n, g, sizeof g));
   if (cons == CN_ANY)
     return fail(c, n, path, "expected 0 or a number with %g <= |x| <= %g%s, got %s", r->lo, r->hi, u,
-                got(n, g, sizeof g));
+                bd_got(n, g, sizeof g));
   if (cons == CN_NONNEG && r->lo > 0)
     return fail(c, n, path, "expected 0 or a number from %g to %g%s, got %s", r->lo, r->hi, u,
-                got(n, g, sizeof g));
-  return fail(c, n, path, "expected a number from %g to %g%s, got %s", r->lo, r->hi, u, got(n, g, sizeof g));
+                bd_got(n, g, sizeof g));
+  return fail(c, n, path, "expected a number from %g to %g%s, got %s", r->lo, r->hi, u, bd_got(n, g, sizeof g));
 }
 
 static int get_number(cx *c, const yaml_node_t *n, const char *path, int cons, const range *r, double *x) {
@@ -318,7 +97,7 @@ static int get_number(cx *c, const yaml_node_t *n, const char *path, int cons, c
   char g[96];
   int pr = parse_number(n, &d);
   if (pr || !cons_ok(d, cons))
-    return fail(c, n, path, "expected a number%s, got %s%s", cons_text[cons], got(n, g, sizeof g),
+    return fail(c, n, path, "expected a number%s, got %s%s", cons_text[cons], bd_got(n, g, sizeof g),
                 pr == -2 ? " (beyond the range of a double)" : "");
   if (range_check(c, n, path, cons, r, d)) return 2;
   *x = d;
@@ -329,7 +108,7 @@ static int get_int(cx *c, const yaml_node_t *n, const char *path, int lo, int hi
   double d;
   char g[96];
   if (parse_number(n, &d) || d != floor(d) || d < lo || d > hi)
-    return fail(c, n, path, "expected an integer from %d to %d, got %s", lo, hi, got(n, g, sizeof g));
+    return fail(c, n, path, "expected an integer from %d to %d, got %s", lo, hi, bd_got(n, g, sizeof g));
   *x = (int)d;
   return 0;
 }
@@ -339,9 +118,9 @@ static int get_vecn(cx *c, const yaml_node_t *n, const char *path, size_t k, int
   char g[96], p[PATHMAX];
   if (!is_seq(n) || seqlen(n) != k)
     return fail(c, n, path, "expected a list of %zu numbers%s, got %s", k, cons_text[cons],
-                got(n, g, sizeof g));
+                bd_got(n, g, sizeof g));
   for (size_t i = 0; i < k; i++) {
-    path_idx(p, path, i);
+    bd_path_idx(p, path, i);
     if (get_number(c, seqitem(c, n, i), p, cons, r, &out[i])) return 2;
   }
   return 0;
@@ -364,12 +143,12 @@ static int get_mat3(cx *c, const yaml_node_t *n, const char *path, const range *
   char g[96], p[PATHMAX];
   if (!is_seq(n) || seqlen(n) != 3)
     return fail(c, n, path, "expected a 3x3 matrix (a list of 3 rows of 3 numbers), got %s",
-                got(n, g, sizeof g));
+                bd_got(n, g, sizeof g));
   for (size_t r = 0; r < 3; r++) {
-    path_idx(p, path, r);
+    bd_path_idx(p, path, r);
     yaml_node_t *row = seqitem(c, n, r);
     if (!is_seq(row) || seqlen(row) != 3)
-      return fail(c, row, p, "expected a matrix row of 3 numbers, got %s", got(row, g, sizeof g));
+      return fail(c, row, p, "expected a matrix row of 3 numbers, got %s", bd_got(row, g, sizeof g));
     if (get_vecn(c, row, p, 3, CN_ANY, lim, m + 3 * r)) return 2;
   }
   return 0;
@@ -426,7 +205,7 @@ static int get_inertia(cx *c, const yaml_node_t *n, const char *path, const rang
   }
   if (!is_seq(n) || seqlen(n) != 3)
     return fail(c, n, path, "expected principal moments [I1, I2, I3] or a 3x3 matrix, got %s",
-                got(n, g, sizeof g));
+                bd_got(n, g, sizeof g));
   double m[9], s = 0;
   if (get_mat3(c, n, path, r, m)) return 2;
   for (int i = 0; i < 9; i++) s = fmax(s, fabs(m[i]));
@@ -458,7 +237,7 @@ static int get_enum(cx *c, const yaml_node_t *n, const char *path, const char *c
     size_t l = strlen(list);
     snprintf(list + l, sizeof list - l, "%s%s", i == 0 ? "" : i == nn - 1 ? " or " : ", ", names[i]);
   }
-  return fail(c, n, path, "expected %s, got %s", list, got(n, g, sizeof g));
+  return fail(c, n, path, "expected %s, got %s", list, bd_got(n, g, sizeof g));
 }
 
 /* ------------------------------------------------------ the walker --- */
@@ -520,15 +299,15 @@ static int map_collect(cx *c, yaml_node_t *map, const char *path, const keytab *
   const fld *tab = t->f;
   const int nf = t->n;
   memset(sn, 0, sizeof *sn);
-  if (!is_map(map)) return fail(c, map, path, "expected a mapping, got %s", got(map, g, sizeof g));
+  if (!is_map(map)) return fail(c, map, path, "expected a mapping, got %s", bd_got(map, g, sizeof g));
   for (yaml_node_pair_t *pr = map->data.mapping.pairs.start; pr < map->data.mapping.pairs.top; pr++) {
     yaml_node_t *k = nodeid(c, pr->key), *v = nodeid(c, pr->value);
-    if (!is_scalar(k)) return fail(c, k, path, "expected a string key, got %s", got(k, g, sizeof g));
+    if (!is_scalar(k)) return fail(c, k, path, "expected a string key, got %s", bd_got(k, g, sizeof g));
     int i;
     for (i = 0; i < nf; i++)
       if (key_is(k, tab[i].key, strlen(tab[i].key))) break;
-    scalar_text(k, kt, sizeof kt);
-    path_key(p, path, kt);
+    bd_scalar_text(k, kt, sizeof kt);
+    bd_path_key(p, path, kt);
     if (i == nf) {
       char list[512] = "";
       for (int j = 0; j < nf; j++)
@@ -541,7 +320,7 @@ static int map_collect(cx *c, yaml_node_t *map, const char *path, const keytab *
     if (sn->key[i]) {
       char w[SETSHOW + 16];
       return fail(c, k, p, "duplicate key '%s' (first given at %s)", kt,
-                  node_where(c, sn->key[i], w, sizeof w));
+                  bd_node_where(c, sn->key[i], w, sizeof w));
     }
     if (!applies(&tab[i], variant))
       return fail(c, k, p, "key '%s' does not apply to %s", p, vname ? vname : "this case");
@@ -550,7 +329,7 @@ static int map_collect(cx *c, yaml_node_t *map, const char *path, const keytab *
   }
   for (int i = 0; i < nf; i++)
     if ((tab[i].req & variant) && !sn->val[i]) {
-      path_key(p, path, tab[i].key);
+      bd_path_key(p, path, tab[i].key);
       if (vname && tab[i].req != ALWAYS)
         return fail(c, map, p, "missing required key (required with %s)", vname);
       return fail(c, map, p, "missing required key");
@@ -563,7 +342,7 @@ static int map_apply(cx *c, const char *path, const keytab *t, void *base, const
   char p[PATHMAX];
   for (int i = 0; i < t->n; i++)
     if (sn->val[i] && t->f[i].fn) {
-      path_key(p, path, t->f[i].key);
+      bd_path_key(p, path, t->f[i].key);
       if (t->f[i].fn(c, sn->val[i], p, base, &t->f[i])) return 2;
     }
   return 0;
@@ -591,8 +370,8 @@ static yaml_node_t *seen_key(const seen *sn, const keytab *t, const char *key) {
 static int pick_variant(cx *c, yaml_node_t *map, const char *path, const keytab *t, int *idx, char *vname,
                         size_t vlen) {
   char g[96], p[PATHMAX];
-  if (!is_map(map)) return fail(c, map, path, "expected a mapping, got %s", got(map, g, sizeof g));
-  path_key(p, path, t->selector);
+  if (!is_map(map)) return fail(c, map, path, "expected a mapping, got %s", bd_got(map, g, sizeof g));
+  bd_path_key(p, path, t->selector);
   yaml_node_t *v = map_lookup(c, map, t->selector);
   if (!v && t->required) return fail(c, map, p, "missing required key");
   *idx = 0;
@@ -628,7 +407,7 @@ static int h_diag3(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
     char g[96];
     if (parse_number(v, &x) || !cons_ok(x, f->cons))
       return fail(c, v, p, "expected a number%s or a list of 3, got %s", cons_text[f->cons],
-                  got(v, g, sizeof g));
+                  bd_got(v, g, sizeof g));
     if (range_check(c, v, p, f->cons, &f->lim, x)) return 2;
     d[0] = d[1] = d[2] = x;
     return 0;
@@ -657,11 +436,11 @@ static int h_name(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   size_t cap = sizeof c->s->name - 1;
   if (!is_scalar(v) || v->data.scalar.length == 0 || v->data.scalar.length > cap ||
       strlen(sval(v)) != v->data.scalar.length)
-    return fail(c, v, p, "expected a string of 1 to %zu characters, got %s", cap, got(v, g, sizeof g));
+    return fail(c, v, p, "expected a string of 1 to %zu characters, got %s", cap, bd_got(v, g, sizeof g));
   for (const char *q = sval(v); *q; q++)
     if ((unsigned char)*q < 0x20 || *q == 0x7f || *q == '/')
       return fail(c, v, p, "expected a name without '/' or control characters, got %s",
-                  got(v, g, sizeof g));
+                  bd_got(v, g, sizeof g));
   memcpy(name, sval(v), v->data.scalar.length + 1);
   return 0;
 }
@@ -682,9 +461,9 @@ static int h_axes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   UNUSED(f);
   if (!is_seq(v) || seqlen(v) < 1 || seqlen(v) > BD_MAXHINGE)
     return fail(c, v, p, "expected a list of 1 to %d axis vectors, got %s", BD_MAXHINGE,
-                got(v, g, sizeof g));
+                bd_got(v, g, sizeof g));
   for (size_t i = 0; i < seqlen(v); i++) {
-    path_idx(pi, p, i);
+    bd_path_idx(pi, p, i);
     if (get_dir3(c, seqitem(c, v, i), pi, B->axis[i])) return 2;
   }
   B->ndof = (int)seqlen(v);
@@ -703,7 +482,7 @@ static int h_peraxis(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
     return 0;
   }
   return fail(c, v, p, "expected a number%s or a list of %d (one per axis), got %s",
-              cons_text[f->cons], B->ndof, got(v, g, sizeof g));
+              cons_text[f->cons], B->ndof, bd_got(v, g, sizeof g));
 }
 
 #define BODY(k, h, m) .key = (k), .fn = (h), .off = offsetof(bd_body_spec, m)
@@ -735,10 +514,10 @@ static int h_bodies(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
   char g[96], pi[PATHMAX];
   UNUSED(b), UNUSED(f);
   if (!is_seq(v) || seqlen(v) < 1)
-    return fail(c, v, p, "expected a non-empty list of bodies, got %s", got(v, g, sizeof g));
+    return fail(c, v, p, "expected a non-empty list of bodies, got %s", bd_got(v, g, sizeof g));
   size_t n = seqlen(v);
   s->body = calloc(n, sizeof *s->body);
-  if (!s->body) return fail_mark(c, NULL, NULL, "out of memory");
+  if (!s->body) return bd_fail_mark(c, NULL, NULL, "out of memory");
   s->nbody = (int)n;
   s->kind = BD_CHAIN;
   for (size_t i = 0; i < n; i++) {
@@ -746,11 +525,11 @@ static int h_bodies(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
     yaml_node_t *bn = seqitem(c, v, i);
     seen sn;
     body_defaults(B);
-    path_idx(pi, p, i);
+    bd_path_idx(pi, p, i);
     if (map_collect(c, bn, pi, &body_tab, 1u, NULL, &sn)) return 2;
     if (seen_val(&sn, &body_tab, "axis") && seen_val(&sn, &body_tab, "axes")) {
       char pk[PATHMAX];
-      path_key(pk, pi, "axes");
+      bd_path_key(pk, pi, "axes");
       return fail(c, seen_key(&sn, &body_tab, "axes"), pk,
                   "expected either 'axis' or 'axes', not both");
     }
@@ -772,11 +551,11 @@ static int h_ref_source(cx *c, yaml_node_t *v, const char *p, void *b, const fld
   char *dst = AT(b, f), g[96];
   size_t cap = sizeof ((bd_reference *)0)->source - 1;
   if (!is_scalar(v) || v->data.scalar.length > cap || strlen(sval(v)) != v->data.scalar.length)
-    return fail(c, v, p, "expected a string of at most %zu characters, got %s", cap, got(v, g, sizeof g));
+    return fail(c, v, p, "expected a string of at most %zu characters, got %s", cap, bd_got(v, g, sizeof g));
   for (const char *q = sval(v); *q; q++)
     if ((unsigned char)*q < 0x20 || *q == 0x7f || *q == '"' || *q == '\\')
       return fail(c, v, p, "expected text without quotes, backslashes or control characters, got %s",
-                  got(v, g, sizeof g));
+                  bd_got(v, g, sizeof g));
   memcpy(dst, sval(v), v->data.scalar.length + 1);
   return 0;
 }
@@ -798,24 +577,24 @@ static int h_reference(cx *c, yaml_node_t *v, const char *p, void *b, const fld 
   UNUSED(b), UNUSED(f);
   if (!is_seq(v) || seqlen(v) < 1 || seqlen(v) > BD_MAXREF)
     return fail(c, v, p, "expected a list of 1 to %d references ({quantity, at_length or at_time, value}), got %s",
-                BD_MAXREF, got(v, g, sizeof g));
+                BD_MAXREF, bd_got(v, g, sizeof g));
   s->nref = (int)seqlen(v);
   for (int i = 0; i < s->nref; i++) {
     bd_reference *R = &s->ref[i];
     yaml_node_t *rn = seqitem(c, v, (size_t)i);
     seen sn;
     memset(R, 0, sizeof *R);
-    path_idx(pi, p, (size_t)i);
+    bd_path_idx(pi, p, (size_t)i);
     if (map_collect(c, rn, pi, &ref_tab, 1u, NULL, &sn)) return 2;
     yaml_node_t *kl = seen_key(&sn, &ref_tab, "at_length"), *kt = seen_key(&sn, &ref_tab, "at_time");
     if ((kl != NULL) == (kt != NULL)) {
-      path_key(pk, pi, kl ? "at_time" : "at_length");
+      bd_path_key(pk, pi, kl ? "at_time" : "at_length");
       return fail(c, kl && kt ? kt : rn, pk, "expected exactly one of 'at_length' (m) and 'at_time' (s)");
     }
     const char *need[] = {"quantity", "value"};
     for (int k = 0; k < 2; k++)
       if (!seen_key(&sn, &ref_tab, need[k])) {
-        path_key(pk, pi, need[k]);
+        bd_path_key(pk, pi, need[k]);
         return fail(c, rn, pk, "expected a '%s' in each reference", need[k]);
       }
     if (map_apply(c, pi, &ref_tab, R, &sn)) return 2;
@@ -863,9 +642,9 @@ static int h_section(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
   if (walk_map(c, v, p, &section_tab, V(k), vname, bm, &sn)) return 2;
   if (k == SH_TUBE && bm->wall > bm->diameter / 2) {
     yaml_node_t *w = seen_val(&sn, &section_tab, "wall");
-    path_key(pw, p, "wall");
+    bd_path_key(pw, p, "wall");
     return fail(c, w, pw, "expected a number > 0 and <= diameter/2 (= %g), got %s", bm->diameter / 2,
-                got(w, g, sizeof g));
+                bd_got(w, g, sizeof g));
   }
   return 0;
 }
@@ -884,7 +663,7 @@ static int h_shear(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
   if (map_collect(c, v, p, &shear_tab, 1u, NULL, &sn)) return 2;
   if (!seen_val(&sn, &shear_tab, "area") && bm->section == BD_SECTION_NONE) {
     char pa[PATHMAX];
-    path_key(pa, p, "area");
+    bd_path_key(pa, p, "area");
     return fail(c, v, pa, "missing required key (required without beam.section)");
   }
   return map_apply(c, p, &shear_tab, bm, &sn);
@@ -925,7 +704,7 @@ static int h_beam(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   c->s->kind = BD_BEAM_PLANAR;
   if (map_collect(c, v, p, &beam_tab, 1u, NULL, &sn)) return 2;
   yaml_node_t *kl = seen_key(&sn, &beam_tab, "links");
-  path_key(pk, p, "links");
+  bd_path_key(pk, p, "links");
   if (kl && c->has_deploy)
     return fail(c, kl, pk,
                 "key '%s' does not apply with a deployment (n follows from deployment.start_length)",
@@ -934,16 +713,16 @@ static int h_beam(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
     return fail(c, v, pk, "missing required key (required without a deployment)");
   yaml_node_t *kei = seen_key(&sn, &beam_tab, "EI"), *ke = seen_key(&sn, &beam_tab, "E");
   if (kei && ke) {
-    yaml_node_t *later = later_of(c, kei, ke);
-    path_key(pk, p, later == ke ? "E" : "EI");
+    yaml_node_t *later = bd_later_of(c, kei, ke);
+    bd_path_key(pk, p, later == ke ? "E" : "EI");
     return fail(c, later, pk, "expected either 'EI' or 'E' (with 'section'), not both");
   }
   if (!kei && !ke) {
-    path_key(pk, p, "EI");
+    bd_path_key(pk, p, "EI");
     return fail(c, v, pk, "missing required key (give 'EI', or 'E' with 'section')");
   }
   if (ke && !seen_val(&sn, &beam_tab, "section")) {
-    path_key(pk, p, "section");
+    bd_path_key(pk, p, "section");
     return fail(c, v, pk, "missing required key (required with 'E')");
   }
   if (map_apply(c, p, &beam_tab, bm, &sn)) return 2;
@@ -964,18 +743,18 @@ enum { RT_NONE = 0, RT_CONSTANT, RT_SPINUP, RT_EQ26, RT_TABLE };
 static int get_times(cx *c, yaml_node_t *v, const char *p, int nonneg_first, const range *r, double **t, int *n) {
   char g[96], pi[PATHMAX];
   if (!is_seq(v) || seqlen(v) < 2)
-    return fail(c, v, p, "expected a list of at least 2 times, got %s", got(v, g, sizeof g));
+    return fail(c, v, p, "expected a list of at least 2 times, got %s", bd_got(v, g, sizeof g));
   size_t k = seqlen(v);
   *t = malloc(k * sizeof **t);
-  if (!*t) return fail_mark(c, NULL, NULL, "out of memory");
+  if (!*t) return bd_fail_mark(c, NULL, NULL, "out of memory");
   *n = (int)k;
   for (size_t i = 0; i < k; i++) {
     yaml_node_t *it = seqitem(c, v, i);
-    path_idx(pi, p, i);
+    bd_path_idx(pi, p, i);
     if (get_number(c, it, pi, i == 0 && nonneg_first ? CN_NONNEG : CN_ANY, r, &(*t)[i])) return 2;
     if (i > 0 && !((*t)[i] > (*t)[i - 1]))
       return fail(c, it, pi, "expected a time > %g (strictly increasing), got %s", (*t)[i - 1],
-                  got(it, g, sizeof g));
+                  bd_got(it, g, sizeof g));
   }
   return 0;
 }
@@ -990,11 +769,11 @@ static int h_omegas(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
   char g[96], pi[PATHMAX];
   if (!is_seq(v) || seqlen(v) != (size_t)r->ntab)
     return fail(c, v, p, "expected a list of %d vectors (one per time), got %s", r->ntab,
-                got(v, g, sizeof g));
+                bd_got(v, g, sizeof g));
   r->tab_w = calloc(3 * (size_t)r->ntab, sizeof *r->tab_w);
-  if (!r->tab_w) return fail_mark(c, NULL, NULL, "out of memory");
+  if (!r->tab_w) return bd_fail_mark(c, NULL, NULL, "out of memory");
   for (size_t i = 0; i < seqlen(v); i++) {
-    path_idx(pi, p, i);
+    bd_path_idx(pi, p, i);
     if (get_vecn(c, seqitem(c, v, i), pi, 3, CN_ANY, &f->lim, r->tab_w + 3 * i)) return 2;
   }
   return 0;
@@ -1035,11 +814,11 @@ static int h_rotation(cx *c, yaml_node_t *v, const char *p, void *b, const fld *
   }
   if (walk_map(c, v, p, &rot_tab, V(k), vname, r, &sn)) return 2;
   yaml_node_t *t1 = seen_val(&sn, &rot_tab, "t1");
-  path_key(pk, p, "t1");
+  bd_path_key(pk, p, "t1");
   if (k == RT_SPINUP && !(r->t1 > r->t0))
-    return fail(c, t1, pk, "expected a number > t0 (= %g), got %s", r->t0, got(t1, g, sizeof g));
+    return fail(c, t1, pk, "expected a number > t0 (= %g), got %s", r->t0, bd_got(t1, g, sizeof g));
   if (k == RT_EQ26 && !(r->t1 > 0))
-    return fail(c, t1, pk, "expected a number > 0, got %s", got(t1, g, sizeof g));
+    return fail(c, t1, pk, "expected a number > 0, got %s", bd_got(t1, g, sizeof g));
   return 0;
 }
 
@@ -1083,7 +862,7 @@ static int h_anchor(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
   yaml_node_t *kd = seen_key(&sn, &anchor_tab, "d");
   if (kd && c->has_deploy) {
     char pk[PATHMAX];
-    path_key(pk, p, "d");
+    bd_path_key(pk, p, "d");
     return fail(c, kd, pk,
                 "key '%s' does not apply with a deployment (d follows from deployment.start_length)",
                 pk);
@@ -1125,9 +904,9 @@ static int get_per_time(cx *c, yaml_node_t *v, const char *p, const bd_deploy_sp
   char g[96];
   if (!is_seq(v) || seqlen(v) != (size_t)d->ntab)
     return fail(c, v, p, "expected a list of %d numbers%s (one per time), got %s", d->ntab, cons_text[cons],
-                got(v, g, sizeof g));
+                bd_got(v, g, sizeof g));
   *x = malloc((size_t)d->ntab * sizeof **x);
-  if (!*x) return fail_mark(c, NULL, NULL, "out of memory");
+  if (!*x) return bd_fail_mark(c, NULL, NULL, "out of memory");
   return get_vecn(c, v, p, seqlen(v), cons, &f->lim, *x);
 }
 
@@ -1146,12 +925,12 @@ static int h_speeds(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
 static int fail_short(cx *c, const yaml_node_t *n, const char *path, double L) {
   char g[96];
   return fail(c, n, path, "expected a number >= beam.segment_length (= %g: at least one link out), got %s", L,
-              got(n, g, sizeof g));
+              bd_got(n, g, sizeof g));
 }
 static int fail_long(cx *c, const yaml_node_t *n, const char *path, double lmax) {
   char g[96];
   return fail(c, n, path, "expected a number <= %g (%d links of beam.segment_length), got %s", lmax, MAXLINKS,
-              got(n, g, sizeof g));
+              bd_got(n, g, sizeof g));
 }
 
 /* Law profile: l at each time.  They give the mode (retract: the last below
@@ -1166,26 +945,26 @@ static int h_lengths(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
   const double l0 = d->tab_l[0], l1 = d->tab_l[n - 1];
   for (int i = 0; i < n; i++) {
     yaml_node_t *it = seqitem(c, v, (size_t)i);
-    path_idx(pi, p, (size_t)i);
+    bd_path_idx(pi, p, (size_t)i);
     if (!(d->tab_l[i] >= L)) return fail_short(c, it, pi, L);
     if (d->tab_l[i] > lmax) return fail_long(c, it, pi, lmax);
   }
   if (l1 == l0) {
     yaml_node_t *it = seqitem(c, v, (size_t)(n - 1));
-    path_idx(pi, p, (size_t)(n - 1));
+    bd_path_idx(pi, p, (size_t)(n - 1));
     return fail(c, it, pi, "expected a length other than lengths[0] (= %g: the motion must end elsewhere), got %s",
-                l0, got(it, g, sizeof g));
+                l0, bd_got(it, g, sizeof g));
   }
   const double sg = l1 < l0 ? -1.0 : 1.0;
   for (int i = 1; i < n - 1; i++) {
     const double prev = d->tab_l[i - 1], x = d->tab_l[i];
     if (!(sg * (x - prev) >= 0 && sg * (l1 - x) >= 0)) {
       yaml_node_t *it = seqitem(c, v, (size_t)i);
-      path_idx(pi, p, (size_t)i);
+      bd_path_idx(pi, p, (size_t)i);
       return fail(c, it, pi,
                   "expected a number from %g to %g (the lengths move monotonically from lengths[0] = %g to "
                   "lengths[%d] = %g), got %s",
-                  fmin(prev, l1), fmax(prev, l1), l0, n - 1, l1, got(it, g, sizeof g));
+                  fmin(prev, l1), fmax(prev, l1), l0, n - 1, l1, bd_got(it, g, sizeof g));
     }
   }
   d->retract = l1 < l0;
@@ -1202,10 +981,10 @@ static int h_rates(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
   for (int i = 0; i < d->ntab; i++)
     if (d->retract ? d->tab_ld[i] > 0 : d->tab_ld[i] < 0) {
       yaml_node_t *it = seqitem(c, v, (size_t)i);
-      path_idx(pi, p, (size_t)i);
+      bd_path_idx(pi, p, (size_t)i);
       return fail(c, it, pi, "expected a number %s 0 (%s: lengths[%d] = %g %s lengths[0] = %g), got %s",
                   d->retract ? "<=" : ">=", d->retract ? "a retraction" : "an extrusion", d->ntab - 1, d->final_length,
-                  d->retract ? "<" : ">", d->start_length, got(it, g, sizeof g));
+                  d->retract ? "<" : ">", d->start_length, bd_got(it, g, sizeof g));
     }
   return 0;
 }
@@ -1259,13 +1038,13 @@ static int profile_monotone(cx *c, const char *p, const bd_deploy_spec *d, const
   char g[96], pr[PATHMAX], pi[PATHMAX];
   int k = fabs(d->tab_ld[i]) >= fabs(d->tab_ld[i - 1]) ? i : i - 1;
   yaml_node_t *nr = seen_val(sn, &deploy_tab, "rates"), *it = seqitem(c, nr, (size_t)k);
-  path_key(pr, p, "rates");
-  path_idx(pi, pr, (size_t)k);
+  bd_path_key(pr, p, "rates");
+  bd_path_idx(pi, pr, (size_t)k);
   return fail(c, it, pi,
               "expected rates%s that keep the interpolated length monotone: between times[%d] = %g s and "
               "times[%d] = %g s it moves back %.3g m (at t = %.9g s), got %s",
               d->tab_ldd ? " and accels" : "", i - 1, d->tab_t[i - 1], i, d->tab_t[i], back, t_at,
-              got(it, g, sizeof g));
+              bd_got(it, g, sizeof g));
 }
 
 /* The chain at the start: l = n L + d with d in [0, L) for an extrusion (a new
@@ -1298,15 +1077,15 @@ static int feedback_range(cx *c, const char *p, const seen *sn, bd_spec *s) {
   yaml_node_t *nmin = seen_val(sn, &deploy_tab, "min_length"), *nmax = seen_val(sn, &deploy_tab, "max_length");
   if (!nmin) d->min_length = L;
   if (!nmax) d->max_length = d->start_length;
-  path_key(pk, p, "min_length");
+  bd_path_key(pk, p, "min_length");
   if (nmin && !(d->min_length >= L)) return fail_short(c, nmin, pk, L);
   if (nmin && !(d->min_length <= d->start_length))
     return fail(c, nmin, pk, "expected a number <= start_length (= %g), got %s", d->start_length,
-                got(nmin, g, sizeof g));
-  path_key(pk, p, "max_length");
+                bd_got(nmin, g, sizeof g));
+  bd_path_key(pk, p, "max_length");
   if (nmax && !(d->max_length >= d->start_length))
     return fail(c, nmax, pk, "expected a number >= start_length (= %g), got %s", d->start_length,
-                got(nmax, g, sizeof g));
+                bd_got(nmax, g, sizeof g));
   if (nmax && d->max_length > lmax) return fail_long(c, nmax, pk, lmax);
   d->retract = 0;
   d->final_length = d->start_length;
@@ -1332,7 +1111,7 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
       static const char *const given[] = {"mode", "start_length", "final_length"};
       for (int i = 0; i < 3; i++)
         if (key_is(kn, given[i], strlen(given[i]))) {
-          path_key(pk, p, given[i]);
+          bd_path_key(pk, p, given[i]);
           return fail(c, kn, pk,
                       "key '%s' does not apply to law profile (the mode, start and final length follow from lengths)",
                       pk);
@@ -1348,28 +1127,28 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
   const char *mode = mode_names[d->retract];
   yaml_node_t *ns = seen_val(&sn, &deploy_tab, "start_length");
   yaml_node_t *nl = seen_val(&sn, &deploy_tab, "final_length");
-  path_key(pk, p, "start_length");
+  bd_path_key(pk, p, "start_length");
   if (!(d->start_length >= L)) return fail_short(c, ns, pk, L);
   if (d->start_length > lmax) return fail_long(c, ns, pk, lmax);
   if (k == DL_FEEDBACK) return feedback_range(c, p, &sn, s);
-  path_key(pk, p, "final_length");
+  bd_path_key(pk, p, "final_length");
   if (!d->retract && !(d->final_length > d->start_length))
     return fail(c, nl, pk, "expected a number > start_length (= %g) for mode %s, got %s",
-                d->start_length, mode, got(nl, g, sizeof g));
+                d->start_length, mode, bd_got(nl, g, sizeof g));
   if (d->retract && !(d->final_length >= L)) return fail_short(c, nl, pk, L);
   if (d->retract && !(d->final_length < d->start_length))
     return fail(c, nl, pk, "expected a number < start_length (= %g) for mode %s, got %s",
-                d->start_length, mode, got(nl, g, sizeof g));
+                d->start_length, mode, bd_got(nl, g, sizeof g));
   if (d->final_length > lmax) return fail_long(c, nl, pk, lmax);
   if (d->has_clock_zero) {
     yaml_node_t *nz = seen_val(&sn, &deploy_tab, "clock_zero_length");
-    path_key(pk, p, "clock_zero_length");
+    bd_path_key(pk, p, "clock_zero_length");
     if (!d->retract && d->clock_zero_length > d->start_length)
       return fail(c, nz, pk, "expected a number from 0 to start_length (= %g) for mode %s, got %s",
-                  d->start_length, mode, got(nz, g, sizeof g));
+                  d->start_length, mode, bd_got(nz, g, sizeof g));
     if (d->retract && d->clock_zero_length < d->start_length)
       return fail(c, nz, pk, "expected a number >= start_length (= %g) for mode %s, got %s",
-                  d->start_length, mode, got(nz, g, sizeof g));
+                  d->start_length, mode, bd_got(nz, g, sizeof g));
     /* Eq. (20)'s rate falls to 0 at t_max, after it has moved 3/4 v_max t_max:
      * a clock zero farther than that from start_length never reaches it. */
     double reach = 0.75 * d->v_max * d->t_max;
@@ -1377,7 +1156,7 @@ static int h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld
       return fail(c, nz, pk,
                   "expected a number less than 0.75 v_max t_max (= %g, the farthest law eq20 "
                   "moves) from start_length (= %g), got %s",
-                  reach, d->start_length, got(nz, g, sizeof g));
+                  reach, d->start_length, bd_got(nz, g, sizeof g));
   }
   deploy_start(s);
   return 0;
@@ -1407,7 +1186,7 @@ static int h_max_steps(cx *c, yaml_node_t *v, const char *p, void *b, const fld 
   char g[96];
   UNUSED(f);
   if (parse_number(v, &x) || x != floor(x) || x < 1 || x > (double)MAXSTEPS)
-    return fail(c, v, p, "expected an integer from 1 to %ld, got %s", MAXSTEPS, got(v, g, sizeof g));
+    return fail(c, v, p, "expected an integer from 1 to %ld, got %s", MAXSTEPS, bd_got(v, g, sizeof g));
   ((bd_run_spec *)b)->max_steps = (long)x;
   return 0;
 }
@@ -1425,14 +1204,14 @@ static int h_probes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
   double lmax = beam_lmax(c->s);
   if (!is_seq(v) || seqlen(v) > BD_MAXPROBE)
     return fail(c, v, p, "expected a list of at most %d numbers >= 0 (m from the tip), got %s",
-                BD_MAXPROBE, got(v, g, sizeof g));
+                BD_MAXPROBE, bd_got(v, g, sizeof g));
   for (size_t i = 0; i < seqlen(v); i++) {
     yaml_node_t *it = seqitem(c, v, i);
-    path_idx(pi, p, i);
+    bd_path_idx(pi, p, i);
     if (get_number(c, it, pi, CN_NONNEG, &f->lim, &r->probe[i])) return 2;
     if (r->probe[i] > lmax)
       return fail(c, it, pi, "expected a number from 0 to %g (the longest the beam gets), got %s",
-                  lmax, got(it, g, sizeof g));
+                  lmax, bd_got(it, g, sizeof g));
   }
   r->nprobe = (int)seqlen(v);
   return 0;
@@ -1468,8 +1247,8 @@ static int h_run(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   yaml_node_t *kt = seen_key(&sn, &run_tab, "t_end"), *kh = seen_key(&sn, &run_tab, "hold");
   if (kt && kh) {
     char pk[PATHMAX];
-    yaml_node_t *later = later_of(c, kt, kh);
-    path_key(pk, p, later == kh ? "hold" : "t_end");
+    yaml_node_t *later = bd_later_of(c, kt, kh);
+    bd_path_key(pk, p, later == kh ? "hold" : "t_end");
     return fail(c, later, pk, "expected either 't_end' or 'hold', not both");
   }
   return map_apply(c, p, &run_tab, r, &sn);
@@ -1508,10 +1287,10 @@ static int h_ctl_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const
   if (d->law != BD_DEPLOY_FEEDBACK)
     return fail(c, v, p, "expected deployment.law feedback with it (otherwise the length is prescribed)");
   yaml_node_t *nt = seen_val(&sn, &ctl_dep_tab, "target_length");
-  path_key(pk, p, "target_length");
+  bd_path_key(pk, p, "target_length");
   if (k->target_length < d->min_length || k->target_length > d->max_length)
     return fail(c, nt, pk, "expected a number from deployment.min_length (= %g) to deployment.max_length (= %g), got %s",
-                d->min_length, d->max_length, got(nt, g, sizeof g));
+                d->min_length, d->max_length, bd_got(nt, g, sizeof g));
   if (t == CT_TENSION && c->s->kind == BD_BEAM_SPATIAL)
     return fail(c, v, p, "type tension is for planar beams (beam.model planar)");
   return 0;
@@ -1535,10 +1314,10 @@ static int get_text(cx *c, yaml_node_t *v, const char *p, char *dst, size_t cap,
   char g[96];
   if (!is_scalar(v) || v->data.scalar.length == 0 || v->data.scalar.length > cap - 1 ||
       strlen(sval(v)) != v->data.scalar.length)
-    return fail(c, v, p, "expected %s of 1 to %zu characters, got %s", what, cap - 1, got(v, g, sizeof g));
+    return fail(c, v, p, "expected %s of 1 to %zu characters, got %s", what, cap - 1, bd_got(v, g, sizeof g));
   for (const char *q = sval(v); *q; q++)
     if ((unsigned char)*q < 0x20 || *q == 0x7f)
-      return fail(c, v, p, "expected %s without control characters, got %s", what, got(v, g, sizeof g));
+      return fail(c, v, p, "expected %s without control characters, got %s", what, bd_got(v, g, sizeof g));
   memcpy(dst, sval(v), v->data.scalar.length + 1);
   return 0;
 }
@@ -1554,14 +1333,14 @@ static int h_plugin_symbol(cx *c, yaml_node_t *v, const char *p, void *b, const 
   if (get_text(c, v, p, k->plugin_symbol, sizeof k->plugin_symbol, "a C function name")) return 2;
   for (const char *q = k->plugin_symbol; *q; q++)
     if (!(*q == '_' || (*q >= 'a' && *q <= 'z') || (*q >= 'A' && *q <= 'Z') || (q > k->plugin_symbol && *q >= '0' && *q <= '9')))
-      return fail(c, v, p, "expected a C identifier (letters, digits, '_'), got %s", got(v, g, sizeof g));
+      return fail(c, v, p, "expected a C identifier (letters, digits, '_'), got %s", bd_got(v, g, sizeof g));
   return 0;
 }
 static int h_plugin_params(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_control_spec *k = b;
   char g[96];
   if (!is_seq(v) || seqlen(v) > BD_MAXPARAM)
-    return fail(c, v, p, "expected a list of at most %d numbers, got %s", BD_MAXPARAM, got(v, g, sizeof g));
+    return fail(c, v, p, "expected a list of at most %d numbers, got %s", BD_MAXPARAM, bd_got(v, g, sizeof g));
   k->nparam = (int)seqlen(v);
   return get_vecn(c, v, p, seqlen(v), CN_ANY, &f->lim, k->param);
 }
@@ -1596,9 +1375,9 @@ static int h_control(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
   yaml_node_t *kdp = seen_key(&sn, &control_tab, "deployment");
   yaml_node_t *kt = seen_key(&sn, &control_tab, "thruster");
   if (kp && (kdp || kt)) {
-    yaml_node_t *other = kdp ? kdp : kt, *later = later_of(c, kp, other);
+    yaml_node_t *other = kdp ? kdp : kt, *later = bd_later_of(c, kp, other);
     char pk[PATHMAX];
-    path_key(pk, p, later == kp ? "plugin" : kdp ? "deployment" : "thruster");
+    bd_path_key(pk, p, later == kp ? "plugin" : kdp ? "deployment" : "thruster");
     return fail(c, later, pk, "expected either 'plugin' (it returns l'' and the tip force) or 'deployment'/'thruster', "
                 "not both");
   }
@@ -1627,9 +1406,9 @@ static int get_state(cx *c, yaml_node_t *v, const char *p, const range *r, doubl
     n = (int)seqlen(v);
   if (!is_seq(v) || seqlen(v) != (size_t)n)
     return fail(c, v, p, "expected a list of %d numbers (one per hinge DOF), got %s", n,
-                got(v, g, sizeof g));
+                bd_got(v, g, sizeof g));
   *x = calloc((size_t)n, sizeof **x);
-  if (!*x) return fail_mark(c, NULL, NULL, "out of memory");
+  if (!*x) return bd_fail_mark(c, NULL, NULL, "out of memory");
   *nx = n;
   return get_vecn(c, v, p, (size_t)n, CN_ANY, r, *x);
 }
@@ -1685,15 +1464,15 @@ static int case_build(cx *c) {
   seen sn;
   if (!root || (is_scalar(root) && root->data.scalar.length == 0)) {
     yaml_mark_t m = {0, 0, 0};
-    return fail_mark(c, &m, NULL, "expected a YAML mapping at top level");
+    return bd_fail_mark(c, &m, NULL, "expected a YAML mapping at top level");
   }
   if (!is_map(root))
-    return fail(c, root, NULL, "expected a YAML mapping at top level, got %s", got(root, g, sizeof g));
+    return fail(c, root, NULL, "expected a YAML mapping at top level, got %s", bd_got(root, g, sizeof g));
   default_name(c->file, s->name, sizeof s->name);
   if (map_collect(c, root, "", &top_tab, 1u, NULL, &sn)) return 2;
   yaml_node_t *kc = seen_key(&sn, &top_tab, "chain"), *kb = seen_key(&sn, &top_tab, "beam");
   if (kc && kb) {
-    yaml_node_t *later = later_of(c, kc, kb);
+    yaml_node_t *later = bd_later_of(c, kc, kb);
     return fail(c, later, later == kb ? "beam" : "chain",
                 "expected exactly one of 'chain' or 'beam', got both");
   }
@@ -1714,7 +1493,7 @@ static int case_build(cx *c) {
   if (s->kind != BD_CHAIN && !c->has_deploy && s->anchor_d > s->beam.L) {
     yaml_node_t *d = bd_case_find(c->doc, "base.anchor.d");
     return fail(c, d, "base.anchor.d", "expected a number <= beam.segment_length (= %g), got %s",
-                s->beam.L, got(d, g, sizeof g));
+                s->beam.L, bd_got(d, g, sizeof g));
   }
   return 0;
 }
@@ -2089,21 +1868,21 @@ static void offset_mark(const char *buf, size_t len, size_t off, yaml_mark_t *m)
 
 /* A parser error (e->parser) or one of ours, as "FILE:LINE:COL: ..." */
 static int load_fail(cx *c, const yaml_parser_t *ps, const lderr *e, const char *buf, size_t len) {
-  if (!e->parser) return fail_mark(c, &e->mark, NULL, "%s", e->msg);
+  if (!e->parser) return bd_fail_mark(c, &e->mark, NULL, "%s", e->msg);
   switch (ps->error) {
   case YAML_MEMORY_ERROR:
-    return fail_mark(c, NULL, NULL, "out of memory reading YAML");
+    return bd_fail_mark(c, NULL, NULL, "out of memory reading YAML");
   case YAML_READER_ERROR: {
     yaml_mark_t m;
     offset_mark(buf, len, ps->problem_offset, &m);
-    return fail_mark(c, &m, NULL, "malformed YAML: %s", ps->problem ? ps->problem : "read error");
+    return bd_fail_mark(c, &m, NULL, "malformed YAML: %s", ps->problem ? ps->problem : "read error");
   }
   default:
     if (ps->context)
-      return fail_mark(c, &ps->problem_mark, NULL, "malformed YAML: %s (%s at line %zu, column %zu)",
+      return bd_fail_mark(c, &ps->problem_mark, NULL, "malformed YAML: %s (%s at line %zu, column %zu)",
                        ps->problem ? ps->problem : "error", ps->context, ps->context_mark.line + 1,
                        ps->context_mark.column + 1);
-    return fail_mark(c, &ps->problem_mark, NULL, "malformed YAML: %s",
+    return bd_fail_mark(c, &ps->problem_mark, NULL, "malformed YAML: %s",
                      ps->problem ? ps->problem : "error");
   }
 }
@@ -2113,8 +1892,8 @@ static int load_buffer(cx *c, const char *buf, size_t len, yaml_document_t *doc)
   yaml_parser_t ps;
   lderr e;
   if (len > BD_CASE_MAXBYTES)
-    return fail_mark(c, NULL, NULL, "expected a case file of at most %d bytes, got %zu", BD_CASE_MAXBYTES, len);
-  if (!yaml_parser_initialize(&ps)) return fail_mark(c, NULL, NULL, "out of memory reading YAML");
+    return bd_fail_mark(c, NULL, NULL, "expected a case file of at most %d bytes, got %zu", BD_CASE_MAXBYTES, len);
+  if (!yaml_parser_initialize(&ps)) return bd_fail_mark(c, NULL, NULL, "out of memory reading YAML");
   yaml_parser_set_input_string(&ps, (const unsigned char *)buf, len);
   int rc = ld_run(&ps, doc, &e) ? load_fail(c, &ps, &e, buf, len) : 0;
   yaml_parser_delete(&ps);
@@ -2126,26 +1905,26 @@ static int read_file(cx *c, const char *path, char **buf, size_t *len) {
   struct stat st;
   *buf = NULL, *len = 0;
   FILE *f = fopen(path, "rb");
-  if (!f) return fail_mark(c, NULL, NULL, "cannot open: %s", strerror(errno));
+  if (!f) return bd_fail_mark(c, NULL, NULL, "cannot open: %s", strerror(errno));
   if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
     fclose(f);
-    return fail_mark(c, NULL, NULL, "cannot open: %s", strerror(EISDIR));
+    return bd_fail_mark(c, NULL, NULL, "cannot open: %s", strerror(EISDIR));
   }
   char *b = malloc((size_t)BD_CASE_MAXBYTES + 1);
   if (!b) {
     fclose(f);
-    return fail_mark(c, NULL, NULL, "out of memory");
+    return bd_fail_mark(c, NULL, NULL, "out of memory");
   }
   size_t n = fread(b, 1, (size_t)BD_CASE_MAXBYTES + 1, f);
   int bad = ferror(f);
   fclose(f);
   if (bad) {
     free(b);
-    return fail_mark(c, NULL, NULL, "cannot read: %s", strerror(errno ? errno : EIO));
+    return bd_fail_mark(c, NULL, NULL, "cannot read: %s", strerror(errno ? errno : EIO));
   }
   if (n > BD_CASE_MAXBYTES) {
     free(b);
-    return fail_mark(c, NULL, NULL, "expected a case file of at most %d bytes, got more", BD_CASE_MAXBYTES);
+    return bd_fail_mark(c, NULL, NULL, "expected a case file of at most %d bytes, got more", BD_CASE_MAXBYTES);
   }
   *buf = b, *len = n;
   return 0;
@@ -2281,18 +2060,18 @@ static int graft_value(cx *c, int k, const char *key, const char *text, int *id)
   int rc = 0, why = 1;
   long budget = GRAFT_NODES;
   size_t len = strlen(text);
-  if (len > GRAFT_BYTES) return fail_set(c, k, key, "value longer than %d characters", GRAFT_BYTES);
-  if (!yaml_parser_initialize(&ps)) return fail_set(c, k, key, "out of memory");
+  if (len > GRAFT_BYTES) return bd_fail_set(c, k, key, "value longer than %d characters", GRAFT_BYTES);
+  if (!yaml_parser_initialize(&ps)) return bd_fail_set(c, k, key, "out of memory");
   yaml_parser_set_input_string(&ps, (const unsigned char *)text, len);
   if (ld_run(&ps, &vd, &e)) {
     if (e.parser)
-      rc = fail_set(c, k, key, "malformed YAML value: %s", ps.problem ? ps.problem : "error");
+      rc = bd_fail_set(c, k, key, "malformed YAML value: %s", ps.problem ? ps.problem : "error");
     else if (!strncmp(e.msg, "expected a single", 17))
-      rc = fail_set(c, k, key, "expected a single YAML value, got more than one document");
+      rc = bd_fail_set(c, k, key, "expected a single YAML value, got more than one document");
     else if (!strncmp(e.msg, "nested", 6) || !strncmp(e.msg, "too large", 9) || !strncmp(e.msg, "alias", 5))
-      rc = fail_set(c, k, key, "value %s", e.msg);
+      rc = bd_fail_set(c, k, key, "value %s", e.msg);
     else
-      rc = fail_set(c, k, key, "%s", e.msg);
+      rc = bd_fail_set(c, k, key, "%s", e.msg);
     yaml_parser_delete(&ps);
     return rc;
   }
@@ -2301,7 +2080,7 @@ static int graft_value(cx *c, int k, const char *key, const char *text, int *id)
   else
     *id = yaml_document_add_scalar(c->doc, NULL, (const yaml_char_t *)"", 0, YAML_PLAIN_SCALAR_STYLE);
   if (!*id)
-    rc = fail_set(c, k, key, "%s",
+    rc = bd_fail_set(c, k, key, "%s",
                   why == 2   ? "value nested too deeply"
                   : why == 3 ? "value too large"
                              : "out of memory");
@@ -2319,17 +2098,17 @@ static int apply_set(cx *c, int k) {
   int ns = 0, vid = 0;
   yaml_document_t *doc = c->doc;
   if (!eq)
-    return fail_set(c, k, NULL, "expected KEY=VALUE, KEY a dotted path such as beam.links or "
+    return bd_fail_set(c, k, NULL, "expected KEY=VALUE, KEY a dotted path such as beam.links or "
                                 "chain.bodies[2].mass");
   size_t klen = (size_t)(eq - set);
-  if (klen == 0) return fail_set(c, k, NULL, "empty key (expected KEY=VALUE)");
-  if (klen >= PATHMAX) return fail_set(c, k, NULL, "key longer than %d characters", PATHMAX - 1);
+  if (klen == 0) return bd_fail_set(c, k, NULL, "empty key (expected KEY=VALUE)");
+  if (klen >= PATHMAX) return bd_fail_set(c, k, NULL, "key longer than %d characters", PATHMAX - 1);
   memcpy(key, set, klen);
   key[klen] = 0;
   int pr = key_parse(key, sg, &ns);
-  if (pr == -2) return fail_set(c, k, key, "key of more than %d components", MAXSEG);
+  if (pr == -2) return bd_fail_set(c, k, key, "key of more than %d components", MAXSEG);
   if (pr)
-    return fail_set(c, k, key, "malformed key (expected names separated by '.', and [i] for list "
+    return bd_fail_set(c, k, key, "malformed key (expected names separated by '.', and [i] for list "
                                "items, e.g. chain.bodies[2].mass)");
   if (graft_value(c, k, key, eq + 1, &vid)) return 2;
   int cur = 1; /* the root (load_set gives an empty file one) */
@@ -2341,9 +2120,9 @@ static int apply_set(cx *c, int k) {
     if (!sg[i].is_idx) {
       if (!is_map(n)) {
         if (i == 0)
-          return fail_set(c, k, key, "expected a YAML mapping at top level, got %s",
-                          got(n, g, sizeof g));
-        return fail_set(c, k, key, "expected %s to be a mapping, got %s%s%s%s", pre, got(n, g, sizeof g),
+          return bd_fail_set(c, k, key, "expected a YAML mapping at top level, got %s",
+                          bd_got(n, g, sizeof g));
+        return bd_fail_set(c, k, key, "expected %s to be a mapping, got %s%s%s%s", pre, bd_got(n, g, sizeof g),
                         is_seq(n) ? " (an item is " : "", is_seq(n) ? pre : "", is_seq(n) ? "[i])" : "");
       }
       yaml_node_pair_t *hit = NULL;
@@ -2359,7 +2138,7 @@ static int apply_set(cx *c, int k) {
       if (!last && sg[i + 1].is_idx) {
         memcpy(pre, key, sg[i].end);
         pre[sg[i].end] = 0;
-        return fail_set(c, k, key, "%s does not exist, so it has no items to set (give the whole "
+        return bd_fail_set(c, k, key, "%s does not exist, so it has no items to set (give the whole "
                                    "list: --set %s=[...])",
                         pre, pre);
       }
@@ -2368,15 +2147,15 @@ static int apply_set(cx *c, int k) {
                                          YAML_PLAIN_SCALAR_STYLE);
       int nid = !kid ? 0 : last ? vid : yaml_document_add_mapping(doc, NULL, YAML_BLOCK_MAPPING_STYLE);
       if (!kid || !nid || !yaml_document_append_mapping_pair(doc, cur, kid, nid))
-        return fail_set(c, k, key, "cannot add key '%.*s' (not valid UTF-8, or out of memory)",
+        return bd_fail_set(c, k, key, "cannot add key '%.*s' (not valid UTF-8, or out of memory)",
                         (int)sg[i].len, sg[i].name);
       cur = nid;
     } else {
       if (!is_seq(n))
-        return fail_set(c, k, key, "expected %s to be a list, got %s", pre, got(n, g, sizeof g));
+        return bd_fail_set(c, k, key, "expected %s to be a list, got %s", pre, bd_got(n, g, sizeof g));
       size_t len = seqlen(n);
       if (sg[i].idx >= len)
-        return fail_set(c, k, key, "index %.*s out of range (%s has %zu item%s)", (int)sg[i].len,
+        return bd_fail_set(c, k, key, "index %.*s out of range (%s has %zu item%s)", (int)sg[i].len,
                         sg[i].name, pre, len, len == 1 ? "" : "s");
       if (last)
         n->data.sequence.items.start[sg[i].idx] = vid;
@@ -2411,19 +2190,19 @@ static int load_set(const char *path, const char *buf, size_t len, const char *c
                     yaml_document_t *doc, graft *gr, char *err, size_t errlen) {
   cx c = {path, doc, NULL, err, errlen, 0, gr};
   gr->sets = sets, gr->nsets = nsets, gr->first = NULL;
-  if (nsets < 0 || (nsets > 0 && !sets)) return fail_mark(&c, NULL, NULL, "bad override list");
+  if (nsets < 0 || (nsets > 0 && !sets)) return bd_fail_mark(&c, NULL, NULL, "bad override list");
   if (buf ? load_buffer(&c, buf, len, doc) : bd_case_load(path, doc, err, errlen)) return 2;
   gr->first = malloc(((size_t)nsets + 1) * sizeof *gr->first);
   if (!gr->first) {
     yaml_document_delete(doc);
-    return fail_mark(&c, NULL, NULL, "out of memory");
+    return bd_fail_mark(&c, NULL, NULL, "out of memory");
   }
   if (nsets > 0 && !yaml_document_get_root_node(doc)) {
     /* an empty file: the overrides give the whole case */
     if (!yaml_document_add_mapping(doc, NULL, YAML_BLOCK_MAPPING_STYLE)) {
       free(gr->first);
       yaml_document_delete(doc);
-      return fail_mark(&c, NULL, NULL, "out of memory");
+      return bd_fail_mark(&c, NULL, NULL, "out of memory");
     }
   }
   for (int k = 0; k < nsets; k++) {
@@ -2532,7 +2311,7 @@ int bd_case_write_set(const char *path, const char *const *sets, int nsets, cons
   /* validate: the file written is a case that reads back to the same spec */
   int rc = from_doc(&doc, path, &gr, &s, err, errlen);
   free(gr.first);
-  if (!rc && add_name(&doc, s.name)) rc = fail_mark(&c, NULL, NULL, "out of memory");
+  if (!rc && add_name(&doc, s.name)) rc = bd_fail_mark(&c, NULL, NULL, "out of memory");
   bd_spec_free(&s);
   if (rc) {
     yaml_document_delete(&doc);
@@ -2541,7 +2320,7 @@ int bd_case_write_set(const char *path, const char *const *sets, int nsets, cons
   FILE *f = out_path ? fopen(out_path, "w") : stdout;
   if (!f) {
     yaml_document_delete(&doc);
-    return fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
+    return bd_fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
   }
   /* the header comment: where it came from, on one line */
   fputs("# case as run by boomdyn: ", f);
@@ -2554,7 +2333,7 @@ int bd_case_write_set(const char *path, const char *const *sets, int nsets, cons
   yaml_emitter_t em;
   if (!yaml_emitter_initialize(&em)) {
     yaml_document_delete(&doc);
-    rc = fail_mark(&c, NULL, NULL, "out of memory");
+    rc = bd_fail_mark(&c, NULL, NULL, "out of memory");
   } else {
     yaml_emitter_set_output_file(&em, f);
     yaml_emitter_set_unicode(&em, 1);
@@ -2566,14 +2345,14 @@ int bd_case_write_set(const char *path, const char *const *sets, int nsets, cons
     } else if (!yaml_emitter_dump(&em, &doc) || !yaml_emitter_close(&em) || !yaml_emitter_flush(&em)) {
       rc = 1;
     }
-    if (rc) rc = fail_mark(&c, NULL, NULL, "cannot write: %s", em.problem ? em.problem : "emitter error");
+    if (rc) rc = bd_fail_mark(&c, NULL, NULL, "cannot write: %s", em.problem ? em.problem : "emitter error");
     yaml_emitter_delete(&em);
   }
   if (fflush(f) || ferror(f)) {
-    if (!rc) rc = fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
+    if (!rc) rc = bd_fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
   }
   if (out_path) {
-    if (fclose(f) && !rc) rc = fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
+    if (fclose(f) && !rc) rc = bd_fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
     if (rc) remove(out_path); /* no partial case as run */
   }
   return rc;
