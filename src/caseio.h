@@ -102,4 +102,13 @@ const char *bd_got(const yaml_node_t *n, char *buf, size_t len);
 void bd_path_key(char *out, const char *parent, const char *key);
 void bd_path_idx(char *out, const char *parent, size_t i);
 
+/* ---------------------------------------------------------- the tree --- */
+/* yamltree.c */
+
+/* Load a case (the file at path, or buf: its text, named path in messages)
+ * and apply the overrides; 0, or 2 with err set.  On success the caller owns
+ * *doc (yaml_document_delete) and gr->first (free). */
+int bd_load_set(const char *path, const char *buf, size_t len, const char *const *sets, int nsets,
+                yaml_document_t *doc, graft *gr, char *err, size_t errlen);
+
 #endif
