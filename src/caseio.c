@@ -1498,8 +1498,8 @@ static int case_build(cx *c) {
   return 0;
 }
 
-static int from_doc(yaml_document_t *doc, const char *path, const graft *gr, bd_spec *s, char *err,
-                    size_t errlen) {
+int bd_case_from_doc_set(yaml_document_t *doc, const char *path, const graft *gr, bd_spec *s, char *err,
+                         size_t errlen) {
   cx c = {path, doc, s, err, errlen, 0, gr};
   bd_spec_init(s);
   if (case_build(&c)) {
@@ -1513,7 +1513,7 @@ static int from_doc(yaml_document_t *doc, const char *path, const graft *gr, bd_
 /* Build a spec from a loaded document (path: for messages and the default
  * name).  Calls bd_spec_init(s); on failure s is freed and re-initialised. */
 int bd_case_from_doc(yaml_document_t *doc, const char *path, bd_spec *s, char *err, size_t errlen) {
-  return from_doc(doc, path, NULL, s, err, errlen);
+  return bd_case_from_doc_set(doc, path, NULL, s, err, errlen);
 }
 
 /* A case (the file path, or buf: its text, named path in messages) with the
@@ -1525,7 +1525,7 @@ static int read_case(const char *path, const char *buf, size_t len, const char *
   if (err && errlen) err[0] = 0;
   bd_spec_init(s);
   if (bd_load_set(path, buf, len, sets, nsets, &doc, &gr, err, errlen)) return 2;
-  int rc = from_doc(&doc, path, &gr, s, err, errlen);
+  int rc = bd_case_from_doc_set(&doc, path, &gr, s, err, errlen);
   yaml_document_delete(&doc);
   free(gr.first);
   return rc;
@@ -1543,115 +1543,4 @@ int bd_case_read_set(const char *path, const char *const *sets, int nsets, bd_sp
 
 int bd_case_read(const char *path, bd_spec *s, char *err, size_t errlen) {
   return bd_case_read_set(path, NULL, 0, s, err, errlen);
-}
-
-/* "FILE:LINE:COL: KEY: MSG" (or "FILE: --set K=V: KEY: MSG") for a message
- * "KEY: MSG" about a case that reads (bd_model_validate's, after compile);
- * a key the file does not give is placed at its section, else at the top. */
-int bd_case_locate(const char *path, const char *const *sets, int nsets, const char *msg, char *err,
-                   size_t errlen) {
-  yaml_document_t doc;
-  graft gr;
-  char key[PATHMAX], sec[PATHMAX], e2[8];
-  const char *colon = strstr(msg, ": ");
-  size_t kl = colon ? (size_t)(colon - msg) : 0;
-  if (!colon || kl >= sizeof key || bd_load_set(path, NULL, 0, sets, nsets, &doc, &gr, e2, sizeof e2)) {
-    snprintf(err, errlen, "%s: %s", path, msg);
-    return 2;
-  }
-  cx c = {path, &doc, NULL, err, errlen, 0, &gr};
-  memcpy(key, msg, kl);
-  key[kl] = 0;
-  yaml_node_t *n = bd_case_find(&doc, key);
-  if (!n) {
-    snprintf(sec, sizeof sec, "%.*s", (int)strcspn(key, ".["), key);
-    n = bd_case_find(&doc, sec);
-    if (!n) n = yaml_document_get_root_node(&doc);
-  }
-  fail(&c, n, key, "%s", colon + 2);
-  yaml_document_delete(&doc);
-  free(gr.first);
-  return 2;
-}
-
-/* ------------------------------------------------------ case as run --- */
-
-/* Give the document a top-level `name` (first) if it has none, so that the
- * written file keeps the name the original's file name gave it. */
-static int add_name(yaml_document_t *doc, const char *name) {
-  yaml_node_t *root = yaml_document_get_root_node(doc);
-  cx c = {"", doc, NULL, NULL, 0, 0, NULL};
-  if (!is_map(root) || map_lookup(&c, root, "name")) return 0;
-  int k = yaml_document_add_scalar(doc, NULL, (const yaml_char_t *)"name", 4, YAML_PLAIN_SCALAR_STYLE);
-  int v = k ? yaml_document_add_scalar(doc, NULL, (const yaml_char_t *)name, -1, YAML_ANY_SCALAR_STYLE) : 0;
-  if (!v || !yaml_document_append_mapping_pair(doc, 1, k, v)) return -1;
-  root = yaml_document_get_root_node(doc);
-  yaml_node_pair_t *p = root->data.mapping.pairs.start, last = root->data.mapping.pairs.top[-1];
-  memmove(p + 1, p, (size_t)(root->data.mapping.pairs.top - 1 - p) * sizeof *p);
-  *p = last;
-  return 0;
-}
-
-/* s with control characters as '?' (for a comment line). */
-static void put_clean(FILE *f, const char *s) {
-  for (; *s; s++) fputc((unsigned char)*s < 0x20 || *s == 0x7f ? '?' : *s, f);
-}
-
-int bd_case_write_set(const char *path, const char *const *sets, int nsets, const char *out_path,
-                      char *err, size_t errlen) {
-  yaml_document_t doc;
-  graft gr;
-  bd_spec s;
-  const char *out = out_path ? out_path : "(stdout)";
-  cx c = {out, &doc, NULL, err, errlen, 0, NULL};
-  if (err && errlen) err[0] = 0;
-  if (bd_load_set(path, NULL, 0, sets, nsets, &doc, &gr, err, errlen)) return 2;
-  /* validate: the file written is a case that reads back to the same spec */
-  int rc = from_doc(&doc, path, &gr, &s, err, errlen);
-  free(gr.first);
-  if (!rc && add_name(&doc, s.name)) rc = bd_fail_mark(&c, NULL, NULL, "out of memory");
-  bd_spec_free(&s);
-  if (rc) {
-    yaml_document_delete(&doc);
-    return rc;
-  }
-  FILE *f = out_path ? fopen(out_path, "w") : stdout;
-  if (!f) {
-    yaml_document_delete(&doc);
-    return bd_fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
-  }
-  /* the header comment: where it came from, on one line */
-  fputs("# case as run by boomdyn: ", f);
-  put_clean(f, path);
-  for (int k = 0; k < nsets; k++) {
-    fputs(k ? " --set " : " with --set ", f);
-    put_clean(f, sets[k]);
-  }
-  fputc('\n', f);
-  yaml_emitter_t em;
-  if (!yaml_emitter_initialize(&em)) {
-    yaml_document_delete(&doc);
-    rc = bd_fail_mark(&c, NULL, NULL, "out of memory");
-  } else {
-    yaml_emitter_set_output_file(&em, f);
-    yaml_emitter_set_unicode(&em, 1);
-    yaml_emitter_set_width(&em, -1); /* no folding */
-    /* yaml_emitter_dump deletes the document, also when it fails */
-    if (!yaml_emitter_open(&em)) {
-      yaml_document_delete(&doc);
-      rc = 1;
-    } else if (!yaml_emitter_dump(&em, &doc) || !yaml_emitter_close(&em) || !yaml_emitter_flush(&em)) {
-      rc = 1;
-    }
-    if (rc) rc = bd_fail_mark(&c, NULL, NULL, "cannot write: %s", em.problem ? em.problem : "emitter error");
-    yaml_emitter_delete(&em);
-  }
-  if (fflush(f) || ferror(f)) {
-    if (!rc) rc = bd_fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
-  }
-  if (out_path) {
-    if (fclose(f) && !rc) rc = bd_fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
-    if (rc) remove(out_path); /* no partial case as run */
-  }
-  return rc;
 }

@@ -111,4 +111,12 @@ void bd_path_idx(char *out, const char *parent, size_t i);
 int bd_load_set(const char *path, const char *buf, size_t len, const char *const *sets, int nsets,
                 yaml_document_t *doc, graft *gr, char *err, size_t errlen);
 
+/* ---------------------------------------------------------- the spec --- */
+/* the builder (caseio.c) */
+
+/* bd_case_from_doc with the graft table of the overrides applied to doc (gr
+ * NULL: none), so that messages name them. */
+int bd_case_from_doc_set(yaml_document_t *doc, const char *path, const graft *gr, bd_spec *s, char *err,
+                         size_t errlen);
+
 #endif
