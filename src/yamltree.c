@@ -230,6 +230,94 @@ static int ld_tag(loader *l, const yaml_event_t *ev, const yaml_char_t *tag) {
                  *p ? ": " : "", t);
 }
 
+/* A second document: reported at its first node, as a reader would see it. */
+static int ld_second_doc(yaml_parser_t *ps, loader *l, const yaml_event_t *ev) {
+  yaml_event_t nx;
+  yaml_mark_t m = ev->start_mark;
+  if (yaml_parser_parse(ps, &nx)) {
+    if (nx.type != YAML_DOCUMENT_END_EVENT) m = nx.start_mark;
+    yaml_event_delete(&nx);
+  }
+  return ld_fail(l, &m, "expected a single YAML document, got a second one");
+}
+
+/* An alias: a copy of its anchor's node into *id, within the caps. */
+static int ld_alias(loader *l, const yaml_event_t *ev, int *id) {
+  int k = l->nanc - 1;
+  while (k >= 0 && strcmp(l->anc[k].name, (const char *)ev->data.alias.anchor)) k--;
+  if (k < 0)
+    return ld_fail(l, &ev->start_mark, "alias '*%.40s' names no complete anchor before it",
+                   (const char *)ev->data.alias.anchor);
+  *id = ld_copy(l, l->anc[k].id, l->depth);
+  if (*id == -1)
+    return ld_fail(l, &ev->start_mark, "nested too deeply (more than %d levels of lists and mappings)",
+                   BD_CASE_MAXDEPTH);
+  if (*id == -2)
+    return ld_fail(l, &ev->start_mark, "too large (more than %d YAML nodes with aliases expanded)",
+                   BD_CASE_MAXNODES);
+  if (*id == -3)
+    return ld_fail(l, &ev->start_mark, "too large (more than %d bytes of text with aliases expanded)",
+                   BD_CASE_MAXTEXT);
+  if (*id == 0) return ld_fail(l, &ev->start_mark, "out of memory reading YAML");
+  yaml_document_get_node(l->doc, *id)->start_mark = ev->start_mark;
+  return 0;
+}
+
+/* A scalar: a new node *id, within the caps. */
+static int ld_scalar(loader *l, const yaml_event_t *ev, int *id) {
+  if (ld_tag(l, ev, ev->data.scalar.tag)) return -1;
+  if (ld_nodes(l) >= BD_CASE_MAXNODES)
+    return ld_fail(l, &ev->start_mark, "too large (more than %d YAML nodes)", BD_CASE_MAXNODES);
+  if ((l->text += ev->data.scalar.length) > BD_CASE_MAXTEXT)
+    return ld_fail(l, &ev->start_mark, "too large (more than %d bytes of text with aliases expanded)",
+                   BD_CASE_MAXTEXT);
+  if (ev->data.scalar.length > INT_MAX ||
+      !(*id = yaml_document_add_scalar(l->doc, NULL, ev->data.scalar.value, (int)ev->data.scalar.length,
+                                       ev->data.scalar.style)))
+    return ld_fail(l, &ev->start_mark, "out of memory reading YAML");
+  return 0;
+}
+
+/* The start of a sequence or mapping: a new node, attached now and opened on
+ * the stack; its anchor is registered when it is complete (ld_close). */
+static int ld_open(loader *l, const yaml_event_t *ev) {
+  int seq = ev->type == YAML_SEQUENCE_START_EVENT;
+  if (ld_tag(l, ev, seq ? ev->data.sequence_start.tag : ev->data.mapping_start.tag)) return -1;
+  if (l->depth >= BD_CASE_MAXDEPTH)
+    return ld_fail(l, &ev->start_mark, "nested too deeply (more than %d levels of lists and mappings)",
+                   BD_CASE_MAXDEPTH);
+  if (ld_nodes(l) >= BD_CASE_MAXNODES)
+    return ld_fail(l, &ev->start_mark, "too large (more than %d YAML nodes)", BD_CASE_MAXNODES);
+  int id = seq ? yaml_document_add_sequence(l->doc, NULL, ev->data.sequence_start.style)
+               : yaml_document_add_mapping(l->doc, NULL, ev->data.mapping_start.style);
+  if (!id) return ld_fail(l, &ev->start_mark, "out of memory reading YAML");
+  yaml_document_get_node(l->doc, id)->start_mark = ev->start_mark;
+  if (ld_attach(l, id)) return ld_fail(l, &ev->start_mark, "out of memory reading YAML");
+  ldframe *f = &l->stack[l->depth++];
+  f->id = id, f->key = f->lastkey = 0, f->items = 0, f->anchor = NULL;
+  const yaml_char_t *anchor = seq ? ev->data.sequence_start.anchor : ev->data.mapping_start.anchor;
+  if (anchor) {
+    size_t n = strlen((const char *)anchor);
+    if (!(f->anchor = malloc(n + 1))) return ld_fail(l, &ev->start_mark, "out of memory reading YAML");
+    memcpy(f->anchor, anchor, n + 1);
+  }
+  return 0;
+}
+
+/* The end of the open sequence or mapping: its end mark, and its anchor. */
+static int ld_close(loader *l, const yaml_event_t *ev) {
+  ldframe *f = &l->stack[--l->depth];
+  int rc = 0;
+  yaml_document_get_node(l->doc, f->id)->end_mark = ev->end_mark;
+  if (f->anchor) {
+    if (ld_anchor(l, (const yaml_char_t *)f->anchor, f->id))
+      rc = ld_fail(l, &ev->start_mark, "out of memory reading YAML");
+    free(f->anchor);
+    f->anchor = NULL;
+  }
+  return rc;
+}
+
 /* One document from the parser's events into *doc (initialised here). */
 static int ld_run(yaml_parser_t *ps, yaml_document_t *doc, lderr *e) {
   loader L, *l = &L;
@@ -249,117 +337,30 @@ static int ld_run(yaml_parser_t *ps, yaml_document_t *doc, lderr *e) {
       rc = -1;
       break;
     }
-    int id = 0;
+    int id = 0; /* a complete node to attach: a scalar or an alias's copy */
     const yaml_char_t *anchor = NULL;
     switch (ev.type) {
     case YAML_STREAM_END_EVENT:
       done = 1;
       break;
     case YAML_DOCUMENT_START_EVENT:
-      if (ndoc++) {
-        /* report at the second document's first node, as a reader would see it */
-        yaml_event_t nx;
-        yaml_mark_t m = ev.start_mark;
-        if (yaml_parser_parse(ps, &nx)) {
-          if (nx.type != YAML_DOCUMENT_END_EVENT) m = nx.start_mark;
-          yaml_event_delete(&nx);
-        }
-        rc = ld_fail(l, &m, "expected a single YAML document, got a second one");
-      }
+      if (ndoc++) rc = ld_second_doc(ps, l, &ev);
       break;
-    case YAML_ALIAS_EVENT: {
-      int k = l->nanc - 1;
-      while (k >= 0 && strcmp(l->anc[k].name, (const char *)ev.data.alias.anchor)) k--;
-      if (k < 0) {
-        rc = ld_fail(l, &ev.start_mark, "alias '*%.40s' names no complete anchor before it",
-                     (const char *)ev.data.alias.anchor);
-        break;
-      }
-      id = ld_copy(l, l->anc[k].id, l->depth);
-      if (id == -1)
-        rc = ld_fail(l, &ev.start_mark, "nested too deeply (more than %d levels of lists and mappings)",
-                     BD_CASE_MAXDEPTH);
-      else if (id == -2)
-        rc = ld_fail(l, &ev.start_mark, "too large (more than %d YAML nodes with aliases expanded)",
-                     BD_CASE_MAXNODES);
-      else if (id == -3)
-        rc = ld_fail(l, &ev.start_mark, "too large (more than %d bytes of text with aliases expanded)",
-                     BD_CASE_MAXTEXT);
-      else if (id == 0)
-        rc = ld_fail(l, &ev.start_mark, "out of memory reading YAML");
-      else
-        yaml_document_get_node(doc, id)->start_mark = ev.start_mark;
+    case YAML_ALIAS_EVENT:
+      rc = ld_alias(l, &ev, &id);
       break;
-    }
     case YAML_SCALAR_EVENT:
-      if ((rc = ld_tag(l, &ev, ev.data.scalar.tag))) break;
-      if (ld_nodes(l) >= BD_CASE_MAXNODES) {
-        rc = ld_fail(l, &ev.start_mark, "too large (more than %d YAML nodes)", BD_CASE_MAXNODES);
-        break;
-      }
-      if ((l->text += ev.data.scalar.length) > BD_CASE_MAXTEXT) {
-        rc = ld_fail(l, &ev.start_mark, "too large (more than %d bytes of text with aliases expanded)",
-                     BD_CASE_MAXTEXT);
-        break;
-      }
-      if (ev.data.scalar.length > INT_MAX ||
-          !(id = yaml_document_add_scalar(doc, NULL, ev.data.scalar.value, (int)ev.data.scalar.length,
-                                          ev.data.scalar.style))) {
-        rc = ld_fail(l, &ev.start_mark, "out of memory reading YAML");
-        break;
-      }
+      rc = ld_scalar(l, &ev, &id);
       anchor = ev.data.scalar.anchor;
       break;
     case YAML_SEQUENCE_START_EVENT:
-    case YAML_MAPPING_START_EVENT: {
-      int seq = ev.type == YAML_SEQUENCE_START_EVENT;
-      if ((rc = ld_tag(l, &ev, seq ? ev.data.sequence_start.tag : ev.data.mapping_start.tag))) break;
-      if (l->depth >= BD_CASE_MAXDEPTH) {
-        rc = ld_fail(l, &ev.start_mark, "nested too deeply (more than %d levels of lists and mappings)",
-                     BD_CASE_MAXDEPTH);
-        break;
-      }
-      if (ld_nodes(l) >= BD_CASE_MAXNODES) {
-        rc = ld_fail(l, &ev.start_mark, "too large (more than %d YAML nodes)", BD_CASE_MAXNODES);
-        break;
-      }
-      id = seq ? yaml_document_add_sequence(doc, NULL, ev.data.sequence_start.style)
-               : yaml_document_add_mapping(doc, NULL, ev.data.mapping_start.style);
-      if (!id) {
-        rc = ld_fail(l, &ev.start_mark, "out of memory reading YAML");
-        break;
-      }
-      yaml_document_get_node(doc, id)->start_mark = ev.start_mark;
-      if (ld_attach(l, id)) {
-        rc = ld_fail(l, &ev.start_mark, "out of memory reading YAML");
-        break;
-      }
-      ldframe *f = &l->stack[l->depth++];
-      f->id = id, f->key = f->lastkey = 0, f->items = 0, f->anchor = NULL;
-      anchor = seq ? ev.data.sequence_start.anchor : ev.data.mapping_start.anchor;
-      if (anchor) {
-        size_t n = strlen((const char *)anchor);
-        if (!(f->anchor = malloc(n + 1))) {
-          rc = ld_fail(l, &ev.start_mark, "out of memory reading YAML");
-          break;
-        }
-        memcpy(f->anchor, anchor, n + 1);
-      }
-      id = 0; /* attached already; its anchor is registered when it is complete */
+    case YAML_MAPPING_START_EVENT:
+      rc = ld_open(l, &ev);
       break;
-    }
     case YAML_SEQUENCE_END_EVENT:
-    case YAML_MAPPING_END_EVENT: {
-      ldframe *f = &l->stack[--l->depth];
-      yaml_document_get_node(doc, f->id)->end_mark = ev.end_mark;
-      if (f->anchor) {
-        if (ld_anchor(l, (const yaml_char_t *)f->anchor, f->id))
-          rc = ld_fail(l, &ev.start_mark, "out of memory reading YAML");
-        free(f->anchor);
-        f->anchor = NULL;
-      }
+    case YAML_MAPPING_END_EVENT:
+      rc = ld_close(l, &ev);
       break;
-    }
     default:
       break;
     }
@@ -593,6 +594,27 @@ static int graft_value(cx *c, int k, const char *key, const char *text, int *id)
   return rc;
 }
 
+/* run.t_end and run.hold say the same thing two ways: an override of one
+ * (its key sg[0..ns)) replaces the other (a finished run extended with --set
+ * run.t_end=T, a case given a hold instead of its end time). */
+static void end_replaces_end(yaml_document_t *doc, const kseg *sg, int ns) {
+  if (ns == 2 && !sg[0].is_idx && !sg[1].is_idx && sg[0].len == 3 && !strncmp(sg[0].name, "run", 3)) {
+    const char *other = sg[1].len == 5 && !strncmp(sg[1].name, "t_end", 5) ? "hold"
+                        : sg[1].len == 4 && !strncmp(sg[1].name, "hold", 4) ? "t_end"
+                                                                              : NULL;
+    yaml_node_t *root = yaml_document_get_node(doc, 1), *run = NULL;
+    for (yaml_node_pair_t *p = root->data.mapping.pairs.start; other && p < root->data.mapping.pairs.top; p++)
+      if (key_is(yaml_document_get_node(doc, p->key), "run", 3)) run = yaml_document_get_node(doc, p->value);
+    if (other && run && is_map(run))
+      for (yaml_node_pair_t *p = run->data.mapping.pairs.start; p < run->data.mapping.pairs.top; p++)
+        if (key_is(yaml_document_get_node(doc, p->key), other, strlen(other))) {
+          memmove(p, p + 1, (size_t)(run->data.mapping.pairs.top - p - 1) * sizeof *p);
+          run->data.mapping.pairs.top--;
+          break;
+        }
+  }
+}
+
 /* Apply override k ("dotted.key=value") to c->doc. */
 static int apply_set(cx *c, int k) {
   const char *set = c->gr->sets[k];
@@ -667,24 +689,7 @@ static int apply_set(cx *c, int k) {
         cur = n->data.sequence.items.start[sg[i].idx];
     }
   }
-  /* run.t_end and run.hold say the same thing two ways: an override of one
-   * replaces the other (a finished run extended with --set run.t_end=T, a
-   * case given a hold instead of its end time) */
-  if (ns == 2 && !sg[0].is_idx && !sg[1].is_idx && sg[0].len == 3 && !strncmp(sg[0].name, "run", 3)) {
-    const char *other = sg[1].len == 5 && !strncmp(sg[1].name, "t_end", 5) ? "hold"
-                        : sg[1].len == 4 && !strncmp(sg[1].name, "hold", 4) ? "t_end"
-                                                                              : NULL;
-    yaml_node_t *root = yaml_document_get_node(doc, 1), *run = NULL;
-    for (yaml_node_pair_t *p = root->data.mapping.pairs.start; other && p < root->data.mapping.pairs.top; p++)
-      if (key_is(yaml_document_get_node(doc, p->key), "run", 3)) run = yaml_document_get_node(doc, p->value);
-    if (other && run && is_map(run))
-      for (yaml_node_pair_t *p = run->data.mapping.pairs.start; p < run->data.mapping.pairs.top; p++)
-        if (key_is(yaml_document_get_node(doc, p->key), other, strlen(other))) {
-          memmove(p, p + 1, (size_t)(run->data.mapping.pairs.top - p - 1) * sizeof *p);
-          run->data.mapping.pairs.top--;
-          break;
-        }
-  }
+  end_replaces_end(doc, sg, ns);
   return 0;
 }
 
