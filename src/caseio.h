@@ -1,13 +1,29 @@
 /* caseio.h: what the files of the case reader share (internal to the library).
  *
- * The reader turns a case file, with its --set overrides, into a bd_spec;
- * every bad input gives one line
+ * The reader turns a case file, with its --set overrides, into a bd_spec
+ * (docs/case-format.md); every bad input gives one line
  *
  *     FILE:LINE:COL: KEY: expected WHAT[, got 'VALUE']
  *     FILE: --set KEY=VALUE: KEY: expected WHAT[, got 'VALUE']
  *
- * (casemsg.c).  Every symbol of the library starts with bd_: the functions
- * the reader's files share do too. */
+ * One concern a file, the lower ones knowing nothing of the higher:
+ *
+ *   number.c      the number rule, bd_parse_number (public)
+ *   casemsg.c     the messages, and where a node came from (file or --set)
+ *   yamltree.c    the YAML tree: the loader and its caps, the overrides
+ *                 grafted into it, bd_case_find
+ *   casevalue.c   typed values from nodes, and the handlers of plain keys
+ *   caseschema.c  every mapping's table of keys, and the walker that holds a
+ *                 mapping to its table
+ *   casebuild.c   the spec from the tree: the sections' handlers and the
+ *                 checks across keys, bd_case_read*
+ *   casedeploy.c  the same for deployment and control
+ *   casewrite.c   the case as run (bd_case_write_set), bd_case_locate
+ *
+ * The tables name their handlers, so caseschema.c points up at the builders'
+ * functions; the builders call the walker with the tables.  Every symbol of
+ * the library starts with bd_: the functions and tables the files share do
+ * too.  No state outside the call: everything goes through cx. */
 #ifndef BD_CASEIO_H
 #define BD_CASEIO_H
 #include <stddef.h>
@@ -102,6 +118,155 @@ const char *bd_got(const yaml_node_t *n, char *buf, size_t len);
 void bd_path_key(char *out, const char *parent, const char *key);
 void bd_path_idx(char *out, const char *parent, size_t i);
 
+/* ------------------------------------------------------------- values --- */
+/* casevalue.c.  Each getter fails at the node it reads, with its path, and
+ * writes its result only when the value is good. */
+
+enum { CN_ANY = 0, CN_NONNEG, CN_POS }; /* a number's sign rule */
+extern const char *const bd_cons_text[]; /* "", " >= 0", " > 0" */
+static inline int cons_ok(double x, int cons) {
+  return cons == CN_ANY || (cons == CN_NONNEG ? x >= 0 : x > 0);
+}
+
+/* Physically meaningful ranges (docs/case-format.md, Limits), one per
+ * number key, in its table entry: a nonzero value must have lo <= |x| <= hi
+ * (the sign and whether 0 is allowed are the key's own rule, cons), every
+ * number of a list alike.  They exclude values no real boom, tether or base
+ * has and that make the run meaningless (rho = 1e-300, rtol = 1e308), not
+ * merely unusual ones.  hi == 0: no range. */
+typedef struct range {
+  double lo, hi;
+  const char *unit;
+} range;
+
+/* A plain (untagged, unquoted) scalar that follows the number rule: 0, or
+ * bd_parse_number's -1 / -2 (-1 also: not a plain scalar). */
+int bd_node_number(const yaml_node_t *n, double *x);
+/* x against its key's range r (NULL: none); cons: may it be 0, may it be negative. */
+int bd_range_check(cx *c, const yaml_node_t *n, const char *path, int cons, const range *r, double x);
+int bd_get_number(cx *c, const yaml_node_t *n, const char *path, int cons, const range *r, double *x);
+/* A list of k numbers. */
+int bd_get_vecn(cx *c, const yaml_node_t *n, const char *path, size_t k, int cons, const range *r,
+                double *out);
+/* A nonzero vector, normalised. */
+int bd_get_dir3(cx *c, const yaml_node_t *n, const char *path, double out[3]);
+/* A string from a closed set; *idx its index. */
+int bd_get_enum(cx *c, const yaml_node_t *n, const char *path, const char *const *names, int nn,
+                int *idx);
+/* A list of at least 2 strictly increasing times into a new array *t (*n of
+ * them); nonneg_first: the first must be >= 0. */
+int bd_get_times(cx *c, yaml_node_t *v, const char *p, int nonneg_first, const range *r, double **t, int *n);
+
+/* ------------------------------------------------------------- schema --- */
+/* caseschema.c.  A mapping is described by a table of keys.  `applies` and
+ * `req` are bit masks of "variants" (the value of a `type` / `shape` key, bit
+ * 1u << index; mappings without variants use variant 1): a key outside
+ * `applies` is an error ("does not apply to type X"), a key in `req` must be
+ * present.  The handler gets the value node, its path and the base pointer
+ * of the struct the table's offsets refer to; fn == NULL: the parent handles
+ * that key.  Entries are written with designated initializers: a field left
+ * out is 0 (cons CN_ANY, applies to every variant, not required, no range). */
+
+typedef struct fld fld;
+typedef struct keytab keytab;
+typedef int (*fld_fn)(cx *c, yaml_node_t *v, const char *path, void *base, const fld *f);
+struct fld {
+  const char *key;
+  fld_fn fn;
+  size_t off;               /* into the base struct */
+  int cons;                 /* CN_* for numbers */
+  unsigned applies;         /* 0: every variant */
+  unsigned req;             /* variants where required */
+  const keytab *sub;        /* bd_h_map: the nested table */
+  const char *const *names; /* bd_h_enum: the values allowed, the index stored as an int */
+  int nnames;
+  int lo, hi;               /* bd_h_int: the integers allowed */
+  range lim;                /* numbers: the range (hi == 0: none) */
+};
+
+/* A mapping's keys; with variants, their names (bit 1u << index) and the key
+ * that picks one (selector; NULL: the parent handler picks it). */
+struct keytab {
+  const fld *f;
+  int n;
+  const char *selector;
+  const char *const *variants;
+  int nvariants;
+  int required; /* the selector must be given (else absent means variants[0]) */
+};
+#define ALWAYS (~0u)
+#define V(k) (1u << (k))
+#define NF(tab) ((int)(sizeof(tab) / sizeof((tab)[0])))
+#define AT(base, f) ((void *)((char *)(base) + (f)->off))
+#define KEYS(list) .f = (list), .n = NF(list)
+#define ENUM(list) .names = (list), .nnames = NF(list)
+#define RANGE(lo, hi, unit) .lim = {(lo), (hi), (unit)}
+#define VARIANTS(key, list) .selector = (key), .variants = (list), .nvariants = NF(list)
+#define UNUSED(x) (void)(x)
+
+/* The keys of one mapping as given: key[i], val[i] for table entry i. */
+typedef struct seen {
+  yaml_node_t *key[MAXF], *val[MAXF];
+} seen;
+
+/* Phase 1: the keys (unknown, duplicate, not applicable, missing). */
+int bd_map_collect(cx *c, yaml_node_t *map, const char *path, const keytab *t, unsigned variant,
+                   const char *vname, seen *sn);
+/* Phase 2: the values, in table order (so a handler may use earlier keys). */
+int bd_map_apply(cx *c, const char *path, const keytab *t, void *base, const seen *sn);
+/* Both, for a mapping with no checks across its keys. */
+int bd_walk_map(cx *c, yaml_node_t *map, const char *path, const keytab *t, unsigned variant,
+                const char *vname, void *base, seen *sn);
+/* The value or the key node given for `key` (NULL: not given). */
+yaml_node_t *bd_seen_val(const seen *sn, const keytab *t, const char *key);
+yaml_node_t *bd_seen_key(const seen *sn, const keytab *t, const char *key);
+/* The variant of a mapping from its selector key (type, shape, law) into
+ * *idx, and its name for messages ("type constant") into vname. */
+int bd_pick_variant(cx *c, yaml_node_t *map, const char *path, const keytab *t, int *idx, char *vname,
+                    size_t vlen);
+
+/* The variants (their index: bit V(index) of `applies` and `req`). */
+enum { SH_TUBE = 0, SH_SOLID };                                            /* beam.section.shape */
+enum { RT_NONE = 0, RT_CONSTANT, RT_SPINUP, RT_EQ26, RT_TABLE, RT_COUNT }; /* base.rotation.type */
+enum { TT_NONE = 0, TT_SINE };                                             /* base.translation.type */
+enum { DL_EQ20 = 0, DL_EQ21, DL_CONSTANT, DL_TABLE, DL_FEEDBACK, DL_PROFILE, DL_COUNT }; /* deployment.law */
+enum { RV_CHAIN = 0, RV_BEAM, RV_DEPLOY };   /* run: what the case is (no key: bd_h_run picks it) */
+enum { CT_RATE = 0, CT_TENSION };            /* control.deployment.type */
+extern const char *const bd_mode_names[2];   /* deployment.mode: extrude, retract */
+
+/* The tables the builders walk themselves (the others only through bd_h_map). */
+extern const keytab bd_top_tab, bd_body_tab, bd_ref_tab, bd_beam_tab, bd_section_tab, bd_shear_tab,
+    bd_rot_tab, bd_trans_tab, bd_anchor_tab, bd_deploy_tab, bd_run_tab, bd_ctl_dep_tab, bd_ctl_thr_tab,
+    bd_ctl_plugin_tab, bd_control_tab;
+
+/* ----------------------------------------------------------- handlers --- */
+/* What the tables name: one per key that has a reader of its own. */
+#define HANDLER(name) int name(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
+/* casevalue.c: the value into the struct at f->off */
+HANDLER(bd_h_num);     /* a number (f->cons, f->lim) */
+HANDLER(bd_h_vec3);    /* 3 numbers */
+HANDLER(bd_h_dir3);    /* a direction, normalised */
+HANDLER(bd_h_rot3);    /* a rotation matrix */
+HANDLER(bd_h_inertia); /* principal moments or a 3x3 matrix */
+HANDLER(bd_h_diag3);   /* a number for all three, or 3 */
+HANDLER(bd_h_enum);    /* one of f->names, its index as an int */
+HANDLER(bd_h_int);     /* an integer from f->lo to f->hi into an int */
+/* caseschema.c */
+HANDLER(bd_h_map); /* a nested mapping described by f->sub, same base pointer */
+/* casebuild.c: the sections, by their keys */
+HANDLER(bd_h_name);
+HANDLER(bd_h_bodies); HANDLER(bd_h_axis); HANDLER(bd_h_axes); HANDLER(bd_h_peraxis);
+HANDLER(bd_h_reference); HANDLER(bd_h_ref_source);
+HANDLER(bd_h_beam); HANDLER(bd_h_section); HANDLER(bd_h_shear);
+HANDLER(bd_h_rotation); HANDLER(bd_h_times); HANDLER(bd_h_omegas); HANDLER(bd_h_translation); HANDLER(bd_h_anchor);
+HANDLER(bd_h_run); HANDLER(bd_h_max_steps); HANDLER(bd_h_probes);
+HANDLER(bd_h_q); HANDLER(bd_h_u);
+/* casedeploy.c */
+HANDLER(bd_h_deployment); HANDLER(bd_h_clock_zero); HANDLER(bd_h_dtimes); HANDLER(bd_h_speeds);
+HANDLER(bd_h_lengths); HANDLER(bd_h_rates); HANDLER(bd_h_accels);
+HANDLER(bd_h_control); HANDLER(bd_h_ctl_deployment); HANDLER(bd_h_ctl_thruster); HANDLER(bd_h_ctl_plugin);
+HANDLER(bd_h_plugin_path); HANDLER(bd_h_plugin_symbol); HANDLER(bd_h_plugin_params);
+
 /* ---------------------------------------------------------- the tree --- */
 /* yamltree.c */
 
@@ -112,7 +277,7 @@ int bd_load_set(const char *path, const char *buf, size_t len, const char *const
                 yaml_document_t *doc, graft *gr, char *err, size_t errlen);
 
 /* ---------------------------------------------------------- the spec --- */
-/* the builder (caseio.c) */
+/* casebuild.c */
 
 /* bd_case_from_doc with the graft table of the overrides applied to doc (gr
  * NULL: none), so that messages name them. */

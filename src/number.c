@@ -2,8 +2,9 @@
  *
  * Every number of a case file and of a --set override goes through here:
  * decimal notation only, the whole text, finite and within double's range.
- * It knows nothing of YAML; the case reader (caseio.c) applies it to plain
- * scalars, and the key's sign rule and range come after it. */
+ * It knows nothing of YAML; casevalue.c applies it to plain scalars
+ * (bd_node_number), and the key's sign rule and range (its entry in
+ * caseschema.c) come after it. */
 #include "boomdyn.h"
 
 #include <errno.h>
