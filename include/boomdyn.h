@@ -24,8 +24,9 @@
 #define BD_MAXHINGE 3 /* DOF of one multi-DOF hinge in a general chain */
 
 /* ------------------------------------------------------------------ spec --- */
-/* What a case file says, before compilation.  caseio.c fills it; tests and
- * programs may fill it directly.  bd_spec_init() sets every default. */
+/* What a case file says, before compilation.  The case reader fills it
+ * (bd_case_read, src/casebuild.c); tests and programs may fill it directly.
+ * bd_spec_init() sets every default. */
 
 typedef enum { BD_CHAIN = 0, BD_BEAM_PLANAR = 1, BD_BEAM_SPATIAL = 2 } bd_kind;
 
@@ -96,7 +97,7 @@ typedef struct bd_trans_spec {
 
 typedef enum {
   BD_DEPLOY_NONE = 0, BD_DEPLOY_EQ20, BD_DEPLOY_EQ21, BD_DEPLOY_CONSTANT, BD_DEPLOY_TABLE,
-  BD_DEPLOY_FEEDBACK, /* l, l' integrated with the state, l'' from a control law (issue 13) */
+  BD_DEPLOY_FEEDBACK, /* l, l' integrated with the state, l'' from a control law (docs/theory.md 12.1) */
   BD_DEPLOY_PROFILE
 } bd_deploy_law;
 
@@ -125,7 +126,7 @@ typedef struct bd_deploy_spec {
   double *tab_l, *tab_ld, *tab_ldd; /* m, m/s, m/s^2 (signed) */
 } bd_deploy_spec;
 
-/* Control (issue 13; docs/theory.md 12): the l'' law of a feedback deployment,
+/* Control (docs/theory.md 12): the l'' law of a feedback deployment,
  * a tip thruster, or a user controller loaded from a shared library. */
 typedef enum { BD_CTL_NONE = 0, BD_CTL_RATE, BD_CTL_TENSION } bd_ctl_law;
 
@@ -192,7 +193,7 @@ typedef enum {
   BD_SOLVER_BDF_DENSE = 0, BD_SOLVER_BDF_GMRES, BD_SOLVER_BDF_PGMRES, BD_SOLVER_ADAMS,
   BD_SOLVER_AUTO, /* resolved at compile: bdf-pgmres when every hinge mode is damped >= 0.62,
                    * else adams at rtol <= 1e-5, bdf2-pgmres above (README, Solvers) */
-  BD_SOLVER_BDF2_PGMRES, /* bdf-pgmres with the order capped at 2: A-stable (issue 9) */
+  BD_SOLVER_BDF2_PGMRES, /* bdf-pgmres with the order capped at 2: A-stable (README, Solvers) */
   BD_SOLVER_ESDIRK3_PGMRES /* ARKStep ESDIRK3(2) (ESDIRK324L2SA, L-stable), GMRES + the order-n preconditioner */
 } bd_solver_kind;
 
@@ -362,7 +363,7 @@ typedef struct bd_instant {
   double kroot;          /* stiffness of the root joint's hinges (beams) */
   double knext;          /* stiffness of joint n - 1's hinges (beams; k1 but with the smooth root) */
   double kroot_dot, knext_dot; /* their rates, d/dt through d' (the energy balance) */
-  int thrust;            /* tip_force/tip_torque act (a thruster or plugin, issue 13) */
+  int thrust;            /* tip_force/tip_torque act (a thruster or plugin, docs/theory.md 12.3-12.4) */
   double tip_force[3], tip_torque[3]; /* on body 1 at its mass centre, body-1 basis */
 } bd_instant;
 
@@ -694,7 +695,7 @@ typedef struct bd_run_result {
   double t_last_row;      /* the last output row: its time, links out and bodies (y_last) */
   int n_last_row, N_last_row;
   double l_last_row, ld_last_row; /* its l, l' (a feedback deployment's restart state) */
-  /* control (issue 13): the largest thrust and |l''| (over every step, refined),
+  /* control (docs/theory.md 12): the largest thrust and |l''| (over every step, refined),
    * the thrust's total impulse, the shortest and longest length at the rows */
   double max_thrust, t_max_thrust, max_ldd, t_max_ldd, impulse, min_length, max_length;
 } bd_run_result;

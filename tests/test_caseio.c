@@ -14,7 +14,7 @@
 #include <unistd.h>
 #include <yaml.h>
 
-/* From caseio.c, not (yet) in boomdyn.h. */
+/* From the case reader (src/yamltree.c), not (yet) in boomdyn.h. */
 int bd_case_load(const char *path, yaml_document_t *doc, char *err, size_t errlen);
 yaml_node_t *bd_case_find(yaml_document_t *doc, const char *dotted);
 
@@ -116,7 +116,7 @@ static const bad_case bad[] = {
      "expected a list of at most 16 numbers >= 0 (m from the tip), got a list of 17 items"},
     {"run_probe_beyond_tip.yaml", "4:21", "run.probes[2]",
      "expected a number from 0 to 150 (the longest the beam gets), got '155'"},
-    /* hostile input (issue 11): tags, aliases, nesting, ranges */
+    /* hostile input (the loader's caps, docs/case-format.md Limits): tags, aliases, nesting, ranges */
     {"tagged_number.yaml", "3:13", "chain.bodies[0].mass", "expected a value without a YAML tag, got tag '!!str'"},
     {"deep_nesting.yaml", "2:73", NULL, "nested too deeply (more than 64 levels"},
     {"alias_undefined.yaml", "6:6", NULL, "alias '*s' names no complete anchor before it"},
@@ -127,7 +127,7 @@ static const bad_case bad[] = {
     {"range_wall_subnormal.yaml", "6:48", "beam.section.wall", "got '1e-320' (beyond the range of a double)"},
     {"range_tolerances.yaml", "4:23", "run.rtol", "expected a number from 1e-15 to 0.01, got '1e308'"},
     {"number_underflow.yaml", "3:22", "chain.bodies[0].r2[0]", "got '-1e-400' (beyond the range of a double)"},
-    /* control (issue 13) */
+    /* control (docs/theory.md 12) */
     {"control_not_feedback.yaml", "6:15", "control.deployment", "expected deployment.law feedback with it"},
     {"feedback_no_law.yaml", "4:19", "deployment.law", "law feedback needs its l'' law"},
     {"control_plugin_and_thruster.yaml", "7:3", "control.plugin", "expected either 'plugin'"},
