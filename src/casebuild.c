@@ -160,13 +160,12 @@ int bd_h_reference(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
 
 int bd_h_section(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_beam_spec *bm = b;
-  char vname[32], pw[PATHMAX], g[96];
+  char pw[PATHMAX], g[96];
   int k;
   seen sn;
   UNUSED(f);
-  if (bd_pick_variant(c, v, p, &bd_section_tab, &k, vname, sizeof vname)) return 2;
+  if (bd_walk_variant(c, v, p, &bd_section_tab, bm, &sn, &k)) return 2;
   bm->section = k == SH_TUBE ? BD_SECTION_TUBE : BD_SECTION_SOLID;
-  if (bd_walk_map(c, v, p, &bd_section_tab, V(k), vname, bm, &sn)) return 2;
   if (k == SH_TUBE && bm->wall > bm->diameter / 2) {
     yaml_node_t *w = bd_seen_val(&sn, &bd_section_tab, "wall");
     bd_path_key(pw, p, "wall");
@@ -277,13 +276,12 @@ int bd_h_rotation(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
 
 int bd_h_translation(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_trans_spec *t = &c->s->trans;
-  char vname[32];
   int k;
   seen sn;
   UNUSED(b), UNUSED(f);
-  if (bd_pick_variant(c, v, p, &bd_trans_tab, &k, vname, sizeof vname)) return 2;
+  if (bd_walk_variant(c, v, p, &bd_trans_tab, t, &sn, &k)) return 2;
   t->kind = k == TT_SINE ? BD_TRANS_SINE : BD_TRANS_NONE;
-  return bd_walk_map(c, v, p, &bd_trans_tab, V(k), vname, t, &sn);
+  return 0;
 }
 
 /* base.anchor: d does not apply with a deployment (it follows from start_length). */

@@ -271,14 +271,13 @@ int bd_h_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
 int bd_h_ctl_deployment(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_control_spec *k = b;
   bd_deploy_spec *d = &c->s->deploy;
-  char vname[32], pk[PATHMAX], g[96];
+  char pk[PATHMAX], g[96];
   int t;
   seen sn;
   UNUSED(f);
-  if (bd_pick_variant(c, v, p, &bd_ctl_dep_tab, &t, vname, sizeof vname)) return 2;
+  k->limit_gain = 1.0; /* the default of every type; tension may give its own */
+  if (bd_walk_variant(c, v, p, &bd_ctl_dep_tab, k, &sn, &t)) return 2;
   k->law = t == CT_RATE ? BD_CTL_RATE : BD_CTL_TENSION;
-  k->limit_gain = 1.0;
-  if (bd_walk_map(c, v, p, &bd_ctl_dep_tab, V(t), vname, k, &sn)) return 2;
   if (d->law != BD_DEPLOY_FEEDBACK)
     return fail(c, v, p, "expected deployment.law feedback with it (otherwise the length is prescribed)");
   yaml_node_t *nt = bd_seen_val(&sn, &bd_ctl_dep_tab, "target_length");

@@ -224,6 +224,9 @@ yaml_node_t *bd_seen_key(const seen *sn, const keytab *t, const char *key);
  * *idx, and its name for messages ("type constant") into vname. */
 int bd_pick_variant(cx *c, yaml_node_t *map, const char *path, const keytab *t, int *idx, char *vname,
                     size_t vlen);
+/* Both: the variant *idx, then its keys and values (a mapping whose handler
+ * needs nothing set between them). */
+int bd_walk_variant(cx *c, yaml_node_t *map, const char *path, const keytab *t, void *base, seen *sn, int *idx);
 
 /* The variants (their index: bit V(index) of `applies` and `req`). */
 enum { SH_TUBE = 0, SH_SOLID };                                            /* beam.section.shape */

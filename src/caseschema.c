@@ -392,6 +392,12 @@ int bd_pick_variant(cx *c, yaml_node_t *map, const char *path, const keytab *t, 
   return 0;
 }
 
+int bd_walk_variant(cx *c, yaml_node_t *map, const char *path, const keytab *t, void *base, seen *sn, int *idx) {
+  char vname[32];
+  if (bd_pick_variant(c, map, path, t, idx, vname, sizeof vname)) return 2;
+  return bd_walk_map(c, map, path, t, V(*idx), vname, base, sn);
+}
+
 int bd_h_map(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   seen sn;
   return bd_walk_map(c, v, p, f->sub, 1u, NULL, AT(b, f), &sn);
