@@ -229,6 +229,8 @@ typedef struct bd_run_spec {
   int frequencies;       /* beams: K > 0 writes frequencies.csv, the K lowest natural frequencies at each row */
   double t_start;        /* s; >= 0: start the run here (a restart), the state given for this instant;
                             < 0: at the start of the deployment, or 0 */
+  double checkpoint_interval; /* wall-clock s between checkpoints of boomdyn run (the files so far under
+                            their final names, summary.json "running", restart.yaml); 0: none */
 } bd_run_spec;
 
 typedef struct bd_spec {
@@ -301,6 +303,9 @@ typedef struct bd_model {
   double t_start, t_stop;/* the deployment's start (its law's reference); instant the motion ends */
   double t_run;          /* the run's start: t_start, or run.t_start of a restart (>= t_start) */
   double l_stop;         /* length held after t_stop */
+  double ld_start, ld_stop; /* l' just after t_start and just before t_stop (nonzero: a jump in rate) */
+  char dep_warning[512]; /* "" or how the prescribed deployment really ends: short of final_length, or
+                            stopping with a jump in rate (check, run, summary.json warnings) */
   int feedback;          /* deployment.law feedback: l, l' are state (t_stop = l_stop = NAN) */
   bd_control_spec ctl;   /* copy */
   int controlled;        /* a control law acts (feedback deployment, thruster or plugin) */
@@ -592,6 +597,10 @@ typedef struct bd_obs {
  * weight of the segment OA, rho d (docs/theory.md 5.4).  B basis, about O. */
 void bd_exit_wrench(const bd_model *m, const bd_instant *in, const double F[3], const double M[3], double FO[3],
                     double MO[3]);
+/* The bending moment at beam joint j (the inner end of link j), N m: signed
+ * for a planar beam, the magnitude for a spatial one, whose in-plane (about
+ * b3) and out-of-plane (about b2) parts go to comp[0], comp[1] (may be NULL). */
+double bd_joint_moment(const bd_model *m, const bd_instant *in, const double *y, int j, double comp[2]);
 typedef struct bd_observer bd_observer;
 bd_observer *bd_observer_alloc(int nmax);
 void bd_observer_free(bd_observer *o);
@@ -698,6 +707,8 @@ typedef struct bd_run_result {
   /* control (docs/theory.md 12): the largest thrust and |l''| (over every step, refined),
    * the thrust's total impulse, the shortest and longest length at the rows */
   double max_thrust, t_max_thrust, max_ldd, t_max_ldd, impulse, min_length, max_length;
+  double t_begin;         /* the whole run's start: m->t_run, or the first segment's (a continued run) */
+  int segments;           /* 1, or the segments of a continued run (boomdyn continue) */
 } bd_run_result;
 
 typedef struct bd_run_opts {
@@ -716,6 +727,26 @@ typedef struct bd_run_opts {
    * the current solver step, writes its files and returns BD_RUN_INTERRUPTED
    * (the CLI's signal handlers set it; the library keeps no global state) */
   volatile sig_atomic_t *stop;
+  /* the folder outdir as claimed (bd_outdir_claim: every file is made
+   * relative to its descriptor); NULL: outdir is created and opened here */
+  const struct bd_outdir *claim;
+  /* Checkpoints (README, Faults): every checkpoint_interval wall seconds
+   * (<= 0: none), after an output row, the files so far go under their final
+   * names with a summary.json that says "running" (bd_output_checkpoint);
+   * then on_checkpoint (may be NULL) gets the run so far (r->t_reached: the
+   * row's time) and the state at that row (y_last), for a restart file.  The
+   * first checkpoint is at the first row. */
+  double checkpoint_interval;
+  void (*on_checkpoint)(void *ctx, const bd_run_result *r, const double *y_last);
+  /* Continue an earlier run in the same folder (boomdyn continue; NULL: a
+   * new run).  prior holds what the earlier segments reached: E0, the
+   * integrals work_in, dissipated, energy_jumps and impulse at the restart
+   * instant m->t_run, the maxima with their times, the references, the
+   * lengths, the counts, energy_balance and the drifts, t_begin and
+   * segments.  The run starts from them, writes no row at t_run (the
+   * earlier run's last row), and appends to the folder's files their rows
+   * up to t_run (bd_output_open). */
+  const bd_run_result *prior;
 } bd_run_opts;
 
 #define BD_RUN_INTERRUPTED 3 /* bd_run's status after a stop request */
@@ -738,10 +769,29 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res);
  * another run (err names it), unmarked, or a link.  Release removes the lock. */
 #define BD_OUTDIR_MAX 1000 /* characters in an output folder path */
 typedef struct bd_outdir {
-  int fd;
+  int fd;                /* the lock file */
+  int dfd;               /* the folder (O_DIRECTORY): the run's files are made relative to it */
   char lock[BD_OUTDIR_MAX + 32];
 } bd_outdir;
 int bd_outdir_claim(const char *dir, const char *who, int force, bd_outdir *od, char *err, size_t errlen);
+/* Claim the run folder DIR to continue the run in it (boomdyn continue): the
+ * same lock, but DIR must exist and be marked, and nothing is removed.  0, or
+ * 2 with err set. */
+int bd_outdir_claim_existing(const char *dir, const char *who, bd_outdir *od, char *err, size_t errlen);
+
+/* ------------------------------------------------------ continuing a run --- */
+/* What the run in the folder dfd (path dir, for messages) reached by the
+ * instant m->t_run its restart.yaml starts from, for bd_run_opts.prior
+ * (continue.c): the maxima, energies, counts and references of its
+ * summary.json, and work_in, dissipated, energy_jumps and impulse of its
+ * history.csv row at m->t_run.  0, or 2 with err (a file missing or not
+ * boomdyn's), 1 out of memory. */
+int bd_run_prior_read(int dfd, const char *dir, const bd_model *m, bd_run_result *p, char *err, size_t errlen);
+/* Add the segment r (which continued prior from prior->t_reached, started
+ * from `from`) to dir/segments.csv, written whole and renamed; the first
+ * continuation also records the first segment.  0, or -1 with err. */
+int bd_segments_record(int dfd, const char *dir, const bd_run_result *prior, const bd_run_result *r,
+                       const char *from, char *err, size_t errlen);
 void bd_outdir_release(bd_outdir *od);
 
 /* ------------------------------------------------------------- case io ----- */

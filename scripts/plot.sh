@@ -17,6 +17,8 @@
 #   energy.png      kinetic, spring, total energy; the energy balance residual;
 #                   drift of the Jacobi integral over the span where it is conserved
 #                   (or change of the total energy where it does not apply)
+#   control.png     a controlled run: the length and the control law's length
+#                   command, l' and l'', and the tip thrust with its impulse
 #   moment.png      bending moment along the beam at the worst instant (beams
 #                   only), and the root moment against t
 #
@@ -450,16 +452,15 @@ if has energy_residual && has work_in; then
   # a --method modal run leaves the balance columns empty
   [ -s "$tmp/balance.dat" ] || { bal=0; note "$H has no energy balance (a --method modal run): its panel left out of energy.png"; }
 fi
-jt0=$(awk 'NF { print $1; exit }' "$tmp/jacobi.dat"); jt1=$(awk 'NF { t = $1 } END { print t }' "$tmp/jacobi.dat")
-[ -n "$jt0" ] && [ "$jt0" != "$jt1" ] || jt1=$(calc "${jt0:-0} + 1")
 npe=2; [ $bal = 1 ] && [ -s "$tmp/jacobi.dat" ] && npe=3
 f=$out/energy.png
 {
   preamble $W $([ $npe = 3 ] && echo 1100 || echo $HT)
   echo "set output \"$tmp/plot.png\""
   cat "$tmp/events.gp"
-  stack_begin $npe "$name: energy$exit_note" | sed "s/margins 0.105/margins 0.125/"
-  xaxis 0
+  # every panel labels its time axis, and all share the run's span
+  stack_begin $npe "$name: energy$exit_note" | sed "s/margins 0.105/margins 0.125/; s/spacing 0,0.06/spacing 0,0.095/"
+  xaxis 1
   ptitle "(a) kinetic energy (in the inertial frame N), energy of the hinge springs, their total"
   echo "set ylabel \"energy (J)\"; set key top left; set offsets 0, 0, graph 0.3, 0"
   g=""; [ $grav = 1 ] && g=", \"$tmp/grav.dat\" using 1:2 with lines lw 2 lc rgb '#8e44ad' title 'gravity'"
@@ -474,18 +475,17 @@ f=$out/energy.png
   if [ $bal = 1 ]; then
     # (b) the energy balance over the whole run: what is left of
     # E - E0 - W_in + D - J, relative to the energy scale (summary.json)
-    xaxis $([ -s "$tmp/jacobi.dat" ] && echo 0 || echo 1)
+    xaxis 1
     echo 'set format y "%.1e"'
     ptitle "(b) energy balance: (E - E0 - W_in + D - J) / $(fmt "$bscale" %.3g) J, the solver error in the energy (max $(fmt "$(jnum energy_balance_rel)" %.2g))"
     echo 'set ylabel "residual / energy scale"'
     echo "plot \"$tmp/balance.dat\" using 1:2 with lines lw 2 lc rgb '#7a4f9a' title 'energy residual'"
   fi
   if [ -s "$tmp/jacobi.dat" ]; then
-    # (c) the Jacobi integral, drawn only over the span where it is conserved
+    # (c) the Jacobi integral on the run's time axis, drawn only where it is conserved
     xaxis 1
-    echo "set xrange [$jt0:$jt1]"
     echo 'set format y "%.1e"'
-    ptitle "($([ $bal = 1 ] && echo c || echo b)) drift of the Jacobi integral J = T - w_B . H_O + V, only where it is conserved: $jranges"
+    ptitle "($([ $bal = 1 ] && echo c || echo b)) drift of the Jacobi integral J = T - w_B . H_O + V, drawn only where it is conserved: $jranges"
     echo 'set ylabel "(J - J0) / |J0|"'
     echo "plot \"$tmp/jacobi.dat\" using 1:2 with lines lw 2 lc rgb '#c0392b' title 'relative drift from the start of each stretch'"
   elif [ $bal = 0 ]; then
@@ -523,6 +523,43 @@ if [ -f "$FQ" ]; then
     echo "plot ${pl#, }"
   } > "$tmp/campbell.gp"
   if [ -n "$pl" ] || [ "$nfq" -gt 0 ]; then run_gp "$tmp/campbell.gp" "$f"; fi
+fi
+
+# ---- control.png (a controlled run) ----------------------------------------------
+if grep -q '"control": {' "$J" 2> /dev/null && has length_accel; then
+  cols "$H" t length > "$tmp/c_len.dat"
+  cols "$H" t length_rate length_accel > "$tmp/c_rate.dat"
+  thr=0; has thrust && [ "$(count thrust)" -gt 0 ] && thr=1
+  [ $thr = 1 ] && cols "$H" t thrust impulse > "$tmp/c_thr.dat"
+  tgt=""; isnum "$(sed -n 's/.*"target_length": \([^,}]*\).*/\1/p' "$J" | head -n 1)" &&
+    tgt=$(sed -n 's/.*"target_length": \([^,}]*\).*/\1/p' "$J" | head -n 1)
+  np=2; [ $thr = 1 ] && np=3
+  f=$out/control.png
+  {
+    preamble $W $([ $np = 3 ] && echo 1100 || echo $HT)
+    echo "set output \"$tmp/plot.png\""
+    cat "$tmp/events.gp"
+    stack_begin $np "$name: control$exit_note" | sed "s/spacing 0,0.06/spacing 0,0.095/"
+    xaxis 1
+    ptitle "(a) deployed length l$([ -n "$tgt" ] && echo " and the length command of the control law")"
+    echo "set ylabel \"length (m)\"; set key top right"
+    tl=""; [ -n "$tgt" ] && tl=", $tgt with lines dt 2 lw 2 lc rgb '#c0392b' title 'target length $(fmt "$tgt" %.4g) m'"
+    echo "plot \"$tmp/c_len.dat\" using 1:2 with lines lw 2.5 lc rgb '#1f5fa8' title 'length l'$tl"
+    xaxis 1
+    ptitle "(b) rate l' and acceleration l'' of the length (the control input)"
+    echo "set ylabel \"l' (m/s)\"; set y2label \"l'' (m/s^2)\" textcolor rgb '#2e8b57'; set y2tics textcolor rgb '#2e8b57'; set key top right"
+    echo "plot \"$tmp/c_rate.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title \"l'\", \"$tmp/c_rate.dat\" using 1:3 axes x1y2 with lines lw 1.5 lc rgb '#2e8b57' title \"l'' (right axis)\""
+    echo "unset y2tics; unset y2label"
+    if [ $thr = 1 ]; then
+      xaxis 1
+      ptitle "(c) tip thrust |F| and its total impulse"
+      echo "set ylabel \"thrust (N)\"; set y2label \"impulse (N s)\" textcolor rgb '#8e44ad'; set y2tics textcolor rgb '#8e44ad'; set key top right"
+      echo "plot \"$tmp/c_thr.dat\" using 1:2 with lines lw 2 lc rgb '#c0392b' title '|F|', \"$tmp/c_thr.dat\" using 1:3 axes x1y2 with lines lw 2 lc rgb '#8e44ad' title 'impulse (right axis)'"
+      echo "unset y2tics; unset y2label"
+    fi
+    echo "unset multiplot"
+  } > "$tmp/control.gp"
+  run_gp "$tmp/control.gp" "$f"
 fi
 
 # ---- moment.png ----------------------------------------------------------------

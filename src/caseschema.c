@@ -239,6 +239,7 @@ static const fld run_keys[] = {
     /* how many natural frequencies per row of frequencies.csv */
     {RUN("frequencies", bd_h_int, frequencies), .lo = 1, .hi = 64, .applies = V(RV_BEAM) | V(RV_DEPLOY)},
     {RUN("t_start", bd_h_num, t_start), .cons = CN_NONNEG, RANGE(0, 1e9, "s")},
+    {RUN("checkpoint_interval", bd_h_num, checkpoint_interval), .cons = CN_NONNEG, RANGE(0, 1e7, "s")},
 };
 /* its variants are what the case is (bd_h_run picks one) */
 const keytab bd_run_tab = {KEYS(run_keys), VARIANTS(NULL, run_vnames)};

@@ -20,14 +20,19 @@ static void usage(FILE *f) {
   fprintf(f,
           "usage: boomdyn run CASE.yaml [-o DIR] [--method ordern|dense|modal] [--quiet] [--force] [--allow-plugin]\n"
           "                   [--set KEY=VALUE ...]\n"
+          "       boomdyn continue DIR [--t-end T] [--set KEY=VALUE ...]\n"
           "       boomdyn check CASE.yaml [--t T] [--set KEY=VALUE ...]\n"
           "       boomdyn plot DIR [options of scripts/plot.sh]\n"
-          "       boomdyn converge CASE.yaml [--levels K] [--at length=X|time=X ...] [-o DIR] [--set KEY=VALUE ...]\n"
-          "       boomdyn accel CASE.yaml [--t T] [--method ordern|dense] < STATE\n"
+          "       boomdyn converge CASE.yaml [--levels K] [--at length=X|time=X ...] [-o DIR] [-j JOBS]\n"
+          "                   [--set KEY=VALUE ...]\n"
+          "       boomdyn sweep CASE.yaml KEY=V1,V2,... [KEY=...] [--set KEY=VALUE] [-o OUT] [-j JOBS] [--slurm]\n"
+          "       boomdyn accel CASE.yaml [--t T] [--method ordern|dense] [--set KEY=VALUE ...] < STATE\n"
           "       boomdyn modes CASE.yaml [--t T] [--method ordern|dense|modal] [--count K] [--set KEY=VALUE ...]\n"
+          "       boomdyn help [COMMAND]\n"
           "       boomdyn --version\n"
           "STATE: 2N numbers q_1..q_N u_1..u_N (tip first); accel prints u'_1..u'_N.\n"
-          "modes: natural frequencies in Hz, lowest first, about q = u = 0 at T, base motion frozen.\n");
+          "modes: natural frequencies in Hz, lowest first, about q = u = 0 at T, base motion frozen.\n"
+          "Exit: 0 done, 1 a run or computation failed, 2 bad input or usage; boomdyn help COMMAND for more.\n");
 }
 
 /* boomdyn help COMMAND, boomdyn COMMAND --help: every option of a command. */
@@ -50,8 +55,8 @@ static const help_entry helps[] = {
      "                     that runs with your rights (also: BOOMDYN_ALLOW_PLUGIN=1); without it a\n"
      "                     case that names one is refused, exit 2\n"
      "Writes history.csv, events.csv, summary.json, shapes.csv, beam.pvd + vtk/, restart.yaml,\n"
-     "case.yaml (and frequencies.csv with run.frequencies). Continue a run with\n"
-     "  boomdyn run DIR/restart.yaml [--set run.t_end=T]\n"
+     "case.yaml (and frequencies.csv with run.frequencies). Continue a run in place with\n"
+     "  boomdyn continue DIR [--t-end T]   (or into a new folder: boomdyn run DIR/restart.yaml -o DIR2)\n"
      "Exit: 0 completed, 1 failed (solver, remap, a write), 2 bad input or a held folder,\n"
      "128 + signal when interrupted (SIGINT, SIGTERM, SIGHUP, SIGUSR1, SIGUSR2, SIGXCPU, SIGALRM).\n"},
     {"check",
@@ -82,13 +87,27 @@ static const help_entry helps[] = {
      "  --method M         ordern (default), dense, or modal (the modal model of Ref. 10)\n"
      "  --count K          at most K frequencies\n"
      "  --set KEY=VALUE    override a key of the case; repeatable\n"
-     "  --allow-plugin     allow the case's control.plugin (native code) to be loaded\n"},
+     "  --allow-plugin     allow the case's control.plugin (native code) to be loaded\n"
+     "Exit: 0, 1 the eigenvalue computation failed, 2 bad input.\n"},
+    {"continue",
+     "usage: boomdyn continue DIR [--t-end T] [--set KEY=VALUE ...] [--quiet] [--allow-plugin]\n"
+     "Go on with the run in DIR from its restart.yaml (the last row of a finished or interrupted\n"
+     "run, or the last checkpoint of a killed one) to T, in place: the rows and events are appended\n"
+     "to DIR's files (those after the restart instant, of a killed run, are dropped), the maxima,\n"
+     "the energy balance and the counts in summary.json cover the whole run, and DIR/segments.csv\n"
+     "records each segment: its span, how it ended, when and from which restart it was continued.\n"
+     "  --t-end T          the new end time, s (default: the restart.yaml's, e.g. after a kill)\n"
+     "  --set KEY=VALUE    override a key of the restart case (a tolerance, the solver); repeatable\n"
+     "  --quiet, --allow-plugin   as for run\n"
+     "Exit: as for run; 2 also when DIR holds no run to continue.\n"},
     {"plot", NULL},     /* scripts/plot.sh --help */
     {"converge", NULL}, /* scripts/converge --help */
+    {"sweep", NULL},    /* scripts/sweep --help */
     {"help",
      "usage: boomdyn help [COMMAND]\n"
-     "The options of COMMAND (run, check, accel, modes, plot, converge), or the list of commands.\n"
-     "Also: boomdyn COMMAND --help, boomdyn --version.\n"},
+     "The options of COMMAND (run, check, accel, modes, plot, converge, sweep), or the list of commands.\n"
+     "Also: boomdyn COMMAND --help, boomdyn --version.\n"
+     "Exit: 0, 2 an unknown command.\n"},
 };
 
 static const help_entry *help_of(const char *cmd) {
@@ -174,6 +193,9 @@ typedef struct {
   int quiet, count;
   int allow_plugin;      /* --allow-plugin, or BOOMDYN_ALLOW_PLUGIN=1: a case's control.plugin may be loaded */
   int force;             /* run --force: an unmarked, non-empty output folder may be used */
+  const char *dir;       /* continue: the run folder (file is then DIR/restart.yaml) */
+  char tset[64];         /* continue --t-end T, as the override run.t_end=T */
+  char rfile[BD_OUTDIR_MAX + 32];
   int nset;
   const char *set[MAXSET];
 } cli;
@@ -185,9 +207,15 @@ static int parse_cli(int argc, char **argv, cli *c) {
   c->allow_plugin = ap && !strcmp(ap, "1");
   if (argc < 3) { usage(stderr); return 2; }
   c->cmd = argv[1];
-  c->file = argv[2];
-  for (int i = 3; i < argc; i++) {
-    if (!strcmp(argv[i], "--t") && i + 1 < argc) {
+  c->file = NULL; /* the one argument that is not an option, before or after them */
+  for (int i = 2; i < argc; i++) {
+    if (argv[i][0] != '-' || !argv[i][1]) {
+      if (c->file) {
+        fprintf(stderr, "boomdyn: %s: expected one case file, got '%s' and '%s'\n", c->cmd, c->file, argv[i]);
+        return 2;
+      }
+      c->file = argv[i];
+    } else if (!strcmp(argv[i], "--t") && i + 1 < argc) {
       if (parse_time(argv[++i], &c->t)) {
         fprintf(stderr, "boomdyn: --t: expected a finite number, got '%s'\n", argv[i]);
         return 2;
@@ -206,11 +234,18 @@ static int parse_cli(int argc, char **argv, cli *c) {
     } else if (!strncmp(argv[i], "--set=", 6)) {
       if (c->nset == MAXSET) { fprintf(stderr, "boomdyn: more than %d --set options\n", MAXSET); return 2; }
       c->set[c->nset++] = argv[i] + 6;
+    } else if (!strcmp(argv[i], "--t-end") && i + 1 < argc && !strcmp(c->cmd, "continue")) {
+      double te;
+      if (parse_time(argv[++i], &te) || !(te > 0)) {
+        fprintf(stderr, "boomdyn: --t-end: expected an end time > 0 in s, got '%s'\n", argv[i]);
+        return 2;
+      }
+      snprintf(c->tset, sizeof c->tset, "run.t_end=%.17g", te);
     } else if (!strcmp(argv[i], "--force") && !strcmp(c->cmd, "run")) {
       c->force = 1;
     } else if (!strcmp(argv[i], "--allow-plugin")) {
       c->allow_plugin = 1;
-    } else if (!strcmp(argv[i], "--quiet") && !strcmp(c->cmd, "run")) {
+    } else if (!strcmp(argv[i], "--quiet") && (!strcmp(c->cmd, "run") || !strcmp(c->cmd, "continue"))) {
       c->quiet = 1;
     } else if (!strcmp(argv[i], "--method") && i + 1 < argc &&
                (!strcmp(c->cmd, "accel") || !strcmp(c->cmd, "run") || !strcmp(c->cmd, "modes"))) {
@@ -234,6 +269,23 @@ static int parse_cli(int argc, char **argv, cli *c) {
       fprintf(stderr, "boomdyn: %s: unknown or incomplete option '%s' (boomdyn help %s lists the options)\n",
               c->cmd, argv[i], help_of(c->cmd) ? c->cmd : "");
       return 2;
+    }
+  }
+  if (!c->file) {
+    fprintf(stderr, "boomdyn: %s: expected a %s\n", c->cmd, strcmp(c->cmd, "continue") ? "case file" : "run folder");
+    return 2;
+  }
+  if (!strcmp(c->cmd, "continue")) { /* the case is the folder's restart.yaml, its end time --t-end's */
+    c->dir = c->file;
+    if (strlen(c->dir) > BD_OUTDIR_MAX) {
+      fprintf(stderr, "boomdyn: continue: expected a folder path of at most %d characters\n", BD_OUTDIR_MAX);
+      return 2;
+    }
+    snprintf(c->rfile, sizeof c->rfile, "%s/restart.yaml", c->dir);
+    c->file = c->rfile;
+    if (c->tset[0]) {
+      if (c->nset == MAXSET) { fprintf(stderr, "boomdyn: more than %d --set options\n", MAXSET); return 2; }
+      c->set[c->nset++] = c->tset;
     }
   }
   return 0;
@@ -381,18 +433,16 @@ static int write_restart(const bd_model *m, const cli *c, const char *dir, const
 #define NSALV 4
 static struct {
   volatile sig_atomic_t active;
-  char tmp[NSALV][BD_OUTDIR_MAX + 32], fin[NSALV][BD_OUTDIR_MAX + 32];
-  char sum[BD_OUTDIR_MAX + 32], head[512];
+  int dfd;               /* the run folder */
+  char head[512];
   size_t headlen;
 } salv;
+static const char *const salv_tmp[NSALV] = {".history.csv.tmp", ".events.csv.tmp", ".shapes.csv.tmp",
+                                            ".frequencies.csv.tmp"};
+static const char *const salv_fin[NSALV] = {"history.csv", "events.csv", "shapes.csv", "frequencies.csv"};
 
-static void salvage_prepare(const char *dir, const char *name) {
-  static const char *const files[NSALV] = {"history.csv", "events.csv", "shapes.csv", "frequencies.csv"};
-  for (int i = 0; i < NSALV; i++) {
-    snprintf(salv.tmp[i], sizeof salv.tmp[i], "%s/.%s.tmp", dir, files[i]);
-    snprintf(salv.fin[i], sizeof salv.fin[i], "%s/%s", dir, files[i]);
-  }
-  snprintf(salv.sum, sizeof salv.sum, "%s/summary.json", dir);
+static void salvage_prepare(int dfd, const char *name) {
+  salv.dfd = dfd;
   size_t j = (size_t)snprintf(salv.head, sizeof salv.head, "{\n  \"case\": \"");
   for (const char *p = name; *p && j + 8 < sizeof salv.head; p++) { /* a name has no control characters */
     if (*p == '"' || *p == '\\') salv.head[j++] = '\\';
@@ -404,10 +454,10 @@ static void salvage_prepare(const char *dir, const char *name) {
 
 static void salvage(const char *why) {
   for (int i = 0; i < NSALV; i++) {
-    bd_keep_complete_rows(salv.tmp[i]); /* complete rows only (a missing file: nothing) */
-    rename(salv.tmp[i], salv.fin[i]);
+    bd_keep_complete_rows(salv.dfd, salv_tmp[i]); /* complete rows only (a missing file: nothing) */
+    renameat(salv.dfd, salv_tmp[i], salv.dfd, salv_fin[i]);
   }
-  int fd = open(salv.sum, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
+  int fd = bd_create_at(salv.dfd, ".summary.json.tmp"); /* then renamed: never a truncated summary */
   if (fd < 0) return;
   size_t wl = strlen(why);
   ssize_t w = write(fd, salv.head, salv.headlen);
@@ -415,6 +465,7 @@ static void salvage(const char *why) {
   w = write(fd, "\"\n}\n", 4);
   (void)w;
   close(fd);
+  renameat(salv.dfd, ".summary.json.tmp", salv.dfd, "summary.json");
 }
 
 static void on_exit_during_run(void) {
@@ -451,6 +502,115 @@ static void catch_crashes(void) {
   atexit(on_exit_during_run);
 }
 
+/* A checkpoint's restart.yaml (bd_run_opts.on_checkpoint): the run can go on
+ * from the last checkpoint whatever ends the process. */
+typedef struct ckpt_ctx {
+  const bd_model *m;
+  const cli *c;
+  const char *dir;
+} ckpt_ctx;
+
+static void on_checkpoint(void *ctx, const bd_run_result *r, const double *y_last) {
+  ckpt_ctx *k = ctx;
+  char err[1024];
+  /* a row a restart cannot start from (a feedback deployment on a link
+   * boundary) keeps the previous checkpoint's restart.yaml: boomdyn continue
+   * drops the rows after it */
+  if (y_last && r->N_last_row > 0) (void)write_restart(k->m, k->c, k->dir, r, y_last, err, sizeof err);
+}
+
+/* The run itself, into the claimed folder od (dir): a new run (prior NULL;
+ * cpath its case.yaml, removed if the run cannot start) or a continued one;
+ * restart.yaml, the closing messages, the exit status. */
+static int run_in(const bd_model *m, const cli *c, const char *dir, bd_outdir *od, const bd_run_result *prior,
+                  const char *cpath) {
+  char err[1024];
+  bd_run_opts o;
+  memset(&o, 0, sizeof o);
+  o.prior = prior;
+  o.outdir = dir;
+  o.method_dense = !strcmp(c->method, "dense");
+  o.method_modal = !strcmp(c->method, "modal");
+  o.progress = !c->quiet && isatty(fileno(stderr));
+  o.stop = &stop_signal;
+  o.claim = od;
+  o.checkpoint_interval = m->run.checkpoint_interval;
+  ckpt_ctx ck = {m, c, dir};
+  o.on_checkpoint = on_checkpoint;
+  o.ctx = &ck;
+  double *ylast = o.method_modal ? NULL : calloc(2 * (size_t)m->nmax, sizeof(double));
+  o.y_last = ylast; /* for restart.yaml (a modal run's coordinates are not a case's state) */
+  bd_run_result r;
+  if (m->warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, m->warning);
+  if (m->dep_warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, m->dep_warning);
+  if (m->ctl.plugin) { /* a plugin's code runs inside the steps: keep what is on disk if it ends the process */
+    salvage_prepare(od->dfd, m->name);
+    catch_crashes();
+    salv.active = 1;
+  }
+  int rc = bd_run(m, &o, &r);
+  salv.active = 0;
+  if (rc == 2) {
+    fprintf(stderr, "boomdyn: %s: %s\n", c->file, r.reason);
+    if (cpath) remove(cpath); /* nothing ran */
+    bd_outdir_release(od);
+    free(ylast);
+    return 2;
+  }
+  /* not after a failed write: the disk that failed would fail it too */
+  if (ylast && r.N_last_row > 0 && !(rc == 1 && strstr(r.reason, "cannot write")) && write_restart(m, c, dir, &r, ylast, err, sizeof err))
+    fprintf(stderr, "boomdyn: %s: warning: no restart.yaml: %s\n", c->file, err);
+  free(ylast);
+  if (prior) { /* the segment's record (a continued run) */
+    char from[128];
+    snprintf(from, sizeof from, "restart.yaml at t = %.9g s", prior->t_reached);
+    if (bd_segments_record(od->dfd, dir, prior, &r, from, err, sizeof err))
+      fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, err);
+  }
+  if (rc == BD_RUN_INTERRUPTED) {
+    int sig = stop_signal ? stop_signal : SIGINT;
+    fprintf(stderr, "boomdyn: %s: interrupted by %s at t = %.9g s; results up to then in %s/\n", c->file,
+            signal_name(sig), r.t_reached, dir);
+    bd_outdir_release(od);
+    return 128 + sig;
+  }
+  if (rc == 1) fprintf(stderr, "boomdyn: run failed: %s\n", r.reason);
+  for (int i = 0; i < r.nwarn; i++) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, r.warn[i]);
+  char bal[64] = "no energy balance (the modal model has none)";
+  if (!isnan(r.energy_balance)) snprintf(bal, sizeof bal, "energy balance %.1e", r.energy_balance);
+  if (!c->quiet || rc)
+    fprintf(stderr,
+            "boomdyn: %s: %s in %.2f s wall, %ld steps, %d extrusions, %d retractions, max tip deflection "
+            "%.4g m at t = %.6g s, %s; results in %s/\n",
+            c->file, rc ? "failed" : "completed", r.wall, r.st.steps, r.st.extrusions, r.st.retractions,
+            r.max_tip_defl, r.t_max_tip_defl, bal, dir);
+  bd_outdir_release(od);
+  return rc;
+}
+
+/* boomdyn continue DIR: the run in DIR goes on from its restart.yaml, in place. */
+static int cmd_continue(const bd_model *m, const cli *c) {
+  char err[1024];
+  if (!(m->t_end > m->t_run)) {
+    fprintf(stderr, "boomdyn: continue: %s starts at t = %.9g s and ends at t = %.9g s: give --t-end T beyond it\n",
+            c->file, m->t_run, m->t_end);
+    return 2;
+  }
+  bd_outdir od;
+  if (bd_outdir_claim_existing(c->dir, c->file, &od, err, sizeof err)) {
+    fprintf(stderr, "boomdyn: %s\n", err);
+    return 2;
+  }
+  bd_run_result prior;
+  int rc = bd_run_prior_read(od.dfd, c->dir, m, &prior, err, sizeof err);
+  if (rc) {
+    fprintf(stderr, "boomdyn: continue: %s\n", err);
+    bd_outdir_release(&od);
+    return rc;
+  }
+  return run_in(m, c, c->dir, &od, &prior, NULL);
+}
+
 static int cmd_run(const bd_model *m, const cli *c) {
   char dir[BD_OUTDIR_MAX + 8], err[1024];
   if (c->outdir) {
@@ -480,7 +640,7 @@ static int cmd_run(const bd_model *m, const cli *c) {
     if (!strcmp(base, "restart.yaml") && realpath(slash ? (cf[0] ? cf : "/") : ".", cdir) &&
         realpath(dir, odir) && !strcmp(cdir, odir)) {
       fprintf(stderr, "boomdyn: %s: continuing a run into its own folder %s would delete the results it continues: "
-              "give another -o\n", c->file, dir);
+              "continue it in place with `boomdyn continue %s`, or give another -o\n", c->file, dir, dir);
       return 2;
     }
   }
@@ -502,52 +662,7 @@ static int cmd_run(const bd_model *m, const cli *c) {
     bd_outdir_release(&od);
     return 1;
   }
-  bd_run_opts o;
-  memset(&o, 0, sizeof o);
-  o.outdir = dir;
-  o.method_dense = !strcmp(c->method, "dense");
-  o.method_modal = !strcmp(c->method, "modal");
-  o.progress = !c->quiet && isatty(fileno(stderr));
-  o.stop = &stop_signal;
-  double *ylast = o.method_modal ? NULL : calloc(2 * (size_t)m->nmax, sizeof(double));
-  o.y_last = ylast; /* for restart.yaml (a modal run's coordinates are not a case's state) */
-  bd_run_result r;
-  if (m->warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, m->warning);
-  if (m->ctl.plugin) { /* a plugin's code runs inside the steps: keep what is on disk if it ends the process */
-    salvage_prepare(dir, m->name);
-    catch_crashes();
-    salv.active = 1;
-  }
-  int rc = bd_run(m, &o, &r);
-  salv.active = 0;
-  if (rc == 2) {
-    fprintf(stderr, "boomdyn: %s: %s\n", c->file, r.reason);
-    remove(cpath); /* nothing ran */
-    bd_outdir_release(&od);
-    free(ylast);
-    return 2;
-  }
-  /* not after a failed write: the disk that failed would fail it too */
-  if (ylast && r.N_last_row > 0 && !(rc == 1 && strstr(r.reason, "cannot write")) && write_restart(m, c, dir, &r, ylast, err, sizeof err))
-    fprintf(stderr, "boomdyn: %s: warning: no restart.yaml: %s\n", c->file, err);
-  free(ylast);
-  if (rc == BD_RUN_INTERRUPTED) {
-    int sig = stop_signal ? stop_signal : SIGINT;
-    fprintf(stderr, "boomdyn: %s: interrupted by %s at t = %.9g s; results up to then in %s/\n", c->file,
-            signal_name(sig), r.t_reached, dir);
-    bd_outdir_release(&od);
-    return 128 + sig;
-  }
-  if (rc == 1) fprintf(stderr, "boomdyn: run failed: %s\n", r.reason);
-  for (int i = 0; i < r.nwarn; i++) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, r.warn[i]);
-  if (!c->quiet || rc)
-    fprintf(stderr,
-            "boomdyn: %s: %s in %.2f s wall, %ld steps, %d extrusions, %d retractions, max tip deflection "
-            "%.4g m at t = %.6g s, energy balance %.1e; results in %s/\n",
-            c->file, rc ? "failed" : "completed", r.wall, r.st.steps, r.st.extrusions, r.st.retractions,
-            r.max_tip_defl, r.t_max_tip_defl, r.energy_balance, dir);
-  bd_outdir_release(&od);
-  return rc;
+  return run_in(m, c, dir, &od, NULL, cpath);
 }
 
 /* DIR/restart.yaml (issue 12.1): the case as run with the state at the last
@@ -681,12 +796,12 @@ static int cmd_help(const char *cmd, FILE *f) {
   if (!cmd) { usage(f); fprintf(f, "boomdyn help COMMAND: the options of one command.\n"); return 0; }
   const help_entry *h = help_of(cmd);
   if (!h) {
-    fprintf(stderr, "boomdyn: help: unknown command '%s' (commands: run, check, accel, modes, plot, converge)\n", cmd);
+    fprintf(stderr, "boomdyn: help: unknown command '%s' (commands: run, check, accel, modes, plot, converge, sweep)\n", cmd);
     return 2;
   }
   if (!h->text) { /* the script's own usage */
     char *args[] = {(char *)"boomdyn", (char *)cmd, (char *)"--help", NULL};
-    return cmd_script(cmd, !strcmp(cmd, "plot") ? "plot.sh" : "converge", 3, args);
+    return cmd_script(cmd, !strcmp(cmd, "plot") ? "plot.sh" : cmd, 3, args);
   }
   fputs(h->text, f);
   return 0;
@@ -711,15 +826,26 @@ int main(int argc, char **argv) {
     if (argc < 3) { usage(stderr); return 2; }
     return cmd_script("converge", "converge", argc, argv);
   }
+  if (argc >= 2 && !strcmp(argv[1], "sweep")) {
+    if (argc < 3) { usage(stderr); return 2; }
+    return cmd_script("sweep", "sweep", argc, argv);
+  }
   if (argc == 2 && (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version"))) {
     printf("boomdyn %s\n", BD_VERSION);
     return 0;
   }
   if (argc == 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) { usage(stdout); return 0; }
+  if (argc >= 2 && !(help_of(argv[1]) && help_of(argv[1])->text)) {
+    fprintf(stderr, "boomdyn: unknown command '%s' (expected run, check, plot, converge, sweep, accel, modes, help or "
+            "--version)\n", argv[1]);
+    usage(stderr);
+    return 2;
+  }
   cli c;
   int rc = parse_cli(argc, argv, &c);
   if (rc) return rc;
-  if (strcmp(c.cmd, "check") && strcmp(c.cmd, "accel") && strcmp(c.cmd, "run") && strcmp(c.cmd, "modes")) {
+  if (strcmp(c.cmd, "check") && strcmp(c.cmd, "accel") && strcmp(c.cmd, "run") && strcmp(c.cmd, "modes") &&
+      strcmp(c.cmd, "continue")) {
     fprintf(stderr, "boomdyn: unknown command '%s'\n", c.cmd);
     usage(stderr);
     return 2;
@@ -762,6 +888,8 @@ int main(int argc, char **argv) {
     bd_instant_fixed(m, c.t, &in);
     printf("%s: ok\n", c.file);
     bd_model_print(m, &in, stdout);
+    if (m->warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c.file, m->warning);
+    if (m->dep_warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s\n", c.file, m->dep_warning);
     if (m->ctl.plugin)
       printf("plugin: %s, symbol %s: %s\n", m->ctl.plugin_path, m->ctl.plugin_symbol,
              c.allow_plugin ? "loads (--allow-plugin)"
@@ -771,6 +899,9 @@ int main(int argc, char **argv) {
   } else if (!strcmp(c.cmd, "run")) {
     catch_signals();
     rc = cmd_run(m, &c);
+  } else if (!strcmp(c.cmd, "continue")) {
+    catch_signals();
+    rc = cmd_continue(m, &c);
   } else if (!strcmp(c.cmd, "modes")) {
     rc = cmd_modes(m, &c);
   } else {
