@@ -735,9 +735,12 @@ typedef struct bd_run_opts {
    * names with a summary.json that says "running" (bd_output_checkpoint);
    * then on_checkpoint (may be NULL) gets the run so far (r->t_reached: the
    * row's time) and the state at that row (y_last), for a restart file.  The
-   * first checkpoint is at the first row. */
+   * first checkpoint is at the first row.  It is called once more at the end
+   * (final = 1, before summary.json is written; not after a failed write),
+   * where a nonzero return with err set becomes a warning of the run. */
   double checkpoint_interval;
-  void (*on_checkpoint)(void *ctx, const bd_run_result *r, const double *y_last);
+  int (*on_checkpoint)(void *ctx, const bd_run_result *r, const double *y_last, int final, char *err,
+                       size_t errlen);
   /* Continue an earlier run in the same folder (boomdyn continue; NULL: a
    * new run).  prior holds what the earlier segments reached: E0, the
    * integrals work_in, dissipated, energy_jumps and impulse at the restart
@@ -787,7 +790,7 @@ int bd_outdir_claim_existing(const char *dir, const char *who, bd_outdir *od, ch
  * equal to t_start).  The state y is [q_1..q_N, u_1..u_N]; read gives two
  * malloc'd arrays of n numbers.  0, or -1 with err. */
 #define BD_STATE_MAXBYTES (256L << 20)
-#define BD_RESTART_INLINE 2000 /* DOF up to which restart.yaml holds the state itself */
+#define BD_RESTART_INLINE 1000 /* DOF up to which restart.yaml holds the state itself (an override's 65536 characters) */
 int bd_state_write(int dfd, const char *dir, const char *name, double t, int N, const double *y, char *err,
                    size_t errlen);
 int bd_state_read(const char *case_path, const char *name, double t_start, double **q, double **u, int *n,
@@ -846,6 +849,13 @@ int bd_parse_number(const char *text, size_t len, double *x);
  * overrides; reading it back gives the same spec.  0, or 2 with err set. */
 int bd_case_write_set(const char *path, const char *const *sets, int nsets, const char *out_path,
                       char *err, size_t errlen);
+/* The same into the open stream f (out: its name, for messages), which is
+ * flushed, not closed: a run writes its case.yaml and restart.yaml through
+ * its folder's descriptor this way.  base: where an initial.state_file is
+ * found when the case is checked (the restart.yaml being written), NULL:
+ * beside path.  0, or 2 with err set. */
+int bd_case_write_stream(const char *path, const char *const *sets, int nsets, FILE *f, const char *out,
+                         const char *base, char *err, size_t errlen);
 /* Print the compiled model (bodies, DOF, stiffness) for `boomdyn check`. */
 void bd_model_print(const bd_model *m, const bd_instant *in, FILE *out);
 

@@ -393,6 +393,35 @@ int bd_h_u(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   return get_state(c, v, p, &f->lim, &c->s->u0, &c->s->nu0);
 }
 
+/* initial.state_file: the state in a file beside the case (restart.c), as a
+ * restart.yaml of a chain too large for initial.q/u names it */
+int bd_h_state_file(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  UNUSED(b);
+  UNUSED(f);
+  char g[96], e[700];
+  if (!is_scalar(v) || v->data.scalar.length == 0 || v->data.scalar.length > 255 ||
+      strlen(sval(v)) != v->data.scalar.length)
+    return fail(c, v, p, "expected the name of a file beside the case file, got %s", bd_got(v, g, sizeof g));
+  if (c->s->nq0 || c->s->nu0)
+    return fail(c, v, p, "expected either initial.q and initial.u or initial.state_file, not both");
+  if (!(c->s->run.t_start >= 0))
+    return fail(c, v, p, "needs run.t_start, the instant of the state (a restart.yaml gives both)");
+  double *q, *u;
+  int n;
+  if (bd_state_read(c->base ? c->base : c->file, sval(v), c->s->run.t_start, &q, &u, &n, e, sizeof e))
+    return fail(c, v, p, "%s", e);
+  int want = spec_ndof(c->s);
+  if (!(c->has_deploy && c->s->kind != BD_CHAIN) && n != want) { /* a deploying beam's count: after compilation */
+    free(q);
+    free(u);
+    return fail(c, v, p, "the state file holds %d hinge DOF, the case has %d", n, want);
+  }
+  c->s->q0 = q;
+  c->s->u0 = u;
+  c->s->nq0 = c->s->nu0 = n;
+  return 0;
+}
+
 /* ------------------------------------------------------------ the case --- */
 
 /* Default name: the file's basename without .yaml / .yml. */
@@ -453,7 +482,14 @@ static int case_build(cx *c) {
 
 int bd_case_from_doc_set(yaml_document_t *doc, const char *path, const graft *gr, bd_spec *s, char *err,
                          size_t errlen) {
-  cx c = {path, doc, s, err, errlen, 0, gr};
+  return bd_case_from_doc_at(doc, path, NULL, gr, s, err, errlen);
+}
+
+/* The same with the state file of initial.state_file found beside base (the
+ * file a restart.yaml is written as), not beside path. */
+int bd_case_from_doc_at(yaml_document_t *doc, const char *path, const char *base, const graft *gr, bd_spec *s,
+                        char *err, size_t errlen) {
+  cx c = {path, doc, s, err, errlen, 0, gr, base};
   bd_spec_init(s);
   if (case_build(&c)) {
     bd_spec_free(s);

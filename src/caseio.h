@@ -63,6 +63,7 @@ typedef struct cx {
   size_t errlen;
   int has_deploy; /* the case has a top-level `deployment` (set before the values are read) */
   const graft *gr; /* NULL: no overrides */
+  const char *base; /* where initial.state_file is found (NULL: beside file) */
 } cx;
 
 #if defined(__GNUC__)
@@ -263,7 +264,7 @@ HANDLER(bd_h_reference); HANDLER(bd_h_ref_source);
 HANDLER(bd_h_beam); HANDLER(bd_h_section); HANDLER(bd_h_shear);
 HANDLER(bd_h_rotation); HANDLER(bd_h_times); HANDLER(bd_h_omegas); HANDLER(bd_h_translation); HANDLER(bd_h_anchor);
 HANDLER(bd_h_run); HANDLER(bd_h_max_steps); HANDLER(bd_h_probes);
-HANDLER(bd_h_q); HANDLER(bd_h_u);
+HANDLER(bd_h_q); HANDLER(bd_h_u); HANDLER(bd_h_state_file);
 /* casedeploy.c */
 HANDLER(bd_h_deployment); HANDLER(bd_h_clock_zero); HANDLER(bd_h_dtimes); HANDLER(bd_h_speeds);
 HANDLER(bd_h_lengths); HANDLER(bd_h_rates); HANDLER(bd_h_accels);
@@ -284,6 +285,8 @@ int bd_load_set(const char *path, const char *buf, size_t len, const char *const
 
 /* bd_case_from_doc with the graft table of the overrides applied to doc (gr
  * NULL: none), so that messages name them. */
+int bd_case_from_doc_at(yaml_document_t *doc, const char *path, const char *base, const graft *gr, bd_spec *s,
+                        char *err, size_t errlen);
 int bd_case_from_doc_set(yaml_document_t *doc, const char *path, const graft *gr, bd_spec *s, char *err,
                          size_t errlen);
 

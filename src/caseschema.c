@@ -283,6 +283,7 @@ const keytab bd_control_tab = {KEYS(control_keys)};
 static const fld initial_keys[] = {
     {.key = "q", .fn = bd_h_q, RANGE(0, 1e3, "rad")},
     {.key = "u", .fn = bd_h_u, RANGE(0, 1e4, "rad/s")},
+    {.key = "state_file", .fn = bd_h_state_file}, /* after q, u: either they or it */
 };
 static const keytab initial_tab = {KEYS(initial_keys)};
 

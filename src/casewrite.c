@@ -27,7 +27,7 @@ int bd_case_locate(const char *path, const char *const *sets, int nsets, const c
     snprintf(err, errlen, "%s: %s", path, msg);
     return 2;
   }
-  cx c = {path, &doc, NULL, err, errlen, 0, &gr};
+  cx c = {path, &doc, NULL, err, errlen, 0, &gr, NULL};
   memcpy(key, msg, kl);
   key[kl] = 0;
   yaml_node_t *n = bd_case_find(&doc, key);
@@ -46,7 +46,7 @@ int bd_case_locate(const char *path, const char *const *sets, int nsets, const c
  * written file keeps the name the original's file name gave it. */
 static int add_name(yaml_document_t *doc, const char *name) {
   yaml_node_t *root = yaml_document_get_root_node(doc);
-  cx c = {"", doc, NULL, NULL, 0, 0, NULL};
+  cx c = {"", doc, NULL, NULL, 0, 0, NULL, NULL};
   if (!is_map(root) || map_lookup(&c, root, "name")) return 0;
   int k = yaml_document_add_scalar(doc, NULL, (const yaml_char_t *)"name", 4, YAML_PLAIN_SCALAR_STYLE);
   int v = k ? yaml_document_add_scalar(doc, NULL, (const yaml_char_t *)name, -1, YAML_ANY_SCALAR_STYLE) : 0;
@@ -65,26 +65,38 @@ static void put_clean(FILE *f, const char *s) {
 
 int bd_case_write_set(const char *path, const char *const *sets, int nsets, const char *out_path,
                       char *err, size_t errlen) {
+  FILE *f = out_path ? fopen(out_path, "w") : stdout;
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot write: %s", out_path, strerror(errno));
+    return 2;
+  }
+  int rc = bd_case_write_stream(path, sets, nsets, f, out_path ? out_path : "(stdout)", NULL, err, errlen);
+  if (out_path) {
+    if (fclose(f) && !rc) {
+      snprintf(err, errlen, "%s: cannot write: %s", out_path, strerror(errno));
+      rc = 2;
+    }
+    if (rc) remove(out_path); /* no partial case as run */
+  }
+  return rc;
+}
+
+int bd_case_write_stream(const char *path, const char *const *sets, int nsets, FILE *f, const char *out,
+                         const char *base, char *err, size_t errlen) {
   yaml_document_t doc;
   graft gr;
   bd_spec s;
-  const char *out = out_path ? out_path : "(stdout)";
-  cx c = {out, &doc, NULL, err, errlen, 0, NULL};
+  cx c = {out, &doc, NULL, err, errlen, 0, NULL, NULL};
   if (err && errlen) err[0] = 0;
   if (bd_load_set(path, NULL, 0, sets, nsets, &doc, &gr, err, errlen)) return 2;
   /* validate: the file written is a case that reads back to the same spec */
-  int rc = bd_case_from_doc_set(&doc, path, &gr, &s, err, errlen);
+  int rc = bd_case_from_doc_at(&doc, path, base, &gr, &s, err, errlen);
   free(gr.first);
   if (!rc && add_name(&doc, s.name)) rc = bd_fail_mark(&c, NULL, NULL, "out of memory");
   bd_spec_free(&s);
   if (rc) {
     yaml_document_delete(&doc);
     return rc;
-  }
-  FILE *f = out_path ? fopen(out_path, "w") : stdout;
-  if (!f) {
-    yaml_document_delete(&doc);
-    return bd_fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
   }
   /* the header comment: where it came from, on one line */
   fputs("# case as run by boomdyn: ", f);
@@ -114,10 +126,6 @@ int bd_case_write_set(const char *path, const char *const *sets, int nsets, cons
   }
   if (fflush(f) || ferror(f)) {
     if (!rc) rc = bd_fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
-  }
-  if (out_path) {
-    if (fclose(f) && !rc) rc = bd_fail_mark(&c, NULL, NULL, "cannot write: %s", strerror(errno));
-    if (rc) remove(out_path); /* no partial case as run */
   }
   return rc;
 }

@@ -75,8 +75,10 @@ static const char *signal_name(int sig) {
 }
 
 /* The case reader's number rule (bd_parse_number). */
-static int write_restart(const bd_model *m, const cli *c, const char *dir, const bd_run_result *r,
+static int write_restart(const bd_model *m, const cli *c, const char *dir, int dfd, const bd_run_result *r,
                          const double *y, char *err, size_t errlen);
+static int write_case_at(int dfd, const char *name, const char *path, const char *const *sets, int nsets,
+                         const char *shown, const char *base, char *err, size_t errlen);
 
 /* A run that the process leaves without returning: a controller plugin that
  * calls exit() (its status would be the run's), or a crash (SIGSEGV,
@@ -164,15 +166,19 @@ typedef struct ckpt_ctx {
   const bd_model *m;
   const cli *c;
   const char *dir;
+  int dfd;
 } ckpt_ctx;
 
-static void on_checkpoint(void *ctx, const bd_run_result *r, const double *y_last) {
+static int on_checkpoint(void *ctx, const bd_run_result *r, const double *y_last, int final, char *err,
+                         size_t errlen) {
   ckpt_ctx *k = ctx;
-  char err[1024];
-  /* a row a restart cannot start from (a feedback deployment on a link
-   * boundary) keeps the previous checkpoint's restart.yaml: boomdyn continue
-   * drops the rows after it */
-  if (y_last && r->N_last_row > 0) (void)write_restart(k->m, k->c, k->dir, r, y_last, err, sizeof err);
+  /* at a checkpoint, a row a restart cannot start from (a feedback
+   * deployment on a link boundary) keeps the previous restart.yaml: boomdyn
+   * continue drops the rows after it; at the end, a failure is the run's
+   * warning (summary.json) */
+  if (!y_last || r->N_last_row <= 0) return 0;
+  int rc = write_restart(k->m, k->c, k->dir, k->dfd, r, y_last, err, errlen);
+  return final ? rc : 0;
 }
 
 /* The run itself, into the claimed folder od (dir): a new run (prior NULL;
@@ -191,7 +197,7 @@ static int run_in(const bd_model *m, const cli *c, const char *dir, bd_outdir *o
   o.stop = &stop_signal;
   o.claim = od;
   o.checkpoint_interval = m->run.checkpoint_interval;
-  ckpt_ctx ck = {m, c, dir};
+  ckpt_ctx ck = {m, c, dir, od->dfd};
   o.on_checkpoint = on_checkpoint;
   o.ctx = &ck;
   double *ylast = o.method_modal ? NULL : calloc(2 * (size_t)m->nmax, sizeof(double));
@@ -208,15 +214,12 @@ static int run_in(const bd_model *m, const cli *c, const char *dir, bd_outdir *o
   salv.active = 0;
   if (rc == 2) {
     fprintf(stderr, "boomdyn: %s: %s\n", c->file, r.reason);
-    if (cpath) remove(cpath); /* nothing ran */
+    if (cpath) unlinkat(od->dfd, "case.yaml", 0); /* nothing ran */
     bd_outdir_release(od);
     free(ylast);
     return 2;
   }
-  /* not after a failed write: the disk that failed would fail it too */
-  if (ylast && r.N_last_row > 0 && !(rc == 1 && strstr(r.reason, "cannot write")) && write_restart(m, c, dir, &r, ylast, err, sizeof err))
-    fprintf(stderr, "boomdyn: %s: warning: no restart.yaml: %s\n", c->file, err);
-  free(ylast);
+  free(ylast); /* restart.yaml: written by the run's last on_checkpoint */
   if (prior) { /* the segment's record (a continued run) */
     char from[128];
     snprintf(from, sizeof from, "restart.yaml at t = %.9g s", prior->t_reached);
@@ -308,13 +311,10 @@ int cmd_run(const bd_model *m, const cli *c) {
   }
   /* the exact case as run, overrides applied: rerunning it reproduces the
    * results (written first: it is there however the run ends) */
-  char cpath[BD_OUTDIR_MAX + 32], ctmp[BD_OUTDIR_MAX + 32];
+  char cpath[BD_OUTDIR_MAX + 32];
   snprintf(cpath, sizeof cpath, "%s/case.yaml", dir);
-  snprintf(ctmp, sizeof ctmp, "%s/.case.yaml.tmp", dir); /* then renamed: a link there is replaced, not followed */
-  if (bd_case_write_set(c->file, c->set, c->nset, ctmp, err, sizeof err) || rename(ctmp, cpath)) {
-    if (!err[0]) snprintf(err, sizeof err, "%.900s: cannot write: %s", cpath, strerror(errno));
+  if (write_case_at(od.dfd, "case.yaml", c->file, c->set, c->nset, cpath, NULL, err, sizeof err)) {
     fprintf(stderr, "boomdyn: run failed: %s\n", err);
-    remove(ctmp);
     bd_outdir_release(&od);
     return 1;
   }
@@ -326,7 +326,7 @@ int cmd_run(const bd_model *m, const cli *c) {
  * The chain and d at that instant follow from the deployment law (the event
  * convention), so `boomdyn run DIR/restart.yaml` continues the run.  0, or -1
  * with err (the state does not fit an override, the chain does not match). */
-static int write_restart(const bd_model *m, const cli *c, const char *dir, const bd_run_result *r,
+static int write_restart(const bd_model *m, const cli *c, const char *dir, int dfd, const bd_run_result *r,
                          const double *y, char *err, size_t errlen) {
   const int N = r->N_last_row;
   if (N <= 0) { snprintf(err, errlen, "no output row to restart from"); return -1; }
@@ -343,22 +343,29 @@ static int write_restart(const bd_model *m, const cli *c, const char *dir, const
     return -1;
   }
   int rc = -1, ns = c->nset;
-  const char **sets = malloc((size_t)(ns + 7) * sizeof *sets);
-  char *ts = malloc(64), *qs = malloc((size_t)N * 26 + 32), *us = malloc((size_t)N * 26 + 32);
+  const char **sets = malloc((size_t)(ns + 6) * sizeof *sets);
+  char *ts = malloc(64), *qs = malloc((size_t)N * 52 + 64);
   char fbs[4][80];
-  if (!sets || !ts || !qs || !us) { snprintf(err, errlen, "out of memory"); goto done; }
+  if (!sets || !ts || !qs) { snprintf(err, errlen, "out of memory"); goto done; }
   for (int i = 0; i < ns; i++) sets[i] = c->set[i];
   snprintf(ts, 64, "run.t_start=%.17g", r->t_last_row);
-  for (int w = 0; w < 2; w++) {
-    char *b = w ? us : qs;
-    size_t k = (size_t)sprintf(b, "initial.%c=[", w ? 'u' : 'q');
-    for (int i = 0; i < N; i++) k += (size_t)sprintf(b + k, "%s%.17g", i ? "," : "", y[w * N + i]);
-    sprintf(b + k, "]");
+  /* the state replaces the case's whole initial section: in restart.yaml
+   * itself up to BD_RESTART_INLINE DOF, else in restart_state.csv beside it */
+  if (N <= BD_RESTART_INLINE) {
+    size_t k = (size_t)sprintf(qs, "initial={q: [");
+    for (int w = 0; w < 2; w++) {
+      if (w) k += (size_t)sprintf(qs + k, "], u: [");
+      for (int i = 0; i < N; i++) k += (size_t)sprintf(qs + k, "%s%.17g", i ? ", " : "", y[w * N + i]);
+    }
+    sprintf(qs + k, "]}");
+    unlinkat(dfd, "restart_state.csv", 0); /* an earlier, larger state's */
+  } else {
+    if (bd_state_write(dfd, dir, "restart_state.csv", r->t_last_row, N, y, err, errlen)) goto done;
+    sprintf(qs, "initial={state_file: restart_state.csv}");
   }
   sets[ns] = ts;
   sets[ns + 1] = qs;
-  sets[ns + 2] = us;
-  int nsets = ns + 3;
+  int nsets = ns + 2;
   if (fb) {
     snprintf(fbs[0], sizeof fbs[0], "deployment.start_length=%.17g", r->l_last_row);
     snprintf(fbs[1], sizeof fbs[1], "deployment.start_rate=%.17g", r->ld_last_row);
@@ -366,18 +373,39 @@ static int write_restart(const bd_model *m, const cli *c, const char *dir, const
     snprintf(fbs[3], sizeof fbs[3], "deployment.max_length=%.17g", m->dep.max_length);
     for (int i = 0; i < 4; i++) sets[nsets++] = fbs[i];
   }
-  char path[BD_OUTDIR_MAX + 32], tmp[BD_OUTDIR_MAX + 40];
-  snprintf(path, sizeof path, "%s/restart.yaml", dir);
-  snprintf(tmp, sizeof tmp, "%s/.restart.yaml.tmp", dir);
-  if (bd_case_write_set(c->file, sets, nsets, tmp, err, errlen)) { remove(tmp); goto done; }
-  if (rename(tmp, path)) {
-    snprintf(err, errlen, "%.900s: cannot rename: %s", path, strerror(errno));
-    remove(tmp);
-    goto done;
-  }
-  rc = 0;
+  char shown[BD_OUTDIR_MAX + 32];
+  snprintf(shown, sizeof shown, "%s/restart.yaml", dir);
+  rc = write_case_at(dfd, "restart.yaml", c->file, sets, nsets, shown, shown, err, errlen);
 done:
-  free(sets); free(ts); free(qs); free(us);
+  free(sets); free(ts); free(qs);
   return rc;
+}
+
+/* The case (path with sets) as DIR/name, written through the folder's
+ * descriptor: a fresh temporary (never a link followed), then renamed.  0,
+ * or -1 with err. */
+static int write_case_at(int dfd, const char *name, const char *path, const char *const *sets, int nsets,
+                         const char *shown, const char *base, char *err, size_t errlen) {
+  char tmp[300];
+  snprintf(tmp, sizeof tmp, ".%s.tmp", name);
+  int fd = bd_create_at(dfd, tmp);
+  FILE *f = fd < 0 ? NULL : fdopen(fd, "w");
+  if (!f) {
+    snprintf(err, errlen, "%.900s: cannot write: %s", shown, strerror(errno));
+    if (fd >= 0) close(fd);
+    return -1;
+  }
+  err[0] = 0;
+  int rc = bd_case_write_stream(path, sets, nsets, f, shown, base, err, errlen);
+  if (fclose(f) && !rc) {
+    snprintf(err, errlen, "%.900s: cannot write: %s", shown, strerror(errno));
+    rc = -1;
+  }
+  if (!rc && renameat(dfd, tmp, dfd, name)) {
+    snprintf(err, errlen, "%.900s: cannot rename: %s", shown, strerror(errno));
+    rc = -1;
+  }
+  if (rc) unlinkat(dfd, tmp, 0);
+  return rc ? -1 : 0;
 }
 

@@ -967,7 +967,7 @@ static int checkpoint(sim *s, bd_output *out, bd_run_result *res, double wall0) 
   result_maxima(s, res);
   char err[1200];
   if (bd_output_checkpoint(out, s->m, res, err, sizeof err)) return -1;
-  if (s->o->on_checkpoint) s->o->on_checkpoint(s->o->ctx, res, s->o->y_last);
+  if (s->o->on_checkpoint) (void)s->o->on_checkpoint(s->o->ctx, res, s->o->y_last, 0, err, sizeof err);
   return 0;
 }
 
@@ -1437,6 +1437,15 @@ finish:
     bd_instant ifl;
     kin_instant(s, t, s->n, s->lx, +1, &ifl);
     bd_output_shape(&out, m, &ifl, s->y, "failure");
+  }
+  /* the caller's restart file at the last row, before the summary that
+   * reports its failure (not after a failed write: that disk would fail it) */
+  if (o->on_checkpoint && res->N_last_row > 0 && !bd_output_failed(&out, err, sizeof err) &&
+      !(rc == 1 && strstr(res->reason, "cannot write"))) {
+    res->status = rc;
+    if (o->on_checkpoint(o->ctx, res, o->y_last, 1, err, sizeof err) &&
+        res->nwarn < (int)(sizeof res->warn / sizeof res->warn[0]))
+      snprintf(res->warn[res->nwarn++], sizeof res->warn[0], "no restart file: %.480s", err);
   }
   if (o->outdir && bd_output_close(&out, m, res, err, sizeof err)) {
     /* a write, close or rename that failed: a failed run (exit 1) that says why */

@@ -33,7 +33,8 @@ static const char *const results[] = {
     ".history.csv.tmp", ".events.csv.tmp", ".summary.json.tmp", ".shapes.csv.tmp", ".beam.pvd.tmp",
     ".frequencies.csv.tmp", ".restart.yaml.tmp", ".case.yaml.tmp",
     ".history.csv.ckpt", ".events.csv.ckpt", ".shapes.csv.ckpt", ".beam.pvd.ckpt", ".frequencies.csv.ckpt",
-    "segments.csv", ".segments.csv.tmp", "units.csv", ".units.csv.tmp",
+    "segments.csv", ".segments.csv.tmp", "units.csv", ".units.csv.tmp", "restart_state.csv",
+    ".restart_state.csv.tmp",
 };
 static const char *const plots[] = {"deflection", "tip_xyz", "tip_path3d", "shapes", "energy", "moment", "campbell"};
 

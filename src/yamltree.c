@@ -456,7 +456,7 @@ static int read_file(cx *c, const char *path, char **buf, size_t *len) {
 /* Load the (single) YAML document of a case file.  0, or 2 with err set;
  * on success the caller owns *doc (yaml_document_delete). */
 int bd_case_load(const char *path, yaml_document_t *doc, char *err, size_t errlen) {
-  cx c = {path, doc, NULL, err, errlen, 0, NULL};
+  cx c = {path, doc, NULL, err, errlen, 0, NULL, NULL};
   char *buf;
   size_t len;
   if (read_file(&c, path, &buf, &len)) return 2;
@@ -697,7 +697,7 @@ static int apply_set(cx *c, int k) {
  * gr->first (free). */
 int bd_load_set(const char *path, const char *buf, size_t len, const char *const *sets, int nsets,
                 yaml_document_t *doc, graft *gr, char *err, size_t errlen) {
-  cx c = {path, doc, NULL, err, errlen, 0, gr};
+  cx c = {path, doc, NULL, err, errlen, 0, gr, NULL};
   gr->sets = sets, gr->nsets = nsets, gr->first = NULL;
   if (nsets < 0 || (nsets > 0 && !sets)) return bd_fail_mark(&c, NULL, NULL, "bad override list");
   if (buf ? load_buffer(&c, buf, len, doc) : bd_case_load(path, doc, err, errlen)) return 2;

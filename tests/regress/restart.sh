@@ -65,3 +65,26 @@ tol=$(paste -d, "$d/s0/history.csv" "$d/s0t/history.csv" | awk -F, 'NR==1{n=NF/2
 echo "spin-up to $te s: the run's solver error, times ten, is $tol of the tip's distance"
 cmp_last "$d/s0/history.csv" "$d/s2/history.csv" "spin-up interrupted at $ts s and continued to $te s" "$tol" \
   || fail "the run continued after SIGINT drifts"
+# A chain too large for the case file's initial.q/u (here 3000 hinge DOF,
+# over BD_RESTART_INLINE = 1000): restart.yaml names restart_state.csv beside
+# it, and a restart from it starts exactly where the run ended (its first row
+# is the run's last, to the digit, in the state's columns), and `boomdyn
+# continue` goes on from it; a state of
+# another instant is refused (exit 2, the file named).
+big="--set beam.links=3000 --set beam.segment_length=0.0033333333333333335 --set run.output_interval=0.001 --set run.solver=bdf2-pgmres"
+# shellcheck disable=SC2086
+"$BD" run cases/spinup_cantilever.yaml -o "$d/big" --quiet $big --set run.t_end=0.003 2> /dev/null
+grep -q '^initial: {state_file: restart_state.csv}' "$d/big/restart.yaml" || fail "3000 DOF: restart.yaml does not name its state file"
+grep -q '"no restart' "$d/big/summary.json" && fail "3000 DOF: summary.json says there is no restart file"
+[ "$(sed -n 3,3002p "$d/big/restart_state.csv" | wc -l)" -eq 3000 ] || fail "3000 DOF: restart_state.csv does not hold 3000 rows"
+"$BD" run "$d/big/restart.yaml" -o "$d/big2" --quiet --set run.t_end=0.004 2> /dev/null
+# the state's columns (a new fragment's work integrals start at 0)
+[ "$(tail -n 1 "$d/big/history.csv" | cut -d, -f1-20)" = "$(sed -n 2p "$d/big2/history.csv" | cut -d, -f1-20)" ] ||
+  fail "3000 DOF: the restart does not start at the run's last row"
+"$BD" continue "$d/big" --t-end 0.004 --quiet 2> /dev/null
+[ "$(grep -c . "$d/big/history.csv")" -eq 6 ] || fail "3000 DOF: continue did not append its rows"
+cp "$d/big/restart_state.csv" "$d/big2/restart_state.csv"
+sed -i '1s/t = [^ ]* s/t = 0.001 s/' "$d/big2/restart_state.csv"
+rc=0; "$BD" check "$d/big2/restart.yaml" 2> "$d/e" || rc=$?
+[ "$rc" -eq 2 ] && grep -q "restart_state.csv: the state is of t = 0.001 s" "$d/e" || fail "a state of another instant: exit $rc, $(cat "$d/e")"
+echo "3000 DOF: restart.yaml with restart_state.csv, restarted and continued exactly; a state of another instant refused"
