@@ -49,6 +49,18 @@ rm "$r/case.yaml"; ln -s "$d/victim" "$r/case.yaml"
 [ "$(cat "$d/victim")" = victim ] || fail "the lock, the mark or case.yaml wrote through a link"
 [ "$(cat "$d/elsewhere/beam_00001.vtp")" = theirs ] && [ "$(cat "$d/elsewhere/p/energy.png")" = theirs ] ||
   fail "the cleanup removed or changed a file through a link"
+# every name the run writes, planted as a link to a file outside: a
+# continued run (which keeps the folder's files) refuses the links it would
+# read or write through, and nothing outside is touched either way
+for f in .history.csv.tmp .summary.json.tmp .restart.yaml.tmp .units.csv.tmp .segments.csv.tmp \
+         .history.csv.ckpt .restart_state.csv.tmp; do ln -s "$d/victim" "$r/$f"; done
+"$BD" run "$C" --set run.t_end=0.2 -o "$r" --quiet
+[ "$(cat "$d/victim")" = victim ] || fail "a run wrote through a link planted as a temporary"
+ln -s "$d/victim" "$r/.history.csv.tmp"; ln -s "$d/victim" "$r/.units.csv.tmp"
+set +e; "$BD" continue "$r" --t-end 0.4 --quiet 2> "$d/err"; rc=$?; set -e
+[ "$rc" -eq 2 ] && grep -q "symbolic link" "$d/err" || fail "continue through a planted link: exit $rc, $(cat "$d/err")"
+[ "$(cat "$d/victim")" = victim ] || fail "continue wrote through a link planted as a temporary"
+rm -f "$r/.history.csv.tmp" "$r/.units.csv.tmp"
 echo "ok  links in the run folder: refused or replaced, never followed"
 # 7. a restart into its own folder
 set +e; "$BD" run "$r/restart.yaml" -o "$r" --quiet 2> "$d/err"; rc=$?; set -e
