@@ -26,13 +26,14 @@ set -eu
 DOC=${WALKTHROUGH_DOC:-docs/first-ten-minutes.md}
 case "$BD" in /*) ;; *) BD=$(pwd)/$BD ;; esac
 root=$(pwd)
+case "$DOC" in /*) ;; *) DOC=$root/$DOC ;; esac
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
 w=$d/repo
 mkdir -p "$w/build"
 ln -s "$root/cases" "$root/scripts" "$root/tests" "$w/"
 ln -s "$BD" "$w/build/boomdyn"
 command -v python3 > /dev/null 2>&1 || fail "python3 is needed"
-python3 - "$root/$DOC" "$w" "$BD" << 'EOF'
+python3 - "$DOC" "$w" "$BD" << 'EOF'
 import os, re, subprocess, sys
 
 doc, work, bd = sys.argv[1], sys.argv[2], sys.argv[3]
