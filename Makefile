@@ -36,7 +36,7 @@ DESTDIR ?=
 PLUGINS = $(BUILD)/examples/libretrieval.so $(BUILD)/tests/libbad_controller.so
 all: $(BUILD)/boomdyn $(BUILD)/libboomdyn.a $(PLUGINS)
 
-# user controllers (control.plugin, issue 13): a sample, and failing ones for the tests
+# user controllers (control.plugin): a sample, and failing ones for the tests
 $(BUILD)/examples/libretrieval.so: examples/retrieval_controller.c include/boomdyn.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -fPIC -shared $< -lm -o $@
@@ -113,7 +113,7 @@ bench: all
 $(BUILD)/bench_mujoco: bench/bench_mujoco.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -lmujoco -o $@
 
-# ARKStep experiments (issue 9): the only program that links ARKODE
+# ARKStep experiments: the only program that links ARKODE
 $(BUILD)/bench_solvers: bench/bench_solvers.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -o $@
 

@@ -1,5 +1,5 @@
 #!/bin/sh
-# The controlled tether retrieval beside the open-loop one (issue 13):
+# The controlled tether retrieval beside the open-loop one:
 #
 #   scripts/retrieval.sh [--bin BOOMDYN] [--out DIR]
 #

@@ -59,7 +59,7 @@ typedef struct sim {
   bd_dense *dw;
   bd_remap *rm;
   bd_observer *ob;
-  bd_modal *modal;       /* modal (issue 10): --method modal, its own rhs and observations; NULL otherwise */
+  bd_modal *modal;       /* modal hook: --method modal, its own rhs and observations; NULL otherwise */
   bd_control *ctl;       /* control (issue 13): NULL when the model has none */
   double lx[2];          /* feedback: l, l' at the last step end (or event) */
   int ctlfail;           /* the controller failed (at ctlfail_t): ctlerr says why */
@@ -175,7 +175,7 @@ static int sim_instant(sim *s, double t, const double *y, int side, bd_instant *
   return rc;
 }
 
-/* modal (issue 10): the modal model's observation at t, the same sides */
+/* modal hook: the modal model's observation at t, the same sides */
 static int modal_observe(const sim *s, double t, const double *y, bd_obs *ob) {
   bd_modal_instant mi;
   bd_modal_instant_at(s->m, t, t >= s->tseg_end ? -1 : +1, &mi);
@@ -185,7 +185,7 @@ static int modal_observe(const sim *s, double t, const double *y, bd_obs *ob) {
   return rc;
 }
 
-/* the loads at a step end: order-n, or the modal model (issue 10) */
+/* the loads at a step end: order-n, or the modal model (the modal hook) */
 static int observe_loads(sim *s, double t, const double *y, bd_obs *ob) {
   if (s->modal) return modal_observe(s, t, y, ob);
   bd_instant in;
@@ -208,7 +208,7 @@ static int rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
   const double *y = N_VGetArrayPointer(yv);
   double *yd = N_VGetArrayPointer(ydot);
   const int N = s->N;
-  if (s->modal) { /* modal (issue 10): z', z''; no work/dissipation quadrature */
+  if (s->modal) { /* modal hook: z', z''; no work/dissipation quadrature */
     bd_modal_instant mi;
     bd_modal_instant_at(s->m, t, t >= s->tseg_end ? -1 : +1, &mi);
     memcpy(yd, y + N, (size_t)N * sizeof(double));
@@ -394,7 +394,7 @@ static void solver_free(sim *s) {
  * t_stop (the root function only touches zero there). */
 static int phase_has_root(const sim *s) {
   const bd_model *m = s->m;
-  if (!m->deploying || s->modal) return 0; /* modal (issue 10): l(t) is continuous, no events */
+  if (!m->deploying || s->modal) return 0; /* modal hook: l(t) is continuous, no events */
   if (m->feedback) return 2; /* both ways, as the law moves l */
   if (m->dep.retract) return s->n > s->nfinal;
   return s->n < s->nfinal - (m->end_event ? 1 : 0);
@@ -482,7 +482,7 @@ static int solver_build(sim *s, double t) {
     if (ARKStepWFtolerances(s->cv, ewt_fn) != ARK_SUCCESS) return -1;
     ARKStepSetMaxNumSteps(s->cv, r->max_steps);
     if (r->max_step > 0) ARKStepSetMaxStep(s->cv, r->max_step);
-    /* modal (issue 10): no order-n preconditioner for the modal coordinates */
+    /* modal hook: no order-n preconditioner for the modal coordinates */
     s->LS = SUNLinSol_SPGMR(s->yv, s->modal ? SUN_PREC_NONE : SUN_PREC_LEFT, 30, s->ctx);
     if (!s->LS || ARKStepSetLinearSolver(s->cv, s->LS, NULL) != ARK_SUCCESS) return -1;
     if (!s->modal && ARKStepSetPreconditioner(s->cv, psetup, psolve) != ARK_SUCCESS) return -1;
@@ -505,7 +505,7 @@ static int solver_build(sim *s, double t) {
   CVodeSetMaxNumSteps(s->cv, r->max_steps);
   if (r->max_step > 0) CVodeSetMaxStep(s->cv, r->max_step);
   bd_solver_kind sk = r->solver;
-  if (s->modal && sk == BD_SOLVER_BDF_PGMRES) sk = BD_SOLVER_BDF_DENSE; /* modal (issue 10): no order-n preconditioner */
+  if (s->modal && sk == BD_SOLVER_BDF_PGMRES) sk = BD_SOLVER_BDF_DENSE; /* modal hook: no order-n preconditioner */
   switch (sk) {
   case BD_SOLVER_BDF_DENSE:
     s->A = SUNDenseMatrix(ny, ny, s->ctx);
@@ -515,7 +515,7 @@ static int solver_build(sim *s, double t) {
   case BD_SOLVER_BDF_GMRES:
   case BD_SOLVER_BDF2_PGMRES:
   case BD_SOLVER_BDF_PGMRES: {
-    /* modal (issue 10): no order-n preconditioner for the modal coordinates */
+    /* modal hook: no order-n preconditioner for the modal coordinates */
     int pre = sk != BD_SOLVER_BDF_GMRES && !s->modal;
     /* order <= 2: A-stable on the undamped joint modes (issue 9) */
     if (sk == BD_SOLVER_BDF2_PGMRES && CVodeSetMaxOrd(s->cv, 2) != CV_SUCCESS) return -1;
@@ -605,7 +605,7 @@ static void peak_offer(sim *s, int i, double f, const bd_obs *ob, const double *
   p->best = f;
   p->t_best = ob->t;
   p->len_best = ob->length;
-  if (i == s->worst_q && s->m->dpj && !s->modal) { /* modal (issue 10): no chain shape */
+  if (i == s->worst_q && s->m->dpj && !s->modal) { /* modal hook: no chain shape */
     s->worst_moment = f;
     s->tworst = ob->t;
     s->nworst = s->n;
@@ -893,7 +893,7 @@ static void result_maxima(const sim *s, bd_run_result *res) {
   res->max_ldd = fmax(s->pk[PK_LDD].best, 0);
   res->t_max_ldd = s->pk[PK_LDD].t_best;
   res->energy_balance = s->bal_scale > 0 ? s->bal_max / s->bal_scale : 0.0;
-  if (s->modal) res->energy_balance = res->work_in = res->dissipated = res->energy_jumps = NAN; /* issue 10 */
+  if (s->modal) res->energy_balance = res->work_in = res->dissipated = res->energy_jumps = NAN; /* modal hook */
   res->energy_drift = s->espan.drift;
   res->jacobi_drift = s->jspan.drift;
   const bd_run_result *p = s->o->prior; /* a continued run: over the whole run */
@@ -1173,7 +1173,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
     snprintf(res->reason, sizeof res->reason, "out of memory");
     goto cleanup;
   }
-  if (o->method_modal && !(s->modal = bd_modal_alloc(m, err, sizeof err))) { /* modal (issue 10) */
+  if (o->method_modal && !(s->modal = bd_modal_alloc(m, err, sizeof err))) { /* modal hook */
     snprintf(res->reason, sizeof res->reason, "%s", err);
     goto cleanup;
   }
@@ -1207,7 +1207,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
   s->lx[0] = m->dep.start_length; /* feedback (issue 13): the state's l, l' */
   s->lx[1] = m->dep.start_rate;
   put_lx(s);
-  if (s->modal) { /* modal (issue 10): undeformed, at rest */
+  if (s->modal) { /* modal hook: undeformed, at rest */
     s->N = bd_modal_nz(s->modal);
     memset(s->y, 0, 2 * (size_t)s->N * sizeof(double));
   }
@@ -1331,7 +1331,7 @@ int bd_run(const bd_model *m, const bd_run_opts *o, bd_run_result *res) {
       rebuild = 1;
     } else if (t >= tstop) { /* a corner of the prescribed motion */
       quad_fold(s, t);
-      if (m->deploying && !m->feedback && t == m->t_stop && !s->modal) { /* modal (issue 10): no chain, no jump bookkeeping */
+      if (m->deploying && !m->feedback && t == m->t_stop && !s->modal) { /* modal hook: no chain, no jump bookkeeping */
         /* the deployment speed may jump to zero here: an impulsive change of
          * the particles' absolute velocities, an energy jump of its own */
         double ldl, ldr, El, Er;

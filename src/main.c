@@ -371,7 +371,7 @@ static int cmd_accel(const bd_model *m, const cli *c) {
     goto done;
   }
   int bad;
-  if (m->controlled) { /* issue 13: l'' and the tip thrust of the control at this state */
+  if (m->controlled) { /* control: l'' and the tip thrust of the control at this state */
     char cerr[1024];
     bd_control *ctl = bd_control_alloc(m, cerr, sizeof cerr);
     bd_work *cw = bd_work_alloc(m->nmax);
@@ -666,7 +666,7 @@ static int cmd_run(const bd_model *m, const cli *c) {
   return run_in(m, c, dir, &od, NULL, cpath);
 }
 
-/* DIR/restart.yaml (issue 12.1): the case as run with the state at the last
+/* DIR/restart.yaml: the case as run with the state at the last
  * output row, as overrides of the file: run.t_start, initial.q, initial.u.
  * The chain and d at that instant follow from the deployment law (the event
  * convention), so `boomdyn run DIR/restart.yaml` continues the run.  0, or -1
@@ -675,7 +675,7 @@ static int write_restart(const bd_model *m, const cli *c, const char *dir, const
                          const double *y, char *err, size_t errlen) {
   const int N = r->N_last_row;
   if (N <= 0) { snprintf(err, errlen, "no output row to restart from"); return -1; }
-  /* a feedback deployment (issue 13): its l, l' at the row, and the stroke as run */
+  /* a feedback deployment: its l, l' at the row, and the stroke as run */
   int fb = m->feedback, nfb = (int)floor(r->l_last_row / m->L + 1e-9);
   if (fb && (nfb < 1 ? 1 : nfb) != r->n_last_row) {
     snprintf(err, errlen, "restart.yaml: the run had %d links out at t = %.17g s, on a link boundary (l = %.17g m) "
@@ -878,7 +878,7 @@ int main(int argc, char **argv) {
     }
   }
   if (!c.t_given) c.t = m->t_run; /* the instant the run starts from */
-  if (m->feedback && strcmp(c.cmd, "run") && c.t != m->t_run) { /* issue 13 */
+  if (m->feedback && strcmp(c.cmd, "run") && c.t != m->t_run) { /* a feedback deployment: its start only */
     fprintf(stderr, "boomdyn: %s: --t: a feedback deployment's length is known at its start (t = %g s) only; "
             "later it is the run's state\n", c.file, m->t_run);
     bd_model_free(m);
