@@ -8,7 +8,7 @@
 # error against the converged values below.
 #
 # The converged values are the lumped model's, from the reference runs in the
-# README (Convergence): Adams at rtol = atol = 1e-8, L = 5 .. 0.625 m, read off
+# docs/validation.md (Convergence): Adams at rtol = atol = 1e-8, L = 5 .. 0.625 m, read off
 # at the exact instant by bench_solvers.  The error is therefore solver error
 # plus discretization error, against the converged beam, not against the same
 # L at a tight tolerance.

@@ -25,7 +25,7 @@
 #   t = 10 s (1.76 m)    1.66 Hz | 1.58 Hz
 #   t >= 19.7 s (2.5 m)  0.9996 Hz | 1.011 Hz
 # so both meet the 1 Hz base at the end of the extrusion (25 links, d = 0)
-# and resonate in the hold (README, "Fig. 3"; scripts/fig3.sh).
+# and resonate in the hold (docs/validation.md, "Fig. 3"; scripts/fig3.sh).
 name: oscillating_base
 beam:
   model: planar

@@ -6,7 +6,7 @@
 #   w = (6/15) [t - (15/(2 pi)) sin(2 pi t/15)],  t <= 15 s,  then 6 rad/s.
 # In-plane, undamped, at fixed length (no deployment).  The tip lags the spin
 # (tip_y < 0) during the spin-up; the converged tip_y at 15 s is -0.57375 m
-# (README, Convergence).  With the default distributed mass the tip error
+# (docs/validation.md, Convergence).  With the default distributed mass the tip error
 # falls as 1/n^2 (tests/regress/spinup_cantilever.sh).
 # converge: --at time=15
 name: spinup_cantilever

@@ -1,4 +1,4 @@
-# Tether retrieval under feedback (issue 13; the problem of the paper's
+# Tether retrieval under feedback (the problem of the paper's
 # Ref. 18, Banerjee and Kane 1984): the tether of tether_retrieval.yaml (the
 # paper's Fig. 7: 150 m, L = 5 m, rho = 0.3644 kg/m, EI = 0, base spinning at
 # 1 deg/s) brought in from 150 m to 47.5 m (102.5 m retrieved) by
@@ -16,7 +16,7 @@
 # at 0.13333 m/s; with it the tip stays within 2.1% of the length.  At the
 # paper's 0.13333 m/s the tether bows forward between tip and root (the
 # thrust acts at the tip, the Coriolis load along the length) until the
-# remap fails at 90 m: 0.08 m/s is the rate that works here (README, Control).
+# remap fails at 90 m: 0.08 m/s is the rate that works here (docs/user-guide.md, Closed-loop deployment).
 # The target is off a link boundary (47.5 = 9.5 L): a length that settles
 # onto a boundary keeps a retraction event grazing.  The run ends at 1800 s,
 # 300 s after the length settles: a tether at rest in spin is lightly damped

@@ -3,7 +3,7 @@
 # with the default model (distributed mass, smooth root segment) at a
 # discretization and solver whose tip deflection at 130.5 m and largest loads
 # are near their converged values, in about 0.3 s here.  How that was
-# established (README, Convergence), the undamped extrusion with Adams at
+# established (docs/validation.md, Convergence), the undamped extrusion with Adams at
 # rtol 1e-9, rows every 0.1 s, against L = 5, 2.5, 1.25, 0.625 m:
 #   - tip y at 130.5 m: -16.205, -16.335, -16.339, -16.356 m (the paper's
 #     model converges to -16.344 +- 0.011 m: the two agree);

@@ -1,9 +1,9 @@
 # converge: --at length=133
 # WISP antenna retraction (Banerjee 1991, Fig. 6; the case of wisp_retraction.yaml)
 # at a discretization and solver whose tip deflection at 133 m is within 0.5%
-# of the converged value, in about 1.5 s here (3.35 s before the per-step work
-# was cut, measured side by side: the same steps and rows; README, Convergence).
-# How that was established (README, Convergence; issue 9), with the paper's
+# of the converged value, in about 1.5 s here (docs/performance.md, "Where a
+# run spends its time").
+# How that was established (docs/validation.md, Convergence), with the paper's
 # lumped mass model:
 #   - the tip deflection y at 133 m (exact instant, bench_solvers) with Adams
 #     at rtol = atol = 1e-8 against L: 25.153 m (L = 5), 25.624 (2.5), 25.684

@@ -191,7 +191,7 @@ typedef int (*bd_controller_fn)(const bd_control_view *v, bd_control_cmd *cmd);
 typedef enum {
   BD_SOLVER_BDF_DENSE = 0, BD_SOLVER_BDF_GMRES, BD_SOLVER_BDF_PGMRES, BD_SOLVER_ADAMS,
   BD_SOLVER_AUTO, /* resolved at compile: bdf-pgmres when every hinge mode is damped >= 0.62,
-                   * else adams at rtol <= 1e-5, bdf2-pgmres above (README, Solvers) */
+                   * else adams at rtol <= 1e-5, bdf2-pgmres above (docs/user-guide.md, Solvers) */
   BD_SOLVER_BDF2_PGMRES, /* bdf-pgmres with the order capped at 2: A-stable (issue 9) */
   BD_SOLVER_ESDIRK3_PGMRES /* ARKStep ESDIRK3(2) (ESDIRK324L2SA, L-stable), GMRES + the order-n preconditioner */
 } bd_solver_kind;
@@ -729,7 +729,7 @@ typedef struct bd_run_opts {
   /* the folder outdir as claimed (bd_outdir_claim: every file is made
    * relative to its descriptor); NULL: outdir is created and opened here */
   const struct bd_outdir *claim;
-  /* Checkpoints (README, Faults): every checkpoint_interval wall seconds
+  /* Checkpoints (docs/user-guide.md, Faults and limits): every checkpoint_interval wall seconds
    * (<= 0: none), after an output row, the files so far go under their final
    * names with a summary.json that says "running" (bd_output_checkpoint);
    * then on_checkpoint (may be NULL) gets the run so far (r->t_reached: the
@@ -814,7 +814,7 @@ int bd_case_read_buffer(const char *name, const char *buf, size_t len, const cha
  * (or the override that gave it; its section when it is a default).  2. */
 int bd_case_locate(const char *path, const char *const *sets, int nsets, const char *msg, char *err,
                    size_t errlen);
-/* Limits of the case reader, enforced while parsing (README, Limits). */
+/* Limits of the case reader, enforced while parsing (docs/user-guide.md, Faults and limits). */
 #define BD_CASE_MAXBYTES (1 << 20) /* bytes in a case file */
 #define BD_CASE_MAXDEPTH 64        /* levels of nested lists and mappings */
 #define BD_CASE_MAXNODES 100000    /* YAML nodes, aliases expanded */

@@ -1,5 +1,5 @@
-/* Continuing a run in its own folder (boomdyn continue; README, Continuing a
- * run): what the earlier segments reached, read back from the folder's
+/* Continuing a run in its own folder (boomdyn continue; docs/user-guide.md, Outputs,
+ * restart.yaml): what the earlier segments reached, read back from the folder's
  * summary.json and history.csv, for bd_run_opts.prior, and the record of the
  * segments, DIR/segments.csv.
  *

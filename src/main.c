@@ -1,4 +1,4 @@
-/* boomdyn command line (README, Commands).  Exit status: 0 success, 1 a run
+/* boomdyn command line (docs/user-guide.md, Commands).  Exit status: 0 success, 1 a run
  * that failed, 2 bad input, 128 + signal a run stopped by SIGINT, SIGTERM or
  * SIGHUP (its files written up to then, summary.json "exit": "interrupted"). */
 #include <ctype.h>

@@ -330,7 +330,7 @@ static int rotation_axis(const bd_rot_spec *r, double ax[3]) {
   return 0;
 }
 
-/* `auto` and the forced-solver warning (README, Solvers).  BDF at orders 3-5
+/* `auto` and the forced-solver warning (docs/user-guide.md, Solvers).  BDF at orders 3-5
  * is not A-stable: on lightly damped oscillatory joint modes with h w in its
  * unstable lobes it grows them and still reports success (measured:
  * bdf-pgmres on the undamped L = 1.25 m WISP extrusion at rtol 1e-3 gives

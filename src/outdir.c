@@ -1,4 +1,4 @@
-/* One folder, one run (README, "Faults").  A run claims its output folder
+/* One folder, one run (docs/user-guide.md, "Faults and limits").  A run claims its output folder
  * with an exclusive flock on DIR/.boomdyn.lock, which holds the claimant's
  * pid and case; a second run into the folder refuses and names the holder.
  * The kernel drops the lock when its process ends, however it ends, so a

@@ -5,7 +5,7 @@
  * Every file is made relative to the folder's descriptor (openat, renameat,
  * unlinkat), fresh (O_CREAT | O_EXCL after removing what had the name) and
  * never through a symbolic link (O_NOFOLLOW): a link or another's file
- * planted in the folder is neither followed nor written (README, Faults).
+ * planted in the folder is neither followed nor written (docs/user-guide.md, Faults and limits).
  * Rows go to hidden temporaries (.NAME.tmp) while the run goes on.  At a
  * checkpoint (bd_output_checkpoint) the complete rows so far are copied under
  * the final names, each through its own temporary and a rename, with a

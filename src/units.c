@@ -1,4 +1,4 @@
-/* The units of every result (README, Outputs): DIR/units.csv, one row per
+/* The units of every result (docs/user-guide.md, Outputs): DIR/units.csv, one row per
  * column of history.csv, events.csv, shapes.csv and frequencies.csv and per
  * value of summary.json, as `file,column,unit` (SI; "1" for a ratio or a
  * count, "" for text).  A sidecar rather than a units row, so that every CSV
