@@ -1,4 +1,4 @@
-/* Solver experiments (issue 9) outside bd_run: one small event loop that
+/* Solver experiments outside bd_run: one small event loop that
  * drives either CVODE or ARKODE's ARKStep (DIRK/ESDIRK tables) on the
  * library's right-hand side (bd_instant_at + bd_ordern_accel) with the
  * order-n preconditioner (bd_ordern_factor / bd_ordern_solve), extrusion and

@@ -21,7 +21,7 @@ int bd_sim_instant(sim *s, double t, const double *y, int side, bd_instant *in, 
   return rc;
 }
 
-/* modal (issue 10): the modal model's observation at t, the same sides */
+/* modal hook: the modal model's observation at t, the same sides */
 int bd_sim_modal_observe(const sim *s, double t, const double *y, bd_obs *ob) {
   bd_modal_instant mi;
   bd_modal_instant_at(s->m, t, t >= s->tseg_end ? -1 : +1, &mi);
@@ -31,7 +31,7 @@ int bd_sim_modal_observe(const sim *s, double t, const double *y, bd_obs *ob) {
   return rc;
 }
 
-/* the loads at a step end: order-n, or the modal model (issue 10) */
+/* the loads at a step end: order-n, or the modal model (the modal hook) */
 static int observe_loads(sim *s, double t, const double *y, bd_obs *ob) {
   if (s->modal) return bd_sim_modal_observe(s, t, y, ob);
   bd_instant in;
@@ -68,7 +68,7 @@ static void peak_offer(sim *s, int i, double f, const bd_obs *ob, const double *
   p->best = f;
   p->t_best = ob->t;
   p->len_best = ob->length;
-  if (i == s->worst_q && s->m->dpj && !s->modal) { /* modal (issue 10): no chain shape */
+  if (i == s->worst_q && s->m->dpj && !s->modal) { /* modal hook: no chain shape */
     s->worst_moment = f;
     s->tworst = ob->t;
     s->nworst = s->n;
@@ -211,7 +211,7 @@ static int within_tolerance(const sim *s, const double *a, const double *b) {
  * step was at the same t and usually at a state within its tolerance of y
  * (the fixed-point or Newton iterate before the accepted one; the last stage
  * of an ESDIRK step): then the observation is that evaluated state's, from
- * its order-n pass, and costs no pass of its own (issue 9).  Otherwise (a
+ * its order-n pass, and costs no pass of its own.  Otherwise (a
  * root or stop time inside the step, a rebuild, a difference-quotient call
  * last) one order-n pass at y. */
 static int step_end_loads(sim *s, double t, const double *y, bd_obs *ob) {
@@ -297,7 +297,7 @@ void bd_sim_result_maxima(const sim *s, bd_run_result *res) {
   res->max_ldd = fmax(s->pk[PK_LDD].best, 0);
   res->t_max_ldd = s->pk[PK_LDD].t_best;
   res->energy_balance = s->bal_scale > 0 ? s->bal_max / s->bal_scale : 0.0;
-  if (s->modal) res->energy_balance = res->work_in = res->dissipated = res->energy_jumps = NAN; /* issue 10 */
+  if (s->modal) res->energy_balance = res->work_in = res->dissipated = res->energy_jumps = NAN; /* modal hook */
   res->energy_drift = s->espan.drift;
   res->jacobi_drift = s->jspan.drift;
   const bd_run_result *p = s->o->prior; /* a continued run: over the whole run */

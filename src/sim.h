@@ -43,7 +43,7 @@
 enum { PK_TIP, PK_MOMENT, PK_AXIAL, PK_BFORCE, PK_BMOMENT, PK_THRUST, PK_LDD, PK_COUNT };
 
 /* The solver's vector: q, u (N each), W_in and D since the build, then with
- * control (issue 13) the thrust's impulse since the build, then for a
+ * control the thrust's impulse since the build, then for a
  * feedback deployment l and l'.  NX_MAX: the most components after q, u. */
 #define NX_MAX 5
 #define X_IMP 2 /* offsets after 2N */
@@ -69,8 +69,8 @@ typedef struct sim {
   bd_dense *dw;
   bd_remap *rm;
   bd_observer *ob;
-  bd_modal *modal;       /* modal (issue 10): --method modal, its own rhs and observations; NULL otherwise */
-  bd_control *ctl;       /* control (issue 13): NULL when the model has none */
+  bd_modal *modal;       /* modal hook: --method modal, its own rhs and observations; NULL otherwise */
+  bd_control *ctl;       /* control (docs/theory.md 12): NULL when the model has none */
   double lx[2];          /* feedback: l, l' at the last step end (or event) */
   int ctlfail;           /* the controller failed (at ctlfail_t): ctlerr says why */
   double ctlfail_t;

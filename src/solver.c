@@ -9,7 +9,7 @@ int bd_sim_rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
   const double *y = N_VGetArrayPointer(yv);
   double *yd = N_VGetArrayPointer(ydot);
   const int N = s->N;
-  if (s->modal) { /* modal (issue 10): z', z''; no work/dissipation quadrature */
+  if (s->modal) { /* modal hook: z', z''; no work/dissipation quadrature */
     bd_modal_instant mi;
     bd_modal_instant_at(s->m, t, t >= s->tseg_end ? -1 : +1, &mi);
     memcpy(yd, y + N, (size_t)N * sizeof(double));
@@ -17,7 +17,7 @@ int bd_sim_rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
     return bd_modal_accel(s->modal, &mi, y, y + N, yd + N) ? 1 : 0;
   }
   bd_instant in;
-  if (s->m->controlled) { /* control (issue 13): l'' and the thrust from the state */
+  if (s->m->controlled) { /* control: l'' and the thrust from the state (docs/theory.md 12) */
     bd_control_out co;
     int rc = bd_sim_instant(s, t, y, side_at(s, t), &in, s->dw ? s->tmp : yd + N, &co);
     /* a controller that fails (rc -2) at a trial point: recoverable, CVODE
@@ -192,7 +192,7 @@ void bd_sim_solver_free(sim *s) {
  * t_stop (the root function only touches zero there). */
 static int phase_has_root(const sim *s) {
   const bd_model *m = s->m;
-  if (!m->deploying || s->modal) return 0; /* modal (issue 10): l(t) is continuous, no events */
+  if (!m->deploying || s->modal) return 0; /* modal hook: l(t) is continuous, no events */
   if (m->feedback) return 2; /* both ways, as the law moves l */
   if (m->dep.retract) return s->n > s->nfinal;
   return s->n < s->nfinal - (m->end_event ? 1 : 0);
@@ -280,7 +280,7 @@ int bd_sim_solver_build(sim *s, double t) {
     if (ARKStepWFtolerances(s->cv, ewt_fn) != ARK_SUCCESS) return -1;
     ARKStepSetMaxNumSteps(s->cv, r->max_steps);
     if (r->max_step > 0) ARKStepSetMaxStep(s->cv, r->max_step);
-    /* modal (issue 10): no order-n preconditioner for the modal coordinates */
+    /* modal hook: no order-n preconditioner for the modal coordinates */
     s->LS = SUNLinSol_SPGMR(s->yv, s->modal ? SUN_PREC_NONE : SUN_PREC_LEFT, 30, s->ctx);
     if (!s->LS || ARKStepSetLinearSolver(s->cv, s->LS, NULL) != ARK_SUCCESS) return -1;
     if (!s->modal && ARKStepSetPreconditioner(s->cv, psetup, psolve) != ARK_SUCCESS) return -1;
@@ -303,7 +303,7 @@ int bd_sim_solver_build(sim *s, double t) {
   CVodeSetMaxNumSteps(s->cv, r->max_steps);
   if (r->max_step > 0) CVodeSetMaxStep(s->cv, r->max_step);
   bd_solver_kind sk = r->solver;
-  if (s->modal && sk == BD_SOLVER_BDF_PGMRES) sk = BD_SOLVER_BDF_DENSE; /* modal (issue 10): no order-n preconditioner */
+  if (s->modal && sk == BD_SOLVER_BDF_PGMRES) sk = BD_SOLVER_BDF_DENSE; /* modal hook: no order-n preconditioner */
   switch (sk) {
   case BD_SOLVER_BDF_DENSE:
     s->A = SUNDenseMatrix(ny, ny, s->ctx);
@@ -313,9 +313,9 @@ int bd_sim_solver_build(sim *s, double t) {
   case BD_SOLVER_BDF_GMRES:
   case BD_SOLVER_BDF2_PGMRES:
   case BD_SOLVER_BDF_PGMRES: {
-    /* modal (issue 10): no order-n preconditioner for the modal coordinates */
+    /* modal hook: no order-n preconditioner for the modal coordinates */
     int pre = sk != BD_SOLVER_BDF_GMRES && !s->modal;
-    /* order <= 2: A-stable on the undamped joint modes (issue 9) */
+    /* order <= 2: A-stable on the undamped joint modes (docs/user-guide.md, Solvers) */
     if (sk == BD_SOLVER_BDF2_PGMRES && CVodeSetMaxOrd(s->cv, 2) != CV_SUCCESS) return -1;
     s->LS = SUNLinSol_SPGMR(s->yv, pre ? SUN_PREC_LEFT : SUN_PREC_NONE, 30, s->ctx);
     if (!s->LS || CVodeSetLinearSolver(s->cv, s->LS, NULL) != CV_SUCCESS) return -1;

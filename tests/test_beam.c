@@ -218,7 +218,7 @@ START_TEST(no_shared_state) {
 }
 END_TEST
 
-/* beam.mass_model distributed (issue 9): a rigid rod per link, mass centre at
+/* beam.mass_model distributed: a rigid rod per link, mass centre at
  * mid-link, inertia rho L^3/12 about it.  One link on its root spring obeys
  * I u' = -k q with I = rho L^3/3 about the hinge (lumped: rho L^3); two links
  * have the rods' kinetic energy and put the tip at the outer end of link 1. */

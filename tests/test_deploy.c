@@ -199,7 +199,7 @@ static void check_events(bd_model *m, ref_law *ref, int retract, double l_start,
   int kb[256], nb = 0;
   for (int k = 1; k * L < 1000; k++) {
     double lk = k * L;
-    /* an extrusion that stops on a boundary ends with that link out (issue 8.2):
+    /* an extrusion that stops on a boundary ends with that link out (docs/theory.md 5.3):
      * its event fires at the stop; a retraction stops before its event */
     int inside = retract ? (lk < l_start && lk > l_reach) : (lk > l_start && lk < l_reach + 1e-9 * L);
     if (!inside) continue;
@@ -811,7 +811,7 @@ START_TEST(solvers_agree) {
       for (int e = 0; e < nev[i]; e++) dev = fmax(dev, fabs(evt[i][e] - evt[j][e]));
     }
   printf("solvers: max tip_y spread %.3e m, max event-time spread %.3e s\n", dtip, dev);
-  ck_assert_int_eq(nev[0], 7); /* 10 .. 35 m, and 40 m at the stop (issue 8.2) */
+  ck_assert_int_eq(nev[0], 7); /* 10 .. 35 m, and 40 m at the stop (docs/theory.md 5.3) */
   ck_assert_msg(dtip <= 1e-5, "tip_y spread %.3g m", dtip);
   ck_assert_msg(dev <= TOL_EVENT, "event-time spread %.3g s", dev);
 }

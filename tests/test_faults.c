@@ -1,4 +1,4 @@
-/* Faults through the library (issue 11): a stop request ends bd_run after the
+/* Faults through the library: a stop request ends bd_run after the
  * current step with its files written and the status BD_RUN_INTERRUPTED; the
  * output folder's lock refuses a second claim and names the holder; a claim
  * removes an earlier run's files and nothing else.  Run from the repository

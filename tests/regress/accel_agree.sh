@@ -1,7 +1,7 @@
 #!/bin/sh
 # `boomdyn accel` through the command line: order-n and dense agree to 1e-10
 # relative on random states for every case in cases/ that runs at a fixed chain
-# (with control: the thrust and l'' of its law at that state, issue 13).
+# (with control: the thrust and l'' of its law at that state).
 set -eu
 . tests/regress/lib.sh
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT

@@ -16,7 +16,7 @@ out=$(echo "0 0" | "$BD" accel $c)
 awk -v a="$out" 'BEGIN{exit !(a+0 == 0)}' || fail "equilibrium acceleration $out, expected 0"
 echo "accel contract ok"
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
-# help (issue 12.4): boomdyn help [COMMAND] and COMMAND --help print the
+# help: boomdyn help [COMMAND] and COMMAND --help print the
 # command's options on stdout with exit 0; an unknown option is named, exit 2
 for cmd in run check accel modes plot converge; do
   "$BD" help $cmd > "$d/h" 2>&1 || fail "boomdyn help $cmd: exit $?"

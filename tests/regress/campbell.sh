@@ -1,5 +1,5 @@
 #!/bin/sh
-# Natural frequencies along a deployment (issue 12.3): run.frequencies: K writes
+# Natural frequencies along a deployment: run.frequencies: K writes
 # frequencies.csv (t, length, n, the base's rotation rate and oscillation
 # frequency in Hz, f1..fK) at every output row; each row agrees with
 # `boomdyn modes --t T` for that instant, the frequencies are ascending, and

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Faults and hostile input (issue 11): every run ends cleanly, loses nothing
+# Faults and hostile input: every run ends cleanly, loses nothing
 # and says why.  Each part provokes one fault through the command line and
 # checks the exit status, the message and the files left behind.
 set -eu

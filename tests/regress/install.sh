@@ -1,5 +1,5 @@
 #!/bin/sh
-# make install PREFIX=... (issue 12.4): the binary, the library, the header,
+# make install PREFIX=...: the binary, the library, the header,
 # the man page, the plot scripts and boomdyn.pc; a small program
 # (examples/embed.c: order-n against dense at a state, a run's energy balance)
 # builds against the installed library with

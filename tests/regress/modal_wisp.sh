@@ -1,5 +1,5 @@
 #!/bin/sh
-# Premature linearization (issue 10): the WISP extrusion (base spinning at
+# Premature linearization: the WISP extrusion (base spinning at
 # 1 deg/s) with the modal model of Ref. 10, which keeps the centrifugal
 # softening -w^2 v and drops the centrifugal stiffening.  At 130.5 m its
 # first frequency falls below the non-spinning one and its tip deflection is

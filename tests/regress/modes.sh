@@ -1,5 +1,5 @@
 #!/bin/sh
-# `boomdyn modes` against closed-form frequencies (issue 10).
+# `boomdyn modes` against closed-form frequencies.
 # Fixed cantilever, rho = 0.5 kg/m, EI = 50 N m^2, l = 2 m, tip mass M = 0.5 kg,
 # tip rotary inertia J = 0.02 kg m^2.  Euler-Bernoulli frequency equation
 # (clamped at 0; at the tip EI W''' + M w^2 W = 0, EI W'' - J w^2 W' = 0, the

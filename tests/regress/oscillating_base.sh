@@ -1,5 +1,5 @@
 #!/bin/sh
-# Fig. 3 setting (issue 10): extrusion from a base oscillating at 1 Hz with
+# Fig. 3 setting: extrusion from a base oscillating at 1 Hz with
 # 1.27 mm amplitude, run with the order-n chain and with the modal model of
 # Ref. 10.  The case's beam data put the order-n first frequency at 1 Hz when
 # the extrusion stops (checked here with `boomdyn modes`), so the tip

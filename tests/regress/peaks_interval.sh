@@ -1,6 +1,6 @@
 #!/bin/sh
 # Maxima are tracked over every solver step and refined between steps
-# (issue 8.3): the WISP extrusion's largest root moment, tip deflection and
+#: the WISP extrusion's largest root moment, tip deflection and
 # base reaction are the same to 0.5% (and at the same instant to 0.1 s) at
 # output intervals of 1, 0.1 and 0.01 s.  Sampled at the rows, the 1 s
 # interval understated the root moment by 13%.

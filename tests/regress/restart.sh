@@ -1,5 +1,5 @@
 #!/bin/sh
-# Restart (issue 12.1): every run folder gets restart.yaml, the case as run
+# Restart: every run folder gets restart.yaml, the case as run
 # with the state q, u at the last output row and run.t_start; the deployment
 # law gives the links out and d at that instant.  A run continued from it
 # agrees with the uninterrupted run to the solver tolerance: the WISP

@@ -10,7 +10,7 @@ tail -1 "$d/history.csv" | awk -F, '{ P=0.003; EI=250; l=5; bad=0
     printf "particle %d m from the tip: y = %.10g m, beam theory %.10g m, relative error %.2e\n", i, y, yb, r
     if (r > 1e-6) bad=1 }
   exit bad }' || fail "static deflection off beam theory"
-# base reaction (issue 8.4): what the beam applies to the base is the tip load
+# base reaction: what the beam applies to the base is the tip load
 # (a follower: along link 1's normal, from the particles 0 and 1 m from the tip)
 # and its moment about O is tip x load, to 1e-6
 awk -F, 'NR==1{for(i=1;i<=NF;i++)h[$i]=i; next} {r=$0} END{ split(r,v,","); P=0.003

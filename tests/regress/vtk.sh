@@ -1,5 +1,5 @@
 #!/bin/sh
-# ParaView output (issue 12.2): beam.pvd lists one VTK XML PolyData frame per
+# ParaView output: beam.pvd lists one VTK XML PolyData frame per
 # run.vtk_interval, each the beam in B as one polyline O, A, link ends to the
 # tip, with the bending moment and the velocity relative to B as point data.
 # Checked with Python's XML parser: the collection's times and files, the
