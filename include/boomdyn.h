@@ -229,6 +229,7 @@ typedef struct bd_run_spec {
   int frequencies;       /* beams: K > 0 writes frequencies.csv, the K lowest natural frequencies at each row */
   double t_start;        /* s; >= 0: start the run here (a restart), the state given for this instant;
                             < 0: at the start of the deployment, or 0 */
+  int snapshots;         /* beams: evenly spaced snapshots of the shape in shapes.csv over the run (0: none) */
   double checkpoint_interval; /* wall-clock s between checkpoints of boomdyn run (the files so far under
                             their final names, summary.json "running", restart.yaml); 0: none */
 } bd_run_spec;

@@ -240,6 +240,8 @@ static const fld run_keys[] = {
     {RUN("frequencies", bd_h_int, frequencies), .lo = 1, .hi = 64, .applies = V(RV_BEAM) | V(RV_DEPLOY)},
     {RUN("t_start", bd_h_num, t_start), .cons = CN_NONNEG, RANGE(0, 1e9, "s")},
     {RUN("checkpoint_interval", bd_h_num, checkpoint_interval), .cons = CN_NONNEG, RANGE(0, 1e7, "s")},
+    /* how many evenly spaced snapshots of the beam go to shapes.csv */
+    {RUN("snapshots", bd_h_int, snapshots), .lo = 0, .hi = 10000, .applies = V(RV_BEAM) | V(RV_DEPLOY)},
 };
 /* its variants are what the case is (bd_h_run picks one) */
 const keytab bd_run_tab = {KEYS(run_keys), VARIANTS(NULL, run_vnames)};

@@ -80,9 +80,9 @@ static int run_alloc(sim *s, bd_run_result *res) {
   /* the snapshots and ParaView frames are on the whole run's grid (from the
    * first segment's start, for a continued run: those up to t_run are on disk) */
   const double t_first = o->prior ? o->prior->t_begin : m->t_run;
-  s->nsnap = 9;
+  s->nsnap = m->run.snapshots; /* run.snapshots: at both ends and evenly between */
   s->tsnap0 = t_first;
-  s->dtsnap = (m->t_end - t_first) / (s->nsnap - 1);
+  s->dtsnap = s->nsnap > 1 ? (m->t_end - t_first) / (s->nsnap - 1) : 2 * (m->t_end - t_first);
   s->worst_moment = -1;
   s->worst_q = m->dpj && !(m->EI > 0) ? PK_AXIAL : PK_MOMENT; /* a tether does not bend */
   for (int i = 0; i < PK_COUNT; i++) s->pk[i].best = -1;

@@ -20,6 +20,7 @@ void bd_spec_init(bd_spec *s) {
   s->run.t_end = -1.0; /* required without deployment */
   s->run.output_interval = 1.0;
   s->run.checkpoint_interval = 60.0;
+  s->run.snapshots = 9;
   s->run.solver = BD_SOLVER_AUTO;
   s->run.rtol = 1e-8;
   s->run.atol = 1e-10;

@@ -57,6 +57,14 @@ grep -q ',worst,' "$d/tether/shapes.csv" && fail "a tether got a 'largest root m
 "$BD" plot "$d/tether" > "$d/tether.log" 2>&1 || { cat "$d/tether.log"; fail "plot of the failed tether run"; }
 grep -q 'tension at the root' "$d/tether/plots/moment.png.gp" 2>/dev/null && fail "gnuplot script left behind"
 echo "failed tether run: shapes at the failure and at the largest tension, figures drawn"
+# run.snapshots sets how many evenly spaced shapes go to shapes.csv
+for k in 3 0; do
+  "$BD" run cases/wisp_extrusion.yaml --set run.snapshots=$k --set run.output_interval=5 --set run.vtk_interval=0 \
+    -o "$d/sn$k" --quiet
+  got=$(awk -F, '$2 == "snapshot" { print $1 }' "$d/sn$k/shapes.csv" | sort -u | wc -l)
+  [ "$got" -eq $k ] || fail "run.snapshots=$k: $got snapshot instants in shapes.csv"
+done
+echo "run.snapshots: 3 and 0 snapshots as asked"
 # a controlled run gets the control figure: its length panel draws the
 # control law's target length, and the thrust with its impulse
 "$BD" run cases/tether_retrieval_controlled.yaml --set run.t_end=300 -o "$d/ctl" --quiet
