@@ -4,22 +4,6 @@
  * case's references, and the run's result (docs/theory.md 8). */
 #include "sim.h"
 
-/* The full instant at t for state y: with control (control.c) l'' of the law
- * and the tip thrust.  udot (may be NULL): the order-n accelerations there.
- * 0; -1 a pivot not positive; -2 the controller failed (s->ctlerr). */
-int bd_sim_instant(sim *s, double t, const double *y, int side, bd_instant *in, double *udot,
-                       bd_control_out *co) {
-  if (!s->m->controlled) {
-    bd_instant_at_side(s->m, t, s->n, side, in);
-    if (co) { memset(co, 0, sizeof *co); co->ldd = in->ddd; }
-    return udot && bd_ordern_accel(s->m, s->ws, in, y, y + s->N, NULL, udot) ? -1 : 0;
-  }
-  bd_control_out tmp;
-  int rc = bd_control_instant(s->m, s->ctl, s->ws, t, s->n, side, y, y + s->N, xlen(s, y), in, udot,
-                              co ? co : &tmp, s->ctlerr, sizeof s->ctlerr);
-  if (rc == -2 && !s->ctlfail) { s->ctlfail = 1; s->ctlfail_t = t; }
-  return rc;
-}
 
 /* modal hook: the modal model's observation at t, the same sides */
 int bd_sim_modal_observe(const sim *s, double t, const double *y, bd_obs *ob) {

@@ -5,18 +5,18 @@
  *
  *   integrate.c  bd_run: set-up, the loop (advance to the next step end, event
  *                or output; handle it; observe; write), the end
- *   solver.c     one interface over CVODE and ARKStep: the callbacks (the
+ *   solver.c     the full instant of a state (the dynamics' input), and one
+ *                interface over CVODE and ARKStep: the callbacks (the
  *                order-n right-hand side, the root functions, the
  *                preconditioner, the error weights), build, restart, dense
  *                output, statistics, the work integrals
  *   events.c     the link events: extrusion (and the born joint), retraction
  *                with the remap
- *   runobs.c     the observer: the instant of a state, the loads, the maxima
+ *   runobs.c     the observer: the loads, the maxima
  *                over every step (the ring of step ends, Brent refinement),
  *                the conserved spans, the references, the run's result
  *   runwrite.c   the writer: output rows, checkpoints, progress
- * Calls go integrate -> events, runwrite -> runobs -> solver; solver's
- * right-hand side calls runobs's instant (the dynamics at a state). */
+ * Calls go one way: integrate -> events, runwrite -> runobs -> solver. */
 #ifndef BD_SIM_H
 #define BD_SIM_H
 #include <math.h>
@@ -169,6 +169,8 @@ static inline double cur_length(const sim *s, double t) {
 }
 
 /* solver.c */
+int bd_sim_instant(sim *s, double t, const double *y, int side, bd_instant *in, double *udot,
+                       bd_control_out *co);
 int bd_sim_rhs(double t, N_Vector yv, N_Vector ydot, void *ud);
 int bd_sim_ode_dky(const sim *s, double t, int k, N_Vector v);
 long bd_sim_ode_nsteps(const sim *s);
@@ -183,8 +185,6 @@ void bd_sim_quad_at(sim *s, double t, int interp, double *W, double *D, double *
 void bd_sim_quad_fold(sim *s, double t);
 
 /* runobs.c */
-int bd_sim_instant(sim *s, double t, const double *y, int side, bd_instant *in, double *udot,
-                       bd_control_out *co);
 int bd_sim_modal_observe(const sim *s, double t, const double *y, bd_obs *ob);
 void bd_sim_invariants(sim *s, bd_obs *ob);
 int bd_sim_sample(sim *s, double t, const double *y, int segment_start);
