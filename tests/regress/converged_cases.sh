@@ -45,6 +45,13 @@ line=$(grep '^tip_y_at_length_130.5,1.25,' "$d/cv/converge.csv") || fail "conver
 echo "$line" | awk -F, -v ref="$REF_EXT" '{ x=$5; e=$6; if (x == "nan" || e == "nan") exit 1;
   d = x - ref; if (d < 0) d = -d; exit !(d <= e) }' || fail "converge: reference $REF_EXT outside its estimate ($line)"
 grep -q '^max_root_moment,' "$d/cv/converge.csv" || fail "converge: no summary maxima"
+# every quantity has its unit in converge.units.csv
+for q in $(awk -F, 'NR>1 && !s[$1]++ {print $1}' "$d/cv/converge.csv"); do
+  u=$(awk -F, -v q="$q" '$1 == q {print $2}' "$d/cv/converge.units.csv")
+  [ -n "$u" ] || fail "converge: no unit for $q in converge.units.csv"
+done
+grep -qx 'max_root_moment,N m' "$d/cv/converge.units.csv" && grep -qx 'L,m' "$d/cv/converge.units.csv" ||
+  fail "converge.units.csv: $(cat "$d/cv/converge.units.csv")"
 # the finest level's solver error (its run at rtol / 10) is reported beside
 # the discretization estimate, and every level's warnings are carried along
 se=$(echo "$line" | cut -d, -f8)
