@@ -461,8 +461,10 @@ static int run_finish(sim *s, runloop *lp, bd_output *out, bd_run_result *res, i
     kin_instant(s, t, s->n, s->lx, +1, &ifl);
     bd_output_shape(out, m, &ifl, s->y, "failure");
   }
-  /* the caller's restart file at the last row, before the summary that
-   * reports its failure (not after a failed write: that disk would fail it) */
+  /* the rows into place, then the caller's restart file at the last row,
+   * then the summary that reports its failure (not after a failed write:
+   * that disk would fail it) */
+  if (o->outdir) bd_output_close_data(out);
   if (o->on_checkpoint && res->N_last_row > 0 && !bd_output_failed(out, err, sizeof err) &&
       !(rc == 1 && strstr(res->reason, "cannot write"))) {
     if (o->on_checkpoint(o->ctx, res, o->y_last, 1, err, sizeof err) &&

@@ -578,13 +578,35 @@ static void release(bd_output *o) {
   o->vfd = o->dfd = -1;
 }
 
-int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen) {
-  int rc = 0;
-  /* the data files first: a write that fails while they are flushed is a
-   * failed run, and summary.json must say so */
+int bd_output_close_data(bd_output *o) {
+  if (o->data_closed) return o->data_rc;
+  o->data_closed = 1;
+  /* a write that fails while they are flushed is a failed run, and
+   * summary.json must say so */
   if (o->pvd) fputs(pvd_end, o->pvd);
   if (o->shp && o->oldworst && !o->wrote_worst) fputs(o->oldworst, o->shp); /* the earlier segment's was worse */
   for (int i = 0; i < BD_NOUT; i++) finish_file(o, i);
+  /* into place: the data files (complete rows) even after a failed write;
+   * before the summary, so that the checkpoint copies they replace free
+   * their space for it on a full disk */
+  for (int i = 0; i < BD_NOUT; i++) {
+    if (!o->used[i] || i == BD_OUT_SUM) continue;
+    char t[64];
+    hidden(t, sizeof t, i, 't');
+    if (renameat(o->dfd, t, o->dfd, fname[i])) {
+      if (!o->data_rc && !o->werr)
+        snprintf(o->data_err, sizeof o->data_err, "%s/%s: cannot rename: %s", o->dir, fname[i], strerror(errno));
+      unlinkat(o->dfd, t, 0);
+      o->data_rc = -1;
+    }
+    o->used[i] = 0;
+  }
+  return o->data_rc;
+}
+
+int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen) {
+  int rc = bd_output_close_data(o);
+  if (rc && o->data_err[0]) snprintf(err, errlen, "%s", o->data_err);
   char wmsg[1200] = "";
   if (o->werr) bd_output_failed(o, wmsg, sizeof wmsg);
   const char *exitv = o->werr || (r->status != 0 && r->status != BD_RUN_INTERRUPTED) ? "failed"
@@ -596,20 +618,6 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
     snprintf(reason, sizeof reason, "t = %.9g s: %s", r->t_reached, wmsg);
   else
     snprintf(reason, sizeof reason, "%s", r->reason);
-  /* into place: the data files (complete rows) even after a failed write;
-   * first, so that the checkpoint copies they replace free their space for
-   * the summary on a full disk */
-  for (int i = 0; i < BD_NOUT; i++) {
-    if (!o->used[i] || i == BD_OUT_SUM) continue;
-    char t[64];
-    hidden(t, sizeof t, i, 't');
-    if (renameat(o->dfd, t, o->dfd, fname[i])) {
-      if (!rc && !o->werr) snprintf(err, errlen, "%s/%s: cannot rename: %s", o->dir, fname[i], strerror(errno));
-      unlinkat(o->dfd, t, 0);
-      rc = -1;
-    }
-    o->used[i] = 0;
-  }
   int keep = o->werr, kf = o->wfile; /* the run's own first failure, if any */
   if (write_summary(o, m, r, exitv, reason, err, errlen)) {
     /* a full disk: the checkpoint's "running" summary must not outlive the

@@ -20,6 +20,8 @@ typedef struct bd_output {
   char *oldworst;        /* a continued run: the earlier run's worst-shape rows of shapes.csv */
   int wrote_worst;       /* this run wrote a worst (or tension) shape */
   int werr, wfile;       /* the first failed write: its errno and file (BD_OUT_*), werr 0: none */
+  int data_closed, data_rc; /* bd_output_close_data done, and how */
+  char data_err[1200];
 } bd_output;
 
 /* Open the files in dir: dfd its descriptor (a claimed folder, bd_outdir), or
@@ -58,6 +60,11 @@ int bd_output_frequencies(bd_output *o, const bd_model *m, const bd_instant *in,
  * and renamed into place, and synced.  0, or -1 with err (a failed write,
  * kept as the run's first failure). */
 int bd_output_checkpoint(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen);
+/* The data files closed and renamed into place (complete rows, even after a
+ * failed write), before summary.json: the run's restart file goes between
+ * them, so that whatever ends the process the rows and the restart agree.
+ * 0, or -1 (the reason kept for bd_output_close).  Once only. */
+int bd_output_close_data(bd_output *o);
 /* write summary.json and move all files into place; a file a write failed in
  * keeps its complete rows (cut after its last newline), no temporary file is
  * left; -1 with err set when any write, close or rename failed */

@@ -59,6 +59,13 @@ for f in sorted(os.listdir(r)):
         import xml.etree.ElementTree as ET
         ET.fromstring(text)
 PY
+  # killed after the last rows and the restart file were in place but
+  # before the final summary: the restart is at the end, nothing to continue
+  if grep -q "t_start: $tend\$" "$r/restart.yaml" 2> /dev/null; then
+    [ "$(grep -c . "$r/history.csv")" -eq "$(grep -c . "$d/ref/history.csv")" ] ||
+      fail "try $i: restart.yaml is at the end but history.csv is not complete"
+    continue
+  fi
   if [ -s "$r/restart.yaml" ] && grep -q '"exit": "running"' "$r/summary.json"; then
     rc=0; "$BD" run "$case" -o "$r" --quiet 2> "$r.refuse" || rc=$?
     [ "$rc" -eq 2 ] && grep -q "did not finish" "$r.refuse" || fail "try $i: a new run into the killed run's folder did not refuse (exit $rc)"
