@@ -106,14 +106,18 @@ double bd_beam_k2(const bd_model *m, int n) {
  * anchor distance d, and its derivative in d.
  * Paper (Eq. 2d): k_n = k2 + (k1 - k2) d / L, joint n - 1 keeps k1.
  * Smooth root (docs/theory.md 5.4), compliances c = 1/k in units L/EI, x = d/L:
- *   c_n     = eps (1 - 3x^2 + 2x^3) + 3.5 x^2 - 2 x^3     (n >= 2)
+ *   c_n     = eps + 3.5 x^2 - 2 x^3                        (n >= 2)
  *   c_{n-1} = 1.5 + x - 3.5 x^2 + 2 x^3
- *   c_1     = 1/3 + 4x/3 - x^2/6                           (n = 1)
+ *   c_1     = 1/3 + 4x/3 - x^2/6 + eps (3x^2 - 2x^3)      (n = 1)
  * The joint born at the exit starts stiff (c = eps) with zero rate, c_n and
  * c_{n-1} join each other and k1 with their slopes at d = 0 and d = L (no
- * kink in the stiffness across a link event), and c_n + c_{n-1} = x + 1.5
- * (+ eps near the birth): the compliance of the material from O to the
- * middle of link n - 1. */
+ * corner in the compliance across a link event), and c_n + c_{n-1} =
+ * x + 1.5 + eps: the compliance of the material from O to the middle of
+ * link n - 1, and the born joint's eps.  Joint n reaches d = L at 1.5 + eps
+ * and goes on as joint n - 1 at 1.5: it hands the born joint its eps, with
+ * the angle birth() takes from it, so the total compliance and every spring
+ * moment are continuous across an extrusion, and (run backwards, with the
+ * remap that keeps the links' directions) across a retraction. */
 double bd_beam_joint_stiffness_d(const bd_model *m, int n, double d, int which, double *kd) {
   if (kd) *kd = 0.0;
   if (!m->smooth) {
@@ -127,12 +131,12 @@ double bd_beam_joint_stiffness_d(const bd_model *m, int n, double d, int which, 
   double c, cx; /* compliance in L/EI and its x-derivative */
   if (which && n <= 1) return m->k1;
   if (n <= 1) {
-    c = 1.0 / 3.0 + 4.0 / 3.0 * x - x * x / 6.0, cx = 4.0 / 3.0 - x / 3.0;
+    c = 1.0 / 3.0 + 4.0 / 3.0 * x - x * x / 6.0 + e * (3.0 * x * x - 2.0 * x * x * x);
+    cx = 4.0 / 3.0 - x / 3.0 + 6.0 * e * (x - x * x);
   } else if (which) {
     c = 1.5 + x - 3.5 * x * x + 2.0 * x * x * x, cx = 1.0 - 7.0 * x + 6.0 * x * x;
   } else {
-    c = e * (1.0 - 3.0 * x * x + 2.0 * x * x * x) + 3.5 * x * x - 2.0 * x * x * x;
-    cx = (7.0 - 6.0 * e) * x - (6.0 - 6.0 * e) * x * x;
+    c = e + 3.5 * x * x - 2.0 * x * x * x, cx = 7.0 * x - 6.0 * x * x;
   }
   double k = m->EI / (L * c);
   if (kd) *kd = -k * cx / (c * L); /* dk/dd = -(EI/L) c_x / (L c^2) */

@@ -1,6 +1,9 @@
 /* The retraction remap (paper Eqs. 22-25, docs/theory.md 6): when link n goes in,
  * find the n-1 link state whose particles keep their transverse positions
- * (Eq. 22) and transverse velocities relative to B (Eq. 23).
+ * (Eq. 22) and transverse velocities relative to B (Eq. 23); with the smooth
+ * root, whose links keep their directions and rotation rates (the particles
+ * all move by the old link n's transverse offset and velocity: the time
+ * reverse of a birth, docs/theory.md 5.4, 6.1).
  *
  * Written per link j with the link vector v_j = p_j - p_{j+1} and the link's
  * rotation Omega_j relative to B, both matches are block bidiagonal:
@@ -126,11 +129,12 @@ static void set_rhs(const bd_model *m, bd_remap *r, int nl, const double *tr, do
   }
 }
 
-static double max_transverse(const bd_model *m, const double *a, const double *b, int nl) {
+/* the largest transverse |a - (b - sh)| over the particles of nl links */
+static double max_transverse(const bd_model *m, const double *a, const double *b, const double *sh, int nl) {
   double e = 0;
   for (int j = 0; j < nl; j++) {
     int k = j * m->dpj;
-    for (int c = 1; c < 3; c++) e = fmax(e, fabs(a[3 * k + c] - b[3 * k + c]));
+    for (int c = 1; c < 3; c++) e = fmax(e, fabs(a[3 * k + c] - (b[3 * k + c] - sh[c])));
   }
   return e;
 }
@@ -163,10 +167,22 @@ int bd_remap_retract(const bd_model *m, bd_remap *r, const bd_instant *old_in, c
       r->tw[3 * j + c] = r->vel[3 * k + c] - w1[c];
     }
   }
-  /* link n-1 of the new chain spans from A_new (on the axis) to particle n-1 */
+  /* The paper's remap keeps the remaining particles' transverse positions
+   * and velocities: link n-1 of the new chain spans from A_new (on the axis)
+   * to particle n-1, and takes the old link n's transverse offset.  With the
+   * smooth root (docs/theory.md 5.4, 6.1) the remaining links keep their
+   * directions and rotation rates instead: the chain moves as a whole by the
+   * old link n's transverse offset and velocity (shift), the time reverse of
+   * a birth. */
+  double shp[3] = {0, 0, 0}, shv[3] = {0, 0, 0};
   for (int c = 1; c < 3; c++) {
-    r->tv[3 * (nl - 1) + c] += r->tv[3 * nl + c];
-    r->tw[3 * (nl - 1) + c] += r->tw[3 * nl + c];
+    if (m->smooth) {
+      shp[c] = r->tv[3 * nl + c];
+      shv[c] = r->tw[3 * nl + c];
+    } else {
+      r->tv[3 * (nl - 1) + c] += r->tv[3 * nl + c];
+      r->tw[3 * (nl - 1) + c] += r->tw[3 * nl + c];
+    }
   }
   for (int j = 0; j < nl; j++) {
     double t2 = 0;
@@ -247,8 +263,8 @@ int bd_remap_retract(const bd_model *m, bd_remap *r, const bd_instant *old_in, c
   /* independent check with the model's own kinematics: transverse positions
    * and velocities of the remaining particles before and after */
   bd_beam_ends(m, new_in, y_new, y_new + Nn, r->pos2, r->vel2);
-  *res_pos = max_transverse(m, r->pos2, r->pos, nl);
-  *res_vel = max_transverse(m, r->vel2, r->vel, nl);
+  *res_pos = max_transverse(m, r->pos2, r->pos, shp, nl);
+  *res_vel = max_transverse(m, r->vel2, r->vel, shv, nl);
   rc = 0;
 done:
   if (num) klu_free_numeric(&num, &r->common);

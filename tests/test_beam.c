@@ -152,9 +152,12 @@ START_TEST(static_deploying_second_order) {
 END_TEST
 
 /* The smooth root's springs across a link event: joint n of n links at d = L
- * is joint n - 1 of n + 1 links at d = 0, joint n - 1 becomes an interior
- * joint (k1): equal stiffness and equal d-slope on both sides (C1), and the
- * root's two compliances add up to (d + 1.5 L)/EI. */
+ * is joint n - 1 of n + 1 links at d = 0, and gives the born joint its
+ * compliance eps L/EI (its compliance drops by exactly that, with the same
+ * d-slope on both sides: birth() moves the angle that goes with it), joint
+ * n - 1 becomes an interior joint (k1, C1), and the root's two compliances
+ * add up to (d + 1.5 L + eps L)/EI at every d: the total is continuous
+ * across an event. */
 START_TEST(smooth_root_continuity) {
   bd_spec s;
   bd_spec_init(&s);
@@ -176,8 +179,8 @@ START_TEST(smooth_root_continuity) {
     double kd0, kd1, kdn0, kdn1;
     double kr = bd_beam_joint_stiffness_d(m, n, L, 0, &kd0);      /* joint n before the event */
     double kb = bd_beam_joint_stiffness_d(m, n + 1, 0.0, 1, &kd1); /* the same joint after it */
-    ck_assert_double_eq_tol(kr, kb, 1e-12 * kr);
-    ck_assert_double_eq_tol(kd0, kd1, 1e-12 * fabs(kr));
+    ck_assert_double_eq_tol(1 / kr - 1 / kb, BD_BIRTH_EPS * L / EI, 1e-12 / kr);
+    ck_assert_double_eq_tol(kd0 / (kr * kr), kd1 / (kb * kb), 1e-12 * fabs(kd0) / (kr * kr)); /* compliance slope */
     double kn = bd_beam_joint_stiffness_d(m, n, L, 1, &kdn0);     /* joint n - 1 hands over to k1 */
     ck_assert_double_eq_tol(kn, k1, 1e-12 * k1);
     ck_assert(fabs(kdn0) <= 1e-12 * k1);
@@ -188,7 +191,7 @@ START_TEST(smooth_root_continuity) {
       for (int i = 1; i < 8; i++) {
         double d = i * L / 8, c = 1 / bd_beam_joint_stiffness_d(m, n, d, 0, NULL) +
                                   1 / bd_beam_joint_stiffness_d(m, n, d, 1, NULL);
-        double x = d / L, want = (d + 1.5 * L + BD_BIRTH_EPS * L * (1 - 3 * x * x + 2 * x * x * x)) / EI;
+        double want = (d + 1.5 * L + BD_BIRTH_EPS * L) / EI;
         ck_assert_double_eq_tol(c, want, 1e-12 * want);
       }
   }

@@ -737,6 +737,82 @@ START_TEST(remap_direct_spatial) {
 }
 END_TEST
 
+/* With the smooth root (docs/theory.md 5.4, 6.1) the remap is the time
+ * reverse of a birth: the remaining links keep their directions and their
+ * rotation rates relative to B, the whole chain moving by the old root link's
+ * transverse offset and velocity.  Planar: the new root joint takes
+ * q_{n-1} + q_n (and the rates add), the others keep theirs; spatial: every
+ * remaining link's direction b1 and the transverse velocity of its outer end
+ * relative to its inner end are the old ones. */
+START_TEST(remap_smooth_keeps_directions) {
+  for (int kind = 0; kind < 2; kind++) {
+    bd_spec s;
+    wisp_spec(&s, kind ? BD_BEAM_SPATIAL : BD_BEAM_PLANAR);
+    s.beam.mass_distributed = 1;
+    s.beam.root_paper = 0;
+    s.deploy.law = BD_DEPLOY_CONSTANT;
+    s.deploy.retract = 1;
+    s.deploy.speed = 0.2;
+    s.deploy.start_length = 20 * WISP_L;
+    s.deploy.final_length = 2 * WISP_L;
+    s.run.t_end = 1.0;
+    bd_model *m = compile(&s);
+    ck_assert(m->smooth);
+    bd_remap *rm = bd_remap_alloc(m);
+    ck_assert_ptr_nonnull(rm);
+    tu_rng rng = {4242 + kind};
+    double yo[80], yn[80], wq = 0, wd = 0, wv = 0, wrp = 0, wrv = 0;
+    double *Co = malloc(9 * 40 * sizeof(double)), *Cn = malloc(9 * 40 * sizeof(double));
+    double *po = malloc(3 * 40 * sizeof(double)), *vo = malloc(3 * 40 * sizeof(double));
+    double *pn = malloc(3 * 40 * sizeof(double)), *vn = malloc(3 * 40 * sizeof(double));
+    ck_assert(Co && Cn && po && vo && pn && vn);
+    char msg[256];
+    for (int n = 2; n <= 20; n++)
+      for (int rep = 0; rep < 3; rep++) {
+        double dd = -tu_range(&rng, 0.05, 0.5);
+        bd_instant io, inw;
+        bd_instant_fill(m, 2.0, n, 0.0, dd, 0, &io);
+        bd_instant_fill(m, 2.0, n - 1, m->L, dd, 0, &inw);
+        for (int k = 0; k < io.N; k++) { yo[k] = tu_range(&rng, -0.2, 0.2); yo[io.N + k] = tu_range(&rng, -0.3, 0.3); }
+        double rp, rv;
+        int rc = bd_remap_retract(m, rm, &io, &inw, yo, yn, &rp, &rv, msg, sizeof msg);
+        ck_assert_msg(rc == 0, "n = %d: remap refused: %s", n, msg);
+        wrp = fmax(wrp, rp); wrv = fmax(wrv, rv);
+        ck_assert_msg(rp <= TOL_CLOSED && rv <= TOL_CLOSED, "n = %d: reported residuals %.3g m, %.3g m/s", n, rp, rv);
+        if (!kind) { /* planar: the closed form */
+          for (int k = 0; k < n - 1; k++) {
+            double q = yo[k] + (k == n - 2 ? yo[n - 1] : 0), u = yo[n + k] + (k == n - 2 ? yo[2 * n - 1] : 0);
+            wq = fmax(wq, fabs(remainder(yn[k] - q, 2 * M_PI)));
+            wq = fmax(wq, fabs(yn[n - 1 + k] - u));
+          }
+        }
+        /* directions and relative transverse velocities of every remaining link */
+        bd_chain_positions(m, &io, yo, NULL, NULL, Co);
+        bd_chain_positions(m, &inw, yn, NULL, NULL, Cn);
+        bd_beam_ends(m, &io, yo, yo + io.N, po, vo);
+        bd_beam_ends(m, &inw, yn, yn + inw.N, pn, vn);
+        for (int j = 0; j < n - 1; j++) {
+          int k = j * m->dpj;
+          for (int c = 0; c < 3; c++) wd = fmax(wd, fabs(Co[9 * k + 3 * c] - Cn[9 * k + 3 * c])); /* b1 in B */
+          for (int c = 1; c < 3; c++) {
+            double dvo = vo[3 * k + c] - (j + 1 < n - 1 ? vo[3 * (k + m->dpj) + c] : vo[3 * (n - 1) * m->dpj + c]);
+            double dvn = vn[3 * k + c] - (j + 1 < n - 1 ? vn[3 * (k + m->dpj) + c] : 0.0);
+            wv = fmax(wv, fabs(dvo - dvn));
+          }
+        }
+      }
+    printf("remap %s, smooth root, 57 random states n = 2..20: closed form %.3e, link directions %.3e, "
+           "relative transverse velocities %.3e m/s; reported residuals %.3e m, %.3e m/s\n",
+           kind ? "spatial" : "planar", wq, wd, wv, wrp, wrv);
+    ck_assert_msg(wq <= TOL_CLOSED, "planar closed form off by %.3g", wq);
+    ck_assert_msg(wd <= 1e-12 && wv <= 1e-12, "directions %.3g, velocities %.3g", wd, wv);
+    free(Co); free(Cn); free(po); free(vo); free(pn); free(vn);
+    bd_remap_free(rm);
+    bd_model_free(m);
+  }
+}
+END_TEST
+
 /* A run whose retraction cannot be remapped stops cleanly (status 1, the reason). */
 START_TEST(remap_failure_stops_run) {
   bd_spec s;
@@ -1228,6 +1304,7 @@ int main(void) {
   tcase_add_test(tc, remap_direct_planar);
   tcase_add_test(tc, remap_new_root_points_outward);
   tcase_add_test(tc, remap_direct_spatial);
+  tcase_add_test(tc, remap_smooth_keeps_directions);
   tcase_add_test(tc, remap_failure_stops_run);
   suite_add_tcase(s, tc);
   tc = tcase_create("solvers");
