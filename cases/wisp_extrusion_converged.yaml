@@ -5,14 +5,17 @@
 # are near their converged values, in about 0.3 s here.  How that was
 # established (docs/validation.md, Convergence), the undamped extrusion with Adams at
 # rtol 1e-9, rows every 0.1 s, against L = 5, 2.5, 1.25, 0.625 m:
-#   - tip y at 130.5 m: -16.205, -16.335, -16.339, -16.356 m (the paper's
+#   - tip y at 130.5 m: -16.207, -16.336, -16.339, -16.356 m (the paper's
 #     model converges to -16.344 +- 0.011 m: the two agree);
-#   - largest root moment at the exit: 19.695, 19.677, 19.261, 19.074 N m;
-#     axial force 1.4487, 1.4544, 1.4580, 1.4591 N; base force 1.4501,
-#     1.4568, 1.4596, 1.4609 N.
-# Here: L = 2.5 m and bdf2-pgmres (A-stable; order 2) at rtol = atol = 1e-6:
-# -16.334 m at 130.5 m, root moment 19.61 N m (2.8% above the L = 0.625 m
-# value), axial and base force within 0.3%, energy balance 6e-5 (no warning).
+#   - largest root moment at the exit: 19.717, 19.695, 19.262, 19.069 N m;
+#     axial force 1.4485, 1.4544, 1.4574, 1.4575 N; base force 1.4499,
+#     1.4569, 1.4585, 1.4585 N.
+# Here: L = 2.5 m and bdf2-pgmres (A-stable; order 2) at rtol = atol = 1e-7:
+# -16.337 m at 130.5 m, root moment 19.66 N m (3.1% above the L = 0.625 m
+# value), axial and base force within 0.2%, energy balance 7e-7 (no
+# warning), in about 0.6 s.  At rtol 1e-6 (0.3 s) the stiff born joint's
+# mode, stepped over, put a spike into the loads at one birth (axial force
+# 1.85 N at 604.1 s): the tolerance is the loads', not the tip's.
 # The regression tier (tests/regress/converged_cases.sh) checks the tip to 0.5%.
 name: wisp_extrusion_converged
 beam:
@@ -41,6 +44,6 @@ run:
   output_interval: 0.1
   vtk_interval: 5             # ParaView frames: every 0.1 s would be 8000 files
   solver: bdf2-pgmres
-  rtol: 1.0e-6
-  atol: 1.0e-6
+  rtol: 1.0e-7
+  atol: 1.0e-7
   probes: [50]

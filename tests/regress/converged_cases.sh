@@ -28,6 +28,12 @@ y=$(col_at "$d/e/history.csv" length 130.5 tip_y)
 y_ext=$y
 echo "converged extrusion: tip_y at 130.5 m $y m (converged $REF_EXT m, error $(relerr "$y" "$REF_EXT"))"
 within "$y" "$REF_EXT" 0.005 || fail "extrusion: $y m not within 0.5% of $REF_EXT m"
+# and its loads: the largest axial and base force within 1% of the finest
+# level's (L = 0.625 m, Adams at rtol 1e-9: 1.4575 N and 1.4585 N)
+ax=$(sed -n 's/.*"max_axial_force": {"value": \([^,]*\),.*/\1/p' "$d/e/summary.json")
+bf=$(sed -n 's/.*"max_base_force": {"value": \([^,]*\),.*/\1/p' "$d/e/summary.json")
+within "$ax" 1.4575 0.01 && within "$bf" 1.4585 0.01 || fail "extrusion: largest axial $ax N, base force $bf N, not within 1% of 1.4575, 1.4585 N"
+echo "converged extrusion: largest axial force $ax N, base force $bf N (finest level 1.4575, 1.4585 N)"
 "$BD" run cases/wisp_retraction_converged.yaml -o "$d/r" --quiet
 y=$(col_at "$d/r/history.csv" length 133 tip_y)
 echo "converged retraction: tip_y at 133 m $y m (converged $REF_RET m, error $(relerr "$y" "$REF_RET"))"
