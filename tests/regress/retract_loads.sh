@@ -39,7 +39,9 @@ for r in r5 r25; do
   echo "$r: remap residuals $rp m, $rv m/s; energy balance $eb"
   awk -v a="$rp" -v b="$rv" 'BEGIN{exit !(a < 1e-12 && b < 1e-12)}' || fail "$r: remap residuals $rp m, $rv m/s"
   awk -v e="$eb" 'BEGIN{exit !(e < 1e-9)}' || fail "$r: energy balance $eb"
-  grep -q '"warnings": \[\]' "$d/$r/summary.json" || fail "$r: warnings $(grep warnings "$d/$r/summary.json")"
+  # no warning but the one that says how Eq. 21 stops (at speed, by design)
+  w=$(grep -o '"warnings": \[.*\]' "$d/$r/summary.json" | sed 's/"warnings": //; s/"deployment: [^"]*"//g; s/[][ ,]//g')
+  [ -z "$w" ] || fail "$r: warnings $(grep warnings "$d/$r/summary.json")"
 done
 y25=$(col_at "$d/r25/history.csv" length 133 tip_y)
 echo "tip at 133 m, L = 2.5 m: $y25 m (converged 25.63 m)"
