@@ -248,6 +248,7 @@ typedef struct bd_spec {
   double C_NB0[9];       /* attitude of B in N at t = 0 (maps B to N components) */
   int nq0, nu0;          /* initial state given (0 = zero) */
   double *q0, *u0;       /* N values each when given */
+  char state_file[256];  /* initial.state_file when the state came from one, else "" */
   bd_deploy_spec deploy; /* beams only */
   bd_control_spec control; /* beams only */
   bd_run_spec run;
@@ -315,6 +316,7 @@ typedef struct bd_model {
   double t_end;          /* resolved end time */
   double *q0, *u0;       /* [nmax] initial state (zeros unless given) */
   int nq0, nu0;          /* how many the case gave (0: none) */
+  char state_file[256];  /* the spec's initial.state_file ("" : none) */
   int nref;
   bd_reference ref[BD_MAXREF]; /* the case's reference values (copies) */
   double I_section, c_section; /* second moment of area, outer fibre distance (0: none) */

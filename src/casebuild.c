@@ -419,6 +419,7 @@ int bd_h_state_file(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
   c->s->q0 = q;
   c->s->u0 = u;
   c->s->nq0 = c->s->nu0 = n;
+  snprintf(c->s->state_file, sizeof c->s->state_file, "%s", sval(v));
   return 0;
 }
 

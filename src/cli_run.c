@@ -313,7 +313,31 @@ int cmd_run(const bd_model *m, const cli *c) {
    * results (written first: it is there however the run ends) */
   char cpath[BD_OUTDIR_MAX + 32];
   snprintf(cpath, sizeof cpath, "%s/case.yaml", dir);
-  if (write_case_at(od.dfd, "case.yaml", c->file, c->set, c->nset, cpath, NULL, err, sizeof err)) {
+  /* a case whose state is in a file beside it: that state as
+   * case_state.csv beside the run's case.yaml (which names it), so that
+   * rerunning case.yaml reproduces the run; restart_state.csv is the end's */
+  const char *csets[MAXSET + 1];
+  int ncs = c->nset;
+  for (int i = 0; i < ncs; i++) csets[i] = c->set[i];
+  if (m->state_file[0] && m->nq0 == m->nu0 && m->nq0 > 0) {
+    csets[ncs++] = "initial={state_file: case_state.csv}";
+    double *y0 = malloc(2 * (size_t)m->nq0 * sizeof(double));
+    int bad = !y0;
+    if (y0) {
+      memcpy(y0, m->q0, (size_t)m->nq0 * sizeof(double));
+      memcpy(y0 + m->nq0, m->u0, (size_t)m->nq0 * sizeof(double));
+      bad = bd_state_write(od.dfd, dir, "case_state.csv", m->t_run, m->nq0, y0, err, sizeof err);
+    }
+    free(y0);
+    if (bad) {
+      if (!y0) snprintf(err, sizeof err, "out of memory");
+      fprintf(stderr, "boomdyn: run failed: %s\n", err);
+      bd_outdir_release(&od);
+      return 1;
+    }
+  }
+  if (write_case_at(od.dfd, "case.yaml", c->file, csets, ncs, cpath, ncs > c->nset ? cpath : NULL, err,
+                    sizeof err)) {
     fprintf(stderr, "boomdyn: run failed: %s\n", err);
     bd_outdir_release(&od);
     return 1;

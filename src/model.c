@@ -508,6 +508,7 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
   memcpy(m->ref, s->ref, sizeof m->ref);
   m->nq0 = s->nq0;
   m->nu0 = s->nu0;
+  memcpy(m->state_file, s->state_file, sizeof m->state_file);
   for (int k = 0; k < s->nq0 && k < m->nmax; k++) m->q0[k] = s->q0[k];
   for (int k = 0; k < s->nu0 && k < m->nmax; k++) m->u0[k] = s->u0[k];
   if (m->gravity_on && !m->rot_fixed_axis) {

@@ -34,7 +34,7 @@ static const char *const results[] = {
     ".frequencies.csv.tmp", ".restart.yaml.tmp", ".case.yaml.tmp",
     ".history.csv.ckpt", ".events.csv.ckpt", ".shapes.csv.ckpt", ".beam.pvd.ckpt", ".frequencies.csv.ckpt",
     "segments.csv", ".segments.csv.tmp", "units.csv", ".units.csv.tmp", "restart_state.csv",
-    ".restart_state.csv.tmp",
+    ".restart_state.csv.tmp", "case_state.csv", ".case_state.csv.tmp",
 };
 static const char *const plots[] = {"deflection", "tip_xyz", "tip_path3d", "shapes", "energy", "moment", "campbell"};
 

@@ -81,6 +81,10 @@ grep -q '"no restart' "$d/big/summary.json" && fail "3000 DOF: summary.json says
 # the state's columns (a new fragment's work integrals start at 0)
 [ "$(tail -n 1 "$d/big/history.csv" | cut -d, -f1-20)" = "$(sed -n 2p "$d/big2/history.csv" | cut -d, -f1-20)" ] ||
   fail "3000 DOF: the restart does not start at the run's last row"
+# the restarted run's case.yaml keeps its initial state beside it
+# (case_state.csv): rerunning it reproduces that run's rows
+"$BD" run "$d/big2/case.yaml" -o "$d/big3" --quiet 2> /dev/null
+cmp -s "$d/big2/history.csv" "$d/big3/history.csv" || fail "3000 DOF: rerunning the restarted run's case.yaml does not reproduce it"
 "$BD" continue "$d/big" --t-end 0.004 --quiet 2> /dev/null
 [ "$(grep -c . "$d/big/history.csv")" -eq 6 ] || fail "3000 DOF: continue did not append its rows"
 cp "$d/big/restart_state.csv" "$d/big2/restart_state.csv"
