@@ -191,15 +191,13 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, int dfd, do
     if (!(o->shp = open_tmp(o, BD_OUT_SHP, err, errlen))) return -1;
     o->pos = malloc(3 * (size_t)m->nmax * sizeof(double));
     if (!o->pos) { snprintf(err, errlen, "out of memory"); return -1; }
-    fprintf(o->shp, "t,kind,k,s,x,y,z,moment,moment_inplane,moment_outofplane\n");
+    bd_output_header(o->shp, m, BD_OUT_SHP);
   }
   if (m->dpj && m->run.frequencies > 0) { /* a Campbell diagram: frequencies along the run */
     if (!(o->frq = open_tmp(o, BD_OUT_FRQ, err, errlen))) return -1;
     o->hz = malloc((size_t)m->run.frequencies * sizeof(double));
     if (!o->hz) { snprintf(err, errlen, "out of memory"); return -1; }
-    fprintf(o->frq, "t,length,n,spin_hz,base_hz");
-    for (int i = 1; i <= m->run.frequencies; i++) fprintf(o->frq, ",f%d", i);
-    fprintf(o->frq, "\n");
+    bd_output_header(o->frq, m, BD_OUT_FRQ);
   }
   if (m->dpj && m->run.vtk_interval != 0) { /* ParaView: DIR/beam.pvd and DIR/vtk/ */
     snprintf(o->vdir, sizeof o->vdir, "%s/vtk", o->dir);
@@ -234,19 +232,8 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, int dfd, do
       close(cfd);
     }
   }
-  fprintf(o->hist, "t,length,n,d,tip_x,tip_y,tip_z");
-  for (int i = 0; i < m->run.nprobe; i++) {
-    char nm[32];
-    snprintf(nm, sizeof nm, "p%g", m->run.probe[i]);
-    fprintf(o->hist, ",%s_x,%s_y,%s_z", nm, nm, nm);
-  }
-  fprintf(o->hist, ",kinetic,spring,gravity,total_energy,jacobi,root_moment,root_stress,axial_force"
-                   ",base_fx,base_fy,base_fz,base_mx,base_my,base_mz,tip_deflection"
-                   ",work_in,dissipated,energy_jumps,energy_residual");
-  if (m->dpj) fprintf(o->hist, ",length_rate,length_accel"); /* l', l'' */
-  if (m->ctl.thruster || m->ctl.plugin) fprintf(o->hist, ",thrust_x,thrust_y,thrust_z,thrust,impulse");
-  fprintf(o->hist, "\n");
-  fprintf(o->ev, "t,kind,n_before,n_after,length,remap_residual_pos,remap_residual_vel,energy_jump\n");
+  bd_output_header(o->hist, m, BD_OUT_HIST); /* the columns and their units: units.c */
+  bd_output_header(o->ev, m, BD_OUT_EV);
   if (!isnan(cont_t)) { /* a continued run: the earlier rows first */
     static const int cont[] = {BD_OUT_HIST, BD_OUT_EV, BD_OUT_SHP, BD_OUT_FRQ};
     for (size_t k = 0; k < sizeof cont / sizeof cont[0]; k++)
@@ -551,7 +538,7 @@ static int write_summary(bd_output *o, const bd_model *m, const bd_run_result *r
 }
 
 int bd_output_checkpoint(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen) {
-  if (o->werr) return bd_output_failed(o, err, errlen) ? -1 : -1;
+  if (bd_output_failed(o, err, errlen)) return -1;
   for (int i = 0; i < BD_NOUT; i++) {
     FILE **fp = stream(o, i);
     if (!fp || !*fp) continue;

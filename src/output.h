@@ -69,6 +69,9 @@ int bd_output_close_data(bd_output *o);
  * keeps its complete rows (cut after its last newline), no temporary file is
  * left; -1 with err set when any write, close or rename failed */
 int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, char *err, size_t errlen);
+/* The header line of file which (BD_OUT_HIST, _EV, _SHP, _FRQ) for model m,
+ * from the same column lists as units.csv (units.c). */
+void bd_output_header(FILE *f, const bd_model *m, int which);
 /* DIR/units.csv: the unit of every column and summary value (units.c); 0, or -1 with err */
 int bd_write_units(int dfd, const char *dir, const bd_model *m, char *err, size_t errlen);
 /* remove the temporary files (a run that could not start) */

@@ -2,8 +2,8 @@
  * column of history.csv, events.csv, shapes.csv and frequencies.csv and per
  * value of summary.json, as `file,column,unit` (SI; "1" for a ratio or a
  * count, "" for text).  A sidecar rather than a units row, so that every CSV
- * stays one header and numbers.  tests/regress/units.sh checks that every
- * column of every file written has its row here. */
+ * stays one header and numbers.  The same lists write the files' header
+ * lines (bd_output_header), so a column cannot be without its unit. */
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
@@ -60,10 +60,51 @@ static const unit_row summary[] = {
     {"references.rel_diff", "1"}, {"references.band", "1"},
 };
 
-static void rows(FILE *f, const char *file, const unit_row *r, size_t n) {
-  for (size_t i = 0; i < n; i++) fprintf(f, "%s,%s,%s\n", file, r[i].col, r[i].unit);
+/* The columns of one file (BD_OUT_HIST, _EV, _SHP, _FRQ) of a model's run,
+ * in order: as its header line (units 0), or as its rows of units.csv. */
+typedef struct out_cols { FILE *f; const char *file; int units, k; } out_cols;
+
+static void col(out_cols *c, const char *name, const char *unit) {
+  if (c->units) fprintf(c->f, "%s,%s,%s\n", c->file, name, unit);
+  else fprintf(c->f, "%s%s", c->k++ ? "," : "", name);
 }
-#define ROWS(f, file, tab) rows(f, file, tab, sizeof tab / sizeof tab[0])
+static void cols(out_cols *c, const unit_row *r, size_t n) {
+  for (size_t i = 0; i < n; i++) col(c, r[i].col, r[i].unit);
+}
+#define COLS(c, tab) cols(c, tab, sizeof tab / sizeof tab[0])
+
+static void file_columns(FILE *f, const bd_model *m, int which, int units) {
+  static const char *const names[BD_NOUT] = {[BD_OUT_HIST] = "history.csv", [BD_OUT_EV] = "events.csv",
+                                             [BD_OUT_SHP] = "shapes.csv", [BD_OUT_FRQ] = "frequencies.csv"};
+  out_cols c = {f, names[which], units, 0};
+  char nm[48];
+  switch (which) {
+  case BD_OUT_HIST:
+    COLS(&c, hist_head);
+    for (int i = 0; i < m->run.nprobe; i++)
+      for (int k = 0; k < 3; k++) {
+        snprintf(nm, sizeof nm, "p%g_%c", m->run.probe[i], "xyz"[k]);
+        col(&c, nm, "m");
+      }
+    COLS(&c, hist_body);
+    if (m->dpj) COLS(&c, hist_beam);
+    if (m->ctl.thruster || m->ctl.plugin) COLS(&c, hist_ctl);
+    break;
+  case BD_OUT_EV: COLS(&c, events); break;
+  case BD_OUT_SHP: COLS(&c, shapes); break;
+  case BD_OUT_FRQ:
+    COLS(&c, freq_head);
+    for (int i = 1; i <= m->run.frequencies; i++) {
+      snprintf(nm, sizeof nm, "f%d", i);
+      col(&c, nm, "Hz");
+    }
+    break;
+  default: break;
+  }
+  if (!units) fputc('\n', f);
+}
+
+void bd_output_header(FILE *f, const bd_model *m, int which) { file_columns(f, m, which, 0); }
 
 int bd_write_units(int dfd, const char *dir, const bd_model *m, char *err, size_t errlen) {
   int fd = bd_create_at(dfd, ".units.csv.tmp");
@@ -74,19 +115,12 @@ int bd_write_units(int dfd, const char *dir, const bd_model *m, char *err, size_
     return -1;
   }
   fprintf(f, "file,column,unit\n");
-  ROWS(f, "history.csv", hist_head);
-  for (int i = 0; i < m->run.nprobe; i++)
-    for (int c = 0; c < 3; c++) fprintf(f, "history.csv,p%g_%c,m\n", m->run.probe[i], "xyz"[c]);
-  ROWS(f, "history.csv", hist_body);
-  if (m->dpj) ROWS(f, "history.csv", hist_beam);
-  if (m->ctl.thruster || m->ctl.plugin) ROWS(f, "history.csv", hist_ctl);
-  ROWS(f, "events.csv", events);
-  if (m->dpj) ROWS(f, "shapes.csv", shapes);
-  if (m->dpj && m->run.frequencies > 0) {
-    ROWS(f, "frequencies.csv", freq_head);
-    for (int i = 1; i <= m->run.frequencies; i++) fprintf(f, "frequencies.csv,f%d,Hz\n", i);
-  }
-  ROWS(f, "summary.json", summary);
+  file_columns(f, m, BD_OUT_HIST, 1);
+  file_columns(f, m, BD_OUT_EV, 1);
+  if (m->dpj) file_columns(f, m, BD_OUT_SHP, 1);
+  if (m->dpj && m->run.frequencies > 0) file_columns(f, m, BD_OUT_FRQ, 1);
+  out_cols c = {f, "summary.json", 1, 0};
+  COLS(&c, summary);
   int bad = fflush(f) || ferror(f);
   if (fclose(f) || bad || renameat(dfd, ".units.csv.tmp", dfd, "units.csv")) {
     snprintf(err, errlen, "%s/units.csv: cannot write: %s", dir, strerror(errno ? errno : EIO));
