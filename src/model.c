@@ -345,7 +345,8 @@ static int rotation_axis(const bd_rot_spec *r, double ax[3]) {
  *   - bdf-pgmres when every oscillatory hinge's own mode is damped at 0.62 of
  *     critical or more (cos 51.8 deg: inside the BDF5 stability wedge;
  *     static_tipload: 75x faster than order 2 at its rtol 1e-12);
- *   - otherwise (undamped or lightly damped) bdf2-pgmres at rtol > 1e-5, and
+ *   - otherwise (undamped or lightly damped) bdf2-pgmres at rtol > 1e-5 or
+ *     atol > 1e-9 (below), and
  *     at tighter tolerances by the stiffness: Adams' step is bounded by the
  *     fastest joint mode, 2.8 steps per radian of omega_max (the spin-up
  *     cantilever, 80 links: 2.65 million steps in 20 s, omega_max 4.8e4
@@ -365,8 +366,20 @@ static int rotation_axis(const bd_rot_spec *r, double ax[3]) {
  * sqrt(16 k1 / (rho L^3)) with particles (boomdyn modes: 7617 Hz and
  * 4399 Hz for the cantilever at 80 links, the formula 7620 and 4401 Hz); a
  * chain's fastest hinge, sqrt(k / I).
+ * Adams also needs atol <= 1e-9: an undamped joint mode it does not resolve
+ * grows until its local error reaches the tolerance, and its error estimate
+ * is smaller than the mode by (h w)^(q+1), so the mode settles far above atol
+ * (measured on the WISP retraction, default model, l >= 50 m, against
+ * rtol 1e-11: at rtol = atol = 1e-6 and L = 2.5 m the rates carry a zig-zag
+ * of up to 6e-3 rad/s (5e-5 physical) before the first event, the first event's
+ * energy jump is +0.25 J for -0.003 J, the tip at 133 m 26.75 m for 25.56
+ * and the largest base force 31.4 N for 1.85, with the energy balance at
+ * 2e-5, under its warning; at rtol 1e-5 the largest base force is 1.2% off
+ * with atol 1e-8 at L = 2.5 m but 49% off at L = 1.25 m, 0.6% off with
+ * atol 1e-9).  The error BDF2 makes at a loose tolerance follows the
+ * tolerance instead (0.05% in that tip at rtol = atol = 1e-6).
  * A forced BDF of order up to 5 where some hinge's mode is damped below 0.62,
- * or a forced Adams at rtol > 1e-5 there, gets a warning. */
+ * or a forced Adams at rtol > 1e-5 or atol > 1e-9 there, gets a warning. */
 static void solver_choice(bd_model *m, int is_auto) {
   int damped = m->beta > 0, oscill = 0;
   double zeta_min = INFINITY, wmax = 0;
@@ -390,11 +403,12 @@ static void solver_choice(bd_model *m, int is_auto) {
     double wz = m->dpj ? sqrt((m->distributed ? 48.0 : 16.0) * kk / I) : w;
     if (wz > wmax) wmax = wz;
   }
-  const double adams_rtol_max = 1e-5, stiff_wmax = 1000.0;
+  const double adams_rtol_max = 1e-5, adams_atol_max = 1e-9, stiff_wmax = 1000.0;
+  const int loose = m->run.rtol > adams_rtol_max || m->run.atol > adams_atol_max;
   m->omega_max = wmax;
   if (is_auto) {
     if (damped && !(oscill && zeta_min < 0.62)) m->run.solver = BD_SOLVER_BDF_PGMRES;
-    else if (oscill && m->run.rtol > adams_rtol_max) m->run.solver = BD_SOLVER_BDF2_PGMRES;
+    else if (oscill && loose) m->run.solver = BD_SOLVER_BDF2_PGMRES;
     else if (oscill && !m->deploying && wmax > stiff_wmax) m->run.solver = BD_SOLVER_BDF2_PGMRES;
     else m->run.solver = BD_SOLVER_ADAMS;
   }
@@ -405,11 +419,13 @@ static void solver_choice(bd_model *m, int is_auto) {
              "solver %s: BDF orders 3-5 are unstable on oscillatory joint modes damped below 0.62 of critical "
              "(here %.2g): the result may be wrong without a solver failure; use bdf2-pgmres or adams",
              bd_solver_name(m->run.solver), zeta_min);
-  if (m->run.solver == BD_SOLVER_ADAMS && oscill && zeta_min < 0.62 && m->run.rtol > adams_rtol_max)
+  if (m->run.solver == BD_SOLVER_ADAMS && oscill && zeta_min < 0.62 && loose)
     snprintf(m->warning, sizeof m->warning,
-             "solver adams at rtol %g > %g: Adams is unstable on lightly damped oscillatory joint modes at loose "
-             "tolerances (measured: +54 m for -16.3 m at 1e-3): the result may be wrong without a solver failure; "
-             "use bdf2-pgmres or rtol <= %g", m->run.rtol, adams_rtol_max, adams_rtol_max);
+             "solver adams at rtol %g, atol %g (above %g or %g): Adams is unstable on lightly damped oscillatory "
+             "joint modes at loose tolerances (measured: +54 m for -16.3 m at rtol 1e-3; a 31.4 N base force for "
+             "1.85 N at rtol = atol = 1e-6): the result may be wrong without a solver failure; use bdf2-pgmres or "
+             "rtol <= %g and atol <= %g", m->run.rtol, m->run.atol, adams_rtol_max, adams_atol_max, adams_rtol_max,
+             adams_atol_max);
 }
 
 bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {

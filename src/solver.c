@@ -245,6 +245,34 @@ double bd_sim_energy_scale(const bd_model *m) {
   return 0.5 * mt * V * V + mt * g * ext;
 }
 
+/* The smooth root's two joints (docs/theory.md 5.4) have compliances from
+ * eps L/EI to 1.5 L/EI: the joint born or dying at the exit carries the
+ * exit's moment M at the angle M c (2e-5 rad on the WISP boom), below any
+ * angle tolerance a user would give, and an error dq there is an error k dq
+ * in the root moment and the base force.  Their angles' absolute tolerances
+ * are scaled by c / (L/EI) (at most 1), so that every spring's moment is
+ * tested alike, to atol EI/L; the rates, and the interior joints, keep
+ * run.atol.  Measured on the WISP retraction, L = 2.5 m, bdf2-pgmres at
+ * rtol = atol = 1e-6, t <= 200 s: the largest base force 2.67 N before (at
+ * t = 70.60 s, as the first dying joint stiffens) and 1.3715 N after, for
+ * 1.3685 N at rtol 1e-11; the converged extrusion case takes 4% more steps.
+ * (Scaling the rates too costs that case 4x the steps; scaling by sqrt(c)
+ * leaves 2.18 N.) */
+static void root_weights(const sim *s, const double *yy, double *ww) {
+  const bd_model *m = s->m;
+  if (!m->smooth || !m->dpj || !(m->EI > 0) || s->n < 1) return;
+  double t;
+  if ((s->ark ? ARKStepGetCurrentTime(s->cv, &t) : CVodeGetCurrentTime(s->cv, &t)) != 0) return;
+  bd_instant in;
+  kin_instant(s, t, s->n, xlen(s, yy), side_at(s, t), &in);
+  const double k[2] = {in.kroot, in.knext}, rt = m->run.rtol, at = m->run.atol;
+  for (int j = 0; j < 2 && s->n - j >= 1; j++) { /* joint n - j: link n - j's hinges */
+    double c = fmin(1.0, m->k1 / k[j]);
+    if (!(c < 1.0)) continue;
+    for (int i = (s->n - 1 - j) * m->dpj; i < (s->n - j) * m->dpj; i++) ww[i] = 1.0 / (rt * fabs(yy[i]) + at * c);
+  }
+}
+
 /* The solver's error weights: the state's 1/(rtol |y| + atol); W_in and D
  * with the absolute part rtol times the energy scale alone, so their test
  * does not depend on what they have summed since the solver was built; the
@@ -259,6 +287,7 @@ static int ewt_fn(N_Vector y, N_Vector w, void *ud) {
       ww[i] = (i < n2 + 2 && s->wscale > 0) ? 1.0 / (rt * s->wscale) : 1.0 / (rt * fabs(yy[i]) + 1e300);
     else ww[i] = 1.0 / (rt * fabs(yy[i]) + at[i]);
   }
+  root_weights(s, yy, ww);
   return 0;
 }
 

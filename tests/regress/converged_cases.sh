@@ -73,11 +73,13 @@ grep -q 'L = 0.5 m: warning: solver bdf-pgmres' "$d/cw.err" || fail "converge: a
 grep -q '^max_tip_deflection,0.5,.*"solver bdf-pgmres' "$d/cw/converge.csv" || fail "converge: a level's warning is not in converge.csv"
 
 # 3. every solver auto can pick, on the undamped L = 1.25 m extrusion: bdf2-pgmres at
-# rtol 1e-3 and adams at 1e-5 (where auto switches; Adams at 1e-4 is 3.4% off, at
-# 1e-3 +54 m).  The run stops at 131 m: the motion up to the read-off is the same.
+# rtol = atol = 1e-3 and adams at rtol 1e-5, atol 1e-10 (where auto switches; Adams at
+# 1e-4 is 3.4% off, at 1e-3 +54 m; and it needs atol <= 1e-9, below).  The run stops
+# at 131 m: the motion up to the read-off is the same.
 for tol in 1e-3 1e-5; do
+  at=$tol; [ "$tol" = 1e-5 ] && at=1e-10
   "$BD" run cases/wisp_extrusion.yaml -o "$d/a$tol" --quiet --set beam.segment_length=1.25 \
-    --set run.rtol=$tol --set run.atol=$tol --set run.output_interval=0.1 \
+    --set run.rtol=$tol --set run.atol=$at --set run.output_interval=0.1 \
     --set deployment.final_length=131 --set run.hold=0 || true
   s=$(sed -n 's/^ *"solver": "\([^"]*\)".*/\1/p' "$d/a$tol/summary.json")
   if grep -q '"exit": "completed"' "$d/a$tol/summary.json"; then
@@ -90,6 +92,23 @@ for tol in 1e-3 1e-5; do
   if grep -q '"warnings": \["solver' "$d/a$tol/summary.json"; then fail "auto's choice $s should not get a solver warning"; fi
 done
 "$BD" check cases/wisp_extrusion.yaml | grep -q 'solver: adams' || fail "auto should pick adams without damping"
+# Adams at atol 1e-6 (rtol 1e-6) lets the undamped zig-zag mode grow to 6e-3 rad/s and
+# gave a 4.6% wrong tip and a 17x base force with the energy balance under its warning
+# (src/model.c, solver_choice): auto takes bdf2-pgmres there, and the dying root
+# joint's angle is tested in moment units (src/solver.c, root_weights), so that the
+# loads stay right: the default-model WISP retraction at L = 2.5 m up to t = 200 s
+# (the tip at 133 m), against rtol 1e-11: 25.5621 m and 1.36852 N (boomdyn, 2026-12-18)
+sed -e '/mass_model: lumped/d' -e '/root_segment: paper/d' -e 's/^  hold: 50/  t_end: 200/' \
+  cases/wisp_retraction.yaml > "$d/rx.yaml"
+"$BD" run "$d/rx.yaml" -o "$d/rx" --quiet --set beam.segment_length=2.5 --set run.rtol=1e-6 --set run.atol=1e-6 \
+  --set run.output_interval=0.1 --set run.vtk_interval=0
+grep -q '"solver": "bdf2-pgmres"' "$d/rx/summary.json" || fail "auto at atol 1e-6: $(grep '"solver"' "$d/rx/summary.json")"
+y=$(col_at "$d/rx/history.csv" length 133 tip_y)
+bf=$(sed -n 's/.*"max_base_force": {"value": \([^,]*\),.*/\1/p' "$d/rx/summary.json")
+echo "retraction, auto at rtol = atol = 1e-6: tip_y at 133 m $y m, largest base force $bf N (25.5621 m, 1.36852 N)"
+within "$y" 25.5621 0.005 && within "$bf" 1.36852 0.02 || fail "retraction at rtol = atol = 1e-6: $y m, $bf N"
+"$BD" check "$d/rx.yaml" --set beam.segment_length=2.5 --set run.solver=adams --set run.rtol=1e-6 --set run.atol=1e-6 2>&1 | grep -q 'warning: solver adams' ||
+  fail "no warning for a forced Adams at atol 1e-6"
 "$BD" check cases/wisp_extrusion.yaml --set beam.damping=0.01 --set run.rtol=1e-4 | grep -q 'solver: bdf2-pgmres' ||
   fail "auto should pick bdf2-pgmres with light damping at rtol 1e-4"
 "$BD" check cases/wisp_extrusion.yaml --set beam.damping=0.01 | grep -q 'solver: adams' ||
