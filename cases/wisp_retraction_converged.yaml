@@ -1,37 +1,32 @@
 # converge: --at length=133
 # WISP antenna retraction (Banerjee 1991, Fig. 6; the case of wisp_retraction.yaml)
-# at a discretization and solver whose tip deflection at 133 m is within 0.5%
-# of the converged value, in about 1.5 s here (docs/performance.md, "Where a
-# run spends its time").
-# How that was established (docs/validation.md, Convergence), with the paper's
-# lumped mass model:
-#   - the tip deflection y at 133 m (exact instant, bench_solvers) with Adams
-#     at rtol = atol = 1e-8 against L: 25.153 m (L = 5), 25.624 (2.5), 25.684
-#     (1.25), 25.618 (0.625), not monotone below 1.25 m: the converged value
-#     is taken as 25.618 m, +-0.066 m (the last difference, 0.26%);
-#   - L = 2.5 m already carries under 0.5% discretization error here; Adams
-#     at rtol = atol = 1e-5 gives 25.623 m (1e-4: 25.621, 1e-6: 25.624, so the
-#     solver error is 0.01%); BDF capped at order 2 damps this run's joint
-#     modes visibly (25.40 m at 1e-5, 24.60 at 1e-4), so it is not used here.
-#     The whole run reads 25.625 m (0.03%), 217,118 steps.
-# What it is accurate for: the tip deflection (the read-off; the largest,
-# 26.278 m at t = 212 s, is within 3e-5 of Adams at 1e-10).  Not the energies
-# nor the maxima the last links' whipping sets at the end of the retraction
-# (root moment and stress, axial force and base force near t = 779 s, base
-# moment at 727 s): summary.json warns that the energy balance is off by 1.3%
-# of the energy scale, and no tolerance settles those maxima (largest root
-# moment 1998 N m here; Adams at 1e-6 ... 1e-10: 1589, 1246, 1795, 1468,
-# 1448 N m, at t = 745 to 776 s).
-# Not ESDIRK3(2) (esdirk3-pgmres), although it takes 7x fewer steps to the same
-# read-off (rtol 5e-4: 25.611 m, 31,480 steps): it dissipates the last 5 m
-# link's whipping at the end of the retraction, where its energy balance ends
-# 66% off; Adams keeps the whole run within 1.3%.
+# with the default model (distributed mass, smooth root: docs/theory.md 5.4) at
+# a discretization whose tip deflection at 133 m is within 0.5% of the
+# converged value, at the default solver and tolerances (auto: Adams at rtol
+# 1e-8, atol 1e-10), in about 24 s on this machine under load (730,714 steps;
+# the last 5 m link's whipping in the hold takes most of them).
+# How that was established (docs/validation.md, Convergence), the default model
+# at rtol 1e-11, atol 1e-12, read off at the exact instant:
+#   - the tip deflection y at 133 m against L: 25.4235 m (L = 5), 25.5620
+#     (2.5), 25.6189 (1.25), 25.6375 (0.625); this case reads 25.5621 m, 0.3%
+#     below the finest level (and 0.22% below the paper model's converged
+#     25.618 m that tests/regress/converged_cases.sh checks against);
+#   - energy balance 1.2e-6: no warning but the one on Eq. 21's stop at speed.
+# What it is accurate for: the tip deflection.  Not the loads: while the beam
+# is 50 m or longer the largest root moment is 46.32 N m here against
+# 43.00 and 42.83 N m at L = 1.25 and 0.625 m (8% above), the largest base
+# force 1.853 N against 1.4925 and 1.4421 N (28%); set
+# beam.segment_length: 1.25 for those (0.4% and 3.4%, 120 s).  The maxima of
+# the whole run are set at the stop at full speed (t = 731.3 s, 5 m out):
+# a root moment of 5.9 kN m; they do not converge with L.
+# Not bdf2-pgmres: the whipping stub takes it 5.1 million steps at rtol 1e-7.
+# The paper's model at rtol = atol = 1e-5 (this case before 2026-12-18) read
+# 25.625 m in 1.5 s, but with the energy balance off by 1.3% and the root
+# moments flagged as not accurate.
 # The regression tier (tests/regress/converged_cases.sh) checks the 0.5%.
 name: wisp_retraction_converged
 beam:
   model: planar
-  mass_model: lumped      # the paper's model (Eq. 1); the default is distributed
-  root_segment: paper     # OA massless, root spring Eq. 2d; the default is smooth (docs/theory.md 5.4)
   segment_length: 2.5
   rho: 0.3644
   E: 1.96491e10
@@ -54,7 +49,4 @@ run:
   hold: 50
   output_interval: 0.1
   vtk_interval: 5             # ParaView frames: every 0.1 s would be 8000 files
-  solver: adams
-  rtol: 1.0e-5
-  atol: 1.0e-5
   probes: [50]
