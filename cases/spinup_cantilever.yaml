@@ -5,9 +5,11 @@
 # the profile of Eq. (26),
 #   w = (6/15) [t - (15/(2 pi)) sin(2 pi t/15)],  t <= 15 s,  then 6 rad/s.
 # In-plane, undamped, at fixed length (no deployment).  The tip lags the spin
-# (tip_y < 0) during the spin-up; the converged tip_y at 15 s is -0.57375 m
-# (docs/validation.md, Convergence).  With the default distributed mass the tip error
-# falls as 1/n^2 (tests/regress/spinup_cantilever.sh).
+# (tip_y < 0) during the spin-up: the converged largest tip deflection is
+# 0.57375 m (tip_y = -0.57375 m at t = 6.76 s; docs/validation.md,
+# Convergence).  At t = 15 s, the spin-up over, the beam is nearly straight
+# (tip_y = 1.28 mm, bench/timeacc.sh).  With the default distributed mass the
+# tip error falls as 1/n^2 (tests/regress/spinup_cantilever.sh).
 # converge: --at time=15
 name: spinup_cantilever
 beam:
