@@ -110,6 +110,7 @@ bench: all
 	$(BUILD)/bench_mujoco
 	$(BUILD)/bench_runs
 	./bench/workprec.sh $(BUILD)
+	./bench/timeacc.sh $(BUILD)
 
 $(BUILD)/bench_mujoco: bench/bench_mujoco.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -lmujoco -o $@
