@@ -52,8 +52,10 @@ ref_long() {
   # 1e-10), rows every 1 s (the linear read-off between rows: 1e-4 m).
   ./scripts/converge cases/wisp_extrusion_converged.yaml --levels 3 -j 1 -o "$R/extrusion" "${D[@]}" \
     --set beam.segment_length=1.25
+  # (at 0.625 m the run stops on run.max_steps at t = 731.8 s, after the stop
+  # at speed and long after its read-off: converge says so and goes on)
   ./scripts/converge cases/wisp_retraction.yaml --levels 3 -j 1 -o "$R/retraction" "${D[@]}" \
-    --set beam.segment_length=2.5
+    --set beam.segment_length=2.5 || true
   ./scripts/converge cases/tether_retrieval_controlled.yaml --levels 3 -j 1 -o "$R/tether" "${D[@]}" \
     --set beam.segment_length=1.25
   echo "REF_EXT_TIP=\"$(conv_ref "$R/extrusion" tip_y_at_length_130.5)\""
