@@ -447,6 +447,20 @@ struct bd_work;
 int bd_control_instant(const bd_model *m, bd_control *c, struct bd_work *ws, double t, int n, int side,
                        const double *q, const double *u, const double lx[2], bd_instant *in, double *udot,
                        bd_control_out *out, char *err, size_t errlen);
+/* The last bd_control_instant call that gave udot (a right-hand side): its
+ * time, chain, state (q, u, then l, l' of a feedback deployment), instant and
+ * output, and its final pass's root wrench and hinge cosines and sines (what
+ * bd_observe_loads_of takes).  ok is 0 before any, and after such a call that
+ * failed. */
+typedef struct bd_control_pass {
+  int ok, n, N;
+  double t;
+  const double *y, *cs;  /* [2N + 2], [2N] */
+  double F[3], M[3];
+  bd_instant in;
+  bd_control_out out;
+} bd_control_pass;
+const bd_control_pass *bd_control_last(const bd_control *c);
 
 /* ------------------------------------------------------------- order-n ----- */
 
@@ -547,6 +561,10 @@ void bd_beam_ends(const bd_model *m, const bd_instant *in, const double *q, cons
  * C_B1 (maps link-1 to B components): what a tip controller needs. */
 void bd_beam_tip(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *ends,
                  double *vends, double C_B1[9]);
+/* bd_chain_velocities and, for beams, bd_beam_ends (ends only; may be NULL)
+ * in one pass: the same numbers. */
+void bd_chain_velocities_ends(const bd_model *m, const bd_instant *in, const double *q, const double *u,
+                              double *pos, double *vel, double *omega, double *C_Bk, double *ends);
 
 /* ------------------------------------------------------------ deployment --- */
 /* The retraction remap (Eqs. 22-25) through KLU; workspace for the largest chain. */
@@ -609,6 +627,10 @@ double bd_joint_moment(const bd_model *m, const bd_instant *in, const double *y,
 typedef struct bd_observer bd_observer;
 bd_observer *bd_observer_alloc(int nmax);
 void bd_observer_free(bd_observer *o);
+/* o observes m, which does not change while it does (a run): bd_power and the
+ * observations then know once whether m is undamped and without body loads,
+ * and skip those zero terms without looking (the same sums). */
+void bd_observer_bind(bd_observer *o, const bd_model *m);
 int bd_observe(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
                bd_obs *ob);
 /* The part of bd_observe the run needs at every solver step: the tip, the root

@@ -26,6 +26,8 @@ struct bd_control {
   double *u0, *u1;       /* [nmax] accelerations of the l'' = 0 and l'' = 1 passes */
   double *qv, *uv;       /* [nmax] the plugin's copies of q and u (its view writes nothing of ours) */
   double pv[BD_MAXPARAM];/* and of the parameters */
+  bd_control_pass last;  /* the last call with udot (bd_control_last) */
+  double *ly, *lcs;      /* [2 nmax + 2], [2 nmax]: its state and cosines */
 };
 
 bd_control *bd_control_alloc(const bd_model *m, char *err, size_t errlen) {
@@ -33,7 +35,8 @@ bd_control *bd_control_alloc(const bd_model *m, char *err, size_t errlen) {
   size_t n = (size_t)(m->nmax > 0 ? m->nmax : 1);
   if (!c || !(c->ends = calloc(3 * n, sizeof(double))) || !(c->vends = calloc(3 * n, sizeof(double))) ||
       !(c->u0 = calloc(n, sizeof(double))) || !(c->u1 = calloc(n, sizeof(double))) ||
-      !(c->qv = calloc(n, sizeof(double))) || !(c->uv = calloc(n, sizeof(double)))) {
+      !(c->qv = calloc(n, sizeof(double))) || !(c->uv = calloc(n, sizeof(double))) ||
+      !(c->ly = calloc(2 * n + 2, sizeof(double))) || !(c->lcs = calloc(2 * n, sizeof(double)))) {
     snprintf(err, errlen, "out of memory");
     bd_control_free(c);
     return NULL;
@@ -100,7 +103,32 @@ void bd_control_free(bd_control *c) {
   free(c->uv);
   free(c->u0);
   free(c->u1);
+  free(c->ly);
+  free(c->lcs);
   free(c);
+}
+
+const bd_control_pass *bd_control_last(const bd_control *c) { return &c->last; }
+
+/* a call with udot: what its final pass leaves, for the step-end observation */
+static void keep_pass(bd_control *c, const bd_work *ws, double t, int n, int N, const double *q, const double *u,
+                      const double lx[2], const bd_instant *in, const bd_control_out *out) {
+  bd_control_pass *p = &c->last;
+  memcpy(c->ly, q, (size_t)N * sizeof *q);
+  memcpy(c->ly + N, u, (size_t)N * sizeof *u);
+  c->ly[2 * N] = lx ? lx[0] : 0.0;
+  c->ly[2 * N + 1] = lx ? lx[1] : 0.0;
+  memcpy(c->lcs, ws->cs, 2 * (size_t)N * sizeof *ws->cs);
+  v3_copy(p->F, ws->root_force);
+  v3_copy(p->M, ws->root_moment);
+  p->t = t;
+  p->n = n;
+  p->N = N;
+  p->y = c->ly;
+  p->cs = c->lcs;
+  p->in = *in;
+  p->out = *out;
+  p->ok = 1;
 }
 
 static double clamp(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
@@ -127,6 +155,7 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
                        bd_control_out *out, char *err, size_t errlen) {
   const bd_control_spec *k = &m->ctl;
   const int N = n * m->dpj;
+  if (udot) c->last.ok = 0; /* until this call's final pass */
   bd_instant_of_state(m, t, n, side, lx, 0.0, in); /* before the law's l'' and thrust */
   memset(out, 0, sizeof *out);
   double C_B1[9], F[3] = {0, 0, 0}, *tip = c->ends, *vtip = c->vends;
@@ -243,5 +272,6 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
     out->power = v3_dot(F, v);
   }
   if (udot && !combined && bd_ordern_accel(m, ws, in, q, u, NULL, udot)) return -1;
+  if (udot) keep_pass(c, ws, t, n, N, q, u, lx, in, out);
   return 0;
 }

@@ -15,19 +15,24 @@ int bd_sim_modal_observe(const sim *s, double t, const double *y, bd_obs *ob) {
   return rc;
 }
 
-/* the loads at a step end: order-n, or the modal model (the modal hook) */
+/* the loads at a step end: one order-n pass, with control the law's final
+ * pass (the tension law's two, combined: control.c), or the modal model (the
+ * modal hook); without the work rate (the maxima need none) */
 static int observe_loads(sim *s, double t, const double *y, bd_obs *ob) {
   if (s->modal) return bd_sim_modal_observe(s, t, y, ob);
   bd_instant in;
+  bd_control_out co;
   if (!s->m->controlled) {
     instant(s, t, &in);
-    return bd_observe_loads(s->m, s->ws, s->ob, &in, y, ob);
+    if (bd_ordern_accel(s->m, s->ws, &in, y, y + s->N, NULL, s->tmp)) return -1;
+  } else if (bd_sim_instant(s, t, y, side_at(s, t), &in, s->tmp, &co)) {
+    return -1;
   }
-  bd_control_out co;
-  if (bd_sim_instant(s, t, y, side_at(s, t), &in, NULL, &co)) return -1;
-  if (bd_observe_loads(s->m, s->ws, s->ob, &in, y, ob)) return -1;
-  memcpy(ob->thrust, co.thrust, sizeof ob->thrust);
-  ob->thrust_norm = v3_norm(co.thrust);
+  bd_observe_loads_of(s->m, s->ws->root_force, s->ws->root_moment, s->ws->cs, s->ob, &in, y, ob);
+  if (s->m->controlled) {
+    memcpy(ob->thrust, co.thrust, sizeof ob->thrust);
+    ob->thrust_norm = v3_norm(co.thrust);
+  }
   return 0;
 }
 
@@ -45,16 +50,16 @@ static double quantity(const bd_obs *ob, int i) {
   }
 }
 
-/* a candidate maximum of quantity i at t, from state y (n links) */
-static void peak_offer(sim *s, int i, double f, const bd_obs *ob, const double *y) {
+/* a candidate maximum of quantity i at t (length len), from state y (n links) */
+static void peak_offer(sim *s, int i, double f, double t, double len, const double *y) {
   peak *p = &s->pk[i];
   if (!(f > p->best)) return;
   p->best = f;
-  p->t_best = ob->t;
-  p->len_best = ob->length;
+  p->t_best = t;
+  p->len_best = len;
   if (i == s->worst_q && s->m->dpj && !s->modal) { /* modal hook: no chain shape */
     s->worst_moment = f;
-    s->tworst = ob->t;
+    s->tworst = t;
     s->nworst = s->n;
     memcpy(s->yworst, y, 2 * (size_t)s->N * sizeof(double));
     if (s->m->feedback) { const double *x = xlen(s, y); s->lworst[0] = x[0]; s->lworst[1] = x[1]; }
@@ -119,6 +124,36 @@ static void state_at(sim *s, double tau, double *y) {
     y[i] = h00 * s->ry[a][i] + h10 * h * s->ryd[a][i] + h01 * s->ry[b][i] + h11 * h * s->ryd[b][i];
 }
 
+/* Quantity i at tau in [t_a, t_c], offered as a maximum; into *g as -f.
+ * Every quantity is kept for the other refinements of this step end, which
+ * search the same interpolant (their first points coincide, and a smooth
+ * root's bending moment is the base moment: the same search). */
+static int refine_eval(sim *s, int i, double tau, double *y, double *g) {
+  int k = 0;
+  while (k < s->nev && s->ev[k].t != tau) k++;
+  double f, len;
+  if (k < s->nev) { /* evaluated already: y only if the shape kept is this state's */
+    f = s->ev[k].f[i];
+    len = s->ev[k].len;
+    if (f > s->pk[i].best && i == s->worst_q) state_at(s, tau, y);
+  } else {
+    bd_obs ob;
+    state_at(s, tau, y);
+    if (observe_loads(s, tau, y, &ob)) return -1;
+    f = quantity(&ob, i);
+    len = ob.length;
+    if (k < BD_NEV) {
+      s->ev[k].t = tau;
+      s->ev[k].len = len;
+      for (int j = 0; j < PK_COUNT; j++) s->ev[k].f[j] = quantity(&ob, j);
+      s->nev++;
+    }
+  }
+  peak_offer(s, i, f, tau, len, y);
+  *g = -f;
+  return 0;
+}
+
 /* The maximum of quantity i on [t_a, t_c] by Brent's search (golden section
  * with parabolic steps) on the interpolated state (the sampled peak is at
  * t_b): its time to 1e-7 of the two steps, so the value to far below the
@@ -130,16 +165,11 @@ static void peak_refine(sim *s, int i) {
   double lo = s->rt[a], hi = s->rt[c];
   const double tol = 1e-7 * (hi - lo) + 1e-15 * fabs(hi);
   double *y = s->ynew; /* scratch of 2 nmax, free between events */
-  bd_obs ob;
   /* minimize g = -f: x the best point, w the second best, v the previous w */
   double x = lo + cg * (hi - lo), w = x, v = x, gx, gw, gv, d = 0, e = 0;
 #define EVAL(t, g)                                                         \
   do {                                                                     \
-    state_at(s, (t), y);                                                   \
-    if (observe_loads(s, (t), y, &ob)) return;                             \
-    double f_ = quantity(&ob, i);                                          \
-    peak_offer(s, i, f_, &ob, y);                                          \
-    (g) = -f_;                                                             \
+    if (refine_eval(s, i, (t), y, &(g))) return;                           \
   } while (0)
   EVAL(x, gx);
   gw = gv = gx;
@@ -180,27 +210,44 @@ static void peak_refine(sim *s, int i) {
 #undef EVAL
 }
 
-/* Is a within the solver's tolerance of b, in its error norm (WRMS <= 1)? */
-static int within_tolerance(const sim *s, const double *a, const double *b) {
+/* Is a within the solver's tolerance of b, in its error norm (WRMS <= 1)?
+ * q, u; and for a feedback deployment l, l' (ax, bx). */
+static int within_tolerance(const sim *s, const double *a, const double *b, const double *ax, const double *bx) {
   const double rt = s->m->run.rtol, at = s->m->run.atol;
   double sum = 0;
   for (int i = 0; i < 2 * s->N; i++) {
     double r = (a[i] - b[i]) / (rt * fabs(b[i]) + at);
     sum += r * r;
   }
-  return sum <= 2 * s->N;
+  if (!bx) return sum <= 2 * s->N;
+  for (int i = 0; i < 2; i++) {
+    double r = (ax[i] - bx[i]) / (rt * fabs(bx[i]) + at);
+    sum += r * r;
+  }
+  return sum <= 2 * s->N + 2;
 }
 
 /* The loads at a step end (t, y).  The solver's last right-hand side of the
  * step was at the same t and usually at a state within its tolerance of y
  * (the fixed-point or Newton iterate before the accepted one; the last stage
  * of an ESDIRK step): then the observation is that evaluated state's, from
- * its order-n pass, and costs no pass of its own.  Otherwise (a
- * root or stop time inside the step, a rebuild, a difference-quotient call
- * last) one order-n pass at y. */
+ * its order-n pass (with control, the final pass of the law, control.c), and
+ * costs no pass of its own.  Otherwise (a root or stop time inside the step,
+ * a rebuild, a difference-quotient call last) the passes at y. */
 static int step_end_loads(sim *s, double t, const double *y, bd_obs *ob) {
-  if (!s->modal && s->lf.ok && s->lf.t == t && s->lf.N == s->N && within_tolerance(s, s->lf.y, y)) {
-    return bd_observe_loads_of(s->m, s->lf.F, s->lf.M, s->lf.cs, s->ob, &s->lf.in, s->lf.y, ob);
+  if (s->modal) return observe_loads(s, t, y, ob);
+  if (!s->m->controlled) {
+    if (s->lf.ok && s->lf.t == t && s->lf.N == s->N && within_tolerance(s, s->lf.y, y, NULL, NULL))
+      return bd_observe_loads_of(s->m, s->lf.F, s->lf.M, s->lf.cs, s->ob, &s->lf.in, s->lf.y, ob);
+    return observe_loads(s, t, y, ob);
+  }
+  const bd_control_pass *p = bd_control_last(s->ctl);
+  const double *x = xlen(s, y);
+  if (p->ok && p->t == t && p->N == s->N && within_tolerance(s, p->y, y, x ? p->y + 2 * p->N : NULL, x)) {
+    bd_observe_loads_of(s->m, p->F, p->M, p->cs, s->ob, &p->in, p->y, ob);
+    memcpy(ob->thrust, p->out.thrust, sizeof ob->thrust);
+    ob->thrust_norm = v3_norm(p->out.thrust);
+    return 0;
   }
   return observe_loads(s, t, y, ob);
 }
@@ -218,11 +265,12 @@ int bd_sim_sample(sim *s, double t, const double *y, int segment_start) {
   memcpy(s->ry[s->iring], y, (size_t)n2 * sizeof(double));
   s->rydok[s->iring] = 0; /* y' only when a refinement needs it */
   int a = (s->iring + 1) % 3, b = (s->iring + 2) % 3, c = s->iring;
+  s->nev = 0; /* a new interpolant */
   for (int i = 0; i < PK_COUNT; i++) {
     peak *p = &s->pk[i];
     double f = quantity(ob, i);
     p->f[c] = f;
-    peak_offer(s, i, f, ob, y);
+    peak_offer(s, i, f, ob->t, ob->length, y);
     if (s->nring >= 3 && p->f[b] >= p->f[a] && p->f[b] > f && p->f[b] > p->best * (1 - 1e-3)) peak_refine(s, i);
   }
   return 0;

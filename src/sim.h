@@ -49,6 +49,8 @@ enum { PK_TIP, PK_MOMENT, PK_AXIAL, PK_BFORCE, PK_BMOMENT, PK_THRUST, PK_LDD, PK
 #define X_IMP 2 /* offsets after 2N */
 #define X_LEN 3
 
+#define BD_NEV 128 /* evaluations kept for the refinements of one step end */
+
 typedef struct peak {
   double best, t_best, len_best;
   double f[3];             /* the samples of the last three step ends (ring order) */
@@ -98,6 +100,10 @@ typedef struct sim {
   int rydok[3];
   int nring, iring;
   peak pk[PK_COUNT];
+  /* the refinements' evaluations at this step end (peak_refine): the time,
+   * the length and every quantity there */
+  struct { double t, len, f[PK_COUNT]; } ev[BD_NEV];
+  int nev;
   /* energy bookkeeping: work and dissipation before this solver build,
    * event jumps so far, the balance and the drift spans */
   double W0, D0, I0, J, E0, bal_max, bal_scale;
