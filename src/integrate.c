@@ -68,6 +68,8 @@ static int run_alloc(sim *s, bd_run_result *res) {
   s->tmp2 = calloc((size_t)nmax, sizeof(double));
   s->yworst = calloc(n2, sizeof(double));
   s->obr = bd_observer_alloc(nmax);
+  if (s->ob) bd_observer_bind(s->ob, m);
+  if (s->obr) bd_observer_bind(s->obr, m);
   int ring_ok = 1;
   for (int i = 0; i < 3; i++) {
     s->ry[i] = calloc(nyx, sizeof(double));

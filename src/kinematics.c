@@ -78,6 +78,11 @@ void bd_chain_velocities(const bd_model *m, const bd_instant *in, const double *
   chain_pass(m, in, q, u, pos, vel, omega, C_Bk, NULL, NULL, NULL);
 }
 
+void bd_chain_velocities_ends(const bd_model *m, const bd_instant *in, const double *q, const double *u,
+                              double *pos, double *vel, double *omega, double *C_Bk, double *ends) {
+  chain_pass(m, in, q, u, pos, vel, omega, C_Bk, ends, NULL, NULL);
+}
+
 void bd_beam_ends(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *ends,
                   double *vends) {
   chain_pass(m, in, q, u, NULL, NULL, NULL, NULL, ends, u ? vends : NULL, NULL);

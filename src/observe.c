@@ -2,6 +2,7 @@
  * in B, energies and the Jacobi integral, root loads (bending moment, stress,
  * the axial force the deployment mechanism applies at A). */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -12,6 +13,8 @@ struct bd_observer {
   int nmax;
   double *pos, *vel, *om, *C, *ud;
   double *ends;          /* beams: link outer ends (bd_beam_ends) */
+  const bd_model *bound; /* bd_observer_bind: the model observed, and whether */
+  int plain;             /* it is undamped and without body loads */
 };
 
 bd_observer *bd_observer_alloc(int nmax) {
@@ -27,6 +30,14 @@ bd_observer *bd_observer_alloc(int nmax) {
   o->ends = malloc(3 * n * sizeof(double));
   if (!o->pos || !o->vel || !o->om || !o->C || !o->ud || !o->ends) { bd_observer_free(o); return NULL; }
   return o;
+}
+
+static int all_zero(const double *a, int n);
+
+void bd_observer_bind(bd_observer *o, const bd_model *m) {
+  o->bound = m;
+  o->plain = m->beta == 0 && all_zero(m->damp, m->nmax) && all_zero(m->force, 3 * m->nmax) &&
+             all_zero(m->torque, 3 * m->nmax);
 }
 
 void bd_observer_free(bd_observer *o) {
@@ -57,6 +68,17 @@ static int probe_position(const bd_model *m, const bd_instant *in, const double 
   return 1;
 }
 
+/* every a[0..n-1] is +0 or -0 (bits but the sign's all zero; vectorizes) */
+static int all_zero(const double *a, int n) {
+  uint64_t acc = 0;
+  for (int i = 0; i < n; i++) {
+    uint64_t b;
+    memcpy(&b, &a[i], sizeof b);
+    acc |= b;
+  }
+  return (acc << 1) == 0;
+}
+
 /* Work rate of the prescribed motion and the applied loads on the beam, and
  * the dissipation rate (docs/theory.md, Energy):
  *   dE/dt = F.v_H + M.w_B + 1/2 sum_k k_k' (q - rest)^2 + P_applied + m g.v_O - sum c u^2
@@ -65,7 +87,8 @@ static int probe_position(const bd_model *m, const bd_instant *in, const double 
  * F, M: the wrench B applies on the root body at its hinge H (B basis);
  * o->pos, vel, om, C must hold the chain's kinematics when loads are applied. */
 static double power_terms(const bd_model *m, const bd_instant *in, const double *q, const double *u,
-                          const double *F, const double *M, const bd_observer *o, double *dis, int *applied) {
+                          const double *F, const double *M, const bd_observer *o, int plain, double *dis,
+                          int *applied) {
   const int N = in->N;
   double rOH[3], vH[3];
   for (int c = 0; c < 3; c++) {
@@ -75,6 +98,19 @@ static double power_terms(const bd_model *m, const bd_instant *in, const double 
   v3_addcross(vH, in->w, rOH);
   double P = v3_dot(F, vH) + v3_dot(M, in->w), Dis = 0, mtot = 0;
   *applied = 0;
+  if (plain || (m->beta == 0 && all_zero(m->damp, N) && all_zero(m->force, 3 * N) && all_zero(m->torque, 3 * N))) {
+    /* undamped, no body loads: the same sums without their zero terms.  Only
+     * a beam's joints n and n - 1 have springs that change with d: its last
+     * 2 dpj bodies (body k is joint k/dpj + 1, model.c) */
+    for (int k = !m->dpj ? N : N > 2 * m->dpj ? N - 2 * m->dpj : 0; k < N; k++) {
+      double kdot = bd_joint_stiffness_rate(m, in, k), dq = q[k] - m->rest[k];
+      if (kdot != 0.0) P += 0.5 * kdot * dq * dq;
+    }
+    const double gv = v3_dot(in->g, in->vO);
+    if (gv != 0) for (int k = 0; k < N; k++) mtot += m->mass[k];
+    *dis = 0;
+    return P + mtot * gv;
+  }
   for (int k = 0; k < N; k++) {
     double kk = bd_joint_stiffness(m, in, k), kdot = bd_joint_stiffness_rate(m, in, k);
     double c = m->damp[k] + m->beta * kk, dq = q[k] - m->rest[k];
@@ -102,10 +138,11 @@ int bd_power(const bd_model *m, const bd_work *ws, bd_observer *o, const bd_inst
              double *power, double *dissipation) {
   const double *q = y, *u = y + in->N;
   int applied;
-  double P = power_terms(m, in, q, u, ws->root_force, ws->root_moment, NULL, dissipation, &applied);
+  const int plain = o && o->bound == m && o->plain;
+  double P = power_terms(m, in, q, u, ws->root_force, ws->root_moment, NULL, plain, dissipation, &applied);
   if (applied & 2) { /* body loads: their points' velocities */
     bd_chain_velocities(m, in, q, u, o->pos, o->vel, o->om, o->C);
-    P = power_terms(m, in, q, u, ws->root_force, ws->root_moment, o, dissipation, &applied);
+    P = power_terms(m, in, q, u, ws->root_force, ws->root_moment, o, 0, dissipation, &applied);
   }
   *power = P;
   return 0;
@@ -181,7 +218,8 @@ static void loads_of(const bd_model *m, const double *F, const double *M, const 
 
   if (pw) { /* the power of the wrench on the chain, at its hinge */
     int applied = 0;
-    double P = power_terms(m, in, q, u, F, M, kin ? o : NULL, &ob->dissipation, &applied);
+    double P = power_terms(m, in, q, u, F, M, kin ? o : NULL, o && o->bound == m && o->plain, &ob->dissipation,
+                           &applied);
     ob->power_in = (applied & 2) ? NAN : P; /* body loads need the kinematics */
     applied &= 1;
     ob->conservative = !applied && !in->thrust; /* a thruster does work */
@@ -290,10 +328,9 @@ int bd_observe(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant 
   const int N = in->N;
   const double *q = y, *u = y + N;
   obs_head(m, in, ob);
-  bd_chain_velocities(m, in, q, u, o->pos, o->vel, o->om, o->C);
   /* beams: tip and probes on the link ends (the particles of the lumped
    * model; the mass centres are mid-link with beam.mass_model distributed) */
-  if (m->dpj) bd_beam_ends(m, in, q, NULL, o->ends, NULL);
+  bd_chain_velocities_ends(m, in, q, u, o->pos, o->vel, o->om, o->C, m->dpj ? o->ends : NULL);
   v3_copy(ob->tip, m->dpj ? &o->ends[0] : &o->pos[0]);
   for (int i = 0; i < m->run.nprobe && i < BD_MAXPROBE; i++)
     ob->probe_out[i] = m->dpj ? probe_position(m, in, o->ends, m->run.probe[i], ob->probe[i]) : 0;
