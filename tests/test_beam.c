@@ -279,6 +279,97 @@ START_TEST(distributed_mass) {
 }
 END_TEST
 
+/* The work and dissipation rates (bd_power) against the energy they change:
+ * dE/dt = P - D along the motion (central difference over +-h along y' at
+ * fixed n), on deploying beams (the root joints' springs change with d),
+ * either root, with and without damping and a tip load, planar and spatial;
+ * an undamped beam without loads dissipates nothing.  The run's observer
+ * knows once (bd_observer_bind) whether a model is such and then skips the
+ * zero terms: the same numbers.  A row's kinematics in one chain pass are
+ * the two passes' numbers. */
+START_TEST(power_against_energy_rate) {
+  static const char *cases[] = {
+      "beam: {model: planar, segment_length: 2, rho: 0.5, EI: 300}\n",
+      "beam: {model: planar, segment_length: 2, rho: 0.5, EI: 300, root_segment: paper, mass_model: lumped}\n",
+      "beam: {model: planar, segment_length: 2, rho: 0.5, EI: 300, damping: 0.2, tip: {force: [0, 0.5, 0]}}\n",
+      "beam: {model: spatial, segment_length: 2, rho: 0.5, EI: 300, rayleigh_beta: 0.01}\n",
+      "beam: {model: spatial, segment_length: 2, rho: 0.5, EI: 300, root_segment: paper}\n"};
+  const char *rest = "base: {rotation: {type: constant, omega: [0.1, 0.05, 0.3]}}\n"
+                     "deployment: {law: constant, mode: extrude, speed: 0.3, start_length: 3, final_length: 17}\n"
+                     "run: {t_end: 50}\n";
+  for (int ci = 0; ci < 5; ci++) {
+    char yaml[1024], err[1024];
+    snprintf(yaml, sizeof yaml, "%s%s", cases[ci], rest);
+    bd_spec sp;
+    ck_assert_msg(bd_case_read_buffer("bind.yaml", yaml, strlen(yaml), NULL, 0, &sp, err, sizeof err) == 0, "%s", err);
+    bd_model *m = bd_model_compile(&sp, err, sizeof err);
+    ck_assert_msg(m != NULL, "%s", err);
+    bd_spec_free(&sp);
+    const int plain = ci != 2 && ci != 3;
+    bd_work *ws = bd_work_alloc(m->nmax);
+    bd_observer *o = bd_observer_alloc(m->nmax), *ob = bd_observer_alloc(m->nmax);
+    bd_observer_bind(ob, m);
+    double *y = calloc(2 * (size_t)m->nmax, sizeof *y), *ud = calloc((size_t)m->nmax, sizeof *ud);
+    double *p1 = calloc(3 * (size_t)m->nmax, sizeof *p1), *v1 = calloc(3 * (size_t)m->nmax, sizeof *v1);
+    double *w1 = calloc(3 * (size_t)m->nmax, sizeof *w1), *C1 = calloc(9 * (size_t)m->nmax, sizeof *C1);
+    double *e1 = calloc(3 * (size_t)m->nmax, sizeof *e1), *p2 = calloc(3 * (size_t)m->nmax, sizeof *p2);
+    double *v2 = calloc(3 * (size_t)m->nmax, sizeof *v2), *w2 = calloc(3 * (size_t)m->nmax, sizeof *w2);
+    double *C2 = calloc(9 * (size_t)m->nmax, sizeof *C2), *e2 = calloc(3 * (size_t)m->nmax, sizeof *e2);
+    tu_rng rng = {11u + (unsigned)ci};
+    double worst = 0;
+    for (double t = 1.0; t < 45.0; t += 3.7) {
+      bd_instant in;
+      int n;
+      double l;
+      bd_deploy_length(m, t, &l, NULL, NULL);
+      n = (int)floor(l / m->L);
+      bd_instant_at_side(m, t, n, +1, &in);
+      const int N = in.N;
+      for (int k = 0; k < N; k++) { y[k] = tu_range(&rng, -0.3, 0.3); y[N + k] = tu_range(&rng, -0.2, 0.2); }
+      ck_assert_int_eq(bd_ordern_accel(m, ws, &in, y, y + N, NULL, ud), 0);
+      double P1, D1, P2, D2;
+      bd_power(m, ws, o, &in, y, &P1, &D1);
+      bd_power(m, ws, ob, &in, y, &P2, &D2);
+      ck_assert_msg(memcmp(&P1, &P2, sizeof P1) == 0 && memcmp(&D1, &D2, sizeof D1) == 0,
+                    "case %d t %g: power %.17g against %.17g, dissipation %.17g against %.17g", ci, t, P1, P2, D1, D2);
+      ck_assert_msg(plain ? D1 == 0 : D1 > 0, "case %d: dissipation %g", ci, D1);
+      ck_assert_msg(isfinite(P1) && P1 != 0, "case %d: power %g", ci, P1);
+      const double h = 2e-5;
+      double E[2], *yh = p2; /* scratch of 3 nmax >= 2 N */
+      for (int sgn = 0; sgn < 2; sgn++) {
+        bd_instant ih;
+        double sg = sgn ? 1.0 : -1.0;
+        bd_instant_at_side(m, t + sg * h, n, +1, &ih);
+        for (int k = 0; k < N; k++) { yh[k] = y[k] + sg * h * y[N + k]; yh[N + k] = y[N + k] + sg * h * ud[k]; }
+        bd_obs oh;
+        ck_assert_int_eq(bd_observe(m, ws, o, &ih, yh, &oh), 0);
+        E[sgn] = oh.total;
+      }
+      ck_assert_int_eq(bd_ordern_accel(m, ws, &in, y, y + N, NULL, ud), 0); /* ws: the wrench at (t, y) again */
+      double dE = (E[1] - E[0]) / (2 * h), err = fabs(dE - (P1 - D1)) / (fabs(P1) + fabs(D1));
+      if (err > worst) worst = err;
+      ck_assert_msg(err <= 1e-6, "case %d t %g: dE/dt %.12g, P - D %.12g (rel %.2e)", ci, t, dE, P1 - D1, err);
+      bd_obs a, b;
+      ck_assert_int_eq(bd_observe(m, ws, o, &in, y, &a), 0);
+      ck_assert_int_eq(bd_observe(m, ws, ob, &in, y, &b), 0);
+      ck_assert_msg(memcmp(&a, &b, sizeof a) == 0, "case %d t %g: the observations differ", ci, t);
+      bd_chain_velocities(m, &in, y, y + N, p1, v1, w1, C1);
+      bd_beam_ends(m, &in, y, NULL, e1, NULL);
+      bd_chain_velocities_ends(m, &in, y, y + N, p2, v2, w2, C2, e2);
+      ck_assert(memcmp(p1, p2, 3 * (size_t)N * sizeof *p1) == 0 && memcmp(v1, v2, 3 * (size_t)N * sizeof *v1) == 0 &&
+                memcmp(w1, w2, 3 * (size_t)N * sizeof *w1) == 0 && memcmp(C1, C2, 9 * (size_t)N * sizeof *C1) == 0 &&
+                memcmp(e1, e2, 3 * (size_t)N * sizeof *e1) == 0);
+    }
+    printf("bd_power case %d: dE/dt against P - D within %.1e (relative)\n", ci, worst);
+    free(y); free(ud); free(p1); free(v1); free(w1); free(C1); free(e1); free(p2); free(v2); free(w2); free(C2); free(e2);
+    bd_observer_free(o);
+    bd_observer_free(ob);
+    bd_work_free(ws);
+    bd_model_free(m);
+  }
+}
+END_TEST
+
 int main(void) {
   Suite *s = suite_create("beam");
   TCase *tc = tcase_create("statics");
@@ -290,6 +381,7 @@ int main(void) {
   tcase_add_test(tc, smooth_root_continuity);
   tcase_add_test(tc, no_shared_state);
   tcase_add_test(tc, distributed_mass);
+  tcase_add_test(tc, power_against_energy_rate);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);
   srunner_run_all(sr, CK_NORMAL);

@@ -138,6 +138,17 @@ START_TEST(tension_law_solves_its_loop_exactly) {
   printf("tension law: T %.12g N commanded %.12g N (rel %.1e); l'' %.6g m/s^2; combined accelerations vs a pass "
          "%.1e\n", T, Tcmd, eT, co.ldd, eU);
   ck_assert_msg(eT <= 1e-12 && eW <= 1e-15, "tension %.17g, commanded %.17g", T, Tcmd);
+  /* what the step-end observation takes from this call (bd_control_last):
+   * the state, and the final root wrench, whose tension is the commanded one */
+  const bd_control_pass *p = bd_control_last(c);
+  ck_assert(p->ok && p->t == 3.0 && p->n == n && p->N == N && p->in.ddd == in.ddd);
+  ck_assert(memcmp(p->y, y, 2 * (size_t)N * sizeof *y) == 0 && p->y[2 * N] == lx[0] && p->y[2 * N + 1] == lx[1]);
+  double Tp = -(p->F[0] * m->anchor_dir[0] + p->F[1] * m->anchor_dir[1] + p->F[2] * m->anchor_dir[2]);
+  ck_assert_msg(fabs(Tp - Tcmd) <= 1e-12 * Tcmd, "kept pass: tension %.17g, commanded %.17g", Tp, Tcmd);
+  /* a call without udot is not a right-hand side: the record stays */
+  bd_control_out co2;
+  ck_assert_int_eq(bd_control_instant(m, c, ws, 4.0, n, +1, y, y + N, lx, &in, NULL, &co2, err, sizeof err), 0);
+  ck_assert(p->ok && p->t == 3.0);
   ck_assert_msg(eU <= 1e-12, "accelerations from the affine combination differ by %.3g", eU);
   free(y); free(ud); free(ud2);
   bd_work_free(ws);
