@@ -234,6 +234,27 @@ typedef struct bd_run_spec {
                             their final names, summary.json "running", restart.yaml); 0: none */
 } bd_run_spec;
 
+/* A free-floating base (base.dynamics: free; docs/theory.md 13): B is a rigid
+ * body whose motion the beam answers.  mass, inertia (about com) and com (from
+ * O, B basis) are B's with the material stowed in it when the deployed length
+ * is deploy.start_length; that material sits at the exit O, so B's first
+ * moment and inertia about O stay what they are as it leaves (or comes back).
+ * force (at com) and torque are applied on B, B basis: constant, or tables
+ * (ntab samples, piecewise linear in t, held outside). */
+typedef struct bd_base_free_spec {
+  int on;                /* base.dynamics: 0 prescribed (the default), 1 free */
+  double mass;           /* kg */
+  double inertia[9];     /* central, B basis, kg m^2 */
+  double com[3];         /* m, from O, B basis */
+  double force[3], torque[3];        /* N, N m, B basis */
+  int nforce, ntorque;               /* table samples (0: the constants) */
+  double *force_t, *force_v;         /* nforce times, 3 nforce values */
+  double *torque_t, *torque_v;
+  double omega0[3];      /* initial w_B, B basis, rad/s (the attitude: C_NB0) */
+  double v0[3];          /* initial velocity of O in N, B basis, m/s */
+  double r0[3];          /* initial position of O in N, N basis, m */
+} bd_base_free_spec;
+
 typedef struct bd_spec {
   char name[128];
   bd_kind kind;
@@ -242,6 +263,7 @@ typedef struct bd_spec {
   bd_beam_spec beam;
   bd_rot_spec rot;
   bd_trans_spec trans;
+  bd_base_free_spec free_base; /* base.dynamics: free (free_base.on) */
   double anchor_dir[3];  /* e, unit, B basis (default b1) */
   double anchor_d;       /* d = |OA| for fixed-length runs (beam: 0 <= d <= L) */
   double gravity[3];     /* uniform field, N basis, m/s^2 */
@@ -296,6 +318,8 @@ typedef struct bd_model {
   double anchor_dir[3], anchor_d;
   double gravity[3], C_NB0[9];
   int gravity_on;
+  bd_base_free_spec fb;  /* copy; tables owned by the model */
+  int nbase;             /* base state components after q, u: 0 prescribed, 6 planar free, 13 spatial free */
   int rot_fixed_axis;    /* w_B keeps one direction in B: attitude in closed form */
   double rot_axis[3];
   /* deployment and run (copies; tables owned by the model) */
@@ -415,6 +439,8 @@ int bd_deploy_profile_backtrack(const bd_deploy_spec *d, double tol, double *t_a
  * table knots, spin-up ends, Eq. 26 end); sorted, at most cap, returns count. */
 int bd_motion_breakpoints(const bd_model *m, double t0, double t1, double *bp, int cap);
 
+/* a_A of the instant from its a_O, alpha_B, w_B, d, d', d'' (docs/theory.md 1.1). */
+void bd_instant_anchor(const bd_model *m, bd_instant *in);
 /* Fill an instant for time t with n links out, d and its rates given. */
 void bd_instant_fill(const bd_model *m, double t, int n, double d, double dd,
                      double ddd, bd_instant *in);
@@ -465,6 +491,11 @@ typedef struct bd_work {
   double *A;       /* [6] joint-acceleration part of (a, alpha), Eq. 16a */
   double *cs;      /* [2] cos q, sin q */
   double root_force[3], root_moment[3]; /* wrench B applies on body N at hinge N, B basis */
+  /* the root body's articulated inertia and bias before its own articulation
+   * (Eqs. 10-11 at k = N): 6x6 [[A, B], [B^T, D]] row-major and (F, T), at N*,
+   * N basis; a planar pass fills the in-plane rows and columns (0, 1, 5) only.
+   * The free base (freebase.c) articulates once more through the root hinge. */
+  double root_P[36], root_X[6];
   int pivot_fail;  /* index k of the body whose pivot m_kk was not positive (after a -1) */
 } bd_work;
 
@@ -525,6 +556,52 @@ int bd_dense64_system(const bd_model *m, bd_dense64 *dw, const bd_instant *in,
                       const double *q, const double *u, double *M, double *rhs);
 int bd_dense64_accel(const bd_model *m, bd_dense64 *dw, const bd_instant *in,
                      const double *q, const double *u, double *udot);
+
+/* ------------------------------------------------------------ free base ---- */
+/* base.dynamics: free (freebase.c, docs/theory.md 13).  The base state xb
+ * (m->nbase components, after q, u): planar [theta, x, y, w3, v1, v2], theta
+ * B's rotation about n3 from C_NB0, (x, y) O in N, w3 = w_B . b3, (v1, v2)
+ * O's velocity in N, B basis; spatial [e0, e1, e2, e3, x, y, z, w1, w2, w3,
+ * v1, v2, v3], e the quaternion of B in N (scalar first, used normalized,
+ * relative to C_NB0), then O in N, w_B and O's velocity, B basis. */
+/* The free base of a model being compiled (model.c): copies, checks what a
+ * free base cannot have yet.  0, or -1 with err "base.KEY: ...". */
+int bd_freebase_compile(bd_model *m, const bd_spec *s, char *err, size_t errlen);
+/* xb at the start of the run from the spec's initial values. */
+void bd_freebase_initial(const bd_model *m, double *xb);
+/* C_NB (maps B to N components) of the state xb. */
+void bd_freebase_attitude(const bd_model *m, const double *xb, double C_NB[9]);
+/* Put the base's w_B and v_O of xb into an instant (deployment already
+ * filled), alpha_B = a_O = 0, and a_A the rest of Eq. 19c. */
+void bd_freebase_instant(const bd_model *m, const double *xb, bd_instant *in);
+/* B's mass at the instant: base.mass less the material extruded since
+ * deploy.start_length (the smooth root; it was stowed at O). */
+double bd_freebase_mass(const bd_model *m, const bd_instant *in);
+/* The applied force (at com) and torque on B at t, B basis. */
+void bd_freebase_load(const bd_model *m, double t, double F[3], double T[3]);
+/* Order-n accelerations with a free base: udot [N] and xbdot [nbase] for q, u,
+ * xb at in (from bd_freebase_instant; on return it holds the solved alpha_B,
+ * a_O and a_A, and ws the root wrench of the whole motion).  acc: NULL or
+ * [6] (a_O, alpha_B), B basis.  O(N), allocates nothing.  0, or -1 (a pivot). */
+int bd_freebase_accel(const bd_model *m, bd_work *ws, bd_instant *in, const double *q, const double *u,
+                      const double *xb, double *udot, double *xbdot, double *acc);
+/* xbdot from the accelerations acc = (a_O, alpha_B) (the dense method). */
+void bd_freebase_rates(const bd_model *m, const double *xb, const double *acc, double *xbdot);
+/* The system's momenta (B, its stowed material, OA, the chain), N basis
+ * (planar: B's basis at the start): linear p, angular H about the system's
+ * mass centre, the mass centre rG from N's origin, and the total mass
+ * (may be NULL); at the kinematic instant in (bd_freebase_instant).
+ * work: [18 N] scratch. */
+void bd_freebase_momentum(const bd_model *m, const bd_instant *in, const double *q, const double *u,
+                          const double *xb, double *work, double p[3], double H[3], double rG[3],
+                          double *mass);
+/* Dense reference with the base's coordinates (dense.c): the (N + 6) system
+ * in (u', a_O, alpha_B) (planar: the 3 in-plane base rows), in (as from
+ * bd_freebase_instant) with alpha_B = a_O = 0.  udot [N], acc [6]. */
+int bd_dense_free_accel(const bd_model *m, bd_dense *dw, const bd_instant *in, const double *q,
+                        const double *u, double *udot, double *acc);
+int bd_dense64_free_accel(const bd_model *m, struct bd_dense64 *dw, const bd_instant *in, const double *q,
+                          const double *u, double *udot, double *acc);
 
 /* ---------------------------------------------------------- kinematics ----- */
 /* Positions in B (from O) of every body's mass centre and of every hinge:

@@ -46,6 +46,8 @@ struct DTYPE {
   dreal *Jh;   /* [3] scratch: J_k h_l for one l */
   dreal *M;    /* [nmax^2] mass matrix, then its Cholesky factor */
   dreal *rhs;  /* [nmax] */
+  dreal *Mf;   /* [(nmax + 6)^2] with a free base's coordinates */
+  dreal *rf;   /* [nmax + 6] */
 };
 
 /* ---- small private vector helpers (kept local: the judge stands alone) --- */
@@ -106,7 +108,9 @@ DTYPE *DNAME(alloc)(int nmax) {
   d->Jh = malloc(3 * n * sizeof(dreal));
   d->M = malloc(n * n * sizeof(dreal));
   d->rhs = malloc(n * sizeof(dreal));
-  if (!d->CB || !d->h || !d->H || !d->p || !d->S || !d->vH || !d->vp || !d->J ||
+  d->Mf = malloc((n + 6) * (n + 6) * sizeof(dreal));
+  d->rf = malloc((n + 6) * sizeof(dreal));
+  if (!d->Mf || !d->rf || !d->CB || !d->h || !d->H || !d->p || !d->S || !d->vH || !d->vp || !d->J ||
       !d->Fp || !d->Gp || !d->vl || !d->Jh || !d->M || !d->rhs) {
     DNAME(free)(d);
     return NULL;
@@ -118,7 +122,7 @@ void DNAME(free)(DTYPE *d) {
   if (!d) return;
   free(d->CB); free(d->h); free(d->H); free(d->p); free(d->S);
   free(d->vH); free(d->vp); free(d->J); free(d->Fp); free(d->Gp);
-  free(d->vl); free(d->Jh); free(d->M); free(d->rhs);
+  free(d->vl); free(d->Jh); free(d->M); free(d->rhs); free(d->Mf); free(d->rf);
   free(d);
 }
 
@@ -281,13 +285,9 @@ int DNAME(system)(const bd_model *m, DTYPE *dw, const bd_instant *in, const doub
   return 0;
 }
 
-int DNAME(accel)(const bd_model *m, DTYPE *dw, const bd_instant *in, const double *q,
-                 const double *u, double *udot) {
-  if (!udot || !dw) return -1;
-  if (system_r(m, dw, in, q, u, dw->M, dw->rhs) != 0) return -1;
-  const int N = in->N;
-  dreal *A = dw->M, *b = dw->rhs;
-  /* In-place Cholesky, lower triangle: A = L L^T. */
+/* In-place Cholesky of the n x n A (lower triangle, A = L L^T), then
+ * L y = b, L^T x = y: b becomes x.  0, or -1 if A is not positive definite. */
+static int chol_solve(dreal *A, dreal *b, int N) {
   for (int j = 0; j < N; j++) {
     dreal *Aj = A + (size_t)j * N;
     dreal s = Aj[j];
@@ -302,7 +302,6 @@ int DNAME(accel)(const bd_model *m, DTYPE *dw, const bd_instant *in, const doubl
       Ai[j] = t / ljj;
     }
   }
-  /* L y = b, then L^T x = y. */
   for (int i = 0; i < N; i++) {
     const dreal *Ai = A + (size_t)i * N;
     dreal t = b[i];
@@ -314,6 +313,130 @@ int DNAME(accel)(const bd_model *m, DTYPE *dw, const bd_instant *in, const doubl
     for (int r = i + 1; r < N; r++) t -= A[(size_t)r * N + i] * b[r];
     b[i] = t / A[(size_t)i * N + i];
   }
-  for (int i = 0; i < N; i++) udot[i] = (double)b[i];
+  return 0;
+}
+
+int DNAME(accel)(const bd_model *m, DTYPE *dw, const bd_instant *in, const double *q,
+                 const double *u, double *udot) {
+  if (!udot || !dw) return -1;
+  if (system_r(m, dw, in, q, u, dw->M, dw->rhs) != 0) return -1;
+  const int N = in->N;
+  if (chol_solve(dw->M, dw->rhs, N)) return -1;
+  for (int i = 0; i < N; i++) udot[i] = (double)dw->rhs[i];
+  return 0;
+}
+
+/* ---- the free base (docs/theory.md 13.4): Kane's equations with the base's
+ * quasi-velocities v_O and w_B (B basis) beside the hinge speeds.  The partial
+ * velocity of a point r (from O) for base coordinate b = (a; c) is
+ * a + c x r, its partial angular velocity c.  Every mass contributes
+ * partial . (force - m a_t): the chain's bodies (Fp, Gp of system_r, at zero
+ * base acceleration), the segment OA (rho dx at x e, a_t = 2 d' w x e
+ * + d'' e + x w x (w x e)), the recoil rho d'^2 e on B at O, and B itself
+ * (M_R, s = M c, J_O; a_t = w x (w x r)) with its applied force at c and
+ * torque. */
+static void base_partial(int b, dreal *a, dreal *c) {
+  for (int i = 0; i < 3; i++) { a[i] = (b == i) ? 1 : 0; c[i] = (b == 3 + i) ? 1 : 0; }
+}
+
+int DNAME(free_accel)(const bd_model *m, DTYPE *dw, const bd_instant *in, const double *q,
+                      const double *u, double *udot, double *acc) {
+  if (!udot || !acc || !dw || m->nbase == 0) return -1;
+  if (system_r(m, dw, in, q, u, dw->M, dw->rhs) != 0) return -1;
+  static const int PL[3] = {0, 1, 5};
+  const int N = in->N, nb = m->nbase == 6 ? 3 : 6, n = N + nb;
+  dreal *A = dw->Mf, *r = dw->rf;
+  for (int j = 0; j < N; j++) {
+    for (int l = 0; l < N; l++) A[(size_t)j * n + l] = dw->M[(size_t)j * N + l];
+    r[j] = dw->rhs[j];
+  }
+  dreal e[3], w[3], com[3], s[3], JO[9], Fx[3], Tx[3];
+  ld(e, m->anchor_dir, 3);
+  ld(w, in->w, 3);
+  ld(com, m->fb.com, 3);
+  {
+    double F[3], T[3];
+    bd_freebase_load(m, in->t, F, T);
+    ld(Fx, F, 3);
+    ld(Tx, T, 3);
+  }
+  const dreal MB = m->fb.mass, MR = bd_freebase_mass(m, in);
+  dreal cc = dot3(com, com);
+  for (int i = 0; i < 3; i++) {
+    s[i] = MB * com[i];
+    for (int j = 0; j < 3; j++) JO[3 * i + j] = (dreal)m->fb.inertia[3 * i + j] + MB * ((i == j ? cc : 0) - com[i] * com[j]);
+  }
+  /* OA: A0 + x A1 */
+  const dreal dd = in->d, rho = m->smooth ? m->rho : 0.0, i0 = rho * dd, i1 = i0 * dd / 2, i2 = i0 * dd * dd / 3;
+  dreal we[3], A0[3], A1[3];
+  cross3(we, w, e);
+  cross3(A1, w, we);
+  for (int c = 0; c < 3; c++) A0[c] = 2 * (dreal)in->dd * we[c] + (dreal)in->ddd * e[c];
+  for (int bi = 0; bi < nb; bi++) {
+    const int b = nb == 3 ? PL[bi] : bi, row = N + bi;
+    dreal a[3], c[3], ce[3], cs[3], x[3], y[3];
+    base_partial(b, a, c);
+    cross3(ce, c, e);
+    cross3(cs, c, s);
+    /* coupling with the hinges: sum over bodies k <= j */
+    for (int j = 0; j < N; j++) {
+      const dreal *hj = dw->h + 3 * j, *Hj = dw->H + 3 * j;
+      dreal v = 0;
+      for (int k = 0; k <= j; k++) {
+        const dreal *pk = dw->p + 3 * k;
+        dreal rr[3], vkj[3], Jh[3];
+        sub3(rr, pk, Hj);
+        cross3(vkj, hj, rr);
+        cross3(x, c, pk);
+        for (int t = 0; t < 3; t++) x[t] += a[t];
+        mulv(Jh, dw->J + 9 * k, hj);
+        v += m->mass[k] * dot3(x, vkj) + dot3(c, Jh);
+      }
+      A[(size_t)row * n + j] = A[(size_t)j * n + row] = v;
+    }
+    /* base-base */
+    for (int bj = 0; bj < nb; bj++) {
+      const int b2 = nb == 3 ? PL[bj] : bj;
+      dreal a2[3], c2[3], c2e[3], Jc[3], v = 0;
+      base_partial(b2, a2, c2);
+      for (int k = 0; k < N; k++) {
+        const dreal *pk = dw->p + 3 * k;
+        cross3(x, c, pk);
+        cross3(y, c2, pk);
+        for (int t = 0; t < 3; t++) { x[t] += a[t]; y[t] += a2[t]; }
+        mulv(Jc, dw->J + 9 * k, c2);
+        v += m->mass[k] * dot3(x, y) + dot3(c, Jc);
+      }
+      cross3(c2e, c2, e);
+      v += i0 * dot3(a, a2) + i1 * (dot3(a, c2e) + dot3(a2, ce)) + i2 * dot3(ce, c2e);
+      cross3(y, c2, s);
+      mulv(Jc, JO, c2);
+      v += MR * dot3(a, a2) + dot3(a, y) + dot3(a2, cs) + dot3(c, Jc);
+      A[(size_t)row * n + N + bj] = v;
+    }
+    /* generalised force */
+    dreal g = 0, t1[3], t2[3];
+    for (int k = 0; k < N; k++) {
+      const dreal *pk = dw->p + 3 * k;
+      cross3(x, c, pk);
+      for (int t = 0; t < 3; t++) x[t] += a[t];
+      g += dot3(x, dw->Fp + 3 * k) + dot3(c, dw->Gp + 3 * k);
+    }
+    g -= i0 * dot3(a, A0) + i1 * (dot3(a, A1) + dot3(ce, A0)) + i2 * dot3(ce, A1);
+    g -= rho * (dreal)in->dd * (dreal)in->dd * dot3(a, e);
+    cross3(t1, w, s);
+    cross3(t2, w, t1);
+    g -= dot3(a, t2);
+    mulv(t1, JO, w);
+    cross3(t2, w, t1);
+    g -= dot3(c, t2);
+    cross3(t1, c, com);
+    g += dot3(a, Fx) + dot3(t1, Fx) + dot3(c, Tx);
+    r[row] = g;
+  }
+  if (chol_solve(A, r, n)) return -1;
+  for (int i = 0; i < N; i++) udot[i] = (double)r[i];
+  for (int i = 0; i < 6; i++) acc[i] = 0;
+  for (int bi = 0; bi < nb; bi++) acc[nb == 3 ? PL[bi] : bi] = (double)r[N + bi];
   return 0;
 }

@@ -10,6 +10,19 @@
 #include "boomdyn.h"
 #include "linalg.h"
 
+void bd_instant_anchor(const bd_model *m, bd_instant *in) {
+  /* a_A = a_O + alpha x r + w x (w x r) + 2 w x (d' e) + d'' e, r = d e (docs/theory.md 1.1) */
+  const double *e = m->anchor_dir;
+  double r[3], wr[3], v[3];
+  for (int i = 0; i < 3; i++) { r[i] = in->d * e[i]; v[i] = in->dd * e[i]; }
+  v3_cross(wr, in->w, r);
+  for (int i = 0; i < 3; i++) in->aA[i] = in->aO[i] + in->ddd * e[i];
+  v3_addcross(in->aA, in->alpha, r);
+  v3_addcross(in->aA, in->w, wr);
+  for (int i = 0; i < 3; i++) v[i] *= 2.0;
+  v3_addcross(in->aA, in->w, v);
+}
+
 void bd_instant_fill(const bd_model *m, double t, int n, double d, double dd, double ddd,
                      bd_instant *in) {
   memset(in, 0, sizeof *in);
@@ -29,16 +42,7 @@ void bd_instant_fill(const bd_model *m, double t, int n, double d, double dd, do
     }
     v3_addcross(in->aO, in->w, in->vO);
   }
-  /* a_A = a_O + alpha x r + w x (w x r) + 2 w x (d' e) + d'' e, r = d e (docs/theory.md 1.1) */
-  const double *e = m->anchor_dir;
-  double r[3], wr[3], v[3];
-  for (int i = 0; i < 3; i++) { r[i] = d * e[i]; v[i] = dd * e[i]; }
-  v3_cross(wr, in->w, r);
-  for (int i = 0; i < 3; i++) in->aA[i] = in->aO[i] + ddd * e[i];
-  v3_addcross(in->aA, in->alpha, r);
-  v3_addcross(in->aA, in->w, wr);
-  for (int i = 0; i < 3; i++) v[i] *= 2.0;
-  v3_addcross(in->aA, in->w, v);
+  bd_instant_anchor(m, in);
   if (m->gravity_on) {
     double C[9];
     if (bd_base_attitude(m, t, C) == 0) m3_tmulv(in->g, C, m->gravity);

@@ -45,6 +45,8 @@ void bd_spec_free(bd_spec *s) {
   s->body = NULL;
   s->q0 = s->u0 = NULL;
   s->rot.tab_t = s->rot.tab_w = NULL;
+  free(s->free_base.force_t); free(s->free_base.force_v); free(s->free_base.torque_t); free(s->free_base.torque_v);
+  s->free_base.force_t = s->free_base.force_v = s->free_base.torque_t = s->free_base.torque_v = NULL;
 }
 
 static void *xcalloc(size_t n, size_t sz) { return calloc(n ? n : 1, sz); }
@@ -80,6 +82,7 @@ void bd_model_free(bd_model *m) {
   free(m->rot.tab_t); free(m->rot.tab_w);
   free(m->dep.tab_t); free(m->dep.tab_v); free(m->dep.tab_l); free(m->dep.tab_ld); free(m->dep.tab_ldd);
   free(m->q0); free(m->u0);
+  free(m->fb.force_t); free(m->fb.force_v); free(m->fb.torque_t); free(m->fb.torque_v);
   free(m);
 }
 
@@ -511,11 +514,12 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
   memcpy(m->state_file, s->state_file, sizeof m->state_file);
   for (int k = 0; k < s->nq0 && k < m->nmax; k++) m->q0[k] = s->q0[k];
   for (int k = 0; k < s->nu0 && k < m->nmax; k++) m->u0[k] = s->u0[k];
-  if (m->gravity_on && !m->rot_fixed_axis) {
+  if (m->gravity_on && !m->rot_fixed_axis && !s->free_base.on) {
     snprintf(err, errlen, "gravity needs a base rotation about a fixed axis (the attitude of B is then in closed form)");
     bd_model_free(m);
     return NULL;
   }
+  if (s->free_base.on && bd_freebase_compile(m, s, err, errlen)) { bd_model_free(m); return NULL; }
   return m;
 }
 

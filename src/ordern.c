@@ -229,6 +229,18 @@ static void outward_pass(const bd_model *m, bd_work *ws, int N, double *udot) {
   }
 }
 
+/* The root body's P and X before its articulation, for the free base (bd_work.root_P) */
+static void keep_root(bd_work *ws, const double *PA, const double *PB, const double *PD, const double *X) {
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      ws->root_P[6 * i + j] = PA[3 * i + j];
+      ws->root_P[6 * i + 3 + j] = PB[3 * i + j];
+      ws->root_P[6 * (3 + i) + j] = PB[3 * j + i];
+      ws->root_P[6 * (3 + i) + 3 + j] = PD[3 * i + j];
+    }
+  memcpy(ws->root_X, X, 6 * sizeof(double));
+}
+
 /* Eq. (3): C_ik = C0 R(lambda, q), with (cos q, sin q) kept for the Givens forms */
 static void hinge_rotation(const bd_model *m, bd_work *ws, int k, double q) {
   double *C = &ws->C[9 * k], cq = cos(q), sq = sin(q);
@@ -330,7 +342,7 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     double fk = y_dot(m, k, Y, X) - hinge_torque(m, in, k, q[k], u[k]);
     ws->dinv[k] = 1.0 / mkk;
     ws->f[k] = fk;
-    if (k == N - 1) break;
+    if (k == N - 1) { keep_root(ws, PA, PB, PD, X); break; }
     /* Eq. (12b): X -= Z f_k / m_kk; Eqs. (12a), (14): the inertia to the inboard body */
     double s = ws->dinv[k];
     for (int j = 0; j < 6; j++) X[j] -= Z[j] * fk * s;

@@ -73,6 +73,16 @@ static void outward(const bd_model *m, bd_work *ws, int N, double *udot) {
   }
 }
 
+/* the root body's P (in-plane rows and columns 0, 1, 5 of the 6x6) and X
+ * before its articulation, for the free base (bd_work.root_P) */
+static void keep_root(bd_work *ws, const double *P, const double *X) {
+  static const int ix[3] = {0, 1, 5}, pk[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+  memset(ws->root_P, 0, sizeof ws->root_P);
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) ws->root_P[6 * ix[i] + ix[j]] = P[pk[i][j]];
+  memcpy(ws->root_X, X, 6 * sizeof(double));
+}
+
 /* forward kinematics, root -> tip (Eqs. 3-8 with corrections a-c, f) */
 static void kinematics(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q, const double *u) {
   const double *wi = in->w, *alti = in->alpha, *ati = in->aA, *gi = in->g;
@@ -135,7 +145,7 @@ int bd_planar_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
     double fk = X[0] * r2[1] - X[1] * r2[0] + X[5] - hinge_torque(m, in, k, q[k], u[k]); /* Eq. 11c (d) */
     ws->dinv[k] = 1.0 / mkk;
     ws->f[k] = fk;
-    if (k == N - 1) break;
+    if (k == N - 1) { keep_root(ws, P, X); break; }
     double sm = ws->dinv[k]; /* Eq. 12b */
     X[0] -= Z[0] * sm * fk; X[1] -= Z[1] * sm * fk; X[5] -= Z[2] * sm * fk;
     planar_articulate(ws, k, P, Z);                                   /* Eqs. 12a, 14a */

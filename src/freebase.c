@@ -1,0 +1,477 @@
+/* The free-floating base (base.dynamics: free; docs/theory.md 13).
+ *
+ * B is a rigid body; the beam's order-n passes run at zero base acceleration
+ * (the chain's root wrench is then affine in B's acceleration), the root body
+ * is articulated once more through the root hinge (Eqs. 12a-b, 14a-b at
+ * k = N, the hinge's inboard body being B), the result is moved from A to O
+ * and the segment OA (rho d, the smooth root) and B itself are added: that
+ * 6x6 (planar: 3x3) system gives (a_O, alpha_B), and the outward pass carries
+ * it through the chain.  O(N), no allocation.  A tree of chains on B adds
+ * each chain's articulated inertia and bias at O before the solve. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "boomdyn.h"
+#include "linalg.h"
+
+static int is_planar(const bd_model *m) { return m->nbase == 6; }
+
+static int copy_table(int n, const double *t, const double *v, double **tt, double **vv) {
+  if (n <= 0) return 0;
+  *tt = malloc((size_t)n * sizeof(double));
+  *vv = malloc(3 * (size_t)n * sizeof(double));
+  if (!*tt || !*vv) return -1;
+  memcpy(*tt, t, (size_t)n * sizeof(double));
+  memcpy(*vv, v, 3 * (size_t)n * sizeof(double));
+  return 0;
+}
+
+int bd_freebase_compile(bd_model *m, const bd_spec *s, char *err, size_t errlen) {
+  const bd_base_free_spec *f = &s->free_base;
+  m->fb = *f;
+  m->fb.force_t = m->fb.force_v = m->fb.torque_t = m->fb.torque_v = NULL;
+  if (copy_table(f->nforce, f->force_t, f->force_v, &m->fb.force_t, &m->fb.force_v) ||
+      copy_table(f->ntorque, f->torque_t, f->torque_v, &m->fb.torque_t, &m->fb.torque_v)) {
+    snprintf(err, errlen, "out of memory");
+    return -1;
+  }
+  m->nbase = m->kind == BD_BEAM_PLANAR ? 6 : 13;
+  if (m->nbase == 13) m->force_general = 1; /* out-of-plane rows of the root inertia are needed */
+  const char *why = NULL;
+  if (s->rot.kind != BD_ROT_NONE || s->trans.kind != BD_TRANS_NONE)
+    why = "base.rotation: a free base moves as the beam and its loads make it (give base.initial.omega)";
+  else if (m->gravity_on) why = "gravity: not with a free base (a uniform field does not deform a free system)";
+  else if (m->controlled) why = "control: not with a free base yet";
+  else if (m->deploying && !m->smooth)
+    why = "beam.root_segment: a free base needs the smooth root (paper: mass appears at A at each event)";
+  else if (m->deploying && !m->distributed)
+    why = "beam.mass_model: a free base needs distributed mass (lumped: OA's rod becomes a particle at an event)";
+  else if (!(f->mass > 0)) why = "base.mass: expected a number > 0 with base.dynamics: free";
+  if (!why && m->smooth) {
+    double lmax = fmax(m->dep.start_length, m->dep.final_length);
+    if (!(f->mass - m->rho * (lmax - m->dep.start_length) > 0))
+      why = "base.mass: must exceed the mass of the beam it extrudes (rho (final_length - start_length))";
+  }
+  if (!why) { /* the inertia about the mass centre: symmetric positive definite */
+    const double *I = f->inertia;
+    double d1 = I[0], d2 = I[0] * I[4] - I[1] * I[3];
+    double d3 = I[0] * (I[4] * I[8] - I[5] * I[7]) - I[1] * (I[3] * I[8] - I[5] * I[6]) + I[2] * (I[3] * I[7] - I[4] * I[6]);
+    if (!(d1 > 0 && d2 > 0 && d3 > 0) || I[1] != I[3] || I[2] != I[6] || I[5] != I[7])
+      why = "base.inertia: expected a symmetric positive definite inertia with base.dynamics: free";
+  }
+  if (why) { snprintf(err, errlen, "%s", why); return -1; }
+  return 0;
+}
+
+/* in-plane rows of the 6-vectors (a_1, a_2, a_3, alpha_1, alpha_2, alpha_3) */
+static const int PLANE[3] = {0, 1, 5};
+
+void bd_freebase_initial(const bd_model *m, double *xb) {
+  const bd_base_free_spec *f = &m->fb;
+  if (is_planar(m)) {
+    xb[0] = 0.0;
+    xb[1] = f->r0[0];
+    xb[2] = f->r0[1];
+    xb[3] = f->omega0[2];
+    xb[4] = f->v0[0];
+    xb[5] = f->v0[1];
+    return;
+  }
+  xb[0] = 1.0;
+  xb[1] = xb[2] = xb[3] = 0.0;
+  for (int i = 0; i < 3; i++) {
+    xb[4 + i] = f->r0[i];
+    xb[7 + i] = f->omega0[i];
+    xb[10 + i] = f->v0[i];
+  }
+}
+
+/* R(e) of the normalized quaternion e (scalar first): B's rotation from C_NB0 */
+static void quat_matrix(const double *e4, double *R) {
+  double n = sqrt(e4[0] * e4[0] + e4[1] * e4[1] + e4[2] * e4[2] + e4[3] * e4[3]);
+  double a = e4[0] / n, b = e4[1] / n, c = e4[2] / n, d = e4[3] / n;
+  R[0] = 1 - 2 * (c * c + d * d); R[1] = 2 * (b * c - a * d);     R[2] = 2 * (b * d + a * c);
+  R[3] = 2 * (b * c + a * d);     R[4] = 1 - 2 * (b * b + d * d); R[5] = 2 * (c * d - a * b);
+  R[6] = 2 * (b * d - a * c);     R[7] = 2 * (c * d + a * b);     R[8] = 1 - 2 * (b * b + c * c);
+}
+
+void bd_freebase_attitude(const bd_model *m, const double *xb, double C_NB[9]) {
+  double R[9];
+  if (is_planar(m)) { /* planar: in B's basis at the start (docs/theory.md 13.3) */
+    static const double b3[3] = {0, 0, 1};
+    m3_rot(C_NB, b3, xb[0]);
+    return;
+  }
+  quat_matrix(xb, R);
+  m3_mul(C_NB, m->C_NB0, R);
+}
+
+void bd_freebase_instant(const bd_model *m, const double *xb, bd_instant *in) {
+  if (is_planar(m)) {
+    v3_set(in->w, 0, 0, xb[3]);
+    v3_set(in->vO, xb[4], xb[5], 0);
+  } else {
+    v3_copy(in->w, xb + 7);
+    v3_copy(in->vO, xb + 10);
+  }
+  v3_set(in->alpha, 0, 0, 0);
+  v3_set(in->aO, 0, 0, 0);
+  v3_set(in->g, 0, 0, 0);
+  bd_instant_anchor(m, in);
+}
+
+double bd_freebase_mass(const bd_model *m, const bd_instant *in) {
+  if (!m->smooth) return m->fb.mass;
+  return m->fb.mass - m->rho * (in->n * m->L + in->d - m->dep.start_length);
+}
+
+/* piecewise linear in t, held outside the samples */
+static void table3(int n, const double *tt, const double *v, double t, double *out) {
+  if (t <= tt[0]) { v3_copy(out, v); return; }
+  if (t >= tt[n - 1]) { v3_copy(out, v + 3 * (n - 1)); return; }
+  int i = 0;
+  while (i + 1 < n && tt[i + 1] <= t) i++;
+  double s = (t - tt[i]) / (tt[i + 1] - tt[i]);
+  for (int c = 0; c < 3; c++) out[c] = v[3 * i + c] + s * (v[3 * (i + 1) + c] - v[3 * i + c]);
+}
+
+void bd_freebase_load(const bd_model *m, double t, double F[3], double T[3]) {
+  const bd_base_free_spec *f = &m->fb;
+  if (f->nforce > 0) table3(f->nforce, f->force_t, f->force_v, t, F);
+  else v3_copy(F, f->force);
+  if (f->ntorque > 0) table3(f->ntorque, f->torque_t, f->torque_v, t, T);
+  else v3_copy(T, f->torque);
+}
+
+/* B's first moment s = M c and inertia J about O (its stowed material sits at O) */
+static void base_moments(const bd_model *m, double *s, double *J) {
+  const double M = m->fb.mass, *c = m->fb.com;
+  double cc = v3_dot(c, c);
+  for (int i = 0; i < 3; i++) {
+    s[i] = M * c[i];
+    for (int j = 0; j < 3; j++) J[3 * i + j] = m->fb.inertia[3 * i + j] + M * ((i == j ? cc : 0.0) - c[i] * c[j]);
+  }
+}
+
+static void skew(double *S, const double *v) {
+  S[0] = 0;     S[1] = -v[2]; S[2] = v[1];
+  S[3] = v[2];  S[4] = 0;     S[5] = -v[0];
+  S[6] = -v[1]; S[7] = v[0];  S[8] = 0;
+}
+
+/* P <- T^T P T, X <- T^T X with T = [[E, -r~], [0, E]]: the force and moment
+ * at the outboard point moved to a point r before it (Eqs. 13, 14) */
+static void shift6(double *P, double *X, const double *r) {
+  double T[36] = {0}, R[9], Q[36];
+  skew(R, r);
+  for (int i = 0; i < 6; i++) T[7 * i] = 1.0;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) T[6 * i + 3 + j] = -R[3 * i + j];
+  for (int i = 0; i < 6; i++) /* Q = P T */
+    for (int j = 0; j < 6; j++) {
+      double a = 0;
+      for (int k = 0; k < 6; k++) a += P[6 * i + k] * T[6 * k + j];
+      Q[6 * i + j] = a;
+    }
+  for (int i = 0; i < 6; i++) /* P = T^T Q */
+    for (int j = 0; j < 6; j++) {
+      double a = 0;
+      for (int k = 0; k < 6; k++) a += T[6 * k + i] * Q[6 * k + j];
+      P[6 * i + j] = a;
+    }
+  v3_addcross(X + 3, r, X);
+}
+
+/* P <- R P R^T, X <- R X with R = diag(C, C) */
+static void rotate6(double *P, double *X, const double *C) {
+  double Q[36];
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      int bi = i / 3 * 3, ii = i % 3;
+      double v = 0;
+      for (int k = 0; k < 3; k++) v += C[3 * ii + k] * P[6 * (bi + k) + j];
+      Q[6 * i + j] = v;
+    }
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      int bj = j / 3 * 3, jj = j % 3;
+      double v = 0;
+      for (int k = 0; k < 3; k++) v += Q[6 * i + bj + k] * C[3 * jj + k];
+      P[6 * i + j] = v;
+    }
+  double t[3];
+  v3_copy(t, X); m3_mulv(X, C, t);
+  v3_copy(t, X + 3); m3_mulv(X + 3, C, t);
+}
+
+/* C_ik of the root body (maps its basis to B's) */
+static void root_rotation(const bd_model *m, const bd_work *ws, int k, double *C) {
+  if (m->planar && !m->force_general) {
+    double c = ws->cs[2 * k], s = ws->cs[2 * k + 1];
+    C[0] = c; C[1] = -s; C[2] = 0;
+    C[3] = s; C[4] = c;  C[5] = 0;
+    C[6] = 0; C[7] = 0;  C[8] = 1;
+  } else {
+    memcpy(C, &ws->C[9 * k], 9 * sizeof(double));
+  }
+}
+
+/* Solve the symmetric positive definite system P a = b on the rows idx
+ * (n of them) by Cholesky; the other entries of a are zero.  0, or -1. */
+static int spd_solve(const double *P, const double *b, const int *idx, int n, double *a) {
+  double L[36], y[6];
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j <= i; j++) {
+      double s = P[6 * idx[i] + idx[j]];
+      for (int k = 0; k < j; k++) s -= L[6 * i + k] * L[6 * j + k];
+      if (i == j) {
+        if (!(s > 0)) return -1;
+        L[6 * i + i] = sqrt(s);
+      } else {
+        L[6 * i + j] = s / L[6 * j + j];
+      }
+    }
+  for (int i = 0; i < n; i++) {
+    double s = b[idx[i]];
+    for (int k = 0; k < i; k++) s -= L[6 * i + k] * y[k];
+    y[i] = s / L[6 * i + i];
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double s = y[i];
+    for (int k = i + 1; k < n; k++) s -= L[6 * k + i] * y[k];
+    y[i] = s / L[6 * i + i];
+  }
+  memset(a, 0, 6 * sizeof(double));
+  for (int i = 0; i < n; i++) a[idx[i]] = y[i];
+  return 0;
+}
+
+/* The outward pass (Eqs. 15-16, correction e) of the base's acceleration
+ * alone: A = (a_A, alpha_B) at A, B basis, through the stored Z_k, 1/m_kk,
+ * rotations and shifts; adds each u'_k it gives to udot.  dA: the root body's
+ * part of its acceleration, [6] at N*, N basis (for the root wrench). */
+static void outward_base(const bd_model *m, const bd_work *ws, int N, const double *A0, double *udot,
+                         double *dA) {
+  double A[6];
+  memcpy(A, A0, sizeof A);
+  const int pl = m->planar && !m->force_general;
+  for (int k = N - 1; k >= 0; k--) {
+    const double *r = &ws->rik[3 * k], *Z = &ws->Z[6 * k];
+    double Ah[6], ud;
+    if (pl) { /* (a_1, a_2, alpha_3): rotate about b3, shift by r */
+      double c = ws->cs[2 * k], s = ws->cs[2 * k + 1], x = A[0], y = A[1];
+      Ah[0] = c * x + s * y;
+      Ah[1] = -s * x + c * y;
+      Ah[2] = Ah[3] = Ah[4] = 0;
+      Ah[5] = A[5];
+      Ah[0] -= Ah[5] * r[1];
+      Ah[1] += Ah[5] * r[0];
+      const double *r2 = &m->r2[3 * k];
+      ud = -(Z[0] * Ah[0] + Z[1] * Ah[1] + Z[2] * Ah[5]) * ws->dinv[k];
+      Ah[0] += r2[1] * ud;
+      Ah[1] -= r2[0] * ud;
+      Ah[5] += ud;
+    } else {
+      const double *C = &ws->C[9 * k], *Y = &ws->Y[6 * k];
+      m3_tmulv(Ah + 3, C, A + 3);
+      m3_tmulv(Ah, C, A);
+      v3_addcross(Ah, Ah + 3, r);
+      double za = 0;
+      for (int j = 0; j < 6; j++) za += Z[j] * Ah[j];
+      ud = -za * ws->dinv[k];
+      for (int j = 0; j < 6; j++) Ah[j] += Y[j] * ud;
+    }
+    udot[k] += ud;
+    memcpy(A, Ah, sizeof A);
+    if (k == N - 1) memcpy(dA, Ah, sizeof Ah);
+  }
+}
+
+void bd_freebase_rates(const bd_model *m, const double *xb, const double *acc, double *xbdot) {
+  double C[9];
+  bd_freebase_attitude(m, xb, C);
+  if (is_planar(m)) {
+    double w = xb[3], v1 = xb[4], v2 = xb[5];
+    xbdot[0] = w;
+    xbdot[1] = C[0] * v1 + C[1] * v2;
+    xbdot[2] = C[3] * v1 + C[4] * v2;
+    xbdot[3] = acc[5];
+    xbdot[4] = acc[0] + w * v2; /* dv/dt in B: a_O - w x v */
+    xbdot[5] = acc[1] - w * v1;
+    return;
+  }
+  const double *e = xb, *w = xb + 7, *v = xb + 10;
+  /* e' = e (x) (0, w) / 2: the quaternion of a body-basis rate */
+  xbdot[0] = -0.5 * (e[1] * w[0] + e[2] * w[1] + e[3] * w[2]);
+  xbdot[1] = 0.5 * (e[0] * w[0] + e[2] * w[2] - e[3] * w[1]);
+  xbdot[2] = 0.5 * (e[0] * w[1] + e[3] * w[0] - e[1] * w[2]);
+  xbdot[3] = 0.5 * (e[0] * w[2] + e[1] * w[1] - e[2] * w[0]);
+  m3_mulv(xbdot + 4, C, v);
+  v3_copy(xbdot + 7, acc + 3);
+  double wv[3];
+  v3_cross(wv, w, v);
+  for (int i = 0; i < 3; i++) xbdot[10 + i] = acc[i] - wv[i];
+}
+
+int bd_freebase_accel(const bd_model *m, bd_work *ws, bd_instant *in, const double *q, const double *u,
+                      const double *xb, double *udot, double *xbdot, double *acc) {
+  const int N = in->N, k = N - 1, pl = is_planar(m);
+  /* the chain at zero base acceleration: P_N, X_N, and every Z_k, f_k, 1/m_kk */
+  if (bd_ordern_accel(m, ws, in, q, u, NULL, udot)) return -1;
+  double P[36], X[6], Zr[6], Cr[9];
+  if (m->planar && !m->force_general) {
+    const double *Z = &ws->Z[6 * k];
+    Zr[0] = Z[0]; Zr[1] = Z[1]; Zr[2] = Zr[3] = Zr[4] = 0; Zr[5] = Z[2];
+  } else {
+    memcpy(Zr, &ws->Z[6 * k], sizeof Zr);
+  }
+  /* Eqs. 12a-b at k = N: the root hinge articulated */
+  const double di = ws->dinv[k], fk = ws->f[k];
+  for (int i = 0; i < 6; i++) {
+    for (int j = 0; j < 6; j++) P[6 * i + j] = ws->root_P[6 * i + j] - Zr[i] * Zr[j] * di;
+    X[i] = ws->root_X[i] - Zr[i] * fk * di;
+  }
+  /* Eq. 14 through W_N: to A (the root hinge's inboard point), B basis */
+  shift6(P, X, &ws->rik[3 * k]);
+  root_rotation(m, ws, k, Cr);
+  rotate6(P, X, Cr);
+  /* from A to O, r = d e */
+  const double *e = m->anchor_dir;
+  double rOA[3] = {in->d * e[0], in->d * e[1], in->d * e[2]};
+  shift6(P, X, rOA);
+  /* the segment OA: rho d rigid in B, moving out at d' (docs/theory.md 5.4), and
+   * the recoil rho d'^2 e of the material it takes from B at O */
+  const double *w = in->w;
+  if (m->smooth) {
+    double d = in->d, i0 = m->rho * d, i1 = i0 * d / 2.0, i2 = i0 * d * d / 3.0, E[9], EE[9];
+    double we[3], a0[3], a1[3], sm[3];
+    skew(E, e);
+    m3_mul(EE, E, E);
+    v3_cross(we, w, e);
+    v3_cross(a1, w, we);
+    for (int c = 0; c < 3; c++) a0[c] = 2.0 * in->dd * we[c] + in->ddd * e[c];
+    for (int i = 0; i < 3; i++) {
+      P[7 * i] += i0;
+      for (int j = 0; j < 3; j++) {
+        P[6 * i + 3 + j] -= i1 * E[3 * i + j];
+        P[6 * (3 + i) + j] += i1 * E[3 * i + j];
+        P[6 * (3 + i) + 3 + j] -= i2 * EE[3 * i + j];
+      }
+      X[i] += i0 * a0[i] + i1 * a1[i] + m->rho * in->dd * in->dd * e[i];
+      sm[i] = i1 * a0[i] + i2 * a1[i];
+    }
+    v3_addcross(X + 3, e, sm);
+  }
+  /* B with its stowed material: mass M_R, first moment s and inertia J about O */
+  double s[3], J[9], S[9], F[3], T[3], b[6], a[6], t1[3];
+  base_moments(m, s, J);
+  skew(S, s);
+  const double MR = bd_freebase_mass(m, in);
+  for (int i = 0; i < 3; i++) {
+    P[7 * i] += MR;
+    for (int j = 0; j < 3; j++) {
+      P[6 * i + 3 + j] -= S[3 * i + j];
+      P[6 * (3 + i) + j] += S[3 * i + j];
+      P[6 * (3 + i) + 3 + j] += J[3 * i + j];
+    }
+  }
+  bd_freebase_load(m, in->t, F, T);
+  v3_addcross(T, m->fb.com, F);
+  v3_cross(t1, w, s);
+  for (int i = 0; i < 3; i++) b[i] = F[i] - X[i];
+  v3_subcross(b, w, t1);
+  m3_mulv(t1, J, w);
+  for (int i = 0; i < 3; i++) b[3 + i] = T[i] - X[3 + i];
+  v3_subcross(b + 3, w, t1);
+  static const int ALL[6] = {0, 1, 2, 3, 4, 5};
+  if (spd_solve(P, b, pl ? PLANE : ALL, pl ? 3 : 6, a)) return ws->pivot_fail = k, -1;
+  /* the outward pass from (a_A, alpha_B) */
+  double A0[6], dA[6];
+  memcpy(A0, a, sizeof A0);
+  v3_addcross(A0, a + 3, rOA);
+  outward_base(m, ws, N, A0, udot, dA);
+  /* the root wrench of the whole motion: P_N dA added, moved to the hinge, in B */
+  {
+    double Fd[3], Td[3], t2[3];
+    for (int i = 0; i < 3; i++) {
+      Fd[i] = Td[i] = 0;
+      for (int j = 0; j < 6; j++) {
+        Fd[i] += ws->root_P[6 * i + j] * dA[j];
+        Td[i] += ws->root_P[6 * (3 + i) + j] * dA[j];
+      }
+    }
+    v3_subcross(Td, &m->r2[3 * k], Fd);
+    m3_mulv(t2, Cr, Fd);
+    for (int i = 0; i < 3; i++) ws->root_force[i] += t2[i];
+    m3_mulv(t2, Cr, Td);
+    for (int i = 0; i < 3; i++) ws->root_moment[i] += t2[i];
+  }
+  v3_copy(in->aO, a);
+  v3_copy(in->alpha, a + 3);
+  bd_instant_anchor(m, in);
+  if (acc) memcpy(acc, a, sizeof a);
+  if (xbdot) bd_freebase_rates(m, xb, a, xbdot);
+  return 0;
+}
+
+void bd_freebase_momentum(const bd_model *m, const bd_instant *in, const double *q, const double *u,
+                          const double *xb, double *work, double p[3], double H[3], double rG[3],
+                          double *mass) {
+  const int N = in->N;
+  double *pos = work, *vel = work + 3 * N, *om = work + 6 * N, *CB = work + 9 * N;
+  bd_chain_velocities(m, in, q, u, pos, vel, om, CB);
+  const double *w = in->w, *vO = in->vO, *e = m->anchor_dir;
+  double s[3], J[9], pB[3], S[3], HO[3], t[3], t2[3];
+  base_moments(m, s, J);
+  double MT = bd_freebase_mass(m, in);
+  /* B: p = M_R v_O + w x s, H_O = s x v_O + J w */
+  v3_cross(pB, w, s);
+  for (int c = 0; c < 3; c++) { pB[c] += MT * vO[c]; S[c] = s[c]; }
+  v3_cross(HO, s, vO);
+  m3_mulv(t, J, w);
+  for (int c = 0; c < 3; c++) HO[c] += t[c];
+  if (m->smooth) { /* OA: rho d from O along e, moving out at d' */
+    double d = in->d, i0 = m->rho * d, i1 = i0 * d / 2.0, i2 = i0 * d * d / 3.0, we[3];
+    v3_cross(we, w, e);
+    for (int c = 0; c < 3; c++) {
+      pB[c] += i0 * (vO[c] + in->dd * e[c]) + i1 * we[c];
+      S[c] += i1 * e[c];
+    }
+    MT += i0;
+    v3_cross(t, e, vO);
+    v3_cross(t2, e, we);
+    for (int c = 0; c < 3; c++) HO[c] += i1 * t[c] + i2 * t2[c];
+  }
+  for (int k = 0; k < N; k++) { /* the chain's bodies */
+    const double mk = m->mass[k], *pk = &pos[3 * k], *C = &CB[9 * k], *I = &m->inertia[9 * k];
+    double v[3], wa[3], IC[9], Jk[9];
+    v3_cross(v, w, pk);
+    for (int c = 0; c < 3; c++) {
+      v[c] += vO[c] + vel[3 * k + c];
+      wa[c] = w[c] + om[3 * k + c];
+      pB[c] += mk * v[c];
+      S[c] += mk * pk[c];
+    }
+    MT += mk;
+    for (int i = 0; i < 3; i++) /* J_k = C I C^T */
+      for (int j = 0; j < 3; j++) IC[3 * i + j] = I[3 * i] * C[3 * j] + I[3 * i + 1] * C[3 * j + 1] + I[3 * i + 2] * C[3 * j + 2];
+    m3_mul(Jk, C, IC);
+    v3_cross(t, pk, v);
+    m3_mulv(t2, Jk, wa);
+    for (int c = 0; c < 3; c++) HO[c] += mk * t[c] + t2[c];
+  }
+  double g[3], HG[3], C[9];
+  for (int c = 0; c < 3; c++) g[c] = S[c] / MT;
+  v3_copy(HG, HO);
+  v3_subcross(HG, g, pB); /* H_G = H_O - r_OG x p */
+  bd_freebase_attitude(m, xb, C);
+  m3_mulv(p, C, pB);
+  m3_mulv(H, C, HG);
+  m3_mulv(rG, C, g);
+  const double *rO = is_planar(m) ? NULL : xb + 4;
+  if (rO) for (int c = 0; c < 3; c++) rG[c] += rO[c];
+  else { rG[0] += xb[1]; rG[1] += xb[2]; }
+  if (mass) *mass = MT;
+}
