@@ -595,6 +595,19 @@ void bd_freebase_rates(const bd_model *m, const double *xb, const double *acc, d
 void bd_freebase_momentum(const bd_model *m, const bd_instant *in, const double *q, const double *u,
                           const double *xb, double *work, double p[3], double H[3], double rG[3],
                           double *mass);
+/* The free base's columns of an observation at (in, y): attitude, rates,
+ * position, spin, nutation, the system's momenta and mass centre, B's energy.
+ * xb the base state, work [18 N] scratch. */
+/* At a link event or the stop of the deployment (docs/theory.md 13.6): the
+ * deployer's impulse on the beam reacts on B; change B's velocities in xb
+ * so that the system's p and H (N basis, bd_freebase_momentum) are p0, H0
+ * again at (in, q, u).  dv, dw (may be NULL): the size of the change of
+ * v_O and w_B.  0, or -1 (a singular system). */
+int bd_freebase_conserve(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *xb,
+                         double *work, const double p0[3], const double H0[3], double *dv, double *dw);
+struct bd_obs;
+void bd_freebase_observe(const bd_model *m, const bd_instant *in, const double *y, const double *xb, double *work,
+                         struct bd_obs *ob);
 /* Dense reference with the base's coordinates (dense.c): the (N + 6) system
  * in (u', a_O, alpha_B) (planar: the 3 in-plane base rows), in (as from
  * bd_freebase_instant) with alpha_B = a_O = 0.  udot [N], acc [6]. */
@@ -672,6 +685,15 @@ typedef struct bd_obs {
   double dissipated;                 /* integral of dissipation from the start */
   double energy_jumps;               /* sum of the energy jumps at events so far */
   double energy_residual;            /* E - E(t0) - work_in + dissipated - energy_jumps */
+  /* a free base (bd_freebase_observe; filled by the run driver): */
+  double base_att[4];                /* planar: [theta] (rad); spatial: B's quaternion in N (normalized) */
+  double base_w[3], base_pos[3];     /* w_B (B basis, rad/s), O in N (m) */
+  double spin_rpm;                   /* w_B . b3 in rpm */
+  double nutation;                   /* angle between b3 and the angular momentum H, rad (0 when H = 0) */
+  double momentum[3], angmom[3];     /* the system's p (N s) and H about its mass centre (N m s), N basis */
+  double com[3];                     /* the system's mass centre in N, m */
+  double base_energy;                /* kinetic energy of B (with its stowed material) and OA, J */
+  double p_scale, h_scale;           /* |p| and |H| of B alone (the conservation tests' scale) */
 } bd_obs;
 
 /* The wrench the base applies at the exit O on the beam outside it, from the
@@ -789,6 +811,12 @@ typedef struct bd_run_result {
   /* control (docs/theory.md 12): the largest thrust and |l''| (over every step, refined),
    * the thrust's total impulse, the shortest and longest length at the rows */
   double max_thrust, t_max_thrust, max_ldd, t_max_ldd, impulse, min_length, max_length;
+  /* a free base: spin at the first and last rows (rpm), the attitude at the last (planar: rad;
+   * spatial: the rotation angle from C_NB0), the largest drift of the system's H and p from
+   * their first rows over the run, relative to max(|H0|, the largest |H| of B alone) (p alike) */
+  double fb_rpm0, fb_rpm1, fb_angle1, fb_hdrift, fb_pdrift;
+  double fb_H0[3], fb_p0[3], fb_hscale, fb_pscale;
+  double fb_event_dv, fb_event_dw; /* the largest change of v_O (m/s) and w_B (rad/s) an event's impulse made */
   double t_begin;         /* the whole run's start: m->t_run, or the first segment's (a continued run) */
   int segments;           /* 1, or the segments of a continued run (boomdyn continue) */
 } bd_run_result;

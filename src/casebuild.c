@@ -285,6 +285,64 @@ int bd_h_translation(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f
 }
 
 /* base.anchor: d does not apply with a deployment (it follows from start_length). */
+/* base: the keys of a free base only with base.dynamics: free, mass and
+ * inertia required there, no prescribed motion with it (docs/case-format.md) */
+int bd_h_base(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  static const char *const fbkeys[] = {"mass", "inertia", "com", "force", "torque", "initial"};
+  seen sn;
+  char pk[PATHMAX];
+  UNUSED(f);
+  if (bd_map_collect(c, v, p, &bd_base_tab, 1u, NULL, &sn) || bd_map_apply(c, p, &bd_base_tab, b, &sn)) return 2;
+  const int fr = c->s->free_base.on;
+  for (size_t i = 0; i < sizeof fbkeys / sizeof fbkeys[0]; i++) {
+    yaml_node_t *k = bd_seen_key(&sn, &bd_base_tab, fbkeys[i]);
+    bd_path_key(pk, p, fbkeys[i]);
+    if (k && !fr) return fail(c, k, pk, "key '%s' applies with base.dynamics: free", pk);
+    if (fr && i < 2 && !k) return fail(c, v, pk, "missing required key (required with dynamics: free)");
+  }
+  static const char *const motion[] = {"rotation", "translation"};
+  for (int i = 0; fr && i < 2; i++) {
+    yaml_node_t *k = bd_seen_key(&sn, &bd_base_tab, motion[i]);
+    bd_path_key(pk, p, motion[i]);
+    if (k) return fail(c, k, pk, "key '%s' does not apply with dynamics: free (B moves as the loads on it make it; "
+                                 "give base.initial.omega)", pk);
+  }
+  return 0;
+}
+
+/* base.force, base.torque: a vector (constant), or {times, values} (one
+ * vector per time, piecewise linear, held outside) */
+static int fb_load(cx *c, yaml_node_t *v, const char *p, const fld *f, double *vec, int *n, double **tt, double **vv) {
+  char g[96], pk[PATHMAX], pi[PATHMAX];
+  if (!is_map(v)) return bd_get_vecn(c, v, p, 3, CN_ANY, &f->lim, vec);
+  seen sn;
+  if (bd_map_collect(c, v, p, &bd_fbtable_tab, 1u, NULL, &sn)) return 2;
+  static const range tlim = {0, 1e9, "s"};
+  bd_path_key(pk, p, "times");
+  if (bd_get_times(c, bd_seen_val(&sn, &bd_fbtable_tab, "times"), pk, 0, &tlim, tt, n)) return 2;
+  yaml_node_t *vs = bd_seen_val(&sn, &bd_fbtable_tab, "values");
+  bd_path_key(pk, p, "values");
+  if (!is_seq(vs) || seqlen(vs) != (size_t)*n)
+    return fail(c, vs, pk, "expected a list of %d vectors (one per time), got %s", *n, bd_got(vs, g, sizeof g));
+  *vv = calloc(3 * (size_t)*n, sizeof **vv);
+  if (!*vv) return bd_fail_mark(c, NULL, NULL, "out of memory");
+  for (size_t i = 0; i < seqlen(vs); i++) {
+    bd_path_idx(pi, pk, i);
+    if (bd_get_vecn(c, seqitem(c, vs, i), pi, 3, CN_ANY, &f->lim, *vv + 3 * i)) return 2;
+  }
+  return 0;
+}
+
+int bd_h_fb_force(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_base_free_spec *fb = AT(b, f);
+  return fb_load(c, v, p, f, fb->force, &fb->nforce, &fb->force_t, &fb->force_v);
+}
+
+int bd_h_fb_torque(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_base_free_spec *fb = AT(b, f);
+  return fb_load(c, v, p, f, fb->torque, &fb->ntorque, &fb->torque_t, &fb->torque_v);
+}
+
 int bd_h_anchor(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   seen sn;
   UNUSED(f);

@@ -181,13 +181,35 @@ static const fld anchor_keys[] = {
 };
 const keytab bd_anchor_tab = {KEYS(anchor_keys)};
 
+/* a free base (base.dynamics: free): its loads are a vector or a table */
+static const fld fbtable_keys[] = {
+    {.key = "times", .req = ALWAYS},
+    {.key = "values", .req = ALWAYS},
+};
+const keytab bd_fbtable_tab = {KEYS(fbtable_keys)};
+
+static const fld fbinit_keys[] = {
+    {SPEC("omega", bd_h_vec3, free_base.omega0), RANGE(0, 1e3, "rad/s")},
+    {SPEC("velocity", bd_h_vec3, free_base.v0), RANGE(0, 1e4, "m/s")},
+    {SPEC("position", bd_h_vec3, free_base.r0), RANGE(0, 1e7, "m")},
+};
+static const keytab fbinit_tab = {KEYS(fbinit_keys)};
+
+static const char *const dynamics_names[] = {"prescribed", "free"};
 static const fld base_keys[] = {
+    {SPEC("dynamics", bd_h_enum, free_base.on), ENUM(dynamics_names)}, /* first: bd_h_base checks the others by it */
     {.key = "rotation", .fn = bd_h_rotation},
     {.key = "translation", .fn = bd_h_translation},
     {.key = "anchor", .fn = bd_h_anchor},
     {SPEC("attitude", bd_h_rot3, C_NB0)},
+    {SPEC("mass", bd_h_num, free_base.mass), .cons = CN_POS, RANGE(1e-9, 1e12, "kg")},
+    {SPEC("inertia", bd_h_inertia, free_base.inertia), RANGE(0, 1e15, "kg m^2")},
+    {SPEC("com", bd_h_vec3, free_base.com), RANGE(0, 1e4, "m")},
+    {SPEC("force", bd_h_fb_force, free_base), RANGE(0, 1e9, "N")},
+    {SPEC("torque", bd_h_fb_torque, free_base), RANGE(0, 1e9, "N m")},
+    {.key = "initial", .fn = bd_h_map, .sub = &fbinit_tab},
 };
-static const keytab base_tab = {KEYS(base_keys)};
+const keytab bd_base_tab = {KEYS(base_keys)};
 
 /* deployment */
 #define DL_EQ (V(DL_EQ20) | V(DL_EQ21))
@@ -294,7 +316,7 @@ static const fld top_keys[] = {
     {SPEC("name", bd_h_name, name)},
     {.key = "chain", .fn = bd_h_map, .sub = &chain_tab},
     {SPEC("beam", bd_h_beam, beam)},
-    {.key = "base", .fn = bd_h_map, .sub = &base_tab},
+    {.key = "base", .fn = bd_h_base},
     {SPEC("gravity", bd_h_vec3, gravity), RANGE(0, 1e4, "m/s^2")},
     {SPEC("deployment", bd_h_deployment, deploy)}, /* after beam: needs L */
     {SPEC("control", bd_h_control, control)},      /* after deployment: its law */

@@ -29,17 +29,42 @@ static void birth(sim *s, double t, int nb, int Nb) {
   }
 }
 
+/* A free base (docs/theory.md 13.6): the system's momenta before an event
+ * (the state s->y, s->xb on the given side of t), and after it B's
+ * velocities that give them back: the deployer's impulse reacts on B. */
+void bd_sim_momentum_keep(sim *s, double t, int side) {
+  if (!s->m->nbase) return;
+  bd_instant in;
+  double rG[3];
+  kin_instant(s, t, s->n, s->lx, side, &in);
+  bd_freebase_momentum(s->m, &in, s->y, s->y + s->N, s->xb, s->fbwork, s->fbp, s->fbH, rG, NULL);
+}
+
+void bd_sim_momentum_restore(sim *s, double t, int side) {
+  if (!s->m->nbase) return;
+  bd_instant in;
+  double dv = 0, dw = 0;
+  kin_instant(s, t, s->n, s->lx, side, &in);
+  if (bd_freebase_conserve(s->m, &in, s->y, s->y + s->N, s->xb, s->fbwork, s->fbp, s->fbH, &dv, &dw) == 0) {
+    s->fb_dv = fmax(s->fb_dv, dv);
+    s->fb_dw = fmax(s->fb_dw, dw);
+  }
+  put_lx(s);
+}
+
 /* Extrusion at t: a link comes out (n -> n + 1, new root link at q = u = 0). */
 void bd_sim_extrude(sim *s, bd_output *out, double t) {
   int nb = s->n, Nb = s->N;
   double l = cur_length(s, t), E0 = 0, E1 = 0;
   int ok = !bd_sim_energy(s, t, +1, &E0);
+  bd_sim_momentum_keep(s, t, +1);
   s->n++;
   s->N = s->n * s->m->dpj;
   bd_extrude_state(Nb, s->y, s->N, s->ynew);
   if (s->m->smooth) birth(s, t, nb, Nb);
   memcpy(s->y, s->ynew, 2 * (size_t)s->N * sizeof(double));
   put_lx(s);
+  bd_sim_momentum_restore(s, t, +1);
   ok = ok && !bd_sim_energy(s, t, +1, &E1);
   s->J += ok ? E1 - E0 : 0.0;
   s->st.extrusions++;
@@ -65,6 +90,7 @@ int bd_sim_retract(sim *s, bd_output *out, bd_run_result *res, double t) {
   double rp, rv;
   char msg[256];
   int eok = !bd_sim_energy(s, t, +1, &E0);
+  bd_sim_momentum_keep(s, t, +1);
   if (bd_remap_retract(m, s->rm, &in_old, &in_new, s->y, s->ynew, &rp, &rv, msg, sizeof msg)) {
     snprintf(res->reason, sizeof res->reason, "t = %.9g s, length %.6g m, retraction n = %d -> %d: %s", t, l, nb,
              nb - 1, msg);
@@ -75,6 +101,7 @@ int bd_sim_retract(sim *s, bd_output *out, bd_run_result *res, double t) {
   s->N = s->n * m->dpj;
   memcpy(s->y, s->ynew, 2 * (size_t)s->N * sizeof(double));
   put_lx(s);
+  bd_sim_momentum_restore(s, t, +1);
   eok = eok && !bd_sim_energy(s, t, +1, &E1);
   s->J += eok ? E1 - E0 : 0.0;
   s->st.retractions++;

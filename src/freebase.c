@@ -475,3 +475,109 @@ void bd_freebase_momentum(const bd_model *m, const bd_instant *in, const double 
   else { rG[0] += xb[1]; rG[1] += xb[2]; }
   if (mass) *mass = MT;
 }
+
+void bd_freebase_observe(const bd_model *m, const bd_instant *in, const double *y, const double *xb, double *work,
+                         struct bd_obs *ob) {
+  const int N = in->N;
+  double mass, C[9], s[3], J[9], t[3], b3[3];
+  bd_freebase_momentum(m, in, y, y + N, xb, work, ob->momentum, ob->angmom, ob->com, &mass);
+  bd_freebase_attitude(m, xb, C);
+  v3_copy(ob->base_w, in->w);
+  memset(ob->base_att, 0, sizeof ob->base_att);
+  memset(ob->base_pos, 0, sizeof ob->base_pos);
+  if (is_planar(m)) {
+    ob->base_att[0] = xb[0];
+    ob->base_pos[0] = xb[1];
+    ob->base_pos[1] = xb[2];
+  } else {
+    double n = sqrt(xb[0] * xb[0] + xb[1] * xb[1] + xb[2] * xb[2] + xb[3] * xb[3]);
+    for (int i = 0; i < 4; i++) ob->base_att[i] = xb[i] / n;
+    v3_copy(ob->base_pos, xb + 4);
+  }
+  ob->spin_rpm = in->w[2] * 60.0 / (2.0 * M_PI);
+  b3[0] = C[2]; b3[1] = C[5]; b3[2] = C[8];
+  double hn = v3_norm(ob->angmom);
+  ob->nutation = hn > 0 ? acos(fmax(-1.0, fmin(1.0, v3_dot(b3, ob->angmom) / hn))) : 0.0;
+  /* B alone: p = M_R v_O + w x s, H_O = s x v_O + J w, T = (M_R v_O^2 + 2 v_O . (w x s) + w . J w) / 2 */
+  base_moments(m, s, J);
+  const double *w = in->w, *vO = in->vO, MR = bd_freebase_mass(m, in);
+  double pb[3], Jw[3], hb[3];
+  v3_cross(pb, w, s);
+  for (int c = 0; c < 3; c++) pb[c] += MR * vO[c];
+  m3_mulv(Jw, J, w);
+  v3_cross(hb, s, vO);
+  for (int c = 0; c < 3; c++) hb[c] += Jw[c];
+  v3_cross(t, w, s);
+  double T = 0.5 * (MR * v3_dot(vO, vO) + 2.0 * v3_dot(vO, t) + v3_dot(w, Jw));
+  if (m->smooth) { /* OA: (rho/2) int_0^d |v_O + d' e + x w x e|^2 dx */
+    const double *e = m->anchor_dir;
+    double d = in->d, v0[3], we[3];
+    v3_cross(we, w, e);
+    for (int c = 0; c < 3; c++) v0[c] = vO[c] + in->dd * e[c];
+    T += 0.5 * m->rho * (d * v3_dot(v0, v0) + d * d * v3_dot(v0, we) + d * d * d / 3.0 * v3_dot(we, we));
+  }
+  ob->base_energy = T;
+  ob->p_scale = v3_norm(pb);
+  ob->h_scale = v3_norm(hb);
+}
+
+/* the base's velocity components in xb: planar (v1, v2, w3), spatial (v, w) */
+static int vel_index(const bd_model *m, int j) {
+  static const int pl[3] = {4, 5, 3}, sp[6] = {10, 11, 12, 7, 8, 9};
+  return is_planar(m) ? pl[j] : sp[j];
+}
+
+/* [p; H] as a vector of the base's own momentum rows (planar: p1, p2, H3) */
+static void momentum_rows(const bd_model *m, const bd_instant *in0, const double *q, const double *u,
+                          const double *xb, double *work, double *f) {
+  bd_instant in = *in0;
+  double p[3], H[3], rG[3];
+  bd_freebase_instant(m, xb, &in);
+  bd_freebase_momentum(m, &in, q, u, xb, work, p, H, rG, NULL);
+  if (is_planar(m)) { f[0] = p[0]; f[1] = p[1]; f[2] = H[2]; return; }
+  for (int c = 0; c < 3; c++) { f[c] = p[c]; f[3 + c] = H[c]; }
+}
+
+int bd_freebase_conserve(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *xb,
+                         double *work, const double p0[3], const double H0[3], double *dv, double *dw) {
+  const int n = is_planar(m) ? 3 : 6;
+  double f0[6], A[36], b[6], x[6], y[13], fj[6];
+  momentum_rows(m, in, q, u, xb, work, f0);
+  for (int j = 0; j < n; j++) { /* the rows are affine in the base's velocities: their columns exactly */
+    memcpy(y, xb, (size_t)m->nbase * sizeof(double));
+    y[vel_index(m, j)] += 1.0;
+    momentum_rows(m, in, q, u, y, work, fj);
+    for (int i = 0; i < n; i++) A[n * i + j] = fj[i] - f0[i];
+  }
+  if (n == 3) { b[0] = p0[0] - f0[0]; b[1] = p0[1] - f0[1]; b[2] = H0[2] - f0[2]; }
+  else for (int c = 0; c < 3; c++) { b[c] = p0[c] - f0[c]; b[3 + c] = H0[c] - f0[3 + c]; }
+  /* Gaussian elimination with partial pivoting */
+  for (int k = 0; k < n; k++) {
+    int piv = k;
+    for (int i = k + 1; i < n; i++) if (fabs(A[n * i + k]) > fabs(A[n * piv + k])) piv = i;
+    if (!(fabs(A[n * piv + k]) > 0)) return -1;
+    if (piv != k) {
+      for (int j = 0; j < n; j++) { double t = A[n * k + j]; A[n * k + j] = A[n * piv + j]; A[n * piv + j] = t; }
+      double t = b[k]; b[k] = b[piv]; b[piv] = t;
+    }
+    for (int i = k + 1; i < n; i++) {
+      double l = A[n * i + k] / A[n * k + k];
+      for (int j = k; j < n; j++) A[n * i + j] -= l * A[n * k + j];
+      b[i] -= l * b[k];
+    }
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double t = b[i];
+    for (int j = i + 1; j < n; j++) t -= A[n * i + j] * x[j];
+    x[i] = t / A[n * i + i];
+  }
+  double sv = 0, sw = 0;
+  for (int j = 0; j < n; j++) {
+    xb[vel_index(m, j)] += x[j];
+    if (n == 3 ? j < 2 : j < 3) sv += x[j] * x[j];
+    else sw += x[j] * x[j];
+  }
+  if (dv) *dv = sqrt(sv);
+  if (dw) *dw = sqrt(sw);
+  return 0;
+}

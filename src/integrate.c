@@ -66,6 +66,8 @@ static int run_alloc(sim *s, bd_run_result *res) {
   s->arm = calloc((size_t)nmax, sizeof(double));
   s->tmp = calloc((size_t)nmax, sizeof(double));
   s->tmp2 = calloc((size_t)nmax, sizeof(double));
+  s->fbu = calloc((size_t)nmax, sizeof(double));
+  s->fbwork = m->nbase ? calloc(18 * (size_t)nmax, sizeof(double)) : NULL;
   s->yworst = calloc(n2, sizeof(double));
   s->obr = bd_observer_alloc(nmax);
   int ring_ok = 1;
@@ -101,12 +103,16 @@ static int run_alloc(sim *s, bd_run_result *res) {
     }
   }
   if (!s->ws || !s->wp || !s->ob || (m->dpj && !s->rm) || (o->method_dense && !s->dw) || !s->y || !s->ynew ||
-      !s->arm || !s->tmp || !s->tmp2 || !s->yworst || !s->obr || !ring_ok) {
+      !s->arm || !s->tmp || !s->tmp2 || !s->fbu || (m->nbase && !s->fbwork) || !s->yworst || !s->obr || !ring_ok) {
     snprintf(res->reason, sizeof res->reason, "out of memory");
     return -1;
   }
   if (o->method_modal && !(s->modal = bd_modal_alloc(m, err, sizeof err))) { /* --method modal */
     snprintf(res->reason, sizeof res->reason, "%s", err);
+    return -1;
+  }
+  if (o->method_modal && m->nbase) {
+    snprintf(res->reason, sizeof res->reason, "--method modal: the modal model has no free base; use --method ordern");
     return -1;
   }
   if (o->method_modal && m->controlled) {
@@ -127,7 +133,7 @@ static void run_free(sim *s, runloop *lp) {
   bd_control_free(s->ctl);
   bd_remap_free(s->rm);
   bd_dense_free(s->dw);
-  free(s->y); free(s->ynew); free(s->arm); free(s->tmp); free(s->tmp2); free(s->yworst);
+  free(s->y); free(s->ynew); free(s->arm); free(s->tmp); free(s->tmp2); free(s->fbu); free(s->fbwork); free(s->yworst);
   bd_observer_free(s->obr);
   for (int i = 0; i < 3; i++) { free(s->ry[i]); free(s->ryd[i]); }
   free(s->lf.y); free(s->lf.cs);
@@ -169,6 +175,7 @@ static int run_start(sim *s, runloop *lp, bd_output *out, bd_run_result *res) {
   for (int k = 0; k < s->N; k++) { s->y[k] = m->q0[k]; s->y[s->N + k] = m->u0[k]; }
   s->lx[0] = m->dep.start_length; /* a feedback deployment: the state's l, l' */
   s->lx[1] = m->dep.start_rate;
+  if (m->nbase) bd_freebase_initial(m, s->xb);
   put_lx(s);
   if (s->modal) { /* the modal model: undeformed, at rest */
     s->N = bd_modal_nz(s->modal);
@@ -250,6 +257,7 @@ static int advance(sim *s, runloop *lp, bd_output *out, bd_run_result *res, doub
     row_done(lp);
   }
   memcpy(s->y, N_VGetArrayPointer(s->yv), (size_t)ny_of(s) * sizeof(double));
+  get_xb(s);
   lp->t = tret;
   return flag;
 }
@@ -334,7 +342,12 @@ static int event(sim *s, runloop *lp, bd_output *out, bd_run_result *res, int fl
       double ldl, ldr, El, Er;
       bd_deploy_state(m, t, -1, NULL, &ldl, NULL);
       bd_deploy_state(m, t, +1, NULL, &ldr, NULL);
-      if (ldl != ldr && !bd_sim_energy(s, t, -1, &El) && !bd_sim_energy(s, t, +1, &Er)) {
+      int eok = ldl != ldr && !bd_sim_energy(s, t, -1, &El);
+      if (ldl != ldr) { /* a free base takes the stop's impulse (docs/theory.md 13.6) */
+        bd_sim_momentum_keep(s, t, -1);
+        bd_sim_momentum_restore(s, t, +1);
+      }
+      if (eok && !bd_sim_energy(s, t, +1, &Er)) {
         double l;
         bd_deploy_length(m, t, &l, NULL, NULL);
         s->J += Er - El;

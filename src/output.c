@@ -281,6 +281,26 @@ void bd_output_row(bd_output *o, const bd_model *m, const bd_obs *ob) {
     fnum(f, ob->thrust_norm);
     fnum(f, ob->impulse);
   }
+  if (m->nbase == 6) { /* a free base, planar (units.c: hist_fb_planar) */
+    fnum(f, ob->base_att[0]);
+    fnum(f, ob->base_w[2]);
+    fnum(f, ob->spin_rpm);
+    for (int c = 0; c < 2; c++) fnum(f, ob->base_pos[c]);
+    for (int c = 0; c < 2; c++) fnum(f, ob->com[c]);
+    for (int c = 0; c < 2; c++) fnum(f, ob->momentum[c]);
+    fnum(f, ob->angmom[2]);
+    fnum(f, ob->base_energy);
+  } else if (m->nbase) { /* spatial (hist_fb_spatial) */
+    for (int c = 0; c < 4; c++) fnum(f, ob->base_att[c]);
+    for (int c = 0; c < 3; c++) fnum(f, ob->base_w[c]);
+    fnum(f, ob->spin_rpm);
+    fnum(f, ob->nutation);
+    for (int c = 0; c < 3; c++) fnum(f, ob->base_pos[c]);
+    for (int c = 0; c < 3; c++) fnum(f, ob->com[c]);
+    for (int c = 0; c < 3; c++) fnum(f, ob->momentum[c]);
+    for (int c = 0; c < 3; c++) fnum(f, ob->angmom[c]);
+    fnum(f, ob->base_energy);
+  }
   fputc('\n', f);
   note(o, BD_OUT_HIST, f);
 }
@@ -471,6 +491,13 @@ static void summary_body(FILE *s, const bd_model *m, const bd_run_result *r, con
   jnum(s, "jacobi_drift_rel", r->jacobi_drift, 1);
   jnum(s, "max_remap_residual_pos", r->max_remap_pos, 1);
   jnum(s, "max_remap_residual_vel", r->max_remap_vel, 1);
+  if (m->nbase) /* a free base (docs/theory.md 13.5) */
+    fprintf(s, "  \"free_base\": {\"spin_rpm_initial\": %.12g, \"spin_rpm_final\": %.12g, \"angle_final\": %.12g, "
+               "\"angmom_initial\": [%.12g, %.12g, %.12g], \"angmom_drift_rel\": %.6g, "
+               "\"momentum_initial\": [%.12g, %.12g, %.12g], \"momentum_drift_rel\": %.6g, "
+               "\"event_max_dv\": %.6g, \"event_max_dw\": %.6g},\n",
+            r->fb_rpm0, r->fb_rpm1, r->fb_angle1, r->fb_H0[0], r->fb_H0[1], r->fb_H0[2], r->fb_hdrift, r->fb_p0[0],
+            r->fb_p0[1], r->fb_p0[2], r->fb_pdrift, r->fb_event_dv, r->fb_event_dw);
   if (m->controlled) { /* the control inputs (docs/theory.md 12) */
     static const char *lawn[] = {"none", "rate", "tension"};
     fprintf(s, "  \"control\": {\"deployment\": \"%s\", \"thruster\": %s, \"plugin\": ",

@@ -20,7 +20,8 @@ static int observe_loads(sim *s, double t, const double *y, bd_obs *ob) {
   if (s->modal) return bd_sim_modal_observe(s, t, y, ob);
   bd_instant in;
   if (!s->m->controlled) {
-    instant(s, t, &in);
+    if (s->m->nbase) { if (bd_sim_instant(s, t, y, side_at(s, t), &in, NULL, NULL)) return -1; } /* a free base */
+    else instant(s, t, &in);
     return bd_observe_loads(s->m, s->ws, s->ob, &in, y, ob);
   }
   bd_control_out co;

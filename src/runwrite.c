@@ -3,6 +3,33 @@
  * checkpoint, the progress line. */
 #include "sim.h"
 
+/* A free base's columns of the row (docs/theory.md 13.5) and the run's
+ * momentum drifts: from the first row, relative to max(|H0|, |H of B|). */
+static void free_base_row(sim *s, bd_run_result *r, const bd_instant *in, const double *y, bd_obs *ob) {
+  bd_freebase_observe(s->m, in, y, y + xb_off(s), s->fbwork, ob);
+  if (s->nrows == 0 && !s->o->prior) {
+    memcpy(r->fb_H0, ob->angmom, sizeof r->fb_H0);
+    memcpy(r->fb_p0, ob->momentum, sizeof r->fb_p0);
+    r->fb_rpm0 = ob->spin_rpm;
+    r->fb_hscale = v3_norm(ob->angmom);
+    r->fb_pscale = v3_norm(ob->momentum);
+    r->fb_hdrift = r->fb_pdrift = 0;
+  }
+  r->fb_hscale = fmax(r->fb_hscale, ob->h_scale);
+  r->fb_pscale = fmax(r->fb_pscale, ob->p_scale);
+  double dh = 0, dp = 0;
+  for (int c = 0; c < 3; c++) {
+    dh = fmax(dh, fabs(ob->angmom[c] - r->fb_H0[c]));
+    dp = fmax(dp, fabs(ob->momentum[c] - r->fb_p0[c]));
+  }
+  if (r->fb_hscale > 0) r->fb_hdrift = fmax(r->fb_hdrift, dh / r->fb_hscale);
+  if (r->fb_pscale > 0) r->fb_pdrift = fmax(r->fb_pdrift, dp / r->fb_pscale);
+  r->fb_rpm1 = ob->spin_rpm;
+  r->fb_event_dv = s->fb_dv;
+  r->fb_event_dw = s->fb_dw;
+  r->fb_angle1 = s->m->nbase == 6 ? ob->base_att[0] : 2.0 * acos(fmin(1.0, fabs(ob->base_att[0])));
+}
+
 /* An output row at t: the state given, or interpolated in the current step. */
 int bd_sim_output_row(sim *s, bd_output *out, bd_run_result *r, double t, const double *y_or_null) {
   const double *y = y_or_null;
@@ -30,6 +57,7 @@ int bd_sim_output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
     if (!(ob.length <= r->max_length)) r->max_length = ob.length;
   }
   if (s->modal) ob.work_in = ob.dissipated = ob.energy_jumps = NAN; /* the modal model: no energy balance */
+  if (s->m->nbase) free_base_row(s, r, &in, y, &ob);
   if (!s->nrows++ && !s->o->prior) s->E0 = r->E0 = ob.total; /* the balance counts from the first row */
   bd_sim_invariants(s, &ob);
   int skip = s->skip_row; /* a continued run's first row: the earlier run's last, on disk */

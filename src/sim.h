@@ -44,8 +44,9 @@ enum { PK_TIP, PK_MOMENT, PK_AXIAL, PK_BFORCE, PK_BMOMENT, PK_THRUST, PK_LDD, PK
 
 /* The solver's vector: q, u (N each), W_in and D since the build, then with
  * control the thrust's impulse since the build, then for a
- * feedback deployment l and l'.  NX_MAX: the most components after q, u. */
-#define NX_MAX 5
+ * feedback deployment l and l', then a free base's state (m->nbase,
+ * bd_freebase_initial).  NX_MAX: the most components after q, u. */
+#define NX_MAX 18
 #define X_IMP 2 /* offsets after 2N */
 #define X_LEN 3
 
@@ -72,6 +73,11 @@ typedef struct sim {
   bd_modal *modal;       /* modal hook: --method modal, its own rhs and observations; NULL otherwise */
   bd_control *ctl;       /* control (docs/theory.md 12): NULL when the model has none */
   double lx[2];          /* feedback: l, l' at the last step end (or event) */
+  double xb[13];         /* free base: its state at the last step end (or event), carried through events */
+  double *fbu;           /* free base: [nmax] accelerations scratch */
+  double *fbwork;        /* free base: [18 nmax] the momenta's kinematics scratch */
+  double fbp[3], fbH[3];  /* free base: the system's momenta before an event */
+  double fb_dv, fb_dw;    /* free base: the largest change of B's velocities at an event */
   int ctlfail;           /* the controller failed (at ctlfail_t): ctlerr says why */
   double ctlfail_t;
   char ctlerr[600];
@@ -130,13 +136,20 @@ static inline double now(void) {
 /* components after q, u in the solver's vector: the integrals outside the
  * error test (W_in, D, the impulse), then l, l'; and the vector's length */
 static inline int nquad_of(const sim *s) { return 2 + (s->m->controlled ? 1 : 0); }
-static inline int nx_of(const sim *s) { return nquad_of(s) + (s->m->feedback ? 2 : 0); }
+static inline int nx_of(const sim *s) { return nquad_of(s) + (s->m->feedback ? 2 : 0) + s->m->nbase; }
+/* where a free base's state starts in the solver's vector */
+static inline int xb_off(const sim *s) { return 2 * s->N + nquad_of(s) + (s->m->feedback ? 2 : 0); }
 static inline int ny_of(const sim *s) { return 2 * s->N + nx_of(s); }
 /* l, l' in a state of the solver's layout (feedback), else NULL */
 static inline const double *xlen(const sim *s, const double *y) { return s->m->feedback ? y + 2 * s->N + X_LEN : NULL; }
 /* s->y's l, l' from s->lx (after an event changed N, or at a start) */
 static inline void put_lx(sim *s) {
   if (s->m->feedback) { s->y[2 * s->N + X_LEN] = s->lx[0]; s->y[2 * s->N + X_LEN + 1] = s->lx[1]; }
+  if (s->m->nbase) memcpy(s->y + xb_off(s), s->xb, (size_t)s->m->nbase * sizeof(double)); /* and a free base's */
+}
+/* s->xb from s->y (after a step) */
+static inline void get_xb(sim *s) {
+  if (s->m->nbase) memcpy(s->xb, s->y + xb_off(s), (size_t)s->m->nbase * sizeof(double));
 }
 /* The solver's vector from s->y and s->lx, the integrals from zero (a build
  * or re-init: they count from W0, D0, I0) */
@@ -159,6 +172,7 @@ static inline void instant(const sim *s, double t, bd_instant *in) {
  * prescribed law (x unused).  Positions, velocities, energies, the remap. */
 static inline void kin_instant(const sim *s, double t, int n, const double *x, int side, bd_instant *in) {
   bd_instant_of_state(s->m, t, n, side, x, 0.0, in);
+  if (s->m->nbase) bd_freebase_instant(s->m, s->xb, in); /* a free base: w_B, v_O of s->y */
 }
 
 /* The deployed length at t: the state's (feedback), else the law's. */
@@ -202,6 +216,8 @@ void bd_sim_row_failed(sim *s, bd_run_result *r, double t, int orc);
 void bd_sim_progress(const sim *s, double t, double t0, double t1, double wall0, int force);
 
 /* events.c */
+void bd_sim_momentum_keep(sim *s, double t, int side);
+void bd_sim_momentum_restore(sim *s, double t, int side);
 void bd_sim_extrude(sim *s, bd_output *out, double t);
 int bd_sim_retract(sim *s, bd_output *out, bd_run_result *res, double t);
 

@@ -9,6 +9,12 @@
  * 0; -1 a pivot not positive; -2 the controller failed (s->ctlerr). */
 int bd_sim_instant(sim *s, double t, const double *y, int side, bd_instant *in, double *udot,
                        bd_control_out *co) {
+  if (s->m->nbase) { /* a free base: its accelerations from the state (docs/theory.md 13) */
+    bd_instant_at_side(s->m, t, s->n, side, in);
+    bd_freebase_instant(s->m, y + xb_off(s), in);
+    if (co) { memset(co, 0, sizeof *co); co->ldd = in->ddd; }
+    return bd_freebase_accel(s->m, s->ws, in, y, y + s->N, y + xb_off(s), udot ? udot : s->fbu, NULL, NULL) ? -1 : 0;
+  }
   if (!s->m->controlled) {
     bd_instant_at_side(s->m, t, s->n, side, in);
     if (co) { memset(co, 0, sizeof *co); co->ldd = in->ddd; }
@@ -48,11 +54,27 @@ int bd_sim_rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
     if (s->m->feedback) { yd[2 * N + X_LEN] = y[2 * N + X_LEN + 1]; yd[2 * N + X_LEN + 1] = co.ldd; }
     return 0;
   }
-  instant(s, t, &in);
+  int rc;
   memcpy(yd, y + N, (size_t)N * sizeof(double)); /* q' = u */
-  int rc = s->dw ? bd_dense_accel(s->m, s->dw, &in, y, y + N, yd + N) ||
-                       bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, s->tmp) /* root wrench */
-                 : bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, yd + N);
+  if (s->m->nbase) { /* a free base (docs/theory.md 13): u' and the base's rates */
+    const int ob = xb_off(s);
+    bd_instant_at_side(s->m, t, s->n, side_at(s, t), &in);
+    bd_freebase_instant(s->m, y + ob, &in);
+    if (s->dw) {
+      double acc[6];
+      bd_instant id = in;
+      rc = bd_dense_free_accel(s->m, s->dw, &id, y, y + N, yd + N, acc) ||
+           bd_freebase_accel(s->m, s->ws, &in, y, y + N, y + ob, s->tmp, NULL, NULL); /* root wrench */
+      if (!rc) bd_freebase_rates(s->m, y + ob, acc, yd + ob);
+    } else {
+      rc = bd_freebase_accel(s->m, s->ws, &in, y, y + N, y + ob, yd + N, yd + ob, NULL);
+    }
+  } else {
+    instant(s, t, &in);
+    rc = s->dw ? bd_dense_accel(s->m, s->dw, &in, y, y + N, yd + N) ||
+                     bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, s->tmp) /* root wrench */
+               : bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, yd + N);
+  }
   if (rc) { s->lf.ok = 0; return 1; } /* recoverable: CVODE retries with a smaller step */
   /* W_in' and D' (docs/theory.md, Energy) from the root wrench of this pass */
   bd_power(s->m, s->ws, s->obr, &in, y, &yd[2 * N], &yd[2 * N + 1]);

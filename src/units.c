@@ -28,6 +28,18 @@ static const unit_row hist_beam[] = {{"length_rate", "m/s"}, {"length_accel", "m
 static const unit_row hist_ctl[] = {
     {"thrust_x", "N"}, {"thrust_y", "N"}, {"thrust_z", "N"}, {"thrust", "N"}, {"impulse", "N s"},
 };
+static const unit_row hist_fb_planar[] = { /* a free base (docs/theory.md 13.5) */
+    {"base_angle", "rad"}, {"base_rate", "rad/s"}, {"spin_rpm", "rpm"}, {"base_x", "m"}, {"base_y", "m"},
+    {"com_x", "m"}, {"com_y", "m"}, {"momentum_x", "N s"}, {"momentum_y", "N s"}, {"angmom_z", "N m s"},
+    {"base_energy", "J"},
+};
+static const unit_row hist_fb_spatial[] = {
+    {"base_q0", "1"}, {"base_q1", "1"}, {"base_q2", "1"}, {"base_q3", "1"}, {"base_wx", "rad/s"},
+    {"base_wy", "rad/s"}, {"base_wz", "rad/s"}, {"spin_rpm", "rpm"}, {"nutation", "rad"}, {"base_x", "m"},
+    {"base_y", "m"}, {"base_z", "m"}, {"com_x", "m"}, {"com_y", "m"}, {"com_z", "m"}, {"momentum_x", "N s"},
+    {"momentum_y", "N s"}, {"momentum_z", "N s"}, {"angmom_x", "N m s"}, {"angmom_y", "N m s"},
+    {"angmom_z", "N m s"}, {"base_energy", "J"},
+};
 static const unit_row events[] = {
     {"t", "s"}, {"kind", ""}, {"n_before", "1"}, {"n_after", "1"}, {"length", "m"},
     {"remap_residual_pos", "m"}, {"remap_residual_vel", "m/s"}, {"energy_jump", "J"},
@@ -59,6 +71,12 @@ static const unit_row summary[] = {
     {"references.t", "s"},
     {"references.rel_diff", "1"}, {"references.band", "1"},
 };
+static const unit_row summary_fb[] = {
+    {"free_base.spin_rpm_initial", "rpm"}, {"free_base.spin_rpm_final", "rpm"}, {"free_base.angle_final", "rad"},
+    {"free_base.angmom_initial", "N m s"}, {"free_base.angmom_drift_rel", "1"},
+    {"free_base.momentum_initial", "N s"}, {"free_base.momentum_drift_rel", "1"},
+    {"free_base.event_max_dv", "m/s"}, {"free_base.event_max_dw", "rad/s"},
+};
 
 /* The columns of one file (BD_OUT_HIST, _EV, _SHP, _FRQ) of a model's run,
  * in order: as its header line (units 0), or as its rows of units.csv. */
@@ -89,6 +107,8 @@ static void file_columns(FILE *f, const bd_model *m, int which, int units) {
     COLS(&c, hist_body);
     if (m->dpj) COLS(&c, hist_beam);
     if (m->ctl.thruster || m->ctl.plugin) COLS(&c, hist_ctl);
+    if (m->nbase == 6) COLS(&c, hist_fb_planar);
+    else if (m->nbase) COLS(&c, hist_fb_spatial);
     break;
   case BD_OUT_EV: COLS(&c, events); break;
   case BD_OUT_SHP: COLS(&c, shapes); break;
@@ -121,6 +141,7 @@ int bd_write_units(int dfd, const char *dir, const bd_model *m, char *err, size_
   if (m->dpj && m->run.frequencies > 0) file_columns(f, m, BD_OUT_FRQ, 1);
   out_cols c = {f, "summary.json", 1, 0};
   COLS(&c, summary);
+  if (m->nbase) COLS(&c, summary_fb);
   int bad = fflush(f) || ferror(f);
   if (fclose(f) || bad || renameat(dfd, ".units.csv.tmp", dfd, "units.csv")) {
     snprintf(err, errlen, "%s/units.csv: cannot write: %s", dir, strerror(errno ? errno : EIO));
