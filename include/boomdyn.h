@@ -816,7 +816,8 @@ typedef struct bd_run_result {
    * their first rows over the run, relative to max(|H0|, the largest |H| of B alone) (p alike) */
   double fb_rpm0, fb_rpm1, fb_angle1, fb_hdrift, fb_pdrift;
   double fb_H0[3], fb_p0[3], fb_hscale, fb_pscale;
-  double fb_event_dv, fb_event_dw; /* the largest change of v_O (m/s) and w_B (rad/s) an event's impulse made */
+  double fb_event_dv, fb_event_dw; /* the largest change of v_O (m/s) and w_B (rad/s) a link event's impulse made */
+  double fb_stop_dv, fb_stop_dw;   /* the same at the deployment's stop (a rate law that stops at speed) */
   double t_begin;         /* the whole run's start: m->t_run, or the first segment's (a continued run) */
   int segments;           /* 1, or the segments of a continued run (boomdyn continue) */
 } bd_run_result;

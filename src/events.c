@@ -40,14 +40,14 @@ void bd_sim_momentum_keep(sim *s, double t, int side) {
   bd_freebase_momentum(s->m, &in, s->y, s->y + s->N, s->xb, s->fbwork, s->fbp, s->fbH, rG, NULL);
 }
 
-void bd_sim_momentum_restore(sim *s, double t, int side) {
+void bd_sim_momentum_restore(sim *s, double t, int side, int stop) {
   if (!s->m->nbase) return;
   bd_instant in;
   double dv = 0, dw = 0;
   kin_instant(s, t, s->n, s->lx, side, &in);
   if (bd_freebase_conserve(s->m, &in, s->y, s->y + s->N, s->xb, s->fbwork, s->fbp, s->fbH, &dv, &dw) == 0) {
-    s->fb_dv = fmax(s->fb_dv, dv);
-    s->fb_dw = fmax(s->fb_dw, dw);
+    s->fb_dv[stop] = fmax(s->fb_dv[stop], dv);
+    s->fb_dw[stop] = fmax(s->fb_dw[stop], dw);
   }
   put_lx(s);
 }
@@ -64,7 +64,7 @@ void bd_sim_extrude(sim *s, bd_output *out, double t) {
   if (s->m->smooth) birth(s, t, nb, Nb);
   memcpy(s->y, s->ynew, 2 * (size_t)s->N * sizeof(double));
   put_lx(s);
-  bd_sim_momentum_restore(s, t, +1);
+  bd_sim_momentum_restore(s, t, +1, 0);
   ok = ok && !bd_sim_energy(s, t, +1, &E1);
   s->J += ok ? E1 - E0 : 0.0;
   s->st.extrusions++;
@@ -101,7 +101,7 @@ int bd_sim_retract(sim *s, bd_output *out, bd_run_result *res, double t) {
   s->N = s->n * m->dpj;
   memcpy(s->y, s->ynew, 2 * (size_t)s->N * sizeof(double));
   put_lx(s);
-  bd_sim_momentum_restore(s, t, +1);
+  bd_sim_momentum_restore(s, t, +1, 0);
   eok = eok && !bd_sim_energy(s, t, +1, &E1);
   s->J += eok ? E1 - E0 : 0.0;
   s->st.retractions++;

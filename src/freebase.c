@@ -470,6 +470,10 @@ void bd_freebase_momentum(const bd_model *m, const bd_instant *in, const double 
   m3_mulv(p, C, pB);
   m3_mulv(H, C, HG);
   m3_mulv(rG, C, g);
+  if (is_planar(m)) { /* the plane's rows only: the others take B's constraint to the plane */
+    H[0] = H[1] = 0;
+    p[2] = 0;
+  }
   const double *rO = is_planar(m) ? NULL : xb + 4;
   if (rO) for (int c = 0; c < 3; c++) rG[c] += rO[c];
   else { rG[0] += xb[1]; rG[1] += xb[2]; }

@@ -345,7 +345,7 @@ static int event(sim *s, runloop *lp, bd_output *out, bd_run_result *res, int fl
       int eok = ldl != ldr && !bd_sim_energy(s, t, -1, &El);
       if (ldl != ldr) { /* a free base takes the stop's impulse (docs/theory.md 13.6) */
         bd_sim_momentum_keep(s, t, -1);
-        bd_sim_momentum_restore(s, t, +1);
+        bd_sim_momentum_restore(s, t, +1, 1);
       }
       if (eok && !bd_sim_energy(s, t, +1, &Er)) {
         double l;

@@ -495,9 +495,10 @@ static void summary_body(FILE *s, const bd_model *m, const bd_run_result *r, con
     fprintf(s, "  \"free_base\": {\"spin_rpm_initial\": %.12g, \"spin_rpm_final\": %.12g, \"angle_final\": %.12g, "
                "\"angmom_initial\": [%.12g, %.12g, %.12g], \"angmom_drift_rel\": %.6g, "
                "\"momentum_initial\": [%.12g, %.12g, %.12g], \"momentum_drift_rel\": %.6g, "
-               "\"event_max_dv\": %.6g, \"event_max_dw\": %.6g},\n",
+               "\"event_max_dv\": %.6g, \"event_max_dw\": %.6g, \"stop_dv\": %.6g, \"stop_dw\": %.6g},\n",
             r->fb_rpm0, r->fb_rpm1, r->fb_angle1, r->fb_H0[0], r->fb_H0[1], r->fb_H0[2], r->fb_hdrift, r->fb_p0[0],
-            r->fb_p0[1], r->fb_p0[2], r->fb_pdrift, r->fb_event_dv, r->fb_event_dw);
+            r->fb_p0[1], r->fb_p0[2], r->fb_pdrift, r->fb_event_dv, r->fb_event_dw,
+            r->fb_stop_dv, r->fb_stop_dw);
   if (m->controlled) { /* the control inputs (docs/theory.md 12) */
     static const char *lawn[] = {"none", "rate", "tension"};
     fprintf(s, "  \"control\": {\"deployment\": \"%s\", \"thruster\": %s, \"plugin\": ",

@@ -25,8 +25,10 @@ static void free_base_row(sim *s, bd_run_result *r, const bd_instant *in, const 
   if (r->fb_hscale > 0) r->fb_hdrift = fmax(r->fb_hdrift, dh / r->fb_hscale);
   if (r->fb_pscale > 0) r->fb_pdrift = fmax(r->fb_pdrift, dp / r->fb_pscale);
   r->fb_rpm1 = ob->spin_rpm;
-  r->fb_event_dv = s->fb_dv;
-  r->fb_event_dw = s->fb_dw;
+  r->fb_event_dv = s->fb_dv[0];
+  r->fb_event_dw = s->fb_dw[0];
+  r->fb_stop_dv = s->fb_dv[1];
+  r->fb_stop_dw = s->fb_dw[1];
   r->fb_angle1 = s->m->nbase == 6 ? ob->base_att[0] : 2.0 * acos(fmin(1.0, fabs(ob->base_att[0])));
 }
 

@@ -77,7 +77,7 @@ typedef struct sim {
   double *fbu;           /* free base: [nmax] accelerations scratch */
   double *fbwork;        /* free base: [18 nmax] the momenta's kinematics scratch */
   double fbp[3], fbH[3];  /* free base: the system's momenta before an event */
-  double fb_dv, fb_dw;    /* free base: the largest change of B's velocities at an event */
+  double fb_dv[2], fb_dw[2]; /* free base: the largest change of B's velocities at a link event [0], at the stop [1] */
   int ctlfail;           /* the controller failed (at ctlfail_t): ctlerr says why */
   double ctlfail_t;
   char ctlerr[600];
@@ -217,7 +217,7 @@ void bd_sim_progress(const sim *s, double t, double t0, double t1, double wall0,
 
 /* events.c */
 void bd_sim_momentum_keep(sim *s, double t, int side);
-void bd_sim_momentum_restore(sim *s, double t, int side);
+void bd_sim_momentum_restore(sim *s, double t, int side, int stop);
 void bd_sim_extrude(sim *s, bd_output *out, double t);
 int bd_sim_retract(sim *s, bd_output *out, bd_run_result *res, double t);
 

@@ -76,6 +76,7 @@ static const unit_row summary_fb[] = {
     {"free_base.angmom_initial", "N m s"}, {"free_base.angmom_drift_rel", "1"},
     {"free_base.momentum_initial", "N s"}, {"free_base.momentum_drift_rel", "1"},
     {"free_base.event_max_dv", "m/s"}, {"free_base.event_max_dw", "rad/s"},
+    {"free_base.stop_dv", "m/s"}, {"free_base.stop_dw", "rad/s"},
 };
 
 /* The columns of one file (BD_OUT_HIST, _EV, _SHP, _FRQ) of a model's run,
