@@ -32,6 +32,7 @@ static void usage(FILE *f) {
           "       boomdyn help [COMMAND]\n"
           "       boomdyn --version\n"
           "STATE: 2N numbers q_1..q_N u_1..u_N (tip first); accel prints u'_1..u'_N.\n"
+    "With base.dynamics: free, STATE may add the base's state (6 planar, 13 spatial); then a_O, alpha_B follow.\n"
           "modes: natural frequencies in Hz, lowest first, about q = u = 0 at T, base motion frozen.\n"
           "Exit: 0 done, 1 a run or computation failed, 2 bad input or usage; boomdyn help COMMAND for more.\n");
 }
@@ -73,7 +74,9 @@ static const help_entry helps[] = {
     {"accel",
      "usage: boomdyn accel CASE.yaml [--t T] [--method ordern|dense] [--set KEY=VALUE ...] < STATE\n"
      "Read STATE, 2N numbers q_1..q_N u_1..u_N (tip first), and print the N accelerations\n"
-     "u'_1..u'_N, one per line (%.17g), for the chain the case has at T.\n"
+     "u'_1..u'_N, one per line (%.17g), for the chain the case has at T.  With base.dynamics: free\n"
+     "the base is at its initial state, or STATE adds its state (6 numbers planar, 13 spatial:\n"
+     "docs/case-format.md) and a_O, alpha_B (B basis) follow u'.\n"
      "  --t T              the instant (default: the run's start; a feedback deployment: its start only)\n"
      "  --method ordern    the O(N) recursion (default); dense: the reference formulation\n"
      "  --set KEY=VALUE    override a key of the case; repeatable\n"
@@ -247,8 +250,8 @@ static bd_model *load(const cli *c, char *err, size_t errlen) {
 static int cmd_accel(const bd_model *m, const cli *c) {
   bd_instant in;
   bd_instant_fixed(m, c->t, &in);
-  int N = in.N, rc = 0;
-  double *y = malloc(2 * (size_t)N * sizeof(double)), *ud = malloc((size_t)N * sizeof(double));
+  int N = in.N, rc = 0, nb = m->nbase; /* a free base: its state may follow q, u */
+  double *y = malloc((2 * (size_t)N + 13) * sizeof(double)), *ud = malloc((size_t)N * sizeof(double)), acc[6] = {0};
   if (!y || !ud) { fprintf(stderr, "boomdyn: out of memory\n"); free(y); free(ud); return 1; }
   /* STATE: whitespace-separated numbers under the case reader's number rule,
    * read byte by byte (no token is cut or split, a NUL byte is an error) */
@@ -285,21 +288,32 @@ static int cmd_accel(const bd_model *m, const cli *c) {
       rc = 2;
       goto done;
     }
-    if (cnt < 2 * N) y[cnt] = v;
+    if (cnt < 2 * N + nb) y[cnt] = v;
     cnt++;
     len = 0;
-    if (cnt > 2 * N) break;
+    if (cnt > 2 * N + nb) break;
   }
   if (ferror(stdin)) {
     fprintf(stderr, "boomdyn: stdin: cannot read: %s\n", strerror(errno));
     rc = 2;
     goto done;
   }
-  if (cnt != 2 * N) {
-    fprintf(stderr, "boomdyn: stdin: expected 2N = %d numbers (q_1..q_N u_1..u_N) for N = %d, got %s%ld\n",
-            2 * N, N, cnt > 2 * N ? "more than " : "", cnt > 2 * N ? 2L * N : cnt);
+  if (nb && cnt == 2 * N + nb) {
+    nb = -nb; /* the base state given: its accelerations printed too */
+  } else if (cnt != 2 * N) {
+    if (nb)
+      fprintf(stderr, "boomdyn: stdin: expected 2N = %d numbers (q_1..q_N u_1..u_N) for N = %d, or 2N + %d with "
+                      "the free base's state, got %s%ld\n", 2 * N, N, nb, cnt > 2 * N + nb ? "more than " : "",
+              cnt > 2 * N + nb ? 2L * N + nb : cnt);
+    else
+      fprintf(stderr, "boomdyn: stdin: expected 2N = %d numbers (q_1..q_N u_1..u_N) for N = %d, got %s%ld\n",
+              2 * N, N, cnt > 2 * N ? "more than " : "", cnt > 2 * N ? 2L * N : cnt);
     rc = 2;
     goto done;
+  }
+  if (m->nbase) { /* a free base (docs/theory.md 13): the given state, or the case's initial one */
+    if (nb >= 0) bd_freebase_initial(m, y + 2 * N);
+    bd_freebase_instant(m, y + 2 * N, &in);
   }
   int bad;
   if (m->controlled) { /* l'' and the tip thrust of the control at this state (docs/theory.md 12) */
@@ -321,11 +335,12 @@ static int cmd_accel(const bd_model *m, const cli *c) {
   }
   if (!strcmp(c->method, "dense")) {
     bd_dense *dw = bd_dense_alloc(N);
-    bad = !dw || bd_dense_accel(m, dw, &in, y, y + N, ud);
+    bad = !dw || (m->nbase ? bd_dense_free_accel(m, dw, &in, y, y + N, ud, acc) : bd_dense_accel(m, dw, &in, y, y + N, ud));
     bd_dense_free(dw);
   } else {
     bd_work *ws = bd_work_alloc(N);
-    bad = !ws || bd_ordern_accel(m, ws, &in, y, y + N, NULL, ud);
+    bad = !ws || (m->nbase ? bd_freebase_accel(m, ws, &in, y, y + N, y + 2 * N, ud, NULL, acc)
+                           : bd_ordern_accel(m, ws, &in, y, y + N, NULL, ud));
     bd_work_free(ws);
   }
   if (bad) {
@@ -341,6 +356,7 @@ static int cmd_accel(const bd_model *m, const cli *c) {
       goto done;
     }
   for (int k = 0; k < N; k++) printf("%.17g\n", ud[k]);
+  for (int k = 0; nb < 0 && k < 6; k++) printf("%.17g\n", acc[k]); /* a_O, alpha_B (B basis) */
   if (fflush(stdout) || ferror(stdout)) {
     fprintf(stderr, "boomdyn: stdout: cannot write: %s\n", strerror(errno));
     rc = 1;

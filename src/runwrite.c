@@ -14,16 +14,16 @@ static void free_base_row(sim *s, bd_run_result *r, const bd_instant *in, const 
     r->fb_hscale = v3_norm(ob->angmom);
     r->fb_pscale = v3_norm(ob->momentum);
     r->fb_hdrift = r->fb_pdrift = 0;
+    s->fb_dh = s->fb_dpm = 0;
   }
   r->fb_hscale = fmax(r->fb_hscale, ob->h_scale);
   r->fb_pscale = fmax(r->fb_pscale, ob->p_scale);
-  double dh = 0, dp = 0;
-  for (int c = 0; c < 3; c++) {
-    dh = fmax(dh, fabs(ob->angmom[c] - r->fb_H0[c]));
-    dp = fmax(dp, fabs(ob->momentum[c] - r->fb_p0[c]));
+  for (int c = 0; c < 3; c++) { /* the largest deviations so far, then over the scales so far */
+    s->fb_dh = fmax(s->fb_dh, fabs(ob->angmom[c] - r->fb_H0[c]));
+    s->fb_dpm = fmax(s->fb_dpm, fabs(ob->momentum[c] - r->fb_p0[c]));
   }
-  if (r->fb_hscale > 0) r->fb_hdrift = fmax(r->fb_hdrift, dh / r->fb_hscale);
-  if (r->fb_pscale > 0) r->fb_pdrift = fmax(r->fb_pdrift, dp / r->fb_pscale);
+  r->fb_hdrift = r->fb_hscale > 0 ? s->fb_dh / r->fb_hscale : s->fb_dh;
+  r->fb_pdrift = r->fb_pscale > 0 ? s->fb_dpm / r->fb_pscale : s->fb_dpm;
   r->fb_rpm1 = ob->spin_rpm;
   r->fb_event_dv = s->fb_dv[0];
   r->fb_event_dw = s->fb_dw[0];

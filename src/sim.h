@@ -77,6 +77,7 @@ typedef struct sim {
   double *fbu;           /* free base: [nmax] accelerations scratch */
   double *fbwork;        /* free base: [18 nmax] the momenta's kinematics scratch */
   double fbp[3], fbH[3];  /* free base: the system's momenta before an event */
+  double fb_dh, fb_dpm;   /* free base: the largest deviation of H and p from the first row */
   double fb_dv[2], fb_dw[2]; /* free base: the largest change of B's velocities at a link event [0], at the stop [1] */
   int ctlfail;           /* the controller failed (at ctlfail_t): ctlerr says why */
   double ctlfail_t;
