@@ -233,8 +233,12 @@ static bd_model *load(const cli *c, char *err, size_t errlen) {
   char cerr[512];
   bd_model *m = bd_model_compile(&s, cerr, sizeof cerr);
   bd_spec_free(&s);
-  if (!m) {
-    snprintf(err, errlen, "%s: %s", file, cerr);
+  if (!m) { /* "base.KEY: ..." of a free base (freebase.c): at its key in the file */
+    const char *colon = strstr(cerr, ": ");
+    if ((!strncmp(cerr, "base.", 5) || !strncmp(cerr, "beam.", 5)) && colon && !memchr(cerr, ' ', (size_t)(colon - cerr)))
+      bd_case_locate(file, c->set, c->nset, cerr, err, errlen);
+    else
+      snprintf(err, errlen, "%s: %s", file, cerr);
     return NULL;
   }
   /* limits that need the model: history rows, a singular initial state (for
