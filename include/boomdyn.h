@@ -577,6 +577,8 @@ void bd_freebase_instant(const bd_model *m, const double *xb, bd_instant *in);
 /* B's mass at the instant: base.mass less the material extruded since
  * deploy.start_length (the smooth root; it was stowed at O). */
 double bd_freebase_mass(const bd_model *m, const bd_instant *in);
+/* B's first moment s = M c and inertia J about O (constant: its stowed material sits at O). */
+void bd_freebase_moments(const bd_model *m, double s[3], double J[9]);
 /* The applied force (at com) and torque on B at t, B basis. */
 void bd_freebase_load(const bd_model *m, double t, double F[3], double T[3]);
 /* Order-n accelerations with a free base: udot [N] and xbdot [nbase] for q, u,

@@ -353,6 +353,7 @@ int cmd_run(const bd_model *m, const cli *c) {
 static int write_restart(const bd_model *m, const cli *c, const char *dir, int dfd, const bd_run_result *r,
                          const double *y, char *err, size_t errlen) {
   const int N = r->N_last_row;
+  if (m->nbase) return 0; /* a free base: its state has no case keys yet (docs/user-guide.md, A free base) */
   if (N <= 0) { snprintf(err, errlen, "no output row to restart from"); return -1; }
   /* a feedback deployment: its l, l' at the row, and the stroke as run */
   int fb = m->feedback, nfb = (int)floor(r->l_last_row / m->L + 1e-9);

@@ -18,53 +18,6 @@
 
 static int is_planar(const bd_model *m) { return m->nbase == 6; }
 
-static int copy_table(int n, const double *t, const double *v, double **tt, double **vv) {
-  if (n <= 0) return 0;
-  *tt = malloc((size_t)n * sizeof(double));
-  *vv = malloc(3 * (size_t)n * sizeof(double));
-  if (!*tt || !*vv) return -1;
-  memcpy(*tt, t, (size_t)n * sizeof(double));
-  memcpy(*vv, v, 3 * (size_t)n * sizeof(double));
-  return 0;
-}
-
-int bd_freebase_compile(bd_model *m, const bd_spec *s, char *err, size_t errlen) {
-  const bd_base_free_spec *f = &s->free_base;
-  m->fb = *f;
-  m->fb.force_t = m->fb.force_v = m->fb.torque_t = m->fb.torque_v = NULL;
-  if (copy_table(f->nforce, f->force_t, f->force_v, &m->fb.force_t, &m->fb.force_v) ||
-      copy_table(f->ntorque, f->torque_t, f->torque_v, &m->fb.torque_t, &m->fb.torque_v)) {
-    snprintf(err, errlen, "out of memory");
-    return -1;
-  }
-  m->nbase = m->kind == BD_BEAM_PLANAR ? 6 : 13;
-  if (m->nbase == 13) m->force_general = 1; /* out-of-plane rows of the root inertia are needed */
-  const char *why = NULL;
-  if (s->rot.kind != BD_ROT_NONE || s->trans.kind != BD_TRANS_NONE)
-    why = "base.rotation: a free base moves as the beam and its loads make it (give base.initial.omega)";
-  else if (m->gravity_on) why = "gravity: not with a free base (a uniform field does not deform a free system)";
-  else if (m->controlled) why = "control: not with a free base yet";
-  else if (m->deploying && !m->smooth)
-    why = "beam.root_segment: a free base needs the smooth root (paper: mass appears at A at each event)";
-  else if (m->deploying && !m->distributed)
-    why = "beam.mass_model: a free base needs distributed mass (lumped: OA's rod becomes a particle at an event)";
-  else if (!(f->mass > 0)) why = "base.mass: expected a number > 0 with base.dynamics: free";
-  if (!why && m->smooth) {
-    double lmax = fmax(m->dep.start_length, m->dep.final_length);
-    if (!(f->mass - m->rho * (lmax - m->dep.start_length) > 0))
-      why = "base.mass: must exceed the mass of the beam it extrudes (rho (final_length - start_length))";
-  }
-  if (!why) { /* the inertia about the mass centre: symmetric positive definite */
-    const double *I = f->inertia;
-    double d1 = I[0], d2 = I[0] * I[4] - I[1] * I[3];
-    double d3 = I[0] * (I[4] * I[8] - I[5] * I[7]) - I[1] * (I[3] * I[8] - I[5] * I[6]) + I[2] * (I[3] * I[7] - I[4] * I[6]);
-    if (!(d1 > 0 && d2 > 0 && d3 > 0) || I[1] != I[3] || I[2] != I[6] || I[5] != I[7])
-      why = "base.inertia: expected a symmetric positive definite inertia with base.dynamics: free";
-  }
-  if (why) { snprintf(err, errlen, "%s", why); return -1; }
-  return 0;
-}
-
 /* in-plane rows of the 6-vectors (a_1, a_2, a_3, alpha_1, alpha_2, alpha_3) */
 static const int PLANE[3] = {0, 1, 5};
 
@@ -120,39 +73,6 @@ void bd_freebase_instant(const bd_model *m, const double *xb, bd_instant *in) {
   v3_set(in->aO, 0, 0, 0);
   v3_set(in->g, 0, 0, 0);
   bd_instant_anchor(m, in);
-}
-
-double bd_freebase_mass(const bd_model *m, const bd_instant *in) {
-  if (!m->smooth) return m->fb.mass;
-  return m->fb.mass - m->rho * (in->n * m->L + in->d - m->dep.start_length);
-}
-
-/* piecewise linear in t, held outside the samples */
-static void table3(int n, const double *tt, const double *v, double t, double *out) {
-  if (t <= tt[0]) { v3_copy(out, v); return; }
-  if (t >= tt[n - 1]) { v3_copy(out, v + 3 * (n - 1)); return; }
-  int i = 0;
-  while (i + 1 < n && tt[i + 1] <= t) i++;
-  double s = (t - tt[i]) / (tt[i + 1] - tt[i]);
-  for (int c = 0; c < 3; c++) out[c] = v[3 * i + c] + s * (v[3 * (i + 1) + c] - v[3 * i + c]);
-}
-
-void bd_freebase_load(const bd_model *m, double t, double F[3], double T[3]) {
-  const bd_base_free_spec *f = &m->fb;
-  if (f->nforce > 0) table3(f->nforce, f->force_t, f->force_v, t, F);
-  else v3_copy(F, f->force);
-  if (f->ntorque > 0) table3(f->ntorque, f->torque_t, f->torque_v, t, T);
-  else v3_copy(T, f->torque);
-}
-
-/* B's first moment s = M c and inertia J about O (its stowed material sits at O) */
-static void base_moments(const bd_model *m, double *s, double *J) {
-  const double M = m->fb.mass, *c = m->fb.com;
-  double cc = v3_dot(c, c);
-  for (int i = 0; i < 3; i++) {
-    s[i] = M * c[i];
-    for (int j = 0; j < 3; j++) J[3 * i + j] = m->fb.inertia[3 * i + j] + M * ((i == j ? cc : 0.0) - c[i] * c[j]);
-  }
 }
 
 static void skew(double *S, const double *v) {
@@ -366,7 +286,7 @@ int bd_freebase_accel(const bd_model *m, bd_work *ws, bd_instant *in, const doub
   }
   /* B with its stowed material: mass M_R, first moment s and inertia J about O */
   double s[3], J[9], S[9], F[3], T[3], b[6], a[6], t1[3];
-  base_moments(m, s, J);
+  bd_freebase_moments(m, s, J);
   skew(S, s);
   const double MR = bd_freebase_mass(m, in);
   for (int i = 0; i < 3; i++) {
@@ -424,7 +344,7 @@ void bd_freebase_momentum(const bd_model *m, const bd_instant *in, const double 
   bd_chain_velocities(m, in, q, u, pos, vel, om, CB);
   const double *w = in->w, *vO = in->vO, *e = m->anchor_dir;
   double s[3], J[9], pB[3], S[3], HO[3], t[3], t2[3];
-  base_moments(m, s, J);
+  bd_freebase_moments(m, s, J);
   double MT = bd_freebase_mass(m, in);
   /* B: p = M_R v_O + w x s, H_O = s x v_O + J w */
   v3_cross(pB, w, s);
@@ -503,7 +423,7 @@ void bd_freebase_observe(const bd_model *m, const bd_instant *in, const double *
   double hn = v3_norm(ob->angmom);
   ob->nutation = hn > 0 ? acos(fmax(-1.0, fmin(1.0, v3_dot(b3, ob->angmom) / hn))) : 0.0;
   /* B alone: p = M_R v_O + w x s, H_O = s x v_O + J w, T = (M_R v_O^2 + 2 v_O . (w x s) + w . J w) / 2 */
-  base_moments(m, s, J);
+  bd_freebase_moments(m, s, J);
   const double *w = in->w, *vO = in->vO, MR = bd_freebase_mass(m, in);
   double pb[3], Jw[3], hb[3];
   v3_cross(pb, w, s);
