@@ -23,6 +23,10 @@ static int observe_loads(sim *s, double t, const double *y, bd_obs *ob) {
   bd_instant in;
   bd_control_out co;
   if (!s->m->controlled) {
+    if (s->m->nbase) { /* a free base: the instant carries B's acceleration */
+      if (bd_sim_instant(s, t, y, side_at(s, t), &in, NULL, NULL)) return -1;
+      return bd_observe_loads(s->m, s->ws, s->ob, &in, y, ob);
+    }
     instant(s, t, &in);
     if (bd_ordern_accel(s->m, s->ws, &in, y, y + s->N, NULL, s->tmp)) return -1;
   } else if (bd_sim_instant(s, t, y, side_at(s, t), &in, s->tmp, &co)) {
