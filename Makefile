@@ -54,7 +54,7 @@ $(BUILD)/obj/%.o: src/%.c include/boomdyn.h $(wildcard src/*.h)
 # unrolled and vectorized.  No reassociation, so the results stay bit for bit
 # those of -O2 (history.csv byte-identical); the converged retraction about
 # 15% faster.
-HOT_OBJ = $(addprefix $(BUILD)/obj/,nvfast.o ordern_planar.o ordern.o observe.o)
+HOT_OBJ = $(addprefix $(BUILD)/obj/,nvfast.o ordern_planar.o ordern_axis.o ordern.o observe.o)
 $(HOT_OBJ): CFLAGS += -O3
 
 $(BUILD)/libboomdyn.a: $(LIB_OBJ)

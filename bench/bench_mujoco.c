@@ -44,7 +44,9 @@
 #define REL_TOL 1e-8
 #define CHUNK 50           /* nested bodies per MJCF file */
 #define MJ_SLOW 0.2        /* s: stop timing MuJoCo after a call this slow */
-#define MIN_TIME 0.05      /* s per measurement (best of 3) */
+#define MIN_TIME 0.01      /* s per batch */
+#define BATCHES 10         /* best of: short batches, many of them, so that on a shared machine
+                            * some run without being preempted */
 /* every mj_forward stage this model does not use (passive forces and gravity stay) */
 #define LEAN_FLAGS (mjDSBL_CONSTRAINT | mjDSBL_EQUALITY | mjDSBL_FRICTIONLOSS | mjDSBL_LIMIT | mjDSBL_CONTACT | \
                     mjDSBL_CLAMPCTRL | mjDSBL_WARMSTART | mjDSBL_FILTERPARENT | mjDSBL_ACTUATION | mjDSBL_SENSOR)
@@ -197,7 +199,7 @@ typedef struct { const mjModel *m; mjData *d; } mj_ctx;
 static void call_forward(void *c) { mj_ctx *x = c; mj_forward(x->m, x->d); }
 static void call_factorM(void *c) { mj_ctx *x = c; mj_factorM(x->m, x->d); }
 
-/* ns per call: repeat until at least min_time seconds, best of 3 batches */
+/* ns per call: repeat until at least min_time seconds, best of BATCHES batches */
 static double time_call(call_fn f, void *ctx, double min_time) {
   long reps = 1;
   for (;;) {
@@ -206,7 +208,7 @@ static double time_call(call_fn f, void *ctx, double min_time) {
     double dt = now() - t0;
     if (dt >= min_time) {
       double best = dt / reps;
-      for (int b = 0; b < 2; b++) {
+      for (int b = 1; b < BATCHES; b++) {
         t0 = now();
         for (long r = 0; r < reps; r++) f(ctx);
         double t = (now() - t0) / reps;
@@ -474,8 +476,8 @@ static void machine(void) {
          "  mass, composite inertias, the mass matrix M (CRB, O(N^2) for a chain) and its LDL factor\n"
          "  (O(N^3): a chain's M is dense; 'MJ factorM' is mj_factorM alone), bias forces (RNE), passive\n"
          "  forces, and passes over the (absent) tendons, actuators, sensors, constraints (nefc = 0; energy\n"
-         "  is off by default).  Best of 3 batches of >= %g s each; MuJoCo is no longer timed after a call\n"
-         "  slower than %g s.\n", MIN_TIME, MJ_SLOW);
+         "  is off by default).  Best of %d batches of >= %g s each; MuJoCo is no longer timed after a call\n"
+         "  slower than %g s.\n", BATCHES, MIN_TIME, MJ_SLOW);
   printf("same problem?  max |a_MJ - a_bd| / max |a_bd| <= %g ('agree'); or, where cond(M) puts that\n"
          "  out of reach of any double precision dense formulation: boomdyn within %g of a long double\n"
          "  dense judge (bd_dense_accel), and MuJoCo's M a = f re-solved to full accuracy (iterative\n"

@@ -278,7 +278,9 @@ typedef struct bd_model {
   unsigned char *inert;  /* [nmax] body has no mass, inertia, force or torque */
   unsigned char *noshift;/* [nmax] r1 = r2 = 0: mass centres coincide, W is a pure rotation */
   int planar;            /* every hinge about b3, everything in the b1-b2 plane: 3x3 passes */
-  int force_general;     /* use the general 6x6 passes even when planar (tests, benchmarks) */
+  int planar_loads;      /* planar, and no body force along b3 or torque in the plane (at compile) */
+  int axes;              /* every hinge about a body axis (axcode >= 0): ordern_axis.c */
+  int force_general;     /* use the general 6x6 passes even when planar or axes (tests, benchmarks) */
   double *stiff, *damp, *rest; /* [nmax] */
   double *force, *torque;      /* [3 nmax] */
   int *joint;            /* [nmax] beam joint (link) number of each body, 1-based; chain: hinge group */
@@ -464,6 +466,7 @@ typedef struct bd_work {
   double *f;       /* [1] Eq. 11c */
   double *A;       /* [6] joint-acceleration part of (a, alpha), Eq. 16a */
   double *cs;      /* [2] cos q, sin q */
+  double *rec;     /* [12] the fast passes' record of each body (ordern_planar.c, ordern_axis.c) */
   double root_force[3], root_moment[3]; /* wrench B applies on body N at hinge N, B basis */
   int pivot_fail;  /* index k of the body whose pivot m_kk was not positive (after a -1) */
 } bd_work;

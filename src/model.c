@@ -434,6 +434,11 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
     m->noshift[k] = (unsigned char)ns;
   }
   m->planar = planar_eligible(m);
+  m->planar_loads = m->planar;
+  m->axes = 1;
+  for (int k = 0; k < m->nmax; k++) m->axes &= m->axcode[k] >= 0;
+  for (int k = 0; k < m->nmax; k++)
+    if (m->force[3 * k + 2] != 0 || m->torque[3 * k] != 0 || m->torque[3 * k + 1] != 0) m->planar_loads = 0;
   m->rot = s->rot;
   m->rot.tab_t = m->rot.tab_w = NULL;
   if (s->rot.kind == BD_ROT_TABLE) {

@@ -9,7 +9,10 @@
 #include "boomdyn.h"
 #include "hinge.h"
 #include "linalg.h"
+#include "ordern_axis.h"
 #include "ordern_planar.h"
+
+_Static_assert(BD_PL <= BD_REC, "one record array serves both fast paths");
 
 bd_work *bd_work_alloc(int nmax) {
   bd_work *w = calloc(1, sizeof *w);
@@ -28,8 +31,9 @@ bd_work *bd_work_alloc(int nmax) {
   w->f = malloc(n * sizeof(double));
   w->A = malloc(6 * n * sizeof(double));
   w->cs = malloc(2 * n * sizeof(double));
+  w->rec = malloc(BD_REC * n * sizeof(double));
   if (!w->C || !w->w || !w->at || !w->alt || !w->g || !w->rik || !w->Y || !w->Z || !w->dinv ||
-      !w->f || !w->A || !w->cs) {
+      !w->f || !w->A || !w->cs || !w->rec) {
     bd_work_free(w);
     return NULL;
   }
@@ -39,7 +43,7 @@ bd_work *bd_work_alloc(int nmax) {
 void bd_work_free(bd_work *w) {
   if (!w) return;
   free(w->C); free(w->w); free(w->at); free(w->alt); free(w->g); free(w->rik);
-  free(w->Y); free(w->Z); free(w->dinv); free(w->f); free(w->A); free(w->cs);
+  free(w->Y); free(w->Z); free(w->dinv); free(w->f); free(w->A); free(w->cs); free(w->rec);
   free(w);
 }
 
@@ -252,6 +256,7 @@ static void hinge_rotation(const bd_model *m, bd_work *ws, int k, double q) {
 int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q,
                     const double *u, const double *armature, double *udot) {
   if (m->planar && !m->force_general) return bd_planar_accel(m, ws, in, q, u, armature, udot);
+  if (m->axes && !m->force_general) return bd_axis_accel(m, ws, in, q, u, armature, udot);
   const int N = in->N;
 
   /* ---- Forward pass (kinematics), root N -> tip 1 -------------------------- */

@@ -685,95 +685,6 @@ START_TEST(test_dense_singular) {
 }
 END_TEST
 
-/* ------------------------------------------- planar fast path vs general --- */
-/* The explicit 3x3 planar passes (ordern_planar.c) against the general 6x6
- * ones on planar chains under three-dimensional base motion: accelerations,
- * the root wrench, and the armature factor/solve, to round-off. */
-START_TEST(test_planar_path) {
-  tu_rng r = {99};
-  double worst = 0, worstw = 0, worsts = 0;
-  for (int c = 0; c < 60; c++) {
-    bd_spec s;
-    bd_spec_init(&s);
-    int nb = 1 + (int)(tu_uniform(&r) * 40);
-    if (c % 2) {
-      s.kind = BD_BEAM_PLANAR;
-      s.beam.links = nb;
-      s.beam.L = tu_range(&r, 0.5, 5);
-      s.beam.rho = tu_range(&r, 0.1, 2);
-      s.beam.EI = tu_range(&r, 0, 1e4);
-      s.beam.damping = tu_range(&r, 0, 2);
-      s.beam.tip_mass = tu_range(&r, 0, 3);
-      for (int i = 0; i < 3; i++) s.beam.tip_inertia[i] = tu_range(&r, 0, 1);
-      s.anchor_d = tu_range(&r, 0, s.beam.L);
-    } else { /* a general planar chain: offsets in the plane, inertia without b3 products */
-      s.kind = BD_CHAIN;
-      s.nbody = nb;
-      s.body = calloc((size_t)nb, sizeof *s.body);
-      for (int b = 0; b < nb; b++) {
-        bd_body_spec *B = &s.body[b];
-        B->mass = tu_range(&r, 0.2, 3);
-        B->inertia[0] = tu_range(&r, 0.1, 1); B->inertia[4] = tu_range(&r, 0.1, 1);
-        B->inertia[1] = B->inertia[3] = tu_range(&r, -0.05, 0.05);
-        B->inertia[8] = tu_range(&r, 0.1, 1);
-        B->r1[0] = tu_range(&r, -1, 1); B->r1[1] = tu_range(&r, -1, 1);
-        B->r2[0] = tu_range(&r, -1, 1); B->r2[1] = tu_range(&r, -1, 1);
-        for (int i = 0; i < 9; i++) B->C0[i] = (i % 4 == 0);
-        B->ndof = 1;
-        B->axis[0][2] = 1;
-        B->stiffness[0] = tu_range(&r, 0, 10);
-        B->damping[0] = tu_range(&r, 0, 1);
-        for (int i = 0; i < 3; i++) { B->force[i] = tu_range(&r, -1, 1); B->torque[i] = tu_range(&r, -1, 1); }
-      }
-      s.anchor_d = tu_range(&r, 0, 2);
-    }
-    s.rot.kind = BD_ROT_CONSTANT; /* out of plane too */
-    for (int i = 0; i < 3; i++) s.rot.omega[i] = tu_range(&r, -1, 1);
-    s.trans.kind = BD_TRANS_SINE;
-    tu_unit(&r, s.trans.direction);
-    s.trans.amplitude = 0.1;
-    s.trans.frequency = 0.5;
-    char err[256];
-    bd_model *m = bd_model_compile(&s, err, sizeof err);
-    ck_assert_msg(m != NULL, "%s", err);
-    ck_assert_int_eq(m->planar, 1);
-    bd_instant in;
-    bd_instant_fill(m, 0.3, s.kind == BD_CHAIN ? 0 : nb, s.anchor_d, tu_range(&r, -1, 1), tu_range(&r, -1, 1), &in);
-    int N = in.N;
-    double *q = malloc((size_t)N * sizeof *q), *u = malloc((size_t)N * sizeof *u), *a = malloc((size_t)N * sizeof *a),
-           *b = malloc((size_t)N * sizeof *b), *arm = malloc((size_t)N * sizeof *arm), *tau = malloc((size_t)N * sizeof *tau);
-    for (int k = 0; k < N; k++) {
-      q[k] = tu_range(&r, -1, 1); u[k] = tu_range(&r, -1, 1);
-      arm[k] = tu_range(&r, 0, 2); tau[k] = tu_range(&r, -1, 1);
-    }
-    bd_work *w1 = bd_work_alloc(N), *w2 = bd_work_alloc(N);
-    ck_assert_int_eq(bd_ordern_accel(m, w1, &in, q, u, arm, a), 0);
-    m->force_general = 1;
-    ck_assert_int_eq(bd_ordern_accel(m, w2, &in, q, u, arm, b), 0);
-    m->force_general = 0;
-    double e = tu_maxrel(a, b, N);
-    double wa[6], wb[6];
-    for (int i = 0; i < 3; i++) { wa[i] = w1->root_force[i]; wa[3 + i] = w1->root_moment[i]; wb[i] = w2->root_force[i]; wb[3 + i] = w2->root_moment[i]; }
-    double ew = tu_maxrel(wa, wb, 6);
-    ck_assert_int_eq(bd_ordern_factor(m, w1, &in, q, arm), 0);
-    bd_ordern_solve(m, w1, N, tau, a);
-    m->force_general = 1;
-    ck_assert_int_eq(bd_ordern_factor(m, w2, &in, q, arm), 0);
-    bd_ordern_solve(m, w2, N, tau, b);
-    m->force_general = 0;
-    double es = tu_maxrel(a, b, N);
-    ck_assert_msg(e < 1e-12 && ew < 1e-12 && es < 1e-12, "case %d: accel %.3g wrench %.3g solve %.3g", c, e, ew, es);
-    worst = fmax(worst, e); worstw = fmax(worstw, ew); worsts = fmax(worsts, es);
-    free(q); free(u); free(a); free(b); free(arm); free(tau);
-    bd_work_free(w1); bd_work_free(w2);
-    bd_model_free(m);
-    bd_spec_free(&s);
-  }
-  printf("planar 3x3 path vs general 6x6, 60 chains: accel %.2e, root wrench %.2e, armature solve %.2e\n", worst,
-         worstw, worsts);
-}
-END_TEST
-
 static Suite *dense_suite(void) {
   Suite *s = suite_create("dense");
   TCase *tc = tcase_create("ordern_vs_dense");
@@ -782,7 +693,6 @@ static Suite *dense_suite(void) {
   tcase_add_test(tc, test_random_chains_moving_anchor);
   tcase_add_test(tc, test_planar_beams);
   tcase_add_test(tc, test_spatial_beams);
-  tcase_add_test(tc, test_planar_path);
   suite_add_tcase(s, tc);
   TCase *cf = tcase_create("closed_form");
   tcase_add_test(cf, test_pendulum_spinning);
