@@ -109,6 +109,22 @@ BD_FORCE_INLINE void shift(double *P, const double *r) {
     for (int j = 0; j < 3; j++) PB(i, j) -= Ar[i][j];
 }
 
+/* the same for r = (x, 0, 0), a link along b1 from a hinge at the inboard
+ * mass centre (every beam link, r1 = 0): only the entries r~ does not zero */
+BD_FORCE_INLINE void shift_b1(double *P, double x) {
+  const double xA11 = x * PA(1, 1), xA12 = x * PA(1, 2), xA22 = x * PA(2, 2);
+  const double b10 = PB(1, 0), b11 = PB(1, 1), b12 = PB(1, 2), b20 = PB(2, 0), b21 = PB(2, 1), b22 = PB(2, 2);
+  PD(0, 1) += -(x * b20);
+  PD(0, 2) += x * b10;
+  PD(1, 1) += -(x * b21) - (x * b21) + x * xA22;
+  PD(1, 2) += x * b11 - x * b22 - x * xA12;
+  PD(2, 2) += x * b12 + x * b12 + x * xA11;
+  for (int i = 0; i < 3; i++) { /* B -= A r~: columns 1 and 2 */
+    PB(i, 1) -= x * PA(i, 2);
+    PB(i, 2) += x * PA(i, 1);
+  }
+}
+
 /* X <- C X C^T: symmetric packed (at off) and full (B) */
 BD_FORCE_INLINE void rot_sym(double *P, int off, const int a, double c, double s) {
   const int i = (a + 1) % 3, j = (a + 2) % 3;
@@ -175,7 +191,8 @@ BD_FORCE_INLINE int body_back(bd_work *ws, int k, int last, const int a, int r2z
   const double c = ws->cs[2 * k], s = ws->cs[2 * k + 1];
   if (!noshift) {
     const double *rik = rec + R_RIK;
-    shift(P, rik);
+    if (rik[1] == 0 && rik[2] == 0) shift_b1(P, rik[0]);
+    else shift(P, rik);
     v3_addcross(X + 3, rik, X);
   }
   rot_sym(P, 0, a, c, s);
@@ -215,10 +232,9 @@ BD_FORCE_INLINE double body_out(const double *rec, const int a, double c, double
   default: call(2); break;    \
   }
 
-int bd_axis_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q, const double *u,
-                  const double *armature, double *udot) {
+/* kinematics, root N -> tip 1 (the root's inboard body is B at A) */
+static void kinematics(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q, const double *u) {
   const int N = in->N;
-  /* ---- kinematics, root N -> tip 1 (the root's inboard body is B at A) ---- */
   double h0[3];
   for (int j = 0; j < 3; j++) h0[j] = in->aA[j] - in->g[j];
   const double *wi = in->w, *alti = in->alpha, *hi = h0;
@@ -234,7 +250,12 @@ int bd_axis_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const do
 #undef KIN
     wi = rec + R_W; alti = rec + R_ALT; hi = rec + R_H;
   }
-  /* ---- backward pass, tip 1 -> root N ---- */
+}
+
+/* backward pass, tip 1 -> root N; P, X of the root body out */
+static int backward(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q, const double *u,
+                    const double *armature, double *Pout, double *Xout) {
+  const int N = in->N;
   double P[21] = {0}, X[6] = {0};
   for (int k = 0; k < N; k++) {
     double *rec = &ws->rec[BD_REC * k];
@@ -264,8 +285,14 @@ int bd_axis_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const do
 #undef BACK
     if (rc) return -1;
   }
-  /* ---- outward pass, root N -> tip 1 ---- */
-  double A[6] = {0}, An[6] = {0};
+  for (int j = 0; j < 21; j++) Pout[j] = P[j];
+  for (int j = 0; j < 6; j++) Xout[j] = X[j];
+  return 0;
+}
+
+/* outward pass, root N -> tip 1; the root's A out */
+static void outward(const bd_model *m, bd_work *ws, int N, double *udot, double *An) {
+  double A[6] = {0};
   for (int k = N - 1; k >= 0; k--) {
     const double *rec = &ws->rec[BD_REC * k], c = ws->cs[2 * k], s = ws->cs[2 * k + 1];
     const int ns = m->noshift[k], first = k == N - 1;
@@ -276,6 +303,15 @@ int bd_axis_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const do
     if (first)
       for (int j = 0; j < 6; j++) An[j] = A[j];
   }
+}
+
+int bd_axis_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q, const double *u,
+                  const double *armature, double *udot) {
+  const int N = in->N;
+  double P[21], X[6], An[6] = {0};
+  kinematics(m, ws, in, q, u);
+  if (backward(m, ws, in, q, u, armature, P, X)) return -1;
+  outward(m, ws, N, udot, An);
   /* Wrench B applies on the root body at hinge N: (F, T) at N* = P_N A_N + X_N,
    * moved to the hinge (T_h = T - r2 x F) and expressed in B */
   {
