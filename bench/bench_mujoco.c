@@ -44,8 +44,8 @@
 #define REL_TOL 1e-8
 #define CHUNK 50           /* nested bodies per MJCF file */
 #define MJ_SLOW 0.2        /* s: stop timing MuJoCo after a call this slow */
-#define MIN_TIME 0.01      /* s per batch */
-#define BATCHES 10         /* best of: short batches, many of them, so that on a shared machine
+#define MIN_TIME 0.002     /* s per batch */
+#define BATCHES 25         /* best of: short batches, many of them, so that on a shared machine
                             * some run without being preempted */
 /* every mj_forward stage this model does not use (passive forces and gravity stay) */
 #define LEAN_FLAGS (mjDSBL_CONSTRAINT | mjDSBL_EQUALITY | mjDSBL_FRICTIONLOSS | mjDSBL_LIMIT | mjDSBL_CONTACT | \

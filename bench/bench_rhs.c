@@ -43,7 +43,10 @@ static int call_dense(const bd_model *m, void *w, const bd_instant *in, const do
   return bd_dense64_accel(m, w, in, q, u, ud);
 }
 
-/* ns per call: repeat until at least min_time seconds, best of 3 batches */
+/* ns per call: repeat until at least min_time seconds, best of BATCHES batches
+ * (short batches, many of them: on a shared machine some run unpreempted) */
+#define MIN_TIME 0.002
+#define BATCHES 25
 static double time_call(rhs_fn f, const bd_model *m, void *w, const bd_instant *in, const double *y,
                         double *ud, double min_time) {
   int N = in->N;
@@ -55,7 +58,7 @@ static double time_call(rhs_fn f, const bd_model *m, void *w, const bd_instant *
     double dt = now() - t0;
     if (dt >= min_time) {
       best = dt / reps;
-      for (int b = 0; b < 2; b++) {
+      for (int b = 1; b < BATCHES; b++) {
         t0 = now();
         for (long r = 0; r < reps; r++) f(m, w, in, y, y + N, ud);
         dt = (now() - t0) / reps;
@@ -100,13 +103,13 @@ static void sweep(int spatial) {
     double *y = malloc(2 * (size_t)N * sizeof *y), *ud = malloc((size_t)N * sizeof *ud);
     random_state(y, N);
     bd_work *w = bd_work_alloc(N);
-    double to = time_call(call_ordern, m, w, &in, y, ud, 0.05);
+    double to = time_call(call_ordern, m, w, &in, y, ud, MIN_TIME);
     bd_work_free(w);
     xo[no] = N; yo[no++] = to;
     double td = -1;
     if (dense_on) {
       bd_dense64 *dw = bd_dense64_alloc(N);
-      td = time_call(call_dense, m, dw, &in, y, ud, 0.05);
+      td = time_call(call_dense, m, dw, &in, y, ud, MIN_TIME);
       bd_dense64_free(dw);
       xd[nd] = N; yd[nd++] = td;
       if (td > 0.25e9) dense_on = 0; /* next size would take well over a second */
@@ -154,8 +157,8 @@ static void paper_case(void) {
   random_state(y, N);
   bd_work *w = bd_work_alloc(N);
   bd_dense64 *dw = bd_dense64_alloc(N);
-  double to = time_call(call_ordern, m, w, &in, y, ud, 0.2);
-  double td = time_call(call_dense, m, dw, &in, y, ud, 0.2);
+  double to = time_call(call_ordern, m, w, &in, y, ud, MIN_TIME);
+  double td = time_call(call_dense, m, dw, &in, y, ud, MIN_TIME);
   printf("\npaper's case: 20 bodies with two-DOF hinges (N = %d): order-n %.0f ns, dense %.0f ns, "
          "order-n %.1f times faster (paper: 8)\n", N, to, td, td / to);
   bd_work_free(w);
