@@ -30,7 +30,10 @@ int bd_freebase_compile(bd_model *m, const bd_spec *s, char *err, size_t errlen)
     return -1;
   }
   m->nbase = m->kind == BD_BEAM_PLANAR ? 6 : 13;
-  if (m->nbase == 13) m->force_general = 1; /* out-of-plane rows of the root inertia are needed */
+  /* the general passes: they leave Z_k, 1/m_kk, f_k, the rotations and the
+   * root body's P, X (bd_work.root_P) that the base's solve and outward pass
+   * read; the planar and body-axis passes keep records of their own */
+  m->force_general = 1;
   const char *why = NULL;
   if (s->rot.kind != BD_ROT_NONE || s->trans.kind != BD_TRANS_NONE)
     why = "base.rotation: a free base moves as the beam and its loads make it (give base.initial.omega)";
