@@ -55,7 +55,7 @@ static void rand_base(tu_rng *r, const bd_model *m, double *xb) {
   for (int i = 0; i < m->nbase; i++) xb[i] = tu_range(r, -1, 1);
 }
 
-static double worst_fast, worst_general;
+static double worst_planar, worst_spatial;
 
 static void one_case(tu_rng *r, bd_kind kind, int n, int moving) {
   bd_spec s;
@@ -83,16 +83,18 @@ static void one_case(tu_rng *r, bd_kind kind, int n, int moving) {
   double acc1[6], acc2[6], xd[13];
   bd_instant in1 = in, in2 = in;
   ck_assert_int_eq(bd_dense_free_accel(m, dw, &in2, q, u, a2, acc2), 0);
-  for (int pass = 0; pass < (kind == BD_BEAM_PLANAR ? 2 : 1); pass++) {
-    m->force_general = pass == 1 || kind != BD_BEAM_PLANAR;
+  /* a free base takes the general passes (basebody.c): the planar and
+   * body-axis ones keep records of their own, not the Z_k, f_k it reads */
+  ck_assert_int_eq(m->force_general, 1);
+  for (int pass = 0; pass < 1; pass++) {
     in1 = in;
     ck_assert_int_eq(bd_freebase_accel(m, ws, &in1, q, u, xb, a1, xd, acc1), 0);
     double sc = 0, d = 0;
     for (int k = 0; k < N; k++) { sc = fmax(sc, fabs(a2[k])); d = fmax(d, fabs(a1[k] - a2[k])); }
     for (int i = 0; i < 6; i++) { sc = fmax(sc, fabs(acc2[i])); d = fmax(d, fabs(acc1[i] - acc2[i])); }
     double e = d / sc;
-    if (pass == 0 && kind == BD_BEAM_PLANAR) worst_fast = fmax(worst_fast, e);
-    else worst_general = fmax(worst_general, e);
+    if (kind == BD_BEAM_PLANAR) worst_planar = fmax(worst_planar, e);
+    else worst_spatial = fmax(worst_spatial, e);
     ck_assert_msg(e < 1e-10, "%s n = %d moving %d pass %d: order-n vs dense %.3g (acc %g %g %g / %g %g %g)",
                   kind == BD_BEAM_PLANAR ? "planar" : "spatial", n, moving, pass, e, acc1[0], acc1[1], acc1[5],
                   acc2[0], acc2[1], acc2[5]);
@@ -107,13 +109,13 @@ static void one_case(tu_rng *r, bd_kind kind, int n, int moving) {
 START_TEST(test_ordern_vs_dense) {
   static const int ns[] = {1, 2, 5, 20, 60};
   tu_rng r = {.s = 22};
-  worst_fast = worst_general = 0;
+  worst_planar = worst_spatial = 0;
   for (int kind = 0; kind < 2; kind++)
     for (size_t i = 0; i < sizeof ns / sizeof ns[0]; i++)
       for (int moving = 0; moving < 2; moving++)
         for (int rep = 0; rep < 4; rep++) one_case(&r, kind ? BD_BEAM_SPATIAL : BD_BEAM_PLANAR, ns[i], moving);
-  printf("free base, order-n vs dense (long double), 80 random beams and base states: planar 3x3 path %.2e, "
-         "general 6x6 path %.2e\n", worst_fast, worst_general);
+  printf("free base, order-n vs dense (long double), 80 random beams and base states: planar %.2e, "
+         "spatial %.2e\n", worst_planar, worst_spatial);
 }
 END_TEST
 
