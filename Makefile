@@ -105,11 +105,12 @@ regress: all
 # MuJoCo (Debian's libmujoco-dev) is needed by the benchmark only.
 bench: all
 	./scripts/deps.sh libmujoco-dev
-	$(MAKE) $(BUILD)/bench_rhs $(BUILD)/bench_mujoco $(BUILD)/bench_runs $(BUILD)/bench_solvers
+	$(MAKE) $(BUILD)/bench_rhs $(BUILD)/bench_mujoco $(BUILD)/bench_runs $(BUILD)/bench_solvers $(BUILD)/bench_large
 	$(BUILD)/bench_rhs
 	$(BUILD)/bench_mujoco
 	$(BUILD)/bench_runs
 	./bench/workprec.sh $(BUILD)
+	$(BUILD)/bench_large
 
 $(BUILD)/bench_mujoco: bench/bench_mujoco.c $(BUILD)/libboomdyn.a
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -Isrc $< $(BUILD)/libboomdyn.a $(LDFLAGS) $(LIBS) -lmujoco -o $@
