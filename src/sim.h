@@ -67,7 +67,7 @@ typedef struct sim {
   const bd_run_opts *o;
   bd_work *ws, *wp;      /* right-hand side; preconditioner factors */
   bd_dense *dw;
-  bd_remap *rm;
+  bd_remap *rm;          /* a beam that can retract (deployment.mode retract, law feedback), else NULL */
   bd_observer *ob;
   bd_modal *modal;       /* modal hook: --method modal, its own rhs and observations; NULL otherwise */
   bd_control *ctl;       /* control (docs/theory.md 12): NULL when the model has none */
@@ -76,15 +76,14 @@ typedef struct sim {
   double ctlfail_t;
   char ctlerr[600];
   int n, N, nfinal;      /* links out, bodies, links of the final phase */
-  double *y, *ynew, *arm, *tmp, *tmp2; /* [2 nmax] and [nmax] scratch */
+  double *y, *ynew, *arm, *tmp, *tmp2; /* [2 nmax] and [nmax] scratch (arm, tmp2, wp: preconditioned solvers only) */
   double gamma;
   double tseg_end;       /* the stop time ahead: the motion's left-hand limits there */
   SUNContext ctx;
   void *cv;              /* the integrator: CVODE's memory, or ARKStep's when ark */
   int ark;               /* run.solver esdirk3-pgmres: ARKStep ESDIRK3(2) */
   N_Vector yv, vtmp, vtmp2;   /* [2N + 2]: q, u, then W_in, D since the build */
-  N_Vector atol;
-  bd_observer *obr;      /* kinematics scratch of the right-hand side (applied loads) */
+  bd_observer *obr;      /* kinematics scratch of the right-hand side (applied loads): ob itself */
   SUNMatrix A;
   SUNLinearSolver LS;
   SUNNonlinearSolver NLS;

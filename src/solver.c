@@ -196,12 +196,11 @@ void bd_sim_solver_free(sim *s) {
   if (s->yv) N_VDestroy(s->yv);
   if (s->vtmp) N_VDestroy(s->vtmp);
   if (s->vtmp2) N_VDestroy(s->vtmp2);
-  if (s->atol) N_VDestroy(s->atol);
   s->cv = NULL;
   s->LS = NULL;
   s->A = NULL;
   s->NLS = NULL;
-  s->yv = s->vtmp = s->vtmp2 = s->atol = NULL;
+  s->yv = s->vtmp = s->vtmp2 = NULL;
 }
 
 /* Does the current phase end in an event the root function finds?  Not in
@@ -251,42 +250,45 @@ double bd_sim_energy_scale(const bd_model *m) {
  * thrust's impulse (and W_in, D where no energy scale) a vanishing weight. */
 static int ewt_fn(N_Vector y, N_Vector w, void *ud) {
   const sim *s = ud;
-  const double *yy = N_VGetArrayPointer(y), *at = N_VGetArrayPointer(s->atol), rt = s->m->run.rtol;
+  const double *yy = N_VGetArrayPointer(y), rt = s->m->run.rtol, at = s->m->run.atol;
   double *ww = N_VGetArrayPointer(w);
   const int n2 = 2 * s->N, nq = nquad_of(s), ny = ny_of(s);
   for (int i = 0; i < ny; i++) {
     if (i >= n2 && i < n2 + nq) /* outside the test: a vanishing weight (GMRES scales by the weights: not 0) */
       ww[i] = (i < n2 + 2 && s->wscale > 0) ? 1.0 / (rt * s->wscale) : 1.0 / (rt * fabs(yy[i]) + 1e300);
-    else ww[i] = 1.0 / (rt * fabs(yy[i]) + at[i]);
+    else ww[i] = 1.0 / (rt * fabs(yy[i]) + at); /* q, u; l, l' of a feedback deployment */
   }
   return 0;
 }
+
+/* The Krylov basis of GMRES (maxl, each basis vector one more solver vector
+ * of 2N + 2: the largest per-link buffer of a run, docs/performance.md,
+ * Large chains).  With the order-n preconditioner, the exact (I - gamma J)^-1
+ * of the stiffness and damping part of J, GMRES takes about one iteration
+ * per Newton iteration (docs/performance.md, section 3): a basis of
+ * KRYLOV_PRE vectors.  Without it, 30. */
+#define KRYLOV_PRE 5
+static int krylov_dim(int preconditioned) { return preconditioned ? KRYLOV_PRE : 30; }
 
 /* (Re)build CVODE for the current size at time t from s->y. */
 int bd_sim_solver_build(sim *s, double t) {
   const bd_model *m = s->m;
   const bd_run_spec *r = &m->run;
   bd_sim_solver_free(s);
-  int n2 = 2 * s->N, ny = ny_of(s);
+  int ny = ny_of(s);
   s->yv = N_VNew_Serial(ny, s->ctx);
   s->vtmp = N_VNew_Serial(ny, s->ctx);
   s->vtmp2 = N_VNew_Serial(ny, s->ctx);
-  s->atol = N_VNew_Serial(ny, s->ctx);
-  if (!s->yv || !s->vtmp || !s->vtmp2 || !s->atol) return -1;
-  double *at = N_VGetArrayPointer(s->atol);
+  if (!s->yv || !s->vtmp || !s->vtmp2) return -1;
   load_solver_vector(s);
-  for (int i = 0; i < ny; i++) at[i] = r->atol; /* q, u; l, l' of a feedback deployment */
-  /* the state's absolute tolerances; W_in and D are error-tested through
-   * ewt_fn on the energy scale (docs/theory.md 8.4), so their error follows
-   * the tolerance, not the step count; 1e300 here marks them */
-  for (int i = n2; i < n2 + nquad_of(s); i++) at[i] = 1e300;
+  /* the error weights (ewt_fn): the state's absolute tolerance run.atol; W_in
+   * and D are error-tested on the energy scale (docs/theory.md 8.4), so their
+   * error follows the tolerance, not the step count */
   /* fused vector operations: CVODE's linear combinations in one pass (its
    * work vectors are cloned from yv) */
   if (N_VEnableFusedOps_Serial(s->yv, SUNTRUE)) return -1;
   /* and the library's hot vector operations compiled optimized (nvfast.c) */
-  if (bd_nvector_fast_ops(s->yv) || bd_nvector_fast_ops(s->vtmp) || bd_nvector_fast_ops(s->vtmp2) ||
-      bd_nvector_fast_ops(s->atol))
-    return -1;
+  if (bd_nvector_fast_ops(s->yv) || bd_nvector_fast_ops(s->vtmp) || bd_nvector_fast_ops(s->vtmp2)) return -1;
   s->ark = r->solver == BD_SOLVER_ESDIRK3_PGMRES;
   if (s->ark) { /* ARKStep, the whole right-hand side implicit */
     s->cv = ARKStepCreate(NULL, bd_sim_rhs, t, s->yv, s->ctx);
@@ -298,7 +300,7 @@ int bd_sim_solver_build(sim *s, double t) {
     ARKStepSetMaxNumSteps(s->cv, r->max_steps);
     if (r->max_step > 0) ARKStepSetMaxStep(s->cv, r->max_step);
     /* modal hook: no order-n preconditioner for the modal coordinates */
-    s->LS = SUNLinSol_SPGMR(s->yv, s->modal ? SUN_PREC_NONE : SUN_PREC_LEFT, 30, s->ctx);
+    s->LS = SUNLinSol_SPGMR(s->yv, s->modal ? SUN_PREC_NONE : SUN_PREC_LEFT, krylov_dim(!s->modal), s->ctx);
     if (!s->LS || ARKStepSetLinearSolver(s->cv, s->LS, NULL) != ARK_SUCCESS) return -1;
     if (!s->modal && ARKStepSetPreconditioner(s->cv, psetup, psolve) != ARK_SUCCESS) return -1;
     if (phase_has_root(s)) {
@@ -314,13 +316,17 @@ int bd_sim_solver_build(sim *s, double t) {
   s->cv = CVodeCreate(r->solver == BD_SOLVER_ADAMS ? CV_ADAMS : CV_BDF, s->ctx);
   if (!s->cv) return -1;
   CVodeSetErrHandlerFn(s->cv, errh, s);
+  bd_solver_kind sk = r->solver;
+  if (s->modal && sk == BD_SOLVER_BDF_PGMRES) sk = BD_SOLVER_BDF_DENSE; /* modal hook: no order-n preconditioner */
+  /* order <= 2: A-stable on the undamped joint modes (docs/user-guide.md,
+   * Solvers); set before CVodeInit, which allocates the history for the
+   * largest order: 3 Nordsieck vectors instead of 6 */
+  if (sk == BD_SOLVER_BDF2_PGMRES && CVodeSetMaxOrd(s->cv, 2) != CV_SUCCESS) return -1;
   if (CVodeInit(s->cv, bd_sim_rhs, t, s->yv) != CV_SUCCESS) return -1;
   CVodeSetUserData(s->cv, s);
   if (CVodeWFtolerances(s->cv, ewt_fn) != CV_SUCCESS) return -1;
   CVodeSetMaxNumSteps(s->cv, r->max_steps);
   if (r->max_step > 0) CVodeSetMaxStep(s->cv, r->max_step);
-  bd_solver_kind sk = r->solver;
-  if (s->modal && sk == BD_SOLVER_BDF_PGMRES) sk = BD_SOLVER_BDF_DENSE; /* modal hook: no order-n preconditioner */
   switch (sk) {
   case BD_SOLVER_BDF_DENSE:
     s->A = SUNDenseMatrix(ny, ny, s->ctx);
@@ -332,9 +338,7 @@ int bd_sim_solver_build(sim *s, double t) {
   case BD_SOLVER_BDF_PGMRES: {
     /* modal hook: no order-n preconditioner for the modal coordinates */
     int pre = sk != BD_SOLVER_BDF_GMRES && !s->modal;
-    /* order <= 2: A-stable on the undamped joint modes (docs/user-guide.md, Solvers) */
-    if (sk == BD_SOLVER_BDF2_PGMRES && CVodeSetMaxOrd(s->cv, 2) != CV_SUCCESS) return -1;
-    s->LS = SUNLinSol_SPGMR(s->yv, pre ? SUN_PREC_LEFT : SUN_PREC_NONE, 30, s->ctx);
+    s->LS = SUNLinSol_SPGMR(s->yv, pre ? SUN_PREC_LEFT : SUN_PREC_NONE, krylov_dim(pre), s->ctx);
     if (!s->LS || CVodeSetLinearSolver(s->cv, s->LS, NULL) != CV_SUCCESS) return -1;
     if (pre && CVodeSetPreconditioner(s->cv, psetup, psolve) != CV_SUCCESS) return -1;
     break;
