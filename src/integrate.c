@@ -56,18 +56,28 @@ static int run_alloc(sim *s, bd_run_result *res) {
     return -1;
   }
   size_t n2 = 2 * (size_t)nmax, nyx = n2 + NX_MAX; /* the solver's layout at its longest */
+  /* only what this run uses (docs/performance.md, Large chains): the
+   * preconditioner's factors and diagonals with a preconditioned solver,
+   * the remap where a link can go in */
+  const bd_solver_kind sk = m->run.solver;
+  const int pre = !o->method_modal && (sk == BD_SOLVER_BDF_PGMRES || sk == BD_SOLVER_BDF2_PGMRES ||
+                                       sk == BD_SOLVER_ESDIRK3_PGMRES);
+  const int remap = m->dpj && (m->dep.retract || m->feedback);
   s->ws = bd_work_alloc(nmax);
-  s->wp = bd_work_alloc(nmax);
+  s->wp = pre ? bd_work_alloc(nmax) : NULL;
   s->ob = bd_observer_alloc(nmax);
-  s->rm = m->dpj ? bd_remap_alloc(m) : NULL;
+  s->rm = remap ? bd_remap_alloc(m) : NULL;
   s->dw = o->method_dense ? bd_dense_alloc(nmax) : NULL;
   s->y = calloc(nyx, sizeof(double));
   s->ynew = calloc(nyx, sizeof(double));
-  s->arm = calloc((size_t)nmax, sizeof(double));
+  s->arm = pre ? calloc((size_t)nmax, sizeof(double)) : NULL;
   s->tmp = calloc((size_t)nmax, sizeof(double));
-  s->tmp2 = calloc((size_t)nmax, sizeof(double));
+  s->tmp2 = pre ? calloc((size_t)nmax, sizeof(double)) : NULL;
   s->yworst = calloc(n2, sizeof(double));
-  s->obr = bd_observer_alloc(nmax);
+  /* the right-hand side's kinematics scratch: the observer's own (every
+   * observation computes what it reads within its call, and none calls the
+   * right-hand side) */
+  s->obr = s->ob;
   int ring_ok = 1;
   for (int i = 0; i < 3; i++) {
     s->ry[i] = calloc(nyx, sizeof(double));
@@ -100,8 +110,8 @@ static int run_alloc(sim *s, bd_run_result *res) {
       s->tvtk = t_first + s->kvtk * s->dtvtk;
     }
   }
-  if (!s->ws || !s->wp || !s->ob || (m->dpj && !s->rm) || (o->method_dense && !s->dw) || !s->y || !s->ynew ||
-      !s->arm || !s->tmp || !s->tmp2 || !s->yworst || !s->obr || !ring_ok) {
+  if (!s->ws || (pre && (!s->wp || !s->arm || !s->tmp2)) || !s->ob || (remap && !s->rm) ||
+      (o->method_dense && !s->dw) || !s->y || !s->ynew || !s->tmp || !s->yworst || !ring_ok) {
     snprintf(res->reason, sizeof res->reason, "out of memory");
     return -1;
   }
@@ -128,7 +138,6 @@ static void run_free(sim *s, runloop *lp) {
   bd_remap_free(s->rm);
   bd_dense_free(s->dw);
   free(s->y); free(s->ynew); free(s->arm); free(s->tmp); free(s->tmp2); free(s->yworst);
-  bd_observer_free(s->obr);
   for (int i = 0; i < 3; i++) { free(s->ry[i]); free(s->ryd[i]); }
   free(s->lf.y); free(s->lf.cs);
   free(lp->bp);

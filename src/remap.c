@@ -28,7 +28,7 @@ struct bd_remap {
   int *Ap, *Ai;            /* CSC pattern */
   double *Ax, *x;          /* values, right side / solution */
   double *v, *h, *tv, *tw; /* [3 n] link vectors, [3 N] hinge axes, targets */
-  double *q, *pos, *vel, *pos2, *vel2, *om; /* scratch */
+  double *q, *pos, *vel, *pos2, *vel2; /* scratch */
   klu_common common;
 };
 
@@ -36,8 +36,11 @@ bd_remap *bd_remap_alloc(const bd_model *m) {
   bd_remap *r = calloc(1, sizeof *r);
   if (!r) return NULL;
   int n = m->nlinks > 0 ? m->nlinks : 1, N = m->nmax > 0 ? m->nmax : 1;
-  /* per link: spatial 2 hinge columns x 3 + 3 Omega columns x (2 + 1 + 1) = 18 */
-  size_t D = 5 * (size_t)n, nnz = 18 * (size_t)n;
+  /* per link (assemble): dpj hinge columns of nw entries, nw Omega columns
+   * of at most 1 + nt + 1: planar (nt = nw = 1) 2 columns, 4 entries;
+   * spatial (nt = 2, nw = 3) 5 columns, 6 + 12 = 18 entries */
+  const int nt = m->dpj == 1 ? 1 : 2, nw = m->dpj == 1 ? 1 : 3, dpj = m->dpj > 0 ? m->dpj : 1;
+  size_t D = (size_t)(dpj + nw) * n, nnz = (size_t)(dpj * nw + nw * (2 + nt)) * n;
   r->nmax = n;
   r->Ap = malloc((D + 1) * sizeof(int));
   r->Ai = malloc(nnz * sizeof(int));
@@ -52,9 +55,8 @@ bd_remap *bd_remap_alloc(const bd_model *m) {
   r->vel = malloc(3 * (size_t)N * sizeof(double));
   r->pos2 = malloc(3 * (size_t)N * sizeof(double));
   r->vel2 = malloc(3 * (size_t)N * sizeof(double));
-  r->om = malloc(3 * (size_t)N * sizeof(double));
   if (!r->Ap || !r->Ai || !r->Ax || !r->x || !r->v || !r->h || !r->tv || !r->tw || !r->q ||
-      !r->pos || !r->vel || !r->pos2 || !r->vel2 || !r->om) {
+      !r->pos || !r->vel || !r->pos2 || !r->vel2) {
     bd_remap_free(r);
     return NULL;
   }
@@ -67,7 +69,7 @@ void bd_remap_free(bd_remap *r) {
   if (!r) return;
   free(r->Ap); free(r->Ai); free(r->Ax); free(r->x); free(r->v); free(r->h);
   free(r->tv); free(r->tw); free(r->q); free(r->pos); free(r->vel); free(r->pos2);
-  free(r->vel2); free(r->om);
+  free(r->vel2);
   free(r);
 }
 
