@@ -1,6 +1,7 @@
 /* make bench, part 6 (docs/performance.md, Large chains): a deploying boom
  * of n = 1e2 .. 1e5 links, planar and spatial, each run in a child process
- * of its own.  Per run: the time per solver step, the peak resident memory
+ * of its own.  Per run: the CPU time per solver step (the machine may be
+ * shared: the process's own time, best of BENCH_LARGE_REPS), the peak resident memory
  * (VmHWM of /proc/self/status) and the heap the run holds (mallinfo2, at
  * its output rows), and for the library's own per-link workspaces the heap
  * each takes.  The bytes per link are slopes fitted over n (least squares
@@ -8,11 +9,11 @@
  * SUNDIALS context) drop out; the time per step is fitted as a power of n.
  *
  * The boom: links of L = 1 m of the WISP tube (rho = 0.3644 kg/m, EI =
- * 4441 N m^2), extruding at 1e-4 n m/s to n m (over about 1000 s) from a
+ * 4441 N m^2), extruding at 0.01 m/s to n m (the last 10 m, over 1000 s) from a
  * base spinning at 1 deg/s (spatial: with 0.002 rad/s along the boom), from
  * rest; every buffer is sized for the n + 1 links the deployment reaches.
  * The run covers the first 0.05 s with a link event (a rebuild of the
- * solver) at 0.01 s.  BENCH_LARGE_MAX caps n (default 1e5);
+ * solver) at 0.01 s.  BENCH_LARGE_MAX caps n (default 1e5; 1e6 adds a point);
  * BENCH_LARGE_REPS the repetitions per point below 3e4 links (best of,
  * default 2; one above). */
 #define _GNU_SOURCE
@@ -22,12 +23,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "boomdyn.h"
 
 typedef struct {
-  double wall, us_step, hwm, heap_run, heap_model, heap_work, heap_obs, heap_remap;
+  double wall, cpu, us_step, hwm, heap_run, heap_model, heap_work, heap_obs, heap_remap;
   long steps;
   int status, N;
 } point;
@@ -35,6 +37,13 @@ typedef struct {
 static double heap_now(void) {
   struct mallinfo2 mi = mallinfo2();
   return (double)mi.uordblks + (double)mi.hblkhd;
+}
+
+/* the process's CPU time, s: with the machine shared, steadier than the wall clock */
+static double cpu_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
 /* VmHWM (peak resident set) of this process, bytes */
@@ -73,10 +82,10 @@ static bd_model *boom(int n, int spatial, bd_solver_kind sv) {
   s.rot.omega[0] = spatial ? 0.002 : 0.0;
   s.rot.omega[2] = 0.0174533;
   s.deploy.law = BD_DEPLOY_CONSTANT;
-  /* 0.1 n m more over 1000 s, to n m: the model (every buffer of the run)
-   * is sized for the n + 1 links it reaches; a link comes out at 0.01 s */
-  s.deploy.speed = 0.1 * n / 1000.0;
-  s.deploy.start_length = 0.9 * n + 1.0 - 0.01 * s.deploy.speed;
+  /* 10 m more over 1000 s, to n m: the model (every buffer of the run) is
+   * sized for the n + 1 links it reaches; a link comes out at 0.01 s */
+  s.deploy.speed = 0.01;
+  s.deploy.start_length = n - 9.0 - 0.01 * s.deploy.speed;
   s.deploy.final_length = n;
   s.run.t_end = 0.05;
   s.run.output_interval = 0.01;
@@ -129,13 +138,14 @@ static point measure(int n, int spatial, bd_solver_kind sv) {
     o.on_row = on_row;
     bd_run_result r;
     heap_peak = 0;
-    double hm = heap_now();
+    double hm = heap_now(), c0 = cpu_now();
     p.status = bd_run(m, &o, &r);
+    p.cpu = cpu_now() - c0;
     p.heap_run = heap_peak - hm;
     p.hwm = vm_hwm();
     p.wall = r.wall;
     p.steps = r.st.steps;
-    p.us_step = 1e6 * r.wall / (r.st.steps > 0 ? r.st.steps : 1);
+    p.us_step = 1e6 * p.cpu / (r.st.steps > 0 ? r.st.steps : 1);
     bd_model_free(m);
     ssize_t k = write(fd[1], &p, sizeof p);
     _exit(k == (ssize_t)sizeof p ? 0 : 1);
@@ -204,10 +214,10 @@ static double exponent(const double *x, const double *y, int k) {
 }
 
 static void series(int spatial, bd_solver_kind sv, int nmax_links, int reps) {
-  static const int ns[] = {100, 300, 1000, 3000, 10000, 30000, 100000};
+  static const int ns[] = {100, 300, 1000, 3000, 10000, 30000, 100000, 1000000};
   double x[16], hwm[16], heap[16], us[16], mod[16], wk[16], obs[16], rmp[16];
   int k = 0, kfit0 = -1;
-  printf("\n%s boom, %s: n links (N DOF), steps in 0.05 s, us per step (best of %d), peak RSS, heap of the run\n",
+  printf("\n%s boom, %s: n links (N DOF), steps in 0.05 s, CPU us per step (best of %d), peak RSS, heap of the run\n",
          spatial ? "spatial" : "planar", bd_solver_name(sv), reps);
   printf("  %7s %7s %6s %10s %10s %11s %11s\n", "n", "N", "steps", "us/step", "us/step/N", "VmHWM MiB",
          "run heap MiB");
