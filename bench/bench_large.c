@@ -14,8 +14,10 @@
  * rest; every buffer is sized for the n + 1 links the deployment reaches.
  * The run covers the first 0.05 s with a link event (a rebuild of the
  * solver) at 0.01 s.  BENCH_LARGE_MAX caps n (default 1e5; 1e6 adds a point);
- * BENCH_LARGE_REPS the repetitions per point below 3e4 links (best of,
- * default 2; one above). */
+ * BENCH_LARGE_MIN the smallest; BENCH_LARGE_REPS the repetitions per point
+ * below 3e4 links (best of, default 2; one above); BENCH_LARGE_SERIES a
+ * subset of "pqst" (planar auto, planar bdf2-pgmres, spatial auto, spatial
+ * bdf2-pgmres; default all). */
 #define _GNU_SOURCE
 #include <malloc.h>
 #include <math.h>
@@ -98,6 +100,7 @@ static bd_model *boom(int n, int spatial, bd_solver_kind sv) {
 }
 
 static double heap_peak;
+static int nmin; /* BENCH_LARGE_MIN: the smallest n run */
 static void on_row(void *ctx, const bd_obs *ob, const double *y) {
   (void)ctx; (void)ob; (void)y;
   double h = heap_now();
@@ -222,6 +225,7 @@ static void series(int spatial, bd_solver_kind sv, int nmax_links, int reps) {
   printf("  %7s %7s %6s %10s %10s %11s %11s\n", "n", "N", "steps", "us/step", "us/step/N", "VmHWM MiB",
          "run heap MiB");
   for (size_t i = 0; i < sizeof ns / sizeof ns[0] && ns[i] <= nmax_links; i++) {
+    if (ns[i] < nmin) continue;
     point best;
     memset(&best, 0, sizeof best);
     for (int r = 0; r < (ns[i] < 30000 ? reps : 1); r++) {
@@ -262,14 +266,17 @@ static void series(int spatial, bd_solver_kind sv, int nmax_links, int reps) {
 }
 
 int main(void) {
-  const char *e = getenv("BENCH_LARGE_MAX"), *r = getenv("BENCH_LARGE_REPS");
+  const char *e = getenv("BENCH_LARGE_MAX"), *r = getenv("BENCH_LARGE_REPS"), *mn = getenv("BENCH_LARGE_MIN");
+  const char *which = getenv("BENCH_LARGE_SERIES"); /* a subset of "pqst", default all */
   int nmax = e ? atoi(e) : 100000, reps = r ? atoi(r) : 2;
   if (reps < 1) reps = 1;
+  nmin = mn ? atoi(mn) : 0;
+  if (!which) which = "pqst";
   printf("boomdyn %s large-chain benchmark (docs/performance.md, Large chains; timings vary with the machine's load)\n",
          BD_VERSION);
-  series(0, BD_SOLVER_AUTO, nmax, reps);
-  series(0, BD_SOLVER_BDF2_PGMRES, nmax, reps);
-  series(1, BD_SOLVER_AUTO, nmax, reps);
-  series(1, BD_SOLVER_BDF2_PGMRES, nmax, reps);
+  if (strchr(which, 'p')) series(0, BD_SOLVER_AUTO, nmax, reps);
+  if (strchr(which, 'q')) series(0, BD_SOLVER_BDF2_PGMRES, nmax, reps);
+  if (strchr(which, 's')) series(1, BD_SOLVER_AUTO, nmax, reps);
+  if (strchr(which, 't')) series(1, BD_SOLVER_BDF2_PGMRES, nmax, reps);
   return 0;
 }

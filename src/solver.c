@@ -261,14 +261,24 @@ static int ewt_fn(N_Vector y, N_Vector w, void *ud) {
   return 0;
 }
 
-/* The Krylov basis of GMRES (maxl, each basis vector one more solver vector
- * of 2N + 2: the largest per-link buffer of a run, docs/performance.md,
- * Large chains).  With the order-n preconditioner, the exact (I - gamma J)^-1
- * of the stiffness and damping part of J, GMRES takes about one iteration
- * per Newton iteration (docs/performance.md, section 3): a basis of
- * KRYLOV_PRE vectors.  Without it, 30. */
-#define KRYLOV_PRE 5
-static int krylov_dim(int preconditioned) { return preconditioned ? KRYLOV_PRE : 30; }
+/* GMRES for the current build: preconditioned (the order-n preconditioner)
+ * or not.  Its Krylov basis (maxl + 1 vectors of 2N + 2) was the largest
+ * per-link buffer of a run (docs/performance.md, Large chains).  With the
+ * preconditioner, the exact (I - gamma J)^-1 of the stiffness and damping
+ * part of J, GMRES takes about one iteration per Newton iteration (1.0 to
+ * 1.6 on the shipped cases, at most 5 in any solve there), but a 1e5-link
+ * boom needs more than 5 in some solves (a basis of 5 took 309 steps where
+ * 30 took 237; 10 took 237): a basis of 10, restarted up to twice, keeps
+ * the budget of 30 iterations a solve had.  Without it, a basis of 30. */
+static SUNLinearSolver gmres(sim *s, int preconditioned) {
+  SUNLinearSolver LS = SUNLinSol_SPGMR(s->yv, preconditioned ? SUN_PREC_LEFT : SUN_PREC_NONE,
+                                       preconditioned ? 10 : 30, s->ctx);
+  if (LS && preconditioned && SUNLinSol_SPGMRSetMaxRestarts(LS, 2) != SUNLS_SUCCESS) {
+    SUNLinSolFree(LS);
+    return NULL;
+  }
+  return LS;
+}
 
 /* (Re)build CVODE for the current size at time t from s->y. */
 int bd_sim_solver_build(sim *s, double t) {
@@ -300,7 +310,7 @@ int bd_sim_solver_build(sim *s, double t) {
     ARKStepSetMaxNumSteps(s->cv, r->max_steps);
     if (r->max_step > 0) ARKStepSetMaxStep(s->cv, r->max_step);
     /* modal hook: no order-n preconditioner for the modal coordinates */
-    s->LS = SUNLinSol_SPGMR(s->yv, s->modal ? SUN_PREC_NONE : SUN_PREC_LEFT, krylov_dim(!s->modal), s->ctx);
+    s->LS = gmres(s, !s->modal);
     if (!s->LS || ARKStepSetLinearSolver(s->cv, s->LS, NULL) != ARK_SUCCESS) return -1;
     if (!s->modal && ARKStepSetPreconditioner(s->cv, psetup, psolve) != ARK_SUCCESS) return -1;
     if (phase_has_root(s)) {
@@ -338,7 +348,7 @@ int bd_sim_solver_build(sim *s, double t) {
   case BD_SOLVER_BDF_PGMRES: {
     /* modal hook: no order-n preconditioner for the modal coordinates */
     int pre = sk != BD_SOLVER_BDF_GMRES && !s->modal;
-    s->LS = SUNLinSol_SPGMR(s->yv, pre ? SUN_PREC_LEFT : SUN_PREC_NONE, krylov_dim(pre), s->ctx);
+    s->LS = gmres(s, pre);
     if (!s->LS || CVodeSetLinearSolver(s->cv, s->LS, NULL) != CV_SUCCESS) return -1;
     if (pre && CVodeSetPreconditioner(s->cv, psetup, psolve) != CV_SUCCESS) return -1;
     break;
