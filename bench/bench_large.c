@@ -31,7 +31,7 @@
 #include "boomdyn.h"
 
 typedef struct {
-  double wall, cpu, us_step, hwm, heap_run, heap_model, heap_work, heap_obs, heap_remap;
+  double wall, cpu, us_step, tip, hwm, heap_run, heap_model, heap_work, heap_obs, heap_remap;
   long steps;
   int status, N;
 } point;
@@ -101,8 +101,10 @@ static bd_model *boom(int n, int spatial, bd_solver_kind sv) {
 
 static double heap_peak;
 static int nmin; /* BENCH_LARGE_MIN: the smallest n run */
+static double tip_last; /* the tip's b2 at the last row */
 static void on_row(void *ctx, const bd_obs *ob, const double *y) {
-  (void)ctx; (void)ob; (void)y;
+  (void)ctx; (void)y;
+  tip_last = ob->tip[1];
   double h = heap_now();
   if (h > heap_peak) heap_peak = h;
 }
@@ -144,6 +146,7 @@ static point measure(int n, int spatial, bd_solver_kind sv) {
     double hm = heap_now(), c0 = cpu_now();
     p.status = bd_run(m, &o, &r);
     p.cpu = cpu_now() - c0;
+    p.tip = tip_last;
     p.heap_run = heap_peak - hm;
     p.hwm = vm_hwm();
     p.wall = r.wall;
@@ -222,8 +225,8 @@ static void series(int spatial, bd_solver_kind sv, int nmax_links, int reps) {
   int k = 0, kfit0 = -1;
   printf("\n%s boom, %s: n links (N DOF), steps in 0.05 s, CPU us per step (best of %d), peak RSS, heap of the run\n",
          spatial ? "spatial" : "planar", bd_solver_name(sv), reps);
-  printf("  %7s %7s %6s %10s %10s %11s %11s\n", "n", "N", "steps", "us/step", "us/step/N", "VmHWM MiB",
-         "run heap MiB");
+  printf("  %7s %7s %6s %10s %10s %11s %11s %16s\n", "n", "N", "steps", "us/step", "us/step/N", "VmHWM MiB",
+         "run heap MiB", "tip b2 at end");
   for (size_t i = 0; i < sizeof ns / sizeof ns[0] && ns[i] <= nmax_links; i++) {
     if (ns[i] < nmin) continue;
     point best;
@@ -242,8 +245,8 @@ static void series(int spatial, bd_solver_kind sv, int nmax_links, int reps) {
     obs[k] = best.heap_obs;
     rmp[k] = best.heap_remap;
     if (kfit0 < 0 && ns[i] >= 1000) kfit0 = k;
-    printf("  %7d %7d %6ld %10.1f %10.4f %11.1f %11.1f\n", ns[i], best.N, best.steps, best.us_step,
-           best.us_step / best.N, best.hwm / 1048576.0, best.heap_run / 1048576.0);
+    printf("  %7d %7d %6ld %10.1f %10.4f %11.1f %11.1f %16.9e\n", ns[i], best.N, best.steps, best.us_step,
+           best.us_step / best.N, best.hwm / 1048576.0, best.heap_run / 1048576.0, best.tip);
     fflush(stdout);
     k++;
   }
