@@ -267,13 +267,14 @@ static int ewt_fn(N_Vector y, N_Vector w, void *ud) {
  * preconditioner, the exact (I - gamma J)^-1 of the stiffness and damping
  * part of J, GMRES takes about one iteration per Newton iteration (1.0 to
  * 1.6 on the shipped cases, at most 5 in any solve there), but a 1e5-link
- * boom needs more than 5 in some solves (a basis of 5 took 309 steps where
- * 30 took 237; 10 took 237): a basis of 10, restarted up to twice, keeps
- * the budget of 30 iterations a solve had.  Without it, a basis of 30. */
+ * boom needs more in some solves (bench_large: planar, a basis of 5 took
+ * 309 steps where 30 took 237; spatial, 10 took 254 where 30 and 15 took
+ * 262, the same tip): a basis of 15, restarted once, keeps the budget of 30
+ * iterations a solve had.  Without it, a basis of 30. */
 static SUNLinearSolver gmres(sim *s, int preconditioned) {
   SUNLinearSolver LS = SUNLinSol_SPGMR(s->yv, preconditioned ? SUN_PREC_LEFT : SUN_PREC_NONE,
-                                       preconditioned ? 10 : 30, s->ctx);
-  if (LS && preconditioned && SUNLinSol_SPGMRSetMaxRestarts(LS, 2) != SUNLS_SUCCESS) {
+                                       preconditioned ? 15 : 30, s->ctx);
+  if (LS && preconditioned && SUNLinSol_SPGMRSetMaxRestarts(LS, 1) != SUNLS_SUCCESS) {
     SUNLinSolFree(LS);
     return NULL;
   }
