@@ -56,19 +56,27 @@ static int run_alloc(sim *s, bd_run_result *res) {
     return -1;
   }
   size_t n2 = 2 * (size_t)nmax, nyx = n2 + NX_MAX; /* the solver's layout at its longest */
+  /* only what this run uses (docs/performance.md, Large chains): the
+   * preconditioner's factors and diagonals with a preconditioned solver,
+   * the remap where a link can go in */
+  const bd_solver_kind sk = m->run.solver;
+  const int pre = !o->method_modal && (sk == BD_SOLVER_BDF_PGMRES || sk == BD_SOLVER_BDF2_PGMRES ||
+                                       sk == BD_SOLVER_ESDIRK3_PGMRES);
+  const int remap = m->dpj && (m->dep.retract || m->feedback);
   s->ws = bd_work_alloc(nmax);
-  s->wp = bd_work_alloc(nmax);
+  s->wp = pre ? bd_work_alloc(nmax) : NULL;
   s->ob = bd_observer_alloc(nmax);
-  s->rm = m->dpj ? bd_remap_alloc(m) : NULL;
+  s->rm = remap ? bd_remap_alloc(m) : NULL;
   s->dw = o->method_dense ? bd_dense_alloc(nmax) : NULL;
   s->y = calloc(nyx, sizeof(double));
   s->ynew = calloc(nyx, sizeof(double));
-  s->arm = calloc((size_t)nmax, sizeof(double));
+  s->arm = pre ? calloc((size_t)nmax, sizeof(double)) : NULL;
   s->tmp = calloc((size_t)nmax, sizeof(double));
-  s->tmp2 = calloc((size_t)nmax, sizeof(double));
+  s->tmp2 = pre ? calloc((size_t)nmax, sizeof(double)) : NULL;
   s->fbu = calloc((size_t)nmax, sizeof(double));
   s->fbwork = m->nbase ? calloc(18 * (size_t)nmax, sizeof(double)) : NULL;
   s->yworst = calloc(n2, sizeof(double));
+  /* the right-hand side's kinematics scratch, apart from the observer's */
   s->obr = bd_observer_alloc(nmax);
   if (s->ob) bd_observer_bind(s->ob, m);
   if (s->obr) bd_observer_bind(s->obr, m);
@@ -104,8 +112,9 @@ static int run_alloc(sim *s, bd_run_result *res) {
       s->tvtk = t_first + s->kvtk * s->dtvtk;
     }
   }
-  if (!s->ws || !s->wp || !s->ob || (m->dpj && !s->rm) || (o->method_dense && !s->dw) || !s->y || !s->ynew ||
-      !s->arm || !s->tmp || !s->tmp2 || !s->fbu || (m->nbase && !s->fbwork) || !s->yworst || !s->obr || !ring_ok) {
+  if (!s->ws || (pre && (!s->wp || !s->arm || !s->tmp2)) || !s->ob || (remap && !s->rm) ||
+      (o->method_dense && !s->dw) || !s->y || !s->ynew || !s->tmp || !s->fbu || (m->nbase && !s->fbwork) ||
+      !s->yworst || !s->obr || !ring_ok) {
     snprintf(res->reason, sizeof res->reason, "out of memory");
     return -1;
   }
