@@ -379,8 +379,7 @@ static int rotation_axis(const bd_rot_spec *r, double ax[3]) {
  * and the largest base force 31.4 N for 1.85, with the energy balance at
  * 2e-5, under its warning; at rtol 1e-5 the largest base force is 1.2% off
  * with atol 1e-8 at L = 2.5 m but 49% off at L = 1.25 m, 0.6% off with
- * atol 1e-9; at L = 0.625 m still 11% off with 1e-9: the limit falls about
- * as L^3, docs/user-guide.md says so).  The error BDF2 makes at a loose
+ * atol 1e-9, and 1.2% off at L = 0.625 m; docs/user-guide.md).  The error BDF2 makes at a loose
  * tolerance follows the tolerance instead (0.05% in that tip at
  * rtol = atol = 1e-6).
  * A forced BDF of order up to 5 where some hinge's mode is damped below 0.62,
