@@ -632,6 +632,65 @@ int bd_dense_free_accel(const bd_model *m, bd_dense *dw, const bd_instant *in, c
 int bd_dense64_free_accel(const bd_model *m, struct bd_dense64 *dw, const bd_instant *in, const double *q,
                           const double *u, double *udot, double *acc);
 
+/* ------------------------------------------------------------------ tree --- */
+/* Several booms on one base B (tree.c, docs/theory.md 13.7).  Boom k is a
+ * compiled beam (its own n, d, law, properties; its own base motion and free
+ * base ignored) in its own frame: C[k] maps its frame's components to B's,
+ * o[k] is its exit O_k from O (B basis).  The tree's state is
+ * y = [q_1, u_1, ..., q_K, u_K, xb] (boom k's N_k bodies each), xb the base
+ * state of a free B as in the free base above (nbase 6 planar, 13 spatial),
+ * none for a prescribed B.  The booms are not owned. */
+#define BD_TREE_MAX 8
+typedef struct bd_tree {
+  int K;                            /* booms, 1..BD_TREE_MAX */
+  int free;                         /* 1: B a free rigid body; 0: B's motion given */
+  int planar;                       /* B moves in its b1-b2 plane (3 DOF), every boom in it */
+  const bd_model *boom[BD_TREE_MAX];
+  double C[BD_TREE_MAX][9];         /* C_B,k */
+  double o[BD_TREE_MAX][3];         /* O_k from O, B basis */
+  double mass, com[3], inertia[9];  /* free B with every boom's stowed material: mass, mass centre from O, central inertia */
+  double force[3], torque[3];       /* applied on free B: force at com, torque; B basis */
+  double C_NB0[9];                  /* B's attitude at xb's zero (spatial) */
+} bd_tree;
+typedef struct bd_tree_work {
+  bd_work *ws[BD_TREE_MAX];         /* one per boom */
+} bd_tree_work;
+/* 0, or -1 with err: what the tree cannot be (K, frames, a boom unfit for B's plane or space). */
+int bd_tree_check(const bd_tree *T, char *err, size_t errlen);
+bd_tree_work *bd_tree_work_alloc(const bd_tree *T);
+void bd_tree_work_free(bd_tree_work *W);
+/* base state components: 0 prescribed, 6 planar free, 13 spatial free */
+int bd_tree_nbase(const bd_tree *T);
+/* Boom k's base kinematics in its own frame (w, v, alpha, a of O_k) from B's
+ * (w_B, v_O, alpha_B, a_O, B basis), then a_A; in's deployment part kept. */
+void bd_tree_boom_instant(const bd_tree *T, int k, const double w[3], const double vO[3], const double alpha[3],
+                          const double aO[3], bd_instant *in);
+/* Free B's mass, first moment and inertia about O at the instants in[K]: base
+ * mass less each boom's extruded material, which was stowed at O_k. */
+void bd_tree_base_mass(const bd_tree *T, const bd_instant *in, double *MR, double s[3], double J[9]);
+/* Order-n accelerations of the tree at y: udot [sum N_k] (boom after boom).
+ * in[K]: each boom's instant (deployment filled); a free B's kinematics are
+ * put in from xb and acc [6] receives (a_O, alpha_B) (may be NULL); with a
+ * prescribed B the caller has filled in[k] with bd_tree_boom_instant and the
+ * booms are independent.  On return in[k] holds each boom's full base
+ * acceleration.  O(sum N_k), allocates nothing.  0, or -1 (a pivot). */
+int bd_tree_accel(const bd_tree *T, bd_tree_work *W, bd_instant *in, const double *y, double *udot, double *acc);
+/* xbdot of a free B from acc (as bd_freebase_rates). */
+void bd_tree_rates(const bd_tree *T, const double *xb, const double *acc, double *xbdot);
+/* The system's linear momentum p, angular momentum H about its mass centre
+ * and the mass centre rG (N basis; planar: B's basis at the start), total
+ * mass (may be NULL), for a free B at y; in[K] as bd_tree_accel puts them
+ * (its base kinematics are set here).  work [18 max N_k]. */
+void bd_tree_momentum(const bd_tree *T, bd_instant *in, const double *y, double *work, double p[3], double H[3],
+                      double rG[3], double *mass);
+/* The dense judge of the tree (dense.c): B's coordinates and every boom's
+ * hinge speeds in one mass matrix by partial velocities, long double; dw one
+ * bd_dense per boom.  Same arguments as bd_tree_accel.  0, or -1. */
+int bd_dense_tree_accel(const bd_tree *T, bd_dense *const *dw, bd_instant *in, const double *y, double *udot,
+                        double *acc);
+int bd_dense64_tree_accel(const bd_tree *T, struct bd_dense64 *const *dw, bd_instant *in, const double *y,
+                          double *udot, double *acc);
+
 /* ---------------------------------------------------------- kinematics ----- */
 /* Positions in B (from O) of every body's mass centre and of every hinge:
  * pos[3N] mass centres, hinge[3N] hinge points, C_Bk[9N] orientations (each

@@ -339,91 +339,92 @@ static void base_partial(int b, dreal *a, dreal *c) {
   for (int i = 0; i < 3; i++) { a[i] = (b == i) ? 1 : 0; c[i] = (b == 3 + i) ? 1 : 0; }
 }
 
-int DNAME(free_accel)(const bd_model *m, DTYPE *dw, const bd_instant *in, const double *q,
-                      const double *u, double *udot, double *acc) {
-  if (!udot || !acc || !dw || m->nbase == 0) return -1;
-  if (system_r(m, dw, in, q, u, dw->M, dw->rhs) != 0) return -1;
-  static const int PL[3] = {0, 1, 5};
-  const int N = in->N, nb = m->nbase == 6 ? 3 : 6, n = N + nb;
-  dreal *A = dw->Mf, *r = dw->rf;
-  for (int j = 0; j < N; j++) {
-    for (int l = 0; l < N; l++) A[(size_t)j * n + l] = dw->M[(size_t)j * N + l];
-    r[j] = dw->rhs[j];
-  }
-  dreal e[3], w[3], com[3], s[3], JO[9], Fx[3], Tx[3];
+/* The rows of the base coordinates (A is n x n, rows Nt..Nt+nb-1) that one
+ * chain adds: its coupling with its hinges (columns off..off+N-1), its
+ * bodies' and OA's base-base terms, and their generalised forces with the
+ * recoil.  pa, pc: each base coordinate's partial velocity at the chain's
+ * exit and partial angular velocity, in the chain's basis (free_accel: the
+ * unit ones).  in: the chain's instant at zero B acceleration (aO its exit's
+ * acceleration then). */
+static void chain_base_rows(const bd_model *m, const DTYPE *d, const bd_instant *in, dreal (*pa)[3],
+                            dreal (*pc)[3], int nb, int off, int Nt, int n, dreal *A, dreal *r) {
+  const int N = in->N;
+  dreal e[3], w[3], we[3], A0[3], A1[3], x[3], y[3];
   ld(e, m->anchor_dir, 3);
   ld(w, in->w, 3);
-  ld(com, m->fb.com, 3);
-  {
-    double F[3], T[3];
-    bd_freebase_load(m, in->t, F, T);
-    ld(Fx, F, 3);
-    ld(Tx, T, 3);
-  }
-  const dreal MB = m->fb.mass, MR = bd_freebase_mass(m, in);
-  dreal cc = dot3(com, com);
-  for (int i = 0; i < 3; i++) {
-    s[i] = MB * com[i];
-    for (int j = 0; j < 3; j++) JO[3 * i + j] = (dreal)m->fb.inertia[3 * i + j] + MB * ((i == j ? cc : 0) - com[i] * com[j]);
-  }
   /* OA: A0 + x A1 */
   const dreal dd = in->d, rho = m->smooth ? m->rho : 0.0, i0 = rho * dd, i1 = i0 * dd / 2, i2 = i0 * dd * dd / 3;
-  dreal we[3], A0[3], A1[3];
   cross3(we, w, e);
   cross3(A1, w, we);
-  for (int c = 0; c < 3; c++) A0[c] = 2 * (dreal)in->dd * we[c] + (dreal)in->ddd * e[c];
+  for (int c = 0; c < 3; c++) A0[c] = (dreal)in->aO[c] + 2 * (dreal)in->dd * we[c] + (dreal)in->ddd * e[c];
   for (int bi = 0; bi < nb; bi++) {
-    const int b = nb == 3 ? PL[bi] : bi, row = N + bi;
-    dreal a[3], c[3], ce[3], cs[3], x[3], y[3];
-    base_partial(b, a, c);
+    const int row = Nt + bi;
+    const dreal *a = pa[bi], *c = pc[bi];
+    dreal ce[3];
     cross3(ce, c, e);
-    cross3(cs, c, s);
     /* coupling with the hinges: sum over bodies k <= j */
     for (int j = 0; j < N; j++) {
-      const dreal *hj = dw->h + 3 * j, *Hj = dw->H + 3 * j;
+      const dreal *hj = d->h + 3 * j, *Hj = d->H + 3 * j;
       dreal v = 0;
       for (int k = 0; k <= j; k++) {
-        const dreal *pk = dw->p + 3 * k;
+        const dreal *pk = d->p + 3 * k;
         dreal rr[3], vkj[3], Jh[3];
         sub3(rr, pk, Hj);
         cross3(vkj, hj, rr);
         cross3(x, c, pk);
         for (int t = 0; t < 3; t++) x[t] += a[t];
-        mulv(Jh, dw->J + 9 * k, hj);
+        mulv(Jh, d->J + 9 * k, hj);
         v += m->mass[k] * dot3(x, vkj) + dot3(c, Jh);
       }
-      A[(size_t)row * n + j] = A[(size_t)j * n + row] = v;
+      A[(size_t)row * n + off + j] = A[(size_t)(off + j) * n + row] = v;
     }
     /* base-base */
     for (int bj = 0; bj < nb; bj++) {
-      const int b2 = nb == 3 ? PL[bj] : bj;
-      dreal a2[3], c2[3], c2e[3], Jc[3], v = 0;
-      base_partial(b2, a2, c2);
+      const dreal *a2 = pa[bj], *c2 = pc[bj];
+      dreal c2e[3], Jc[3], v = 0;
       for (int k = 0; k < N; k++) {
-        const dreal *pk = dw->p + 3 * k;
+        const dreal *pk = d->p + 3 * k;
         cross3(x, c, pk);
         cross3(y, c2, pk);
         for (int t = 0; t < 3; t++) { x[t] += a[t]; y[t] += a2[t]; }
-        mulv(Jc, dw->J + 9 * k, c2);
+        mulv(Jc, d->J + 9 * k, c2);
         v += m->mass[k] * dot3(x, y) + dot3(c, Jc);
       }
       cross3(c2e, c2, e);
       v += i0 * dot3(a, a2) + i1 * (dot3(a, c2e) + dot3(a2, ce)) + i2 * dot3(ce, c2e);
-      cross3(y, c2, s);
-      mulv(Jc, JO, c2);
-      v += MR * dot3(a, a2) + dot3(a, y) + dot3(a2, cs) + dot3(c, Jc);
-      A[(size_t)row * n + N + bj] = v;
+      A[(size_t)row * n + Nt + bj] += v;
     }
     /* generalised force */
-    dreal g = 0, t1[3], t2[3];
+    dreal g = 0;
     for (int k = 0; k < N; k++) {
-      const dreal *pk = dw->p + 3 * k;
+      const dreal *pk = d->p + 3 * k;
       cross3(x, c, pk);
       for (int t = 0; t < 3; t++) x[t] += a[t];
-      g += dot3(x, dw->Fp + 3 * k) + dot3(c, dw->Gp + 3 * k);
+      g += dot3(x, d->Fp + 3 * k) + dot3(c, d->Gp + 3 * k);
     }
     g -= i0 * dot3(a, A0) + i1 * (dot3(a, A1) + dot3(ce, A0)) + i2 * dot3(ce, A1);
     g -= rho * (dreal)in->dd * (dreal)in->dd * dot3(a, e);
+    r[row] += g;
+  }
+}
+
+/* B's own rows: mass MR, first moment s and inertia JO about O, rate w, its
+ * applied force Fx at com and torque Tx (B basis). */
+static void base_body_rows(dreal MR, const dreal *s, const dreal *JO, const dreal *w, const dreal *com,
+                           const dreal *Fx, const dreal *Tx, int nb, int Nt, int n, dreal *A, dreal *r) {
+  static const int PL[3] = {0, 1, 5};
+  for (int bi = 0; bi < nb; bi++) {
+    const int row = Nt + bi;
+    dreal a[3], c[3], cs[3], y[3], g = 0, t1[3], t2[3];
+    base_partial(nb == 3 ? PL[bi] : bi, a, c);
+    cross3(cs, c, s);
+    for (int bj = 0; bj < nb; bj++) {
+      dreal a2[3], c2[3], Jc[3];
+      base_partial(nb == 3 ? PL[bj] : bj, a2, c2);
+      cross3(y, c2, s);
+      mulv(Jc, JO, c2);
+      A[(size_t)row * n + Nt + bj] += MR * dot3(a, a2) + dot3(a, y) + dot3(a2, cs) + dot3(c, Jc);
+    }
     cross3(t1, w, s);
     cross3(t2, w, t1);
     g -= dot3(a, t2);
@@ -432,11 +433,130 @@ int DNAME(free_accel)(const bd_model *m, DTYPE *dw, const bd_instant *in, const 
     g -= dot3(c, t2);
     cross3(t1, c, com);
     g += dot3(a, Fx) + dot3(t1, Fx) + dot3(c, Tx);
-    r[row] = g;
+    r[row] += g;
   }
-  if (chol_solve(A, r, n)) return -1;
-  for (int i = 0; i < N; i++) udot[i] = (double)r[i];
+}
+
+/* B's mass, first moment and inertia about O (base mass M, central inertia I, com) */
+static void base_moments(dreal M, const double *I, const dreal *com, dreal *s, dreal *JO) {
+  dreal cc = dot3(com, com);
+  for (int i = 0; i < 3; i++) {
+    s[i] = M * com[i];
+    for (int j = 0; j < 3; j++) JO[3 * i + j] = (dreal)I[3 * i + j] + M * ((i == j ? cc : 0) - com[i] * com[j]);
+  }
+}
+
+static void solution(const dreal *r, int Nt, int nb, double *udot, double *acc) {
+  static const int PL[3] = {0, 1, 5};
+  for (int i = 0; i < Nt; i++) udot[i] = (double)r[i];
+  if (!acc) return;
   for (int i = 0; i < 6; i++) acc[i] = 0;
-  for (int bi = 0; bi < nb; bi++) acc[nb == 3 ? PL[bi] : bi] = (double)r[N + bi];
+  for (int bi = 0; bi < nb; bi++) acc[nb == 3 ? PL[bi] : bi] = (double)r[Nt + bi];
+}
+
+int DNAME(free_accel)(const bd_model *m, DTYPE *dw, const bd_instant *in, const double *q,
+                      const double *u, double *udot, double *acc) {
+  if (!udot || !acc || !dw || m->nbase == 0) return -1;
+  if (system_r(m, dw, in, q, u, dw->M, dw->rhs) != 0) return -1;
+  const int N = in->N, nb = m->nbase == 6 ? 3 : 6, n = N + nb;
+  dreal *A = dw->Mf, *r = dw->rf;
+  memset(A, 0, (size_t)n * n * sizeof(dreal));
+  memset(r, 0, (size_t)n * sizeof(dreal));
+  for (int j = 0; j < N; j++) {
+    for (int l = 0; l < N; l++) A[(size_t)j * n + l] = dw->M[(size_t)j * N + l];
+    r[j] = dw->rhs[j];
+  }
+  static const int PL[3] = {0, 1, 5};
+  dreal pa[6][3], pc[6][3], w[3], com[3], s[3], JO[9], Fx[3], Tx[3];
+  for (int bi = 0; bi < nb; bi++) base_partial(nb == 3 ? PL[bi] : bi, pa[bi], pc[bi]);
+  chain_base_rows(m, dw, in, pa, pc, nb, 0, N, n, A, r);
+  ld(w, in->w, 3);
+  ld(com, m->fb.com, 3);
+  {
+    double F[3], T[3];
+    bd_freebase_load(m, in->t, F, T);
+    ld(Fx, F, 3);
+    ld(Tx, T, 3);
+  }
+  base_moments(m->fb.mass, m->fb.inertia, com, s, JO);
+  base_body_rows(bd_freebase_mass(m, in), s, JO, w, com, Fx, Tx, nb, N, n, A, r);
+  if (chol_solve(A, r, n)) return -1;
+  solution(r, N, nb, udot, acc);
   return 0;
+}
+
+/* ---- a tree of booms on B (docs/theory.md 13.7): the unknowns are B's
+ * coordinates and every boom's hinge speeds.  Boom k's bodies sit at
+ * o_k + C_k r (r from O_k in its frame), so base coordinate (a; c) (B basis)
+ * has the partial velocity a' + c' x r in boom k's frame, with
+ * a' = C_k^T (a + c x o_k), c' = C_k^T c.  Each boom's Fp, Gp are those of
+ * system_r at the boom's kinematics for zero B acceleration (O_k then
+ * accelerates at w x (w x o_k)); its hinge block is its own dense M; booms do
+ * not couple but through B.  OA, the recoil and B itself as in free_accel;
+ * B's stowed material leaves at each O_k. */
+int DNAME(tree_accel)(const bd_tree *T, DTYPE *const *dw, bd_instant *in, const double *y, double *udot,
+                      double *acc) {
+  const int K = T->K;
+  int Nt = 0;
+  for (int k = 0; k < K; k++) Nt += in[k].N;
+  if (!T->free) { /* B's motion given: each boom's own dense system */
+    for (int k = 0, off = 0; k < K; off += in[k].N, k++)
+      if (DNAME(accel)(T->boom[k], dw[k], &in[k], y + 2 * off, y + 2 * off + in[k].N, udot + off)) return -1;
+    return 0;
+  }
+  static const int PL[3] = {0, 1, 5};
+  const int nb = T->planar ? 3 : 6, n = Nt + nb;
+  const double *xb = y + 2 * Nt;
+  double wB[3], vB[3], zero[3] = {0, 0, 0};
+  if (T->planar) { wB[0] = wB[1] = 0; wB[2] = xb[3]; vB[0] = xb[4]; vB[1] = xb[5]; vB[2] = 0; }
+  else for (int c = 0; c < 3; c++) { wB[c] = xb[7 + c]; vB[c] = xb[10 + c]; }
+  dreal *A = calloc((size_t)n * n, sizeof(dreal)), *r = calloc((size_t)n, sizeof(dreal));
+  if (!A || !r) { free(A); free(r); return -1; }
+  int rc = -1;
+  dreal w[3], com[3], s[3], JO[9], Fx[3], Tx[3], MR = T->mass;
+  ld(w, wB, 3);
+  ld(com, T->com, 3);
+  ld(Fx, T->force, 3);
+  ld(Tx, T->torque, 3);
+  base_moments(T->mass, T->inertia, com, s, JO);
+  for (int k = 0, off = 0; k < K; off += in[k].N, k++) {
+    const bd_model *m = T->boom[k];
+    const int N = in[k].N;
+    bd_tree_boom_instant(T, k, wB, vB, zero, zero, &in[k]);
+    if (system_r(m, dw[k], &in[k], y + 2 * off, y + 2 * off + N, dw[k]->M, dw[k]->rhs) != 0) goto out;
+    for (int j = 0; j < N; j++) {
+      for (int l = 0; l < N; l++) A[(size_t)(off + j) * n + off + l] = dw[k]->M[(size_t)j * N + l];
+      r[off + j] = dw[k]->rhs[j];
+    }
+    dreal pa[6][3], pc[6][3], o[3], C[9], dm = 0;
+    ld(o, T->o[k], 3);
+    ld(C, T->C[k], 9);
+    for (int bi = 0; bi < nb; bi++) {
+      dreal a[3], c[3], co[3];
+      base_partial(nb == 3 ? PL[bi] : bi, a, c);
+      cross3(co, c, o);
+      for (int i = 0; i < 3; i++) a[i] += co[i];
+      for (int i = 0; i < 3; i++) {
+        pa[bi][i] = C[i] * a[0] + C[3 + i] * a[1] + C[6 + i] * a[2];
+        pc[bi][i] = C[i] * c[0] + C[3 + i] * c[1] + C[6 + i] * c[2];
+      }
+    }
+    chain_base_rows(m, dw[k], &in[k], pa, pc, nb, off, Nt, n, A, r);
+    /* the material this boom took out of B, from O_k */
+    if (m->smooth) dm = (dreal)m->rho * ((dreal)in[k].n * m->L + in[k].d - m->dep.start_length);
+    dreal oo = dot3(o, o);
+    MR -= dm;
+    for (int i = 0; i < 3; i++) {
+      s[i] -= dm * o[i];
+      for (int j = 0; j < 3; j++) JO[3 * i + j] -= dm * ((i == j ? oo : 0) - o[i] * o[j]);
+    }
+  }
+  base_body_rows(MR, s, JO, w, com, Fx, Tx, nb, Nt, n, A, r);
+  if (chol_solve(A, r, n)) goto out;
+  solution(r, Nt, nb, udot, acc);
+  rc = 0;
+out:
+  free(A);
+  free(r);
+  return rc;
 }

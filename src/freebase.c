@@ -14,12 +14,14 @@
 #include <string.h>
 
 #include "boomdyn.h"
+#include "freebase.h"
 #include "linalg.h"
 
 static int is_planar(const bd_model *m) { return m->nbase == 6; }
 
-/* in-plane rows of the 6-vectors (a_1, a_2, a_3, alpha_1, alpha_2, alpha_3) */
-static const int PLANE[3] = {0, 1, 5};
+/* in-plane rows of the 6-vectors (a_1, a_2, a_3, alpha_1, alpha_2, alpha_3), and all six */
+const int BD_FB_PLANE[3] = {0, 1, 5};
+const int BD_FB_ALL[6] = {0, 1, 2, 3, 4, 5};
 
 void bd_freebase_initial(const bd_model *m, double *xb) {
   const bd_base_free_spec *f = &m->fb;
@@ -50,15 +52,19 @@ static void quat_matrix(const double *e4, double *R) {
   R[6] = 2 * (b * d - a * c);     R[7] = 2 * (c * d + a * b);     R[8] = 1 - 2 * (b * b + c * c);
 }
 
-void bd_freebase_attitude(const bd_model *m, const double *xb, double C_NB[9]) {
+void bd_fb_attitude(int planar, const double *C_NB0, const double *xb, double C_NB[9]) {
   double R[9];
-  if (is_planar(m)) { /* planar: in B's basis at the start (docs/theory.md 13.3) */
+  if (planar) { /* planar: in B's basis at the start (docs/theory.md 13.3) */
     static const double b3[3] = {0, 0, 1};
     m3_rot(C_NB, b3, xb[0]);
     return;
   }
   quat_matrix(xb, R);
-  m3_mul(C_NB, m->C_NB0, R);
+  m3_mul(C_NB, C_NB0, R);
+}
+
+void bd_freebase_attitude(const bd_model *m, const double *xb, double C_NB[9]) {
+  bd_fb_attitude(is_planar(m), m->C_NB0, xb, C_NB);
 }
 
 void bd_freebase_instant(const bd_model *m, const double *xb, bd_instant *in) {
@@ -75,7 +81,7 @@ void bd_freebase_instant(const bd_model *m, const double *xb, bd_instant *in) {
   bd_instant_anchor(m, in);
 }
 
-static void skew(double *S, const double *v) {
+void bd_fb_skew(double *S, const double *v) {
   S[0] = 0;     S[1] = -v[2]; S[2] = v[1];
   S[3] = v[2];  S[4] = 0;     S[5] = -v[0];
   S[6] = -v[1]; S[7] = v[0];  S[8] = 0;
@@ -83,9 +89,9 @@ static void skew(double *S, const double *v) {
 
 /* P <- T^T P T, X <- T^T X with T = [[E, -r~], [0, E]]: the force and moment
  * at the outboard point moved to a point r before it (Eqs. 13, 14) */
-static void shift6(double *P, double *X, const double *r) {
+void bd_fb_shift6(double *P, double *X, const double *r) {
   double T[36] = {0}, R[9], Q[36];
-  skew(R, r);
+  bd_fb_skew(R, r);
   for (int i = 0; i < 6; i++) T[7 * i] = 1.0;
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) T[6 * i + 3 + j] = -R[3 * i + j];
@@ -105,7 +111,7 @@ static void shift6(double *P, double *X, const double *r) {
 }
 
 /* P <- R P R^T, X <- R X with R = diag(C, C) */
-static void rotate6(double *P, double *X, const double *C) {
+void bd_fb_rotate6(double *P, double *X, const double *C) {
   double Q[36];
   for (int i = 0; i < 6; i++)
     for (int j = 0; j < 6; j++) {
@@ -140,7 +146,7 @@ static void root_rotation(const bd_model *m, const bd_work *ws, int k, double *C
 
 /* Solve the symmetric positive definite system P a = b on the rows idx
  * (n of them) by Cholesky; the other entries of a are zero.  0, or -1. */
-static int spd_solve(const double *P, const double *b, const int *idx, int n, double *a) {
+int bd_fb_spd_solve(const double *P, const double *b, const int *idx, int n, double *a) {
   double L[36], y[6];
   for (int i = 0; i < n; i++)
     for (int j = 0; j <= i; j++) {
@@ -209,10 +215,10 @@ static void outward_base(const bd_model *m, const bd_work *ws, int N, const doub
   }
 }
 
-void bd_freebase_rates(const bd_model *m, const double *xb, const double *acc, double *xbdot) {
+void bd_fb_rates(int planar, const double *C_NB0, const double *xb, const double *acc, double *xbdot) {
   double C[9];
-  bd_freebase_attitude(m, xb, C);
-  if (is_planar(m)) {
+  bd_fb_attitude(planar, C_NB0, xb, C);
+  if (planar) {
     double w = xb[3], v1 = xb[4], v2 = xb[5];
     xbdot[0] = w;
     xbdot[1] = C[0] * v1 + C[1] * v2;
@@ -235,12 +241,16 @@ void bd_freebase_rates(const bd_model *m, const double *xb, const double *acc, d
   for (int i = 0; i < 3; i++) xbdot[10 + i] = acc[i] - wv[i];
 }
 
-int bd_freebase_accel(const bd_model *m, bd_work *ws, bd_instant *in, const double *q, const double *u,
-                      const double *xb, double *udot, double *xbdot, double *acc) {
-  const int N = in->N, k = N - 1, pl = is_planar(m);
+void bd_freebase_rates(const bd_model *m, const double *xb, const double *acc, double *xbdot) {
+  bd_fb_rates(is_planar(m), m->C_NB0, xb, acc, xbdot);
+}
+
+int bd_fb_chain_articulate(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q, const double *u,
+                           double *udot, double *P, double *X) {
+  const int N = in->N, k = N - 1;
   /* the chain at zero base acceleration: P_N, X_N, and every Z_k, f_k, 1/m_kk */
   if (bd_ordern_accel(m, ws, in, q, u, NULL, udot)) return -1;
-  double P[36], X[6], Zr[6], Cr[9];
+  double Zr[6], Cr[9];
   if (m->planar && !m->force_general) {
     const double *Z = &ws->Z[6 * k];
     Zr[0] = Z[0]; Zr[1] = Z[1]; Zr[2] = Zr[3] = Zr[4] = 0; Zr[5] = Z[2];
@@ -254,20 +264,20 @@ int bd_freebase_accel(const bd_model *m, bd_work *ws, bd_instant *in, const doub
     X[i] = ws->root_X[i] - Zr[i] * fk * di;
   }
   /* Eq. 14 through W_N: to A (the root hinge's inboard point), B basis */
-  shift6(P, X, &ws->rik[3 * k]);
+  bd_fb_shift6(P, X, &ws->rik[3 * k]);
   root_rotation(m, ws, k, Cr);
-  rotate6(P, X, Cr);
+  bd_fb_rotate6(P, X, Cr);
   /* from A to O, r = d e */
   const double *e = m->anchor_dir;
   double rOA[3] = {in->d * e[0], in->d * e[1], in->d * e[2]};
-  shift6(P, X, rOA);
+  bd_fb_shift6(P, X, rOA);
   /* the segment OA: rho d rigid in B, moving out at d' (docs/theory.md 5.4), and
    * the recoil rho d'^2 e of the material it takes from B at O */
   const double *w = in->w;
   if (m->smooth) {
     double d = in->d, i0 = m->rho * d, i1 = i0 * d / 2.0, i2 = i0 * d * d / 3.0, E[9], EE[9];
     double we[3], a0[3], a1[3], sm[3];
-    skew(E, e);
+    bd_fb_skew(E, e);
     m3_mul(EE, E, E);
     v3_cross(we, w, e);
     v3_cross(a1, w, we);
@@ -284,29 +294,14 @@ int bd_freebase_accel(const bd_model *m, bd_work *ws, bd_instant *in, const doub
     }
     v3_addcross(X + 3, e, sm);
   }
-  /* B with its stowed material: mass M_R, first moment s and inertia J about O */
-  double s[3], J[9], S[9], F[3], T[3], b[6], a[6], t1[3];
-  bd_freebase_moments(m, s, J);
-  skew(S, s);
-  const double MR = bd_freebase_mass(m, in);
-  for (int i = 0; i < 3; i++) {
-    P[7 * i] += MR;
-    for (int j = 0; j < 3; j++) {
-      P[6 * i + 3 + j] -= S[3 * i + j];
-      P[6 * (3 + i) + j] += S[3 * i + j];
-      P[6 * (3 + i) + 3 + j] += J[3 * i + j];
-    }
-  }
-  bd_freebase_load(m, in->t, F, T);
-  v3_addcross(T, m->fb.com, F);
-  v3_cross(t1, w, s);
-  for (int i = 0; i < 3; i++) b[i] = F[i] - X[i];
-  v3_subcross(b, w, t1);
-  m3_mulv(t1, J, w);
-  for (int i = 0; i < 3; i++) b[3 + i] = T[i] - X[3 + i];
-  v3_subcross(b + 3, w, t1);
-  static const int ALL[6] = {0, 1, 2, 3, 4, 5};
-  if (spd_solve(P, b, pl ? PLANE : ALL, pl ? 3 : 6, a)) return ws->pivot_fail = k, -1;
+  return 0;
+}
+
+void bd_fb_chain_outward(const bd_model *m, bd_work *ws, bd_instant *in, const double *a, double *udot) {
+  const int N = in->N, k = N - 1;
+  const double *e = m->anchor_dir;
+  double rOA[3] = {in->d * e[0], in->d * e[1], in->d * e[2]}, Cr[9];
+  root_rotation(m, ws, k, Cr);
   /* the outward pass from (a_A, alpha_B) */
   double A0[6], dA[6];
   memcpy(A0, a, sizeof A0);
@@ -331,9 +326,80 @@ int bd_freebase_accel(const bd_model *m, bd_work *ws, bd_instant *in, const doub
   v3_copy(in->aO, a);
   v3_copy(in->alpha, a + 3);
   bd_instant_anchor(m, in);
+}
+
+void bd_fb_base_system(double *P, const double *X, double MR, const double *s, const double *J, const double *w,
+                       const double *com, const double *F, double *T, double *b) {
+  double S[9], t1[3];
+  bd_fb_skew(S, s);
+  for (int i = 0; i < 3; i++) {
+    P[7 * i] += MR;
+    for (int j = 0; j < 3; j++) {
+      P[6 * i + 3 + j] -= S[3 * i + j];
+      P[6 * (3 + i) + j] += S[3 * i + j];
+      P[6 * (3 + i) + 3 + j] += J[3 * i + j];
+    }
+  }
+  v3_addcross(T, com, F);
+  v3_cross(t1, w, s);
+  for (int i = 0; i < 3; i++) b[i] = F[i] - X[i];
+  v3_subcross(b, w, t1);
+  m3_mulv(t1, J, w);
+  for (int i = 0; i < 3; i++) b[3 + i] = T[i] - X[3 + i];
+  v3_subcross(b + 3, w, t1);
+}
+
+void bd_fb_body_momentum(double mk, const double *I, const double *C, const double *r, const double *v,
+                         const double *wa, double *p, double *S, double *HO) {
+  double IC[9], Jk[9], t[3], t2[3];
+  for (int c = 0; c < 3; c++) {
+    p[c] += mk * v[c];
+    S[c] += mk * r[c];
+  }
+  for (int i = 0; i < 3; i++) /* J_k = C I C^T */
+    for (int j = 0; j < 3; j++) IC[3 * i + j] = I[3 * i] * C[3 * j] + I[3 * i + 1] * C[3 * j + 1] + I[3 * i + 2] * C[3 * j + 2];
+  m3_mul(Jk, C, IC);
+  v3_cross(t, r, v);
+  m3_mulv(t2, Jk, wa);
+  for (int c = 0; c < 3; c++) HO[c] += mk * t[c] + t2[c];
+}
+
+int bd_freebase_accel(const bd_model *m, bd_work *ws, bd_instant *in, const double *q, const double *u,
+                      const double *xb, double *udot, double *xbdot, double *acc) {
+  const int pl = is_planar(m);
+  double P[36], X[6];
+  if (bd_fb_chain_articulate(m, ws, in, q, u, udot, P, X)) return -1;
+  const double *w = in->w;
+  /* B with its stowed material: mass M_R, first moment s and inertia J about O */
+  double s[3], J[9], F[3], T[3], b[6], a[6];
+  bd_freebase_moments(m, s, J);
+  bd_freebase_load(m, in->t, F, T);
+  bd_fb_base_system(P, X, bd_freebase_mass(m, in), s, J, w, m->fb.com, F, T, b);
+  if (bd_fb_spd_solve(P, b, pl ? BD_FB_PLANE : BD_FB_ALL, pl ? 3 : 6, a)) return ws->pivot_fail = in->N - 1, -1;
+  bd_fb_chain_outward(m, ws, in, a, udot);
   if (acc) memcpy(acc, a, sizeof a);
   if (xbdot) bd_freebase_rates(m, xb, a, xbdot);
   return 0;
+}
+
+void bd_fb_momenta_in_N(int planar, const double *C_NB0, const double *xb, const double *S, double MT,
+                        const double *pB, const double *HO, double p[3], double H[3], double rG[3]) {
+  double g[3], HG[3], C[9];
+  for (int c = 0; c < 3; c++) g[c] = S[c] / MT;
+  v3_copy(HG, HO);
+  v3_subcross(HG, g, pB); /* H_G = H_O - r_OG x p */
+  bd_fb_attitude(planar, C_NB0, xb, C);
+  m3_mulv(p, C, pB);
+  m3_mulv(H, C, HG);
+  m3_mulv(rG, C, g);
+  if (planar) { /* the plane's rows only: the others take B's constraint to the plane */
+    H[0] = H[1] = 0;
+    p[2] = 0;
+    rG[0] += xb[1];
+    rG[1] += xb[2];
+  } else {
+    for (int c = 0; c < 3; c++) rG[c] += xb[4 + c];
+  }
 }
 
 void bd_freebase_momentum(const bd_model *m, const bd_instant *in, const double *q, const double *u,
@@ -365,38 +431,17 @@ void bd_freebase_momentum(const bd_model *m, const bd_instant *in, const double 
     for (int c = 0; c < 3; c++) HO[c] += i1 * t[c] + i2 * t2[c];
   }
   for (int k = 0; k < N; k++) { /* the chain's bodies */
-    const double mk = m->mass[k], *pk = &pos[3 * k], *C = &CB[9 * k], *I = &m->inertia[9 * k];
-    double v[3], wa[3], IC[9], Jk[9];
+    const double mk = m->mass[k], *pk = &pos[3 * k];
+    double v[3], wa[3];
     v3_cross(v, w, pk);
     for (int c = 0; c < 3; c++) {
       v[c] += vO[c] + vel[3 * k + c];
       wa[c] = w[c] + om[3 * k + c];
-      pB[c] += mk * v[c];
-      S[c] += mk * pk[c];
     }
     MT += mk;
-    for (int i = 0; i < 3; i++) /* J_k = C I C^T */
-      for (int j = 0; j < 3; j++) IC[3 * i + j] = I[3 * i] * C[3 * j] + I[3 * i + 1] * C[3 * j + 1] + I[3 * i + 2] * C[3 * j + 2];
-    m3_mul(Jk, C, IC);
-    v3_cross(t, pk, v);
-    m3_mulv(t2, Jk, wa);
-    for (int c = 0; c < 3; c++) HO[c] += mk * t[c] + t2[c];
+    bd_fb_body_momentum(mk, &m->inertia[9 * k], &CB[9 * k], pk, v, wa, pB, S, HO);
   }
-  double g[3], HG[3], C[9];
-  for (int c = 0; c < 3; c++) g[c] = S[c] / MT;
-  v3_copy(HG, HO);
-  v3_subcross(HG, g, pB); /* H_G = H_O - r_OG x p */
-  bd_freebase_attitude(m, xb, C);
-  m3_mulv(p, C, pB);
-  m3_mulv(H, C, HG);
-  m3_mulv(rG, C, g);
-  if (is_planar(m)) { /* the plane's rows only: the others take B's constraint to the plane */
-    H[0] = H[1] = 0;
-    p[2] = 0;
-  }
-  const double *rO = is_planar(m) ? NULL : xb + 4;
-  if (rO) for (int c = 0; c < 3; c++) rG[c] += rO[c];
-  else { rG[0] += xb[1]; rG[1] += xb[2]; }
+  bd_fb_momenta_in_N(is_planar(m), m->C_NB0, xb, S, MT, pB, HO, p, H, rG);
   if (mass) *mass = MT;
 }
 

@@ -62,10 +62,51 @@ START_TEST(ordern_allocates_nothing) {
 }
 END_TEST
 
+/* the tree of booms on a free base (tree.c): two booms of that beam */
+START_TEST(tree_allocates_nothing) {
+  bd_model *m = spatial_beam();
+  ck_assert_ptr_nonnull(m);
+  bd_tree T = {.K = 2, .free = 1, .planar = 0, .mass = 500, .inertia = {100, 0, 0, 0, 120, 0, 0, 0, 140}};
+  bd_instant in[2];
+  int Nt = 0;
+  for (int k = 0; k < 2; k++) {
+    T.boom[k] = m;
+    T.C[k][0] = T.C[k][4] = k ? -1 : 1; /* the second along -b1 (a half turn about b3) */
+    T.C[k][8] = 1;
+    T.o[k][0] = k ? -0.5 : 0.5;
+    bd_instant_fixed(m, 100.0, &in[k]);
+    Nt += in[k].N;
+  }
+  T.C_NB0[0] = T.C_NB0[4] = T.C_NB0[8] = 1;
+  char err[128];
+  ck_assert_int_eq(bd_tree_check(&T, err, sizeof err), 0);
+  bd_tree_work *W = bd_tree_work_alloc(&T);
+  ck_assert_ptr_nonnull(W);
+  double *y = calloc((size_t)(2 * Nt + 13), sizeof *y), *ud = calloc((size_t)Nt, sizeof *ud), acc[6], xd[13];
+  for (int k = 0; k < 2 * Nt; k++) y[k] = 0.01 * (k % 17) - 0.05;
+  y[2 * Nt] = 1;
+  y[2 * Nt + 9] = 0.3;
+  int rc = 0;
+  counting = 1;
+  count = 0;
+  for (int r = 0; r < 100; r++) {
+    rc |= bd_tree_accel(&T, W, in, y, ud, acc);
+    bd_tree_rates(&T, y + 2 * Nt, acc, xd);
+  }
+  counting = 0;
+  ck_assert_int_eq(rc, 0);
+  ck_assert_int_eq(count, 0);
+  free(y); free(ud);
+  bd_tree_work_free(W);
+  bd_model_free(m);
+}
+END_TEST
+
 int main(void) {
   Suite *s = suite_create("alloc");
   TCase *tc = tcase_create("rhs");
   tcase_add_test(tc, ordern_allocates_nothing);
+  tcase_add_test(tc, tree_allocates_nothing);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);
   srunner_run_all(sr, CK_NORMAL);
