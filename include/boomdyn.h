@@ -633,7 +633,7 @@ int bd_dense64_free_accel(const bd_model *m, struct bd_dense64 *dw, const bd_ins
                           const double *u, double *udot, double *acc);
 
 /* ------------------------------------------------------------------ tree --- */
-/* Several booms on one base B (tree.c, docs/theory.md 13.7).  Boom k is a
+/* Several booms on one base B (tree.c, docs/theory.md 13.9).  Boom k is a
  * compiled beam (its own n, d, law, properties; its own base motion and free
  * base ignored) in its own frame: C[k] maps its frame's components to B's,
  * o[k] is its exit O_k from O (B basis).  The tree's state is

@@ -485,7 +485,7 @@ int DNAME(free_accel)(const bd_model *m, DTYPE *dw, const bd_instant *in, const 
   return 0;
 }
 
-/* ---- a tree of booms on B (docs/theory.md 13.7): the unknowns are B's
+/* ---- a tree of booms on B (docs/theory.md 13.9): the unknowns are B's
  * coordinates and every boom's hinge speeds.  Boom k's bodies sit at
  * o_k + C_k r (r from O_k in its frame), so base coordinate (a; c) (B basis)
  * has the partial velocity a' + c' x r in boom k's frame, with
@@ -507,7 +507,7 @@ int DNAME(tree_accel)(const bd_tree *T, DTYPE *const *dw, bd_instant *in, const 
   static const int PL[3] = {0, 1, 5};
   const int nb = T->planar ? 3 : 6, n = Nt + nb;
   const double *xb = y + 2 * Nt;
-  double wB[3], vB[3], zero[3] = {0, 0, 0};
+  double wB[3], vB[3];
   if (T->planar) { wB[0] = wB[1] = 0; wB[2] = xb[3]; vB[0] = xb[4]; vB[1] = xb[5]; vB[2] = 0; }
   else for (int c = 0; c < 3; c++) { wB[c] = xb[7 + c]; vB[c] = xb[10 + c]; }
   dreal *A = calloc((size_t)n * n, sizeof(dreal)), *r = calloc((size_t)n, sizeof(dreal));
@@ -522,7 +522,18 @@ int DNAME(tree_accel)(const bd_tree *T, DTYPE *const *dw, bd_instant *in, const 
   for (int k = 0, off = 0; k < K; off += in[k].N, k++) {
     const bd_model *m = T->boom[k];
     const int N = in[k].N;
-    bd_tree_boom_instant(T, k, wB, vB, zero, zero, &in[k]);
+    { /* the boom's base at zero B acceleration, its basis: w, v_Ok = v_O + w x o, a_Ok = w x (w x o) */
+      const double *C = T->C[k], *oo = T->o[k];
+      double wo[3] = {wB[1] * oo[2] - wB[2] * oo[1], wB[2] * oo[0] - wB[0] * oo[2], wB[0] * oo[1] - wB[1] * oo[0]};
+      double v[3] = {vB[0] + wo[0], vB[1] + wo[1], vB[2] + wo[2]};
+      double a[3] = {wB[1] * wo[2] - wB[2] * wo[1], wB[2] * wo[0] - wB[0] * wo[2], wB[0] * wo[1] - wB[1] * wo[0]};
+      for (int i = 0; i < 3; i++) {
+        in[k].w[i] = C[i] * wB[0] + C[3 + i] * wB[1] + C[6 + i] * wB[2];
+        in[k].vO[i] = C[i] * v[0] + C[3 + i] * v[1] + C[6 + i] * v[2];
+        in[k].aO[i] = C[i] * a[0] + C[3 + i] * a[1] + C[6 + i] * a[2];
+        in[k].alpha[i] = 0;
+      }
+    }
     if (system_r(m, dw[k], &in[k], y + 2 * off, y + 2 * off + N, dw[k]->M, dw[k]->rhs) != 0) goto out;
     for (int j = 0; j < N; j++) {
       for (int l = 0; l < N; l++) A[(size_t)(off + j) * n + off + l] = dw[k]->M[(size_t)j * N + l];

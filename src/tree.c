@@ -1,4 +1,4 @@
-/* Several booms on one base (docs/theory.md 13.7): each boom's articulated
+/* Several booms on one base (docs/theory.md 13.9): each boom's articulated
  * inertia and bias (13.3 steps 1-3, its own frame) rotated into B by C_k and
  * shifted from O_k to O, summed with B's own, B's acceleration solved, each
  * boom's outward pass run from it.  A prescribed B gives every boom its

@@ -1,4 +1,4 @@
-/* Several booms on one base (docs/theory.md 13.7): the tree's order-n
+/* Several booms on one base (docs/theory.md 13.9): the tree's order-n
  * accelerations against its dense formulation, one boom against the
  * single-beam free base, and integrated torque-free trees: the system's
  * momenta and the symmetries of a symmetric pair. */
