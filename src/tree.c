@@ -19,9 +19,11 @@ int bd_tree_check(const bd_tree *T, char *err, size_t errlen) {
     snprintf(err, errlen, "tree: %d booms, expected 1..%d", T->K, BD_TREE_MAX);
     return -1;
   }
+  double stowed = 0;
   for (int k = 0; k < T->K; k++) {
     const bd_model *m = T->boom[k];
     const double *C = T->C[k];
+    if (m && m->dpj && m->smooth) stowed += m->rho * (fmax(m->dep.start_length, m->dep.final_length) - m->dep.start_length);
     double CC[9], dev = 0;
     if (!m || !m->dpj) { snprintf(err, errlen, "tree: boom %d is not a beam", k + 1); return -1; }
     for (int i = 0; i < 3; i++) /* C^T C */
@@ -41,6 +43,19 @@ int bd_tree_check(const bd_tree *T, char *err, size_t errlen) {
       }
     } else if (m->planar && !m->force_general) {
       snprintf(err, errlen, "tree: boom %d needs the general passes (force_general) on a spatial base", k + 1);
+      return -1;
+    }
+  }
+  if (T->free) { /* B: the material it gives, and a symmetric positive definite inertia */
+    const double *I = T->inertia;
+    double d2 = I[0] * I[4] - I[1] * I[3];
+    double d3 = I[0] * (I[4] * I[8] - I[5] * I[7]) - I[1] * (I[3] * I[8] - I[5] * I[6]) + I[2] * (I[3] * I[7] - I[4] * I[6]);
+    if (!(T->mass - stowed > 0)) {
+      snprintf(err, errlen, "tree: B's mass must exceed the material its booms extrude (%g kg)", stowed);
+      return -1;
+    }
+    if (!(I[0] > 0 && d2 > 0 && d3 > 0) || I[1] != I[3] || I[2] != I[6] || I[5] != I[7]) {
+      snprintf(err, errlen, "tree: B's inertia is not symmetric positive definite");
       return -1;
     }
   }

@@ -427,6 +427,53 @@ START_TEST(test_tree_symmetric_pair) {
 }
 END_TEST
 
+/* what a tree cannot be is refused, each for its reason */
+START_TEST(test_tree_check_refuses) {
+  tu_rng r = {.s = 5};
+  bd_spec sp, ss;
+  fb_beam_spec(&r, &sp, BD_BEAM_PLANAR, 3, 1);
+  fb_beam_spec(&r, &ss, BD_BEAM_SPATIAL, 3, 0);
+  bd_model *mp = compile(&sp), *ms = compile(&ss);
+  bd_tree T;
+  memset(&T, 0, sizeof T);
+  T.K = 1;
+  T.free = 1;
+  T.planar = 1;
+  T.boom[0] = mp;
+  identity(T.C[0]);
+  rand_base(&r, &T, 10);
+  char err[256];
+  ck_assert_int_eq(bd_tree_check(&T, err, sizeof err), 0);
+  static const char *want[] = {"booms", "not a rotation", "not in B's plane", "not in B's plane", "general passes",
+                               "exceed the material", "positive definite"};
+  for (int c = 0; c < 7; c++) {
+    bd_tree U = T;
+    switch (c) {
+    case 0: U.K = 0; break;
+    case 1: U.C[0][0] = 2; break;
+    case 2: U.o[0][2] = 0.1; break;
+    case 3: rot(U.C[0], (double[3]){1, 0, 0}, 0.2); break;
+    case 4: U.planar = 0; break;
+    case 5: U.mass = 0.5 * mp->rho * 3 * mp->L; break; /* it extrudes 3 links */
+    case 6: U.inertia[1] = 0; break;
+    }
+    err[0] = 0;
+    ck_assert_int_eq(bd_tree_check(&U, err, sizeof err), -1);
+    ck_assert_msg(strstr(err, want[c]) != NULL, "case %d: %s", c, err);
+  }
+  T.planar = 0; /* a spatial beam on a spatial B is fine, a planar one with the general passes too */
+  T.boom[0] = ms;
+  ck_assert_int_eq(bd_tree_check(&T, err, sizeof err), 0);
+  T.boom[0] = mp;
+  mp->force_general = 1;
+  ck_assert_int_eq(bd_tree_check(&T, err, sizeof err), 0);
+  bd_model_free(mp);
+  bd_model_free(ms);
+  bd_spec_free(&sp);
+  bd_spec_free(&ss);
+}
+END_TEST
+
 int main(void) {
   Suite *s = suite_create("tree");
   TCase *tc = tcase_create("core");
@@ -435,6 +482,7 @@ int main(void) {
   tcase_add_test(tc, test_tree_one_boom_is_free_base);
   tcase_add_test(tc, test_tree_conserves_momenta);
   tcase_add_test(tc, test_tree_symmetric_pair);
+  tcase_add_test(tc, test_tree_check_refuses);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);
   srunner_run_all(sr, CK_NORMAL);
