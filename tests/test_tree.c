@@ -96,8 +96,12 @@ static void judge_case(tu_rng *r, int K, int path, int isfree) {
   static const int ns[] = {1, 2, 3, 5, 8, 13, 20};
   double bm = 0, t = tu_range(r, 0, 1);
   int Nt = 0;
-  for (int k = 0; k < K; k++) {
-    int n = ns[(int)(tu_uniform(r) * 7)], moving = tu_uniform(r) < 0.5;
+  int pick[7] = {0, 1, 2, 3, 4, 5, 6};
+  for (int k = 0; k < K; k++) { /* every boom at a different n: drawn without replacement */
+    int j = k + (int)(tu_uniform(r) * (7 - k)), tmp = pick[k];
+    pick[k] = pick[j];
+    pick[j] = tmp;
+    int n = ns[pick[k]], moving = tu_uniform(r) < 0.5;
     fb_beam_spec(r, &s[k], planar ? BD_BEAM_PLANAR : BD_BEAM_SPATIAL, n, moving);
     m[k] = compile(&s[k]);
     m[k]->force_general = path != 0;
@@ -155,7 +159,7 @@ START_TEST(test_tree_ordern_vs_dense) {
     for (int path = 0; path < 3; path++)
       for (int isfree = 0; isfree < 2; isfree++)
         for (int rep = 0; rep < 5; rep++, cases++) judge_case(&r, K, path, isfree);
-  printf("tree, order-n vs dense (long double), %d random trees (K = 1..4, each boom its own n, d, frame): "
+  printf("tree, order-n vs dense (long double), %d random trees (K = 1..4, every boom a different n, its own d and frame): "
          "prescribed B: planar 3x3 %.2e, planar general %.2e, spatial %.2e; free B: %.2e, %.2e, %.2e\n",
          cases, worst[0][0], worst[1][0], worst[2][0], worst[0][1], worst[1][1], worst[2][1]);
 }
