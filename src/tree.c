@@ -41,8 +41,10 @@ int bd_tree_check(const bd_tree *T, char *err, size_t errlen) {
         snprintf(err, errlen, "tree: boom %d is not in B's plane", k + 1);
         return -1;
       }
-    } else if (m->planar && !m->force_general) {
-      snprintf(err, errlen, "tree: boom %d needs the general passes (force_general) on a spatial base", k + 1);
+    }
+    if (T->free && !m->force_general) { /* the base's solve reads Z_k, f_k, 1/m_kk, the rotations, root_P */
+      snprintf(err, errlen, "tree: boom %d needs the general passes (force_general) on a free base: the planar "
+               "and body-axis passes keep records of their own", k + 1);
       return -1;
     }
   }

@@ -16,6 +16,7 @@ static bd_model *compile(const bd_spec *s) {
   char err[256];
   bd_model *m = bd_model_compile(s, err, sizeof err);
   ck_assert_msg(m != NULL, "compile: %s", err);
+  m->force_general = 1; /* a free B takes the general passes (tree.c); judge_case tries the others */
   return m;
 }
 
@@ -104,7 +105,7 @@ static void judge_case(tu_rng *r, int K, int path, int isfree) {
     int n = ns[pick[k]], moving = tu_uniform(r) < 0.5;
     fb_beam_spec(r, &s[k], planar ? BD_BEAM_PLANAR : BD_BEAM_SPATIAL, n, moving);
     m[k] = compile(&s[k]);
-    m[k]->force_general = path != 0;
+    m[k]->force_general = path != 0 || isfree; /* a free B takes the general passes (tree.c) */
     T.boom[k] = m[k];
     rand_frame(r, &T, k);
     /* every boom at its own n and d */
@@ -160,7 +161,7 @@ START_TEST(test_tree_ordern_vs_dense) {
       for (int isfree = 0; isfree < 2; isfree++)
         for (int rep = 0; rep < 5; rep++, cases++) judge_case(&r, K, path, isfree);
   printf("tree, order-n vs dense (long double), %d random trees (K = 1..4, every boom a different n, its own d and frame): "
-         "prescribed B: planar 3x3 %.2e, planar general %.2e, spatial %.2e; free B: %.2e, %.2e, %.2e\n",
+         "prescribed B: planar 3x3 %.2e, planar general %.2e, spatial %.2e; free B (general passes): %.2e, %.2e, %.2e\n",
          cases, worst[0][0], worst[1][0], worst[2][0], worst[0][1], worst[1][1], worst[2][1]);
 }
 END_TEST
@@ -302,7 +303,7 @@ static void conserve_case(int K, int planar, int moving, int steps, double *dH, 
   s.beam.rho = 0.5;
   s.beam.tip_mass = 0.2;
   bd_model *m = compile(&s);
-  m->force_general = !planar;
+  m->force_general = 1; /* a free B takes the general passes (tree.c) */
   R.T.K = K;
   R.T.free = 1;
   R.T.planar = planar;
@@ -457,19 +458,24 @@ START_TEST(test_tree_check_refuses) {
     case 1: U.C[0][0] = 2; break;
     case 2: U.o[0][2] = 0.1; break;
     case 3: rot(U.C[0], (double[3]){1, 0, 0}, 0.2); break;
-    case 4: U.planar = 0; break;
+    case 4: U.planar = 0; mp->force_general = 0; break; /* the planar passes on a free B */
     case 5: U.mass = 0.5 * mp->rho * 3 * mp->L; break; /* it extrudes 3 links */
     case 6: U.inertia[1] = 0; break;
     }
     err[0] = 0;
     ck_assert_int_eq(bd_tree_check(&U, err, sizeof err), -1);
     ck_assert_msg(strstr(err, want[c]) != NULL, "case %d: %s", c, err);
+    mp->force_general = 1;
   }
   T.planar = 0; /* a spatial beam on a spatial B is fine, a planar one with the general passes too */
   T.boom[0] = ms;
   ck_assert_int_eq(bd_tree_check(&T, err, sizeof err), 0);
   T.boom[0] = mp;
-  mp->force_general = 1;
+  ck_assert_int_eq(bd_tree_check(&T, err, sizeof err), 0);
+  mp->force_general = 0; /* the planar passes on a free B: refused */
+  ck_assert_int_eq(bd_tree_check(&T, err, sizeof err), -1);
+  ck_assert_msg(strstr(err, "general passes") != NULL, "%s", err);
+  T.free = 0; /* on a prescribed B they are fine */
   ck_assert_int_eq(bd_tree_check(&T, err, sizeof err), 0);
   bd_model_free(mp);
   bd_model_free(ms);
