@@ -66,6 +66,7 @@ END_TEST
 START_TEST(tree_allocates_nothing) {
   bd_model *m = spatial_beam();
   ck_assert_ptr_nonnull(m);
+  m->force_general = 1; /* a free B takes the general passes (tree.c) */
   bd_tree T = {.K = 2, .free = 1, .planar = 0, .mass = 500, .inertia = {100, 0, 0, 0, 120, 0, 0, 0, 140}};
   bd_instant in[2];
   int Nt = 0;
