@@ -1,5 +1,6 @@
 #!/bin/sh
-# The cost of the observation (issue 21, goal 2): a run under callgrind, and
+# The cost of the observation (docs/performance.md: at most 15% of a run
+# is the goal): a run under callgrind, and
 # the share of its instructions (inclusive Ir, bd_run = 100%) that go to
 #   step    bd_sim_sample: the loads at every step end, the peaks with their
 #           ring and Brent refinement (the passes it makes of its own);

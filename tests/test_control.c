@@ -1,4 +1,4 @@
-/* Issue 13's control: the rate law and its events against the closed form,
+/* Control (docs/theory.md 12): the rate law and its events against the closed form,
  * the tension law's algebraic loop solved exactly, the tip thrust in the
  * order-n passes against the dense formulation, its work in the energy
  * balance, and plugin loading errors. */

@@ -1,4 +1,4 @@
-/* Issue 8's physics: Eq. 26 against the paper's print, the deployment end
+/* Physics checks: Eq. 26 against the paper's print, the deployment end
  * rule against Bernoulli-Euler, the base reaction against statics and the
  * momentum balance, the deployment rates at the first instant. */
 #include <check.h>

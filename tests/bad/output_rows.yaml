@@ -1,4 +1,4 @@
-# 10^8 history rows (5.7 GB of output in the issue's run): refused at check
+# 10^8 history rows (5.7 GB of output in the run that found it): refused at check
 chain:
   bodies:
     - {mass: 1, r2: [-1, 0, 0]}

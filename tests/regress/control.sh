@@ -1,5 +1,5 @@
 #!/bin/sh
-# Issue 13: closed-loop deployment.
+# Closed-loop deployment (docs/theory.md 12).
 # 1. cases/tether_retrieval_controlled.yaml retrieves at least 100 m with the
 #    tip deflection below 10% of the length at every row, the thrust within
 #    its limit, the energy balance closed; without its thruster the same rate

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Issue 9: the two converged WISP cases and the solvers `auto` can pick.
+# The two converged WISP cases and the solvers `auto` can pick.
 # 1. cases/wisp_extrusion_converged.yaml and cases/wisp_retraction_converged.yaml
 #    read off within 0.5% of the converged tip deflections.  The converged
 #    values are NOT recomputed here (the finest level, L = 0.625 m with Adams at
