@@ -16,20 +16,17 @@ int bd_sim_modal_observe(const sim *s, double t, const double *y, bd_obs *ob) {
 }
 
 /* the loads at a step end: one order-n pass, with control the law's final
- * pass (the tension law's two, combined: control.c), or the modal model (the
- * modal hook); without the work rate (the maxima need none) */
+ * pass (the tension law's two, combined: control.c), with a free base its
+ * pass and B's solve (the root wrench of the whole motion), or the modal
+ * model (the modal hook); without the work rate (the maxima need none) */
 static int observe_loads(sim *s, double t, const double *y, bd_obs *ob) {
   if (s->modal) return bd_sim_modal_observe(s, t, y, ob);
   bd_instant in;
   bd_control_out co;
-  if (!s->m->controlled) {
-    if (s->m->nbase) { /* a free base: the instant carries B's acceleration */
-      if (bd_sim_instant(s, t, y, side_at(s, t), &in, NULL, NULL)) return -1;
-      return bd_observe_loads(s->m, s->ws, s->ob, &in, y, ob);
-    }
+  if (!s->m->controlled && !s->m->nbase) {
     instant(s, t, &in);
     if (bd_ordern_accel(s->m, s->ws, &in, y, y + s->N, NULL, s->tmp)) return -1;
-  } else if (bd_sim_instant(s, t, y, side_at(s, t), &in, s->tmp, &co)) {
+  } else if (bd_sim_instant(s, t, y, side_at(s, t), &in, s->tmp, &co)) { /* control, or a free base */
     return -1;
   }
   bd_observe_loads_of(s->m, s->ws->root_force, s->ws->root_moment, s->ws->cs, s->ob, &in, y, ob);
