@@ -132,17 +132,9 @@ void bd_fb_rotate6(double *P, double *X, const double *C) {
   v3_copy(t, X + 3); m3_mulv(X + 3, C, t);
 }
 
-/* C_ik of the root body (maps its basis to B's) */
-static void root_rotation(const bd_model *m, const bd_work *ws, int k, double *C) {
-  if (m->planar && !m->force_general) {
-    double c = ws->cs[2 * k], s = ws->cs[2 * k + 1];
-    C[0] = c; C[1] = -s; C[2] = 0;
-    C[3] = s; C[4] = c;  C[5] = 0;
-    C[6] = 0; C[7] = 0;  C[8] = 1;
-  } else {
-    memcpy(C, &ws->C[9 * k], 9 * sizeof(double));
-  }
-}
+/* C_ik of the root body (maps its basis to B's): the general passes' (a free
+ * base and a tree on a free B take them: basebody.c, bd_tree_check) */
+static void root_rotation(const bd_work *ws, int k, double *C) { memcpy(C, &ws->C[9 * k], 9 * sizeof(double)); }
 
 /* Solve the symmetric positive definite system P a = b on the rows idx
  * (n of them) by Cholesky; the other entries of a are zero.  0, or -1. */
@@ -178,37 +170,19 @@ int bd_fb_spd_solve(const double *P, const double *b, const int *idx, int n, dou
  * alone: A = (a_A, alpha_B) at A, B basis, through the stored Z_k, 1/m_kk,
  * rotations and shifts; adds each u'_k it gives to udot.  dA: the root body's
  * part of its acceleration, [6] at N*, N basis (for the root wrench). */
-static void outward_base(const bd_model *m, const bd_work *ws, int N, const double *A0, double *udot,
-                         double *dA) {
+static void outward_base(const bd_work *ws, int N, const double *A0, double *udot, double *dA) {
   double A[6];
   memcpy(A, A0, sizeof A);
-  const int pl = m->planar && !m->force_general;
   for (int k = N - 1; k >= 0; k--) {
-    const double *r = &ws->rik[3 * k], *Z = &ws->Z[6 * k];
-    double Ah[6], ud;
-    if (pl) { /* (a_1, a_2, alpha_3): rotate about b3, shift by r */
-      double c = ws->cs[2 * k], s = ws->cs[2 * k + 1], x = A[0], y = A[1];
-      Ah[0] = c * x + s * y;
-      Ah[1] = -s * x + c * y;
-      Ah[2] = Ah[3] = Ah[4] = 0;
-      Ah[5] = A[5];
-      Ah[0] -= Ah[5] * r[1];
-      Ah[1] += Ah[5] * r[0];
-      const double *r2 = &m->r2[3 * k];
-      ud = -(Z[0] * Ah[0] + Z[1] * Ah[1] + Z[2] * Ah[5]) * ws->dinv[k];
-      Ah[0] += r2[1] * ud;
-      Ah[1] -= r2[0] * ud;
-      Ah[5] += ud;
-    } else {
-      const double *C = &ws->C[9 * k], *Y = &ws->Y[6 * k];
-      m3_tmulv(Ah + 3, C, A + 3);
-      m3_tmulv(Ah, C, A);
-      v3_addcross(Ah, Ah + 3, r);
-      double za = 0;
-      for (int j = 0; j < 6; j++) za += Z[j] * Ah[j];
-      ud = -za * ws->dinv[k];
-      for (int j = 0; j < 6; j++) Ah[j] += Y[j] * ud;
-    }
+    const double *r = &ws->rik[3 * k], *Z = &ws->Z[6 * k], *C = &ws->C[9 * k], *Y = &ws->Y[6 * k];
+    double Ah[6];
+    m3_tmulv(Ah + 3, C, A + 3);
+    m3_tmulv(Ah, C, A);
+    v3_addcross(Ah, Ah + 3, r);
+    double za = 0;
+    for (int j = 0; j < 6; j++) za += Z[j] * Ah[j];
+    const double ud = -za * ws->dinv[k];
+    for (int j = 0; j < 6; j++) Ah[j] += Y[j] * ud;
     udot[k] += ud;
     memcpy(A, Ah, sizeof A);
     if (k == N - 1) memcpy(dA, Ah, sizeof Ah);
@@ -250,13 +224,8 @@ int bd_fb_chain_articulate(const bd_model *m, bd_work *ws, const bd_instant *in,
   const int N = in->N, k = N - 1;
   /* the chain at zero base acceleration: P_N, X_N, and every Z_k, f_k, 1/m_kk */
   if (bd_ordern_accel(m, ws, in, q, u, NULL, udot)) return -1;
-  double Zr[6], Cr[9];
-  if (m->planar && !m->force_general) {
-    const double *Z = &ws->Z[6 * k];
-    Zr[0] = Z[0]; Zr[1] = Z[1]; Zr[2] = Zr[3] = Zr[4] = 0; Zr[5] = Z[2];
-  } else {
-    memcpy(Zr, &ws->Z[6 * k], sizeof Zr);
-  }
+  double Cr[9];
+  const double *Zr = &ws->Z[6 * k];
   /* Eqs. 12a-b at k = N: the root hinge articulated */
   const double di = ws->dinv[k], fk = ws->f[k];
   for (int i = 0; i < 6; i++) {
@@ -265,7 +234,7 @@ int bd_fb_chain_articulate(const bd_model *m, bd_work *ws, const bd_instant *in,
   }
   /* Eq. 14 through W_N: to A (the root hinge's inboard point), B basis */
   bd_fb_shift6(P, X, &ws->rik[3 * k]);
-  root_rotation(m, ws, k, Cr);
+  root_rotation(ws, k, Cr);
   bd_fb_rotate6(P, X, Cr);
   /* from A to O, r = d e */
   const double *e = m->anchor_dir;
@@ -301,12 +270,12 @@ void bd_fb_chain_outward(const bd_model *m, bd_work *ws, bd_instant *in, const d
   const int N = in->N, k = N - 1;
   const double *e = m->anchor_dir;
   double rOA[3] = {in->d * e[0], in->d * e[1], in->d * e[2]}, Cr[9];
-  root_rotation(m, ws, k, Cr);
+  root_rotation(ws, k, Cr);
   /* the outward pass from (a_A, alpha_B) */
   double A0[6], dA[6];
   memcpy(A0, a, sizeof A0);
   v3_addcross(A0, a + 3, rOA);
-  outward_base(m, ws, N, A0, udot, dA);
+  outward_base(ws, N, A0, udot, dA);
   /* the root wrench of the whole motion: P_N dA added, moved to the hinge, in B */
   {
     double Fd[3], Td[3], t2[3];
