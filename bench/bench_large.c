@@ -48,29 +48,21 @@ static double cpu_now(void) {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* VmHWM (peak resident set) of this process, bytes */
-static double vm_hwm(void) {
+/* a size line of /proc/self/status ("VmHWM:", the peak resident set;
+ * "VmRSS:", the resident set now), bytes */
+static double proc_status_bytes(const char *key) {
   FILE *f = fopen("/proc/self/status", "r");
   char line[256];
+  const size_t n = strlen(key);
   double kb = NAN;
   if (!f) return NAN;
   while (fgets(line, sizeof line, f))
-    if (!strncmp(line, "VmHWM:", 6)) kb = atof(line + 6);
+    if (!strncmp(line, key, n)) kb = atof(line + n);
   fclose(f);
   return 1024.0 * kb;
 }
-
-/* VmRSS (resident set now) of this process, bytes */
-static double vm_rss(void) {
-  FILE *f = fopen("/proc/self/status", "r");
-  char line[256];
-  double kb = NAN;
-  if (!f) return NAN;
-  while (fgets(line, sizeof line, f))
-    if (!strncmp(line, "VmRSS:", 6)) kb = atof(line + 6);
-  fclose(f);
-  return 1024.0 * kb;
-}
+static double vm_hwm(void) { return proc_status_bytes("VmHWM:"); }
+static double vm_rss(void) { return proc_status_bytes("VmRSS:"); }
 
 static bd_model *boom(int n, int spatial, bd_solver_kind sv) {
   bd_spec s;
