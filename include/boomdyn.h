@@ -694,6 +694,41 @@ int bd_dense_tree_accel(const bd_tree *T, bd_dense *const *dw, bd_instant *in, c
 int bd_dense64_tree_accel(const bd_tree *T, struct bd_dense64 *const *dw, bd_instant *in, const double *y,
                           double *udot, double *acc);
 
+/* A run of a tree (treerun.c, docs/theory.md 13.9): B and its K booms from
+ * t0 to t1 under CVODE, each boom's link events a root function on its own d
+ * (extrusion; retraction with its own Eqs. 22-25 remap through KLU), a free
+ * B's momenta given back after every event.  Every boom's compiled model
+ * carries the case's run: settings (t0, t1, tolerances, solver,
+ * output_interval, max_step) and, for a prescribed B, the case's base:
+ * motion, identical in each; B's prescribed motion is boom 1's at O.
+ * Files in o->outdir (NULL: none), each written under a temporary name and
+ * renamed when complete: history.csv (B's columns, then each boom's with
+ * the prefix "<name>_"), events.csv (with the boom's name), summary.json. */
+typedef struct bd_tree_run_opts {
+  const char *outdir;                  /* NULL: no files */
+  const struct bd_outdir *claim;       /* outdir as claimed (bd_outdir_claim), or NULL */
+  const char *name[BD_TREE_MAX];       /* each boom's name: [A-Za-z0-9_], unique */
+  int progress;                        /* a live status line on stderr */
+  volatile sig_atomic_t *stop;         /* a stop request (NULL: none), as bd_run_opts.stop */
+} bd_tree_run_opts;
+typedef struct bd_tree_run_result {
+  int status;                          /* 0 completed, 1 failed, BD_RUN_INTERRUPTED */
+  double t_reached;                    /* the last instant integrated to */
+  char reason[400];                    /* why it failed ("" when it did not) */
+  long steps, rhs_evals, rows;
+  int extrusions[BD_TREE_MAX], retractions[BD_TREE_MAX], n_final[BD_TREE_MAX];
+  double length_final[BD_TREE_MAX];
+  double H_drift, p_drift;             /* free B, torque-free: largest relative deviation of the
+                                          system's H about its mass centre and of p; NaN otherwise */
+  double energy_balance;               /* relative, as bd_run_result.energy_balance */
+  double spin_rpm[2];                  /* B's spin rate about its rate's axis at t0 and at the end */
+  int nwarn;
+  char warn[8][300];                   /* what the run says on stderr and in summary.json */
+} bd_tree_run_result;
+/* Returns 0 when completed, 1 when the run failed (files still complete up
+ * to that instant), 2 when it could not start. */
+int bd_tree_run(const bd_tree *T, const bd_tree_run_opts *o, bd_tree_run_result *res);
+
 /* ---------------------------------------------------------- kinematics ----- */
 /* Positions in B (from O) of every body's mass centre and of every hinge:
  * pos[3N] mass centres, hinge[3N] hinge points, C_Bk[9N] orientations (each
