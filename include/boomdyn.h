@@ -519,7 +519,10 @@ typedef struct bd_work {
 bd_work *bd_work_alloc(int nmax);
 void bd_work_free(bd_work *w);
 
-/* Order-n accelerations udot[0..N-1] for state q, u (length N) at instant in.
+/* Order-n accelerations udot[0..N-1] for state q, u (length N) at instant in,
+ * and their root wrench (ws->root_force, root_moment) and hinge cosines and
+ * sines (ws->cs).  udot NULL: the root wrench and ws->cs alone (the outward
+ * pass stops at the root; the same bits).
  * armature: NULL, or [N] extra diagonal joint inertia (preconditioner, docs/theory.md 7.3).
  * Allocates nothing; O(N).  Returns 0, or -1 if a pivot m_kk is not positive. */
 int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in,

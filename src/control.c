@@ -23,7 +23,7 @@ struct bd_control {
   void *handle;          /* dlopen's, NULL without a plugin */
   bd_controller_fn fn;
   double *ends, *vends;  /* [3 nmax] link ends, their velocities (bd_beam_tip) */
-  double *u0, *u1;       /* [nmax] accelerations of the l'' = 0 and l'' = 1 passes */
+  double *u0, *u1;       /* [nmax] accelerations of the tension law's l'' = 0 and l'' = 1 passes */
   double *qv, *uv;       /* [nmax] the plugin's copies of q and u (its view writes nothing of ours) */
   double pv[BD_MAXPARAM];/* and of the parameters */
   bd_control_pass last;  /* the last call with udot (bd_control_last) */
@@ -142,7 +142,8 @@ static void put_thrust(const bd_model *m, const double C_B1[9], const double F[3
   in->thrust = 1;
 }
 
-/* One order-n pass; the axial force at A (along e) from its root wrench. */
+/* One order-n pass (udot NULL: its root wrench alone); the axial force at A
+ * (along e) from its root wrench. */
 static int pass(const bd_model *m, bd_work *ws, const bd_instant *in, const double *q, const double *u,
                 double *udot, double *axial) {
   if (bd_ordern_accel(m, ws, in, q, u, NULL, udot)) return -1;
@@ -176,12 +177,12 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
     bd_control_cmd cmd;
     memset(&v, 0, sizeof v);
     memset(&cmd, 0, sizeof cmd);
-    if (pass(m, ws, in, q, u, c->u0, &a0)) return -1;
+    if (pass(m, ws, in, q, u, NULL, &a0)) return -1; /* the view needs their wrenches alone */
     v3_copy(v.root_moment, ws->root_moment);
     if (m->feedback) {
       bd_instant i1;
       bd_instant_of_state(m, t, n, side, lx, 1.0, &i1);
-      if (pass(m, ws, &i1, q, u, c->u1, &a1)) return -1;
+      if (pass(m, ws, &i1, q, u, NULL, &a1)) return -1;
     } else {
       a1 = a0; /* prescribed: l'' is not the controller's */
     }
@@ -233,11 +234,11 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
     bd_instant i1;
     bd_instant_of_state(m, t, n, side, lx, 1.0, &i1);
     if (tipk) { put_thrust(m, C_B1, F, in); put_thrust(m, C_B1, F, &i1); }
-    if (pass(m, ws, in, q, u, c->u0, &a0)) return -1;
+    if (pass(m, ws, in, q, u, udot ? c->u0 : NULL, &a0)) return -1; /* the accelerations for udot alone */
     double F0[3], M0[3];
     v3_copy(F0, ws->root_force);
     v3_copy(M0, ws->root_moment);
-    if (pass(m, ws, &i1, q, u, c->u1, &a1)) return -1;
+    if (pass(m, ws, &i1, q, u, udot ? c->u1 : NULL, &a1)) return -1;
     double cgain = a1 - a0, l = lx[0], w2 = v3_dot(in->w, in->w);
     if (!(fabs(cgain) > 0)) {
       snprintf(err, errlen, "tension law: the axial force at A does not depend on l'' (no mass outboard of A)");

@@ -11,7 +11,7 @@
 
 struct bd_observer {
   int nmax;
-  double *pos, *vel, *om, *C, *ud;
+  double *pos, *vel, *om, *C;
   double *ends;          /* beams: link outer ends (bd_beam_ends) */
   const bd_model *bound; /* bd_observer_bind: the model observed, and whether */
   int plain;             /* it is undamped and without body loads */
@@ -26,9 +26,8 @@ bd_observer *bd_observer_alloc(int nmax) {
   o->vel = malloc(3 * n * sizeof(double));
   o->om = malloc(3 * n * sizeof(double));
   o->C = malloc(9 * n * sizeof(double));
-  o->ud = malloc(n * sizeof(double));
   o->ends = malloc(3 * n * sizeof(double));
-  if (!o->pos || !o->vel || !o->om || !o->C || !o->ud || !o->ends) { bd_observer_free(o); return NULL; }
+  if (!o->pos || !o->vel || !o->om || !o->C || !o->ends) { bd_observer_free(o); return NULL; }
   return o;
 }
 
@@ -42,7 +41,7 @@ void bd_observer_bind(bd_observer *o, const bd_model *m) {
 
 void bd_observer_free(bd_observer *o) {
   if (!o) return;
-  free(o->pos); free(o->vel); free(o->om); free(o->C); free(o->ud); free(o->ends);
+  free(o->pos); free(o->vel); free(o->om); free(o->C); free(o->ends);
   free(o);
 }
 
@@ -256,7 +255,7 @@ static void loads_of(const bd_model *m, const double *F, const double *M, const 
 /* Root loads, base reaction and the work rate, from one order-n pass. */
 static int loads(const bd_model *m, bd_work *ws, bd_observer *o, int kin, const bd_instant *in, const double *q,
                  const double *u, bd_obs *ob) {
-  if (bd_ordern_accel(m, ws, in, q, u, NULL, o->ud)) return -1;
+  if (bd_ordern_accel(m, ws, in, q, u, NULL, NULL)) return -1; /* its root wrench */
   loads_of(m, ws->root_force, ws->root_moment, ws->cs, o, kin, 1, in, q, u, ob);
   return 0;
 }
@@ -318,7 +317,7 @@ int bd_observe_loads_of(const bd_model *m, const double *F, const double *M, con
 
 int bd_observe_loads(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
                      bd_obs *ob) {
-  if (bd_ordern_accel(m, ws, in, y, y + in->N, NULL, o->ud)) return -1;
+  if (bd_ordern_accel(m, ws, in, y, y + in->N, NULL, NULL)) return -1; /* its root wrench */
   observe_loads_of(m, ws->root_force, ws->root_moment, ws->cs, o, 1, in, y, ob);
   return 0;
 }

@@ -200,8 +200,9 @@ static void shift_bias(const bd_model *m, const bd_work *ws, int k, double *X) {
 
 /* Eqs. (15), (16) with correction (e): the outward pass from the stored Z_k,
  * f_k, 1/m_kk and W; u'_N = -f_N / m_NN, then each body in turn, passing
- * W (a_0^i, alpha_0^i) + Y_k u'_k outward (kept in ws->A). */
-static void outward_pass(const bd_model *m, bd_work *ws, int N, double *udot) {
+ * W (a_0^i, alpha_0^i) + Y_k u'_k outward (kept in ws->A); root_only: the
+ * root's alone, for its wrench. */
+static void outward_pass(const bd_model *m, bd_work *ws, int N, double *udot, int root_only) {
   const double *Ai = NULL;
   for (int k = N - 1; k >= 0; k--) {
     double *Ak = &ws->A[6 * k];
@@ -227,8 +228,9 @@ static void outward_pass(const bd_model *m, bd_work *ws, int N, double *udot) {
     double za = 0;
     for (int j = 0; j < 6; j++) za += Z[j] * Ak[j];
     double ud = -(za + ws->f[k]) * ws->dinv[k];
-    udot[k] = ud;
     for (int j = 0; j < 6; j++) Ak[j] += Y[j] * ud;
+    if (root_only) return;
+    udot[k] = ud;
     Ai = Ak;
   }
 }
@@ -356,7 +358,7 @@ int bd_ordern_accel(const bd_model *m, bd_work *ws, const bd_instant *in, const 
   }
 
   /* ---- Forward pass (accelerations), root N -> tip 1 ----------------------- */
-  outward_pass(m, ws, N, udot);
+  outward_pass(m, ws, N, udot, !udot); /* udot NULL: the root's A, for the wrench */
 
   /* Wrench B applies on the root body at hinge N (outputs: axial force at A,
    * root bending moment): (F, T) at N* = P_N A_N + X_N, moved to the hinge
@@ -424,5 +426,5 @@ void bd_ordern_solve(const bd_model *m, bd_work *ws, int N, const double *tau, d
     for (int j = 0; j < 6; j++) X[j] -= Z[j] * s;
     shift_bias(m, ws, k, X);
   }
-  outward_pass(m, ws, N, x);
+  outward_pass(m, ws, N, x, 0);
 }

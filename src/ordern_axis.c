@@ -290,18 +290,21 @@ static int backward(const bd_model *m, bd_work *ws, const bd_instant *in, const 
   return 0;
 }
 
-/* outward pass, root N -> tip 1; the root's A out */
+/* outward pass, root N -> tip 1; the root's A out (udot NULL: the root's alone) */
 static void outward(const bd_model *m, bd_work *ws, int N, double *udot, double *An) {
   double A[6] = {0};
   for (int k = N - 1; k >= 0; k--) {
     const double *rec = &ws->rec[BD_REC * k], c = ws->cs[2 * k], s = ws->cs[2 * k + 1];
     const int ns = m->noshift[k], first = k == N - 1;
     const double *r2 = &m->r2[3 * k];
-#define OUT(a) udot[k] = body_out(rec, a, c, s, ns, first, r2, A)
+    double ud = 0;
+#define OUT(a) ud = body_out(rec, a, c, s, ns, first, r2, A)
     AXIS_SWITCH(m->axcode[k], OUT)
 #undef OUT
     if (first)
       for (int j = 0; j < 6; j++) An[j] = A[j];
+    if (!udot) return; /* the root wrench alone */
+    udot[k] = ud;
   }
 }
 

@@ -86,13 +86,15 @@ static inline int backward_body(bd_work *ws, int k, int last, const double *r2, 
 
 /* the outward pass root -> tip (Eqs. 15-16, correction e) from the records:
  * u'_k = -(V_k . A_i + f_k) / m_kk, A_k = W_k A_i + Y_k u'_k; the root's
- * (a_1, a_2, alpha_3) is kept in ws->A for the wrench */
+ * (a_1, a_2, alpha_3) is kept in ws->A for the wrench.  udot NULL: the root's
+ * alone (the wrench needs no other body's) */
 static void outward(const bd_model *m, bd_work *ws, int N, double *udot) {
   const double *p = &ws->rec[BD_PL * (N - 1)], *r2 = &m->r2[3 * (N - 1)];
   double ud = -p[FK];
-  udot[N - 1] = ud;
   double A0 = r2[1] * ud, A1 = -r2[0] * ud, A2 = ud;
   ws->A[6 * (N - 1)] = A0; ws->A[6 * (N - 1) + 1] = A1; ws->A[6 * (N - 1) + 2] = A2;
+  if (!udot) return;
+  udot[N - 1] = ud;
   for (int k = N - 2; k >= 0; k--) {
     p = &ws->rec[BD_PL * k];
     r2 = &m->r2[3 * k];

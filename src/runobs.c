@@ -25,7 +25,7 @@ static int observe_loads(sim *s, double t, const double *y, bd_obs *ob) {
   bd_control_out co;
   if (!s->m->controlled && !s->m->nbase) {
     instant(s, t, &in);
-    if (bd_ordern_accel(s->m, s->ws, &in, y, y + s->N, NULL, s->tmp)) return -1;
+    if (bd_ordern_accel(s->m, s->ws, &in, y, y + s->N, NULL, NULL)) return -1; /* its root wrench */
   } else if (bd_sim_instant(s, t, y, side_at(s, t), &in, s->tmp, &co)) { /* control, or a free base */
     return -1;
   }

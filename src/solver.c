@@ -72,7 +72,7 @@ int bd_sim_rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
   } else {
     instant(s, t, &in);
     rc = s->dw ? bd_dense_accel(s->m, s->dw, &in, y, y + N, yd + N) ||
-                     bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, s->tmp) /* root wrench */
+                     bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, NULL) /* root wrench */
                : bd_ordern_accel(s->m, s->ws, &in, y, y + N, NULL, yd + N);
   }
   if (rc) { s->lf.ok = 0; return 1; } /* recoverable: CVODE retries with a smaller step */

@@ -2,7 +2,8 @@
  * quadruple precision dense judge: the planar passes (ordern_planar.c) with
  * their in-plane and their 3-D kinematics, and the body-axis passes
  * (ordern_axis.c), on random chains, beams and instants: accelerations, the
- * root wrench, the armature factor/solve. */
+ * root wrench (also of a pass without accelerations), the armature
+ * factor/solve. */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -32,9 +33,9 @@ static void compare_paths(bd_model *m, const bd_instant *in, const double *q, co
                           int judge, path_stats *st, const char *what) {
   const int N = in->N;
   double *a = malloc((size_t)N * sizeof *a), *b = malloc((size_t)N * sizeof *b), *d = malloc((size_t)N * sizeof *d);
-  bd_work *w1 = bd_work_alloc(N), *w2 = bd_work_alloc(N);
+  bd_work *w1 = bd_work_alloc(N), *w2 = bd_work_alloc(N), *w3 = bd_work_alloc(N);
   bd_denseq *jq = bd_denseq_alloc(N);
-  ck_assert(a && b && d && w1 && w2 && jq);
+  ck_assert(a && b && d && w1 && w2 && w3 && jq);
   m->force_general = 1;
   ck_assert_msg(bd_ordern_accel(m, w2, in, q, u, arm, b) == 0, "%s: the general passes failed", what);
   m->force_general = 0;
@@ -59,8 +60,20 @@ static void compare_paths(bd_model *m, const bd_instant *in, const double *q, co
   st->fast = fmax(st->fast, ea);
   st->general = fmax(st->general, eb);
   st->cases++;
+  /* without udot (the observation's passes): the same root wrench and hinge
+   * cosines and sines to the bit, on each path */
+  for (int general = 0; general < 2; general++) {
+    const bd_work *full = general ? w2 : w1;
+    m->force_general = general;
+    ck_assert_msg(bd_ordern_accel(m, w3, in, q, u, arm, NULL) == 0, "%s: the wrench-only pass failed", what);
+    ck_assert_msg(memcmp(w3->root_force, full->root_force, sizeof full->root_force) == 0 &&
+                      memcmp(w3->root_moment, full->root_moment, sizeof full->root_moment) == 0 &&
+                      memcmp(w3->cs, full->cs, 2 * (size_t)N * sizeof *full->cs) == 0,
+                  "%s: the wrench-only pass (%s) differs from the full one", what, general ? "general" : "fast");
+  }
+  m->force_general = 0;
   free(a); free(b); free(d);
-  bd_work_free(w1); bd_work_free(w2);
+  bd_work_free(w1); bd_work_free(w2); bd_work_free(w3);
   bd_denseq_free(jq);
 }
 
