@@ -302,6 +302,8 @@ typedef struct bd_model {
   int planar;            /* every hinge about b3, everything in the b1-b2 plane: 3x3 passes */
   int planar_loads;      /* planar, and no body force along b3 or torque in the plane (at compile) */
   int axes;              /* every hinge about a body axis (axcode >= 0): ordern_axis.c */
+  int planar_kin;        /* planar, every axis (0, 0, 1) and C0 I to the bit (no -0): the kinematics'
+                          * in-plane rotations (kinematics.c) */
   int force_general;     /* use the general 6x6 passes even when planar or axes (tests, benchmarks) */
   double *stiff, *damp, *rest; /* [nmax] */
   double *force, *torque;      /* [3 nmax] */
@@ -749,10 +751,11 @@ void bd_chain_velocities(const bd_model *m, const bd_instant *in, const double *
  * may be NULL).  What the outputs and the remap call the beam's points. */
 void bd_beam_ends(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *ends,
                   double *vends);
-/* The same (ends, vends of every link, [3N] each) with link 1's orientation
- * C_B1 (maps link-1 to B components): what a tip controller needs. */
-void bd_beam_tip(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *ends,
-                 double *vends, double C_B1[9]);
+/* The same for link 1 alone (the tip and its velocity) with link 1's
+ * orientation C_B1 (maps link-1 to B components): what a tip controller
+ * needs. */
+void bd_beam_tip(const bd_model *m, const bd_instant *in, const double *q, const double *u, double tip[3],
+                 double vtip[3], double C_B1[9]);
 /* bd_chain_velocities and, for beams, bd_beam_ends (ends only; may be NULL)
  * in one pass: the same numbers. */
 void bd_chain_velocities_ends(const bd_model *m, const bd_instant *in, const double *q, const double *u,

@@ -22,7 +22,6 @@
 struct bd_control {
   void *handle;          /* dlopen's, NULL without a plugin */
   bd_controller_fn fn;
-  double *ends, *vends;  /* [3 nmax] link ends, their velocities (bd_beam_tip) */
   double *u0, *u1;       /* [nmax] accelerations of the tension law's l'' = 0 and l'' = 1 passes */
   double *qv, *uv;       /* [nmax] the plugin's copies of q and u (its view writes nothing of ours) */
   double pv[BD_MAXPARAM];/* and of the parameters */
@@ -33,8 +32,7 @@ struct bd_control {
 bd_control *bd_control_alloc(const bd_model *m, char *err, size_t errlen) {
   bd_control *c = calloc(1, sizeof *c);
   size_t n = (size_t)(m->nmax > 0 ? m->nmax : 1);
-  if (!c || !(c->ends = calloc(3 * n, sizeof(double))) || !(c->vends = calloc(3 * n, sizeof(double))) ||
-      !(c->u0 = calloc(n, sizeof(double))) || !(c->u1 = calloc(n, sizeof(double))) ||
+  if (!c || !(c->u0 = calloc(n, sizeof(double))) || !(c->u1 = calloc(n, sizeof(double))) ||
       !(c->qv = calloc(n, sizeof(double))) || !(c->uv = calloc(n, sizeof(double))) ||
       !(c->ly = calloc(2 * n + 2, sizeof(double))) || !(c->lcs = calloc(2 * n, sizeof(double)))) {
     snprintf(err, errlen, "out of memory");
@@ -97,8 +95,6 @@ bd_control *bd_control_alloc(const bd_model *m, char *err, size_t errlen) {
 void bd_control_free(bd_control *c) {
   if (!c) return;
   if (c->handle) dlclose(c->handle);
-  free(c->ends);
-  free(c->vends);
   free(c->qv);
   free(c->uv);
   free(c->u0);
@@ -159,9 +155,9 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
   if (udot) c->last.ok = 0; /* until this call's final pass */
   bd_instant_of_state(m, t, n, side, lx, 0.0, in); /* before the law's l'' and thrust */
   memset(out, 0, sizeof *out);
-  double C_B1[9], F[3] = {0, 0, 0}, *tip = c->ends, *vtip = c->vends;
+  double C_B1[9], F[3] = {0, 0, 0}, tip[3], vtip[3];
   int tipk = k->thruster || k->plugin;
-  if (tipk) bd_beam_tip(m, in, q, u, c->ends, c->vends, C_B1);
+  if (tipk) bd_beam_tip(m, in, q, u, tip, vtip, C_B1);
   const double *e = m->anchor_dir;
   if (k->thruster) { /* PD on the tip's motion transverse to the axis (O, e), |F| <= max_force */
     double te = v3_dot(tip, e), ve = v3_dot(vtip, e);

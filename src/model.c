@@ -455,6 +455,11 @@ bd_model *bd_model_compile(const bd_spec *s, char *err, size_t errlen) {
   }
   m->planar = planar_eligible(m);
   m->planar_loads = m->planar;
+  m->planar_kin = m->planar;
+  for (int k = 0; k < m->nmax && m->planar_kin; k++) {
+    static const double b3[3] = {0.0, 0.0, 1.0}, I[9] = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+    m->planar_kin = !memcmp(&m->axis[3 * k], b3, sizeof b3) && !memcmp(&m->C0[9 * k], I, sizeof I);
+  }
   m->axes = 1;
   for (int k = 0; k < m->nmax; k++) m->axes &= m->axcode[k] >= 0;
   for (int k = 0; k < m->nmax; k++)

@@ -253,6 +253,60 @@ START_TEST(test_planar_path) {
 }
 END_TEST
 
+/* The kinematics' in-plane rotations (kinematics.c, m->planar_kin) against
+ * the general pass: every position, velocity, angular velocity, orientation,
+ * link end and tip to the bit (memcmp: the signs of zeros too), on random
+ * planar chains and beams, with angles and rates that are sometimes exactly
+ * zero, negative or several turns. */
+START_TEST(test_planar_kinematics) {
+  tu_rng r = {4242};
+  int cases = 0;
+  for (int c = 0; c < 60; c++) {
+    bd_spec s;
+    int nb = 1 + (int)(tu_uniform(&r) * 40);
+    planar_spec(&r, c, nb, 1, &s);
+    char err[256];
+    bd_model *m = bd_model_compile(&s, err, sizeof err);
+    ck_assert_msg(m != NULL, "%s", err);
+    ck_assert_int_eq(m->planar_kin, 1);
+    bd_instant in;
+    bd_instant_fill(m, 0.3, s.kind == BD_CHAIN ? 0 : nb, s.anchor_d, tu_range(&r, -1, 1), tu_range(&r, -1, 1), &in);
+    const int N = in.N;
+    double *q = malloc(2 * (size_t)N * sizeof *q), *u = q + N;
+    ck_assert_ptr_nonnull(q);
+    for (int k = 0; k < N; k++) {
+      double x = tu_uniform(&r);
+      q[k] = x < 0.2 ? 0.0 : x < 0.3 ? -0.0 : x < 0.4 ? tu_range(&r, -20, 20) : tu_range(&r, -1, 1);
+      u[k] = tu_uniform(&r) < 0.2 ? 0.0 : tu_range(&r, -1, 1);
+    }
+    /* [0]: the planar pass, [1]: the general one */
+    double *buf[2];
+    const size_t per = 3 + 3 + 3 + 9 + 3 + 3 + 3; /* pos vel om C ends2 ends vends */
+    for (int g = 0; g < 2; g++) {
+      buf[g] = calloc(per * (size_t)N + 15, sizeof(double));
+      ck_assert_ptr_nonnull(buf[g]);
+      double *b = buf[g], *pos = b, *vel = pos + 3 * N, *om = vel + 3 * N, *C = om + 3 * N, *e2 = C + 9 * N,
+             *e = e2 + 3 * N, *ve = e + 3 * N, *tip = ve + 3 * N;
+      m->force_general = g;
+      bd_chain_velocities_ends(m, &in, q, u, pos, vel, om, C, m->dpj ? e2 : NULL);
+      if (m->dpj) {
+        bd_beam_ends(m, &in, q, u, e, ve);
+        bd_beam_tip(m, &in, q, u, tip, tip + 3, tip + 6);
+      }
+    }
+    m->force_general = 0;
+    ck_assert_msg(memcmp(buf[0], buf[1], (per * (size_t)N + 15) * sizeof(double)) == 0,
+                  "case %d (%s, %d bodies): the planar kinematics differ from the general pass", c,
+                  m->dpj ? "beam" : "chain", N);
+    cases++;
+    free(buf[0]); free(buf[1]); free(q);
+    bd_model_free(m);
+    bd_spec_free(&s);
+  }
+  printf("planar kinematics vs general, %d chains and beams: the same bits\n", cases);
+}
+END_TEST
+
 /* ------------------------------------------------------ body-axis hinges --- */
 /* Chains whose hinges all turn about body axes (C0 = I), one to three DOF per
  * body with distinct axes, offsets sometimes zero, some massless bodies, and
@@ -367,6 +421,7 @@ static Suite *fastpath_suite(void) {
   tcase_set_timeout(tc, 120);
   tcase_add_test(tc, test_planar_inplane);
   tcase_add_test(tc, test_planar_path);
+  tcase_add_test(tc, test_planar_kinematics);
   tcase_add_test(tc, test_axis_path);
   suite_add_tcase(s, tc);
   return s;
