@@ -847,6 +847,9 @@ int bd_observe_loads(const bd_model *m, bd_work *ws, bd_observer *o, const bd_in
  * rates are left NaN. */
 int bd_observe_loads_of(const bd_model *m, const double *F, const double *M, const double *cs, bd_observer *o,
                         const bd_instant *in, const double *y, bd_obs *ob);
+/* The same without the tip (tip and tip_deflection NaN): the loads alone. */
+int bd_observe_root_loads_of(const bd_model *m, const double *F, const double *M, const double *cs, bd_observer *o,
+                             const bd_instant *in, const double *y, bd_obs *ob);
 /* The work rate of the prescribed motion and the applied loads on the beam, and
  * the dissipation rate, at state y; ws must hold the root wrench of a
  * bd_ordern_accel call at this (in, y).  O(N), allocates nothing. */

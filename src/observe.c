@@ -273,13 +273,18 @@ static void obs_head(const bd_model *m, const bd_instant *in, bd_obs *ob) {
 }
 
 static void observe_loads_of(const bd_model *m, const double *F, const double *M, const double *cs, bd_observer *o,
-                             int pw, const bd_instant *in, const double *y, bd_obs *ob) {
+                             int pw, int tip, const bd_instant *in, const double *y, bd_obs *ob) {
   const int N = in->N;
   const double *q = y, *u = y + N;
   obs_head(m, in, ob);
   ob->jacobi = ob->total = ob->kinetic = ob->spring = ob->gravity = NAN;
   if (!pw) ob->power_in = ob->dissipation = NAN;
   loads_of(m, F, M, cs, o, 0, pw, in, q, u, ob);
+  if (!tip) { /* the loads alone */
+    v3_set(ob->tip, NAN, NAN, NAN);
+    ob->tip_deflection = NAN;
+    return;
+  }
   if (m->planar && !m->force_general) { /* tip from the pass's cos q, sin q: no trigonometry */
     double c = 1, sn = 0, p[3] = {in->d * m->anchor_dir[0], in->d * m->anchor_dir[1], in->d * m->anchor_dir[2]};
     for (int k = N - 1; k >= 0; k--) {
@@ -311,14 +316,20 @@ static void observe_loads_of(const bd_model *m, const double *F, const double *M
 
 int bd_observe_loads_of(const bd_model *m, const double *F, const double *M, const double *cs, bd_observer *o,
                         const bd_instant *in, const double *y, bd_obs *ob) {
-  observe_loads_of(m, F, M, cs, o, 0, in, y, ob);
+  observe_loads_of(m, F, M, cs, o, 0, 1, in, y, ob);
+  return 0;
+}
+
+int bd_observe_root_loads_of(const bd_model *m, const double *F, const double *M, const double *cs, bd_observer *o,
+                             const bd_instant *in, const double *y, bd_obs *ob) {
+  observe_loads_of(m, F, M, cs, o, 0, 0, in, y, ob);
   return 0;
 }
 
 int bd_observe_loads(const bd_model *m, bd_work *ws, bd_observer *o, const bd_instant *in, const double *y,
                      bd_obs *ob) {
   if (bd_ordern_accel(m, ws, in, y, y + in->N, NULL, NULL)) return -1; /* its root wrench */
-  observe_loads_of(m, ws->root_force, ws->root_moment, ws->cs, o, 1, in, y, ob);
+  observe_loads_of(m, ws->root_force, ws->root_moment, ws->cs, o, 1, 1, in, y, ob);
   return 0;
 }
 

@@ -18,8 +18,9 @@ int bd_sim_modal_observe(const sim *s, double t, const double *y, bd_obs *ob) {
 /* the loads at a step end: one order-n pass, with control the law's final
  * pass (the tension law's two, combined: control.c), with a free base its
  * pass and B's solve (the root wrench of the whole motion), or the modal
- * model (the modal hook); without the work rate (the maxima need none) */
-static int observe_loads(sim *s, double t, const double *y, bd_obs *ob) {
+ * model (the modal hook); without the work rate (the maxima need none);
+ * tip 0: nor the tip (NaN) */
+static int observe_loads(sim *s, double t, const double *y, int tip, bd_obs *ob) {
   if (s->modal) return bd_sim_modal_observe(s, t, y, ob);
   bd_instant in;
   bd_control_out co;
@@ -29,7 +30,8 @@ static int observe_loads(sim *s, double t, const double *y, bd_obs *ob) {
   } else if (bd_sim_instant(s, t, y, side_at(s, t), &in, s->tmp, &co)) { /* control, or a free base */
     return -1;
   }
-  bd_observe_loads_of(s->m, s->ws->root_force, s->ws->root_moment, s->ws->cs, s->ob, &in, y, ob);
+  (tip ? bd_observe_loads_of : bd_observe_root_loads_of)(s->m, s->ws->root_force, s->ws->root_moment, s->ws->cs,
+                                                          s->ob, &in, y, ob);
   if (s->m->controlled) {
     memcpy(ob->thrust, co.thrust, sizeof ob->thrust);
     ob->thrust_norm = v3_norm(co.thrust);
@@ -128,10 +130,13 @@ static void state_at(sim *s, double tau, double *y) {
 /* Quantity i at tau in [t_a, t_c], offered as a maximum; into *g as -f.
  * Every quantity is kept for the other refinements of this step end, which
  * search the same interpolant (their first points coincide, and a smooth
- * root's bending moment is the base moment: the same search). */
+ * root's bending moment is the base moment: the same search).  The tip only
+ * for its own search, the first of a step end's (PK_TIP is 0): the others
+ * need the pass's loads alone (an entry without it, NaN, is not reused for
+ * the tip). */
 static int refine_eval(sim *s, int i, double tau, double *y, double *g) {
   int k = 0;
-  while (k < s->nev && s->ev[k].t != tau) k++;
+  while (k < s->nev && (s->ev[k].t != tau || isnan(s->ev[k].f[i]))) k++;
   double f, len;
   if (k < s->nev) { /* evaluated already: y only if the shape kept is this state's */
     f = s->ev[k].f[i];
@@ -140,7 +145,7 @@ static int refine_eval(sim *s, int i, double tau, double *y, double *g) {
   } else {
     bd_obs ob;
     state_at(s, tau, y);
-    if (observe_loads(s, tau, y, &ob)) return -1;
+    if (observe_loads(s, tau, y, i == PK_TIP, &ob)) return -1;
     f = quantity(&ob, i);
     len = ob.length;
     if (k < BD_NEV) {
@@ -236,11 +241,11 @@ static int within_tolerance(const sim *s, const double *a, const double *b, cons
  * costs no pass of its own.  Otherwise (a root or stop time inside the step,
  * a rebuild, a difference-quotient call last) the passes at y. */
 static int step_end_loads(sim *s, double t, const double *y, bd_obs *ob) {
-  if (s->modal) return observe_loads(s, t, y, ob);
+  if (s->modal) return observe_loads(s, t, y, 1, ob);
   if (!s->m->controlled) {
     if (s->lf.ok && s->lf.t == t && s->lf.N == s->N && within_tolerance(s, s->lf.y, y, NULL, NULL))
       return bd_observe_loads_of(s->m, s->lf.F, s->lf.M, s->lf.cs, s->ob, &s->lf.in, s->lf.y, ob);
-    return observe_loads(s, t, y, ob);
+    return observe_loads(s, t, y, 1, ob);
   }
   const bd_control_pass *p = bd_control_last(s->ctl);
   const double *x = xlen(s, y);
@@ -250,7 +255,7 @@ static int step_end_loads(sim *s, double t, const double *y, bd_obs *ob) {
     ob->thrust_norm = v3_norm(p->out.thrust);
     return 0;
   }
-  return observe_loads(s, t, y, ob);
+  return observe_loads(s, t, y, 1, ob);
 }
 
 /* One observation of the solution at a step end or a segment start: maxima
