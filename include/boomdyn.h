@@ -477,6 +477,12 @@ struct bd_work;
 int bd_control_instant(const bd_model *m, bd_control *c, struct bd_work *ws, double t, int n, int side,
                        const double *q, const double *u, const double lx[2], bd_instant *in, double *udot,
                        bd_control_out *out, char *err, size_t errlen);
+/* The same without udot but with the root wrench of its final pass in ws (the
+ * same bits as with udot; not kept as the last pass): what an observation of
+ * the loads needs. */
+int bd_control_wrench(const bd_model *m, bd_control *c, struct bd_work *ws, double t, int n, int side,
+                      const double *q, const double *u, const double lx[2], bd_instant *in, bd_control_out *out,
+                      char *err, size_t errlen);
 /* The last bd_control_instant call that gave udot (a right-hand side): its
  * time, chain, state (q, u, then l, l' of a feedback deployment), instant and
  * output, and its final pass's root wrench and hinge cosines and sines (what

@@ -147,9 +147,10 @@ static int pass(const bd_model *m, bd_work *ws, const bd_instant *in, const doub
   return 0;
 }
 
-int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, int n, int side,
-                       const double *q, const double *u, const double lx[2], bd_instant *in, double *udot,
-                       bd_control_out *out, char *err, size_t errlen) {
+/* bd_control_instant; wrench: ws holds the final root wrench even without udot */
+static int control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, int n, int side,
+                           const double *q, const double *u, const double lx[2], bd_instant *in, double *udot,
+                           int wrench, bd_control_out *out, char *err, size_t errlen) {
   const bd_control_spec *k = &m->ctl;
   const int N = n * m->dpj;
   if (udot) c->last.ok = 0; /* until this call's final pass */
@@ -248,8 +249,9 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
     if (k->rate_limit > 0)
       ldd = clamp(ldd, k->limit_gain * (-k->rate_limit - lx[1]), k->limit_gain * (k->rate_limit - lx[1]));
     if (k->accel_limit > 0) ldd = clamp(ldd, -k->accel_limit, k->accel_limit);
-    if (udot) { /* the final accelerations and root wrench: affine in l'' */
-      for (int i = 0; i < N; i++) udot[i] = c->u0[i] + ldd * (c->u1[i] - c->u0[i]);
+    if (udot || wrench) { /* the final accelerations and root wrench: affine in l'' */
+      if (udot)
+        for (int i = 0; i < N; i++) udot[i] = c->u0[i] + ldd * (c->u1[i] - c->u0[i]);
       for (int i = 0; i < 3; i++) {
         ws->root_force[i] = F0[i] + ldd * (ws->root_force[i] - F0[i]);
         ws->root_moment[i] = M0[i] + ldd * (ws->root_moment[i] - M0[i]);
@@ -268,7 +270,19 @@ int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, 
     v3_addcross(v, in->w, tip);
     out->power = v3_dot(F, v);
   }
-  if (udot && !combined && bd_ordern_accel(m, ws, in, q, u, NULL, udot)) return -1;
+  if ((udot || wrench) && !combined && bd_ordern_accel(m, ws, in, q, u, NULL, udot)) return -1;
   if (udot) keep_pass(c, ws, t, n, N, q, u, lx, in, out);
   return 0;
+}
+
+int bd_control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, int n, int side,
+                       const double *q, const double *u, const double lx[2], bd_instant *in, double *udot,
+                       bd_control_out *out, char *err, size_t errlen) {
+  return control_instant(m, c, ws, t, n, side, q, u, lx, in, udot, 0, out, err, errlen);
+}
+
+int bd_control_wrench(const bd_model *m, bd_control *c, bd_work *ws, double t, int n, int side, const double *q,
+                      const double *u, const double lx[2], bd_instant *in, bd_control_out *out, char *err,
+                      size_t errlen) {
+  return control_instant(m, c, ws, t, n, side, q, u, lx, in, NULL, 1, out, err, errlen);
 }

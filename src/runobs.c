@@ -24,12 +24,7 @@ static int observe_loads(sim *s, double t, const double *y, int tip, bd_obs *ob)
   if (s->modal) return bd_sim_modal_observe(s, t, y, ob);
   bd_instant in;
   bd_control_out co;
-  if (!s->m->controlled && !s->m->nbase) {
-    instant(s, t, &in);
-    if (bd_ordern_accel(s->m, s->ws, &in, y, y + s->N, NULL, NULL)) return -1; /* its root wrench */
-  } else if (bd_sim_instant(s, t, y, side_at(s, t), &in, s->tmp, &co)) { /* control, or a free base */
-    return -1;
-  }
+  if (bd_sim_loads_instant(s, t, y, side_at(s, t), &in, &co)) return -1;
   (tip ? bd_observe_loads_of : bd_observe_root_loads_of)(s->m, s->ws->root_force, s->ws->root_moment, s->ws->cs,
                                                           s->ob, &in, y, ob);
   if (s->m->controlled) {
@@ -219,18 +214,19 @@ static void peak_refine(sim *s, int i) {
 /* Is a within the solver's tolerance of b, in its error norm (WRMS <= 1)?
  * q, u; and for a feedback deployment l, l' (ax, bx). */
 static int within_tolerance(const sim *s, const double *a, const double *b, const double *ax, const double *bx) {
-  const double rt = s->m->run.rtol, at = s->m->run.atol;
+  const double rt = s->m->run.rtol, at = s->m->run.atol, lim = 2 * s->N + (bx ? 2 : 0);
   double sum = 0;
   for (int i = 0; i < 2 * s->N; i++) {
     double r = (a[i] - b[i]) / (rt * fabs(b[i]) + at);
     sum += r * r;
+    if ((i & 7) == 7 && !(sum <= lim)) return 0; /* a sum of squares only grows */
   }
-  if (!bx) return sum <= 2 * s->N;
+  if (!bx) return sum <= lim;
   for (int i = 0; i < 2; i++) {
     double r = (ax[i] - bx[i]) / (rt * fabs(bx[i]) + at);
     sum += r * r;
   }
-  return sum <= 2 * s->N + 2;
+  return sum <= lim;
 }
 
 /* The loads at a step end (t, y).  The solver's last right-hand side of the

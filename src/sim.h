@@ -191,6 +191,7 @@ static inline double cur_length(const sim *s, double t) {
 /* solver.c */
 int bd_sim_instant(sim *s, double t, const double *y, int side, bd_instant *in, double *udot,
                        bd_control_out *co);
+int bd_sim_loads_instant(sim *s, double t, const double *y, int side, bd_instant *in, bd_control_out *co);
 int bd_sim_rhs(double t, N_Vector yv, N_Vector ydot, void *ud);
 int bd_sim_ode_dky(const sim *s, double t, int k, N_Vector v);
 long bd_sim_ode_nsteps(const sim *s);

@@ -27,6 +27,24 @@ int bd_sim_instant(sim *s, double t, const double *y, int side, bd_instant *in, 
   return rc;
 }
 
+/* The instant at t for state y and the root wrench of its final pass in
+ * s->ws, without the accelerations: with control the law's (bd_control_wrench),
+ * with a free base its pass and B's solve (the wrench of the whole motion),
+ * else one pass.  0; -1; -2 as bd_sim_instant. */
+int bd_sim_loads_instant(sim *s, double t, const double *y, int side, bd_instant *in, bd_control_out *co) {
+  if (s->m->nbase) return bd_sim_instant(s, t, y, side, in, s->tmp, co);
+  if (!s->m->controlled) {
+    bd_instant_at_side(s->m, t, s->n, side, in);
+    if (co) { memset(co, 0, sizeof *co); co->ldd = in->ddd; }
+    return bd_ordern_accel(s->m, s->ws, in, y, y + s->N, NULL, NULL) ? -1 : 0;
+  }
+  bd_control_out tmp;
+  int rc = bd_control_wrench(s->m, s->ctl, s->ws, t, s->n, side, y, y + s->N, xlen(s, y), in, co ? co : &tmp,
+                             s->ctlerr, sizeof s->ctlerr);
+  if (rc == -2 && !s->ctlfail) { s->ctlfail = 1; s->ctlfail_t = t; }
+  return rc;
+}
+
 int bd_sim_rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
   sim *s = ud;
   const double *y = N_VGetArrayPointer(yv);

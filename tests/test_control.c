@@ -150,6 +150,16 @@ START_TEST(tension_law_solves_its_loop_exactly) {
   ck_assert_int_eq(bd_control_instant(m, c, ws, 4.0, n, +1, y, y + N, lx, &in, NULL, &co2, err, sizeof err), 0);
   ck_assert(p->ok && p->t == 3.0);
   ck_assert_msg(eU <= 1e-12, "accelerations from the affine combination differ by %.3g", eU);
+  /* the observation's call (no accelerations): the same instant, output and
+   * final wrench to the bit, and the record stays */
+  bd_instant in3;
+  bd_control_out co3;
+  ck_assert_int_eq(bd_control_wrench(m, c, w2, 3.0, n, +1, y, y + N, lx, &in3, &co3, err, sizeof err), 0);
+  ck_assert(in3.ddd == p->in.ddd && in3.thrust == p->in.thrust && memcmp(&co3, &p->out, sizeof co3) == 0);
+  ck_assert(memcmp(in3.tip_force, p->in.tip_force, sizeof in3.tip_force) == 0 &&
+            memcmp(in3.tip_torque, p->in.tip_torque, sizeof in3.tip_torque) == 0);
+  ck_assert(memcmp(w2->root_force, p->F, sizeof p->F) == 0 && memcmp(w2->root_moment, p->M, sizeof p->M) == 0);
+  ck_assert(p->ok && p->t == 3.0);
   free(y); free(ud); free(ud2);
   bd_work_free(ws);
   bd_work_free(w2);
