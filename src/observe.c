@@ -232,10 +232,14 @@ static void loads_of(const bd_model *m, const double *F, const double *M, const 
       int b = (in->n - 1) * m->dpj; /* the root link (after the spatial intermediate) */
       double C[9], R[9], T[9];
       m3_identity(C);
-      for (int k = N - 1; k >= b; k--) { /* the pass's rotations: no trigonometry */
-        m3_rot_cs(R, &m->axis[3 * k], cs[2 * k], cs[2 * k + 1]);
-        m3_mul(T, C, &m->C0[9 * k]);
-        m3_mul(C, T, R);
+      if (m->planar_kin && !m->force_general && b == N - 1) { /* I C0 R is R to the bit (C0 I and the axis b3 exactly) */
+        m3_rot_cs(C, &m->axis[3 * b], cs[2 * b], cs[2 * b + 1]);
+      } else {
+        for (int k = N - 1; k >= b; k--) { /* the pass's rotations: no trigonometry */
+          m3_rot_cs(R, &m->axis[3 * k], cs[2 * k], cs[2 * k + 1]);
+          m3_mul(T, C, &m->C0[9 * k]);
+          m3_mul(C, T, R);
+        }
       }
       m3_mulv(e, C, &m->r2[3 * b]); /* the link's mass centre to its inner hinge */
       for (int c = 0; c < 3; c++) e[c] = -e[c];
