@@ -116,10 +116,11 @@ static point measure(int n, int spatial, bd_solver_kind sv) {
     bd_model *m = boom(n, spatial, sv);
     p.heap_model = heap_now() - h0;
     p.N = m->nmax;
-    /* the library's per-link workspaces, each alone (the run makes two
-     * bd_work, two observers and, for a deploying beam, a remap) */
+    /* the library's per-link workspaces, each alone (the run makes the
+     * right-hand side's bd_work, with a preconditioner its factors', two
+     * observers and, for a deploying beam, a remap) */
     h0 = heap_now();
-    bd_work *w = bd_work_alloc(m->nmax);
+    bd_work *w = bd_work_alloc_for(m, m->nmax, 0);
     p.heap_work = heap_now() - h0;
     bd_work_free(w);
     h0 = heap_now();
@@ -176,11 +177,11 @@ static int resident_parts(int n, int spatial, double *part) {
     double *y = calloc(2 * (size_t)in.N, sizeof(double)), *x = calloc((size_t)in.N, sizeof(double));
     for (int k = 0; k < in.N; k++) { y[k] = 1e-4; x[k] = 1.0; }
     r0 = vm_rss();
-    bd_work *w = bd_work_alloc(m->nmax);
+    bd_work *w = bd_work_alloc_for(m, m->nmax, 0);
     bd_ordern_accel(m, w, &in, y, y + in.N, NULL, x);
     v[RC_WORK_RHS] = vm_rss() - r0;
     r0 = vm_rss();
-    bd_work *wp = bd_work_alloc(m->nmax);
+    bd_work *wp = bd_work_alloc_for(m, m->nmax, 1);
     bd_ordern_factor(m, wp, &in, y, x);
     bd_ordern_solve(m, wp, in.N, y, x);
     v[RC_WORK_PRE] = vm_rss() - r0;
@@ -248,7 +249,7 @@ static void series(int spatial, bd_solver_kind sv, int nmax_links, int reps) {
   printf("  time per step ~ n^%.2f (n = %g .. %g), ~ n^%.2f (n >= 1e3)\n", exponent(x, us, k), x[0], x[k - 1],
          exponent(xf, us + kfit0, kf));
   printf("  bytes per link (slopes over n >= 1e3): peak RSS %.0f, heap of the run %.0f; allocated: the model %.0f, "
-         "a bd_work %.0f, an observer %.0f, a remap %.0f\n",
+         "the right-hand side's bd_work %.0f, an observer %.0f, a remap %.0f\n",
          slope(xf, hwm + kfit0, kf), slope(xf, heap + kfit0, kf), slope(xf, mod + kfit0, kf),
          slope(xf, wk + kfit0, kf), slope(xf, obs + kfit0, kf), slope(xf, rmp + kfit0, kf));
   double a[RC_COUNT], b[RC_COUNT];

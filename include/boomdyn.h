@@ -525,6 +525,12 @@ typedef struct bd_work {
 } bd_work;
 
 bd_work *bd_work_alloc(int nmax);
+/* A bd_work with only the arrays m's passes use (m->force_general and the
+ * fast paths as they are now): bd_ordern_accel's, or with factors
+ * bd_ordern_factor's and bd_ordern_solve's.  The others are NULL.  A planar
+ * chain's takes 16 doubles per body (28 with its 3-D kinematics), a
+ * body-axis chain's 14, where bd_work_alloc's take 58. */
+bd_work *bd_work_alloc_for(const bd_model *m, int nmax, int factors);
 void bd_work_free(bd_work *w);
 
 /* Order-n accelerations udot[0..N-1] for state q, u (length N) at instant in,

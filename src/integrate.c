@@ -63,8 +63,10 @@ static int run_alloc(sim *s, bd_run_result *res) {
   const int pre = !o->method_modal && (sk == BD_SOLVER_BDF_PGMRES || sk == BD_SOLVER_BDF2_PGMRES ||
                                        sk == BD_SOLVER_ESDIRK3_PGMRES);
   const int remap = m->dpj && (m->dep.retract || m->feedback);
-  s->ws = bd_work_alloc(nmax);
-  s->wp = pre ? bd_work_alloc(nmax) : NULL;
+  int loads = 0; /* body loads: the right-hand side's work rate needs their points' kinematics */
+  for (int k = 0; k < 3 * m->nmax; k++) loads |= m->force[k] != 0 || m->torque[k] != 0;
+  s->ws = bd_work_alloc_for(m, nmax, 0);
+  s->wp = pre ? bd_work_alloc_for(m, nmax, 1) : NULL;
   s->ob = bd_observer_alloc(nmax);
   s->rm = remap ? bd_remap_alloc(m) : NULL;
   s->dw = o->method_dense ? bd_dense_alloc(nmax) : NULL;
@@ -73,11 +75,13 @@ static int run_alloc(sim *s, bd_run_result *res) {
   s->arm = pre ? calloc((size_t)nmax, sizeof(double)) : NULL;
   s->tmp = calloc((size_t)nmax, sizeof(double));
   s->tmp2 = pre ? calloc((size_t)nmax, sizeof(double)) : NULL;
-  s->fbu = calloc((size_t)nmax, sizeof(double));
+  s->fbu = m->nbase ? calloc((size_t)nmax, sizeof(double)) : NULL;
   s->fbwork = m->nbase ? calloc(18 * (size_t)nmax, sizeof(double)) : NULL;
   s->yworst = calloc(n2, sizeof(double));
-  /* the right-hand side's kinematics scratch, apart from the observer's */
-  s->obr = bd_observer_alloc(nmax);
+  /* the right-hand side's kinematics scratch, apart from the observer's (a
+   * refinement calls the right-hand side inside an observation); without
+   * body loads it holds only what bd_observer_bind finds */
+  s->obr = bd_observer_alloc(loads ? nmax : 0);
   if (s->ob) bd_observer_bind(s->ob, m);
   if (s->obr) bd_observer_bind(s->obr, m);
   int ring_ok = 1;
@@ -113,7 +117,7 @@ static int run_alloc(sim *s, bd_run_result *res) {
     }
   }
   if (!s->ws || (pre && (!s->wp || !s->arm || !s->tmp2)) || !s->ob || (remap && !s->rm) ||
-      (o->method_dense && !s->dw) || !s->y || !s->ynew || !s->tmp || !s->fbu || (m->nbase && !s->fbwork) ||
+      (o->method_dense && !s->dw) || !s->y || !s->ynew || !s->tmp || (m->nbase && (!s->fbu || !s->fbwork)) ||
       !s->yworst || !s->obr || !ring_ok) {
     snprintf(res->reason, sizeof res->reason, "out of memory");
     return -1;

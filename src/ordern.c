@@ -14,30 +14,36 @@
 
 _Static_assert(BD_PL <= BD_REC, "one record array serves both fast paths");
 
-bd_work *bd_work_alloc(int nmax) {
+/* the arrays of the general passes (g), of the planar ones' 3-D kinematics
+ * (k3), the root's acceleration (a) and the fast passes' record of rec doubles */
+static bd_work *work_alloc(int nmax, int g, int k3, int a, int rec) {
   bd_work *w = calloc(1, sizeof *w);
   if (!w) return NULL;
   size_t n = (size_t)(nmax > 0 ? nmax : 1);
   w->nmax = nmax;
-  w->C = malloc(9 * n * sizeof(double));
-  w->w = malloc(3 * n * sizeof(double));
-  w->at = malloc(3 * n * sizeof(double));
-  w->alt = malloc(3 * n * sizeof(double));
-  w->g = malloc(3 * n * sizeof(double));
-  w->rik = malloc(3 * n * sizeof(double));
-  w->Y = malloc(6 * n * sizeof(double));
-  w->Z = malloc(6 * n * sizeof(double));
-  w->dinv = malloc(n * sizeof(double));
-  w->f = malloc(n * sizeof(double));
-  w->A = malloc(6 * n * sizeof(double));
-  w->cs = malloc(2 * n * sizeof(double));
-  w->rec = malloc(BD_REC * n * sizeof(double));
-  if (!w->C || !w->w || !w->at || !w->alt || !w->g || !w->rik || !w->Y || !w->Z || !w->dinv ||
-      !w->f || !w->A || !w->cs || !w->rec) {
+  int bad = !(w->cs = malloc(2 * n * sizeof(double))) || !(w->rec = malloc((size_t)rec * n * sizeof(double)));
+  if (g || k3)
+    bad |= !(w->w = malloc(3 * n * sizeof(double))) || !(w->at = malloc(3 * n * sizeof(double))) ||
+           !(w->alt = malloc(3 * n * sizeof(double))) || !(w->g = malloc(3 * n * sizeof(double)));
+  if (g || a) bad |= !(w->A = malloc(6 * n * sizeof(double)));
+  if (g)
+    bad |= !(w->C = malloc(9 * n * sizeof(double))) || !(w->rik = malloc(3 * n * sizeof(double))) ||
+           !(w->Y = malloc(6 * n * sizeof(double))) || !(w->Z = malloc(6 * n * sizeof(double))) ||
+           !(w->dinv = malloc(n * sizeof(double))) || !(w->f = malloc(n * sizeof(double)));
+  if (bad) {
     bd_work_free(w);
     return NULL;
   }
   return w;
+}
+
+bd_work *bd_work_alloc(int nmax) { return work_alloc(nmax, 1, 1, 1, BD_REC); }
+
+bd_work *bd_work_alloc_for(const bd_model *m, int nmax, int factors) {
+  if (m->force_general) return bd_work_alloc(nmax);
+  if (m->planar) return work_alloc(nmax, 0, !factors, 1, BD_PL); /* the solve's outward pass keeps the root's A */
+  if (m->axes && !factors) return work_alloc(nmax, 0, 0, 0, BD_REC);
+  return bd_work_alloc(nmax); /* the factors of a body-axis chain are the general passes' */
 }
 
 void bd_work_free(bd_work *w) {

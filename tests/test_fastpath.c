@@ -33,7 +33,8 @@ static void compare_paths(bd_model *m, const bd_instant *in, const double *q, co
                           int judge, path_stats *st, const char *what) {
   const int N = in->N;
   double *a = malloc((size_t)N * sizeof *a), *b = malloc((size_t)N * sizeof *b), *d = malloc((size_t)N * sizeof *d);
-  bd_work *w1 = bd_work_alloc(N), *w2 = bd_work_alloc(N), *w3 = bd_work_alloc(N);
+  /* the fast passes in a work of their arrays alone (the run's) */
+  bd_work *w1 = bd_work_alloc_for(m, N, 0), *w2 = bd_work_alloc(N), *w3 = bd_work_alloc(N);
   bd_denseq *jq = bd_denseq_alloc(N);
   ck_assert(a && b && d && w1 && w2 && w3 && jq);
   m->force_general = 1;
@@ -233,8 +234,11 @@ START_TEST(test_planar_path) {
     double wa[6], wb[6];
     for (int i = 0; i < 3; i++) { wa[i] = w1->root_force[i]; wa[3 + i] = w1->root_moment[i]; wb[i] = w2->root_force[i]; wb[3 + i] = w2->root_moment[i]; }
     double ew = tu_maxrel(wa, wb, 6);
-    ck_assert_int_eq(bd_ordern_factor(m, w1, &in, q, arm), 0);
-    bd_ordern_solve(m, w1, N, tau, a);
+    bd_work *wf = bd_work_alloc_for(m, N, 1); /* the preconditioner's arrays alone */
+    ck_assert_ptr_nonnull(wf);
+    ck_assert_int_eq(bd_ordern_factor(m, wf, &in, q, arm), 0);
+    bd_ordern_solve(m, wf, N, tau, a);
+    bd_work_free(wf);
     m->force_general = 1;
     ck_assert_int_eq(bd_ordern_factor(m, w2, &in, q, arm), 0);
     bd_ordern_solve(m, w2, N, tau, b);
