@@ -214,19 +214,18 @@ static void peak_refine(sim *s, int i) {
 /* Is a within the solver's tolerance of b, in its error norm (WRMS <= 1)?
  * q, u; and for a feedback deployment l, l' (ax, bx). */
 static int within_tolerance(const sim *s, const double *a, const double *b, const double *ax, const double *bx) {
-  const double rt = s->m->run.rtol, at = s->m->run.atol, lim = 2 * s->N + (bx ? 2 : 0);
+  const double rt = s->m->run.rtol, at = s->m->run.atol;
   double sum = 0;
   for (int i = 0; i < 2 * s->N; i++) {
     double r = (a[i] - b[i]) / (rt * fabs(b[i]) + at);
     sum += r * r;
-    if ((i & 7) == 7 && !(sum <= lim)) return 0; /* a sum of squares only grows */
   }
-  if (!bx) return sum <= lim;
+  if (!bx) return sum <= 2 * s->N;
   for (int i = 0; i < 2; i++) {
     double r = (ax[i] - bx[i]) / (rt * fabs(bx[i]) + at);
     sum += r * r;
   }
-  return sum <= lim;
+  return sum <= 2 * s->N + 2;
 }
 
 /* The loads at a step end (t, y).  The solver's last right-hand side of the
