@@ -232,7 +232,7 @@ static void loads_of(const bd_model *m, const double *F, const double *M, const 
       int b = (in->n - 1) * m->dpj; /* the root link (after the spatial intermediate) */
       double C[9], R[9], T[9];
       m3_identity(C);
-      if (m->planar_kin && !m->force_general && b == N - 1) { /* I C0 R is R to the bit (C0 I and the axis b3 exactly) */
+      if (m->planar_kin && !m->force_general && b == N - 1) { /* I C0 R is R to the bit (planar_kin) */
         m3_rot_cs(C, &m->axis[3 * b], cs[2 * b], cs[2 * b + 1]);
       } else {
         for (int k = N - 1; k >= b; k--) { /* the pass's rotations: no trigonometry */
