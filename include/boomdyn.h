@@ -311,6 +311,8 @@ typedef struct bd_model {
   double beta;           /* stiffness-proportional hinge damping (s): c = damp + beta k */
   int distributed;       /* beam.mass_model distributed: link mass centres at mid-link */
   int smooth;            /* beam.root_segment smooth on a deploying beam (docs/theory.md 5.4) */
+  int retract_law;       /* smooth root on a prescribed retraction: the law of joints that die
+                          * (docs/theory.md 5.4) and the remap that keeps the particles' velocities */
   double tip_mass, tip_inertia[3]; /* the beam's tip body (beam.tip), as given */
   double r1_root[3];     /* beams: r1 of the root body (k = N - 1), always 0: the root
                           * hinge is at A whichever body is the root (bd_r1) */
@@ -381,6 +383,7 @@ double bd_beam_k2(const bd_model *m, int n);
 double bd_beam_root_stiffness(const bd_model *m, int n, double d);
 double bd_beam_joint_stiffness_d(const bd_model *m, int n, double d, int which, double *kd);
 #define BD_BIRTH_EPS 1e-3 /* smooth root: the compliance a joint is born with at the exit, eps L/EI */
+#define BD_DEATH_EPS 1e-2 /* smooth root on a retraction: the compliance a joint dies with at the exit, eps L/EI */
 
 /* ------------------------------------------------------------- the instant --- */
 /* Everything the right-hand side needs about time t besides the state. */

@@ -122,7 +122,15 @@ double bd_beam_k2(const bd_model *m, int n) {
  * and goes on as joint n - 1 at 1.5: it hands the born joint its eps, with
  * the angle birth() takes from it, so the total compliance and every spring
  * moment are continuous across an extrusion, and (run backwards, with the
- * remap that keeps the links' directions) across a retraction. */
+ * remap that keeps the links' directions) across a retraction.
+ * A prescribed retraction (m->retract_law; eps = BD_DEATH_EPS) uses instead
+ *   c_n = eps + x + x^2/2,   c_{n-1} = 1.5 - x^2/2,
+ *   c_1 = 1/3 + (7/3 + 2 eps) x - (7/6 + eps) x^2                (n = 1)
+ * with the same total and the same values at the events: under a uniform
+ * moment its links lie where the continuum's slope puts them, at every d, so
+ * the cycle forces no mode (docs/theory.md 5.4, "The retraction law"); its
+ * joint dies with the rate the exit gives the material, matched by the remap
+ * that keeps the particles' velocities. */
 double bd_beam_joint_stiffness_d(const bd_model *m, int n, double d, int which, double *kd) {
   if (kd) *kd = 0.0;
   if (!m->smooth) {
@@ -132,10 +140,16 @@ double bd_beam_joint_stiffness_d(const bd_model *m, int n, double d, int which, 
     return k2 + (m->k1 - k2) * d / m->L;
   }
   if (m->EI <= 0.0) return 0.0; /* a tether: no springs */
-  const double L = m->L, x = d / L, e = BD_BIRTH_EPS;
+  const double L = m->L, x = d / L, e = m->retract_law ? BD_DEATH_EPS : BD_BIRTH_EPS;
   double c, cx; /* compliance in L/EI and its x-derivative */
   if (which && n <= 1) return m->k1;
-  if (n <= 1) {
+  if (m->retract_law && n <= 1) {
+    c = 1.0 / 3.0 + (7.0 / 3.0 + 2.0 * e) * x - (7.0 / 6.0 + e) * x * x;
+    cx = 7.0 / 3.0 + 2.0 * e - (7.0 / 3.0 + 2.0 * e) * x;
+  } else if (m->retract_law) {
+    if (which) c = 1.5 - 0.5 * x * x, cx = -x;
+    else c = e + x + 0.5 * x * x, cx = 1.0 + x;
+  } else if (n <= 1) {
     c = 1.0 / 3.0 + 4.0 / 3.0 * x - x * x / 6.0 + e * (3.0 * x * x - 2.0 * x * x * x);
     cx = 4.0 / 3.0 - x / 3.0 + 6.0 * e * (x - x * x);
   } else if (which) {
@@ -265,6 +279,9 @@ static int compile_beam(const bd_spec *s, bd_model *m, char *err, size_t errlen)
   /* the smooth root concerns the exit: a beam that deploys (a fixed-length
    * beam keeps the tip-load-exact k2 of Eq. 18b at its root) */
   m->smooth = !b->root_paper && s->deploy.law != BD_DEPLOY_NONE;
+  /* a prescribed retraction has no births: its joints follow the law whose
+   * chain lies where the continuum's does under a uniform moment */
+  m->retract_law = m->smooth && s->deploy.retract && s->deploy.law != BD_DEPLOY_FEEDBACK;
   if (m->smooth && m->shear_flex > 0) {
     snprintf(err, errlen, "beam.shear needs beam.root_segment: paper (the smooth root has no shear law yet)");
     return -1;

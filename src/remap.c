@@ -178,7 +178,10 @@ int bd_remap_retract(const bd_model *m, bd_remap *r, const bd_instant *old_in, c
    * a birth. */
   double shp[3] = {0, 0, 0}, shv[3] = {0, 0, 0};
   for (int c = 1; c < 3; c++) {
-    if (m->smooth) {
+    if (m->retract_law) {
+      shp[c] = r->tv[3 * nl + c];
+      r->tw[3 * (nl - 1) + c] += r->tw[3 * nl + c];
+    } else if (m->smooth) {
       shp[c] = r->tv[3 * nl + c];
       shv[c] = r->tw[3 * nl + c];
     } else {

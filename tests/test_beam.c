@@ -199,6 +199,68 @@ START_TEST(smooth_root_continuity) {
 }
 END_TEST
 
+/* The prescribed retraction's law (docs/theory.md 5.4, "The retraction law"):
+ * continuous at the events (the dying joint hands its eps back), the same
+ * total compliance as the birth law, and under a uniform moment M every
+ * particle outboard of joint n sits the same distance from the continuum's
+ * deflection M s^2 / (2 EI) at every d: the link cycle moves the chain by
+ * nothing that a mode could feel.  The birth law's offset varies by
+ * 0.19 M L^2 / EI over a cycle, which is what forces the modes. */
+START_TEST(retraction_law_follows_continuum) {
+  const double L = 2.0, EI = 10.0, k1 = EI / L, e = BD_DEATH_EPS, Mu = 3.0;
+  double var[2];
+  for (int retract = 0; retract < 2; retract++) {
+    bd_spec s;
+    bd_spec_init(&s);
+    s.kind = BD_BEAM_PLANAR;
+    s.beam.L = L;
+    s.beam.rho = 0.7;
+    s.beam.EI = EI;
+    s.deploy.law = BD_DEPLOY_CONSTANT;
+    s.deploy.speed = 0.1;
+    s.deploy.retract = retract;
+    s.deploy.start_length = retract ? 20.0 : 2.0;
+    s.deploy.final_length = retract ? 2.0 : 20.0;
+    s.run.t_end = 1.0;
+    char err[256];
+    bd_model *m = bd_model_compile(&s, err, sizeof err);
+    ck_assert_msg(m != NULL, "%s", err);
+    bd_spec_free(&s);
+    ck_assert_int_eq(m->retract_law, retract);
+    double lo = INFINITY, hi = -INFINITY;
+    for (int n = 2; n <= 5; n++) {
+      if (retract) {
+        double kd0, kd1;
+        double kdie = bd_beam_joint_stiffness_d(m, n, 0.0, 0, &kd0); /* the dying joint */
+        ck_assert_double_eq_tol(kdie, EI / (e * L), 1e-9 * kdie);
+        double cb = 1 / bd_beam_joint_stiffness_d(m, n, 0.0, 1, NULL);      /* joint n - 1 before the event */
+        double ca = 1 / bd_beam_joint_stiffness_d(m, n - 1, L, 0, &kd1);    /* the same joint after it */
+        ck_assert_double_eq_tol(ca, cb + 1 / kdie, 1e-12 * ca);
+        ck_assert_double_eq_tol(bd_beam_joint_stiffness_d(m, n, L, 1, NULL), k1, 1e-12 * k1);
+      }
+      for (int i = 0; i <= 16; i++) {
+        double d = i * L / 16, cn = 1 / bd_beam_joint_stiffness_d(m, n, d, 0, NULL),
+               cm = 1 / bd_beam_joint_stiffness_d(m, n, d, 1, NULL);
+        double eps = retract ? e : BD_BIRTH_EPS, want = (d + 1.5 * L + eps * L) / EI;
+        ck_assert_double_eq_tol(cn + cm, want, 1e-12 * want);
+        /* small angles: link n turns by M c_n, link n - 1 by M (c_n + c_{n-1}) */
+        double yn = L * Mu * cn, ym = yn + L * Mu * (cn + cm);
+        double off_n = Mu * (d + L) * (d + L) / (2 * EI) - yn, off_m = Mu * (d + 2 * L) * (d + 2 * L) / (2 * EI) - ym;
+        if (retract) /* link n - 1 parallel to the continuum's chord, but for the born eps */
+          ck_assert_double_eq_tol(off_m - off_n, -e * Mu * L * L / EI, 1e-12 * fabs(off_n));
+        lo = fmin(lo, off_n), hi = fmax(hi, off_n);
+      }
+    }
+    var[retract] = (hi - lo) / (Mu * L * L / EI);
+    bd_model_free(m);
+  }
+  printf("offset from the continuum under a uniform moment, over a link cycle: birth law %.3f M L^2/EI, "
+         "retraction law %.1e M L^2/EI\n", var[0], var[1]);
+  ck_assert(var[1] <= 1e-12);
+  ck_assert(var[0] > 0.1);
+}
+END_TEST
+
 /* Two models and workspaces used alternately give what each gives alone. */
 START_TEST(no_shared_state) {
   bd_model *a = make_beam(7, 1.0, 50.0, 0.3, 0, 0, 0), *b = make_beam(3, 2.0, 5.0, -1.0, 0, 0, 0);
@@ -379,6 +441,7 @@ int main(void) {
   tcase_add_test(tc, k2_values);
   tcase_add_test(tc, static_deploying_second_order);
   tcase_add_test(tc, smooth_root_continuity);
+  tcase_add_test(tc, retraction_law_follows_continuum);
   tcase_add_test(tc, no_shared_state);
   tcase_add_test(tc, distributed_mass);
   tcase_add_test(tc, power_against_energy_rate);

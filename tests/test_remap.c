@@ -266,8 +266,13 @@ END_TEST
  * q_{n-1} + q_n (and the rates add), the others keep theirs; spatial: every
  * remaining link's direction b1 and the transverse velocity of its outer end
  * relative to its inner end are the old ones. */
+/* kind: planar, spatial; keep: 0 the shift rule of a retraction that may also
+ * extrude (law feedback: directions and rotation rates kept), 1 the prescribed
+ * retraction's (docs/theory.md 5.4, 6.1: directions and the particles'
+ * transverse velocities kept). */
 START_TEST(remap_smooth_keeps_directions) {
-  for (int kind = 0; kind < 2; kind++) {
+  for (int kk = 0; kk < 4; kk++) {
+    const int kind = kk & 1, keep = kk >> 1;
     bd_spec s;
     wisp_spec(&s, kind ? BD_BEAM_SPATIAL : BD_BEAM_PLANAR);
     s.beam.mass_distributed = 1;
@@ -279,7 +284,8 @@ START_TEST(remap_smooth_keeps_directions) {
     s.deploy.final_length = 2 * WISP_L;
     s.run.t_end = 1.0;
     bd_model *m = compile(&s);
-    ck_assert(m->smooth);
+    ck_assert(m->smooth && m->retract_law);
+    m->retract_law = keep; /* keep = 0: the rule a feedback law's retraction uses */
     bd_remap *rm = bd_remap_alloc(m);
     ck_assert_ptr_nonnull(rm);
     tu_rng rng = {4242 + kind};
@@ -305,7 +311,7 @@ START_TEST(remap_smooth_keeps_directions) {
           for (int k = 0; k < n - 1; k++) {
             double q = yo[k] + (k == n - 2 ? yo[n - 1] : 0), u = yo[n + k] + (k == n - 2 ? yo[2 * n - 1] : 0);
             wq = fmax(wq, fabs(remainder(yn[k] - q, 2 * M_PI)));
-            wq = fmax(wq, fabs(yn[n - 1 + k] - u));
+            if (!keep) wq = fmax(wq, fabs(yn[n - 1 + k] - u));
           }
         }
         /* directions and relative transverse velocities of every remaining link */
@@ -319,13 +325,14 @@ START_TEST(remap_smooth_keeps_directions) {
           for (int c = 1; c < 3; c++) {
             double dvo = vo[3 * k + c] - (j + 1 < n - 1 ? vo[3 * (k + m->dpj) + c] : vo[3 * (n - 1) * m->dpj + c]);
             double dvn = vn[3 * k + c] - (j + 1 < n - 1 ? vn[3 * (k + m->dpj) + c] : 0.0);
-            wv = fmax(wv, fabs(dvo - dvn));
+            wv = fmax(wv, keep ? fabs(vo[3 * k + c] - vn[3 * k + c]) : fabs(dvo - dvn));
           }
         }
       }
-    printf("remap %s, smooth root, 57 random states n = 2..20: closed form %.3e, link directions %.3e, "
-           "relative transverse velocities %.3e m/s; reported residuals %.3e m, %.3e m/s\n",
-           kind ? "spatial" : "planar", wq, wd, wv, wrp, wrv);
+    printf("remap %s, smooth root, %s, 57 random states n = 2..20: closed form %.3e, link directions %.3e, "
+           "%s transverse velocities %.3e m/s; reported residuals %.3e m, %.3e m/s\n",
+           kind ? "spatial" : "planar", keep ? "prescribed retraction" : "feedback law", wq, wd,
+           keep ? "particles'" : "links' relative", wv, wrp, wrv);
     ck_assert_msg(wq <= TOL_CLOSED, "planar closed form off by %.3g", wq);
     ck_assert_msg(wd <= 1e-12 && wv <= 1e-12, "directions %.3g, velocities %.3g", wd, wv);
     free(Co); free(Cn); free(po); free(vo); free(pn); free(vn);
