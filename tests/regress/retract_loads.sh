@@ -3,7 +3,11 @@
 # smooth root, undamped; docs/theory.md 5.4, 6.1), while the beam is 50 m or
 # longer (the case stopped at t = 561.5 s, length 50.13 m):
 # - the largest axial force at L = 2.5 m is within 1% of L = 5 m's, and the
-#   largest base force is no larger than L = 5 m's.  Before the retraction
+#   largest base force within 0.5% (0.07%: the peak at t = 109 s, l = 144 m;
+#   under the birth law, whose link cycle rang the beam's modes, the peak near
+#   553 s read 1.85 N against 2.02 N, and the root moment 46.3 against
+#   50.6 N m; now 42.1 against 43.6 N m: docs/theory.md 5.4, "The retraction
+#   law").  Before the retraction
 #   was made the time reverse of a birth (the dying joint's compliance handed
 #   to the new root joint, the remaining links keeping their directions), every
 #   event kicked the root joints by about eps M, the kicks piled up in the
@@ -29,8 +33,8 @@ m5=$(val "$d/r5" max_root_moment); m25=$(val "$d/r25" max_root_moment)
 echo "length >= 50 m: largest axial force $a5 N (L = 5 m), $a25 N (L = 2.5 m)"
 echo "                largest base force $f5 N, $f25 N; root moment $m5 N m, $m25 N m"
 within "$a25" "$a5" 0.01 || fail "axial force: $a25 N at L = 2.5 m against $a5 N at 5 m (over 1%)"
-awk -v a="$f25" -v b="$f5" 'BEGIN{exit !(a <= b)}' || fail "base force: $f25 N at L = 2.5 m above $f5 N at 5 m"
-within "$m25" "$m5" 0.12 || fail "root moment: $m25 N m at L = 2.5 m against $m5 N m at 5 m (over 12%)"
+within "$f25" "$f5" 0.005 || fail "base force: $f25 N at L = 2.5 m against $f5 N at 5 m (over 0.5%)"
+within "$m25" "$m5" 0.05 || fail "root moment: $m25 N m at L = 2.5 m against $m5 N m at 5 m (over 5%)"
 
 for r in r5 r25; do
   rp=$(sed -n 's/.*"max_remap_residual_pos": \([^,]*\),.*/\1/p' "$d/$r/summary.json")
