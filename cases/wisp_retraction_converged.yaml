@@ -3,22 +3,23 @@
 # with the default model (distributed mass, smooth root: docs/theory.md 5.4) at
 # a discretization whose tip deflection at 133 m is within 0.5% of the
 # converged value, at the default solver and tolerances (auto: Adams at rtol
-# 1e-8, atol 1e-10), in about 24 s on this machine under load (730,714 steps;
-# the last 5 m link's whipping in the hold takes most of them).
+# 1e-8, atol 1e-10), in about 2 s on this machine (537,484 steps; the last
+# 5 m link's whipping in the hold takes most of them).
 # How that was established (docs/validation.md, Convergence), the default model
-# at rtol 1e-11, atol 1e-12, read off at the exact instant:
-#   - the tip deflection y at 133 m against L: 25.4235 m (L = 5), 25.5620
-#     (2.5), 25.6189 (1.25), 25.6375 (0.625); this case reads 25.5621 m, 0.3%
-#     below the finest level (and 0.22% below the paper model's converged
+# (a prescribed retraction: the retraction law of docs/theory.md 5.4):
+#   - the tip deflection y at 133 m against L: 25.4212 m (L = 5), 25.5913
+#     (2.5), 25.6333 (1.25), 25.6424 (0.625); this case reads 25.5913 m, 0.2%
+#     below the finest level (and 0.1% below the paper model's converged
 #     25.618 m that tests/regress/converged_cases.sh checks against);
-#   - energy balance 1.2e-6: no warning but the one on Eq. 21's stop at speed.
-# What it is accurate for: the tip deflection.  Not the loads: while the beam
-# is 50 m or longer the largest root moment is 46.32 N m here against
-# 43.00 and 42.83 N m at L = 1.25 and 0.625 m (8% above), the largest base
-# force 1.853 N against 1.4925 and 1.4421 N (28%); set
-# beam.segment_length: 1.25 for those (0.4% and 3.4%, 120 s).  The maxima of
-# the whole run are set at the stop at full speed (t = 731.3 s, 5 m out):
-# a root moment of 5.9 kN m; they do not converge with L.
+#   - energy balance 3.8e-7: no warning but the one on Eq. 21's stop at speed.
+# While the beam is 50 m or longer its loads are converged too: the largest
+# base force is 1.36864 N here against 1.36888 and 1.36937 N at L = 1.25 and
+# 0.625 m (0.05%), the largest root moment 42.14 N m against 42.19 and
+# 42.24 N m (0.2%).  (Under the birth law, before, 1.853 N and 46.32 N m
+# here, 28% and 8% above L = 0.625 m's.)  The maxima of the whole run are
+# set at the end, by the last links' whip and the stop at full speed
+# (t = 731.3 s, 5 m out): a root moment of 2.5 kN m; they do not converge
+# with L.
 # Not bdf2-pgmres: the whipping stub takes it 5.1 million steps at rtol 1e-7.
 # The paper's model at rtol = atol = 1e-5 (this case before 2026-12-18) read
 # 25.625 m in 1.5 s, but with the energy balance off by 1.3% and the root

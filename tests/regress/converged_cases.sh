@@ -97,7 +97,8 @@ done
 # (src/model.c, solver_choice): auto takes bdf2-pgmres there, and the dying root
 # joint's angle is tested in moment units (src/solver.c, root_weights), so that the
 # loads stay right: the default-model WISP retraction at L = 2.5 m up to t = 200 s
-# (the tip at 133 m), against rtol 1e-11: 25.5621 m and 1.36852 N (boomdyn, 2026-12-18)
+# (the tip at 133 m), against rtol 1e-11: 25.5913 m and 1.36864 N (boomdyn, 2026-12-18, the
+# retraction law of docs/theory.md 5.4; 25.5621 m and 1.36852 N under the birth law)
 sed -e '/mass_model: lumped/d' -e '/root_segment: paper/d' -e 's/^  hold: 50/  t_end: 200/' \
   cases/wisp_retraction.yaml > "$d/rx.yaml"
 "$BD" run "$d/rx.yaml" -o "$d/rx" --quiet --set beam.segment_length=2.5 --set run.rtol=1e-6 --set run.atol=1e-6 \
@@ -105,8 +106,8 @@ sed -e '/mass_model: lumped/d' -e '/root_segment: paper/d' -e 's/^  hold: 50/  t
 grep -q '"solver": "bdf2-pgmres"' "$d/rx/summary.json" || fail "auto at atol 1e-6: $(grep '"solver"' "$d/rx/summary.json")"
 y=$(col_at "$d/rx/history.csv" length 133 tip_y)
 bf=$(sed -n 's/.*"max_base_force": {"value": \([^,]*\),.*/\1/p' "$d/rx/summary.json")
-echo "retraction, auto at rtol = atol = 1e-6: tip_y at 133 m $y m, largest base force $bf N (25.5621 m, 1.36852 N)"
-within "$y" 25.5621 0.005 && within "$bf" 1.36852 0.02 || fail "retraction at rtol = atol = 1e-6: $y m, $bf N"
+echo "retraction, auto at rtol = atol = 1e-6: tip_y at 133 m $y m, largest base force $bf N (25.5913 m, 1.36864 N)"
+within "$y" 25.5913 0.005 && within "$bf" 1.36864 0.02 || fail "retraction at rtol = atol = 1e-6: $y m, $bf N"
 "$BD" check "$d/rx.yaml" --set beam.segment_length=2.5 --set run.solver=adams --set run.rtol=1e-6 --set run.atol=1e-6 2>&1 | grep -q 'warning: solver adams' ||
   fail "no warning for a forced Adams at atol 1e-6"
 "$BD" check cases/wisp_extrusion.yaml --set beam.damping=0.01 --set run.rtol=1e-4 | grep -q 'solver: bdf2-pgmres' ||
