@@ -89,6 +89,8 @@ REF_CANT_T15=$(conv_ref "$out/ref_cantilever" tip_y_at_time_15)
 #   retraction tip y at 133 m, L = 2.5, 1.25, 0.625 m: 25.56201, 25.61892,
 #     25.63748 m, order 1.62 (the 0.625 m run stops at t = 731.8 s, after
 #     the stop at speed, on run.max_steps: after its read-off);
+#     with the retraction law (docs/theory.md 5.4), at rtol 1e-8: 25.5913,
+#     25.6333, 25.6424 m, order 2.2, Richardson 25.6449 m: inside +- 0.009;
 #   tether, L = 1.25, 0.625, 0.3125 m: largest tension 1.39138, 1.39135,
 #     1.39156 N (not asymptotic: the finest, +- the largest difference);
 #     largest tip excursion 1.78881, 1.72622, 1.68897 m, order 0.75.
