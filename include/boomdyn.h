@@ -767,7 +767,8 @@ void bd_remap_free(bd_remap *r);
  * d = L).  res_pos, res_vel: the largest change of a remaining particle's
  * transverse position (m) and velocity (m/s), from the model's kinematics
  * (with the smooth root, from the old ones moved by the old root link's
- * transverse offset and velocity: the links keep their directions).
+ * transverse offset and velocity: the links keep their directions; with the
+ * retraction law, by the offset only).
  * Returns 0, or -1 with the reason in msg (the link would have to stretch,
  * Newton did not converge, a singular system). */
 int bd_remap_retract(const bd_model *m, bd_remap *r, const bd_instant *old_in, const bd_instant *new_in,

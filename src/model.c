@@ -280,8 +280,9 @@ static int compile_beam(const bd_spec *s, bd_model *m, char *err, size_t errlen)
    * beam keeps the tip-load-exact k2 of Eq. 18b at its root) */
   m->smooth = !b->root_paper && s->deploy.law != BD_DEPLOY_NONE;
   /* a prescribed retraction has no births: its joints follow the law whose
-   * chain lies where the continuum's does under a uniform moment */
-  m->retract_law = m->smooth && s->deploy.retract && s->deploy.law != BD_DEPLOY_FEEDBACK;
+   * chain lies where the continuum's does under a uniform moment (a tether
+   * has no springs, and keeps the shift remap) */
+  m->retract_law = m->smooth && m->EI > 0 && s->deploy.retract && s->deploy.law != BD_DEPLOY_FEEDBACK;
   if (m->smooth && m->shear_flex > 0) {
     snprintf(err, errlen, "beam.shear needs beam.root_segment: paper (the smooth root has no shear law yet)");
     return -1;

@@ -3,7 +3,9 @@
  * (Eq. 22) and transverse velocities relative to B (Eq. 23); with the smooth
  * root, whose links keep their directions and rotation rates (the particles
  * all move by the old link n's transverse offset and velocity: the time
- * reverse of a birth, docs/theory.md 5.4, 6.1).
+ * reverse of a birth, docs/theory.md 5.4, 6.1); with the retraction law of
+ * a prescribed retraction, the directions (the offset) and the particles'
+ * velocities (Eq. 23).
  *
  * Written per link j with the link vector v_j = p_j - p_{j+1} and the link's
  * rotation Omega_j relative to B, both matches are block bidiagonal:
@@ -175,7 +177,9 @@ int bd_remap_retract(const bd_model *m, bd_remap *r, const bd_instant *old_in, c
    * smooth root (docs/theory.md 5.4, 6.1) the remaining links keep their
    * directions and rotation rates instead: the chain moves as a whole by the
    * old link n's transverse offset and velocity (shift), the time reverse of
-   * a birth. */
+   * a birth.  The retraction law's dying joint has the exit's rate: there the
+   * particles keep their velocities and the new root link takes link n's
+   * (docs/theory.md 6.1). */
   double shp[3] = {0, 0, 0}, shv[3] = {0, 0, 0};
   for (int c = 1; c < 3; c++) {
     if (m->retract_law) {
