@@ -87,6 +87,31 @@ START_TEST(k2_values) {
 }
 END_TEST
 
+/* A planar beam (rho 0.7 kg/m) deploying at a constant rate from l0 to l1,
+ * compiled; the run's end 1 s. */
+static bd_model *deploying_beam(double L, double EI, double speed, int mass_distributed, int paper, double l0,
+                                double l1) {
+  bd_spec s;
+  bd_spec_init(&s);
+  s.kind = BD_BEAM_PLANAR;
+  s.beam.L = L;
+  s.beam.rho = 0.7;
+  s.beam.EI = EI;
+  s.beam.mass_distributed = mass_distributed;
+  s.beam.root_paper = paper;
+  s.deploy.law = BD_DEPLOY_CONSTANT;
+  s.deploy.speed = speed;
+  s.deploy.retract = l1 < l0;
+  s.deploy.start_length = l0;
+  s.deploy.final_length = l1;
+  s.run.t_end = 1.0;
+  char err[256];
+  bd_model *m = bd_model_compile(&s, err, sizeof err);
+  ck_assert_msg(m != NULL, "%s", err);
+  bd_spec_free(&s);
+  return m;
+}
+
 /* The smooth root (docs/theory.md 5.4) on a deploying beam: n links out and a
  * rigid segment OA of length d, under a tip load, against Bernoulli-Euler for
  * the whole length l = n L + d.  Worst relative deflection error over the
@@ -95,23 +120,7 @@ END_TEST
  * largest at d = L where OA's compliance is missing. */
 static double deploying_static_error(int n, int paper, double *worst_d) {
   const double L = 0.8, EI = 250.0;
-  bd_spec s;
-  bd_spec_init(&s);
-  s.kind = BD_BEAM_PLANAR;
-  s.beam.L = L;
-  s.beam.rho = 0.7;
-  s.beam.EI = EI;
-  s.beam.mass_distributed = 0;
-  s.beam.root_paper = paper;
-  s.deploy.law = BD_DEPLOY_CONSTANT;
-  s.deploy.speed = 0.01;
-  s.deploy.start_length = n * L;
-  s.deploy.final_length = (n + 2) * L;
-  s.run.t_end = 1.0;
-  char err[256];
-  bd_model *m = bd_model_compile(&s, err, sizeof err);
-  ck_assert_msg(m != NULL, "%s", err);
-  bd_spec_free(&s);
+  bd_model *m = deploying_beam(L, EI, 0.01, 0, paper, n * L, (n + 2) * L);
   double worst = 0;
   for (int i = 0; i <= 4; i++) {
     double d = 0.25 * i * L, l = n * L + d, P = 1e-5 * 3 * EI / (l * l);
@@ -159,21 +168,7 @@ END_TEST
  * add up to (d + 1.5 L + eps L)/EI at every d: the total is continuous
  * across an event. */
 START_TEST(smooth_root_continuity) {
-  bd_spec s;
-  bd_spec_init(&s);
-  s.kind = BD_BEAM_PLANAR;
-  s.beam.L = 2.0;
-  s.beam.rho = 0.7;
-  s.beam.EI = 10.0;
-  s.deploy.law = BD_DEPLOY_CONSTANT;
-  s.deploy.speed = 0.1;
-  s.deploy.start_length = 2.0;
-  s.deploy.final_length = 20.0;
-  s.run.t_end = 1.0;
-  char err[256];
-  bd_model *m = bd_model_compile(&s, err, sizeof err);
-  ck_assert_msg(m != NULL, "%s", err);
-  bd_spec_free(&s);
+  bd_model *m = deploying_beam(2.0, 10.0, 0.1, 1, 0, 2.0, 20.0);
   const double L = 2.0, EI = 10.0, k1 = EI / L;
   for (int n = 1; n <= 5; n++) {
     double kd0, kd1, kdn0, kdn1;
@@ -210,22 +205,7 @@ START_TEST(retraction_law_follows_continuum) {
   const double L = 2.0, EI = 10.0, k1 = EI / L, e = BD_DEATH_EPS, Mu = 3.0;
   double var[2];
   for (int retract = 0; retract < 2; retract++) {
-    bd_spec s;
-    bd_spec_init(&s);
-    s.kind = BD_BEAM_PLANAR;
-    s.beam.L = L;
-    s.beam.rho = 0.7;
-    s.beam.EI = EI;
-    s.deploy.law = BD_DEPLOY_CONSTANT;
-    s.deploy.speed = 0.1;
-    s.deploy.retract = retract;
-    s.deploy.start_length = retract ? 20.0 : 2.0;
-    s.deploy.final_length = retract ? 2.0 : 20.0;
-    s.run.t_end = 1.0;
-    char err[256];
-    bd_model *m = bd_model_compile(&s, err, sizeof err);
-    ck_assert_msg(m != NULL, "%s", err);
-    bd_spec_free(&s);
+    bd_model *m = deploying_beam(L, EI, 0.1, 1, 0, retract ? 20.0 : 2.0, retract ? 2.0 : 20.0);
     ck_assert_int_eq(m->retract_law, retract);
     double lo = INFINITY, hi = -INFINITY;
     for (int n = 2; n <= 5; n++) {
