@@ -313,6 +313,8 @@ typedef struct bd_model {
   double beta;           /* stiffness-proportional hinge damping (s): c = damp + beta k */
   int distributed;       /* beam.mass_model distributed: link mass centres at mid-link */
   int smooth;            /* beam.root_segment smooth on a deploying beam (docs/theory.md 5.4) */
+  int retract_law;       /* smooth root on a prescribed retraction: the law of joints that die
+                          * (docs/theory.md 5.4) and the remap that keeps the particles' velocities */
   double tip_mass, tip_inertia[3]; /* the beam's tip body (beam.tip), as given */
   double r1_root[3];     /* beams: r1 of the root body (k = N - 1), always 0: the root
                           * hinge is at A whichever body is the root (bd_r1) */
@@ -383,6 +385,7 @@ double bd_beam_k2(const bd_model *m, int n);
 double bd_beam_root_stiffness(const bd_model *m, int n, double d);
 double bd_beam_joint_stiffness_d(const bd_model *m, int n, double d, int which, double *kd);
 #define BD_BIRTH_EPS 1e-3 /* smooth root: the compliance a joint is born with at the exit, eps L/EI */
+#define BD_DEATH_EPS 1e-2 /* smooth root on a retraction: the compliance a joint dies with at the exit, eps L/EI */
 
 /* ------------------------------------------------------------- the instant --- */
 /* Everything the right-hand side needs about time t besides the state. */
@@ -782,7 +785,8 @@ void bd_remap_free(bd_remap *r);
  * d = L).  res_pos, res_vel: the largest change of a remaining particle's
  * transverse position (m) and velocity (m/s), from the model's kinematics
  * (with the smooth root, from the old ones moved by the old root link's
- * transverse offset and velocity: the links keep their directions).
+ * transverse offset and velocity: the links keep their directions; with the
+ * retraction law, by the offset only).
  * Returns 0, or -1 with the reason in msg (the link would have to stretch,
  * Newton did not converge, a singular system). */
 int bd_remap_retract(const bd_model *m, bd_remap *r, const bd_instant *old_in, const bd_instant *new_in,
