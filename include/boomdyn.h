@@ -1059,6 +1059,33 @@ int bd_case_read_set(const char *path, const char *const *sets, int nsets, bd_sp
  * file in messages and gives the default case name. */
 int bd_case_read_buffer(const char *name, const char *buf, size_t len, const char *const *sets, int nsets,
                         bd_spec *s, char *err, size_t errlen);
+/* A case of several booms on one base (`beams:`, docs/case-format.md):
+ * boom k's spec (the case's base: and run: with its own beam keys and
+ * deployment), its compiled model and name, and the tree over them
+ * (tree.boom[k] = model[k], tree.C[k] and tree.o[k] its frame and exit).
+ * Every model has the same t_run and t_end (a boom whose deployment ends
+ * sooner runs on at its final length).  The reader owns everything:
+ * bd_case_tree_free. */
+typedef struct bd_case_tree {
+  int K;
+  char name[128];                  /* the case's name */
+  char boom_name[BD_TREE_MAX][64]; /* [A-Za-z0-9_], unique */
+  bd_spec spec[BD_TREE_MAX];
+  bd_model *model[BD_TREE_MAX];
+  bd_tree tree;
+} bd_case_tree;
+/* 1 when the case (path with sets) has a top-level `beams:` (read it with
+ * bd_case_tree_read_set), else 0 (also when it does not load: bd_case_read
+ * says why). */
+int bd_case_is_tree(const char *path, const char *const *sets, int nsets);
+/* Read, compile and check a `beams:` case: 0, or 2 with err (FILE:LINE:COL:
+ * KEY: ...) and ct left empty.  buf non-NULL: the case's text (len bytes),
+ * path naming it in messages. */
+int bd_case_tree_read_set(const char *path, const char *const *sets, int nsets, bd_case_tree *ct, char *err,
+                          size_t errlen);
+int bd_case_tree_read_buffer(const char *name, const char *buf, size_t len, const char *const *sets, int nsets,
+                             bd_case_tree *ct, char *err, size_t errlen);
+void bd_case_tree_free(bd_case_tree *ct);
 /* err = "FILE:LINE:COL: KEY: MSG" for msg = "KEY: MSG" (bd_model_validate's)
  * about the case read from path with sets: the position of KEY in the file
  * (or the override that gave it; its section when it is a default).  2. */

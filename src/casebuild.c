@@ -192,8 +192,10 @@ int bd_h_beam(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_beam_spec *bm = AT(b, f);
   char pk[PATHMAX];
   seen sn;
+  const int vb = c->boom ? BV_BOOM : BV_BEAM; /* a boom of beams: (casebeams.c) takes its keys too */
   c->s->kind = BD_BEAM_PLANAR;
-  if (bd_map_collect(c, v, p, &bd_beam_tab, 1u, NULL, &sn)) return 2;
+  if (bd_map_collect(c, v, p, &bd_beam_tab, V(vb), bd_beam_tab.variants[vb], &sn)) return 2;
+  if (c->boom) *c->boom = sn;
   yaml_node_t *kl = bd_seen_key(&sn, &bd_beam_tab, "links");
   bd_path_key(pk, p, "links");
   if (kl && c->has_deploy)
@@ -498,19 +500,31 @@ static void default_name(const char *path, char *name, size_t cap) {
   name[n] = 0;
 }
 
-static int case_build(cx *c) {
-  bd_spec *s = c->s;
+/* The top-level mapping: a mapping, its keys collected into sn; name the
+ * default case name (cap bytes).  0, or 2. */
+int bd_case_top(cx *c, char *name, size_t cap, seen *sn) {
   yaml_node_t *root = yaml_document_get_root_node(c->doc);
   char g[96];
-  seen sn;
   if (!root || (is_scalar(root) && root->data.scalar.length == 0)) {
     yaml_mark_t m = {0, 0, 0};
     return bd_fail_mark(c, &m, NULL, "expected a YAML mapping at top level");
   }
   if (!is_map(root))
     return fail(c, root, NULL, "expected a YAML mapping at top level, got %s", bd_got(root, g, sizeof g));
-  default_name(c->file, s->name, sizeof s->name);
-  if (bd_map_collect(c, root, "", &bd_top_tab, 1u, NULL, &sn)) return 2;
+  default_name(c->file, name, cap);
+  return bd_map_collect(c, root, "", &bd_top_tab, 1u, NULL, sn);
+}
+
+static int case_build(cx *c) {
+  bd_spec *s = c->s;
+  yaml_node_t *root = yaml_document_get_root_node(c->doc);
+  char g[96];
+  seen sn;
+  if (bd_case_top(c, s->name, sizeof s->name, &sn)) return 2;
+  yaml_node_t *kbs = bd_seen_key(&sn, &bd_top_tab, "beams");
+  if (kbs)
+    return fail(c, kbs, "beams", "a case of several booms: read by bd_case_tree_read (boomdyn check and run take "
+                "it), not as a single beam");
   yaml_node_t *kc = bd_seen_key(&sn, &bd_top_tab, "chain"), *kb = bd_seen_key(&sn, &bd_top_tab, "beam");
   if (kc && kb) {
     yaml_node_t *later = bd_later_of(c, kc, kb);
@@ -548,7 +562,7 @@ int bd_case_from_doc_set(yaml_document_t *doc, const char *path, const graft *gr
  * file a restart.yaml is written as), not beside path. */
 int bd_case_from_doc_at(yaml_document_t *doc, const char *path, const char *base, const graft *gr, bd_spec *s,
                         char *err, size_t errlen) {
-  cx c = {path, doc, s, err, errlen, 0, gr, base};
+  cx c = {path, doc, s, err, errlen, 0, gr, base, NULL};
   bd_spec_init(s);
   if (case_build(&c)) {
     bd_spec_free(s);

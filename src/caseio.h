@@ -64,6 +64,7 @@ typedef struct cx {
   int has_deploy; /* the case has a top-level `deployment` (set before the values are read) */
   const graft *gr; /* NULL: no overrides */
   const char *base; /* where initial.state_file is found (NULL: beside file) */
+  struct seen *boom; /* non-NULL: bd_h_beam reads a boom of beams: and leaves its keys here (casebeams.c) */
 } cx;
 
 #if defined(__GNUC__)
@@ -235,6 +236,7 @@ enum { RT_NONE = 0, RT_CONSTANT, RT_SPINUP, RT_EQ26, RT_TABLE, RT_COUNT }; /* ba
 enum { TT_NONE = 0, TT_SINE };                                             /* base.translation.type */
 enum { DL_EQ20 = 0, DL_EQ21, DL_CONSTANT, DL_TABLE, DL_FEEDBACK, DL_PROFILE, DL_COUNT }; /* deployment.law */
 enum { RV_CHAIN = 0, RV_BEAM, RV_DEPLOY };   /* run: what the case is (no key: bd_h_run picks it) */
+enum { BV_BEAM = 0, BV_BOOM };               /* beam: the single beam, or a boom of beams: (bd_h_beam) */
 enum { CT_RATE = 0, CT_TENSION };            /* control.deployment.type */
 extern const char *const bd_mode_names[2];   /* deployment.mode: extrude, retract */
 
@@ -290,5 +292,17 @@ int bd_case_from_doc_at(yaml_document_t *doc, const char *path, const char *base
                         char *err, size_t errlen);
 int bd_case_from_doc_set(yaml_document_t *doc, const char *path, const graft *gr, bd_spec *s, char *err,
                          size_t errlen);
+/* The top-level mapping's keys into sn, the default case name into name. 0, or 2. */
+int bd_case_top(cx *c, char *name, size_t cap, seen *sn);
+
+/* casebeams.c: a case of several booms (beams:) from a loaded document, with
+ * the graft table of its overrides (gr NULL: none).  0, or 2 with err set and
+ * ct freed. */
+int bd_case_tree_from_doc(yaml_document_t *doc, const char *path, const char *base, const graft *gr,
+                          bd_case_tree *ct, char *err, size_t errlen);
+
+/* casewrite.c: c->err = "FILE:LINE:COL: KEY: MSG" for msg = "KEY: MSG" at the
+ * node of KEY in c->doc (its section when not given, else the top).  2. */
+int bd_locate(cx *c, const char *msg);
 
 #endif

@@ -144,8 +144,16 @@ static const fld beam_keys[] = {
     {.key = "tip", .fn = bd_h_map, .sub = &tip_tab},
     {BEAM("mass_model", bd_h_enum, mass_distributed), ENUM(mass_model_names)},
     {BEAM("root_segment", bd_h_enum, root_paper), ENUM(root_segment_names)},
+    /* a boom of beams: (casebeams.c reads these; its deployment: mapping too) */
+    {.key = "name", .applies = V(BV_BOOM), .req = V(BV_BOOM)},
+    {.key = "exit", .applies = V(BV_BOOM)},
+    {.key = "direction", .applies = V(BV_BOOM)},
+    {.key = "normal", .applies = V(BV_BOOM)},
+    {.key = "deployment", .applies = V(BV_BOOM)},
 };
-const keytab bd_beam_tab = {KEYS(beam_keys)};
+/* its variants: the single beam, or a boom of beams: (bd_h_beam picks one) */
+static const char *const beam_vnames[] = {"a single beam (it is a key of a boom of beams:)", "a boom of beams:"};
+const keytab bd_beam_tab = {KEYS(beam_keys), VARIANTS(NULL, beam_vnames)};
 
 /* base */
 static const fld rot_keys[] = {
@@ -316,6 +324,7 @@ static const fld top_keys[] = {
     {SPEC("name", bd_h_name, name)},
     {.key = "chain", .fn = bd_h_map, .sub = &chain_tab},
     {SPEC("beam", bd_h_beam, beam)},
+    {.key = "beams"}, /* several booms on one base: casebeams.c reads the case */
     {.key = "base", .fn = bd_h_base},
     {SPEC("gravity", bd_h_vec3, gravity), RANGE(0, 1e4, "m/s^2")},
     {SPEC("deployment", bd_h_deployment, deploy)}, /* after beam: needs L */

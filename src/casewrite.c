@@ -20,33 +20,41 @@ int bd_case_locate(const char *path, const char *const *sets, int nsets, const c
                    size_t errlen) {
   yaml_document_t doc;
   graft gr;
-  char key[PATHMAX], sec[PATHMAX], e2[8];
+  char e2[8];
   const char *colon = strstr(msg, ": ");
   size_t kl = colon ? (size_t)(colon - msg) : 0;
-  if (!colon || kl >= sizeof key || bd_load_set(path, NULL, 0, sets, nsets, &doc, &gr, e2, sizeof e2)) {
+  if (!colon || kl >= PATHMAX || bd_load_set(path, NULL, 0, sets, nsets, &doc, &gr, e2, sizeof e2)) {
     snprintf(err, errlen, "%s: %s", path, msg);
     return 2;
   }
-  cx c = {path, &doc, NULL, err, errlen, 0, &gr, NULL};
-  memcpy(key, msg, kl);
-  key[kl] = 0;
-  yaml_node_t *n = bd_case_find(&doc, key);
-  if (!n) {
-    snprintf(sec, sizeof sec, "%.*s", (int)strcspn(key, ".["), key);
-    n = bd_case_find(&doc, sec);
-    if (!n) n = yaml_document_get_root_node(&doc);
-  }
-  fail(&c, n, key, "%s", colon + 2);
+  cx c = {path, &doc, NULL, err, errlen, 0, &gr, NULL, NULL};
+  bd_locate(&c, msg);
   yaml_document_delete(&doc);
   free(gr.first);
   return 2;
+}
+
+int bd_locate(cx *c, const char *msg) {
+  char key[PATHMAX], sec[PATHMAX];
+  const char *colon = strstr(msg, ": ");
+  size_t kl = colon ? (size_t)(colon - msg) : 0;
+  if (!colon || kl >= sizeof key) return bd_fail_mark(c, NULL, NULL, "%s", msg);
+  memcpy(key, msg, kl);
+  key[kl] = 0;
+  yaml_node_t *n = bd_case_find(c->doc, key);
+  if (!n) {
+    snprintf(sec, sizeof sec, "%.*s", (int)strcspn(key, ".["), key);
+    n = bd_case_find(c->doc, sec);
+    if (!n) n = yaml_document_get_root_node(c->doc);
+  }
+  return fail(c, n, key, "%s", colon + 2);
 }
 
 /* Give the document a top-level `name` (first) if it has none, so that the
  * written file keeps the name the original's file name gave it. */
 static int add_name(yaml_document_t *doc, const char *name) {
   yaml_node_t *root = yaml_document_get_root_node(doc);
-  cx c = {"", doc, NULL, NULL, 0, 0, NULL, NULL};
+  cx c = {"", doc, NULL, NULL, 0, 0, NULL, NULL, NULL};
   if (!is_map(root) || map_lookup(&c, root, "name")) return 0;
   int k = yaml_document_add_scalar(doc, NULL, (const yaml_char_t *)"name", 4, YAML_PLAIN_SCALAR_STYLE);
   int v = k ? yaml_document_add_scalar(doc, NULL, (const yaml_char_t *)name, -1, YAML_ANY_SCALAR_STYLE) : 0;
@@ -86,13 +94,25 @@ int bd_case_write_stream(const char *path, const char *const *sets, int nsets, F
   yaml_document_t doc;
   graft gr;
   bd_spec s;
-  cx c = {out, &doc, NULL, err, errlen, 0, NULL, NULL};
+  cx c = {out, &doc, NULL, err, errlen, 0, NULL, NULL, NULL};
   if (err && errlen) err[0] = 0;
   if (bd_load_set(path, NULL, 0, sets, nsets, &doc, &gr, err, errlen)) return 2;
-  /* validate: the file written is a case that reads back to the same spec */
-  int rc = bd_case_from_doc_at(&doc, path, base, &gr, &s, err, errlen);
+  /* validate: the file written is a case that reads back to the same spec
+   * (or the same tree of booms) */
+  yaml_node_t *root = yaml_document_get_root_node(&doc);
+  int rc;
+  if (is_map(root) && map_lookup(&c, root, "beams")) {
+    bd_case_tree *ct = malloc(sizeof *ct);
+    rc = ct ? bd_case_tree_from_doc(&doc, path, base, &gr, ct, err, errlen) : bd_fail_mark(&c, NULL, NULL, "out of memory");
+    if (!rc && add_name(&doc, ct->name)) rc = bd_fail_mark(&c, NULL, NULL, "out of memory");
+    if (!rc) bd_case_tree_free(ct);
+    free(ct);
+    bd_spec_init(&s);
+  } else {
+    rc = bd_case_from_doc_at(&doc, path, base, &gr, &s, err, errlen);
+    if (!rc && add_name(&doc, s.name)) rc = bd_fail_mark(&c, NULL, NULL, "out of memory");
+  }
   free(gr.first);
-  if (!rc && add_name(&doc, s.name)) rc = bd_fail_mark(&c, NULL, NULL, "out of memory");
   bd_spec_free(&s);
   if (rc) {
     yaml_document_delete(&doc);

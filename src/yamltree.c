@@ -456,7 +456,7 @@ static int read_file(cx *c, const char *path, char **buf, size_t *len) {
 /* Load the (single) YAML document of a case file.  0, or 2 with err set;
  * on success the caller owns *doc (yaml_document_delete). */
 int bd_case_load(const char *path, yaml_document_t *doc, char *err, size_t errlen) {
-  cx c = {path, doc, NULL, err, errlen, 0, NULL, NULL};
+  cx c = {path, doc, NULL, err, errlen, 0, NULL, NULL, NULL};
   char *buf;
   size_t len;
   if (read_file(&c, path, &buf, &len)) return 2;
@@ -615,6 +615,22 @@ static void end_replaces_end(yaml_document_t *doc, const kseg *sg, int ns) {
   }
 }
 
+/* The item of list n that is a mapping with `name: NAME` (len bytes); -1:
+ * none, -2: no item has a name. */
+static long named_item(yaml_document_t *doc, const yaml_node_t *n, const char *name, size_t len) {
+  long found = -2;
+  for (size_t i = 0; i < seqlen(n); i++) {
+    yaml_node_t *it = yaml_document_get_node(doc, n->data.sequence.items.start[i]);
+    if (!is_map(it)) continue;
+    for (yaml_node_pair_t *p = it->data.mapping.pairs.start; p < it->data.mapping.pairs.top; p++)
+      if (key_is(yaml_document_get_node(doc, p->key), "name", 4)) {
+        if (key_is(yaml_document_get_node(doc, p->value), name, len)) return (long)i;
+        found = -1;
+      }
+  }
+  return found;
+}
+
 /* Apply override k ("dotted.key=value") to c->doc. */
 static int apply_set(cx *c, int k) {
   const char *set = c->gr->sets[k];
@@ -643,7 +659,16 @@ static int apply_set(cx *c, int k) {
     yaml_node_t *n = yaml_document_get_node(doc, cur);
     memcpy(pre, key, i ? sg[i - 1].end : 0);
     pre[i ? sg[i - 1].end : 0] = 0;
-    if (!sg[i].is_idx) {
+    long j = !sg[i].is_idx && i > 0 && is_seq(n) ? named_item(doc, n, sg[i].name, sg[i].len) : -2;
+    if (j != -2) { /* a list of named mappings (beams:): an item by its name */
+      if (j < 0)
+        return bd_fail_set(c, k, key, "%s has no item named '%.*s' (an item is %s[i] or %s.NAME, NAME its name)", pre,
+                           (int)sg[i].len, sg[i].name, pre, pre);
+      if (last)
+        n->data.sequence.items.start[j] = vid;
+      else
+        cur = n->data.sequence.items.start[j];
+    } else if (!sg[i].is_idx) {
       if (!is_map(n)) {
         if (i == 0)
           return bd_fail_set(c, k, key, "expected a YAML mapping at top level, got %s",
@@ -697,7 +722,7 @@ static int apply_set(cx *c, int k) {
  * gr->first (free). */
 int bd_load_set(const char *path, const char *buf, size_t len, const char *const *sets, int nsets,
                 yaml_document_t *doc, graft *gr, char *err, size_t errlen) {
-  cx c = {path, doc, NULL, err, errlen, 0, gr, NULL};
+  cx c = {path, doc, NULL, err, errlen, 0, gr, NULL, NULL};
   gr->sets = sets, gr->nsets = nsets, gr->first = NULL;
   if (nsets < 0 || (nsets > 0 && !sets)) return bd_fail_mark(&c, NULL, NULL, "bad override list");
   if (buf ? load_buffer(&c, buf, len, doc) : bd_case_load(path, doc, err, errlen)) return 2;

@@ -1,7 +1,8 @@
 /* libFuzzer harness for the case reader (`make fuzz`): the input is a case
  * file.  Every input must be accepted or refused with a one-line message;
  * an accepted one is compiled and checked (bd_model_validate) like `boomdyn
- * check` does.  The sanitizers (address, undefined) turn any memory error,
+ * check` does; a case of several booms (beams:) goes to the tree's reader,
+ * which compiles its booms.  The sanitizers (address, undefined) turn any memory error,
  * leak or undefined behaviour into a crash that libFuzzer keeps. */
 #include <stdint.h>
 #include <stdio.h>
@@ -38,5 +39,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     }
   }
   bd_spec_free(&s);
+  if (rc == 2 && strstr(err, ": beams: a case of several booms")) { /* the tree's reader (casebeams.c) */
+    static bd_case_tree ct;
+    rc = bd_case_tree_read_buffer("fuzz.yaml", (const char *)data, size, NULL, 0, &ct, err, sizeof err);
+    if (rc != 0 && rc != 2) abort();
+    if (rc == 2 && (!err[0] || strchr(err, '\n'))) abort();
+    if (rc == 0) bd_case_tree_free(&ct);
+  }
   return 0;
 }
