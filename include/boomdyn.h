@@ -710,6 +710,16 @@ typedef struct bd_tree_run_opts {
   const char *name[BD_TREE_MAX];       /* each boom's name: [A-Za-z0-9_], unique */
   int progress;                        /* a live status line on stderr */
   volatile sig_atomic_t *stop;         /* a stop request (NULL: none), as bd_run_opts.stop */
+  const double *xb0;                   /* free B: its state at t0 ([nbase], the layout of bd_freebase_initial);
+                                          NULL: boom 1's base.free initial values when it has them, else at
+                                          rest at N's origin in the attitude C_NB0 */
+  /* optional in-process observer (tests, embedding programs): at every
+   * history row, each boom's observation ob[K] (bd_observe's, at the boom's
+   * full base motion, in its frame) and a free B's state xb (NULL prescribed) */
+  void (*on_row)(void *ctx, double t, const struct bd_obs *ob, const double *xb);
+  /* and at every link event: boom k, kind +1 extrusion, -1 retraction, its n before and after */
+  void (*on_event)(void *ctx, double t, int k, int kind, int n_before, int n_after);
+  void *ctx;
 } bd_tree_run_opts;
 typedef struct bd_tree_run_result {
   int status;                          /* 0 completed, 1 failed, BD_RUN_INTERRUPTED */

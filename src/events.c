@@ -7,26 +7,32 @@
  * moment the exit held the beam with, at its (stiff) birth stiffness: its
  * angle q = -M_O . lambda / k, and joint n's angle gives it back, so every
  * link but the new one keeps its direction (the old links move by L q, at
- * most eps L^2 |M_O| / EI: the born compliance is eps L / EI).  s->y holds the state before the event (nb
- * links, Nb bodies), s->ynew the state after it. */
+ * most eps L^2 |M_O| / EI: the born compliance is eps L / EI).  in, F, M:
+ * the instant and the root wrench of a pass before the event (Nb bodies);
+ * ynew the state after it (Nn bodies, bd_extrude_state's). */
+void bd_birth_angles(const bd_model *m, const bd_instant *in, const double F[3], const double M[3], int Nb, int Nn,
+                     double *ynew) {
+  double k = bd_beam_joint_stiffness_d(m, Nn / m->dpj, 0.0, 0, NULL);
+  if (!(k > 0)) return; /* a tether: the paper's q = 0 */
+  double FO[3], MO[3];
+  bd_exit_wrench(m, in, F, M, FO, MO);
+  for (int a = 0; a < m->dpj; a++) { /* the new root hinges, axes in B at zero angles */
+    int kn = Nn - 1 - a, ko = Nb - 1 - a;
+    double qb = -v3_dot(MO, &m->axis[3 * kn]) / k;
+    ynew[kn] = qb;
+    ynew[ko] -= qb;
+  }
+}
+
+/* s->y holds the state before the event (nb links, Nb bodies), s->ynew the state after it. */
 static void birth(sim *s, double t, int nb, int Nb) {
-  const bd_model *m = s->m;
   bd_instant in;
   s->n = nb; /* the instant and pass of the chain before the event */
   s->N = Nb;
   int rc = bd_sim_instant(s, t, s->y, +1, &in, s->tmp, NULL);
   s->n = nb + 1;
-  s->N = s->n * m->dpj;
-  double k = bd_beam_joint_stiffness_d(m, s->n, 0.0, 0, NULL);
-  if (rc || !(k > 0)) return; /* a tether, or no pass: the paper's q = 0 */
-  double FO[3], MO[3];
-  bd_exit_wrench(m, &in, s->ws->root_force, s->ws->root_moment, FO, MO);
-  for (int a = 0; a < m->dpj; a++) { /* the new root hinges, axes in B at zero angles */
-    int kn = s->N - 1 - a, ko = Nb - 1 - a;
-    double qb = -v3_dot(MO, &m->axis[3 * kn]) / k;
-    s->ynew[kn] = qb;
-    s->ynew[ko] -= qb;
-  }
+  s->N = s->n * s->m->dpj;
+  if (!rc) bd_birth_angles(s->m, &in, s->ws->root_force, s->ws->root_moment, Nb, s->N, s->ynew); /* no pass: q = 0 */
 }
 
 /* A free base (docs/theory.md 13.6): the system's momenta before an event

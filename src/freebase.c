@@ -460,31 +460,20 @@ void bd_freebase_observe(const bd_model *m, const bd_instant *in, const double *
 }
 
 /* the base's velocity components in xb: planar (v1, v2, w3), spatial (v, w) */
-static int vel_index(const bd_model *m, int j) {
+static int vel_index(int planar, int j) {
   static const int pl[3] = {4, 5, 3}, sp[6] = {10, 11, 12, 7, 8, 9};
-  return is_planar(m) ? pl[j] : sp[j];
+  return planar ? pl[j] : sp[j];
 }
 
-/* [p; H] as a vector of the base's own momentum rows (planar: p1, p2, H3) */
-static void momentum_rows(const bd_model *m, const bd_instant *in0, const double *q, const double *u,
-                          const double *xb, double *work, double *f) {
-  bd_instant in = *in0;
-  double p[3], H[3], rG[3];
-  bd_freebase_instant(m, xb, &in);
-  bd_freebase_momentum(m, &in, q, u, xb, work, p, H, rG, NULL);
-  if (is_planar(m)) { f[0] = p[0]; f[1] = p[1]; f[2] = H[2]; return; }
-  for (int c = 0; c < 3; c++) { f[c] = p[c]; f[3 + c] = H[c]; }
-}
-
-int bd_freebase_conserve(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *xb,
-                         double *work, const double p0[3], const double H0[3], double *dv, double *dw) {
-  const int n = is_planar(m) ? 3 : 6;
+int bd_fb_conserve(int planar, void (*rows)(void *ctx, const double *xb, double *f), void *ctx, double *xb,
+                   const double p0[3], const double H0[3], double *dv, double *dw) {
+  const int n = planar ? 3 : 6, nb = planar ? 6 : 13;
   double f0[6], A[36], b[6], x[6], y[13], fj[6];
-  momentum_rows(m, in, q, u, xb, work, f0);
+  rows(ctx, xb, f0);
   for (int j = 0; j < n; j++) { /* the rows are affine in the base's velocities: their columns exactly */
-    memcpy(y, xb, (size_t)m->nbase * sizeof(double));
-    y[vel_index(m, j)] += 1.0;
-    momentum_rows(m, in, q, u, y, work, fj);
+    memcpy(y, xb, (size_t)nb * sizeof(double));
+    y[vel_index(planar, j)] += 1.0;
+    rows(ctx, y, fj);
     for (int i = 0; i < n; i++) A[n * i + j] = fj[i] - f0[i];
   }
   if (n == 3) { b[0] = p0[0] - f0[0]; b[1] = p0[1] - f0[1]; b[2] = H0[2] - f0[2]; }
@@ -511,11 +500,39 @@ int bd_freebase_conserve(const bd_model *m, const bd_instant *in, const double *
   }
   double sv = 0, sw = 0;
   for (int j = 0; j < n; j++) {
-    xb[vel_index(m, j)] += x[j];
+    xb[vel_index(planar, j)] += x[j];
     if (n == 3 ? j < 2 : j < 3) sv += x[j] * x[j];
     else sw += x[j] * x[j];
   }
   if (dv) *dv = sqrt(sv);
   if (dw) *dw = sqrt(sw);
   return 0;
+}
+
+/* the momenta of one beam on a free base as rows (planar: p1, p2, H3) */
+typedef struct rows_ctx {
+  const bd_model *m;
+  const bd_instant *in;
+  const double *q, *u;
+  double *work;
+} rows_ctx;
+
+static void momentum_rows(void *ctx, const double *xb, double *f) {
+  const rows_ctx *c = ctx;
+  bd_instant in = *c->in;
+  double p[3], H[3], rG[3];
+  bd_freebase_instant(c->m, xb, &in);
+  bd_freebase_momentum(c->m, &in, c->q, c->u, xb, c->work, p, H, rG, NULL);
+  bd_fb_momentum_rows(is_planar(c->m), p, H, f);
+}
+
+void bd_fb_momentum_rows(int planar, const double p[3], const double H[3], double *f) {
+  if (planar) { f[0] = p[0]; f[1] = p[1]; f[2] = H[2]; return; }
+  for (int c = 0; c < 3; c++) { f[c] = p[c]; f[3 + c] = H[c]; }
+}
+
+int bd_freebase_conserve(const bd_model *m, const bd_instant *in, const double *q, const double *u, double *xb,
+                         double *work, const double p0[3], const double H0[3], double *dv, double *dw) {
+  rows_ctx c = {m, in, q, u, work};
+  return bd_fb_conserve(is_planar(m), momentum_rows, &c, xb, p0, H0, dv, dw);
 }

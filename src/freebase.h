@@ -46,4 +46,13 @@ void bd_fb_body_momentum(double mk, const double *I, const double *C, const doub
 void bd_fb_momenta_in_N(int planar, const double *C_NB0, const double *xb, const double *S, double MT,
                         const double *pB, const double *HO, double p[3], double H[3], double rG[3]);
 
+/* A momentum's rows the base's velocities can set: planar (p1, p2, H3), spatial (p, H). */
+void bd_fb_momentum_rows(int planar, const double p[3], const double H[3], double *f);
+/* After an event (docs/theory.md 13.6): change B's velocities in xb so that
+ * the rows of the system's momenta, rows(ctx, xb, f) (affine in them), are
+ * those of p0, H0 again.  dv, dw (may be NULL): the size of the change of
+ * v_O and w_B.  0, or -1 (a singular system). */
+int bd_fb_conserve(int planar, void (*rows)(void *ctx, const double *xb, double *f), void *ctx, double *xb,
+                   const double p0[3], const double H0[3], double *dv, double *dw);
+
 #endif

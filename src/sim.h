@@ -222,6 +222,8 @@ void bd_sim_row_failed(sim *s, bd_run_result *r, double t, int orc);
 void bd_sim_progress(const sim *s, double t, double t0, double t1, double wall0, int force);
 
 /* events.c */
+void bd_birth_angles(const bd_model *m, const bd_instant *in, const double F[3], const double M[3], int Nb, int Nn,
+                     double *ynew);
 void bd_sim_momentum_keep(sim *s, double t, int side);
 void bd_sim_momentum_restore(sim *s, double t, int side, int stop);
 void bd_sim_extrude(sim *s, bd_output *out, double t);
