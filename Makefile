@@ -164,7 +164,7 @@ install: all
 	install -m 644 boomdyn.1 $(DESTDIR)$(PREFIX)/share/man/man1/boomdyn.1
 	install -m 755 scripts/plot.sh scripts/converge scripts/fig3.sh scripts/sweep scripts/sweep.sbatch \
 	  scripts/retrieval.sh $(DESTDIR)$(PREFIX)/share/boomdyn/scripts/
-	install -m 644 scripts/bdlib.sh $(DESTDIR)$(PREFIX)/share/boomdyn/scripts/
+	install -m 644 scripts/bdlib.sh scripts/plot_tree.sh $(DESTDIR)$(PREFIX)/share/boomdyn/scripts/
 	install -m 644 cases/*.yaml $(DESTDIR)$(PREFIX)/share/boomdyn/cases/
 	install -m 644 examples/*.c $(DESTDIR)$(PREFIX)/share/boomdyn/examples/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(shell sed -n 's/^#define BD_VERSION "\(.*\)"/\1/p' include/boomdyn.h)|' \

@@ -15,7 +15,11 @@
 #     the spin plane is B's b1-b2 plane);
 #   booms x_plus, x_minus, y_plus, y_minus: exits on a 1 m radius deck at
 #     +-b1, +-b2, each extruded radially; cable 0.004 kg/m, a 0.2 kg probe at
-#     each end (beam.tip.mass);
+#     each end (beam.tip.mass); a damping of 2 N m s/rad at every joint
+#     (beam.damping: the cable's and its deployer's), which settles the
+#     probes' pendulum swing about the exits (about 0.3 of critical at 20 m)
+#     within the hold; without it the Coriolis force of the deployment sets
+#     them swinging by +-40 deg for the rest of the run;
 #   deployment: from one segment out (2 m, the shortest a boom can be: the
 #     "stowed" state) to 20 m, along a smooth profile (law profile, zero rate
 #     at both ends): x_plus, x_minus from t = 0 to 200 s, then y_plus, y_minus
@@ -43,6 +47,7 @@ beams:
     segment_length: 2
     rho: 0.004
     EI: 0
+    damping: 2
     tip: {mass: 0.2}
     deployment: {law: profile, times: [0, 200], lengths: [2, 20], rates: [0, 0]}
   - name: x_minus
@@ -51,6 +56,7 @@ beams:
     segment_length: 2
     rho: 0.004
     EI: 0
+    damping: 2
     tip: {mass: 0.2}
     deployment: {law: profile, times: [0, 200], lengths: [2, 20], rates: [0, 0]}
   - name: y_plus
@@ -59,6 +65,7 @@ beams:
     segment_length: 2
     rho: 0.004
     EI: 0
+    damping: 2
     tip: {mass: 0.2}
     deployment: {law: profile, times: [0, 250, 450], lengths: [2, 2, 20], rates: [0, 0, 0]}
   - name: y_minus
@@ -67,6 +74,7 @@ beams:
     segment_length: 2
     rho: 0.004
     EI: 0
+    damping: 2
     tip: {mass: 0.2}
     deployment: {law: profile, times: [0, 250, 450], lengths: [2, 2, 20], rates: [0, 0, 0]}
 run:

@@ -22,6 +22,11 @@
 #   moment.png      bending moment along the beam at the worst instant (beams
 #                   only), and the root moment against t
 #
+# A tree's run (a case with beams:, several booms) gets its own figures
+# (scripts/plot_tree.sh): tree_spin.png (B's spin rate, the booms' lengths),
+# tree_lag.png (each boom's lag angle), tree_tips.png (the tip paths in B),
+# tree_energy.png (the energy and its balance).
+#
 # --probe S         the material point S m from the tip for panel (b); it must be
 #                   one of the case's run.probes (default: the first probe)
 # --snapshots LIST  the instants for shapes.png: for each time, the nearest
@@ -172,6 +177,12 @@ xaxis() { # is_last
   if [ "$1" = 1 ]; then echo 'set format x "%g"; set xlabel "t (s)"'; else echo 'set format x ""; unset xlabel'; fi
 }
 ptitle() { echo "set title \"$1\" offset 0,-0.6"; }
+
+# ---- a tree of booms (beams:): its own figures ------------------------------------
+if has spin_rpm; then
+  . "$(dirname "$0")/plot_tree.sh"
+  exit 0
+fi
 
 # ---- deflection.png ------------------------------------------------------------
 cols "$H" t tip_y > "$tmp/tipy.dat"

@@ -26,4 +26,13 @@ void bd_cli_catch_signals(void);
 int cmd_run(const bd_model *m, const cli *c);
 /* boomdyn continue DIR: the run in DIR goes on from its restart.yaml, in place */
 int cmd_continue(const bd_model *m, const cli *c);
+/* The stop request the signals set (cli_run.c), and a signal's name. */
+volatile sig_atomic_t *bd_cli_stop(void);
+const char *bd_cli_signal_name(int sig);
+/* The case (path with sets) as DIR/name through the folder's descriptor dfd:
+ * a fresh temporary, then renamed.  0, or -1 with err. */
+int bd_cli_write_case(int dfd, const char *name, const char *path, const char *const *sets, int nsets,
+                      const char *shown, const char *base, char *err, size_t errlen);
+/* boomdyn check or run on a case of several booms (beams:; cli_tree.c); the exit status */
+int cmd_tree(const cli *c);
 #endif

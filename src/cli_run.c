@@ -61,7 +61,9 @@ void bd_cli_catch_signals(void) {
   signal(SIGPIPE, SIG_IGN);
 }
 
-static const char *signal_name(int sig) {
+volatile sig_atomic_t *bd_cli_stop(void) { return &stop_signal; }
+
+const char *bd_cli_signal_name(int sig) {
   switch (sig) {
   case SIGINT: return "SIGINT";
   case SIGTERM: return "SIGTERM";
@@ -77,8 +79,6 @@ static const char *signal_name(int sig) {
 /* The case reader's number rule (bd_parse_number). */
 static int write_restart(const bd_model *m, const cli *c, const char *dir, int dfd, const bd_run_result *r,
                          const double *y, char *err, size_t errlen);
-static int write_case_at(int dfd, const char *name, const char *path, const char *const *sets, int nsets,
-                         const char *shown, const char *base, char *err, size_t errlen);
 
 /* A run that the process leaves without returning: a controller plugin that
  * calls exit() (its status would be the run's), or a crash (SIGSEGV,
@@ -229,7 +229,7 @@ static int run_in(const bd_model *m, const cli *c, const char *dir, bd_outdir *o
   if (rc == BD_RUN_INTERRUPTED) {
     int sig = stop_signal ? stop_signal : SIGINT;
     fprintf(stderr, "boomdyn: %s: interrupted by %s at t = %.9g s; results up to then in %s/\n", c->file,
-            signal_name(sig), r.t_reached, dir);
+            bd_cli_signal_name(sig), r.t_reached, dir);
     bd_outdir_release(od);
     return 128 + sig;
   }
@@ -336,7 +336,7 @@ int cmd_run(const bd_model *m, const cli *c) {
       return 1;
     }
   }
-  if (write_case_at(od.dfd, "case.yaml", c->file, csets, ncs, cpath, ncs > c->nset ? cpath : NULL, err,
+  if (bd_cli_write_case(od.dfd, "case.yaml", c->file, csets, ncs, cpath, ncs > c->nset ? cpath : NULL, err,
                     sizeof err)) {
     fprintf(stderr, "boomdyn: run failed: %s\n", err);
     bd_outdir_release(&od);
@@ -400,7 +400,7 @@ static int write_restart(const bd_model *m, const cli *c, const char *dir, int d
   }
   char shown[BD_OUTDIR_MAX + 32];
   snprintf(shown, sizeof shown, "%s/restart.yaml", dir);
-  rc = write_case_at(dfd, "restart.yaml", c->file, sets, nsets, shown, shown, err, errlen);
+  rc = bd_cli_write_case(dfd, "restart.yaml", c->file, sets, nsets, shown, shown, err, errlen);
 done:
   free(sets); free(ts); free(qs);
   return rc;
@@ -409,8 +409,8 @@ done:
 /* The case (path with sets) as DIR/name, written through the folder's
  * descriptor: a fresh temporary (never a link followed), then renamed.  0,
  * or -1 with err. */
-static int write_case_at(int dfd, const char *name, const char *path, const char *const *sets, int nsets,
-                         const char *shown, const char *base, char *err, size_t errlen) {
+int bd_cli_write_case(int dfd, const char *name, const char *path, const char *const *sets, int nsets,
+                      const char *shown, const char *base, char *err, size_t errlen) {
   char tmp[300];
   snprintf(tmp, sizeof tmp, ".%s.tmp", name);
   int fd = bd_create_at(dfd, tmp);

@@ -59,12 +59,15 @@ static const help_entry helps[] = {
      "Writes history.csv, events.csv, summary.json, shapes.csv, beam.pvd + vtk/, restart.yaml,\n"
      "case.yaml (and frequencies.csv with run.frequencies). Continue a run in place with\n"
      "  boomdyn continue DIR [--t-end T]   (or into a new folder: boomdyn run DIR/restart.yaml -o DIR2)\n"
+     "A case with beams: (several booms on one base) writes history.csv, events.csv, summary.json and\n"
+     "case.yaml (no restart.yaml: it is not continued); --set beams.NAME.KEY=V reaches one boom.\n"
      "Exit: 0 completed, 1 failed (solver, remap, a write), 2 bad input or a held folder,\n"
      "128 + signal when interrupted (SIGINT, SIGTERM, SIGHUP, SIGUSR1, SIGUSR2, SIGXCPU, SIGALRM).\n"},
     {"check",
      "usage: boomdyn check CASE.yaml [--t T] [--set KEY=VALUE ...]\n"
      "Validate the case and print the compiled model: kind, links, L, EI, k1, k2 and the root spring,\n"
-     "the deployment timing, the end time, the solver, and a table of the bodies.\n"
+     "the deployment timing, the end time, the solver, and a table of the bodies; for a case with\n"
+     "beams:, each boom's exit, direction, links, length and deployment, and the base.\n"
      "  --t T              the chain the run has at time T (links out, d, d', d''); default: the run's\n"
      "                     start (run.t_start of a restart); a feedback deployment: its start only\n"
      "  --set KEY=VALUE    override a key of the case; repeatable\n"
@@ -496,6 +499,7 @@ int main(int argc, char **argv) {
     usage(stderr);
     return 2;
   }
+  if (bd_case_is_tree(c.file, c.set, c.nset)) return cmd_tree(&c); /* several booms (cli_tree.c) */
   char err[1024];
   bd_model *m = load(&c, err, sizeof err);
   if (!m) { fprintf(stderr, "boomdyn: %s\n", err); return 2; }

@@ -6,6 +6,13 @@ set -eu
 . tests/regress/lib.sh
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 for c in cases/*.yaml; do
+  # accel takes one beam or chain: a tree of booms (beams:) is refused (exit 2),
+  # its order-n against dense is tests/test_tree.c's
+  if grep -q '^beams:' "$c"; then
+    set +e; "$BD" accel "$c" < /dev/null > /dev/null 2>&1; rc=$?; set -e
+    [ $rc -eq 2 ] || fail "$c: accel on a tree: exit $rc, expected 2"
+    echo "$c: a tree of booms, accel refused (exit 2)"; continue
+  fi
   N=$("$BD" check "$c" | awk -F': ' '/^bodies N/{print $2}')
   [ -n "$N" ] || fail "$c: check printed no body count"
   t=0.7 # a feedback deployment's state is known at its start only

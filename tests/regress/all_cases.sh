@@ -2,7 +2,9 @@
 # Every file in cases/ runs: each completes (the tether case fails
 # by design: it flies off, tests/regress/tether.sh), leaves no temporary file,
 # reports no warning (but how its deployment law stops), and its energy balance |E - E0 - W_in + D - J| is at most
-# 1e-6 of the run's energy scale at the case's own tolerances.
+# 1e-6 of the run's energy scale at the case's own tolerances.  A case with
+# beams: (a tree of booms) has its own summary.json: completed, no warning,
+# the same energy bound.
 # Except the *_converged cases: they step over the unresolved joint
 # modes (BDF2, or Adams at rtol 1e-5), whose energy the integrator dissipates,
 # so their balance is off by 1-2% and they carry that warning; they are
@@ -26,6 +28,14 @@ for f in cases/*.yaml; do
   [ "$rc" -eq "$want" ] || { echo "  $(cat "$d/$c.err")"; bad=1; }
   ls -a "$d/$c" | grep -q '\.tmp' && { echo "  temporary files left in $c"; bad=1; }
   [ "$want" -eq 1 ] && continue
+  if grep -q '^beams:' "$f"; then # a tree of booms: its own summary (status, energy_balance, warnings)
+    bal=$(sed -n 's/.*"energy_balance": \([^,]*\),*/\1/p' "$j")
+    printf '%-32s tree: energy balance %s\n' "$c" "$bal"
+    grep -q '"status": "completed"' "$j" || { echo "  $c did not complete"; bad=1; }
+    grep -q '"warnings": \[\]' "$j" || { echo "  $c has warnings: $(grep warnings "$j")"; bad=1; }
+    awk -v b="$bal" 'BEGIN{exit !(b != "" && b <= 1e-6)}' || { echo "  $c: energy balance $bal above 1e-6"; bad=1; }
+    continue
+  fi
   grep -q '"exit": "completed"' "$j" || { echo "  $c did not complete"; bad=1; }
   # the warnings but those that say how a law stops (the paper's Eq. 21 and the
   # constant rate stop at speed, by design: tests/regress/deployment_end.sh)

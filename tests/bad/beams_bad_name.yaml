@@ -1,0 +1,4 @@
+# a boom name with a character a column name cannot have
+beams:
+  - {name: x-plus, segment_length: 1, rho: 0.1, EI: 0, links: 2}
+run: {t_end: 1}

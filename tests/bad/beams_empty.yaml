@@ -1,0 +1,3 @@
+# beams: an empty list
+beams: []
+run: {t_end: 1}
