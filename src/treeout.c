@@ -143,8 +143,12 @@ static void base_columns(trun *R, double t, const double *y, bd_instant *in, FIL
       R->pscale = v3_norm(p);
       R->rpm0 = spin;
     }
-    R->hscale = fmax(R->hscale, hb);
-    R->pscale = fmax(R->pscale, pb);
+    /* the scales: B's own momenta, and each of |H|, |p| carried over the system's extent r (the
+     * largest |o_k| + l_k): a system with p = 0 (a symmetric pair) has |H| / r as its p's scale */
+    double r = 0;
+    for (int k = 0; k < R->K; k++) r = fmax(r, v3_norm(T->o[k]) + in[k].n * T->boom[k]->L + in[k].d);
+    R->hscale = fmax(R->hscale, fmax(hb, v3_norm(p) * r));
+    R->pscale = fmax(R->pscale, fmax(pb, r > 0 ? hn / r : 0.0));
     for (int c = 0; c < 3; c++) {
       R->dh = fmax(R->dh, fabs(H[c] - R->H0[c]));
       R->dpm = fmax(R->dpm, fabs(p[c] - R->p0[c]));

@@ -89,6 +89,23 @@ static int ewt(N_Vector yv, N_Vector wv, void *ud) {
   const int nx = 2 * R->Nt + R->nb, ny = trun_ny(R);
   for (int i = 0; i < nx; i++) w[i] = 1.0 / (R->rtol * fabs(y[i]) + R->atol);
   for (int i = nx; i < ny; i++) w[i] = R->wscale > 0 ? 1.0 / (R->rtol * R->wscale) : 1.0 / (R->rtol * fabs(y[i]) + 1e300);
+  /* each boom's smooth-root joints n and n - 1 (compliance eps L/EI .. 1.5 L/EI): their angles' atol scaled by
+   * c = k1 / k, so that every spring's moment is tested alike (solver.c, root_weights) */
+  double t;
+  if (!R->cv || CVodeGetCurrentTime(R->cv, &t) != CV_SUCCESS) return 0;
+  for (int k = 0, off = 0; k < R->K; off += 2 * R->N[k], k++) {
+    const bd_model *m = R->T->boom[k];
+    if (!m->smooth || !(m->EI > 0) || R->n[k] < 1) continue;
+    bd_instant in;
+    bd_instant_at_side(m, t, R->n[k], trun_side(R, t), &in);
+    const double kk[2] = {in.kroot, in.knext};
+    for (int j = 0; j < 2 && R->n[k] - j >= 1; j++) {
+      double c = fmin(1.0, m->k1 / kk[j]);
+      if (!(c < 1.0)) continue;
+      for (int i = (R->n[k] - 1 - j) * m->dpj; i < (R->n[k] - j) * m->dpj; i++)
+        w[off + i] = 1.0 / (R->rtol * fabs(y[off + i]) + R->atol * c);
+    }
+  }
   return 0;
 }
 
@@ -468,6 +485,24 @@ static int corner(trun *R, bd_tree_run_result *res, double t, int *rebuild) {
   return 0;
 }
 
+/* At a corner the solver stopped at: a boom on its link boundary there (the
+ * stop time and the root may come out in either order, and a root function
+ * cannot see a zero at the start of the next build) has its event now. */
+static int boundary_events(trun *R, bd_tree_run_result *res, double t, int *rebuild) {
+  for (int k = 0; k < R->K; k++) {
+    if (!has_root(R, k)) continue;
+    const bd_model *m = R->T->boom[k];
+    double l;
+    bd_deploy_length(m, t, &l, NULL, NULL);
+    const double d = l - R->n[k] * m->L, tol = 1e-12 * m->L;
+    if (m->dep.retract ? d <= tol : d >= m->L - tol) {
+      if (link_event(R, res, t, k, m->dep.retract ? -1 : +1)) return -1;
+      *rebuild = 1;
+    }
+  }
+  return 0;
+}
+
 /* ---- the loop ---- */
 
 static void next_corner(trun *R, double t) {
@@ -542,9 +577,10 @@ static int run_loop(trun *R, bd_tree_run_result *res, double *t_out) {
         }
       }
       rebuild = 1;
-    } else if (t >= R->tseg_end && t < R->t1) {
-      quad_fold(R);
-      if (corner(R, res, t, &rebuild)) {
+    }
+    if (t >= R->tseg_end && t < R->t1) { /* a corner (also where a link event fell on it) */
+      if (!rebuild) quad_fold(R);
+      if (corner(R, res, t, &rebuild) || boundary_events(R, res, t, &rebuild)) {
         output_row(R, res, t, R->y);
         return 1;
       }

@@ -18,12 +18,14 @@
 typedef struct boom_def {
   bd_kind kind;
   double L, rho, EI, tip;  /* m, kg/m, N m^2, tip mass kg */
-  int law;                 /* 0 fixed length (links), +1 extrusion, -1 retraction */
+  int law;                 /* 0 fixed length (links), +1 extrusion, -1 retraction (constant speed), 2 a
+                            * smooth profile from l0 to l1 over [0, t1] (rates and accelerations 0 at both ends) */
   int links;
-  double l0, l1, speed;    /* m, m, m/s */
+  double l0, l1, speed, t1; /* m, m, m/s, s */
   double angle;            /* the boom's frame: turned by angle about b3 (planar) or about axis */
   double axis[3];
   double o[3];             /* exit from O, B basis */
+  int paper_root;          /* beam.root_segment paper (the smooth root otherwise) */
 } boom_def;
 
 typedef struct tree_case {
@@ -66,7 +68,22 @@ static void build(const tree_case *c, tree_built *B) {
     s->beam.EI = d->EI;
     s->beam.tip_mass = d->tip;
     s->beam.links = d->links;
-    if (d->law) {
+    s->beam.root_paper = d->paper_root;
+    if (d->law == 2) {
+      s->deploy.law = BD_DEPLOY_PROFILE;
+      s->deploy.ntab = 2;
+      s->deploy.tab_t = calloc(2, sizeof(double));
+      s->deploy.tab_l = calloc(2, sizeof(double));
+      s->deploy.tab_ld = calloc(2, sizeof(double));
+      s->deploy.tab_ldd = calloc(2, sizeof(double));
+      s->deploy.tab_t[1] = d->t1;
+      s->deploy.tab_l[0] = d->l0;
+      s->deploy.tab_l[1] = d->l1;
+      s->deploy.retract = d->l1 < d->l0;
+      s->deploy.start_length = d->l0;
+      s->deploy.final_length = d->l1;
+      s->beam.links = (int)ceil(fmax(d->l0, d->l1) / d->L - 1e-9);
+    } else if (d->law) {
       s->deploy.law = BD_DEPLOY_CONSTANT;
       s->deploy.speed = d->speed;
       s->deploy.retract = d->law < 0;
@@ -90,6 +107,8 @@ static void build(const tree_case *c, tree_built *B) {
     T->boom[k] = B->m[k];
     const double b3[3] = {0, 0, 1};
     rot(T->C[k], c->planar ? b3 : d->axis, d->angle);
+    for (int i = 0; i < 9; i++) /* a half turn exactly (sin pi is 1.2e-16) */
+      if (fabs(T->C[k][i]) < 1e-15) T->C[k][i] = 0;
     memcpy(T->o[k], d->o, sizeof d->o);
   }
   T->mass = c->mass;
@@ -202,11 +221,428 @@ START_TEST(test_treerun_torque_free_momenta) {
 }
 END_TEST
 
+/* ---- rows kept in memory ---- */
+
+#define MAXROWS 4096
+typedef struct rows {
+  int n, K;
+  double t[MAXROWS], xb[MAXROWS][13], len[MAXROWS][BD_TREE_MAX], tip[MAXROWS][BD_TREE_MAX][3];
+} rows;
+
+static void keep_row(void *ctx, double t, const bd_obs *ob, const double *xb) {
+  rows *r = ctx;
+  ck_assert_int_lt(r->n, MAXROWS);
+  r->t[r->n] = t;
+  if (xb) memcpy(r->xb[r->n], xb, 13 * sizeof(double));
+  for (int k = 0; k < r->K; k++) {
+    r->len[r->n][k] = ob[k].length;
+    memcpy(r->tip[r->n][k], ob[k].tip, sizeof ob[k].tip);
+  }
+  r->n++;
+}
+
+static void diag(double *I, double a, double b, double c) {
+  memset(I, 0, 9 * sizeof(double));
+  I[0] = a;
+  I[4] = b;
+  I[8] = c;
+}
+
+/* a pair of planar booms along +b1 from +o b1 and -b1 from -o b1 (a half turn), the same law */
+static void pair(tree_case *c, double EI, double tip, double o) {
+  memset(c, 0, sizeof *c);
+  c->K = 2;
+  c->free = 1;
+  c->planar = 1;
+  for (int k = 0; k < 2; k++) {
+    boom_def *d = &c->b[k];
+    d->kind = BD_BEAM_PLANAR;
+    d->L = 1;
+    d->rho = 0.5;
+    d->EI = EI;
+    d->tip = tip;
+    d->law = 2;
+    d->l0 = 2;
+    d->l1 = 4;
+    d->t1 = 20;
+    d->angle = k ? M_PI : 0;
+    d->o[0] = k ? -o : o;
+  }
+  c->mass = 50;
+  diag(c->inertia, 5, 5, 8);
+  c->w0[2] = 0.5;
+  c->t_end = 24;
+  c->rtol = 1e-10;
+  c->atol = 1e-12;
+  c->dt = 0.25;
+}
+
+/* The rigid-boom limit: EI = 1e9, a symmetric pair on a spinning B (its
+ * mass centre at O, so the system's stays there): the spin follows
+ * H / I(t), I about O of B less the material that left it at +-o, and of
+ * the two straight rods from |o| to |o| + l (OA and the links: distributed
+ * mass is the rod's exactly) with their tip masses. */
+START_TEST(test_treerun_rigid_limit) {
+  const double o = 0.5, mt = 0.5, rho = 0.5, l0 = 2;
+  tree_case c;
+  pair(&c, 1e9, mt, o);
+  c.solver = BD_SOLVER_BDF2_PGMRES; /* order 2 (A-stable) with a dense solve: BDF 3-5 stall on the stiff modes */
+  rows *R = calloc(1, sizeof *R);
+  R->K = 2;
+  bd_tree_run_opts op = {0};
+  op.on_row = keep_row;
+  op.ctx = R;
+  bd_tree_run_result r;
+  ck_assert_msg(run_tree(&c, &op, &r) == 0, "run: %s", r.reason);
+  double worst = 0, H = 0;
+  for (int i = 0; i < R->n; i++) {
+    double I = 8, w = R->xb[i][3];
+    for (int k = 0; k < 2; k++) {
+      double l = R->len[i][k], b = o + l;
+      I += -rho * (l - l0) * o * o + rho * (b * b * b - o * o * o) / 3.0 + mt * b * b;
+    }
+    if (i == 0) H = I * w;
+    worst = fmax(worst, fabs(H / I - w) / w);
+  }
+  printf("tree run, rigid-boom limit: H drift %.2e, p drift %.2e\n", r.H_drift, r.p_drift);
+  printf("tree run, rigid-boom limit (EI 1e9, a symmetric pair 2 -> 4 m on a free B, bdf2 dense rtol 1e-10): spin "
+         "%.6f -> %.6f rad/s, max |w - H / I(t)| / w = %.2e (%ld steps)\n", R->xb[0][3], R->xb[R->n - 1][3], worst,
+         r.steps);
+  ck_assert_msg(worst <= 1e-6, "rigid limit: %.3g", worst);
+  ck_assert(R->xb[R->n - 1][3] < 0.6 * R->xb[0][3]);
+  free(R);
+}
+END_TEST
+
+/* A symmetric pair (flexible, extruding, B spinning, its mass centre at O):
+ * the half turn about O maps the system onto itself, so O stays at the
+ * system's mass centre and does not move. */
+START_TEST(test_treerun_symmetric_pair) {
+  tree_case c;
+  pair(&c, 50, 0.3, 0.5);
+  c.solver = BD_SOLVER_ADAMS;
+  rows *R = calloc(1, sizeof *R);
+  R->K = 2;
+  bd_tree_run_opts op = {0};
+  op.on_row = keep_row;
+  op.ctx = R;
+  bd_tree_run_result r;
+  ck_assert_msg(run_tree(&c, &op, &r) == 0, "run: %s", r.reason);
+  double dev = 0, tipd = 0;
+  for (int i = 0; i < R->n; i++) {
+    dev = fmax(dev, fmax(fabs(R->xb[i][1]), fabs(R->xb[i][2])));
+    tipd = fmax(tipd, fabs(R->tip[i][0][1]));
+  }
+  printf("tree run, symmetric pair (EI 50, 2 -> 4 m, B spinning at 0.5 rad/s, %d extrusions each): B's mass centre "
+         "moved %.2e m while the tips lag by up to %.3g m\n", r.extrusions[0], dev, tipd);
+  ck_assert_int_eq(r.extrusions[0], 2);
+  ck_assert_int_eq(r.extrusions[1], 2);
+  ck_assert_msg(dev <= 1e-10, "B moved %.3g m", dev); /* round-off, summed over some 10^4 steps */
+  ck_assert(tipd > 1e-3);
+  free(R);
+}
+END_TEST
+
+/* The heavy-base limit: one boom on a free B whose mass and inertia grow
+ * x 1e3 .. 1e6 (its mass centre at O), against the same boom on a B that
+ * spins at the prescribed constant rate: the tips' difference falls as
+ * 1 / mass (slope -1 in log-log). */
+START_TEST(test_treerun_heavy_base) {
+  tree_case c;
+  memset(&c, 0, sizeof c);
+  c.K = 1;
+  c.planar = 1;
+  boom_def *d = &c.b[0];
+  d->kind = BD_BEAM_PLANAR;
+  d->L = 1;
+  d->rho = 0.5;
+  d->EI = 50;
+  d->tip = 0.5;
+  d->law = 2;
+  d->l0 = 2;
+  d->l1 = 3.5;
+  d->t1 = 10;
+  d->o[0] = 0.4;
+  d->o[1] = 0.2;
+  c.t_end = 12;
+  c.rtol = 1e-11;
+  c.atol = 1e-13;
+  c.dt = 0.25;
+  c.solver = BD_SOLVER_ADAMS;
+  rows *P = calloc(1, sizeof *P), *F = calloc(1, sizeof *F);
+  P->K = F->K = 1;
+  bd_tree_run_opts op = {0};
+  bd_tree_run_result r;
+  op.on_row = keep_row;
+  op.ctx = P;
+  c.rot_w = 0.5;
+  ck_assert_msg(run_tree(&c, &op, &r) == 0, "prescribed: %s", r.reason);
+  double lx[4], ly[4];
+  const double scale[4] = {1e3, 1e4, 1e5, 1e6};
+  for (int j = 0; j < 4; j++) {
+    c.free = 1;
+    c.rot_w = 0;
+    c.mass = 50 * scale[j];
+    diag(c.inertia, 5 * scale[j], 5 * scale[j], 8 * scale[j]);
+    c.w0[2] = 0.5;
+    memset(F, 0, sizeof *F);
+    F->K = 1;
+    op.ctx = F;
+    ck_assert_msg(run_tree(&c, &op, &r) == 0, "free x %g: %s", scale[j], r.reason);
+    ck_assert_int_eq(F->n, P->n);
+    double dm = 0;
+    for (int i = 0; i < F->n; i++) dm = fmax(dm, fabs(F->tip[i][0][1] - P->tip[i][0][1]));
+    lx[j] = log10(scale[j]);
+    ly[j] = log10(dm);
+    printf("tree run, heavy-base limit: B x %.0e: max |tip_y(free) - tip_y(prescribed)| = %.3e m\n", scale[j], dm);
+  }
+  double mx = 0, my = 0, sxy = 0, sxx = 0;
+  for (int j = 0; j < 4; j++) { mx += lx[j] / 4; my += ly[j] / 4; }
+  for (int j = 0; j < 4; j++) { sxy += (lx[j] - mx) * (ly[j] - my); sxx += (lx[j] - mx) * (lx[j] - mx); }
+  printf("tree run, heavy-base limit: log-log slope of the difference against B's mass %.4f\n", sxy / sxx);
+  ck_assert_msg(fabs(sxy / sxx + 1) < 0.05, "slope %.3f", sxy / sxx);
+  free(P);
+  free(F);
+}
+END_TEST
+
+/* One boom at O along b1 as a tree is bd_run's free base (freebase.c, the
+ * same accelerations: test_tree.c): the same history to the integrators'
+ * tolerance, through the extrusions and the stop. */
+typedef struct single_rows {
+  int n;
+  double t[MAXROWS], w[MAXROWS], tip[MAXROWS][3];
+} single_rows;
+
+static void single_row(void *ctx, const bd_obs *ob, const double *y) {
+  (void)y;
+  single_rows *r = ctx;
+  ck_assert_int_lt(r->n, MAXROWS);
+  r->t[r->n] = ob->t;
+  r->w[r->n] = ob->base_w[2];
+  memcpy(r->tip[r->n], ob->tip, sizeof ob->tip);
+  r->n++;
+}
+
+START_TEST(test_treerun_one_boom_is_bd_run) {
+  for (int spatial = 0; spatial < 2; spatial++) {
+    bd_spec s;
+    bd_spec_init(&s);
+    s.kind = spatial ? BD_BEAM_SPATIAL : BD_BEAM_PLANAR;
+    s.beam.L = 1;
+    s.beam.rho = 0.5;
+    s.beam.EI = 300;
+    s.beam.links = 5;
+    s.deploy.law = BD_DEPLOY_CONSTANT;
+    s.deploy.speed = 0.25;
+    s.deploy.start_length = 2;
+    s.deploy.final_length = 5;
+    s.run.hold = 2;
+    bd_base_free_spec *f = &s.free_base;
+    f->on = 1;
+    f->mass = 40;
+    double I[9] = {4, 0.3, 0, 0.3, 5, 0.1, 0, 0.1, 7};
+    memcpy(f->inertia, I, sizeof I);
+    f->com[0] = -0.3;
+    f->com[1] = 0.2;
+    f->omega0[2] = 0.5;
+    f->v0[0] = 0.1;
+    if (spatial) { f->omega0[0] = 0.04; f->com[2] = 0.1; }
+    s.run.rtol = 1e-10;
+    s.run.atol = 1e-12;
+    s.run.output_interval = 0.25;
+    s.run.solver = BD_SOLVER_ADAMS;
+    char err[256];
+    bd_model *m = bd_model_compile(&s, err, sizeof err);
+    ck_assert_msg(m != NULL, "compile: %s", err);
+    m->force_general = 1;
+    single_rows *A = calloc(1, sizeof *A);
+    rows *B = calloc(1, sizeof *B);
+    bd_run_opts o1 = {0};
+    o1.on_row = single_row;
+    o1.ctx = A;
+    bd_run_result r1;
+    ck_assert_int_eq(bd_run(m, &o1, &r1), 0);
+    bd_tree T;
+    memset(&T, 0, sizeof T);
+    T.K = 1;
+    T.free = 1;
+    T.planar = !spatial;
+    T.boom[0] = m;
+    T.C[0][0] = T.C[0][4] = T.C[0][8] = 1;
+    T.mass = f->mass;
+    memcpy(T.inertia, f->inertia, sizeof T.inertia);
+    memcpy(T.com, f->com, sizeof T.com);
+    memcpy(T.C_NB0, m->C_NB0, sizeof T.C_NB0);
+    bd_tree_run_opts o2 = {0};
+    B->K = 1;
+    o2.on_row = keep_row;
+    o2.ctx = B;
+    bd_tree_run_result r2;
+    ck_assert_msg(bd_tree_run(&T, &o2, &r2) == 0, "tree: %s", r2.reason);
+    ck_assert_int_eq(A->n, B->n);
+    ck_assert_int_eq(r2.extrusions[0], r1.st.extrusions);
+    double dt = 0, dw = 0, st = 0, sw = 0;
+    for (int i = 0; i < A->n; i++) {
+      ck_assert(fabs(A->t[i] - B->t[i]) <= 1e-12);
+      double wb = B->xb[i][spatial ? 9 : 3];
+      for (int c = 0; c < 3; c++) {
+        dt = fmax(dt, fabs(A->tip[i][c] - B->tip[i][0][c]));
+        st = fmax(st, fabs(A->tip[i][c]));
+      }
+      dw = fmax(dw, fabs(A->w[i] - wb));
+      sw = fmax(sw, fabs(A->w[i]));
+    }
+    printf("tree run of one boom vs bd_run's free base, %s, 2 -> 5 m (%d extrusions, the stop), adams rtol 1e-10: "
+           "%d rows, tip %.2e, w_B . b3 %.2e (relative); H drift %.2e / %.2e (bd_run)\n", spatial ? "spatial" : "planar",
+           r2.extrusions[0], A->n, dt / st, dw / sw, r2.H_drift, r1.fb_hdrift);
+    ck_assert_msg(dt / st <= 1e-7 && dw / sw <= 1e-7, "tip %.3g, w %.3g", dt / st, dw / sw);
+    free(A);
+    free(B);
+    bd_model_free(m);
+    bd_spec_free(&s);
+  }
+}
+END_TEST
+
+/* The failures: a retraction whose remap cannot match (a tether with the
+ * paper's root, bent by 1.4 rad at its root: the new root link would have
+ * to span the two outer particles' 1.97 L across the axis), the step
+ * budget, a solver refused, booms whose run: settings differ, a stop request. */
+START_TEST(test_treerun_failures) {
+  tree_case c;
+  memset(&c, 0, sizeof c);
+  c.K = 2;
+  c.planar = 1;
+  c.rot_w = 0.1;
+  for (int k = 0; k < 2; k++) {
+    boom_def *d = &c.b[k];
+    d->kind = BD_BEAM_PLANAR;
+    d->L = 1;
+    d->rho = 0.5;
+    d->EI = k ? 100 : 0;
+    d->paper_root = !k;
+    d->law = k ? 1 : -1;
+    d->l0 = k ? 2 : 4;
+    d->l1 = k ? 3 : 2;
+    d->speed = k ? 1 : 10; /* the tether's first link goes in at t = 0.1 s, before it unfolds */
+    d->angle = k ? M_PI / 2 : 0;
+  }
+  c.t_end = 3;
+  c.rtol = 1e-8;
+  c.atol = 1e-10;
+  c.dt = 0.1;
+  c.solver = BD_SOLVER_ADAMS;
+  tree_built B;
+  build(&c, &B);
+  /* the retracting tether's root joint folded at 1.4 rad: its outer particle 1.97 L off the axis */
+  B.m[0]->q0[2] = 1.4; /* n = 3 links out at the start (4 m, d = L): joint 3 is the root */
+  bd_tree_run_opts o = {0};
+  bd_tree_run_result r;
+  int rc = bd_tree_run(&B.T, &o, &r);
+  printf("tree run failure (remap): status %d, t_reached %.6g s: %s\n", r.status, r.t_reached, r.reason);
+  ck_assert_int_eq(rc, 1);
+  ck_assert_int_eq(r.status, 1);
+  ck_assert(strstr(r.reason, "retraction") && strstr(r.reason, "boom1"));
+  ck_assert(fabs(r.t_reached - 0.1) < 1e-9); /* the first link goes in at t = 0.1 s */
+  /* the step budget */
+  for (int k = 0; k < 2; k++) B.m[k]->run.max_steps = 3;
+  B.m[0]->q0[2] = 0;
+  rc = bd_tree_run(&B.T, &o, &r);
+  printf("tree run failure (steps): status %d: %s\n", r.status, r.reason);
+  ck_assert_int_eq(rc, 1);
+  ck_assert(strstr(r.reason, "run.max_steps") != NULL);
+  /* a solver a tree does not take: refused before the start */
+  for (int k = 0; k < 2; k++) { B.m[k]->run.max_steps = 100000; B.m[k]->run.solver = BD_SOLVER_ESDIRK3_PGMRES; }
+  rc = bd_tree_run(&B.T, &o, &r);
+  ck_assert_int_eq(rc, 2);
+  ck_assert(strstr(r.reason, "run.solver") != NULL);
+  /* booms whose run: settings differ */
+  B.m[0]->run.solver = B.m[1]->run.solver = BD_SOLVER_ADAMS;
+  B.m[1]->run.rtol = 1e-9;
+  rc = bd_tree_run(&B.T, &o, &r);
+  ck_assert_int_eq(rc, 2);
+  B.m[1]->run.rtol = B.m[0]->run.rtol;
+  /* a stop request: interrupted after the first step, with its time */
+  volatile sig_atomic_t stop = 1;
+  o.stop = &stop;
+  rc = bd_tree_run(&B.T, &o, &r);
+  ck_assert_int_eq(rc, BD_RUN_INTERRUPTED);
+  ck_assert(r.t_reached > 0 && r.t_reached < 3);
+  built_free(&B);
+}
+END_TEST
+
+/* The files: history.csv with B's and each boom's columns and a row every
+ * output interval, events.csv with each event, summary.json, no temporaries. */
+START_TEST(test_treerun_files) {
+  tree_case c;
+  three_booms(&c, 1);
+  c.t_end = 5;
+  c.rtol = 1e-8;
+  c.atol = 1e-10;
+  char dir[] = "/tmp/treerun_XXXXXX";
+  ck_assert(mkdtemp(dir) != NULL);
+  bd_tree_run_opts o = {0};
+  const char *names[3] = {"mast", "arm_b", "probe"};
+  for (int k = 0; k < 3; k++) o.name[k] = names[k];
+  o.outdir = dir;
+  bd_tree_run_result r;
+  ck_assert_msg(run_tree(&c, &o, &r) == 0, "run: %s", r.reason);
+  char path[256], line[8192];
+  snprintf(path, sizeof path, "%s/history.csv", dir);
+  FILE *f = fopen(path, "r");
+  ck_assert(f != NULL);
+  ck_assert(fgets(line, sizeof line, f) != NULL);
+  ck_assert(strstr(line, "t,base_angle,base_rate,base_x,base_y,base_vx,base_vy,spin_rpm,nutation_deg,com_x") == line);
+  ck_assert(strstr(line, ",H_z,") && strstr(line, ",energy,energy_balance,"));
+  ck_assert(strstr(line, ",arm_b_length,arm_b_n,arm_b_tip_x,arm_b_tip_y,arm_b_tip_z,arm_b_lag_deg,arm_b_root_moment,"
+                         "arm_b_axial"));
+  int nrow = 0;
+  while (fgets(line, sizeof line, f)) nrow++;
+  fclose(f);
+  ck_assert_int_eq(nrow, 21); /* 0 .. 5 s every 0.25 s */
+  snprintf(path, sizeof path, "%s/events.csv", dir);
+  f = fopen(path, "r");
+  ck_assert(f != NULL);
+  int nev = -1, has = 0;
+  while (fgets(line, sizeof line, f)) { nev++; has |= strstr(line, ",probe,retraction,4,3,") != NULL; }
+  fclose(f);
+  ck_assert_int_eq(nev, r.extrusions[0] + r.extrusions[1] + r.retractions[2]);
+  ck_assert(has);
+  snprintf(path, sizeof path, "%s/summary.json", dir);
+  f = fopen(path, "r");
+  ck_assert(f != NULL);
+  size_t len = fread(line, 1, sizeof line - 1, f);
+  line[len] = 0;
+  fclose(f);
+  ck_assert(strstr(line, "\"status\": \"completed\"") && strstr(line, "\"name\": \"probe\"") &&
+            strstr(line, "\"H_drift\""));
+  const char *tmp[3] = {".history.csv.tmp", ".events.csv.tmp", ".summary.json.tmp"};
+  for (int i = 0; i < 3; i++) {
+    snprintf(path, sizeof path, "%s/%s", dir, tmp[i]);
+    ck_assert(access(path, F_OK) != 0);
+  }
+  const char *fin[3] = {"history.csv", "events.csv", "summary.json"};
+  for (int i = 0; i < 3; i++) {
+    snprintf(path, sizeof path, "%s/%s", dir, fin[i]);
+    unlink(path);
+  }
+  rmdir(dir);
+}
+END_TEST
+
 int main(void) {
   Suite *s = suite_create("treerun");
   TCase *tc = tcase_create("core");
   tcase_set_timeout(tc, 300);
   tcase_add_test(tc, test_treerun_torque_free_momenta);
+  tcase_add_test(tc, test_treerun_rigid_limit);
+  tcase_add_test(tc, test_treerun_symmetric_pair);
+  tcase_add_test(tc, test_treerun_heavy_base);
+  tcase_add_test(tc, test_treerun_one_boom_is_bd_run);
+  tcase_add_test(tc, test_treerun_failures);
+  tcase_add_test(tc, test_treerun_files);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);
   srunner_run_all(sr, CK_NORMAL);
