@@ -126,20 +126,22 @@ static int run_tree(const bd_case_tree *ct, const cli *c) {
             bd_cli_signal_name(sig), r->t_reached, dir);
     rc = 128 + sig;
   } else {
-    if (rc == 1) fprintf(stderr, "boomdyn: run failed at t = %.9g s: %s\n", r->t_reached, r->reason);
+    if (rc == 1) fprintf(stderr, "boomdyn: run failed: %s\n", r->reason);
     for (int i = 0; i < r->nwarn && i < 8; i++) fprintf(stderr, "boomdyn: %s: warning: %s\n", c->file, r->warn[i]);
     if (!c->quiet || rc) {
-      char booms[BD_TREE_MAX * 96] = "", drift[96] = "";
+      char booms[BD_TREE_MAX * 96] = "", drift[96] = "", spin[64] = "";
       size_t j = 0;
       for (int k = 0; k < ct->K; k++)
         j += (size_t)snprintf(booms + j, sizeof booms - j, "%s%s %.4g m (%d out, %d in)", k ? ", " : "",
                               ct->boom_name[k], r->length_final[k], r->extrusions[k], r->retractions[k]);
       if (!isnan(r->H_drift)) snprintf(drift, sizeof drift, ", H drift %.1e, p drift %.1e", r->H_drift, r->p_drift);
+      if (isfinite(r->spin_rpm[0]) && isfinite(r->spin_rpm[1]))
+        snprintf(spin, sizeof spin, "; spin %.6g -> %.6g rpm", r->spin_rpm[0], r->spin_rpm[1]);
       fprintf(stderr,
-              "boomdyn: %s: %s at t = %.9g s in %.2f s wall, %ld steps; %s; spin %.6g -> %.6g rpm%s, energy balance "
-              "%.1e; results in %s/\n",
-              c->file, rc ? "failed" : "completed", r->t_reached, wall, r->steps, booms, r->spin_rpm[0],
-              r->spin_rpm[1], drift, r->energy_balance, dir);
+              "boomdyn: %s: %s at t = %.9g s in %.2f s wall, %ld steps; %s%s%s, energy balance %.1e; results in "
+              "%s/\n",
+              c->file, rc ? "failed" : "completed", r->t_reached, wall, r->steps, booms, spin, drift,
+              r->energy_balance, dir);
     }
   }
   free(r);

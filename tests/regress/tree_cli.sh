@@ -1,0 +1,70 @@
+#!/bin/sh
+# A case of several booms (beams:) through the command line, beyond the
+# physics of wire_booms.sh:
+#  - what a tree does not take is refused with exit 2 and why: --method
+#    dense and modal, accel, modes, continue, a --set naming no boom;
+#  - --set by a boom's name equals --set by its index (the same history);
+#  - case.yaml, the case as run, reruns to the same history.csv, byte for byte;
+#  - a tree whose retracting tether's remap cannot match (the paper's tether
+#    retrieval as one of two booms) fails with exit 1, the time and the
+#    reason, its files complete up to then;
+#  - a stop signal ends the run at its next step: exit 128 + the signal,
+#    complete files.
+set -eu
+. tests/regress/lib.sh
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+c=cases/spinning_wire_booms.yaml
+refused() { # what, then the command
+  _w=$1; shift
+  set +e; "$@" > /dev/null 2> "$tmp/msg" < /dev/null; _rc=$?; set -e
+  [ $_rc -eq 2 ] || fail "$_w: exit $_rc, expected 2: $(cat "$tmp/msg")"
+  grep -q "$c" "$tmp/msg" || fail "$_w: the message does not name the case: $(cat "$tmp/msg")"
+  echo "$_w -> $(cat "$tmp/msg")"
+}
+refused "run --method dense" "$BD" run "$c" -o "$tmp/x" --method dense
+refused "run --method modal" "$BD" run "$c" -o "$tmp/x" --method modal
+refused "accel" "$BD" accel "$c"
+refused "modes" "$BD" modes "$c"
+refused "--set beams.nosuch.rho" "$BD" check "$c" --set beams.nosuch.rho=1
+[ ! -e "$tmp/x" ] || fail "a refused run made its folder"
+
+# by name and by index; the case as run reruns to the same rows
+"$BD" run "$c" -o "$tmp/a" --quiet --set beams.y_minus.tip.mass=0.25 || fail "run by name"
+"$BD" run "$c" -o "$tmp/b" --quiet --set 'beams[3].tip.mass=0.25' || fail "run by index"
+cmp -s "$tmp/a/history.csv" "$tmp/b/history.csv" || fail "--set by name and by index differ"
+"$BD" run "$tmp/a/case.yaml" -o "$tmp/c" --quiet || fail "rerun of case.yaml"
+cmp -s "$tmp/a/history.csv" "$tmp/c/history.csv" || fail "case.yaml does not rerun to the same history.csv"
+echo "--set by name = by index; case.yaml reruns byte for byte"
+set +e; "$BD" continue "$tmp/a" > /dev/null 2> "$tmp/msg"; rc=$?; set -e
+[ $rc -eq 2 ] || fail "continue of a tree's folder: exit $rc, expected 2"
+echo "continue -> $(cat "$tmp/msg")"
+
+# a failing boom
+cat > "$tmp/fail.yaml" <<'EOF'
+# the paper's tether retrieval (cases/tether_retrieval.yaml) as one boom of two
+base: {rotation: {type: constant, omega: [0, 0, 0.0174533]}}
+beams:
+  - {name: tether, mass_model: lumped, root_segment: paper, segment_length: 5, rho: 0.3644, EI: 0,
+     deployment: {law: eq21, mode: retract, start_length: 150, final_length: 5, v_max: 0.13333, t_max: 750}}
+  - {name: stub, direction: [-1, 0, 0], segment_length: 1, rho: 0.1, EI: 1, links: 3}
+run: {rtol: 1.0e-8, atol: 1.0e-9}
+EOF
+set +e; "$BD" run "$tmp/fail.yaml" -o "$tmp/f" --quiet 2> "$tmp/err"; rc=$?; set -e
+[ $rc -eq 1 ] || fail "the failing tree: exit $rc, expected 1: $(cat "$tmp/err")"
+grep -q 'run failed: t = .*boom tether.*remap cannot match' "$tmp/err" || fail "no time and reason: $(cat "$tmp/err")"
+grep -q '"status": "failed"' "$tmp/f/summary.json" || fail "summary.json does not say failed"
+ls -a "$tmp/f" | grep -q '\.tmp' && fail "temporary files left"
+awk -F, 'NR == 1 { n = NF } NF != n { exit 1 }' "$tmp/f/history.csv" || fail "an incomplete row"
+echo "failing tree -> exit 1: $(head -n 1 "$tmp/err")"
+
+# a stop signal
+"$BD" run "$c" -o "$tmp/s" --quiet --set run.t_end=60000 2> "$tmp/serr" &
+pid=$!
+wait_rows "$tmp/s" $pid
+kill -TERM $pid
+set +e; wait $pid; rc=$?; set -e
+[ $rc -eq 143 ] || fail "SIGTERM: exit $rc, expected 143: $(cat "$tmp/serr")"
+grep -q 'interrupted by SIGTERM' "$tmp/serr" || fail "no interruption message: $(cat "$tmp/serr")"
+[ -f "$tmp/s/history.csv" ] && [ -f "$tmp/s/summary.json" ] || fail "no files after the stop"
+awk -F, 'NR == 1 { n = NF } NF != n { exit 1 }' "$tmp/s/history.csv" || fail "an incomplete row after the stop"
+echo "SIGTERM -> exit 143: $(cat "$tmp/serr")"
