@@ -270,20 +270,23 @@ int cmd_continue(const bd_model *m, const cli *c) {
   return run_in(m, c, c->dir, &od, &prior, NULL);
 }
 
+int bd_cli_run_dir(const cli *c, const char *name, char *dir, size_t cap) {
+  if (c->outdir) {
+    snprintf(dir, cap, "%s", c->outdir);
+    return 0;
+  }
+  /* out/NAME: the name must be one plain folder name */
+  if (!strcmp(name, ".") || !strcmp(name, "..") || strchr(name, '/') || strlen(name) + 4 > BD_OUTDIR_MAX) {
+    fprintf(stderr, "boomdyn: %s: name: '%s' cannot name the output folder out/NAME: give -o DIR\n", c->file, name);
+    return 2;
+  }
+  snprintf(dir, cap, "out/%s", name);
+  return 0;
+}
+
 int cmd_run(const bd_model *m, const cli *c) {
   char dir[BD_OUTDIR_MAX + 8], err[1024];
-  if (c->outdir) {
-    snprintf(dir, sizeof dir, "%s", c->outdir);
-  } else {
-    /* out/NAME: the name must be one plain folder name */
-    if (!strcmp(m->name, ".") || !strcmp(m->name, "..") || strchr(m->name, '/') ||
-        strlen(m->name) + 4 > BD_OUTDIR_MAX) {
-      fprintf(stderr, "boomdyn: %s: name: '%s' cannot name the output folder out/NAME: give -o DIR\n", c->file,
-              m->name);
-      return 2;
-    }
-    snprintf(dir, sizeof dir, "out/%s", m->name);
-  }
+  if (bd_cli_run_dir(c, m->name, dir, sizeof dir)) return 2;
   if (m->t_end < 0) {
     fprintf(stderr, "boomdyn: %s: run.t_end: expected an end time in s (required without a deployment)\n", c->file);
     return 2;

@@ -74,17 +74,7 @@ static double since(const struct timespec *t0) {
 static int run_tree(const bd_case_tree *ct, const cli *c) {
   char dir[BD_OUTDIR_MAX + 8], cpath[BD_OUTDIR_MAX + 32], err[1024];
   const bd_model *m0 = ct->model[0];
-  if (c->outdir) {
-    snprintf(dir, sizeof dir, "%s", c->outdir);
-  } else {
-    if (!strcmp(ct->name, ".") || !strcmp(ct->name, "..") || strchr(ct->name, '/') ||
-        strlen(ct->name) + 4 > BD_OUTDIR_MAX) {
-      fprintf(stderr, "boomdyn: %s: name: '%s' cannot name the output folder out/NAME: give -o DIR\n", c->file,
-              ct->name);
-      return 2;
-    }
-    snprintf(dir, sizeof dir, "out/%s", ct->name);
-  }
+  if (bd_cli_run_dir(c, ct->name, dir, sizeof dir)) return 2;
   if (m0->t_end < 0) {
     fprintf(stderr, "boomdyn: %s: run.t_end: expected an end time in s (required when no boom deploys)\n", c->file);
     return 2;
