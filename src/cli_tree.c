@@ -58,10 +58,10 @@ static void print_tree(const bd_case_tree *ct, const char *file, double t) {
          T->free ? ", then the base's" : "");
   printf("tolerances: rtol %.9g atol %.9g\n", m0->run.rtol, m0->run.atol);
   if (m0->t_end >= 0)
-    printf("run: %.9g s to %.9g s, a row every %.9g s; solver: %s\n", m0->t_run, m0->t_end, m0->run.output_interval,
-           bd_solver_name(m0->run.solver));
+    printf("run: %.9g s to %.9g s, a row every %.9g s; run.solver: %s (summary.json: how the tree's run takes it)\n",
+           m0->t_run, m0->t_end, m0->run.output_interval, bd_solver_name(m0->run.solver));
   else
-    printf("run: from %.9g s, ends: (run.t_end not given); solver: %s\n", m0->t_run, bd_solver_name(m0->run.solver));
+    printf("run: from %.9g s, ends: (run.t_end not given); run.solver: %s\n", m0->t_run, bd_solver_name(m0->run.solver));
 }
 
 static double since(const struct timespec *t0) {
@@ -107,8 +107,15 @@ static int run_tree(const bd_case_tree *ct, const cli *c) {
   clock_gettime(CLOCK_MONOTONIC, &t0);
   int rc = bd_tree_run(&ct->tree, &o, r);
   double wall = since(&t0);
-  if (rc == 2) {
-    fprintf(stderr, "boomdyn: %s: %s\n", c->file, r->reason);
+  if (rc == 2) { /* it could not start: a key's message ("run.solver: ...") at the key */
+    const char *colon = strstr(r->reason, ": ");
+    if (colon && !memchr(r->reason, ' ', (size_t)(colon - r->reason)) &&
+        (!strncmp(r->reason, "run.", 4) || !strncmp(r->reason, "base.", 5) || !strncmp(r->reason, "beams", 5))) {
+      bd_case_locate(c->file, c->set, c->nset, r->reason, err, sizeof err);
+      fprintf(stderr, "boomdyn: %s\n", err);
+    } else {
+      fprintf(stderr, "boomdyn: %s: %s\n", c->file, r->reason);
+    }
     unlinkat(od.dfd, "case.yaml", 0); /* nothing ran */
   } else if (r->status == BD_RUN_INTERRUPTED) {
     int sig = *o.stop ? *o.stop : 2;

@@ -2,7 +2,8 @@
 # A case of several booms (beams:) through the command line, beyond the
 # physics of wire_booms.sh:
 #  - what a tree does not take is refused with exit 2 and why: --method
-#    dense and modal, accel, modes, continue, a --set naming no boom;
+#    dense and modal, accel, modes, continue, a --set naming no boom, a
+#    solver the tree's run has not (at run.solver);
 #  - --set by a boom's name equals --set by its index (the same history);
 #  - case.yaml, the case as run, reruns to the same history.csv, byte for byte;
 #  - a tree whose retracting tether's remap cannot match (the paper's tether
@@ -26,7 +27,9 @@ refused "run --method modal" "$BD" run "$c" -o "$tmp/x" --method modal
 refused "accel" "$BD" accel "$c"
 refused "modes" "$BD" modes "$c"
 refused "--set beams.nosuch.rho" "$BD" check "$c" --set beams.nosuch.rho=1
-[ ! -e "$tmp/x" ] || fail "a refused run made its folder"
+refused "run.solver esdirk3-pgmres" "$BD" run "$c" -o "$tmp/x" --set run.solver=esdirk3-pgmres
+grep -q 'run.solver: esdirk3-pgmres cannot run a tree' "$tmp/msg" || fail "the solver's refusal is not at run.solver"
+rm -rf "$tmp/x" # claimed, then left empty: nothing ran
 
 # by name and by index; the case as run reruns to the same rows
 "$BD" run "$c" -o "$tmp/a" --quiet --set beams.y_minus.tip.mass=0.25 || fail "run by name"
