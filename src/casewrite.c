@@ -104,8 +104,10 @@ int bd_case_write_stream(const char *path, const char *const *sets, int nsets, F
   if (is_map(root) && map_lookup(&c, root, "beams")) {
     bd_case_tree *ct = malloc(sizeof *ct);
     rc = ct ? bd_case_tree_from_doc(&doc, path, base, &gr, ct, err, errlen) : bd_fail_mark(&c, NULL, NULL, "out of memory");
-    if (!rc && add_name(&doc, ct->name)) rc = bd_fail_mark(&c, NULL, NULL, "out of memory");
-    if (!rc) bd_case_tree_free(ct);
+    if (!rc) {
+      if (add_name(&doc, ct->name)) rc = bd_fail_mark(&c, NULL, NULL, "out of memory");
+      bd_case_tree_free(ct);
+    }
     free(ct);
     bd_spec_init(&s);
   } else {

@@ -5,6 +5,7 @@
  * and no checkpoints; accel, modes, continue and --method dense or modal
  * are refused with why. */
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,7 +45,7 @@ static void print_tree(const bd_case_tree *ct, const char *file, double t) {
     ndof += in.N;
     printf("boom %s: exit [%.9g, %.9g, %.9g] m, direction [%.9g, %.9g, %.9g]", ct->boom_name[k], o[0], o[1], o[2],
            C[0], C[3], C[6]);
-    if (!T->planar) printf(", normal [%.9g, %.9g, %.9g]", C[2], C[5], C[8]);
+    if (!T->planar) printf(", b3 [%.9g, %.9g, %.9g]", C[2], C[5], C[8]); /* from normal */
     printf("\n  L %.9g m, rho %.9g kg/m, EI %.9g N m^2, tip mass %.9g kg; links n %d, d %.9g m, bodies N %d, "
            "length %.9g m\n", m->L, m->rho, m->EI, m->tip_mass, in.n, in.d, in.N, in.n * m->L + in.d);
     if (m->deploying)
@@ -118,7 +119,7 @@ static int run_tree(const bd_case_tree *ct, const cli *c) {
     }
     unlinkat(od.dfd, "case.yaml", 0); /* nothing ran */
   } else if (r->status == BD_RUN_INTERRUPTED) {
-    int sig = *o.stop ? *o.stop : 2;
+    int sig = *o.stop ? *o.stop : SIGINT;
     fprintf(stderr, "boomdyn: %s: interrupted by %s at t = %.9g s; results up to then in %s/\n", c->file,
             bd_cli_signal_name(sig), r->t_reached, dir);
     rc = 128 + sig;
