@@ -33,6 +33,9 @@ const char *bd_cli_signal_name(int sig);
  * a fresh temporary, then renamed.  0, or -1 with err. */
 int bd_cli_write_case(int dfd, const char *name, const char *path, const char *const *sets, int nsets,
                       const char *shown, const char *base, char *err, size_t errlen);
+/* accel's STATE from stdin (main.c): at most cap numbers into y, *cnt read
+ * (cap + 1: more than cap).  0, or 2 with the message on stderr. */
+int bd_cli_read_state(double *y, long cap, long *cnt);
 /* The run's folder: -o DIR, else out/NAME (name: the case's).  0, or 2 with the message on stderr. */
 int bd_cli_run_dir(const cli *c, const char *name, char *dir, size_t cap);
 /* boomdyn check or run on a case of several booms (beams:; cli_tree.c); the exit status */

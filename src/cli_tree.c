@@ -1,9 +1,10 @@
 /* boomdyn check and run on a case of several booms on one base (`beams:`,
  * docs/user-guide.md "Several booms"): the tree's reader (casebeams.c), what
  * it compiled, and the run: the folder claimed as `boomdyn run` claims it,
- * case.yaml, bd_tree_run, how it ended.  A tree's run writes no restart.yaml
- * and no checkpoints; accel, modes, continue and --method dense or modal
- * are refused with why. */
+ * case.yaml, bd_tree_run, how it ended; accel, the tree's accelerations at a
+ * state (order-n or dense).  A tree's run writes no restart.yaml and no
+ * checkpoints; modes, continue and run --method dense or modal are refused
+ * with why. */
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -147,13 +148,70 @@ static int run_tree(const bd_case_tree *ct, const cli *c) {
   return rc;
 }
 
+/* boomdyn accel on a tree: STATE y = [q_1, u_1, ..., q_K, u_K] (each boom's
+ * chain at t), then optionally a free B's state; prints every boom's u'
+ * (boom after boom), then a_O, alpha_B when B's state was given (the order-n
+ * passes of tree.c, or with --method dense its dense judge). */
+static int tree_accel(const bd_case_tree *ct, const cli *c, double t) {
+  const bd_tree *T = &ct->tree;
+  const int nb = bd_tree_nbase(T);
+  bd_instant in[BD_TREE_MAX], b;
+  int Nt = 0, rc = 1;
+  for (int k = 0; k < T->K; k++) {
+    bd_instant_fixed(ct->model[k], t, &in[k]);
+    Nt += in[k].N;
+  }
+  if (!T->free) { /* B's motion: boom 1's at O, into each boom's frame (13.9a) */
+    bd_instant_fixed(ct->model[0], t, &b);
+    for (int k = 0; k < T->K; k++) bd_tree_boom_instant(T, k, b.w, b.vO, b.alpha, b.aO, &in[k]);
+  }
+  double *y = malloc((2 * (size_t)Nt + 13) * sizeof(double)), *ud = malloc(((size_t)Nt + 1) * sizeof(double)),
+         acc[6] = {0};
+  bd_tree_work *W = NULL;
+  bd_dense *dw[BD_TREE_MAX] = {NULL};
+  long cnt;
+  if (!y || !ud) { fprintf(stderr, "boomdyn: out of memory\n"); goto done; }
+  if (bd_cli_read_state(y, 2L * Nt + nb, &cnt)) { rc = 2; goto done; }
+  if (cnt != 2L * Nt && !(nb && cnt == 2L * Nt + nb)) {
+    fprintf(stderr, "boomdyn: stdin: expected %d numbers (q, u of every boom at t = %.9g s: %d bodies)%s, got %s%ld\n",
+            2 * Nt, t, Nt, nb ? ", or with the base's state after them" : "", cnt > 2L * Nt + nb ? "more than " : "",
+            cnt > 2L * Nt + nb ? 2L * Nt + nb : cnt);
+    rc = 2;
+    goto done;
+  }
+  if (nb && cnt == 2L * Nt) bd_freebase_initial(ct->model[0], y + 2 * Nt); /* B at its initial state */
+  int bad;
+  if (!strcmp(c->method, "dense")) {
+    for (int k = 0; k < T->K; k++)
+      if (!(dw[k] = bd_dense_alloc(ct->model[k]->nmax))) { fprintf(stderr, "boomdyn: out of memory\n"); goto done; }
+    bad = bd_dense_tree_accel(T, dw, in, y, ud, acc);
+  } else {
+    if (!(W = bd_tree_work_alloc(T))) { fprintf(stderr, "boomdyn: out of memory\n"); goto done; }
+    bad = bd_tree_accel(T, W, in, y, ud, acc);
+  }
+  for (int k = 0; !bad && k < Nt; k++) bad = !isfinite(ud[k]);
+  if (bad) {
+    fprintf(stderr, "boomdyn: t = %.9g: singular mass matrix or a non-finite acceleration at this state\n", t);
+    goto done;
+  }
+  for (int k = 0; k < Nt; k++) printf("%.17g\n", ud[k]);
+  for (int k = 0; nb && cnt > 2L * Nt && k < 6; k++) printf("%.17g\n", acc[k]); /* a_O, alpha_B (B basis) */
+  rc = fflush(stdout) || ferror(stdout) ? 1 : 0;
+done:
+  for (int k = 0; k < BD_TREE_MAX; k++) bd_dense_free(dw[k]);
+  bd_tree_work_free(W);
+  free(y);
+  free(ud);
+  return rc;
+}
+
 int cmd_tree(const cli *c) {
-  if (strcmp(c->cmd, "check") && strcmp(c->cmd, "run")) {
-    fprintf(stderr, "boomdyn: %s: %s: a case with beams: (several booms) takes check and run only%s\n", c->cmd,
+  if (strcmp(c->cmd, "check") && strcmp(c->cmd, "run") && strcmp(c->cmd, "accel")) {
+    fprintf(stderr, "boomdyn: %s: %s: a case with beams: (several booms) takes check, run and accel only%s\n", c->cmd,
             c->file, !strcmp(c->cmd, "continue") ? " (a tree's run is not continued)" : "");
     return 2;
   }
-  if (strcmp(c->method, "ordern")) {
+  if (!strcmp(c->cmd, "run") && strcmp(c->method, "ordern")) {
     fprintf(stderr, "boomdyn: run: %s: --method %s: a tree of booms runs the order-n method only\n", c->file,
             c->method);
     return 2;
@@ -172,6 +230,8 @@ int cmd_tree(const cli *c) {
     for (int k = 0; k < ct->K; k++)
       if (ct->model[k]->dep_warning[0])
         fprintf(stderr, "boomdyn: %s: warning: %s: %s\n", c->file, ct->boom_name[k], ct->model[k]->dep_warning);
+  } else if (!strcmp(c->cmd, "accel")) {
+    rc = tree_accel(ct, c, c->t_given ? c->t : ct->model[0]->t_run);
   } else {
     bd_cli_catch_signals();
     rc = run_tree(ct, c);

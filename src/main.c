@@ -79,7 +79,8 @@ static const help_entry helps[] = {
      "Read STATE, 2N numbers q_1..q_N u_1..u_N (tip first), and print the N accelerations\n"
      "u'_1..u'_N, one per line (%.17g), for the chain the case has at T.  With base.dynamics: free\n"
      "the base is at its initial state, or STATE adds its state (6 numbers planar, 13 spatial:\n"
-     "docs/case-format.md) and a_O, alpha_B (B basis) follow u'.\n"
+     "docs/case-format.md) and a_O, alpha_B (B basis) follow u'.  A case with beams: (several booms):\n"
+     "every boom's q, u in turn, then optionally the base's state; every boom's u', then a_O, alpha_B.\n"
      "  --t T              the instant (default: the run's start; a feedback deployment: its start only)\n"
      "  --method ordern    the O(N) recursion (default); dense: the reference formulation\n"
      "  --set KEY=VALUE    override a key of the case; repeatable\n"
@@ -254,33 +255,29 @@ static bd_model *load(const cli *c, char *err, size_t errlen) {
   return m;
 }
 
-static int cmd_accel(const bd_model *m, const cli *c) {
-  bd_instant in;
-  bd_instant_fixed(m, c->t, &in);
-  int N = in.N, rc = 0, nb = m->nbase; /* a free base: its state may follow q, u */
-  double *y = malloc((2 * (size_t)N + 13) * sizeof(double)), *ud = malloc((size_t)N * sizeof(double)), acc[6] = {0};
-  if (!y || !ud) { fprintf(stderr, "boomdyn: out of memory\n"); free(y); free(ud); return 1; }
-  /* STATE: whitespace-separated numbers under the case reader's number rule,
-   * read byte by byte (no token is cut or split, a NUL byte is an error) */
+/* STATE on stdin: whitespace-separated numbers under the case reader's
+ * number rule, read byte by byte (no token is cut or split, a NUL byte is an
+ * error): the first cap into y, *cnt how many (at most cap + 1: one more
+ * says "too many").  0, or 2 with the message on stderr. */
+int bd_cli_read_state(double *y, long cap, long *cnt) {
   char tok[BD_NUMBER_MAXLEN + 1], sh[64];
   size_t len = 0;
-  long cnt = 0, byte = 0;
+  long byte = 0;
+  *cnt = 0;
   for (int ch = 0; ch != EOF; byte++) {
     ch = getchar();
     if (ch == 0) {
       fprintf(stderr, "boomdyn: stdin: byte %ld: expected numbers separated by white space, got a NUL byte\n",
               byte + 1);
-      rc = 2;
-      goto done;
+      return 2;
     }
     if (ch != EOF && !isspace(ch)) {
       if (len == BD_NUMBER_MAXLEN) {
         tok[len] = 0;
         shown(tok, len, sh, sizeof sh);
         fprintf(stderr, "boomdyn: stdin: value %ld: expected a number of at most %d characters, got '%s'\n",
-                cnt + 1, BD_NUMBER_MAXLEN, sh);
-        rc = 2;
-        goto done;
+                *cnt + 1, BD_NUMBER_MAXLEN, sh);
+        return 2;
       }
       tok[len++] = (char)ch;
       continue;
@@ -291,17 +288,29 @@ static int cmd_accel(const bd_model *m, const cli *c) {
     if (pr) {
       shown(tok, len, sh, sizeof sh);
       fprintf(stderr, "boomdyn: stdin: value %ld: expected a finite number in decimal notation%s, got '%s'\n",
-              cnt + 1, pr == -2 ? " within the range of a double" : "", sh);
-      rc = 2;
-      goto done;
+              *cnt + 1, pr == -2 ? " within the range of a double" : "", sh);
+      return 2;
     }
-    if (cnt < 2 * N + nb) y[cnt] = v;
-    cnt++;
+    if (*cnt < cap) y[*cnt] = v;
+    ++*cnt;
     len = 0;
-    if (cnt > 2 * N + nb) break;
+    if (*cnt > cap) break;
   }
   if (ferror(stdin)) {
     fprintf(stderr, "boomdyn: stdin: cannot read: %s\n", strerror(errno));
+    return 2;
+  }
+  return 0;
+}
+
+static int cmd_accel(const bd_model *m, const cli *c) {
+  bd_instant in;
+  bd_instant_fixed(m, c->t, &in);
+  int N = in.N, rc = 0, nb = m->nbase; /* a free base: its state may follow q, u */
+  double *y = malloc((2 * (size_t)N + 13) * sizeof(double)), *ud = malloc((size_t)N * sizeof(double)), acc[6] = {0};
+  if (!y || !ud) { fprintf(stderr, "boomdyn: out of memory\n"); free(y); free(ud); return 1; }
+  long cnt;
+  if (bd_cli_read_state(y, 2L * N + nb, &cnt)) {
     rc = 2;
     goto done;
   }

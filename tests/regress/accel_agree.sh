@@ -1,17 +1,27 @@
 #!/bin/sh
 # `boomdyn accel` through the command line: order-n and dense agree to 1e-10
 # relative on random states for every case in cases/ that runs at a fixed chain
-# (with control: the thrust and l'' of its law at that state).
+# (with control: the thrust and l'' of its law at that state); a tree of
+# booms at t = 300 s, with the base's state.
 set -eu
 . tests/regress/lib.sh
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 for c in cases/*.yaml; do
-  # accel takes one beam or chain: a tree of booms (beams:) is refused (exit 2),
-  # its order-n against dense is tests/test_tree.c's
+  # a tree of booms (beams:): the state is every boom's q, u and then the
+  # base's (check's "state: S numbers"); u' of every boom, a_O and alpha_B
   if grep -q '^beams:' "$c"; then
-    set +e; "$BD" accel "$c" < /dev/null > /dev/null 2>&1; rc=$?; set -e
-    [ $rc -eq 2 ] || fail "$c: accel on a tree: exit $rc, expected 2"
-    echo "$c: a tree of booms, accel refused (exit 2)"; continue
+    S=$("$BD" check "$c" --t 300 | sed -n 's/^state: \([0-9]*\) numbers.*/\1/p')
+    [ -n "$S" ] || fail "$c: check printed no state size"
+    for seed in 1 2 3; do
+      awk -v n="$S" -v s="$seed" 'BEGIN{srand(s); for(i=0;i<n;i++) printf "%.17g\n", 2*rand()-1}' > "$tmp/y"
+      "$BD" accel "$c" --t 300 --method ordern < "$tmp/y" > "$tmp/o" || fail "$c: accel ordern"
+      "$BD" accel "$c" --t 300 --method dense < "$tmp/y" > "$tmp/d" || fail "$c: accel dense"
+      [ "$(wc -l < "$tmp/o")" -eq "$(wc -l < "$tmp/d")" ] && [ -s "$tmp/o" ] || fail "$c: accel line counts"
+      r=$(maxrel "$tmp/o" "$tmp/d")
+      echo "$c seed $seed: a tree, state of $S numbers at t = 300 s, max relative difference $r"
+      awk -v r="$r" 'BEGIN{exit !(r <= 1e-10)}' || fail "$c: order-n vs dense $r > 1e-10"
+    done
+    continue
   fi
   N=$("$BD" check "$c" | awk -F': ' '/^bodies N/{print $2}')
   [ -n "$N" ] || fail "$c: check printed no body count"

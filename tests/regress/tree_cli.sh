@@ -2,7 +2,7 @@
 # A case of several booms (beams:) through the command line, beyond the
 # physics of wire_booms.sh:
 #  - what a tree does not take is refused with exit 2 and why: --method
-#    dense and modal, accel, modes, continue, a --set naming no boom, a
+#    dense and modal, accel with a short state, modes, continue, a --set naming no boom, a
 #    solver the tree's run has not (at run.solver);
 #  - --set by a boom's name equals --set by its index (the same history);
 #  - case.yaml, the case as run, reruns to the same history.csv, byte for byte;
@@ -24,7 +24,9 @@ refused() { # what, then the command
 }
 refused "run --method dense" "$BD" run "$c" -o "$tmp/x" --method dense
 refused "run --method modal" "$BD" run "$c" -o "$tmp/x" --method modal
-refused "accel" "$BD" accel "$c"
+set +e; echo 0.1 | "$BD" accel "$c" > /dev/null 2> "$tmp/msg"; rc=$?; set -e
+[ $rc -eq 2 ] || fail "accel with a short state: exit $rc, expected 2"
+echo "accel with a short state -> $(cat "$tmp/msg")"
 refused "modes" "$BD" modes "$c"
 refused "--set beams.nosuch.rho" "$BD" check "$c" --set beams.nosuch.rho=1
 refused "run.solver esdirk3-pgmres" "$BD" run "$c" -o "$tmp/x" --set run.solver=esdirk3-pgmres
