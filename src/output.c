@@ -435,7 +435,7 @@ static void jnum(FILE *f, const char *key, double v, int comma) {
   else fprintf(f, "  \"%s\": null%s\n", key, comma ? "," : "");
 }
 
-static void jstr(FILE *f, const char *s) {
+void bd_out_jstr(FILE *f, const char *s) {
   fputc('"', f);
   for (; *s; s++) {
     if (*s == '"' || *s == '\\') fprintf(f, "\\%c", *s);
@@ -447,9 +447,9 @@ static void jstr(FILE *f, const char *s) {
 
 static void summary_body(FILE *s, const bd_model *m, const bd_run_result *r, const char *exitv, const char *reason) {
   fprintf(s, "{\n  \"case\": ");
-  jstr(s, m->name);
+  bd_out_jstr(s, m->name);
   fprintf(s, ",\n  \"boomdyn_version\": \"%s\",\n  \"exit\": \"%s\",\n  \"reason\": ", BD_VERSION, exitv);
-  jstr(s, reason);
+  bd_out_jstr(s, reason);
   fprintf(s, ",\n  \"method\": \"%s\",\n  \"solver\": \"%s\",\n", r->method_modal ? "modal" : r->method_dense ? "dense" : "ordern",
           bd_solver_name(m->run.solver));
   jnum(s, "t_start", r->segments ? r->t_begin : m->t_run, 1);
@@ -503,7 +503,7 @@ static void summary_body(FILE *s, const bd_model *m, const bd_run_result *r, con
     static const char *lawn[] = {"none", "rate", "tension"};
     fprintf(s, "  \"control\": {\"deployment\": \"%s\", \"thruster\": %s, \"plugin\": ",
             m->feedback ? (m->ctl.plugin ? "plugin" : lawn[m->ctl.law]) : "prescribed", m->ctl.thruster ? "true" : "false");
-    if (m->ctl.plugin) jstr(s, m->ctl.plugin_symbol);
+    if (m->ctl.plugin) bd_out_jstr(s, m->ctl.plugin_symbol);
     else fprintf(s, "null");
     if (m->feedback && !m->ctl.plugin && m->ctl.law) /* the built-in laws' length command */
       fprintf(s, ",\n    \"target_length\": %.12g", m->ctl.target_length);
@@ -520,7 +520,7 @@ static void summary_body(FILE *s, const bd_model *m, const bd_run_result *r, con
     double v = r->ref_value[i], rel = isfinite(v) && R->value != 0 ? (v - R->value) / fabs(R->value) : NAN;
     fprintf(s, "%s\n    {\"quantity\": \"%s\", \"%s\": %.12g, \"value\": %.12g, \"source\": ", i ? "," : "",
             qn[R->quantity], R->at_length ? "at_length" : "at_time", R->at, R->value);
-    jstr(s, R->source);
+    bd_out_jstr(s, R->source);
     fprintf(s, ", ");
     if (isfinite(v)) fprintf(s, "\"computed\": %.12g, \"t\": %.12g, \"rel_diff\": %.6g", v, r->ref_t[i], rel);
     else fprintf(s, "\"computed\": null, \"t\": null, \"rel_diff\": null");
@@ -531,11 +531,11 @@ static void summary_body(FILE *s, const bd_model *m, const bd_run_result *r, con
   fprintf(s, "%s],\n", m->nref ? "\n  " : "");
   fprintf(s, "  \"warnings\": [");
   int nw = 0;
-  if (m->warning[0]) jstr(s, m->warning), nw++; /* the forced solver (bd_model_compile) */
-  if (m->dep_warning[0]) fprintf(s, "%s", nw ? ", " : ""), jstr(s, m->dep_warning), nw++; /* bd_deploy_setup */
+  if (m->warning[0]) bd_out_jstr(s, m->warning), nw++; /* the forced solver (bd_model_compile) */
+  if (m->dep_warning[0]) fprintf(s, "%s", nw ? ", " : ""), bd_out_jstr(s, m->dep_warning), nw++; /* bd_deploy_setup */
   for (int i = 0; i < r->nwarn; i++) {
     fprintf(s, "%s", i || nw ? ", " : "");
-    jstr(s, r->warn[i]);
+    bd_out_jstr(s, r->warn[i]);
   }
   fprintf(s, "]\n");
   fprintf(s, "}\n");

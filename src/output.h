@@ -74,6 +74,8 @@ int bd_output_close(bd_output *o, const bd_model *m, const bd_run_result *r, cha
 void bd_output_header(FILE *f, const bd_model *m, int which);
 /* DIR/units.csv: the unit of every column and summary value (units.c); 0, or -1 with err */
 int bd_write_units(int dfd, const char *dir, const bd_model *m, char *err, size_t errlen);
+/* s as a JSON string, quoted and escaped (summary.json) */
+void bd_out_jstr(FILE *f, const char *s);
 /* remove the temporary files (a run that could not start) */
 void bd_output_abort(bd_output *o);
 #endif

@@ -293,16 +293,6 @@ void bd_trun_event_row(trun *R, double t, int k, const char *kind, int nb, int n
   if (ferror(R->ev)) R->werr = errno ? errno : EIO;
 }
 
-static void jstr(FILE *f, const char *s) {
-  fputc('"', f);
-  for (; *s; s++) {
-    if (*s == '"' || *s == '\\') fprintf(f, "\\%c", *s);
-    else if ((unsigned char)*s < 0x20) fprintf(f, "\\u%04x", *s);
-    else fputc(*s, f);
-  }
-  fputc('"', f);
-}
-
 static void jnum(FILE *f, const char *key, double v, const char *tail) {
   if (isfinite(v)) fprintf(f, "\"%s\": %.12g%s", key, v, tail);
   else fprintf(f, "\"%s\": null%s", key, tail);
@@ -311,9 +301,9 @@ static void jnum(FILE *f, const char *key, double v, const char *tail) {
 static void summary(FILE *f, const trun *R, const bd_tree_run_result *r) {
   const char *st = r->status == 0 ? "completed" : r->status == BD_RUN_INTERRUPTED ? "interrupted" : "failed";
   fprintf(f, "{\n  \"status\": \"%s\",\n  \"reason\": ", st);
-  jstr(f, r->reason);
+  bd_out_jstr(f, r->reason);
   fprintf(f, ",\n  \"solver\": ");
-  jstr(f, R->solver);
+  bd_out_jstr(f, R->solver);
   fprintf(f, ",\n  ");
   jnum(f, "t_start", R->t0, ",\n  ");
   jnum(f, "t_end", R->t1, ",\n  ");
@@ -321,7 +311,7 @@ static void summary(FILE *f, const trun *R, const bd_tree_run_result *r) {
   fprintf(f, "\"steps\": %ld,\n  \"rhs_evals\": %ld,\n  \"rows\": %ld,\n  \"booms\": [", r->steps, r->rhs_evals, r->rows);
   for (int k = 0; k < R->K; k++) {
     fprintf(f, "%s\n    {\"name\": ", k ? "," : "");
-    jstr(f, R->name[k]);
+    bd_out_jstr(f, R->name[k]);
     fprintf(f, ", \"n_final\": %d, ", r->n_final[k]);
     jnum(f, "length_final", r->length_final[k], ", ");
     fprintf(f, "\"extrusions\": %d, \"retractions\": %d, ", r->extrusions[k], r->retractions[k]);
@@ -336,14 +326,16 @@ static void summary(FILE *f, const trun *R, const bd_tree_run_result *r) {
     jnum(f, "spin_rpm_start", r->spin_rpm[0], ", ");
     jnum(f, "spin_rpm_end", r->spin_rpm[1], ", ");
     jnum(f, "largest_nutation_deg", R->nut_max, ", ");
-    jnum(f, "event_max_dv", R->dv_max, ", ");
-    jnum(f, "event_max_dw", R->dw_max, "},\n");
+    jnum(f, "event_max_dv", R->dv_max[0], ", ");
+    jnum(f, "event_max_dw", R->dw_max[0], ", ");
+    jnum(f, "stop_dv", R->dv_max[1], ", ");
+    jnum(f, "stop_dw", R->dw_max[1], "},\n");
   }
   fprintf(f, "  ");
   jnum(f, "energy_balance", r->energy_balance, ",\n  \"warnings\": [");
   for (int i = 0; i < r->nwarn; i++) {
     fprintf(f, "%s", i ? ", " : "");
-    jstr(f, r->warn[i]);
+    bd_out_jstr(f, r->warn[i]);
   }
   fprintf(f, "]\n}\n");
 }

@@ -371,7 +371,7 @@ static void tree_rows(void *ctx, const double *xb, double *f) {
 
 /* A free B after an event at t (docs/theory.md 13.6): B's velocities that give
  * the momenta before it (R->pev, Hev) back; the quaternion renormalized. */
-static void momenta_restore(trun *R, double t, double *dv, double *dw) {
+static void momenta_restore(trun *R, double t, int stop, double *dv, double *dw) {
   *dv = *dw = 0;
   if (!R->nb) return;
   double *xb = R->y + 2 * R->Nt;
@@ -381,8 +381,8 @@ static void momenta_restore(trun *R, double t, double *dv, double *dw) {
   }
   R->t_ev = t; /* tree_rows' instants: t, after the event */
   if (bd_fb_conserve(R->T->planar, tree_rows, R, xb, R->pev, R->Hev, dv, dw) == 0) {
-    R->dv_max = fmax(R->dv_max, *dv);
-    R->dw_max = fmax(R->dw_max, *dw);
+    R->dv_max[stop] = fmax(R->dv_max[stop], *dv);
+    R->dw_max[stop] = fmax(R->dw_max[stop], *dw);
   }
 }
 
@@ -439,7 +439,7 @@ static int link_event(trun *R, bd_tree_run_result *res, double t, int k, int kin
     splice(R, k, (nb - 1) * m->dpj);
     R->ret[k]++;
   }
-  momenta_restore(R, t, &dv, &dw);
+  momenta_restore(R, t, 0, &dv, &dw);
   eok = eok && !bd_trun_energy(R, t, R->y, +1, &E1);
   R->J += eok ? E1 - E0 : 0.0;
   bd_trun_event_row(R, t, k, kind > 0 ? "extrusion" : "retraction", nb, R->n[k], dv, dw, eok ? E1 - E0 : NAN);
@@ -468,7 +468,7 @@ static int corner(trun *R, bd_tree_run_result *res, double t, int *rebuild) {
     double El, Er, dv, dw;
     int eok = !bd_trun_energy(R, t, R->y, -1, &El);
     if (R->nb) bd_trun_momenta(R, t, R->y, -1, R->pev, R->Hev, NULL);
-    momenta_restore(R, t, &dv, &dw);
+    momenta_restore(R, t, 1, &dv, &dw);
     eok = eok && !bd_trun_energy(R, t, R->y, +1, &Er);
     R->J += eok ? Er - El : 0.0;
     for (int i = 0; i < ns; i++)

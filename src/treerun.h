@@ -50,7 +50,8 @@ typedef struct trun {
   /* the energy balance: work and dissipation folded at each build, events' jumps */
   double W0, D0, J, E0, bal_max, bal_scale;
   /* a free B: momenta before an event, at the first row, the drifts' scales */
-  double pev[3], Hev[3], p0[3], H0[3], hscale, pscale, dh, dpm, nut_max, dv_max, dw_max, rpm0, rpm1;
+  double pev[3], Hev[3], p0[3], H0[3], hscale, pscale, dh, dpm, nut_max, rpm0, rpm1;
+  double dv_max[2], dw_max[2];           /* the largest change of B's v_O, w_B at a link event [0], at a stop [1] */
   double max_moment[BD_TREE_MAX], max_axial[BD_TREE_MAX];
   /* files */
   int dfd, own_dfd, werr;

@@ -103,11 +103,55 @@ START_TEST(tree_allocates_nothing) {
 }
 END_TEST
 
+/* a tree's run allocates at its start and at its solver builds, never per
+ * step: two runs of the free tree above, one 4 times as long (no events),
+ * make the same number of allocations */
+START_TEST(tree_run_allocates_per_run) {
+  bd_model *m = spatial_beam();
+  ck_assert_ptr_nonnull(m);
+  m->force_general = 1;
+  m->run.solver = BD_SOLVER_ADAMS;
+  m->run.rtol = 1e-8;
+  m->run.atol = 1e-10;
+  m->run.output_interval = 0.05;
+  m->t_run = 0;
+  bd_tree T = {.K = 2, .free = 1, .planar = 0, .mass = 500, .inertia = {100, 0, 0, 0, 120, 0, 0, 0, 140}};
+  for (int k = 0; k < 2; k++) {
+    T.boom[k] = m;
+    T.C[k][0] = T.C[k][4] = k ? -1 : 1;
+    T.C[k][8] = 1;
+    T.o[k][0] = k ? -0.5 : 0.5;
+  }
+  T.C_NB0[0] = T.C_NB0[4] = T.C_NB0[8] = 1;
+  double xb0[13] = {1, 0, 0, 0, 0, 0, 0, 0.02, 0, 0.3, 0, 0, 0};
+  bd_tree_run_opts o = {0};
+  o.xb0 = xb0;
+  bd_tree_run_result r;
+  int n[2];
+  long steps[2];
+  for (int j = 0; j < 2; j++) {
+    m->t_end = j ? 2.0 : 0.5;
+    counting = 1;
+    count = 0;
+    int rc = bd_tree_run(&T, &o, &r);
+    counting = 0;
+    ck_assert_msg(rc == 0, "%s", r.reason);
+    n[j] = count;
+    steps[j] = r.steps;
+  }
+  ck_assert_int_gt(steps[1], 2 * steps[0]);
+  ck_assert_int_gt(n[0], 0); /* the counter sees the run's own */
+  ck_assert_int_eq(n[0], n[1]);
+  bd_model_free(m);
+}
+END_TEST
+
 int main(void) {
   Suite *s = suite_create("alloc");
   TCase *tc = tcase_create("rhs");
   tcase_add_test(tc, ordern_allocates_nothing);
   tcase_add_test(tc, tree_allocates_nothing);
+  tcase_add_test(tc, tree_run_allocates_per_run);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);
   srunner_run_all(sr, CK_NORMAL);

@@ -225,7 +225,7 @@ END_TEST
 
 #define MAXROWS 4096
 typedef struct rows {
-  int n, K;
+  int n, K, nb;            /* rows, booms, B's state components (6 planar, 13 spatial) */
   double t[MAXROWS], xb[MAXROWS][13], len[MAXROWS][BD_TREE_MAX], tip[MAXROWS][BD_TREE_MAX][3];
 } rows;
 
@@ -233,7 +233,7 @@ static void keep_row(void *ctx, double t, const bd_obs *ob, const double *xb) {
   rows *r = ctx;
   ck_assert_int_lt(r->n, MAXROWS);
   r->t[r->n] = t;
-  if (xb) memcpy(r->xb[r->n], xb, 13 * sizeof(double));
+  if (xb) memcpy(r->xb[r->n], xb, (size_t)r->nb * sizeof(double));
   for (int k = 0; k < r->K; k++) {
     r->len[r->n][k] = ob[k].length;
     memcpy(r->tip[r->n][k], ob[k].tip, sizeof ob[k].tip);
@@ -248,6 +248,20 @@ static void diag(double *I, double a, double b, double c) {
   I[8] = c;
 }
 
+/* a planar boom of 1 m links, 0.5 kg/m: law 2 from l0 to l1 over [0, v] (a smooth profile), +-1 at speed v */
+static void planar_boom(boom_def *d, double EI, double tip, int law, double l0, double l1, double v) {
+  d->kind = BD_BEAM_PLANAR;
+  d->L = 1;
+  d->rho = 0.5;
+  d->EI = EI;
+  d->tip = tip;
+  d->law = law;
+  d->l0 = l0;
+  d->l1 = l1;
+  if (law == 2) d->t1 = v;
+  else d->speed = v;
+}
+
 /* a pair of planar booms along +b1 from +o b1 and -b1 from -o b1 (a half turn), the same law */
 static void pair(tree_case *c, double EI, double tip, double o) {
   memset(c, 0, sizeof *c);
@@ -256,15 +270,7 @@ static void pair(tree_case *c, double EI, double tip, double o) {
   c->planar = 1;
   for (int k = 0; k < 2; k++) {
     boom_def *d = &c->b[k];
-    d->kind = BD_BEAM_PLANAR;
-    d->L = 1;
-    d->rho = 0.5;
-    d->EI = EI;
-    d->tip = tip;
-    d->law = 2;
-    d->l0 = 2;
-    d->l1 = 4;
-    d->t1 = 20;
+    planar_boom(d, EI, tip, 2, 2, 4, 20);
     d->angle = k ? M_PI : 0;
     d->o[0] = k ? -o : o;
   }
@@ -289,6 +295,7 @@ START_TEST(test_treerun_rigid_limit) {
   c.solver = BD_SOLVER_BDF2_PGMRES; /* order 2 (A-stable) with a dense solve: BDF 3-5 stall on the stiff modes */
   rows *R = calloc(1, sizeof *R);
   R->K = 2;
+  R->nb = 6;
   bd_tree_run_opts op = {0};
   op.on_row = keep_row;
   op.ctx = R;
@@ -323,6 +330,7 @@ START_TEST(test_treerun_symmetric_pair) {
   c.solver = BD_SOLVER_ADAMS;
   rows *R = calloc(1, sizeof *R);
   R->K = 2;
+  R->nb = 6;
   bd_tree_run_opts op = {0};
   op.on_row = keep_row;
   op.ctx = R;
@@ -353,15 +361,7 @@ START_TEST(test_treerun_heavy_base) {
   c.K = 1;
   c.planar = 1;
   boom_def *d = &c.b[0];
-  d->kind = BD_BEAM_PLANAR;
-  d->L = 1;
-  d->rho = 0.5;
-  d->EI = 50;
-  d->tip = 0.5;
-  d->law = 2;
-  d->l0 = 2;
-  d->l1 = 3.5;
-  d->t1 = 10;
+  planar_boom(d, 50, 0.5, 2, 2, 3.5, 10);
   d->o[0] = 0.4;
   d->o[1] = 0.2;
   c.t_end = 12;
@@ -371,6 +371,7 @@ START_TEST(test_treerun_heavy_base) {
   c.solver = BD_SOLVER_ADAMS;
   rows *P = calloc(1, sizeof *P), *F = calloc(1, sizeof *F);
   P->K = F->K = 1;
+  P->nb = F->nb = 6;
   bd_tree_run_opts op = {0};
   bd_tree_run_result r;
   op.on_row = keep_row;
@@ -387,6 +388,7 @@ START_TEST(test_treerun_heavy_base) {
     c.w0[2] = 0.5;
     memset(F, 0, sizeof *F);
     F->K = 1;
+    F->nb = 6;
     op.ctx = F;
     ck_assert_msg(run_tree(&c, &op, &r) == 0, "free x %g: %s", scale[j], r.reason);
     ck_assert_int_eq(F->n, P->n);
@@ -476,6 +478,7 @@ START_TEST(test_treerun_one_boom_is_bd_run) {
     memcpy(T.C_NB0, m->C_NB0, sizeof T.C_NB0);
     bd_tree_run_opts o2 = {0};
     B->K = 1;
+    B->nb = spatial ? 13 : 6;
     o2.on_row = keep_row;
     o2.ctx = B;
     bd_tree_run_result r2;
@@ -517,15 +520,9 @@ START_TEST(test_treerun_failures) {
   c.rot_w = 0.1;
   for (int k = 0; k < 2; k++) {
     boom_def *d = &c.b[k];
-    d->kind = BD_BEAM_PLANAR;
-    d->L = 1;
-    d->rho = 0.5;
-    d->EI = k ? 100 : 0;
+    /* the tether's first link goes in at t = 0.1 s, before it unfolds */
+    planar_boom(d, k ? 100 : 0, 0, k ? 1 : -1, k ? 2 : 4, k ? 3 : 2, k ? 1 : 10);
     d->paper_root = !k;
-    d->law = k ? 1 : -1;
-    d->l0 = k ? 2 : 4;
-    d->l1 = k ? 3 : 2;
-    d->speed = k ? 1 : 10; /* the tether's first link goes in at t = 0.1 s, before it unfolds */
     d->angle = k ? M_PI / 2 : 0;
   }
   c.t_end = 3;
