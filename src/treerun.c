@@ -526,7 +526,7 @@ static int run_loop(trun *R, bd_tree_run_result *res, double *t_out) {
   const double dt = R->m0->run.output_interval;
   double t = R->t0;
   long kout = 1;
-  double tnext = fmin(R->t0 + dt, R->t1);
+  double tnext = fmin(R->t0 + dt, R->t1), prog = now();
   next_corner(R, t);
   if (solver_build(R, t)) {
     snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot set up CVODE: %.250s", t, R->cverr);
@@ -608,8 +608,10 @@ static int run_loop(trun *R, bd_tree_run_result *res, double *t_out) {
       if (R->t_row != t) output_row(R, res, t, R->y);
       return BD_RUN_INTERRUPTED;
     }
-    if (R->o->progress && R->steps % 200 == 0)
-      fprintf(stderr, "\rtree: t = %.6g s of %.6g s", t, R->t1);
+    if (R->o->progress && now() - prog > 0.2) { /* the live status line, at most 5 a second */
+      fprintf(stderr, "\rt = %.6g s of %.6g s (%.0f%%)", t, R->t1, 100.0 * (t - R->t0) / (R->t1 - R->t0));
+      prog = now();
+    }
   }
   snprintf(res->reason, sizeof res->reason, "completed at t = %.9g s", t);
   return 0;
@@ -688,7 +690,6 @@ int bd_tree_run(const bd_tree *T, const bd_tree_run_opts *o, bd_tree_run_result 
   if (rc == 0 && !(res->energy_balance <= 1e-4))
     bd_trun_warn(res, "energy balance off: |E - E0 - W_in + D - J| reaches %.3g of the energy scale (over %.0e): "
                  "tighten run.rtol/atol", res->energy_balance, 1e-4);
-  for (int i = 0; i < res->nwarn; i++) fprintf(stderr, "warning: %s\n", res->warn[i]);
   if (o->outdir && bd_trun_files_close(R, res, err, sizeof err)) {
     if (rc != 1) snprintf(res->reason, sizeof res->reason, "t = %.9g s: %.370s", t, err);
     rc = res->status = 1;

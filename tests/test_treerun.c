@@ -378,6 +378,9 @@ START_TEST(test_treerun_heavy_base) {
   op.ctx = P;
   c.rot_w = 0.5;
   ck_assert_msg(run_tree(&c, &op, &r) == 0, "prescribed: %s", r.reason);
+  printf("tree run, prescribed spin: energy balance %.2e (the work of B's motion and the deployer on the boom)\n",
+         r.energy_balance);
+  ck_assert_msg(r.energy_balance <= 1e-8, "prescribed B: energy balance %.3g", r.energy_balance);
   double lx[4], ly[4];
   const double scale[4] = {1e3, 1e4, 1e5, 1e6};
   for (int j = 0; j < 4; j++) {
@@ -536,12 +539,30 @@ START_TEST(test_treerun_failures) {
   B.m[0]->q0[2] = 1.4; /* n = 3 links out at the start (4 m, d = L): joint 3 is the root */
   bd_tree_run_opts o = {0};
   bd_tree_run_result r;
+  char dir[] = "/tmp/treefail_XXXXXX", path[300], buf[4096];
+  ck_assert(mkdtemp(dir) != NULL);
+  o.outdir = dir;
   int rc = bd_tree_run(&B.T, &o, &r);
   printf("tree run failure (remap): status %d, t_reached %.6g s: %s\n", r.status, r.t_reached, r.reason);
   ck_assert_int_eq(rc, 1);
   ck_assert_int_eq(r.status, 1);
   ck_assert(strstr(r.reason, "retraction") && strstr(r.reason, "boom1"));
   ck_assert(fabs(r.t_reached - 0.1) < 1e-9); /* the first link goes in at t = 0.1 s */
+  /* the files say so, complete up to then */
+  const char *fin[3] = {"summary.json", "events.csv", "history.csv"}, *want[3] = {"\"status\": \"failed\"",
+                                                                                   "boom1,retraction_failed,3,3", "\n0.1,"};
+  for (int i = 0; i < 3; i++) {
+    snprintf(path, sizeof path, "%s/%s", dir, fin[i]);
+    FILE *f = fopen(path, "r");
+    ck_assert_msg(f != NULL, "%s", path);
+    size_t len = fread(buf, 1, sizeof buf - 1, f);
+    buf[len] = 0;
+    fclose(f);
+    ck_assert_msg(strstr(buf, want[i]) != NULL, "%s lacks %s", fin[i], want[i]);
+    unlink(path);
+  }
+  rmdir(dir);
+  o.outdir = NULL;
   /* the step budget */
   for (int k = 0; k < 2; k++) B.m[k]->run.max_steps = 3;
   B.m[0]->q0[2] = 0;
