@@ -731,7 +731,8 @@ typedef struct bd_tree_run_result {
   double H_drift, p_drift;             /* free B, torque-free: largest relative deviation of the
                                           system's H about its mass centre and of p; NaN otherwise */
   double energy_balance;               /* relative, as bd_run_result.energy_balance */
-  double spin_rpm[2];                  /* B's spin rate about its rate's axis at t0 and at the end */
+  double spin_rpm[2];                  /* B's spin at the first and last rows, rpm: w_B along the system's H
+                                          (a free spatial B), else w_B . b3 */
   int nwarn;
   char warn[8][300];                   /* what the run says on stderr and in summary.json */
 } bd_tree_run_result;

@@ -173,6 +173,8 @@ static void base_columns(trun *R, double t, const double *y, bd_instant *in, FIL
     if (R->m0->trans.kind == BD_TRANS_NONE) v3_set(pos, 0, 0, 0);
     spin = w[2] * 60.0 / (2.0 * M_PI);
     if (T->planar) nut = 0.0;
+    if (!R->rows) R->rpm0 = spin;
+    R->rpm1 = spin;
   }
   if (T->planar) {
     fnum(f, att[0]); fnum(f, w[2]);

@@ -242,7 +242,10 @@ static int run_check(trun *R, char *err, size_t errlen) {
       return -1;
     }
     if (m->feedback) { snprintf(err, errlen, "tree: boom %s: a feedback deployment is not on a tree yet", nm); return -1; }
-    if (m->nq0 && m->state_file[0]) { snprintf(err, errlen, "tree: boom %s: no restart of a tree yet", nm); return -1; }
+    if (m->state_file[0] || (m->run.t_start >= 0 && m->t_run > m->t_start)) {
+      snprintf(err, errlen, "tree: boom %s: no restart of a tree yet (run.t_start, initial.state_file)", nm);
+      return -1;
+    }
     if (T->free && m->deploying && !(m->smooth && m->distributed)) {
       snprintf(err, errlen, "tree: boom %s: a deploying boom on a free B needs the smooth root and distributed mass "
                "(docs/theory.md 13.8)", nm);
@@ -677,11 +680,13 @@ int bd_tree_run(const bd_tree *T, const bd_tree_run_opts *o, bd_tree_run_result 
     res->length_final[k] = l;
   }
   res->energy_balance = R->bal_scale > 0 ? R->bal_max / R->bal_scale : 0.0;
+  if (R->rows) {
+    res->spin_rpm[0] = R->rpm0;
+    res->spin_rpm[1] = R->rpm1;
+  }
   if (R->nb) {
     res->H_drift = R->hscale > 0 ? R->dh / R->hscale : R->dh;
     res->p_drift = R->pscale > 0 ? R->dpm / R->pscale : R->dpm;
-    res->spin_rpm[0] = R->rpm0;
-    res->spin_rpm[1] = R->rpm1;
     const int torque_free = v3_norm(T->force) == 0 && v3_norm(T->torque) == 0;
     if (torque_free && rc == 0 && (res->H_drift > 1e-6 || res->p_drift > 1e-6))
       bd_trun_warn(res, "torque-free momenta drift: H by %.3g, p by %.3g of their scales (over 1e-6): tighten "
