@@ -242,7 +242,10 @@ static int run_check(trun *R, char *err, size_t errlen) {
       return -1;
     }
     if (m->feedback) { snprintf(err, errlen, "tree: boom %s: a feedback deployment is not on a tree yet", nm); return -1; }
-    if (m->nq0 && m->state_file[0]) { snprintf(err, errlen, "tree: boom %s: no restart of a tree yet", nm); return -1; }
+    if (m->state_file[0] || (m->run.t_start >= 0 && m->t_run > m->t_start)) {
+      snprintf(err, errlen, "tree: boom %s: no restart of a tree yet (run.t_start, initial.state_file)", nm);
+      return -1;
+    }
     if (T->free && m->deploying && !(m->smooth && m->distributed)) {
       snprintf(err, errlen, "tree: boom %s: a deploying boom on a free B needs the smooth root and distributed mass "
                "(docs/theory.md 13.8)", nm);
@@ -371,7 +374,7 @@ static void tree_rows(void *ctx, const double *xb, double *f) {
 
 /* A free B after an event at t (docs/theory.md 13.6): B's velocities that give
  * the momenta before it (R->pev, Hev) back; the quaternion renormalized. */
-static void momenta_restore(trun *R, double t, double *dv, double *dw) {
+static void momenta_restore(trun *R, double t, int stop, double *dv, double *dw) {
   *dv = *dw = 0;
   if (!R->nb) return;
   double *xb = R->y + 2 * R->Nt;
@@ -381,8 +384,8 @@ static void momenta_restore(trun *R, double t, double *dv, double *dw) {
   }
   R->t_ev = t; /* tree_rows' instants: t, after the event */
   if (bd_fb_conserve(R->T->planar, tree_rows, R, xb, R->pev, R->Hev, dv, dw) == 0) {
-    R->dv_max = fmax(R->dv_max, *dv);
-    R->dw_max = fmax(R->dw_max, *dw);
+    R->dv_max[stop] = fmax(R->dv_max[stop], *dv);
+    R->dw_max[stop] = fmax(R->dw_max[stop], *dw);
   }
 }
 
@@ -439,7 +442,7 @@ static int link_event(trun *R, bd_tree_run_result *res, double t, int k, int kin
     splice(R, k, (nb - 1) * m->dpj);
     R->ret[k]++;
   }
-  momenta_restore(R, t, &dv, &dw);
+  momenta_restore(R, t, 0, &dv, &dw);
   eok = eok && !bd_trun_energy(R, t, R->y, +1, &E1);
   R->J += eok ? E1 - E0 : 0.0;
   bd_trun_event_row(R, t, k, kind > 0 ? "extrusion" : "retraction", nb, R->n[k], dv, dw, eok ? E1 - E0 : NAN);
@@ -468,7 +471,7 @@ static int corner(trun *R, bd_tree_run_result *res, double t, int *rebuild) {
     double El, Er, dv, dw;
     int eok = !bd_trun_energy(R, t, R->y, -1, &El);
     if (R->nb) bd_trun_momenta(R, t, R->y, -1, R->pev, R->Hev, NULL);
-    momenta_restore(R, t, &dv, &dw);
+    momenta_restore(R, t, 1, &dv, &dw);
     eok = eok && !bd_trun_energy(R, t, R->y, +1, &Er);
     R->J += eok ? Er - El : 0.0;
     for (int i = 0; i < ns; i++)
@@ -526,7 +529,7 @@ static int run_loop(trun *R, bd_tree_run_result *res, double *t_out) {
   const double dt = R->m0->run.output_interval;
   double t = R->t0;
   long kout = 1;
-  double tnext = fmin(R->t0 + dt, R->t1);
+  double tnext = fmin(R->t0 + dt, R->t1), prog = now();
   next_corner(R, t);
   if (solver_build(R, t)) {
     snprintf(res->reason, sizeof res->reason, "t = %.9g s: cannot set up CVODE: %.250s", t, R->cverr);
@@ -608,8 +611,10 @@ static int run_loop(trun *R, bd_tree_run_result *res, double *t_out) {
       if (R->t_row != t) output_row(R, res, t, R->y);
       return BD_RUN_INTERRUPTED;
     }
-    if (R->o->progress && R->steps % 200 == 0)
-      fprintf(stderr, "\rtree: t = %.6g s of %.6g s", t, R->t1);
+    if (R->o->progress && now() - prog > 0.2) { /* the live status line, at most 5 a second */
+      fprintf(stderr, "\rt = %.6g s of %.6g s (%.0f%%)", t, R->t1, 100.0 * (t - R->t0) / (R->t1 - R->t0));
+      prog = now();
+    }
   }
   snprintf(res->reason, sizeof res->reason, "completed at t = %.9g s", t);
   return 0;
@@ -675,11 +680,13 @@ int bd_tree_run(const bd_tree *T, const bd_tree_run_opts *o, bd_tree_run_result 
     res->length_final[k] = l;
   }
   res->energy_balance = R->bal_scale > 0 ? R->bal_max / R->bal_scale : 0.0;
+  if (R->rows) {
+    res->spin_rpm[0] = R->rpm0;
+    res->spin_rpm[1] = R->rpm1;
+  }
   if (R->nb) {
     res->H_drift = R->hscale > 0 ? R->dh / R->hscale : R->dh;
     res->p_drift = R->pscale > 0 ? R->dpm / R->pscale : R->dpm;
-    res->spin_rpm[0] = R->rpm0;
-    res->spin_rpm[1] = R->rpm1;
     const int torque_free = v3_norm(T->force) == 0 && v3_norm(T->torque) == 0;
     if (torque_free && rc == 0 && (res->H_drift > 1e-6 || res->p_drift > 1e-6))
       bd_trun_warn(res, "torque-free momenta drift: H by %.3g, p by %.3g of their scales (over 1e-6): tighten "
@@ -688,7 +695,6 @@ int bd_tree_run(const bd_tree *T, const bd_tree_run_opts *o, bd_tree_run_result 
   if (rc == 0 && !(res->energy_balance <= 1e-4))
     bd_trun_warn(res, "energy balance off: |E - E0 - W_in + D - J| reaches %.3g of the energy scale (over %.0e): "
                  "tighten run.rtol/atol", res->energy_balance, 1e-4);
-  for (int i = 0; i < res->nwarn; i++) fprintf(stderr, "warning: %s\n", res->warn[i]);
   if (o->outdir && bd_trun_files_close(R, res, err, sizeof err)) {
     if (rc != 1) snprintf(res->reason, sizeof res->reason, "t = %.9g s: %.370s", t, err);
     rc = res->status = 1;
