@@ -523,8 +523,8 @@ static int case_build(cx *c) {
   if (bd_case_top(c, s->name, sizeof s->name, &sn)) return 2;
   yaml_node_t *kbs = bd_seen_key(&sn, &bd_top_tab, "beams");
   if (kbs)
-    return fail(c, kbs, "beams", "a case of several booms: read by bd_case_tree_read (boomdyn check and run take "
-                "it), not as a single beam");
+    return fail(c, kbs, "beams", "a case of several booms: read by bd_case_tree_read_set (boomdyn check, run and "
+                "accel take it), not as a single beam");
   yaml_node_t *kc = bd_seen_key(&sn, &bd_top_tab, "chain"), *kb = bd_seen_key(&sn, &bd_top_tab, "beam");
   if (kc && kb) {
     yaml_node_t *later = bd_later_of(c, kc, kb);
