@@ -20,6 +20,7 @@
 #define PLANE_TOL 1e-12  /* a planar boom's direction: its b3 component (normalised) */
 #define NORMAL_TOL 1e-6  /* normal's part across direction (normalised) */
 #define PI 3.14159265358979323846
+#define TREE_MAXLINKS 100000 /* links of all the booms together, at their longest */
 
 /* What a tree does not take: the key (top level, or in run: or base:) and why. */
 static const struct {
@@ -157,6 +158,11 @@ static int read_boom(cx *c, const seen *top, yaml_node_t *item, size_t k, int an
     if (v && f->fn && f->fn(c, v, p, s, f)) return 2;
   }
   c->boom = NULL;
+  if (s->deploy.law == BD_DEPLOY_FEEDBACK) {
+    bd_path_key(p, pb, "deployment.law");
+    return fail(c, map_lookup(c, dep, "law"), p, "expected a prescribed law (law feedback needs control, which a "
+                "tree of booms has not)");
+  }
   return 0;
 }
 
@@ -253,6 +259,7 @@ static int tree_build(cx *c, bd_case_tree *ct) {
                 bd_got(v, g, sizeof g));
   const int K = (int)seqlen(v);
   int any_deploy = 0;
+  double links = 0;
   for (int k = 0; k < K; k++) {
     yaml_node_t *it = seqitem(c, v, (size_t)k);
     any_deploy |= is_map(it) && map_lookup(c, it, "deployment");
@@ -277,6 +284,10 @@ static int tree_build(cx *c, bd_case_tree *ct) {
                   km ? bd_got(km, g, sizeof g) : "planar (the default)");
     }
     if (boom_frame(c, &bsn, pb, ct->spec[k].kind == BD_BEAM_PLANAR, C[k], o[k])) return 2;
+    links += bd_beam_lmax(&ct->spec[k]) / ct->spec[k].beam.L;
+    if (links > TREE_MAXLINKS)
+      return fail(c, seqitem(c, v, (size_t)k), pb, "expected at most %d links in all the booms at their longest, "
+                  "got %.0f with this boom", TREE_MAXLINKS, ceil(links));
   }
   snprintf(ct->name, sizeof ct->name, "%s", ct->spec[0].name);
   if (compile_booms(c, ct)) return 2;

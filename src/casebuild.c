@@ -373,7 +373,7 @@ int bd_h_max_steps(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
 }
 
 /* The longest the beam gets, l = n L + d (after `deployment`). */
-static double beam_lmax(const bd_spec *s) {
+double bd_beam_lmax(const bd_spec *s) {
   if (s->deploy.law == BD_DEPLOY_FEEDBACK) return s->deploy.max_length;
   if (s->deploy.law != BD_DEPLOY_NONE) return fmax(s->deploy.start_length, s->deploy.final_length);
   return s->beam.links * s->beam.L + s->anchor_d;
@@ -382,7 +382,7 @@ static double beam_lmax(const bd_spec *s) {
 int bd_h_probes(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_run_spec *r = b;
   char g[96], pi[PATHMAX];
-  double lmax = beam_lmax(c->s);
+  double lmax = bd_beam_lmax(c->s);
   if (!is_seq(v) || seqlen(v) > BD_MAXPROBE)
     return fail(c, v, p, "expected a list of at most %d numbers >= 0 (m from the tip), got %s",
                 BD_MAXPROBE, bd_got(v, g, sizeof g));

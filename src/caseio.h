@@ -292,6 +292,8 @@ int bd_case_from_doc_at(yaml_document_t *doc, const char *path, const char *base
                         char *err, size_t errlen);
 int bd_case_from_doc_set(yaml_document_t *doc, const char *path, const graft *gr, bd_spec *s, char *err,
                          size_t errlen);
+/* The longest the beam of s gets, l = n L + d (after its deployment is read). */
+double bd_beam_lmax(const bd_spec *s);
 /* The top-level mapping's keys into sn, the default case name into name. 0, or 2. */
 int bd_case_top(cx *c, char *name, size_t cap, seen *sn);
 
