@@ -109,6 +109,53 @@ static int ewt(N_Vector yv, N_Vector wv, void *ud) {
   return 0;
 }
 
+/* The preconditioner (docs/theory.md 7.3, solver.c's) boom by boom: J ~
+ * [[0, I], [-M^-1 K, -M^-1 C]] with each boom's M at its base held (its
+ * coupling through a free B left to GMRES), (I - gamma J)^-1 by one
+ * articulated-body factorization per boom with armature D = gamma C +
+ * gamma^2 K; B's state and the integrals: identity. */
+static int psetup(double t, N_Vector yv, N_Vector fy, int jok, int *jcur, double gamma, void *ud) {
+  (void)fy; (void)jok;
+  trun *R = ud;
+  const double *y = N_VGetArrayPointer(yv);
+  for (int k = 0, off = 0, uo = 0; k < R->K; off += 2 * R->N[k], uo += R->N[k], k++) {
+    const bd_model *m = R->T->boom[k];
+    bd_instant in;
+    bd_instant_at_side(m, t, R->n[k], trun_side(R, t), &in); /* the mass matrix: q and the chain alone */
+    for (int i = 0; i < R->N[k]; i++) {
+      double kk = bd_joint_stiffness(m, &in, i);
+      R->kd[uo + i] = kk;
+      R->arm[uo + i] = gamma * (m->damp[i] + m->beta * kk) + gamma * gamma * kk;
+    }
+    if (bd_ordern_factor(m, R->wp[k], &in, y + off, R->arm + uo)) return 1;
+  }
+  R->gamma = gamma;
+  *jcur = 1;
+  return 0;
+}
+
+static int psolve(double t, N_Vector yv, N_Vector fy, N_Vector rv, N_Vector zv, double gamma, double delta, int lr,
+                  void *ud) {
+  (void)t; (void)yv; (void)fy; (void)gamma; (void)delta; (void)lr; /* the factors are for R->gamma */
+  trun *R = ud;
+  const double *b = N_VGetArrayPointer(rv), g = R->gamma;
+  double *z = N_VGetArrayPointer(zv);
+  for (int k = 0, off = 0, uo = 0; k < R->K; off += 2 * R->N[k], uo += R->N[k], k++) {
+    const int N = R->N[k];
+    const double *bk = b + off;
+    double *zk = z + off;
+    /* x_u = b_u - (M + D)^-1 (D b_u + gamma K b_q),  x_q = b_q + gamma x_u */
+    for (int i = 0; i < N; i++) R->ptmp[i] = R->arm[uo + i] * bk[N + i] + g * R->kd[uo + i] * bk[i];
+    bd_ordern_solve(R->T->boom[k], R->wp[k], N, R->ptmp, zk + N);
+    for (int i = 0; i < N; i++) {
+      zk[N + i] = bk[N + i] - zk[N + i];
+      zk[i] = bk[i] + g * zk[N + i];
+    }
+  }
+  for (int i = 2 * R->Nt; i < trun_ny(R); i++) z[i] = b[i];
+  return 0;
+}
+
 static void errh(int code, const char *module, const char *function, char *msg, void *ud) {
   trun *R = ud;
   if (code < 0) snprintf(R->cverr, sizeof R->cverr, "%s: %s: %s", module, function, msg);
@@ -175,9 +222,14 @@ static int solver_build(trun *R, double t) {
     R->A = SUNDenseMatrix(ny, ny, R->ctx);
     R->LS = R->A ? SUNLinSol_Dense(R->yv, R->A, R->ctx) : NULL;
     if (!R->LS || CVodeSetLinearSolver(R->cv, R->LS, R->A) != CV_SUCCESS) return -1;
-  } else {
+  } else if (R->linsol == 2) {
     R->LS = SUNLinSol_SPGMR(R->yv, SUN_PREC_NONE, 30, R->ctx);
     if (!R->LS || CVodeSetLinearSolver(R->cv, R->LS, NULL) != CV_SUCCESS) return -1;
+  } else { /* preconditioned: a basis of 15, restarted once (solver.c's gmres) */
+    R->LS = SUNLinSol_SPGMR(R->yv, SUN_PREC_LEFT, 15, R->ctx);
+    if (!R->LS || SUNLinSol_SPGMRSetMaxRestarts(R->LS, 1) != SUNLS_SUCCESS ||
+        CVodeSetLinearSolver(R->cv, R->LS, NULL) != CV_SUCCESS || CVodeSetPreconditioner(R->cv, psetup, psolve) != CV_SUCCESS)
+      return -1;
   }
   int dir[BD_TREE_MAX];
   R->nroot = 0;
@@ -200,11 +252,11 @@ static int solver_restart(trun *R, double t) {
   return CVodeReInit(R->cv, t, R->yv) == CV_SUCCESS ? 0 : -1;
 }
 
-/* run.solver as a tree can take it: Adams (fixed point), BDF with a dense
- * direct solver or unpreconditioned GMRES; the order-n preconditioner is the
- * single beam's (one chain), so bdf-pgmres and bdf2-pgmres (what `auto`
- * gives loose tolerances) take the dense direct solve instead, bdf2 with
- * the order capped at 2.  0, or -1 with err. */
+/* run.solver as a tree takes it: Adams (fixed point); BDF with a dense
+ * direct solver, unpreconditioned GMRES, or GMRES with each boom's order-n
+ * preconditioner (bdf-pgmres; bdf2-pgmres, what `auto` gives at loose
+ * tolerances, with the order capped at 2).  ARKStep's esdirk3 is refused
+ * (docs/theory.md 13.9).  0, or -1 with err. */
 static int pick_solver(trun *R, char *err, size_t errlen) {
   const bd_solver_kind k = R->m0->run.solver;
   R->maxord = 0;
@@ -212,17 +264,14 @@ static int pick_solver(trun *R, char *err, size_t errlen) {
   case BD_SOLVER_ADAMS: R->lmm = CV_ADAMS; R->linsol = 0; break;
   case BD_SOLVER_BDF_DENSE: R->lmm = CV_BDF; R->linsol = 1; break;
   case BD_SOLVER_BDF_GMRES: R->lmm = CV_BDF; R->linsol = 2; break;
-  case BD_SOLVER_BDF_PGMRES: R->lmm = CV_BDF; R->linsol = 1; break;
-  case BD_SOLVER_BDF2_PGMRES: R->lmm = CV_BDF; R->linsol = 1; R->maxord = 2; break;
+  case BD_SOLVER_BDF_PGMRES: R->lmm = CV_BDF; R->linsol = 3; break;
+  case BD_SOLVER_BDF2_PGMRES: R->lmm = CV_BDF; R->linsol = 3; R->maxord = 2; break;
   default:
     snprintf(err, errlen, "run.solver: %s cannot run a tree (adams, bdf-dense, bdf-gmres, bdf-pgmres or "
-             "bdf2-pgmres; the last two take a dense direct solve on a tree)", bd_solver_name(k));
+             "bdf2-pgmres)", bd_solver_name(k));
     return -1;
   }
-  if (k == BD_SOLVER_BDF_PGMRES || k == BD_SOLVER_BDF2_PGMRES)
-    snprintf(R->solver, sizeof R->solver, "%s (for %s: no order-n preconditioner on a tree)",
-             k == BD_SOLVER_BDF2_PGMRES ? "bdf2-dense" : "bdf-dense", bd_solver_name(k));
-  else snprintf(R->solver, sizeof R->solver, "%s", bd_solver_name(k));
+  snprintf(R->solver, sizeof R->solver, "%s", bd_solver_name(k));
   return 0;
 }
 
@@ -299,6 +348,13 @@ static int run_alloc(trun *R, bd_tree_run_result *res) {
     ok = R->ob[k] && R->obr[k];
     if (ok) { bd_observer_bind(R->ob[k], m); bd_observer_bind(R->obr[k], m); }
     if (ok && m->deploying && m->dep.retract) ok = (R->rm[k] = bd_remap_alloc(m)) != NULL;
+    if (ok && R->linsol == 3) ok = (R->wp[k] = bd_work_alloc(m->nmax)) != NULL;
+  }
+  if (ok && R->linsol == 3) {
+    R->arm = calloc(usum, sizeof(double));
+    R->kd = calloc(usum, sizeof(double));
+    R->ptmp = calloc(nmx, sizeof(double));
+    ok = R->arm && R->kd && R->ptmp;
   }
   if (!ok) { snprintf(res->reason, sizeof res->reason, "out of memory"); return -1; }
   /* the corners: every boom's (a prescribed B's motion is in each), sorted */
@@ -333,7 +389,9 @@ static void run_free(trun *R) {
     bd_observer_free(R->ob[k]);
     bd_observer_free(R->obr[k]);
     bd_remap_free(R->rm[k]);
+    bd_work_free(R->wp[k]);
   }
+  free(R->arm); free(R->kd); free(R->ptmp);
   free(R->y); free(R->ynew); free(R->ud); free(R->work); free(R->bp);
 }
 

@@ -41,7 +41,10 @@ typedef struct trun {
   SUNMatrix A;
   SUNLinearSolver LS;
   SUNNonlinearSolver NLS;
-  int lmm, linsol, maxord;               /* CV_ADAMS or CV_BDF; 0 fixed point, 1 dense, 2 GMRES; order cap or 0 */
+  int lmm, linsol, maxord;               /* CV_ADAMS or CV_BDF; 0 fixed point, 1 dense, 2 GMRES, 3 GMRES with
+                                          * each boom's order-n preconditioner; order cap or 0 */
+  bd_work *wp[BD_TREE_MAX];              /* the preconditioner's factors, per boom (linsol 3) */
+  double *arm, *kd, *ptmp, gamma;        /* [sum nmax] armature and stiffness, [max nmax] scratch; its gamma */
   char solver[96];
   int nroot, rootk[BD_TREE_MAX];
   double rtol, atol, wscale;

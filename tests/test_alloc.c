@@ -105,7 +105,8 @@ END_TEST
 
 /* a tree's run allocates at its start and at its solver builds, never per
  * step: two runs of the free tree above, one 4 times as long (no events),
- * make the same number of allocations */
+ * make the same number of allocations (Adams, and BDF2 with GMRES and the
+ * preconditioner) */
 START_TEST(tree_run_allocates_per_run) {
   bd_model *m = spatial_beam();
   ck_assert_ptr_nonnull(m);
@@ -127,21 +128,25 @@ START_TEST(tree_run_allocates_per_run) {
   bd_tree_run_opts o = {0};
   o.xb0 = xb0;
   bd_tree_run_result r;
-  int n[2];
-  long steps[2];
-  for (int j = 0; j < 2; j++) {
-    m->t_end = j ? 2.0 : 0.5;
-    counting = 1;
-    count = 0;
-    int rc = bd_tree_run(&T, &o, &r);
-    counting = 0;
-    ck_assert_msg(rc == 0, "%s", r.reason);
-    n[j] = count;
-    steps[j] = r.steps;
+  const bd_solver_kind sk[2] = {BD_SOLVER_ADAMS, BD_SOLVER_BDF2_PGMRES}; /* and the boom-by-boom preconditioner */
+  for (int i = 0; i < 2; i++) {
+    int n[2];
+    long steps[2];
+    m->run.solver = sk[i];
+    for (int j = 0; j < 2; j++) {
+      m->t_end = j ? 2.0 : 0.5;
+      counting = 1;
+      count = 0;
+      int rc = bd_tree_run(&T, &o, &r);
+      counting = 0;
+      ck_assert_msg(rc == 0, "%s", r.reason);
+      n[j] = count;
+      steps[j] = r.steps;
+    }
+    ck_assert_int_gt(steps[1], 2 * steps[0]);
+    ck_assert_int_gt(n[0], 0); /* the counter sees the run's own */
+    ck_assert_int_eq(n[0], n[1]);
   }
-  ck_assert_int_gt(steps[1], 2 * steps[0]);
-  ck_assert_int_gt(n[0], 0); /* the counter sees the run's own */
-  ck_assert_int_eq(n[0], n[1]);
   bd_model_free(m);
 }
 END_TEST

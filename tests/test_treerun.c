@@ -292,7 +292,7 @@ START_TEST(test_treerun_rigid_limit) {
   const double o = 0.5, mt = 0.5, rho = 0.5, l0 = 2;
   tree_case c;
   pair(&c, 1e9, mt, o);
-  c.solver = BD_SOLVER_BDF2_PGMRES; /* order 2 (A-stable) with a dense solve: BDF 3-5 stall on the stiff modes */
+  c.solver = BD_SOLVER_BDF2_PGMRES; /* order 2 (A-stable): BDF 3-5 stall on the stiff modes */
   rows *R = calloc(1, sizeof *R);
   R->K = 2;
   R->nb = 6;
@@ -312,7 +312,7 @@ START_TEST(test_treerun_rigid_limit) {
     worst = fmax(worst, fabs(H / I - w) / w);
   }
   printf("tree run, rigid-boom limit: H drift %.2e, p drift %.2e\n", r.H_drift, r.p_drift);
-  printf("tree run, rigid-boom limit (EI 1e9, a symmetric pair 2 -> 4 m on a free B, bdf2 dense rtol 1e-10): spin "
+  printf("tree run, rigid-boom limit (EI 1e9, a symmetric pair 2 -> 4 m on a free B, bdf2-pgmres rtol 1e-10): spin "
          "%.6f -> %.6f rad/s, max |w - H / I(t)| / w = %.2e (%ld steps)\n", R->xb[0][3], R->xb[R->n - 1][3], worst,
          r.steps);
   ck_assert_msg(worst <= 1e-6, "rigid limit: %.3g", worst);
