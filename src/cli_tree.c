@@ -72,6 +72,15 @@ static double since(const struct timespec *t0) {
   return (double)(t1.tv_sec - t0->tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0->tv_nsec);
 }
 
+/* What a boom's compiled model warns of (its deployment's end, a forced solver), on stderr. */
+static void boom_warnings(const bd_case_tree *ct, const char *file) {
+  for (int k = 0; k < ct->K; k++) {
+    const bd_model *m = ct->model[k];
+    if (m->warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s: %s\n", file, ct->boom_name[k], m->warning);
+    if (m->dep_warning[0]) fprintf(stderr, "boomdyn: %s: warning: %s: %s\n", file, ct->boom_name[k], m->dep_warning);
+  }
+}
+
 /* The run into its folder: claimed, case.yaml first, bd_tree_run, the closing line. */
 static int run_tree(const bd_case_tree *ct, const cli *c) {
   char dir[BD_OUTDIR_MAX + 8], cpath[BD_OUTDIR_MAX + 32], err[1024];
@@ -105,6 +114,7 @@ static int run_tree(const bd_case_tree *ct, const cli *c) {
     bd_outdir_release(&od);
     return 1;
   }
+  boom_warnings(ct, c->file);
   struct timespec t0;
   clock_gettime(CLOCK_MONOTONIC, &t0);
   int rc = bd_tree_run(&ct->tree, &o, r);
@@ -227,9 +237,7 @@ int cmd_tree(const cli *c) {
   int rc = 0;
   if (!strcmp(c->cmd, "check")) {
     print_tree(ct, c->file, c->t_given ? c->t : ct->model[0]->t_run);
-    for (int k = 0; k < ct->K; k++)
-      if (ct->model[k]->dep_warning[0])
-        fprintf(stderr, "boomdyn: %s: warning: %s: %s\n", c->file, ct->boom_name[k], ct->model[k]->dep_warning);
+    boom_warnings(ct, c->file);
   } else if (!strcmp(c->cmd, "accel")) {
     rc = tree_accel(ct, c, c->t_given ? c->t : ct->model[0]->t_run);
   } else {
