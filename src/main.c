@@ -509,6 +509,15 @@ int main(int argc, char **argv) {
     return 2;
   }
   if (bd_case_is_tree(c.file, c.set, c.nset)) return cmd_tree(&c); /* several booms (cli_tree.c) */
+  if (c.dir && access(c.file, F_OK)) { /* continue: a tree's folder has no restart.yaml */
+    char cy[BD_OUTDIR_MAX + 32];
+    snprintf(cy, sizeof cy, "%s/case.yaml", c.dir);
+    if (bd_case_is_tree(cy, NULL, 0)) {
+      fprintf(stderr, "boomdyn: continue: %s holds the run of a case with beams: (several booms), which is not "
+              "continued: run its case.yaml again with a later run.t_end\n", c.dir);
+      return 2;
+    }
+  }
   char err[1024];
   bd_model *m = load(&c, err, sizeof err);
   if (!m) { fprintf(stderr, "boomdyn: %s\n", err); return 2; }

@@ -41,7 +41,7 @@ cmp -s "$tmp/a/history.csv" "$tmp/b/history.csv" || fail "--set by name and by i
 cmp -s "$tmp/a/history.csv" "$tmp/c/history.csv" || fail "case.yaml does not rerun to the same history.csv"
 echo "--set by name = by index; case.yaml reruns byte for byte"
 set +e; "$BD" continue "$tmp/a" > /dev/null 2> "$tmp/msg"; rc=$?; set -e
-[ $rc -eq 2 ] || fail "continue of a tree's folder: exit $rc, expected 2"
+[ $rc -eq 2 ] && grep -q 'which is not continued' "$tmp/msg" || fail "continue of a tree's folder: exit $rc, expected 2: $(cat "$tmp/msg")"
 echo "continue -> $(cat "$tmp/msg")"
 
 # a failing boom
@@ -60,7 +60,7 @@ grep -q 'run failed: t = .*boom tether.*remap cannot match' "$tmp/err" || fail "
 grep -q '"status": "failed"' "$tmp/f/summary.json" || fail "summary.json does not say failed"
 ls -a "$tmp/f" | grep -q '\.tmp' && fail "temporary files left"
 awk -F, 'NR == 1 { n = NF } NF != n { exit 1 }' "$tmp/f/history.csv" || fail "an incomplete row"
-echo "failing tree -> exit 1: $(head -n 1 "$tmp/err")"
+echo "failing tree -> exit 1: $(grep "run failed" "$tmp/err")"
 
 # a stop signal
 "$BD" run "$c" -o "$tmp/s" --quiet --set run.t_end=60000 2> "$tmp/serr" &
