@@ -16,10 +16,10 @@
 #   booms x_plus, x_minus, y_plus, y_minus: exits on a 1 m radius deck at
 #     +-b1, +-b2, each extruded radially; cable 0.004 kg/m, a 0.2 kg probe at
 #     each end (beam.tip.mass); a damping of 2 N m s/rad at every joint
-#     (beam.damping: the cable's and its deployer's), which settles the
-#     probes' pendulum swing about the exits (about 0.3 of critical at 20 m)
-#     within the hold; without it the Coriolis force of the deployment sets
-#     them swinging by +-40 deg for the rest of the run;
+#     (beam.damping: the cable's and its deployer's), which damps the
+#     probes' pendulum swing about the exits (about 0.3 of critical at 20 m):
+#     they swing by about 3 deg at the end; without it the Coriolis force of
+#     the deployment sets them swinging by +-40 deg for the rest of the run;
 #   deployment: from one segment out (2 m, the shortest a boom can be: the
 #     "stowed" state) to 20 m, along a smooth profile (law profile, zero rate
 #     at both ends): x_plus, x_minus from t = 0 to 200 s, then y_plus, y_minus
@@ -30,7 +30,7 @@
 # lag motion, not its short-wave strings), and the deployment takes minutes
 # where real ones take hours to days with the spin kept up by thrusters.
 # Closed form to compare with (tests/regress/wire_booms.sh): H is conserved,
-# and with the cables straight and radial the spin is H / I, I = B's inertia
+# and with the cables (nearly) straight and radial the spin is H / I, I = B's inertia
 # about b3 less the stowed cable that left the exits (radius 1 m) plus each
 # cable rho ((1 + l)^3 - 1)/3 and probe m (1 + l)^2: 5 rpm at the start,
 # about 2 rpm at 20 m.

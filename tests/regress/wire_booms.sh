@@ -4,11 +4,12 @@
 # command line:
 #  - H about the system's mass centre is conserved: its largest relative
 #    drift over every row of history.csv within 20 run.rtol;
-#  - the final spin is H / I_final to 0.1%, both computed here from the case's
-#    numbers: B's inertia about b3 less the stowed cable that left the exits,
-#    plus each cable (rho ((r0 + l)^3 - r0^3) / 3) and probe (m (r0 + l)^2)
-#    straight and radial at its final length l, r0 the exit radius (the
-#    damped cables have settled by the end); at t = 250 s, with one pair out
+#  - the spin over the last 60 s is H / I_final to 0.2%, both computed here
+#    from the case's numbers: B's inertia about b3 less the stowed cable that
+#    left the exits, plus each cable (rho ((r0 + l)^3 - r0^3) / 3) and probe
+#    (m (r0 + l)^2) straight and radial at its final length l, r0 the exit
+#    radius (the damped probes still swing by about 3 deg; measured within
+#    1.3e-3, -9.9e-5 at the last row); at t = 250 s, with one pair out
 #    and the other not yet, H / I of that tree to 0.3% (measured -1.2e-3: the
 #    first pair still swings, and its swing rate carries a share of H);
 #  - the two pairs stay symmetric: each pair's tips opposite through O, and
@@ -47,15 +48,16 @@ awk -F, -v tol="$rtol" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "H_z") h =
 # the closed form of the spin at the end
 awk -F, -v I3="$I3" -v w0="$w0" -v rho="$rho" -v mp="$mp" -v l0="$l0" -v lf="$lf" -v r0="$r0" '
   function boom(l) { return rho * ((r0 + l) ^ 3 - r0 ^ 3) / 3 + mp * (r0 + l) ^ 2 }
-  NR == 1 { for (i = 1; i <= NF; i++) if ($i == "spin_rpm") s = i; next } { w = $s }
+  NR == 1 { for (i = 1; i <= NF; i++) if ($i == "spin_rpm") s = i; next } { w = $s; t[++n] = $1; v[n] = $s }
   $1 == 250 { wm = $s } # the first pair out, the second not yet
   END { pi = 3.14159265358979; I0 = I3 + 4 * boom(l0); I1 = I3 - 4 * rho * (lf - l0) * r0 ^ 2 + 4 * boom(lf)
         Im = I3 - 2 * rho * (lf - l0) * r0 ^ 2 + 2 * boom(lf) + 2 * boom(l0)
         want = I0 * w0 / I1 * 30 / pi; e = (w - want) / want
         wantm = I0 * w0 / Im * 30 / pi; em = (wm - wantm) / wantm
+        for (i = 1; i <= n; i++) if (t[i] >= t[n] - 60) { d = (v[i] - want) / want; if (d < 0) d = -d; if (d > el) el = d }
         printf "spin at t = 250 s %.6g rpm, H / I with one pair out %.6g rpm: %+.2e\n", wm, wantm, em
-        printf "spin at the end %.6g rpm, H / I_final %.6g rpm (I %.6g -> %.6g kg m^2): %+.2e\n", w, want, I0, I1, e
-        exit !(e < 1e-3 && e > -1e-3 && em < 3e-3 && em > -3e-3) }' "$H" || fail "the spin is not H / I"
+        printf "spin at the end %.6g rpm, H / I_final %.6g rpm (I %.6g -> %.6g kg m^2): %+.2e; over the last 60 s within %.2e\n", w, want, I0, I1, e, el
+        exit !(el < 2e-3 && em < 3e-3 && em > -3e-3) }' "$H" || fail "the spin is not H / I"
 
 # symmetry: opposite tips, a fixed mass centre
 awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
