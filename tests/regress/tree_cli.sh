@@ -9,6 +9,9 @@
 #  - a tree whose retracting tether's remap cannot match (the paper's tether
 #    retrieval as one of two booms) fails with exit 1, the time and the
 #    reason, its files complete up to then;
+#  - a spatial tree on a tumbling free base (a boom along b1, one along
+#    (0, 0.6, 0.8) rolled by its normal): each tip starts at its exit plus
+#    one segment along its direction, and H is kept to 1e-8 at rtol 1e-10;
 #  - a stop signal ends the run at its next step: exit 128 + the signal,
 #    complete files.
 set -eu
@@ -61,6 +64,28 @@ grep -q '"status": "failed"' "$tmp/f/summary.json" || fail "summary.json does no
 ls -a "$tmp/f" | grep -q '\.tmp' && fail "temporary files left"
 awk -F, 'NR == 1 { n = NF } NF != n { exit 1 }' "$tmp/f/history.csv" || fail "an incomplete row"
 echo "failing tree -> exit 1: $(grep "run failed" "$tmp/err")"
+
+# a spatial tree on a free, tumbling base: the booms where their exits and
+# directions put them at the start, the system's H kept
+cat > "$tmp/sp.yaml" <<'EOF'
+base: {dynamics: free, mass: 20, inertia: [0.3, 0.4, 0.2], com: [0.02, -0.01, 0.03], initial: {omega: [0.05, 0.02, 0.1]}}
+beams:
+  - {name: a, model: spatial, exit: [0.1, 0, 0], direction: [1, 0, 0], segment_length: 0.5, rho: 0.05, EI: 100,
+     tip: {mass: 0.1}, deployment: {law: profile, times: [0, 8], lengths: [0.5, 2], rates: [0, 0]}}
+  - {name: b, model: spatial, exit: [0, 0, 0.15], direction: [0, 0.6, 0.8], normal: [1, 0, 0], segment_length: 0.5,
+     rho: 0.05, EI: 100, deployment: {law: profile, times: [0, 8], lengths: [0.5, 1.5], rates: [0, 0]}}
+run: {t_end: 10, output_interval: 0.1, rtol: 1e-10, atol: 1e-12}
+EOF
+"$BD" run "$tmp/sp.yaml" -o "$tmp/sp" --quiet || fail "the spatial tree did not run"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+  NR == 2 { printf "spatial tree at t = 0: tip a (%s, %s, %s), tip b (%s, %s, %s) m\n", $(h["a_tip_x"]), $(h["a_tip_y"]),
+              $(h["a_tip_z"]), $(h["b_tip_x"]), $(h["b_tip_y"]), $(h["b_tip_z"])
+            exit !($(h["a_tip_x"]) == 0.6 && $(h["a_tip_y"]) == 0 && $(h["a_tip_z"]) == 0 &&
+                   $(h["b_tip_x"]) == 0 && $(h["b_tip_y"]) == 0.3 && $(h["b_tip_z"]) == 0.55) }' "$tmp/sp/history.csv" ||
+  fail "the spatial booms do not start at exit + L direction"
+hd=$(sed -n 's/.*"H_drift": \([^,]*\),.*/\1/p' "$tmp/sp/summary.json")
+awk -v h="$hd" 'BEGIN { exit !(h != "" && h < 1e-8) }' || fail "spatial tree: H drift $hd"
+echo "spatial tree: H drift $hd"
 
 # a stop signal
 "$BD" run "$c" -o "$tmp/s" --quiet --set run.t_end=60000 2> "$tmp/serr" &
