@@ -505,7 +505,7 @@ static int link_event(trun *R, bd_tree_run_result *res, double t, int k, int kin
   R->J += eok ? E1 - E0 : 0.0;
   bd_trun_event_row(R, t, k, kind > 0 ? "extrusion" : "retraction", nb, R->n[k], dv, dw, eok ? E1 - E0 : NAN);
   if (R->o->on_event) R->o->on_event(R->o->ctx, t, k, kind, nb, R->n[k]);
-  (void)rp;
+  if (rp > R->remap_pos[k]) R->remap_pos[k] = rp; /* the remap's largest move of a particle (NaN: none) */
   (void)rv;
   return 0;
 }
@@ -750,6 +750,10 @@ int bd_tree_run(const bd_tree *T, const bd_tree_run_opts *o, bd_tree_run_result 
       bd_trun_warn(res, "torque-free momenta drift: H by %.3g, p by %.3g of their scales (over 1e-6): tighten "
                    "run.rtol/atol", res->H_drift, res->p_drift);
   }
+  for (int k = 0; k < T->K; k++)
+    if (R->remap_pos[k] > 1e-3 * T->boom[k]->L)
+      bd_trun_warn(res, "retraction remap moved a particle by %.3g m (over %.3g m)", R->remap_pos[k],
+                   1e-3 * T->boom[k]->L);
   if (rc == 0 && !(res->energy_balance <= 1e-4))
     bd_trun_warn(res, "energy balance off: |E - E0 - W_in + D - J| reaches %.3g of the energy scale (over %.0e): "
                  "tighten run.rtol/atol", res->energy_balance, 1e-4);

@@ -55,7 +55,7 @@ typedef struct trun {
   /* a free B: momenta before an event, at the first row, the drifts' scales */
   double pev[3], Hev[3], p0[3], H0[3], hscale, pscale, dh, dpm, nut_max, rpm0, rpm1;
   double dv_max[2], dw_max[2];           /* the largest change of B's v_O, w_B at a link event [0], at a stop [1] */
-  double max_moment[BD_TREE_MAX], max_axial[BD_TREE_MAX];
+  double max_moment[BD_TREE_MAX], max_axial[BD_TREE_MAX], remap_pos[BD_TREE_MAX];
   /* files */
   int dfd, own_dfd, werr;
   FILE *hist, *ev;
