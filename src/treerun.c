@@ -599,7 +599,10 @@ static int run_loop(trun *R, bd_tree_run_result *res, double *t_out) {
     CVodeSetStopTime(R->cv, R->tseg_end);
     int flag = CVode(R->cv, R->tseg_end, R->yv, &tret, CV_ONE_STEP);
     if (flag < 0) {
-      snprintf(res->reason, sizeof res->reason, "t = %.9g s: solver failure (%d): %.250s", t, flag, R->cverr);
+      char why[sizeof res->reason];
+      snprintf(why, sizeof why, "t = %.9g s: solver failure (%d): %.250s", t, flag, R->cverr);
+      if (R->t_row != t || !R->rows) output_row(R, res, t, R->y); /* the last step end reached */
+      snprintf(res->reason, sizeof res->reason, "%s", why);
       *t_out = t;
       return 1;
     }
