@@ -728,8 +728,9 @@ typedef struct bd_tree_run_result {
   long steps, rhs_evals, rows;
   int extrusions[BD_TREE_MAX], retractions[BD_TREE_MAX], n_final[BD_TREE_MAX];
   double length_final[BD_TREE_MAX];
-  double H_drift, p_drift;             /* free B, torque-free: largest relative deviation of the
-                                          system's H about its mass centre and of p; NaN otherwise */
+  double H_drift, p_drift;             /* free B: largest relative deviation of the system's H about its
+                                          mass centre and of p from the first row (conserved when
+                                          torque-free); NaN with a prescribed B */
   double energy_balance;               /* relative, as bd_run_result.energy_balance */
   double spin_rpm[2];                  /* B's spin at the first and last rows, rpm: w_B along the system's H
                                           (a free spatial B), else w_B . b3 */
