@@ -730,6 +730,16 @@ typedef struct bd_tree_run_opts {
   const char *name[BD_TREE_MAX];       /* each boom's name: [A-Za-z0-9_], unique */
   int progress;                        /* a live status line on stderr */
   volatile sig_atomic_t *stop;         /* a stop request (NULL: none), as bd_run_opts.stop */
+  const double *xb0;                   /* free B: its state at t0 ([nbase], the layout of bd_freebase_initial);
+                                          NULL: boom 1's base.free initial values when it has them, else at
+                                          rest at N's origin in the attitude C_NB0 */
+  /* optional in-process observer (tests, embedding programs): at every
+   * history row, each boom's observation ob[K] (bd_observe's, at the boom's
+   * full base motion, in its frame) and a free B's state xb (NULL prescribed) */
+  void (*on_row)(void *ctx, double t, const struct bd_obs *ob, const double *xb);
+  /* and at every link event: boom k, kind +1 extrusion, -1 retraction, its n before and after */
+  void (*on_event)(void *ctx, double t, int k, int kind, int n_before, int n_after);
+  void *ctx;
 } bd_tree_run_opts;
 typedef struct bd_tree_run_result {
   int status;                          /* 0 completed, 1 failed, BD_RUN_INTERRUPTED */
@@ -738,10 +748,12 @@ typedef struct bd_tree_run_result {
   long steps, rhs_evals, rows;
   int extrusions[BD_TREE_MAX], retractions[BD_TREE_MAX], n_final[BD_TREE_MAX];
   double length_final[BD_TREE_MAX];
-  double H_drift, p_drift;             /* free B, torque-free: largest relative deviation of the
-                                          system's H about its mass centre and of p; NaN otherwise */
+  double H_drift, p_drift;             /* free B: largest relative deviation of the system's H about its
+                                          mass centre and of p from the first row (conserved when
+                                          torque-free); NaN with a prescribed B */
   double energy_balance;               /* relative, as bd_run_result.energy_balance */
-  double spin_rpm[2];                  /* B's spin rate about its rate's axis at t0 and at the end */
+  double spin_rpm[2];                  /* B's spin at the first and last rows, rpm: w_B along the system's H
+                                          (a free spatial B), else w_B . b3 */
   int nwarn;
   char warn[8][300];                   /* what the run says on stderr and in summary.json */
 } bd_tree_run_result;
@@ -1084,6 +1096,33 @@ int bd_case_read_set(const char *path, const char *const *sets, int nsets, bd_sp
  * file in messages and gives the default case name. */
 int bd_case_read_buffer(const char *name, const char *buf, size_t len, const char *const *sets, int nsets,
                         bd_spec *s, char *err, size_t errlen);
+/* A case of several booms on one base (`beams:`, docs/case-format.md):
+ * boom k's spec (the case's base: and run: with its own beam keys and
+ * deployment), its compiled model and name, and the tree over them
+ * (tree.boom[k] = model[k], tree.C[k] and tree.o[k] its frame and exit).
+ * Every model has the same t_run and t_end (a boom whose deployment ends
+ * sooner runs on at its final length).  The reader owns everything:
+ * bd_case_tree_free. */
+typedef struct bd_case_tree {
+  int K;
+  char name[128];                  /* the case's name */
+  char boom_name[BD_TREE_MAX][64]; /* [A-Za-z0-9_], unique */
+  bd_spec spec[BD_TREE_MAX];
+  bd_model *model[BD_TREE_MAX];
+  bd_tree tree;
+} bd_case_tree;
+/* 1 when the case (path with sets) has a top-level `beams:` (read it with
+ * bd_case_tree_read_set), else 0 (also when it does not load: bd_case_read
+ * says why). */
+int bd_case_is_tree(const char *path, const char *const *sets, int nsets);
+/* Read, compile and check a `beams:` case: 0, or 2 with err (FILE:LINE:COL:
+ * KEY: ...) and ct left empty.  buf non-NULL: the case's text (len bytes),
+ * path naming it in messages. */
+int bd_case_tree_read_set(const char *path, const char *const *sets, int nsets, bd_case_tree *ct, char *err,
+                          size_t errlen);
+int bd_case_tree_read_buffer(const char *name, const char *buf, size_t len, const char *const *sets, int nsets,
+                             bd_case_tree *ct, char *err, size_t errlen);
+void bd_case_tree_free(bd_case_tree *ct);
 /* err = "FILE:LINE:COL: KEY: MSG" for msg = "KEY: MSG" (bd_model_validate's)
  * about the case read from path with sets: the position of KEY in the file
  * (or the override that gave it; its section when it is a default).  2. */

@@ -26,4 +26,18 @@ void bd_cli_catch_signals(void);
 int cmd_run(const bd_model *m, const cli *c);
 /* boomdyn continue DIR: the run in DIR goes on from its restart.yaml, in place */
 int cmd_continue(const bd_model *m, const cli *c);
+/* The stop request the signals set (cli_run.c), and a signal's name. */
+volatile sig_atomic_t *bd_cli_stop(void);
+const char *bd_cli_signal_name(int sig);
+/* The case (path with sets) as DIR/name through the folder's descriptor dfd:
+ * a fresh temporary, then renamed.  0, or -1 with err. */
+int bd_cli_write_case(int dfd, const char *name, const char *path, const char *const *sets, int nsets,
+                      const char *shown, const char *base, char *err, size_t errlen);
+/* accel's STATE from stdin (main.c): at most cap numbers into y, *cnt read
+ * (cap + 1: more than cap).  0, or 2 with the message on stderr. */
+int bd_cli_read_state(double *y, long cap, long *cnt);
+/* The run's folder: -o DIR, else out/NAME (name: the case's).  0, or 2 with the message on stderr. */
+int bd_cli_run_dir(const cli *c, const char *name, char *dir, size_t cap);
+/* boomdyn check or run on a case of several booms (beams:; cli_tree.c); the exit status */
+int cmd_tree(const cli *c);
 #endif
