@@ -11,9 +11,10 @@
 
 /* ---- the rate law: speed v(t) >= 0 and its integral F(t) from t = 0 ------ */
 
-static void table_eval(const bd_deploy_spec *d, double t, double *v, double *vd, double *F) {
+static void table_eval(const bd_deploy_spec *d, double t, int side, double *v, double *vd, double *F) {
   /* |l'| piecewise-linear in t, clamped (constant) before the first and after
-   * the last sample; F integrates it exactly from t = 0. */
+   * the last sample; F integrates it exactly from t = 0.  At a knot the slope
+   * of the side asked for (side < 0: the interval that ends there). */
   const double *T = d->tab_t, *V = d->tab_v;
   int n = d->ntab;
   double acc = 0, tp = 0, vp;
@@ -25,11 +26,12 @@ static void table_eval(const bd_deploy_spec *d, double t, double *v, double *vd,
     vp = s == n - 1 ? V[n - 1] : V[s] + (V[s + 1] - V[s]) * (0 - T[s]) / (T[s + 1] - T[s]);
   }
   double vt = V[0], vdt = 0;
-  if (t < T[0]) { vt = V[0]; vdt = 0; } /* at a knot: the right-hand slope */
-  else if (t >= T[n - 1]) { vt = V[n - 1]; vdt = 0; }
+  const int lft = side < 0;
+  if (lft ? t <= T[0] : t < T[0]) { vt = V[0]; vdt = 0; }
+  else if (lft ? t > T[n - 1] : t >= T[n - 1]) { vt = V[n - 1]; vdt = 0; }
   else {
     int lo = 0, hi = n - 1;
-    while (hi - lo > 1) { int mid = (lo + hi) / 2; if (t >= T[mid]) lo = mid; else hi = mid; }
+    while (hi - lo > 1) { int mid = (lo + hi) / 2; if (lft ? t > T[mid] : t >= T[mid]) lo = mid; else hi = mid; }
     vdt = (V[lo + 1] - V[lo]) / (T[lo + 1] - T[lo]);
     vt = V[lo] + vdt * (t - T[lo]);
   }
@@ -74,22 +76,23 @@ static void profile_piece(const bd_deploy_spec *d, int i, double t, double *dl, 
   if (ldd) *ldd = (2 * c2 + s * (6 * c3 + s * (12 * c4 + s * 20 * c5))) / (h * h);
 }
 
-/* The interval of t (binary search; a knot starts its interval), or -1 before
- * the first sample, ntab - 1 from the last one on. */
-static int profile_interval(const bd_deploy_spec *d, double t) {
+/* The interval of t (binary search; a knot starts its interval, or with
+ * side < 0 ends it: the left-hand limits there), or -1 before the first
+ * sample, ntab - 1 after the last one. */
+static int profile_interval(const bd_deploy_spec *d, double t, int side) {
   const double *T = d->tab_t;
-  int n = d->ntab;
-  if (t < T[0]) return -1;
-  if (t >= T[n - 1]) return n - 1;
+  const int n = d->ntab, lft = side < 0;
+  if (lft ? t <= T[0] : t < T[0]) return -1;
+  if (lft ? t > T[n - 1] : t >= T[n - 1]) return n - 1;
   int lo = 0, hi = n - 1;
-  while (hi - lo > 1) { int mid = (lo + hi) / 2; if (t >= T[mid]) lo = mid; else hi = mid; }
+  while (hi - lo > 1) { int mid = (lo + hi) / 2; if (lft ? t > T[mid] : t >= T[mid]) lo = mid; else hi = mid; }
   return lo;
 }
 
 /* Law profile: the increment l(t) - tab_l[0] and l', l'' (the knot values
  * outside the samples). */
-static void profile_eval(const bd_deploy_spec *d, double t, double *dl0, double *ld, double *ldd) {
-  int i = profile_interval(d, t), n = d->ntab;
+static void profile_eval(const bd_deploy_spec *d, double t, int side, double *dl0, double *ld, double *ldd) {
+  int i = profile_interval(d, t, side), n = d->ntab;
   if (i < 0 || i == n - 1) {
     int k = i < 0 ? 0 : n - 1;
     if (dl0) *dl0 = d->tab_l[k] - d->tab_l[0];
@@ -104,7 +107,7 @@ static void profile_eval(const bd_deploy_spec *d, double t, double *dl0, double 
 
 void bd_deploy_profile_eval(const bd_deploy_spec *d, double t, double *l, double *ld, double *ldd) {
   double dl0;
-  profile_eval(d, t, &dl0, ld, ldd);
+  profile_eval(d, t, +1, &dl0, ld, ldd);
   if (l) *l = d->tab_l[0] + dl0;
 }
 
@@ -130,7 +133,9 @@ int bd_deploy_profile_backtrack(const bd_deploy_spec *d, double tol, double *t_a
   return 0;
 }
 
-static void law_eval(const bd_deploy_spec *d, double t, double *v, double *vd, double *F) {
+/* v, v', F at t; at a knot of a table or profile the side's limits (side < 0:
+ * the left-hand ones, the motion up to a stop time). */
+static void law_eval(const bd_deploy_spec *d, double t, int side, double *v, double *vd, double *F) {
   double T = d->t_max, vm = d->v_max, vv = 0, dv = 0, FF = 0;
   switch (d->law) {
   case BD_DEPLOY_NONE: case BD_DEPLOY_FEEDBACK: break; /* feedback: no law of time */
@@ -160,11 +165,11 @@ static void law_eval(const bd_deploy_spec *d, double t, double *v, double *vd, d
     FF = d->speed * t;
     break;
   case BD_DEPLOY_TABLE:
-    table_eval(d, t, &vv, &dv, &FF);
+    table_eval(d, t, side, &vv, &dv, &FF);
     break;
   case BD_DEPLOY_PROFILE: { /* signed samples: v = sigma l', F = sigma (l - l(t_0)) */
     double sg = d->retract ? -1.0 : 1.0, dl0, ld, ldd;
-    profile_eval(d, t, &dl0, &ld, &ldd);
+    profile_eval(d, t, side, &dl0, &ld, &ldd);
     vv = sg * ld;
     dv = sg * ldd;
     FF = sg * dl0;
@@ -178,7 +183,7 @@ static void law_eval(const bd_deploy_spec *d, double t, double *v, double *vd, d
 
 static double law_F(const bd_deploy_spec *d, double t) {
   double F;
-  law_eval(d, t, NULL, NULL, &F);
+  law_eval(d, t, +1, NULL, NULL, &F);
   return F;
 }
 
@@ -353,8 +358,8 @@ void bd_deploy_state(const bd_model *m, double t, int side, double *l, double *l
     return;
   }
   double v, vd, F, F0;
-  law_eval(d, t, &v, &vd, &F);
-  law_eval(d, m->t_start, NULL, NULL, &F0);
+  law_eval(d, t, side, &v, &vd, &F);
+  law_eval(d, m->t_start, +1, NULL, NULL, &F0);
   if (l) *l = t >= m->t_stop ? m->l_stop : d->start_length + m->sigma * (F - F0);
   if (ld) *ld = m->sigma * v;
   if (ldd) *ldd = m->sigma * vd;
