@@ -332,8 +332,9 @@ int bd_deploy_setup(bd_model *m, char *err, size_t errlen) {
 /* l(t), l'(t), l''(t).  side > 0: right-hand limits (the values an interval
  * starting at t sees), side < 0: left-hand limits.  They differ only where the
  * law jumps: at t_start (before it nothing moves; at it the law's rates, so a
- * law that moves at once has l' != 0 there) and at t_stop (a law
- * stopped with a nonzero speed). */
+ * law that moves at once has l' != 0 there), at t_stop (a law stopped with a
+ * nonzero speed or acceleration) and at a table's or profile's knots (l'' of
+ * the interval that ends there, or starts there). */
 void bd_deploy_state(const bd_model *m, double t, int side, double *l, double *ld, double *ldd) {
   if (!m->deploying) {
     if (l) *l = m->nlinks * m->L + m->anchor_d;
