@@ -10,6 +10,7 @@
  * state as two extra components (energy balance; CVODE has no quadratures,
  * and these have no error control of their own: they follow the state's steps). */
 #include "sim.h"
+#include "vtk.h"
 
 /* Why a step or an observation failed at t: the controller's reason, or what
  * (a singular mass matrix) the caller names. */
@@ -99,11 +100,7 @@ static int run_alloc(sim *s, bd_run_result *res) {
   s->worst_q = m->dpj && !(m->EI > 0) ? PK_AXIAL : PK_MOMENT; /* a tether does not bend */
   for (int i = 0; i < PK_COUNT; i++) s->pk[i].best = -1;
   if (o->prior) bd_sim_continue_from(s, o->prior, res);
-  /* ParaView frames: every vtk_interval s, or by default at every k-th output
-   * row so that a run writes at most about 200 of them */
-  s->dtvtk = m->run.vtk_interval > 0 ? m->run.vtk_interval : 0;
-  if (m->run.vtk_interval < 0 && m->t_end > t_first)
-    s->dtvtk = m->run.output_interval * ceil((m->t_end - t_first) / (200 * m->run.output_interval) - 1e-9);
+  s->dtvtk = bd_vtk_period(m, t_first); /* ParaView frames (vtk.c) */
   s->tvtk = t_first;
   if (o->prior) { /* the first of each after t_run */
     while (s->isnap < s->nsnap && s->tsnap0 + s->isnap * s->dtsnap <= m->t_run + 1e-9 * s->dtsnap) s->isnap++;

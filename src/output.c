@@ -15,7 +15,6 @@
  * Every write is checked: the first that fails (a full disk) is kept in
  * werr/wfile for the driver, which stops the run; the file keeps its
  * complete rows (it is cut after its last newline at the end). */
-#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -32,7 +31,6 @@
 
 static const char *const fname[BD_NOUT] = {"history.csv", "events.csv",  "summary.json",
                                            "shapes.csv",  "beam.pvd",    "frequencies.csv"};
-static const char pvd_end[] = "  </Collection>\n</VTKFile>\n";
 
 static int mkdir_p(const char *dir) {
   char buf[1024];
@@ -200,37 +198,13 @@ int bd_output_open(bd_output *o, const bd_model *m, const char *dir, int dfd, do
     bd_output_header(o->frq, m, BD_OUT_FRQ);
   }
   if (m->dpj && m->run.vtk_interval != 0) { /* ParaView: DIR/beam.pvd and DIR/vtk/ */
-    snprintf(o->vdir, sizeof o->vdir, "%s/vtk", o->dir);
-    if (mkdirat(o->dfd, "vtk", 0777) && errno != EEXIST) {
-      snprintf(err, errlen, "%s: cannot create directory: %s", o->vdir, strerror(errno));
-      return -1;
-    }
-    o->vfd = openat(o->dfd, "vtk", O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-    if (o->vfd < 0) {
-      snprintf(err, errlen, "%s: %s", o->vdir,
-               errno == ELOOP || errno == ENOTDIR ? "not a folder (a symbolic link?): boomdyn does not follow links "
-                                                    "in its run folder (remove it)" : strerror(errno));
-      return -1;
-    }
+    if ((o->vfd = bd_vtk_dir(o->dfd, o->dir, o->vdir, sizeof o->vdir, err, errlen)) < 0) return -1;
     if (!(o->pvd = open_tmp(o, BD_OUT_PVD, err, errlen))) return -1;
     o->vtkbuf = malloc(bd_vtk_scratch(m->nmax) * sizeof(double));
     if (!o->vtkbuf) { snprintf(err, errlen, "out of memory"); return -1; }
-    fprintf(o->pvd, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
+    bd_vtk_pvd_head(o->pvd);
     if (!isnan(cont_t) && copy_prior(o, BD_OUT_PVD, cont_t, err, errlen)) return -1;
-    /* an earlier run's frames are not this run's (a continued run's: those after cont_t) */
-    int cfd = dup(o->vfd);
-    DIR *dd = cfd < 0 ? NULL : fdopendir(cfd);
-    if (dd) {
-      struct dirent *de;
-      while ((de = readdir(dd))) {
-        int tmpf = !strncmp(de->d_name, ".beam_", 6);
-        if (!tmpf && strncmp(de->d_name, "beam_", 5)) continue;
-        if (tmpf || atoi(de->d_name + 5) >= o->nvtk) unlinkat(o->vfd, de->d_name, 0);
-      }
-      closedir(dd);
-    } else if (cfd >= 0) {
-      close(cfd);
-    }
+    bd_vtk_clear(o->vfd, o->nvtk); /* an earlier run's frames are not this run's (a continued run's: those after cont_t) */
   }
   bd_output_header(o->hist, m, BD_OUT_HIST); /* the columns and their units: units.c */
   bd_output_header(o->ev, m, BD_OUT_EV);
@@ -324,8 +298,7 @@ int bd_output_frequencies(bd_output *o, const bd_model *m, const bd_instant *in,
 int bd_output_vtk(bd_output *o, const bd_model *m, const bd_instant *in, const double *y, char *err, size_t errlen) {
   if (!o->pvd) return 0;
   if (bd_vtk_write(o->vfd, o->vdir, o->nvtk, m, in, y, o->vtkbuf, err, errlen)) return -1;
-  fprintf(o->pvd, "    <DataSet timestep=\"%.12g\" group=\"\" part=\"0\" file=\"vtk/beam_%05d.vtp\"/>\n", in->t,
-          o->nvtk);
+  bd_vtk_pvd_entry(o->pvd, in->t, o->nvtk);
   note(o, BD_OUT_PVD, o->pvd);
   o->nvtk++;
   return 0;
@@ -571,7 +544,7 @@ int bd_output_checkpoint(bd_output *o, const bd_model *m, const bd_run_result *r
     FILE **fp = stream(o, i);
     if (!fp || !*fp) continue;
     if (fflush(*fp)) { note(o, i, *fp); break; }
-    int e = copy_complete(o, i, i == BD_OUT_PVD ? pvd_end : i == BD_OUT_SHP && !o->wrote_worst ? o->oldworst : NULL);
+    int e = copy_complete(o, i, i == BD_OUT_PVD ? bd_vtk_pvd_end : i == BD_OUT_SHP && !o->wrote_worst ? o->oldworst : NULL);
     if (e) { o->werr = e, o->wfile = i; break; }
   }
   if (!o->werr) {
@@ -598,7 +571,7 @@ int bd_output_close_data(bd_output *o) {
   o->data_closed = 1;
   /* a write that fails while they are flushed is a failed run, and
    * summary.json must say so */
-  if (o->pvd) fputs(pvd_end, o->pvd);
+  if (o->pvd) fputs(bd_vtk_pvd_end, o->pvd);
   if (o->shp && o->oldworst && !o->wrote_worst) fputs(o->oldworst, o->shp); /* the earlier segment's was worse */
   for (int i = 0; i < BD_NOUT; i++) finish_file(o, i);
   /* into place: the data files (complete rows) even after a failed write;
