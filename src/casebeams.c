@@ -35,7 +35,6 @@ static const struct {
     {"reference", "references name the single beam's quantities"},
     {"run.t_start", "a tree's run is not restarted: it starts with its deployments"},
     {"run.probes", "a tree's run writes history.csv, events.csv and summary.json"},
-    {"run.vtk_interval", "a tree's run writes history.csv, events.csv and summary.json"},
     {"run.frequencies", "a tree's run writes history.csv, events.csv and summary.json"},
     {"run.snapshots", "a tree's run writes history.csv, events.csv and summary.json"},
     {"run.checkpoint_interval", "a tree's run writes no checkpoints"},

@@ -1,8 +1,9 @@
 /* A tree run's observations and files (treerun.h; docs/theory.md 13.9):
  * every boom's bd_observe at its full base motion, B's attitude, rates and
  * the system's momenta, the energy balance of the booms (8.4, summed), and
- * history.csv, events.csv, summary.json, each written under a temporary
- * name in the run folder and renamed when complete. */
+ * history.csv, events.csv, summary.json and beam.pvd (its frames:
+ * treevtk.c), each written under a temporary name in the run folder and
+ * renamed when complete. */
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -16,6 +17,7 @@
 #include "linalg.h"
 #include "output.h"
 #include "treerun.h"
+#include "vtk.h"
 
 int bd_trun_observe(trun *R, double t, const double *y, int side, bd_instant *in, bd_obs *ob) {
   bd_trun_instants(R, t, side, in);
@@ -231,6 +233,7 @@ int bd_trun_row(trun *R, double t, const double *y, double W, double D) {
     fputc('\n', f);
     if (ferror(f)) R->werr = errno ? errno : EIO;
   }
+  bd_trun_vtk_row(R, t, y, in);
   if (R->o->on_row) R->o->on_row(R->o->ctx, t, ob, R->nb ? y + 2 * R->Nt : NULL);
   R->rows++;
   R->t_row = t;
@@ -239,8 +242,8 @@ int bd_trun_row(trun *R, double t, const double *y, double W, double D) {
 
 /* ---- files ---- */
 
-static const char *const tname[3] = {".history.csv.tmp", ".events.csv.tmp", ".summary.json.tmp"};
-static const char *const fname[3] = {"history.csv", "events.csv", "summary.json"};
+static const char *const tname[4] = {".history.csv.tmp", ".events.csv.tmp", ".summary.json.tmp", ".beam.pvd.tmp"};
+static const char *const fname[4] = {"history.csv", "events.csv", "summary.json", "beam.pvd"};
 
 static FILE *open_tmp(trun *R, int i, char *err, size_t errlen) {
   int fd = bd_create_at(R->dfd, tname[i]);
@@ -268,6 +271,10 @@ int bd_trun_files_open(trun *R, char *err, size_t errlen) {
     if (R->dfd < 0) { snprintf(err, errlen, "%s: cannot open: %s", o->outdir, strerror(errno)); return -1; }
   }
   if (!(R->hist = open_tmp(R, 0, err, errlen)) || !(R->ev = open_tmp(R, 1, err, errlen))) return -1;
+  if (R->m0->run.vtk_interval != 0) { /* ParaView: DIR/beam.pvd and DIR/vtk/ (treevtk.c) */
+    if (bd_trun_vtk_open(R, err, errlen) || !(R->pvd = open_tmp(R, 3, err, errlen))) return -1;
+    bd_vtk_pvd_head(R->pvd);
+  }
   FILE *f = R->hist;
   fprintf(f, "t");
   if (R->T->planar) fprintf(f, ",base_angle,base_rate,base_x,base_y,base_vx,base_vy");
@@ -342,9 +349,11 @@ static void summary(FILE *f, const trun *R, const bd_tree_run_result *r) {
   fprintf(f, "]\n}\n");
 }
 
-/* close stream i and rename its temporary into place: 0, or an errno */
+/* close stream i and rename its temporary into place: 0, or an errno; a
+ * summary or a collection that could not be written whole is removed */
 static int finish(trun *R, int i, FILE **fp) {
   int e = 0;
+  if (*fp && i == 3) fputs(bd_vtk_pvd_end, *fp);
   if (*fp) {
     if (fflush(*fp) || ferror(*fp)) e = errno ? errno : EIO;
     if (fclose(*fp) && !e) e = errno ? errno : EIO;
@@ -352,34 +361,37 @@ static int finish(trun *R, int i, FILE **fp) {
   }
   if (R->used[i]) {
     if (e && i < 2) bd_keep_complete_rows(R->dfd, tname[i]); /* only complete rows under the final name */
-    if (!(e && i == 2) && renameat(R->dfd, tname[i], R->dfd, fname[i]) && !e) e = errno;
-    if (e && i == 2) unlinkat(R->dfd, tname[i], 0); /* no truncated summary */
+    if (!(e && i >= 2) && renameat(R->dfd, tname[i], R->dfd, fname[i]) && !e) e = errno;
+    if (e && i >= 2) unlinkat(R->dfd, tname[i], 0); /* no truncated summary or collection */
     R->used[i] = 0;
   }
   return e;
 }
 
 void bd_trun_files_abort(trun *R) {
-  FILE **fp[2] = {&R->hist, &R->ev};
-  for (int i = 0; i < 2; i++)
-    if (*fp[i]) fclose(*fp[i]), *fp[i] = NULL;
+  FILE **fp[3] = {&R->hist, &R->ev, &R->pvd};
   for (int i = 0; i < 3; i++)
+    if (*fp[i]) fclose(*fp[i]), *fp[i] = NULL;
+  for (int i = 0; i < 4; i++)
     if (R->used[i] && R->dfd >= 0) unlinkat(R->dfd, tname[i], 0), R->used[i] = 0;
+  bd_trun_vtk_free(R);
   if (R->own_dfd && R->dfd >= 0) close(R->dfd);
   R->dfd = -1;
 }
 
 int bd_trun_files_close(trun *R, bd_tree_run_result *res, char *err, size_t errlen) {
   int e = R->werr, bad = -1;
-  int e0 = finish(R, 0, &R->hist), e1 = finish(R, 1, &R->ev);
-  if (!e) e = e0 ? e0 : e1;
-  if (e) bad = e0 ? 0 : 1;
+  int e0 = finish(R, 0, &R->hist), e1 = finish(R, 1, &R->ev), e3 = finish(R, 3, &R->pvd);
+  bd_trun_vtk_free(R);
+  if (!e) e = e0 ? e0 : e1 ? e1 : e3;
+  if (e) bad = e0 ? 0 : e1 ? 1 : e3 ? 3 : 1;
   if (e && res->status != 1) res->status = 1;
-  char keep[sizeof res->reason];
+  char keep[sizeof res->reason], what[sizeof R->vtkerr + 64]; /* the file that failed: a frame names itself */
+  if (e && R->vtkerr[0] && !e0 && !e1) snprintf(what, sizeof what, "%s", R->vtkerr);
+  else if (e) snprintf(what, sizeof what, "%s/%s: cannot write: %s", R->dir, fname[bad], strerror(e));
   if (e) {
     snprintf(keep, sizeof keep, "%s", res->reason);
-    snprintf(res->reason, sizeof res->reason, "%.150s; %.150s/%s: cannot write: %.40s", keep, R->dir, fname[bad < 0 ? 0 : bad],
-             strerror(e));
+    snprintf(res->reason, sizeof res->reason, "%.150s; %.190s", keep, what);
   }
   char ierr[300];
   FILE *s = open_tmp(R, 2, ierr, sizeof ierr);
@@ -392,7 +404,8 @@ int bd_trun_files_close(trun *R, bd_tree_run_result *res, char *err, size_t errl
   if (R->own_dfd && R->dfd >= 0) close(R->dfd);
   R->dfd = -1;
   if (e || es) {
-    snprintf(err, errlen, "%s/%s: cannot write: %s", R->dir, e ? fname[bad < 0 ? 0 : bad] : fname[2], strerror(e ? e : es));
+    if (e) snprintf(err, errlen, "%s", what);
+    else snprintf(err, errlen, "%s/%s: cannot write: %s", R->dir, fname[2], strerror(es));
     return -1;
   }
   return 0;

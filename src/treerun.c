@@ -690,7 +690,7 @@ int bd_tree_run(const bd_tree *T, const bd_tree_run_opts *o, bd_tree_run_result 
   R->T = T;
   R->o = o;
   R->K = T->K;
-  R->dfd = -1;
+  R->dfd = R->vfd = -1;
   R->nb = bd_tree_nbase(T);
   if (T->K < 1 || T->K > BD_TREE_MAX || !T->boom[0]) {
     snprintf(res->reason, sizeof res->reason, "tree: %d booms, expected 1..%d", T->K, BD_TREE_MAX);

@@ -4,7 +4,8 @@
  *              linear solver), the right-hand side and root functions, the
  *              loop, the link events of each boom and a free B's momenta
  *   treeout.c  the observation of every boom, history.csv, events.csv,
- *              summary.json (temporaries renamed when complete)
+ *              summary.json, beam.pvd (temporaries renamed when complete)
+ *   treevtk.c  the ParaView frames vtk/beam_NNNNN.vtp
  * One trun per bd_tree_run call, on its stack. */
 #ifndef BD_TREERUN_H
 #define BD_TREERUN_H
@@ -58,9 +59,15 @@ typedef struct trun {
   double max_moment[BD_TREE_MAX], max_axial[BD_TREE_MAX], remap_pos[BD_TREE_MAX];
   /* files */
   int dfd, own_dfd, werr;
-  FILE *hist, *ev;
-  int used[3];
+  FILE *hist, *ev, *pvd;
+  int used[4];                           /* history, events, summary, beam.pvd */
   char dir[BD_OUTDIR_MAX + 1];
+  /* ParaView frames (treevtk.c): DIR/vtk, frames written, the next one's time */
+  int vfd, nvtk;
+  long kvtk;
+  double tvtk, dtvtk, box[24], *vtkbuf; /* B's box's corners in B; scratch (the points from vtkbuf + vtkoff) */
+  size_t vtkoff;
+  char vdir[BD_OUTDIR_MAX + 8], vtkerr[BD_OUTDIR_MAX + 100];
   long rows;
   double t_row;
 } trun;
@@ -82,4 +89,9 @@ void bd_trun_event_row(trun *R, double t, int k, const char *kind, int nb, int n
 void bd_trun_files_abort(trun *R); /* a run that could not start: no files left */
 int bd_trun_files_close(trun *R, bd_tree_run_result *res, char *err, size_t errlen);
 void bd_trun_warn(bd_tree_run_result *res, const char *fmt, double a, double b);
+/* treevtk.c: DIR/vtk and B's box (0, or -1 with err); the frame of a row, when due (a failure in R->werr,
+ * R->vtkerr); the folder closed and the scratch freed */
+int bd_trun_vtk_open(trun *R, char *err, size_t errlen);
+void bd_trun_vtk_row(trun *R, double t, const double *y, const bd_instant *in);
+void bd_trun_vtk_free(trun *R);
 #endif
