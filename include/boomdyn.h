@@ -703,7 +703,10 @@ int bd_dense64_tree_accel(const bd_tree *T, struct bd_dense64 *const *dw, bd_ins
  * motion, identical in each; B's prescribed motion is boom 1's at O.
  * Files in o->outdir (NULL: none), each written under a temporary name and
  * renamed when complete: history.csv (B's columns, then each boom's with
- * the prefix "<name>_"), events.csv (with the boom's name), summary.json. */
+ * the prefix "<name>_"), events.csv (with the boom's name), summary.json,
+ * and at run.vtk_interval (boom 1's) ParaView frames, beam.pvd and
+ * vtk/beam_NNNNN.vtp: every boom and B's box, in N for a free B, in B for
+ * a prescribed one. */
 typedef struct bd_tree_run_opts {
   const char *outdir;                  /* NULL: no files */
   const struct bd_outdir *claim;       /* outdir as claimed (bd_outdir_claim), or NULL */

@@ -59,8 +59,9 @@ static const help_entry helps[] = {
      "Writes history.csv, events.csv, summary.json, shapes.csv, beam.pvd + vtk/, restart.yaml,\n"
      "case.yaml (and frequencies.csv with run.frequencies). Continue a run in place with\n"
      "  boomdyn continue DIR [--t-end T]   (or into a new folder: boomdyn run DIR/restart.yaml -o DIR2)\n"
-     "A case with beams: (several booms on one base) writes history.csv, events.csv, summary.json and\n"
-     "case.yaml (no restart.yaml: it is not continued); --set beams.NAME.KEY=V reaches one boom.\n"
+     "A case with beams: (several booms on one base) writes history.csv, events.csv, summary.json,\n"
+     "beam.pvd + vtk/ and case.yaml (no restart.yaml: it is not continued); --set beams.NAME.KEY=V\n"
+     "reaches one boom.\n"
      "Exit: 0 completed, 1 failed (solver, remap, a write), 2 bad input or a held folder,\n"
      "128 + signal when interrupted (SIGINT, SIGTERM, SIGHUP, SIGUSR1, SIGUSR2, SIGXCPU, SIGALRM).\n"},
     {"check",
