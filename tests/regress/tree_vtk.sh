@@ -15,7 +15,8 @@
 #    in the spatial case: the box's axes are its principal axes);
 # on the planar wire-boom case (free B, 4 booms deploying), a spatial tree on
 # a tumbling free B, and a spatial tree on a spinning prescribed B.  A rerun
-# into the folder without frames (run.vtk_interval: 0) leaves none.  If
+# into the folder without frames (run.vtk_interval: 0) leaves none; a frame
+# that cannot be written ends the run with exit 1 and names it.  If
 # Debian's python3-vtk9 is installed, VTK's reader must read every frame: K
 # polylines and B's 6 faces.
 set -eu
@@ -134,6 +135,29 @@ print(f"VTK {vtk.vtkVersion.GetVTKVersion()} read every frame: K polylines and B
 PY
 else
   echo "python3-vtk9 not installed: VTK's own reader not tried"
+fi
+# a frame that cannot be written (a file size limit below a frame's size):
+# exit 1 naming the frame, beam.pvd whole with the frames written, no temporaries
+if sh -c 'ulimit -f 8' 2> /dev/null; then
+  cat > "$d/big.yaml" <<'YAML'
+base: {rotation: {type: constant, omega: [0, 0, 0.3]}}
+beams:
+  - {name: up, model: spatial, direction: [0.6, 0, 0.8], segment_length: 0.5, rho: 0.1, EI: 50, links: 40}
+  - {name: side, model: spatial, direction: [-1, 0, 0], segment_length: 0.5, rho: 0.1, EI: 50, links: 40}
+run: {t_end: 0.5, output_interval: 0.1, vtk_interval: 0.1, rtol: 1e-6, atol: 1e-8}
+YAML
+  set +e; sh -c "trap '' XFSZ; ulimit -f 8; exec '$BD' run '$d/big.yaml' -o '$d/full' --quiet" 2> "$d/err"; rc=$?; set -e
+  [ $rc -eq 1 ] && grep -q 'run failed: t = .*full/vtk/beam_0000[01]\.vtp: cannot write: File too large' "$d/err" ||
+    fail "a frame over the file size limit: exit $rc, expected 1 naming the frame: $(cat "$d/err")"
+  python3 - "$d/full" <<'PY'
+import os, sys, xml.etree.ElementTree as ET
+d = sys.argv[1]
+files = [s.get("file") for s in ET.parse(os.path.join(d, "beam.pvd")).getroot().iter("DataSet")]
+for f in files: ET.parse(os.path.join(d, f))
+assert sorted(os.listdir(os.path.join(d, "vtk"))) == sorted(os.path.basename(f) for f in files), "frames not listed"
+PY
+  ls -a "$d/full" "$d/full/vtk" | grep -q '\.tmp' && fail "a failed frame left temporary files"
+  echo "a frame over the file size limit -> exit 1: $(grep 'run failed' "$d/err")"
 fi
 # a rerun into the folder without frames: the earlier run's are gone
 "$BD" run "$d/pre.yaml" -o "$d/pre" --quiet --set run.vtk_interval=0
