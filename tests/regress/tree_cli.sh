@@ -11,7 +11,7 @@
 #    reason, its files complete up to then;
 #  - a spatial tree on a tumbling free base (a boom along b1, one along
 #    (0, 0.6, 0.8) rolled by its normal): each tip starts at its exit plus
-#    one segment along its direction, and H is kept to 1e-8 at rtol 1e-10;
+#    one segment along its direction, and H and p are kept to 1e-9 at rtol 1e-10;
 #  - a stop signal ends the run at its next step: exit 128 + the signal,
 #    complete files.
 set -eu
@@ -84,8 +84,13 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
                    $(h["b_tip_x"]) == 0 && $(h["b_tip_y"]) == 0.3 && $(h["b_tip_z"]) == 0.55) }' "$tmp/sp/history.csv" ||
   fail "the spatial booms do not start at exit + L direction"
 hd=$(sed -n 's/.*"H_drift": \([^,]*\),.*/\1/p' "$tmp/sp/summary.json")
-awk -v h="$hd" 'BEGIN { exit !(h != "" && h < 1e-8) }' || fail "spatial tree: H drift $hd"
-echo "spatial tree: H drift $hd"
+pd=$(sed -n 's/.*"p_drift": \([^,]*\),.*/\1/p' "$tmp/sp/summary.json")
+# 1e-9 at rtol 1e-10 (through 5 link events and the profiles' ends at t = 8 s, where the
+# cubic's l'' jumps: the last step into that corner must see its left-hand limit, or p
+# jumps there by about 10 rtol: 3.1e-8 before that was fixed)
+awk -v h="$hd" -v p="$pd" 'BEGIN { exit !(h != "" && p != "" && h < 1e-9 && p < 1e-9) }' ||
+  fail "spatial tree: H drift $hd, p drift $pd (over 1e-9)"
+echo "spatial tree: H drift $hd, p drift $pd"
 
 # a stop signal
 "$BD" run "$c" -o "$tmp/s" --quiet --set run.t_end=60000 2> "$tmp/serr" &
