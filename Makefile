@@ -34,14 +34,21 @@ PREFIX  ?= /usr/local
 DESTDIR ?=
 
 .PHONY: all deps demo check unit regress bench fuzz clean install uninstall
-PLUGINS = $(BUILD)/examples/libretrieval.so $(BUILD)/tests/libbad_controller.so
+PLUGINS = $(BUILD)/examples/libretrieval.so $(BUILD)/examples/libspinhold.so $(BUILD)/tests/libbad_controller.so \
+          $(BUILD)/tests/libprobe_controller.so
 all: $(BUILD)/boomdyn $(BUILD)/libboomdyn.a $(PLUGINS)
 
 # user controllers (control.plugin): a sample, and failing ones for the tests
 $(BUILD)/examples/libretrieval.so: examples/retrieval_controller.c include/boomdyn.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -fPIC -shared $< -lm -o $@
+$(BUILD)/examples/libspinhold.so: examples/spinhold_controller.c include/boomdyn.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -fPIC -shared $< -lm -o $@
 $(BUILD)/tests/libbad_controller.so: tests/plugins/bad_controller.c include/boomdyn.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -fPIC -shared $< -lm -o $@
+$(BUILD)/tests/libprobe_controller.so: tests/plugins/probe_controller.c include/boomdyn.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(WARN) $(CFLAGS) -fPIC -shared $< -lm -o $@
 

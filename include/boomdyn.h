@@ -169,12 +169,25 @@ typedef struct bd_control_view {
   double root_moment[3]; /* moment B applies at the root hinge, B basis, N m (l'' = 0, no thrust) */
   int nparam;
   const double *param;   /* control.plugin.params */
+  /* A free base (base.dynamics: free, docs/theory.md 13.10); all zero on a
+   * prescribed one.  axial0 and root_moment are then those of B's motion
+   * with base.torque and base.force alone (no command), axial_per_ldd 0. */
+  int free_base;         /* 1 planar, 2 spatial, 0 prescribed base */
+  double base_att[4];    /* planar: (angle about b3 from the start, 0, 0, 0), rad; spatial: the unit
+                          * quaternion (scalar first) of B's rotation from base.attitude (history's columns) */
+  double base_C[9];      /* C_NB (maps B to N components), row-major */
+  double base_pos[3];    /* O from N's origin, N basis, m */
+  double base_vel[3];    /* O's velocity, N basis, m/s (w above is w_B, B basis) */
 } bd_control_view;
 
 typedef struct bd_control_cmd {
   double ldd;            /* l'', m/s^2 (used with deployment.law feedback) */
-  double tip_force[3];   /* thrust at the tip, B basis, N */
+  double tip_force[3];   /* thrust at the tip, B basis, N (0 on a free base: not supported there yet) */
   char message[128];     /* why, when the function returns nonzero */
+  /* A free base: loads on B added to base.torque and base.force (B basis;
+   * the force acts at B's mass centre base.com, as base.force) */
+  double base_torque[3]; /* N m */
+  double base_force[3];  /* N */
 } bd_control_cmd;
 
 /* The function a plugin exports (control.plugin.symbol): 0, or nonzero with
@@ -186,7 +199,7 @@ typedef int (*bd_controller_fn)(const bd_control_view *v, bd_control_cmd *cmd);
  * against by putting BD_PLUGIN_ABI_EXPORT; in one of its files (it defines
  * the symbol boomdyn_plugin_abi).  A library without it, or of another
  * version, is refused at load (the run ends with exit 1 and the reason). */
-#define BD_PLUGIN_ABI 1
+#define BD_PLUGIN_ABI 2 /* 2: the free base's state in the view, its loads in the command */
 #define BD_PLUGIN_ABI_EXPORT const int boomdyn_plugin_abi = BD_PLUGIN_ABI
 
 typedef enum {
@@ -404,6 +417,8 @@ typedef struct bd_instant {
   double kroot_dot, knext_dot; /* their rates, d/dt through d' (the energy balance) */
   int thrust;            /* tip_force/tip_torque act (a thruster or plugin, docs/theory.md 12.3-12.4) */
   double tip_force[3], tip_torque[3]; /* on body 1 at its mass centre, body-1 basis */
+  double fb_torque[3], fb_force[3];   /* a free B's commanded loads (control plugin), B basis, added to
+                                       * base.torque, base.force (the force at base.com) */
 } bd_instant;
 
 /* Base motion at t (Eq. 19 generalised). */
@@ -468,6 +483,9 @@ typedef struct bd_control_out {
   double thrust[3];      /* the tip thrust, B basis, N */
   double power;          /* its power on the beam, W */
   double tension_cmd;    /* the tension law's commanded tension, N (0 otherwise) */
+  double base_torque[3], base_force[3]; /* a free base: the command's loads on B, B basis */
+  double base_power;     /* the power on B of all its applied loads (the command's, base.torque's and
+                          * base.force's), W: T . w_B + F . v of base.com */
 } bd_control_out;
 
 struct bd_work;
@@ -486,6 +504,15 @@ int bd_control_instant(const bd_model *m, bd_control *c, struct bd_work *ws, dou
 int bd_control_wrench(const bd_model *m, bd_control *c, struct bd_work *ws, double t, int n, int side,
                       const double *q, const double *u, const double lx[2], bd_instant *in, bd_control_out *out,
                       char *err, size_t errlen);
+/* A free base (docs/theory.md 13.10): in filled for the state (the
+ * deployment, then bd_freebase_instant of xb); the plugin's command of B's
+ * loads into in (fb_torque, fb_force), then bd_freebase_accel with them
+ * (udot, xbdot may be NULL: ws still holds the root wrench of the whole
+ * motion).  A call with udot is kept as the last pass.  0; -1; -2 as
+ * bd_control_instant. */
+int bd_control_free_accel(const bd_model *m, bd_control *c, struct bd_work *ws, bd_instant *in, const double *q,
+                          const double *u, const double *xb, double *udot, double *xbdot, bd_control_out *out,
+                          char *err, size_t errlen);
 /* The last bd_control_instant call that gave udot (a right-hand side): its
  * time, chain, state (q, u, then l, l' of a feedback deployment), instant and
  * output, and its final pass's root wrench and hinge cosines and sines (what
@@ -848,6 +875,9 @@ typedef struct bd_obs {
   double com[3];                     /* the system's mass centre in N, m */
   double base_energy;                /* kinetic energy of B (with its stowed material) and OA, J */
   double p_scale, h_scale;           /* |p| and |H| of B alone (the conservation tests' scale) */
+  /* a controller on a free base (docs/theory.md 13.10) */
+  double cmd_torque[3], cmd_force[3]; /* its loads on B, B basis, N m, N */
+  double base_work;                  /* the work of B's applied loads (base.torque, base.force and the command), J */
 } bd_obs;
 
 /* The wrench the base applies at the exit O on the beam outside it, from the

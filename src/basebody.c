@@ -38,7 +38,10 @@ int bd_freebase_compile(bd_model *m, const bd_spec *s, char *err, size_t errlen)
   if (s->rot.kind != BD_ROT_NONE || s->trans.kind != BD_TRANS_NONE)
     why = "base.rotation: a free base moves as the beam and its loads make it (give base.initial.omega)";
   else if (m->gravity_on) why = "gravity: not with a free base (a uniform field does not deform a free system)";
-  else if (m->controlled) why = "control: not with a free base yet";
+  else if (m->feedback)
+    why = "deployment.law feedback: not with a free base yet (a controller on a free base commands B's loads, "
+          "the deployment stays prescribed)";
+  else if (s->control.thruster) why = "control.thruster: not with a free base yet (a controller commands B's loads)";
   else if (m->deploying && !m->smooth)
     why = "beam.root_segment: a free base needs the smooth root (paper: mass appears at A at each event)";
   else if (m->deploying && !m->distributed)

@@ -147,6 +147,70 @@ static int pass(const bd_model *m, bd_work *ws, const bd_instant *in, const doub
   return 0;
 }
 
+/* The plugin's call (docs/theory.md 12.4): the view's common part (the
+ * caller filled root_moment and a free base's state), the function, the
+ * checks of what it returned.  0, or -2 with err. */
+static int call_plugin(const bd_model *m, bd_control *c, const bd_instant *in, const double *q, const double *u,
+                       const double tip[3], const double vtip[3], double a0, double a1, bd_control_view *v,
+                       bd_control_cmd *cmd, char *err, size_t errlen) {
+  const bd_control_spec *k = &m->ctl;
+  const int n = in->n, N = in->N;
+  v->t = in->t;
+  v->l = n * m->L + in->d;
+  v->ld = in->dd;
+  v->n = n;
+  v->N = N;
+  memcpy(c->qv, q, (size_t)N * sizeof *q); /* copies: the view is read-only in fact, not only in type */
+  memcpy(c->uv, u, (size_t)N * sizeof *u);
+  v->q = c->qv;
+  v->u = c->uv;
+  v->L = m->L;
+  v3_copy(v->tip, tip);
+  v3_copy(v->tip_vel, vtip);
+  v3_copy(v->w, in->w);
+  v->axial0 = a0;
+  v->axial_per_ldd = a1 - a0;
+  v->nparam = k->nparam;
+  memcpy(c->pv, k->param, sizeof c->pv);
+  v->param = c->pv;
+  int rc = c->fn(v, cmd);
+  cmd->message[sizeof cmd->message - 1] = 0;
+  if (rc) {
+    snprintf(err, errlen, "controller %s returned %d: %s", k->plugin_symbol, rc,
+             cmd->message[0] ? cmd->message : "(no message)");
+    return -2;
+  }
+  if (!isfinite(cmd->ldd) || !isfinite(cmd->tip_force[0]) || !isfinite(cmd->tip_force[1]) ||
+      !isfinite(cmd->tip_force[2])) {
+    snprintf(err, errlen, "controller %s returned a value that is not finite (l'' %g, tip force [%g, %g, %g])",
+             k->plugin_symbol, cmd->ldd, cmd->tip_force[0], cmd->tip_force[1], cmd->tip_force[2]);
+    return -2;
+  }
+  if (fabs(cmd->ldd) > 1e4 || v3_norm(cmd->tip_force) > 1e9) {
+    snprintf(err, errlen, "controller %s returned a value out of range (|l''| %g over 1e4 m/s^2 or |tip force| %g "
+             "over 1e9 N)", k->plugin_symbol, fabs(cmd->ldd), v3_norm(cmd->tip_force));
+    return -2;
+  }
+  if (!v->free_base) return 0;
+  const double *T = cmd->base_torque, *F = cmd->base_force;
+  if (!isfinite(T[0] + T[1] + T[2] + F[0] + F[1] + F[2])) {
+    snprintf(err, errlen, "controller %s returned a load on B that is not finite (torque [%g, %g, %g], force "
+             "[%g, %g, %g])", k->plugin_symbol, T[0], T[1], T[2], F[0], F[1], F[2]);
+    return -2;
+  }
+  if (v3_norm(T) > 1e9 || v3_norm(F) > 1e9) {
+    snprintf(err, errlen, "controller %s returned a load on B out of range (|torque| %g over 1e9 N m or |force| %g "
+             "over 1e9 N)", k->plugin_symbol, v3_norm(T), v3_norm(F));
+    return -2;
+  }
+  if (v3_norm(cmd->tip_force) > 0) {
+    snprintf(err, errlen, "controller %s returned a tip force on a free base (not supported there yet: command "
+             "B's loads, base_torque and base_force)", k->plugin_symbol);
+    return -2;
+  }
+  return 0;
+}
+
 /* bd_control_instant; wrench: ws holds the final root wrench even without udot */
 static int control_instant(const bd_model *m, bd_control *c, bd_work *ws, double t, int n, int side,
                            const double *q, const double *u, const double lx[2], bd_instant *in, double *udot,
@@ -183,42 +247,8 @@ static int control_instant(const bd_model *m, bd_control *c, bd_work *ws, double
     } else {
       a1 = a0; /* prescribed: l'' is not the controller's */
     }
-    v.t = t;
-    v.l = n * m->L + in->d;
-    v.ld = in->dd;
-    v.n = n;
-    v.N = N;
-    memcpy(c->qv, q, (size_t)N * sizeof *q); /* copies: the view is read-only in fact, not only in type */
-    memcpy(c->uv, u, (size_t)N * sizeof *u);
-    v.q = c->qv;
-    v.u = c->uv;
-    v.L = m->L;
-    v3_copy(v.tip, tip);
-    v3_copy(v.tip_vel, vtip);
-    v3_copy(v.w, in->w);
-    v.axial0 = a0;
-    v.axial_per_ldd = a1 - a0;
-    v.nparam = k->nparam;
-    memcpy(c->pv, k->param, sizeof c->pv);
-    v.param = c->pv;
-    int rc = c->fn(&v, &cmd);
-    cmd.message[sizeof cmd.message - 1] = 0;
-    if (rc) {
-      snprintf(err, errlen, "controller %s returned %d: %s", k->plugin_symbol, rc,
-               cmd.message[0] ? cmd.message : "(no message)");
-      return -2;
-    }
-    if (!isfinite(cmd.ldd) || !isfinite(cmd.tip_force[0]) || !isfinite(cmd.tip_force[1]) ||
-        !isfinite(cmd.tip_force[2])) {
-      snprintf(err, errlen, "controller %s returned a value that is not finite (l'' %g, tip force [%g, %g, %g])",
-               k->plugin_symbol, cmd.ldd, cmd.tip_force[0], cmd.tip_force[1], cmd.tip_force[2]);
-      return -2;
-    }
-    if (fabs(cmd.ldd) > 1e4 || v3_norm(cmd.tip_force) > 1e9) {
-      snprintf(err, errlen, "controller %s returned a value out of range (|l''| %g over 1e4 m/s^2 or |tip force| %g "
-               "over 1e9 N)", k->plugin_symbol, fabs(cmd.ldd), v3_norm(cmd.tip_force));
-      return -2;
-    }
+    int rc = call_plugin(m, c, in, q, u, tip, vtip, a0, a1, &v, &cmd, err, errlen);
+    if (rc) return rc;
     v3_copy(F, cmd.tip_force);
     if (m->feedback) ldd = cmd.ldd;
   } else if (m->feedback && k->law == BD_CTL_RATE) {
@@ -285,4 +315,60 @@ int bd_control_wrench(const bd_model *m, bd_control *c, bd_work *ws, double t, i
                       const double *u, const double lx[2], bd_instant *in, bd_control_out *out, char *err,
                       size_t errlen) {
   return control_instant(m, c, ws, t, n, side, q, u, lx, in, NULL, 1, out, err, errlen);
+}
+
+int bd_control_free_accel(const bd_model *m, bd_control *c, bd_work *ws, bd_instant *in, const double *q,
+                          const double *u, const double *xb, double *udot, double *xbdot, bd_control_out *out,
+                          char *err, size_t errlen) {
+  const int N = in->N, pl = m->nbase == 6;
+  if (udot) c->last.ok = 0; /* until this call's final pass */
+  memset(out, 0, sizeof *out);
+  out->ldd = in->ddd;
+  bd_control_view v;
+  bd_control_cmd cmd;
+  memset(&v, 0, sizeof v);
+  memset(&cmd, 0, sizeof cmd);
+  /* the view's wrench: B's motion under base.torque, base.force alone */
+  bd_instant i0 = *in;
+  v3_set(i0.fb_torque, 0, 0, 0);
+  v3_set(i0.fb_force, 0, 0, 0);
+  if (bd_freebase_accel(m, ws, &i0, q, u, xb, c->u0, NULL, NULL)) return -1;
+  double a0 = v3_dot(ws->root_force, m->anchor_dir), C_B1[9], tip[3], vtip[3], C[9];
+  v3_copy(v.root_moment, ws->root_moment);
+  bd_beam_tip(m, in, q, u, tip, vtip, C_B1);
+  /* B's state as history.csv gives it (docs/theory.md 13.5), velocity in N */
+  v.free_base = pl ? 1 : 2;
+  bd_freebase_attitude(m, xb, C);
+  memcpy(v.base_C, C, sizeof v.base_C);
+  m3_mulv(v.base_vel, C, in->vO);
+  if (pl) {
+    v.base_att[0] = xb[0];
+    v.base_pos[0] = xb[1];
+    v.base_pos[1] = xb[2];
+  } else {
+    double e = sqrt(xb[0] * xb[0] + xb[1] * xb[1] + xb[2] * xb[2] + xb[3] * xb[3]);
+    for (int i = 0; i < 4; i++) v.base_att[i] = xb[i] / e;
+    v3_copy(v.base_pos, xb + 4);
+  }
+  int rc = call_plugin(m, c, in, q, u, tip, vtip, a0, a0, &v, &cmd, err, errlen);
+  if (rc) return rc;
+  if (pl) { /* B stays in its plane: only the in-plane loads act (13.2) */
+    cmd.base_torque[0] = cmd.base_torque[1] = 0;
+    cmd.base_force[2] = 0;
+  }
+  v3_copy(in->fb_torque, cmd.base_torque);
+  v3_copy(in->fb_force, cmd.base_force);
+  v3_copy(out->base_torque, cmd.base_torque);
+  v3_copy(out->base_force, cmd.base_force);
+  double vc[3]; /* the velocity of base.com: v_O + w x c */
+  v3_copy(vc, in->vO);
+  v3_addcross(vc, in->w, m->fb.com);
+  double F[3], T[3]; /* all B's applied loads: base.torque, base.force and the command */
+  bd_freebase_load(m, in->t, F, T);
+  for (int i = 0; i < 3; i++) { F[i] += cmd.base_force[i]; T[i] += cmd.base_torque[i]; }
+  if (pl) { T[0] = T[1] = 0; F[2] = 0; }
+  out->base_power = v3_dot(T, in->w) + v3_dot(F, vc);
+  if (bd_freebase_accel(m, ws, in, q, u, xb, udot ? udot : c->u0, xbdot, NULL)) return -1;
+  if (udot) keep_pass(c, ws, in->t, in->n, N, q, u, NULL, in, out);
+  return 0;
 }

@@ -475,6 +475,7 @@ int DNAME(free_accel)(const bd_model *m, DTYPE *dw, const bd_instant *in, const 
   {
     double F[3], T[3];
     bd_freebase_load(m, in->t, F, T);
+    for (int c = 0; c < 3; c++) { F[c] += in->fb_force[c]; T[c] += in->fb_torque[c]; } /* a controller's (13.10) */
     ld(Fx, F, 3);
     ld(Tx, T, 3);
   }

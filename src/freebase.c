@@ -343,6 +343,7 @@ int bd_freebase_accel(const bd_model *m, bd_work *ws, bd_instant *in, const doub
   double s[3], J[9], F[3], T[3], b[6], a[6];
   bd_freebase_moments(m, s, J);
   bd_freebase_load(m, in->t, F, T);
+  for (int c = 0; c < 3; c++) { F[c] += in->fb_force[c]; T[c] += in->fb_torque[c]; } /* a controller's (13.10) */
   bd_fb_base_system(P, X, bd_freebase_mass(m, in), s, J, w, m->fb.com, F, T, b);
   if (bd_fb_spd_solve(P, b, pl ? BD_FB_PLANE : BD_FB_ALL, pl ? 3 : 6, a)) return ws->pivot_fail = in->N - 1, -1;
   bd_fb_chain_outward(m, ws, in, a, udot);

@@ -340,8 +340,11 @@ static int cmd_accel(const bd_model *m, const cli *c) {
     bd_control_out co;
     double lx[2] = {m->dep.start_length, m->dep.start_rate};
     if (ctl && !cw) snprintf(cerr, sizeof cerr, "out of memory");
-    int crc = !ctl || !cw ? -2 : bd_control_instant(m, ctl, cw, c->t, in.n, +1, y, y + N, lx, &in, NULL, &co, cerr,
-                                                    sizeof cerr);
+    int crc = !ctl || !cw ? -2
+              : m->nbase ? bd_control_free_accel(m, ctl, cw, &in, y, y + N, y + 2 * N, NULL, NULL, &co, cerr,
+                                                 sizeof cerr) /* B's loads into in */
+                         : bd_control_instant(m, ctl, cw, c->t, in.n, +1, y, y + N, lx, &in, NULL, &co, cerr,
+                                              sizeof cerr);
     bd_control_free(ctl);
     bd_work_free(cw);
     if (crc == -2) {

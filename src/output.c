@@ -275,6 +275,11 @@ void bd_output_row(bd_output *o, const bd_model *m, const bd_obs *ob) {
     for (int c = 0; c < 3; c++) fnum(f, ob->angmom[c]);
     fnum(f, ob->base_energy);
   }
+  if (m->nbase && m->controlled) { /* units.c: hist_fb_ctl */
+    for (int c = 0; c < 3; c++) fnum(f, ob->cmd_torque[c]);
+    for (int c = 0; c < 3; c++) fnum(f, ob->cmd_force[c]);
+    fnum(f, ob->base_work);
+  }
   fputc('\n', f);
   note(o, BD_OUT_HIST, f);
 }

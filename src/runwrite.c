@@ -60,6 +60,11 @@ int bd_sim_output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
   }
   if (s->modal) ob.work_in = ob.dissipated = ob.energy_jumps = NAN; /* the modal model: no energy balance */
   if (s->m->nbase) free_base_row(s, r, &in, y, &ob);
+  if (s->m->nbase && s->m->controlled) { /* the controller's loads on B and their work (docs/theory.md 13.10) */
+    memcpy(ob.cmd_torque, co.base_torque, sizeof ob.cmd_torque);
+    memcpy(ob.cmd_force, co.base_force, sizeof ob.cmd_force);
+    ob.base_work = bd_sim_base_work_at(s, t, !y_or_null);
+  }
   if (!s->nrows++ && !s->o->prior) s->E0 = r->E0 = ob.total; /* the balance counts from the first row */
   bd_sim_invariants(s, &ob);
   int skip = s->skip_row; /* a continued run's first row: the earlier run's last, on disk */

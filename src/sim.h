@@ -49,6 +49,7 @@ enum { PK_TIP, PK_MOMENT, PK_AXIAL, PK_BFORCE, PK_BMOMENT, PK_THRUST, PK_LDD, PK
 #define NX_MAX 18
 #define X_IMP 2 /* offsets after 2N */
 #define X_LEN 3
+#define X_BW 3 /* a controlled free base's work of B's loads (no feedback deployment there) */
 
 #define BD_NEV 128 /* evaluations kept for the refinements of one step end */
 
@@ -113,6 +114,7 @@ typedef struct sim {
   /* energy bookkeeping: work and dissipation before this solver build,
    * event jumps so far, the balance and the drift spans */
   double W0, D0, I0, J, E0, bal_max, bal_scale;
+  double BW0;            /* a controlled free base's work of B's loads before this build (X_BW) */
   double wscale;         /* the energy scale of the work integrals' error test (J) */
   int qvalid;            /* the solver's quadrature counts from W0, D0 (0 once folded) */
   span espan, jspan;     /* the energy's and the Jacobi integral's conserved spans */
@@ -141,7 +143,7 @@ static inline double now(void) {
 
 /* components after q, u in the solver's vector: the integrals outside the
  * error test (W_in, D, the impulse), then l, l'; and the vector's length */
-static inline int nquad_of(const sim *s) { return 2 + (s->m->controlled ? 1 : 0); }
+static inline int nquad_of(const sim *s) { return 2 + (s->m->controlled ? 1 + (s->m->nbase ? 1 : 0) : 0); }
 static inline int nx_of(const sim *s) { return nquad_of(s) + (s->m->feedback ? 2 : 0) + s->m->nbase; }
 /* where a free base's state starts in the solver's vector */
 static inline int xb_off(const sim *s) { return 2 * s->N + nquad_of(s) + (s->m->feedback ? 2 : 0); }
@@ -203,6 +205,8 @@ double bd_sim_energy_scale(const bd_model *m);
 int bd_sim_solver_build(sim *s, double t);
 int bd_sim_solver_restart(sim *s, double t);
 void bd_sim_quad_at(sim *s, double t, int interp, double *W, double *D, double *I);
+/* a controlled free base's work of B's loads at t (X_BW), as bd_sim_quad_at */
+double bd_sim_base_work_at(sim *s, double t, int interp);
 void bd_sim_quad_fold(sim *s, double t);
 
 /* runobs.c */

@@ -12,6 +12,13 @@ int bd_sim_instant(sim *s, double t, const double *y, int side, bd_instant *in, 
   if (s->m->nbase) { /* a free base: its accelerations from the state (docs/theory.md 13) */
     bd_instant_at_side(s->m, t, s->n, side, in);
     bd_freebase_instant(s->m, y + xb_off(s), in);
+    if (s->m->controlled) { /* a controller commands B's loads (docs/theory.md 13.10) */
+      bd_control_out tmp;
+      int rc = bd_control_free_accel(s->m, s->ctl, s->ws, in, y, y + s->N, y + xb_off(s), udot, NULL,
+                                     co ? co : &tmp, s->ctlerr, sizeof s->ctlerr);
+      if (rc == -2 && !s->ctlfail) { s->ctlfail = 1; s->ctlfail_t = t; }
+      return rc;
+    }
     if (co) { memset(co, 0, sizeof *co); co->ldd = in->ddd; }
     return bd_freebase_accel(s->m, s->ws, in, y, y + s->N, y + xb_off(s), udot ? udot : s->fbu, NULL, NULL) ? -1 : 0;
   }
@@ -58,7 +65,7 @@ int bd_sim_rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
     return bd_modal_accel(s->modal, &mi, y, y + N, yd + N) ? 1 : 0;
   }
   bd_instant in;
-  if (s->m->controlled) { /* control: l'' and the thrust from the state (docs/theory.md 12) */
+  if (s->m->controlled && !s->m->nbase) { /* control: l'' and the thrust from the state (docs/theory.md 12) */
     bd_control_out co;
     int rc = bd_sim_instant(s, t, y, side_at(s, t), &in, s->dw ? s->tmp : yd + N, &co);
     /* a controller that fails (rc -2) at a trial point: recoverable, CVODE
@@ -78,13 +85,22 @@ int bd_sim_rhs(double t, N_Vector yv, N_Vector ydot, void *ud) {
     const int ob = xb_off(s);
     bd_instant_at_side(s->m, t, s->n, side_at(s, t), &in);
     bd_freebase_instant(s->m, y + ob, &in);
+    if (s->m->controlled) { /* a controller's loads on B (docs/theory.md 13.10); no thrust: no impulse */
+      bd_control_out co;
+      rc = bd_control_free_accel(s->m, s->ctl, s->ws, &in, y, y + N, y + ob, s->dw ? s->tmp : yd + N,
+                                 s->dw ? NULL : yd + ob, &co, s->ctlerr, sizeof s->ctlerr);
+      if (rc == -2 && !s->ctlfail) { s->ctlfail = 1; s->ctlfail_t = t; }
+      yd[2 * N + X_IMP] = 0.0;
+      yd[2 * N + X_BW] = co.base_power;
+      if (rc) return 1; /* recoverable at a trial point, as above */
+    }
     if (s->dw) {
       double acc[6];
-      bd_instant id = in;
+      bd_instant id = in; /* the controller's loads on B with it */
       rc = bd_dense_free_accel(s->m, s->dw, &id, y, y + N, yd + N, acc) ||
-           bd_freebase_accel(s->m, s->ws, &in, y, y + N, y + ob, s->tmp, NULL, NULL); /* root wrench */
+           (!s->m->controlled && bd_freebase_accel(s->m, s->ws, &in, y, y + N, y + ob, s->tmp, NULL, NULL)); /* root wrench */
       if (!rc) bd_freebase_rates(s->m, y + ob, acc, yd + ob);
-    } else {
+    } else if (!s->m->controlled) {
       rc = bd_freebase_accel(s->m, s->ws, &in, y, y + N, y + ob, yd + N, yd + ob, NULL);
     }
   } else {
@@ -471,9 +487,17 @@ void bd_sim_quad_at(sim *s, double t, int interp, double *W, double *D, double *
   if (s->m->controlled) *I += v[2 * s->N + X_IMP];
 }
 
+double bd_sim_base_work_at(sim *s, double t, int interp) {
+  if (!s->m->controlled || !s->m->nbase || !s->qvalid || !s->cv) return s->BW0;
+  if (!interp) return s->BW0 + N_VGetArrayPointer(s->yv)[2 * s->N + X_BW];
+  if (bd_sim_ode_dky(s, t, 0, s->vtmp) != CV_SUCCESS) return s->BW0;
+  return s->BW0 + N_VGetArrayPointer(s->vtmp)[2 * s->N + X_BW];
+}
+
 /* Before a rebuild or re-init at t: fold the quadrature into W0, D0. */
 void bd_sim_quad_fold(sim *s, double t) {
   double W, D, I;
+  s->BW0 = bd_sim_base_work_at(s, t, 0);
   bd_sim_quad_at(s, t, 0, &W, &D, &I);
   s->W0 = W;
   s->D0 = D;

@@ -40,6 +40,10 @@ static const unit_row hist_fb_spatial[] = {
     {"momentum_y", "N s"}, {"momentum_z", "N s"}, {"angmom_x", "N m s"}, {"angmom_y", "N m s"},
     {"angmom_z", "N m s"}, {"base_energy", "J"},
 };
+static const unit_row hist_fb_ctl[] = { /* a controller on a free base (docs/theory.md 13.10) */
+    {"cmd_torque_x", "N m"}, {"cmd_torque_y", "N m"}, {"cmd_torque_z", "N m"}, {"cmd_force_x", "N"},
+    {"cmd_force_y", "N"}, {"cmd_force_z", "N"}, {"base_work", "J"},
+};
 static const unit_row events[] = {
     {"t", "s"}, {"kind", ""}, {"n_before", "1"}, {"n_after", "1"}, {"length", "m"},
     {"remap_residual_pos", "m"}, {"remap_residual_vel", "m/s"}, {"energy_jump", "J"},
@@ -110,6 +114,7 @@ static void file_columns(FILE *f, const bd_model *m, int which, int units) {
     if (m->ctl.thruster || m->ctl.plugin) COLS(&c, hist_ctl);
     if (m->nbase == 6) COLS(&c, hist_fb_planar);
     else if (m->nbase) COLS(&c, hist_fb_spatial);
+    if (m->nbase && m->controlled) COLS(&c, hist_fb_ctl);
     break;
   case BD_OUT_EV: COLS(&c, events); break;
   case BD_OUT_SHP: COLS(&c, shapes); break;
