@@ -83,6 +83,19 @@ echo "spatial, the same: max |H_z - H0 - T t| = $1, max |E - E0 - base_work| = $
 awk -v h="$1" -v e="$2" -v b="$5" 'BEGIN{exit !(h <= 1e-9 && e <= 1e-9 && b == 0)}' || fail "spatial torque: H off by $1, energy off by $2"
 grep -q ',2,1,' "$tmp/probe_s.csv" || fail "the spatial view's free_base is not 2 with a unit quaternion at the start"
 
+# accel with the base's state: the command in both solves, order-n = dense, and it acts
+sed 's/params: \[0.5\]/params: [20]/' "$tmp/ts.yaml" > "$tmp/t20.yaml"
+N=$("$BD" check "$tmp/t20.yaml" --allow-plugin | awk -F': ' '/^bodies N/{print $2}')
+awk -v n="$N" 'BEGIN{srand(5); for(i=0;i<2*n;i++) printf "%.17g\n", 0.2*rand()-0.1;
+  print 0.9; print 0.1; print -0.2; print 0.3; print 0; print 0; print 0; print 0.01; print -0.02; print 0.05; print 0.1; print 0; print -0.1}' > "$tmp/y"
+"$BD" accel "$tmp/t20.yaml" --allow-plugin < "$tmp/y" > "$tmp/ao" || fail "accel ordern with the command"
+"$BD" accel "$tmp/t20.yaml" --allow-plugin --method dense < "$tmp/y" > "$tmp/ad" || fail "accel dense with the command"
+sed 's/params: \[0.5\]/params: [0]/' "$tmp/ts.yaml" > "$tmp/t0.yaml"
+"$BD" accel "$tmp/t0.yaml" --allow-plugin < "$tmp/y" > "$tmp/a0" || fail "accel without the command"
+r=$(maxrel "$tmp/ao" "$tmp/ad"); r0=$(maxrel "$tmp/a0" "$tmp/ao")
+echo "accel, spatial, commanded torque 20 N m: order-n vs dense $r (the command changes the accelerations by $r0)"
+awk -v r="$r" -v r0="$r0" 'BEGIN{exit !(r <= 1e-10 && r0 >= 1e-3)}' || fail "accel with the command: order-n vs dense $r, effect $r0"
+
 # ---- the PD spin hold on a rigid deploying boom
 cat > "$tmp/pd.yaml" <<EOF
 name: fb_spinhold
