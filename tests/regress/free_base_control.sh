@@ -3,7 +3,8 @@
 #  - a constant commanded torque T about b3 (tests/plugins/probe_controller.c)
 #    on a flexible planar beam: the system's H about its mass centre grows as
 #    H0 + T t (history.csv angmom_z), and the system's energy (total_energy +
-#    base_energy) changes by the work of B's loads (base_work); spatial too;
+#    base_energy) changes by the work of B's loads (base_work); the same run
+#    with base.torque instead of the plugin follows it; spatial too;
 #  - the view's B state at an output time is the row's (base_angle,
 #    base_rate, base_x, base_y): the probe writes what it saw;
 #  - a PD spin hold (examples/spinhold_controller.c) on a rigid boom that
@@ -66,6 +67,15 @@ set -- $(balance "$tmp/t/history.csv" angmom_z)
 echo "planar, constant torque 0.5 N m about b3 for 10 s: H - H0 grew by $3 N m s, max |H - H0 - T t| = $1; base_work $4 J, max |E - E0 - base_work| = $2 J"
 awk -v h="$1" -v e="$2" -v g="$3" -v w="$4" -v b="$5" 'BEGIN{exit !(h <= 1e-9 && e <= 1e-9 && g > 4.99 && w > 0.5 && b == 0)}' ||
   fail "planar torque: H off by $1, energy off by $2 (growth $3, work $4, command column bad $5)"
+
+# the command is a load on B as base.torque is: the same run with base.torque [0, 0, 0.5] and no plugin
+sed -e '/^control:/,/params/d' -e 's/^  com: \[-0.3, 0.2, 0\]/  com: [-0.3, 0.2, 0]\n  torque: [0, 0, 0.5]/' "$tmp/t.yaml" > "$tmp/tb.yaml"
+"$BD" run "$tmp/tb.yaml" -o "$tmp/tb" > /dev/null 2>&1 || fail "base.torque run"
+d=$(paste -d, "$tmp/t/history.csv" "$tmp/tb/history.csv" | awk -F, 'NR==1{for(i=1;i<=NF;i++){if($i=="tip_y"){if(!a)a=i; else b=i}; if($i=="base_rate"){if(!p)p=i; else q=i}}; next}
+  {d=$a-$b; if(d<0)d=-d; if(d>m)m=d; d=$p-$q; if(d<0)d=-d; if(d>m)m=d} END{printf "%.3e\n", m}')
+echo "the commanded torque against base.torque: max |tip_y, base_rate difference| over the rows = $d"
+awk -v d="$d" 'BEGIN{exit !(d <= 1e-9)}' || fail "the commanded torque and base.torque differ by $d"
+[ "$(wc -l < "$tmp/t/history.csv")" -eq "$(wc -l < "$tmp/tb/history.csv")" ] || fail "the two runs have different rows"
 
 # the view's B state at the output time 2.5 s is that row's
 row=$(awk -F, 'NR==1{for(i=1;i<=NF;i++)c[$i]=i; next} $1==2.5{print $c["base_angle"], $c["base_rate"], $c["base_x"], $c["base_y"]}' "$tmp/t/history.csv")
