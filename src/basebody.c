@@ -38,10 +38,12 @@ int bd_freebase_compile(bd_model *m, const bd_spec *s, char *err, size_t errlen)
   if (s->rot.kind != BD_ROT_NONE || s->trans.kind != BD_TRANS_NONE)
     why = "base.rotation: a free base moves as the beam and its loads make it (give base.initial.omega)";
   else if (m->gravity_on) why = "gravity: not with a free base (a uniform field does not deform a free system)";
-  else if (m->feedback)
-    why = "deployment.law feedback: not with a free base yet (a controller on a free base commands B's loads, "
-          "the deployment stays prescribed)";
-  else if (s->control.thruster) why = "control.thruster: not with a free base yet (a controller commands B's loads)";
+  else if (m->feedback) /* the laws' instant is a prescribed base's (control.c); docs/theory.md 13.10 */
+    why = "deployment.law feedback: not with a free base yet (the l'' laws and a plugin's l'' run on a prescribed "
+          "base's motion; on a free base a control.plugin commands B's torque and force, the deployment prescribed)";
+  else if (s->control.thruster)
+    why = "control.thruster: not with a free base yet (the thruster's law runs on a prescribed base's motion; on a "
+          "free base a control.plugin commands B's torque and force)";
   else if (m->deploying && !m->smooth)
     why = "beam.root_segment: a free base needs the smooth root (paper: mass appears at A at each event)";
   else if (m->deploying && !m->distributed)
