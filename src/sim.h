@@ -142,7 +142,8 @@ static inline double now(void) {
 }
 
 /* components after q, u in the solver's vector: the integrals outside the
- * error test (W_in, D, the impulse), then l, l'; and the vector's length */
+ * error test (W_in, D, the impulse; a controlled free base's work of B's
+ * loads), then l, l'; and the vector's length */
 static inline int nquad_of(const sim *s) { return 2 + (s->m->controlled ? 1 + (s->m->nbase ? 1 : 0) : 0); }
 static inline int nx_of(const sim *s) { return nquad_of(s) + (s->m->feedback ? 2 : 0) + s->m->nbase; }
 /* where a free base's state starts in the solver's vector */
