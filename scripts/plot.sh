@@ -21,6 +21,11 @@
 #                   command, l' and l'', and the tip thrust with its impulse
 #   moment.png      bending moment along the beam at the worst instant (beams
 #                   only), and the root moment against t
+#   base.png        a free base (base.dynamics: free): B's spin rate; spatial, its
+#                   angular velocity (B basis) and its rotation angle from the start
+#                   (with the nutation when the system has angular momentum);
+#                   planar, its angle about b3
+#   tip_path.png    a planar free-base run: the tip's path in B
 #
 # A tree's run (a case with beams:, several booms) gets its own figures
 # (scripts/plot_tree.sh): tree_spin.png (B's spin rate, the booms' lengths),
@@ -179,7 +184,7 @@ xaxis() { # is_last
 ptitle() { echo "set title \"$1\" offset 0,-0.6"; }
 
 # ---- a tree of booms (beams:): its own figures ------------------------------------
-if has spin_rpm; then
+if has spin_rpm && head -n 1 "$H" | tr -d '\r' | tr ',' '\n' | grep -q '_lag_deg$'; then
   . "$(dirname "$0")/plot_tree.sh"
   exit 0
 fi
@@ -509,6 +514,70 @@ f=$out/energy.png
   echo "unset multiplot"
 } > "$tmp/energy.gp"
 run_gp "$tmp/energy.gp" "$f"
+
+# ---- base.png (a free base, base.dynamics: free) ---------------------------------
+# B's spin rate, its angular velocity, its attitude angle from the start (and,
+# spatial, the nutation); a planar run's tip path in B (spatial: tip_path3d.png)
+if has spin_rpm; then
+  cols "$H" t spin_rpm > "$tmp/fb_spin.dat"
+  if [ $spatial = 1 ] || has base_q0; then
+    cols "$H" t base_wx base_wy base_wz > "$tmp/fb_w.dat"
+    # the rotation angle of B from its attitude at the start, 2 atan2(|q_v|, |q_0|), and the nutation, in degrees
+    cols "$H" t base_q0 base_q1 base_q2 base_q3 nutation |
+      awk 'NF { d = 45 / atan2(1, 1); v = sqrt($3 * $3 + $4 * $4 + $5 * $5); printf "%.10g %.10g %.10g\n", $1, 2 * atan2(v, ($2 < 0 ? -$2 : $2)) * d, $6 * d; next } { print "" }' > "$tmp/fb_att.dat"
+    np=3 wl="B's angular velocity, B basis"
+    # the nutation is b3's angle from H: none where the system started without angular momentum
+    nut=", \"$tmp/fb_att.dat\" using 1:3 with lines lw 2 dt 2 lc rgb '#c0392b' title 'nutation (b3 from the angular momentum)'"
+    if awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "angmom_x") a = i }; next }
+        NR == 2 { exit !(a && $a * $a + $(a + 1) * $(a + 1) + $(a + 2) * $(a + 2) == 0) }' "$H"; then
+      nut=""; note "the system starts without angular momentum: no nutation in base.png (b3's angle from H = 0 is undefined)"
+    fi
+  else
+    cols "$H" t base_angle | awk 'NF { printf "%.10g %.10g\n", $1, $2 * 45 / atan2(1, 1); next } { print "" }' > "$tmp/fb_att.dat"
+    np=2
+  fi
+  set -- $(awk 'NF { if (!k++) a = $2; b = $2 } END { printf "%.6g %.6g\n", a, b }' "$tmp/fb_spin.dat")
+  a1=$1 a2=$2
+  set -- $(awk 'NF { b = $2 } END { printf "%.6g\n", b }' "$tmp/fb_att.dat")
+  f=$out/base.png
+  {
+    preamble $W $HT
+    echo "set output \"$tmp/plot.png\""
+    cat "$tmp/events.gp"
+    stack_begin $np "$name: the free base B$exit_note"
+    xaxis 0; ptitle "(a) B's spin rate: $a1 rpm at the start, $a2 rpm at the end"
+    echo 'set ylabel "spin rate (rpm)"; set key top right'
+    echo "plot \"$tmp/fb_spin.dat\" using 1:2 with lines lw 2.5 lc rgb '#1f5fa8' title 'spin rate'$evkey"
+    if [ $np = 3 ]; then
+      xaxis 0; ptitle "(b) $wl"
+      echo 'set ylabel "angular velocity (rad/s)"; set key top right'
+      echo "plot \"$tmp/fb_w.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'w_x', \"$tmp/fb_w.dat\" using 1:3 with lines lw 2 lc rgb '#c0392b' title 'w_y', \"$tmp/fb_w.dat\" using 1:4 with lines lw 2 lc rgb '#1e7a46' title 'w_z'"
+      xaxis 1; ptitle "(c) B's rotation angle from its attitude at the start ($1 deg at the end)$([ -z "$nut" ] || echo ', and the nutation')"
+      echo 'set ylabel "angle (deg)"; set key top left'
+      echo "plot \"$tmp/fb_att.dat\" using 1:2 with lines lw 2.5 lc rgb '#1f5fa8' title 'rotation angle of B'$nut"
+    else
+      xaxis 1; ptitle "(b) B's angle about b3 from the start ($1 deg at the end)"
+      echo 'set ylabel "angle (deg)"; set key top left'
+      echo "plot \"$tmp/fb_att.dat\" using 1:2 with lines lw 2.5 lc rgb '#1f5fa8' title 'base angle'"
+    fi
+    echo "unset multiplot"
+  } > "$tmp/base.gp"
+  run_gp "$tmp/base.gp" "$f"
+  if [ $spatial = 0 ]; then
+    cols "$H" tip_x tip_y > "$tmp/fb_tip.dat"
+    awk 'NF' "$tmp/fb_tip.dat" | head -n 1 > "$tmp/fb_tip0.dat"
+    awk 'NF' "$tmp/fb_tip.dat" | tail -n 1 > "$tmp/fb_tip1.dat"
+    f=$out/tip_path.png
+    {
+      preamble 900 900
+      echo "set output \"$tmp/plot.png\""
+      echo "set title \"$name: the tip's path in B$exit_note\" font \",15\""
+      echo 'set xlabel "tip x, along b1 (m)"; set ylabel "tip y, along b2 (m)"; set key top left'
+      echo "plot \"$tmp/fb_tip.dat\" using 1:2 with lines lw 2 lc rgb '#1f5fa8' title 'tip path', \"$tmp/fb_tip0.dat\" using 1:2 with points pt 7 ps 1.6 lc rgb '#1e7a46' title 'start', \"$tmp/fb_tip1.dat\" using 1:2 with points pt 5 ps 1.6 lc rgb '#c0392b' title 'end'"
+    } > "$tmp/fbtip.gp"
+    run_gp "$tmp/fbtip.gp" "$f"
+  fi
+fi
 
 # ---- campbell.png (run.frequencies) ---------------------------------------------
 FQ=$dir/frequencies.csv

@@ -29,13 +29,24 @@ common="deflection.png shapes.png energy.png moment.png"
 spatial="tip_xyz.png tip_path3d.png"
 # planar: the WISP extrusion to 40 m (7 extrusions), a probe 20 m from the tip
 "$BD" run cases/wisp_extrusion.yaml --set deployment.final_length=40 --set 'run.probes=[20]' -o "$d/planar" --quiet
-check_plots "$d/planar" "$common" "$spatial"
+check_plots "$d/planar" "$common" "$spatial base.png tip_path.png"
 # spatial: the Eq. 26 spin-up for 300 s
 "$BD" run cases/spinup_spatial.yaml --set run.t_end=300 -o "$d/spatial" --quiet
-check_plots "$d/spatial" "$common $spatial" ""
+check_plots "$d/spatial" "$common $spatial" "base.png tip_path.png"
 # a --method modal run (no links, no shapes): deflection, energy, moment only
 "$BD" run cases/wisp_extrusion.yaml --set deployment.final_length=40 --set 'run.probes=[20]' --method modal -o "$d/modal" --quiet
 check_plots "$d/modal" "deflection.png energy.png moment.png" "shapes.png $spatial"
+# a free base (base.dynamics: free), spatial and planar: base.png (B's spin
+# rate, angular velocity, rotation angle), and a planar run's tip path in B;
+# not a tree's figures
+"$BD" run cases/smallsat_boom.yaml --set run.t_end=40 -o "$d/fb3" --quiet
+check_plots "$d/fb3" "$common $spatial base.png" "tip_path.png tree_spin.png"
+"$BD" run cases/smallsat_boom.yaml --set run.t_end=40 --set beam.model=planar -o "$d/fb2" --quiet
+check_plots "$d/fb2" "$common base.png tip_path.png" "$spatial tree_spin.png"
+for f in fb3/plots/base.png fb2/plots/base.png fb2/plots/tip_path.png; do
+  [ "$(wc -c < "$d/$f")" -gt 20000 ] || fail "$f: under 20 kB, no curves drawn?"
+done
+echo "free base: base.png drawn (spatial and planar), tip_path.png (planar)"
 # options: a probe and snapshot times
 sh scripts/plot.sh "$d/planar" --probe 20 --snapshots 50,100 > /dev/null 2>&1 || fail "plot.sh --probe 20 --snapshots 50,100 failed"
 is_png "$d/planar/plots/shapes.png" || fail "shapes.png with --snapshots is not a PNG"
