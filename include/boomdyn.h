@@ -253,6 +253,8 @@ typedef struct bd_base_free_spec {
   double omega0[3];      /* initial w_B, B basis, rad/s (the attitude: C_NB0) */
   double v0[3];          /* initial velocity of O in N, B basis, m/s */
   double r0[3];          /* initial position of O in N, N basis, m */
+  int nstate;            /* base.initial.state given (a restart's): 6 planar, 13 spatial; else 0 */
+  double state[13];      /* B's state xb as the solver holds it (docs/theory.md 13.5), in place of omega0, v0, r0 */
 } bd_base_free_spec;
 
 typedef struct bd_spec {
@@ -979,6 +981,8 @@ typedef struct bd_run_result {
   double fb_H0[3], fb_p0[3], fb_hscale, fb_pscale;
   double fb_event_dv, fb_event_dw; /* the largest change of v_O (m/s) and w_B (rad/s) a link event's impulse made */
   double fb_stop_dv, fb_stop_dw;   /* the same at the deployment's stop (a rate law that stops at speed) */
+  double fb_dh, fb_dpm;            /* the largest |H - H0|, |p - p0| component so far (N m s, N s) */
+  double xb_last_row[13];          /* a free base: B's state xb at the last output row (restart.yaml) */
   double t_begin;         /* the whole run's start: m->t_run, or the first segment's (a continued run) */
   int segments;           /* 1, or the segments of a continued run (boomdyn continue) */
 } bd_run_result;

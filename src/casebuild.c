@@ -345,6 +345,40 @@ int bd_h_fb_torque(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) 
   return fb_load(c, v, p, f, fb->torque, &fb->ntorque, &fb->torque_t, &fb->torque_v);
 }
 
+/* base.initial: omega, velocity, position, or state (B's whole state, as a
+ * restart.yaml gives it), not both */
+int bd_h_fb_initial(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  static const char *const parts[] = {"omega", "velocity", "position"};
+  seen sn;
+  char pk[PATHMAX];
+  UNUSED(f);
+  if (bd_map_collect(c, v, p, &bd_fbinit_tab, 1u, NULL, &sn)) return 2;
+  yaml_node_t *st = bd_seen_key(&sn, &bd_fbinit_tab, "state");
+  for (int i = 0; st && i < 3; i++)
+    if (bd_seen_key(&sn, &bd_fbinit_tab, parts[i])) {
+      bd_path_key(pk, p, "state");
+      return fail(c, st, pk, "expected either %s.state or %s.omega, velocity, position, not both", p, p);
+    }
+  return bd_map_apply(c, p, &bd_fbinit_tab, b, &sn);
+}
+
+/* base.initial.state: xb as the solver holds it (docs/theory.md 13.5):
+ * planar [angle, x, y, w, v1, v2], spatial [e0..e3, r (N), w (B), v (B)],
+ * the quaternion of unit length to round-off */
+int bd_h_fb_state(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
+  bd_base_free_spec *fb = AT(b, f);
+  const int n = c->s->kind == BD_BEAM_PLANAR ? 6 : 13;
+  if (c->boom) return fail(c, v, p, "applies to a single beam (beam:), not to a tree of booms (beams:), which writes no restart.yaml");
+  if (bd_get_vecn(c, v, p, (size_t)n, CN_ANY, &f->lim, fb->state)) return 2;
+  if (n == 13) {
+    const double *e = fb->state, e2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3];
+    if (!(fabs(e2 - 1.0) <= 1e-9))
+      return fail(c, v, p, "expected the quaternion (the first 4 numbers) of unit length, got |e|^2 = %.17g", e2);
+  }
+  fb->nstate = n;
+  return 0;
+}
+
 int bd_h_anchor(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   seen sn;
   UNUSED(f);

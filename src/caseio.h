@@ -243,7 +243,7 @@ extern const char *const bd_mode_names[2];   /* deployment.mode: extrude, retrac
 /* The tables the builders walk themselves (the others only through bd_h_map). */
 extern const keytab bd_top_tab, bd_body_tab, bd_ref_tab, bd_beam_tab, bd_section_tab, bd_shear_tab,
     bd_rot_tab, bd_trans_tab, bd_anchor_tab, bd_deploy_tab, bd_run_tab, bd_ctl_dep_tab, bd_ctl_thr_tab,
-    bd_ctl_plugin_tab, bd_control_tab, bd_base_tab, bd_fbtable_tab;
+    bd_ctl_plugin_tab, bd_control_tab, bd_base_tab, bd_fbtable_tab, bd_fbinit_tab;
 
 /* ----------------------------------------------------------- handlers --- */
 /* What the tables name: one per key that has a reader of its own. */
@@ -264,7 +264,8 @@ HANDLER(bd_h_name);
 HANDLER(bd_h_bodies); HANDLER(bd_h_axis); HANDLER(bd_h_axes); HANDLER(bd_h_peraxis);
 HANDLER(bd_h_reference); HANDLER(bd_h_ref_source);
 HANDLER(bd_h_beam); HANDLER(bd_h_section); HANDLER(bd_h_shear);
-HANDLER(bd_h_base); HANDLER(bd_h_fb_force); HANDLER(bd_h_fb_torque);
+HANDLER(bd_h_base); HANDLER(bd_h_fb_force); HANDLER(bd_h_fb_torque); HANDLER(bd_h_fb_initial);
+HANDLER(bd_h_fb_state);
 HANDLER(bd_h_rotation); HANDLER(bd_h_times); HANDLER(bd_h_omegas); HANDLER(bd_h_translation); HANDLER(bd_h_anchor);
 HANDLER(bd_h_run); HANDLER(bd_h_max_steps); HANDLER(bd_h_probes);
 HANDLER(bd_h_q); HANDLER(bd_h_u); HANDLER(bd_h_state_file);

@@ -200,8 +200,9 @@ static const fld fbinit_keys[] = {
     {SPEC("omega", bd_h_vec3, free_base.omega0), RANGE(0, 1e3, "rad/s")},
     {SPEC("velocity", bd_h_vec3, free_base.v0), RANGE(0, 1e4, "m/s")},
     {SPEC("position", bd_h_vec3, free_base.r0), RANGE(0, 1e7, "m")},
+    {SPEC("state", bd_h_fb_state, free_base), RANGE(0, 1e7, "")},
 };
-static const keytab fbinit_tab = {KEYS(fbinit_keys)};
+const keytab bd_fbinit_tab = {KEYS(fbinit_keys)};
 
 static const char *const dynamics_names[] = {"prescribed", "free"};
 static const fld base_keys[] = {
@@ -215,7 +216,7 @@ static const fld base_keys[] = {
     {SPEC("com", bd_h_vec3, free_base.com), RANGE(0, 1e4, "m")},
     {SPEC("force", bd_h_fb_force, free_base), RANGE(0, 1e9, "N")},
     {SPEC("torque", bd_h_fb_torque, free_base), RANGE(0, 1e9, "N m")},
-    {.key = "initial", .fn = bd_h_map, .sub = &fbinit_tab},
+    {.key = "initial", .fn = bd_h_fb_initial},
 };
 const keytab bd_base_tab = {KEYS(base_keys)};
 

@@ -356,7 +356,6 @@ int cmd_run(const bd_model *m, const cli *c) {
 static int write_restart(const bd_model *m, const cli *c, const char *dir, int dfd, const bd_run_result *r,
                          const double *y, char *err, size_t errlen) {
   const int N = r->N_last_row;
-  if (m->nbase) return 0; /* a free base: its state has no case keys yet (docs/user-guide.md, A free base) */
   if (N <= 0) { snprintf(err, errlen, "no output row to restart from"); return -1; }
   /* a feedback deployment: its l, l' at the row, and the stroke as run */
   int fb = m->feedback, nfb = (int)floor(r->l_last_row / m->L + 1e-9);
@@ -371,9 +370,9 @@ static int write_restart(const bd_model *m, const cli *c, const char *dir, int d
     return -1;
   }
   int rc = -1, ns = c->nset;
-  const char **sets = malloc((size_t)(ns + 6) * sizeof *sets);
+  const char **sets = malloc((size_t)(ns + 7) * sizeof *sets);
   char *ts = malloc(64), *qs = malloc((size_t)N * 52 + 64);
-  char fbs[4][80];
+  char fbs[4][80], xbs[13 * 26 + 40];
   if (!sets || !ts || !qs) { snprintf(err, errlen, "out of memory"); goto done; }
   for (int i = 0; i < ns; i++) sets[i] = c->set[i];
   snprintf(ts, 64, "run.t_start=%.17g", r->t_last_row);
@@ -400,6 +399,12 @@ static int write_restart(const bd_model *m, const cli *c, const char *dir, int d
     snprintf(fbs[2], sizeof fbs[2], "deployment.min_length=%.17g", m->dep.min_length);
     snprintf(fbs[3], sizeof fbs[3], "deployment.max_length=%.17g", m->dep.max_length);
     for (int i = 0; i < 4; i++) sets[nsets++] = fbs[i];
+  }
+  if (m->nbase) { /* a free base: B's state as the solver holds it, in place of base.initial */
+    size_t k = (size_t)sprintf(xbs, "base.initial={state: [");
+    for (int i = 0; i < m->nbase; i++) k += (size_t)sprintf(xbs + k, "%s%.17g", i ? ", " : "", r->xb_last_row[i]);
+    sprintf(xbs + k, "]}");
+    sets[nsets++] = xbs;
   }
   char shown[BD_OUTDIR_MAX + 32];
   snprintf(shown, sizeof shown, "%s/restart.yaml", dir);

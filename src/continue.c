@@ -70,6 +70,26 @@ static void maxof(rd *r, const char *key, double *v, double *t, double *len) {
   if (len) *len = num(r, p, "length", 1);
 }
 
+/* "key": [a, b, c] at or after from */
+static void vec3(rd *r, const char *from, const char *key, double *v) {
+  char pat[80];
+  snprintf(pat, sizeof pat, "\"%s\": [", key);
+  const char *p = strstr(from, pat);
+  for (int i = 0; i < 3; i++) {
+    size_t n = 0;
+    if (p) {
+      p += i ? 2 : strlen(pat);
+      n = strspn(p, "+-0123456789.eE");
+    }
+    if (!p || !n || bd_parse_number(p, n, &v[i]) || p[n] != (i < 2 ? ',' : ']')) {
+      if (!r->bad) snprintf(r->err, r->errlen, "%s/summary.json: %s: expected [x, y, z]", r->dir, key);
+      r->bad = 1;
+      return;
+    }
+    p += n;
+  }
+}
+
 /* The folder's summary.json into p (maxima, energies, counts, references). */
 static int read_summary(int dfd, const char *dir, const bd_model *m, bd_run_result *p, char *err, size_t errlen) {
   int fd = openat(dfd, "summary.json", O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
@@ -135,6 +155,25 @@ static int read_summary(int dfd, const char *dir, const bd_model *m, bd_run_resu
     if (jnum_at(q, "computed", &p->ref_value[i], &a)) break;
     if (isfinite(p->ref_value[i]) && jnum_at(a, "t", &p->ref_t[i], &a)) p->ref_value[i] = NAN;
     q = a;
+  }
+  const char *fb = m->nbase ? strstr(buf, "\"free_base\": {") : NULL;
+  if (m->nbase && !fb && !r.bad) {
+    snprintf(err, errlen, "%s/summary.json: free_base: missing (the run of another case?)", dir);
+    r.bad = 1;
+  }
+  if (fb) { /* a free base: what the drifts and the event maxima count from */
+    static const char *const vk[] = {"angmom_initial", "momentum_initial"};
+    double *const vv[] = {p->fb_H0, p->fb_p0};
+    for (int i = 0; i < 2; i++) vec3(&r, fb, vk[i], vv[i]);
+    p->fb_rpm0 = num(&r, fb, "spin_rpm_initial", 1);
+    p->fb_event_dv = num(&r, fb, "event_max_dv", 1);
+    p->fb_event_dw = num(&r, fb, "event_max_dw", 1);
+    p->fb_stop_dv = num(&r, fb, "stop_dv", 1);
+    p->fb_stop_dw = num(&r, fb, "stop_dw", 1);
+    p->fb_hscale = num(&r, fb, "angmom_scale", 1);
+    p->fb_dh = num(&r, fb, "angmom_dev", 1);
+    p->fb_pscale = num(&r, fb, "momentum_scale", 1);
+    p->fb_dpm = num(&r, fb, "momentum_dev", 1);
   }
   p->min_length = p->max_length = NAN;
   if (m->controlled) {

@@ -25,6 +25,10 @@ const int BD_FB_ALL[6] = {0, 1, 2, 3, 4, 5};
 
 void bd_freebase_initial(const bd_model *m, double *xb) {
   const bd_base_free_spec *f = &m->fb;
+  if (f->nstate == m->nbase) { /* base.initial.state: a restart's, exactly */
+    memcpy(xb, f->state, (size_t)m->nbase * sizeof(double));
+    return;
+  }
   if (is_planar(m)) {
     xb[0] = 0.0;
     xb[1] = f->r0[0];

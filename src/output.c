@@ -465,13 +465,16 @@ static void summary_body(FILE *s, const bd_model *m, const bd_run_result *r, con
   jnum(s, "max_remap_residual_pos", r->max_remap_pos, 1);
   jnum(s, "max_remap_residual_vel", r->max_remap_vel, 1);
   if (m->nbase) /* a free base (docs/theory.md 13.5) */
-    fprintf(s, "  \"free_base\": {\"spin_rpm_initial\": %.12g, \"spin_rpm_final\": %.12g, \"angle_final\": %.12g, "
-               "\"angmom_initial\": [%.12g, %.12g, %.12g], \"angmom_drift_rel\": %.6g, "
-               "\"momentum_initial\": [%.12g, %.12g, %.12g], \"momentum_drift_rel\": %.6g, "
-               "\"event_max_dv\": %.6g, \"event_max_dw\": %.6g, \"stop_dv\": %.6g, \"stop_dw\": %.6g},\n",
+    /* the first row's momenta, the scales and largest deviations %.17g: a
+     * continued run (continue.c) goes on with them exactly */
+    fprintf(s, "  \"free_base\": {\"spin_rpm_initial\": %.17g, \"spin_rpm_final\": %.12g, \"angle_final\": %.12g, "
+               "\"angmom_initial\": [%.17g, %.17g, %.17g], \"angmom_drift_rel\": %.6g, "
+               "\"momentum_initial\": [%.17g, %.17g, %.17g], \"momentum_drift_rel\": %.6g, "
+               "\"event_max_dv\": %.17g, \"event_max_dw\": %.17g, \"stop_dv\": %.17g, \"stop_dw\": %.17g, "
+               "\"angmom_scale\": %.17g, \"angmom_dev\": %.17g, \"momentum_scale\": %.17g, \"momentum_dev\": %.17g},\n",
             r->fb_rpm0, r->fb_rpm1, r->fb_angle1, r->fb_H0[0], r->fb_H0[1], r->fb_H0[2], r->fb_hdrift, r->fb_p0[0],
             r->fb_p0[1], r->fb_p0[2], r->fb_pdrift, r->fb_event_dv, r->fb_event_dw,
-            r->fb_stop_dv, r->fb_stop_dw);
+            r->fb_stop_dv, r->fb_stop_dw, r->fb_hscale, r->fb_dh, r->fb_pscale, r->fb_dpm);
   if (m->controlled) { /* the control inputs (docs/theory.md 12) */
     static const char *lawn[] = {"none", "rate", "tension"};
     fprintf(s, "  \"control\": {\"deployment\": \"%s\", \"thruster\": %s, \"plugin\": ",

@@ -386,6 +386,19 @@ void bd_sim_continue_from(sim *s, const bd_run_result *p, bd_run_result *res) {
   res->max_length = p->max_length;
   res->max_remap_pos = p->max_remap_pos;
   res->max_remap_vel = p->max_remap_vel;
+  if (s->m->nbase) { /* a free base: the drifts from the first segment's first row, the event maxima so far */
+    memcpy(res->fb_H0, p->fb_H0, sizeof res->fb_H0);
+    memcpy(res->fb_p0, p->fb_p0, sizeof res->fb_p0);
+    res->fb_rpm0 = p->fb_rpm0;
+    res->fb_hscale = p->fb_hscale;
+    res->fb_pscale = p->fb_pscale;
+    s->fb_dh = p->fb_dh;
+    s->fb_dpm = p->fb_dpm;
+    s->fb_dv[0] = p->fb_event_dv;
+    s->fb_dw[0] = p->fb_event_dw;
+    s->fb_dv[1] = p->fb_stop_dv;
+    s->fb_dw[1] = p->fb_stop_dw;
+  }
 }
 
 /* Energy of the state s->y with n links at t, on one side of a jump. */

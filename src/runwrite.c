@@ -22,6 +22,8 @@ static void free_base_row(sim *s, bd_run_result *r, const bd_instant *in, const 
     s->fb_dh = fmax(s->fb_dh, fabs(ob->angmom[c] - r->fb_H0[c]));
     s->fb_dpm = fmax(s->fb_dpm, fabs(ob->momentum[c] - r->fb_p0[c]));
   }
+  r->fb_dh = s->fb_dh;
+  r->fb_dpm = s->fb_dpm;
   r->fb_hdrift = r->fb_hscale > 0 ? s->fb_dh / r->fb_hscale : s->fb_dh;
   r->fb_pdrift = r->fb_pscale > 0 ? s->fb_dpm / r->fb_pscale : s->fb_dpm;
   r->fb_rpm1 = ob->spin_rpm;
@@ -88,6 +90,7 @@ int bd_sim_output_row(sim *s, bd_output *out, bd_run_result *r, double t, const 
   r->ld_last_row = ob.length_rate;
   r->impulse = I;
   if (s->o->y_last) memcpy(s->o->y_last, y, 2 * (size_t)s->N * sizeof(double));
+  if (s->m->nbase) memcpy(r->xb_last_row, y + xb_off(s), (size_t)s->m->nbase * sizeof(double));
   if (s->o->on_row) s->o->on_row(s->o->ctx, &ob, y);
   s->t_row = t;
   return 0;

@@ -7,7 +7,8 @@
 # and a segments.csv with both.  (2) A WISP extrusion killed with kill -9
 # goes on from its last checkpoint: the same rows and events as the run that
 # was not killed, each once.  (3) A folder with no run, and an end time not
-# beyond the restart, are refused with exit 2.
+# beyond the restart, are refused with exit 2.  (4) A free base continued
+# mid-deployment, spatial and planar (below).
 set -eu
 . tests/regress/lib.sh
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
@@ -80,4 +81,54 @@ rc=0; "$BD" continue "$d/empty" 2> "$d/e" || rc=$?
 rc=0; "$BD" continue "$d/seg" --t-end 20 2> "$d/e" || rc=$?
 [ $rc -eq 2 ] && grep -q "give --t-end" "$d/e" || fail "continue to the end it has: exit $rc: $(cat "$d/e")"
 echo "ok  a folder with no run, and an end time not beyond the restart, are refused (exit 2)"
+# (4) a free base (base.dynamics: free): restart.yaml carries B's state
+# (base.initial.state) and summary.json what the momentum drifts and the event
+# maxima count from.  The CubeSat's boom, spatial and planar, stopped at 25 s
+# mid-deployment and continued to 50 s: the rows of the uninterrupted run to
+# within 3 times that run's own solver error (its difference from a run at
+# 100 times tighter tolerances), the first row's momenta, drifts and event
+# maxima over the whole run.
+c=cases/smallsat_boom.yaml
+for v in spatial planar; do
+  if [ $v = spatial ]; then o=""; else o="--set beam.model=planar"; fi
+  # shellcheck disable=SC2086
+  "$BD" run $c $o -o "$d/fb_$v" --quiet --set run.t_end=50
+  # shellcheck disable=SC2086
+  "$BD" run $c $o -o "$d/fbt_$v" --quiet --set run.t_end=50 --set run.rtol=1e-12 --set run.atol=1e-14
+  # shellcheck disable=SC2086
+  "$BD" run $c $o -o "$d/fbs_$v" --quiet --set run.t_end=25
+  grep -q '^  initial: {state: \[' "$d/fbs_$v/restart.yaml" || fail "$v free base: restart.yaml has no base.initial.state"
+  grep -q 'omega' "$d/fbs_$v/restart.yaml" && fail "$v free base: restart.yaml keeps base.initial.omega beside the state"
+  "$BD" continue "$d/fbs_$v" --t-end 50 --quiet
+  python3 - "$d" "$v" <<'PY'
+import csv, json, sys
+d, v = sys.argv[1:]
+R = {k: list(csv.DictReader(open(f"{d}/{k}_{v}/history.csv"))) for k in ("fb", "fbt", "fbs")}
+assert len(R["fbs"]) == len(R["fb"]), (len(R["fbs"]), len(R["fb"]))
+assert [r["t"] for r in R["fbs"]] == [r["t"] for r in R["fb"]], "the continued run's times differ"
+def dev(a, b, k): return max(abs(float(x[k]) - float(y[k])) for x, y in zip(a, b))
+base = ("base_q1", "base_q2", "base_q3", "base_wx", "base_wz", "base_x") if v == "spatial" else ("base_angle", "base_rate", "base_x")
+for k in ("tip_y",) + base:
+    e, own = dev(R["fbs"], R["fb"], k), dev(R["fb"], R["fbt"], k)
+    assert e <= 3 * own + 1e-14, f"{v} {k}: continued vs uninterrupted {e:.3g}, the run's own solver error {own:.3g}"
+    print(f"ok  {v} free base {k}: continued within {e:.2g} of the uninterrupted run (its solver error {own:.2g})")
+s, f = (json.load(open(f"{d}/{k}_{v}/summary.json"))["free_base"] for k in ("fbs", "fb"))
+assert s["angmom_initial"] == f["angmom_initial"] and s["momentum_initial"] == f["momentum_initial"], (s, f)
+assert s["spin_rpm_initial"] == f["spin_rpm_initial"]
+for k in ("angmom_drift_rel", "momentum_drift_rel"):
+    assert s[k] >= f[k] * 0.3 and s[k] < 1e-8, (k, s[k], f[k])  # the first segment's deviations are kept
+for k in ("event_max_dv", "event_max_dw", "angle_final"):
+    assert abs(s[k] - f[k]) <= 1e-6 * abs(f[k]) + 1e-12, (k, s[k], f[k])
+own = dev(R["fb"], R["fbt"], "spin_rpm")  # near zero at the end: to the solver error
+assert abs(s["spin_rpm_final"] - f["spin_rpm_final"]) <= 3 * own + 1e-14, (s["spin_rpm_final"], f["spin_rpm_final"], own)
+print(f"ok  {v} free base: drifts {s['angmom_drift_rel']:.2g} (H) "
+      f"{s['momentum_drift_rel']:.2g} (p) over both segments, angle {s['angle_final']:.6g} rad")
+PY
+done
+# base.initial.state beside omega, or of the wrong length: exit 2 naming the key
+rc=0; "$BD" check $c --set 'base.initial={state: [1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0], omega: [0, 0, 1]}' 2> "$d/e" || rc=$?
+[ $rc -eq 2 ] && grep -q 'base.initial.state: expected either' "$d/e" || fail "state beside omega: exit $rc: $(cat "$d/e")"
+rc=0; "$BD" check $c --set 'base.initial={state: [1, 0, 0, 0, 0, 0]}' 2> "$d/e" || rc=$?
+[ $rc -eq 2 ] && grep -q 'expected a list of 13 numbers' "$d/e" || fail "a 6-number state of a spatial base: exit $rc: $(cat "$d/e")"
+echo "ok  base.initial.state beside omega, or of the wrong length, is refused (exit 2)"
 echo "continue: OK"
