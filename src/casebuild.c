@@ -368,7 +368,9 @@ int bd_h_fb_initial(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f)
 int bd_h_fb_state(cx *c, yaml_node_t *v, const char *p, void *b, const fld *f) {
   bd_base_free_spec *fb = AT(b, f);
   const int n = c->s->kind == BD_BEAM_PLANAR ? 6 : 13;
-  if (c->boom) return fail(c, v, p, "applies to a single beam (beam:), not to a tree of booms (beams:), which writes no restart.yaml");
+  if (c->boom)
+    return fail(c, v, p, "applies to a single beam (beam:), not to a tree of booms (beams:), which writes no "
+                         "restart.yaml");
   if (bd_get_vecn(c, v, p, (size_t)n, CN_ANY, &f->lim, fb->state)) return 2;
   if (n == 13) {
     const double *e = fb->state, e2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3];
