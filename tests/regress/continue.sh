@@ -130,5 +130,7 @@ rc=0; "$BD" check $c --set 'base.initial={state: [1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 
 [ $rc -eq 2 ] && grep -q 'base.initial.state: expected either' "$d/e" || fail "state beside omega: exit $rc: $(cat "$d/e")"
 rc=0; "$BD" check $c --set 'base.initial={state: [1, 0, 0, 0, 0, 0]}' 2> "$d/e" || rc=$?
 [ $rc -eq 2 ] && grep -q 'expected a list of 13 numbers' "$d/e" || fail "a 6-number state of a spatial base: exit $rc: $(cat "$d/e")"
-echo "ok  base.initial.state beside omega, or of the wrong length, is refused (exit 2)"
+rc=0; "$BD" check cases/spinning_wire_booms.yaml --set 'base.initial={state: [1, 0, 0, 0, 0, 0]}' 2> "$d/e" || rc=$?
+[ $rc -eq 2 ] && grep -q 'not to a tree of booms' "$d/e" || fail "base.initial.state of a tree: exit $rc: $(cat "$d/e")"
+echo "ok  base.initial.state beside omega, of the wrong length, or of a tree, is refused (exit 2)"
 echo "continue: OK"
