@@ -25,6 +25,34 @@ void bd_chain_positions(const bd_model *m, const bd_instant *in, const double *q
   }
 }
 
+/* Body k of a root -> tip pass, from its orientation Ck, hinge point h and
+ * velocity vh and angular velocity wi: its mass centre pi, vi (k* = hinge -
+ * C_Bk r2, v(k*) = v(hinge) + w x (k* - hinge)), the outer end of a link
+ * body (L along its b1) and the outputs asked for. */
+static inline void body_out(const bd_model *m, int k, int tip, const double *Ck, const double *h,
+                            const double *vh, const double *wi, double *pi, double *vi, double *pos, double *vel,
+                            double *omega, double *C_Bk, double *ends, double *vends, double *C_tip) {
+  double t[3];
+  if (ends && (!tip || k == 0) && (m->dpj == 1 || k % 2 == 0)) {
+    double e[3] = {m->L * Ck[0], m->L * Ck[3], m->L * Ck[6]};
+    for (int j = 0; j < 3; j++) ends[3 * k + j] = h[j] + e[j];
+    if (vends) {
+      double ve[3];
+      v3_copy(ve, vh);
+      v3_addcross(ve, wi, e);
+      v3_copy(&vends[3 * k], ve);
+    }
+  }
+  m3_mulv(t, Ck, &m->r2[3 * k]);
+  for (int j = 0; j < 3; j++) { pi[j] = h[j] - t[j]; vi[j] = vh[j]; }
+  v3_subcross(vi, wi, t);
+  if (pos) v3_copy(&pos[3 * k], pi);
+  if (vel) v3_copy(&vel[3 * k], vi);
+  if (omega) v3_copy(&omega[3 * k], wi);
+  if (C_Bk) for (int j = 0; j < 9; j++) C_Bk[9 * k + j] = Ck[j];
+  if (C_tip && k == 0) for (int j = 0; j < 9; j++) C_tip[j] = Ck[j];
+}
+
 /* chain_pass for m->planar_kin: every C_ik a rotation about b3 with C0 = I
  * exactly, so every C_Bk is [[a, b, 0], [c, d, 0], [0, 0, e]] and C_Bk
  * lambda_k = (0, 0, e).  The same operations as the general pass on the
@@ -58,24 +86,7 @@ static void chain_pass_planar(const bd_model *m, const bd_instant *in, const dou
     Ck[4] = (Ci[3] * R1 + Ci[4] * R0) + 0.0;
     Ck[8] = Ci[8] * R8;
     if (u) wi[2] += u[k] * Ck[8]; /* wi[0], wi[1] stay +0 */
-    if (ends && (!tip || k == 0) && (m->dpj == 1 || k % 2 == 0)) {
-      double e[3] = {m->L * Ck[0], m->L * Ck[3], m->L * Ck[6]};
-      for (int j = 0; j < 3; j++) ends[3 * k + j] = h[j] + e[j];
-      if (vends) {
-        double ve[3];
-        v3_copy(ve, vh);
-        v3_addcross(ve, wi, e);
-        v3_copy(&vends[3 * k], ve);
-      }
-    }
-    m3_mulv(t, Ck, &m->r2[3 * k]);
-    for (int j = 0; j < 3; j++) { pi[j] = h[j] - t[j]; vi[j] = vh[j]; }
-    v3_subcross(vi, wi, t);
-    if (pos) v3_copy(&pos[3 * k], pi);
-    if (vel) v3_copy(&vel[3 * k], vi);
-    if (omega) v3_copy(&omega[3 * k], wi);
-    if (C_Bk) for (int j = 0; j < 9; j++) C_Bk[9 * k + j] = Ck[j];
-    if (C_tip && k == 0) for (int j = 0; j < 9; j++) C_tip[j] = Ck[j];
+    body_out(m, k, tip, Ck, h, vh, wi, pi, vi, pos, vel, omega, C_Bk, ends, vends, C_tip);
     Ci[0] = Ck[0]; Ci[1] = Ck[1]; Ci[3] = Ck[3]; Ci[4] = Ck[4]; Ci[8] = Ck[8];
   }
 }
@@ -111,24 +122,7 @@ static void chain_pass(const bd_model *m, const bd_instant *in, const double *q,
     double ax[3];
     m3_mulv(ax, Ck, &m->axis[3 * k]);
     if (u) for (int j = 0; j < 3; j++) wi[j] += u[k] * ax[j]; /* angular velocity of k relative to B */
-    if (ends && (!tip || k == 0) && (m->dpj == 1 || k % 2 == 0)) { /* link body: its outer end, L along its b1 */
-      double e[3] = {m->L * Ck[0], m->L * Ck[3], m->L * Ck[6]};
-      for (int j = 0; j < 3; j++) ends[3 * k + j] = h[j] + e[j];
-      if (vends) {
-        double ve[3];
-        v3_copy(ve, vh);
-        v3_addcross(ve, wi, e);
-        v3_copy(&vends[3 * k], ve);
-      }
-    }
-    m3_mulv(t, Ck, &m->r2[3 * k]);
-    for (int j = 0; j < 3; j++) { pi[j] = h[j] - t[j]; vi[j] = vh[j]; }
-    v3_subcross(vi, wi, t); /* v(k*) = v(hinge) + w x (k* - hinge) */
-    if (pos) v3_copy(&pos[3 * k], pi);
-    if (vel) v3_copy(&vel[3 * k], vi);
-    if (omega) v3_copy(&omega[3 * k], wi);
-    if (C_Bk) for (int j = 0; j < 9; j++) C_Bk[9 * k + j] = Ck[j];
-    if (C_tip && k == 0) for (int j = 0; j < 9; j++) C_tip[j] = Ck[j];
+    body_out(m, k, tip, Ck, h, vh, wi, pi, vi, pos, vel, omega, C_Bk, ends, vends, C_tip);
     for (int j = 0; j < 9; j++) Ci[j] = Ck[j];
   }
 }
