@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "boomdyn.h"
+#include "freebase.h"
 #include "linalg.h"
 
 struct bd_control {
@@ -341,15 +342,7 @@ int bd_control_free_accel(const bd_model *m, bd_control *c, bd_work *ws, bd_inst
   bd_freebase_attitude(m, xb, C);
   memcpy(v.base_C, C, sizeof v.base_C);
   m3_mulv(v.base_vel, C, in->vO);
-  if (pl) {
-    v.base_att[0] = xb[0];
-    v.base_pos[0] = xb[1];
-    v.base_pos[1] = xb[2];
-  } else {
-    double e = sqrt(xb[0] * xb[0] + xb[1] * xb[1] + xb[2] * xb[2] + xb[3] * xb[3]);
-    for (int i = 0; i < 4; i++) v.base_att[i] = xb[i] / e;
-    v3_copy(v.base_pos, xb + 4);
-  }
+  bd_fb_pose(pl, xb, v.base_att, v.base_pos);
   int rc = call_plugin(m, c, in, q, u, tip, vtip, a0, a0, &v, &cmd, err, errlen);
   if (rc) return rc;
   if (pl) { /* B stays in its plane: only the in-plane loads act (13.2) */

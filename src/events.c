@@ -1,6 +1,7 @@
 /* The link events of a deploying beam (sim.h; docs/theory.md 5, 6): a link
  * comes out (extrusion; the smooth root's born joint) or goes in
  * (retraction, with the Eqs. 22-25 remap through KLU). */
+#include "freebase.h"
 #include "sim.h"
 
 /* The smooth root (docs/theory.md 5.4): the joint born at the exit takes the
@@ -51,10 +52,7 @@ void bd_sim_momentum_restore(sim *s, double t, int side, int stop) {
   bd_instant in;
   double dv = 0, dw = 0;
   kin_instant(s, t, s->n, s->lx, side, &in);
-  if (s->m->nbase == 13) { /* the quaternion renormalized where the solver restarts anyway */
-    double n = sqrt(s->xb[0] * s->xb[0] + s->xb[1] * s->xb[1] + s->xb[2] * s->xb[2] + s->xb[3] * s->xb[3]);
-    for (int i = 0; i < 4; i++) s->xb[i] /= n;
-  }
+  if (s->m->nbase == 13) bd_fb_quat_unit(s->xb); /* renormalized where the solver restarts anyway */
   if (bd_freebase_conserve(s->m, &in, s->y, s->y + s->N, s->xb, s->fbwork, s->fbp, s->fbH, &dv, &dw) == 0) {
     s->fb_dv[stop] = fmax(s->fb_dv[stop], dv);
     s->fb_dw[stop] = fmax(s->fb_dw[stop], dw);

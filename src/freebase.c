@@ -71,14 +71,35 @@ void bd_freebase_attitude(const bd_model *m, const double *xb, double C_NB[9]) {
   bd_fb_attitude(is_planar(m), m->C_NB0, xb, C_NB);
 }
 
-void bd_freebase_instant(const bd_model *m, const double *xb, bd_instant *in) {
-  if (is_planar(m)) {
-    v3_set(in->w, 0, 0, xb[3]);
-    v3_set(in->vO, xb[4], xb[5], 0);
+void bd_fb_velocity(int planar, const double *xb, double w[3], double vO[3]) {
+  if (planar) {
+    v3_set(w, 0, 0, xb[3]);
+    v3_set(vO, xb[4], xb[5], 0);
   } else {
-    v3_copy(in->w, xb + 7);
-    v3_copy(in->vO, xb + 10);
+    v3_copy(w, xb + 7);
+    v3_copy(vO, xb + 10);
   }
+}
+
+void bd_fb_quat_unit(double *e) {
+  double n = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3]);
+  for (int i = 0; i < 4; i++) e[i] /= n;
+}
+
+void bd_fb_pose(int planar, const double *xb, double att[4], double pos[3]) {
+  if (planar) {
+    att[0] = xb[0];
+    att[1] = att[2] = att[3] = 0.0;
+    v3_set(pos, xb[1], xb[2], 0);
+  } else {
+    for (int i = 0; i < 4; i++) att[i] = xb[i];
+    bd_fb_quat_unit(att);
+    v3_copy(pos, xb + 4);
+  }
+}
+
+void bd_freebase_instant(const bd_model *m, const double *xb, bd_instant *in) {
+  bd_fb_velocity(is_planar(m), xb, in->w, in->vO);
   v3_set(in->alpha, 0, 0, 0);
   v3_set(in->aO, 0, 0, 0);
   v3_set(in->g, 0, 0, 0);
@@ -426,17 +447,7 @@ void bd_freebase_observe(const bd_model *m, const bd_instant *in, const double *
   bd_freebase_momentum(m, in, y, y + N, xb, work, ob->momentum, ob->angmom, ob->com, &mass);
   bd_freebase_attitude(m, xb, C);
   v3_copy(ob->base_w, in->w);
-  memset(ob->base_att, 0, sizeof ob->base_att);
-  memset(ob->base_pos, 0, sizeof ob->base_pos);
-  if (is_planar(m)) {
-    ob->base_att[0] = xb[0];
-    ob->base_pos[0] = xb[1];
-    ob->base_pos[1] = xb[2];
-  } else {
-    double n = sqrt(xb[0] * xb[0] + xb[1] * xb[1] + xb[2] * xb[2] + xb[3] * xb[3]);
-    for (int i = 0; i < 4; i++) ob->base_att[i] = xb[i] / n;
-    v3_copy(ob->base_pos, xb + 4);
-  }
+  bd_fb_pose(is_planar(m), xb, ob->base_att, ob->base_pos);
   ob->spin_rpm = in->w[2] * 60.0 / (2.0 * M_PI);
   b3[0] = C[2]; b3[1] = C[5]; b3[2] = C[8];
   double hn = v3_norm(ob->angmom);

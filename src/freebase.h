@@ -27,6 +27,13 @@ int bd_fb_chain_articulate(const bd_model *m, bd_work *ws, const bd_instant *in,
  * basis) added to udot, the root wrench completed, in's a_O, alpha_B, a_A set. */
 void bd_fb_chain_outward(const bd_model *m, bd_work *ws, bd_instant *in, const double *a, double *udot);
 
+/* w_B and v_O (B basis) of the base state xb (docs/theory.md 13.5) */
+void bd_fb_velocity(int planar, const double *xb, double w[3], double vO[3]);
+/* e <- e / |e| (a quaternion, 4 numbers) */
+void bd_fb_quat_unit(double *e);
+/* B's attitude as the outputs give it (planar: the angle in att[0], the rest 0;
+ * spatial: the unit quaternion, scalar first) and O's position (N basis) of xb */
+void bd_fb_pose(int planar, const double *xb, double att[4], double pos[3]);
 /* C_NB of the base state xb (planar: about b3 from the start; spatial: C_NB0 R(e)) */
 void bd_fb_attitude(int planar, const double *C_NB0, const double *xb, double C_NB[9]);
 /* xbdot from the base's accelerations acc = (a_O, alpha_B) (docs/theory.md 13.5) */

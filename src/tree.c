@@ -117,16 +117,6 @@ void bd_tree_base_mass(const bd_tree *T, const bd_instant *in, double *MR, doubl
   }
 }
 
-static void base_velocity(const bd_tree *T, const double *xb, double w[3], double vO[3]) {
-  if (T->planar) {
-    v3_set(w, 0, 0, xb[3]);
-    v3_set(vO, xb[4], xb[5], 0);
-  } else {
-    v3_copy(w, xb + 7);
-    v3_copy(vO, xb + 10);
-  }
-}
-
 static int total_bodies(const bd_tree *T, const bd_instant *in) {
   int n = 0;
   for (int k = 0; k < T->K; k++) n += in[k].N;
@@ -142,7 +132,7 @@ int bd_tree_accel(const bd_tree *T, bd_tree_work *W, bd_instant *in, const doubl
   }
   const double *xb = y + 2 * total_bodies(T, in);
   double w[3], vO[3], Pt[36] = {0}, Xt[6] = {0};
-  base_velocity(T, xb, w, vO);
+  bd_fb_velocity(T->planar, xb, w, vO);
   for (int k = 0, off = 0; k < K; off += 2 * in[k].N, k++) {
     const bd_model *m = T->boom[k];
     const double *o = T->o[k];
@@ -197,7 +187,7 @@ void bd_tree_momentum(const bd_tree *T, bd_instant *in, const double *y, double 
                       double rG[3], double *mass) {
   const double *xb = y + 2 * total_bodies(T, in);
   double w[3], vO[3], zero[3] = {0, 0, 0}, MR, s[3], J[9], t[3], t2[3];
-  base_velocity(T, xb, w, vO);
+  bd_fb_velocity(T->planar, xb, w, vO);
   bd_tree_base_mass(T, in, &MR, s, J);
   /* B: p = M_R v_O + w x s, H_O = s x v_O + J w, first moment S about O, mass MT */
   double pB[3], HO[3], S[3], MT = MR;

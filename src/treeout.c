@@ -117,18 +117,8 @@ static void base_columns(trun *R, double t, const double *y, bd_instant *in, FIL
   if (R->nb) {
     const double *xb = y + 2 * R->Nt;
     bd_fb_attitude(T->planar, T->C_NB0, xb, C);
-    if (T->planar) {
-      att[0] = xb[0];
-      v3_set(w, 0, 0, xb[3]);
-      v3_set(vO, xb[4], xb[5], 0);
-      v3_set(pos, xb[1], xb[2], 0);
-    } else {
-      double n = sqrt(xb[0] * xb[0] + xb[1] * xb[1] + xb[2] * xb[2] + xb[3] * xb[3]);
-      for (int i = 0; i < 4; i++) att[i] = xb[i] / n;
-      v3_copy(w, xb + 7);
-      v3_copy(vO, xb + 10);
-      v3_copy(pos, xb + 4);
-    }
+    bd_fb_velocity(T->planar, xb, w, vO);
+    bd_fb_pose(T->planar, xb, att, pos);
     double pb, hb;
     Eb = base_energy(R, in, w, vO, &pb, &hb);
     bd_trun_momenta(R, t, y, +1, p, H, rG);

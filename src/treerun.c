@@ -436,10 +436,7 @@ static void momenta_restore(trun *R, double t, int stop, double *dv, double *dw)
   *dv = *dw = 0;
   if (!R->nb) return;
   double *xb = R->y + 2 * R->Nt;
-  if (R->nb == 13) {
-    double n = sqrt(xb[0] * xb[0] + xb[1] * xb[1] + xb[2] * xb[2] + xb[3] * xb[3]);
-    for (int i = 0; i < 4; i++) xb[i] /= n;
-  }
+  if (R->nb == 13) bd_fb_quat_unit(xb);
   R->t_ev = t; /* tree_rows' instants: t, after the event */
   if (bd_fb_conserve(R->T->planar, tree_rows, R, xb, R->pev, R->Hev, dv, dw) == 0) {
     R->dv_max[stop] = fmax(R->dv_max[stop], *dv);
@@ -480,8 +477,7 @@ static int link_event(trun *R, bd_tree_run_result *res, double t, int k, int kin
     if (R->nb) { /* B's velocities into the instants (the remap's kinematics) */
       double zero[3] = {0, 0, 0}, w[3], vO[3];
       const double *xb = R->y + 2 * R->Nt;
-      if (R->T->planar) { v3_set(w, 0, 0, xb[3]); v3_set(vO, xb[4], xb[5], 0); }
-      else { v3_copy(w, xb + 7); v3_copy(vO, xb + 10); }
+      bd_fb_velocity(R->T->planar, xb, w, vO);
       bd_tree_boom_instant(R->T, k, w, vO, zero, zero, &in[k]);
     }
     bd_instant_at_side(m, t, nb - 1, +1, &in_new); /* the chain after: d = L, B's motion as before */
